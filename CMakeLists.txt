@@ -1,0 +1,76 @@
+cmake_minimum_required(VERSION 3.16)
+project(ftquad CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+add_compile_options(-Wall -Wextra)
+
+# Debian's mujoco CMake package names a qhull include folder it does not install: find
+# the header and library directly instead.
+find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
+find_library(MUJOCO_LIBRARY mujoco REQUIRED)
+add_library(mujoco_lib INTERFACE)
+target_include_directories(mujoco_lib INTERFACE ${MUJOCO_INCLUDE_DIR})
+target_link_libraries(mujoco_lib INTERFACE ${MUJOCO_LIBRARY})
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(Threads REQUIRED)
+
+# Where `ftquad` finds configs/ when no path is given (FTQUAD_CONFIG_DIR overrides it).
+set(FTQUAD_CONFIG_DIR "${CMAKE_SOURCE_DIR}/configs")
+
+add_library(ftquad_common
+  src/ftquad/common/config.cpp
+  src/ftquad/common/io.cpp
+  src/ftquad/common/thread_pool.cpp)
+target_include_directories(ftquad_common PUBLIC src)
+target_compile_definitions(ftquad_common PRIVATE FTQUAD_CONFIG_DIR="${FTQUAD_CONFIG_DIR}")
+target_link_libraries(ftquad_common PUBLIC yaml-cpp Threads::Threads)
+
+add_library(ftquad_robot src/ftquad/robot/robot.cpp)
+target_link_libraries(ftquad_robot PUBLIC ftquad_common mujoco_lib)
+
+add_library(ftquad_terrain src/ftquad/terrain/terrain.cpp src/ftquad/terrain/tiles.cpp)
+target_link_libraries(ftquad_terrain PUBLIC ftquad_common)
+
+add_library(ftquad_env
+  src/ftquad/env/scene.cpp
+  src/ftquad/env/env_config.cpp
+  src/ftquad/env/randomization.cpp
+  src/ftquad/env/failure.cpp
+  src/ftquad/env/reward.cpp
+  src/ftquad/env/vec_env.cpp
+  src/ftquad/env/physics_bench.cpp)
+target_link_libraries(ftquad_env PUBLIC ftquad_robot ftquad_terrain)
+
+add_library(ftquad_cli_lib
+  src/ftquad/cli/info.cpp
+  src/ftquad/cli/rollout.cpp
+  src/ftquad/cli/bench.cpp)
+target_link_libraries(ftquad_cli_lib PUBLIC ftquad_env CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+add_executable(ftquad src/ftquad/cli/main.cpp)
+target_link_libraries(ftquad PRIVATE ftquad_cli_lib)
+
+enable_testing()
+find_package(GTest REQUIRED)
+add_executable(ftquad_tests
+  tests/test_config.cpp
+  tests/test_robot.cpp
+  tests/test_terrain.cpp
+  tests/test_failure.cpp
+  tests/test_env.cpp
+  tests/test_cli.cpp)
+target_link_libraries(ftquad_tests PRIVATE ftquad_cli_lib GTest::gtest_main)
+target_compile_definitions(ftquad_tests PRIVATE
+  FTQUAD_BINARY="$<TARGET_FILE:ftquad>" FTQUAD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+include(GoogleTest)
+gtest_discover_tests(ftquad_tests DISCOVERY_TIMEOUT 60)
+
+find_package(benchmark REQUIRED)
+add_executable(ftquad_bench bench/bench_env.cpp)
+target_link_libraries(ftquad_bench PRIVATE ftquad_env benchmark::benchmark)

@@ -1,0 +1,4 @@
+# FailureEnv on flat ground: the quickest setting to train and check.
+include: failure.yaml
+terrain:
+  types: [flat]

@@ -1,0 +1,59 @@
+// `ftquad bench env`: the vectorised env's throughput as a ratio to bare mj_step.
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "ftquad/cli/commands.h"
+#include "ftquad/common/error.h"
+#include "ftquad/env/physics_bench.h"
+
+namespace ftquad::cli {
+namespace {
+
+struct BenchEnvOptions {
+  ConfigOptions config;
+  int envs = 256, threads = 2;
+  double seconds = 6;
+  std::string terrain = "flat";
+  bool json = false;
+};
+
+void run(const BenchEnvOptions& o) {
+  Config cfg = o.config.load("env/failure.yaml");
+  cfg.set("terrain.types", YAML::Load("[" + o.terrain + "]"));
+  if (!(o.seconds > 0)) throw InputError("--seconds must be positive");
+  VecEnv env(EnvSpec::from_config(cfg), o.envs, o.threads, 1);
+  const EnvBenchResult r = bench_env(env, o.threads, o.seconds, 1);
+  const nlohmann::json j = {{"env_steps_per_s", r.env_steps_per_s},
+                            {"raw_physics_steps_per_s", r.raw_physics_steps_per_s},
+                            {"decimation", r.decimation},
+                            {"ratio", r.ratio()},
+                            {"threads", r.threads},
+                            {"envs", r.envs},
+                            {"terrain", o.terrain}};
+  if (o.json) {
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::cout << "env " << r.env_steps_per_s << " control steps/s, raw " << r.raw_physics_steps_per_s
+              << " physics steps/s, ratio " << r.ratio() << " (" << r.threads << " threads, " << r.envs << " envs, "
+              << o.terrain << ")\n";
+  }
+}
+
+}  // namespace
+
+void add_bench(CLI::App& app) {
+  CLI::App* bench = app.add_subcommand("bench", "throughput benchmarks");
+  bench->require_subcommand(1);
+  auto o = std::make_shared<BenchEnvOptions>();
+  CLI::App* cmd = bench->add_subcommand("env", "vectorised env steps/s against bare mj_step on the same model");
+  o->config.add_to(cmd, "configs/env/failure.yaml");
+  cmd->add_option("--envs", o->envs, "number of envs");
+  cmd->add_option("--threads", o->threads, "worker threads");
+  cmd->add_option("--seconds", o->seconds, "wall time to measure, both sides together");
+  cmd->add_option("--terrain", o->terrain, "terrain type")->check(CLI::IsMember(tile_type_names()));
+  cmd->add_flag("--json", o->json, "print JSON");
+  cmd->callback([o] { run(*o); });
+}
+
+}  // namespace ftquad::cli

@@ -1,0 +1,25 @@
+#pragma once
+// The `ftquad` subcommands. Each registers its options and a callback; callbacks throw
+// InputError for bad input, which main turns into a message and exit code 2.
+#include <CLI/CLI.hpp>
+
+#include <string>
+#include <vector>
+
+#include "ftquad/common/config.h"
+
+namespace ftquad::cli {
+
+// Options every subcommand that reads a config shares.
+struct ConfigOptions {
+  std::string file;               // --config; empty: the defaults alone
+  std::vector<std::string> sets;  // --set key=value, applied in order
+  void add_to(CLI::App* app, const std::string& default_hint);
+  Config load(const std::string& default_file = "") const;
+};
+
+void add_info(CLI::App& app);
+void add_rollout(CLI::App& app);
+void add_bench(CLI::App& app);
+
+}  // namespace ftquad::cli

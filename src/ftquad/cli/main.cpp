@@ -1,0 +1,43 @@
+// ftquad: train, evaluate and deploy fault-tolerant quadruped locomotion controllers.
+#include <iostream>
+
+#include "ftquad/cli/commands.h"
+#include "ftquad/common/error.h"
+
+namespace ftquad::cli {
+
+void ConfigOptions::add_to(CLI::App* app, const std::string& default_hint) {
+  app->add_option("--config", file, "config file (YAML) overlaying configs/defaults.yaml; default: " + default_hint);
+  app->add_option("--set", sets, "override one config key, key=value (repeatable)");
+}
+
+Config ConfigOptions::load(const std::string& default_file) const {
+  const std::string path = !file.empty() ? file : default_file.empty() ? "" : Config::config_dir() + "/" + default_file;
+  Config cfg = path.empty() ? Config() : Config::load(path);
+  for (const auto& s : sets) cfg.set(s);
+  return cfg;
+}
+
+}  // namespace ftquad::cli
+
+int main(int argc, char** argv) {
+  CLI::App app{"ftquad: fault-tolerant quadruped locomotion (RL in MuJoCo)"};
+  app.require_subcommand(1);
+  ftquad::cli::add_info(app);
+  ftquad::cli::add_rollout(app);
+  ftquad::cli::add_bench(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return ftquad::kExitInputError;
+  } catch (const ftquad::InputError& e) {
+    std::cerr << "ftquad: error: " << e.what() << "\n";
+    return ftquad::kExitInputError;
+  }
+  return 0;
+}

@@ -1,0 +1,226 @@
+#include "ftquad/common/config.h"
+
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+
+#include "ftquad/common/error.h"
+
+namespace fs = std::filesystem;
+
+namespace ftquad {
+namespace {
+
+// Keys whose values are file paths: made absolute relative to the file that sets them.
+const char* const kPathKeys[] = {"robot.model"};
+
+std::vector<std::string> split_key(const std::string& key) {
+  std::vector<std::string> parts;
+  std::stringstream ss(key);
+  std::string part;
+  while (std::getline(ss, part, '.')) {
+    if (part.empty()) throw InputError("malformed config key '" + key + "'");
+    parts.push_back(part);
+  }
+  if (parts.empty()) throw InputError("empty config key");
+  return parts;
+}
+
+// Follows a dotted key; returns an undefined node if any part is missing.
+YAML::Node find(const YAML::Node& root, const std::string& key) {
+  YAML::Node node = root;
+  for (const auto& part : split_key(key)) {
+    if (!node.IsMap() || !node[part]) return YAML::Node(YAML::NodeType::Undefined);
+    node.reset(node[part]);  // reset, not '=': assignment would overwrite the node in the tree
+  }
+  return node;
+}
+
+YAML::Node parse_file(const std::string& path) {
+  if (!fs::exists(path)) throw InputError("config file '" + path + "' does not exist");
+  try {
+    YAML::Node node = YAML::LoadFile(path);
+    if (node.IsNull()) return YAML::Node(YAML::NodeType::Map);
+    if (!node.IsMap()) throw InputError("config file '" + path + "' must hold a YAML mapping");
+    return node;
+  } catch (const YAML::Exception& e) {
+    throw InputError("malformed YAML in '" + path + "': " + e.what());
+  }
+}
+
+// Copies `overlay` onto `base`. With `strict`, a key `base` lacks is an error (the defaults are
+// the schema); maps merge key by key, anything else (scalars, lists) replaces.
+void merge(YAML::Node base, const YAML::Node& overlay, bool strict, const std::string& prefix,
+           const std::string& source) {
+  for (const auto& kv : overlay) {
+    const std::string name = kv.first.as<std::string>();
+    const std::string key = prefix.empty() ? name : prefix + "." + name;
+    if (strict && !base[name])
+      throw InputError("unknown config key '" + key + "' in " + source);
+    if (kv.second.IsMap() && base[name] && base[name].IsMap()) {
+      merge(base[name], kv.second, strict, key, source);
+    } else {
+      if (strict && base[name].IsMap())
+        throw InputError("config key '" + key + "' in " + source + " must be a mapping");
+      base[name] = YAML::Clone(kv.second);
+    }
+  }
+}
+
+// Reads a file with its `include:` list (paths relative to it) resolved: included files
+// first, in order, then the file's own keys on top.
+YAML::Node load_with_includes(const std::string& path, int depth) {
+  if (depth > 8) throw InputError("config includes nest too deeply at '" + path + "'");
+  YAML::Node own = parse_file(path);
+  const fs::path dir = fs::absolute(path).parent_path();
+  for (const char* key : kPathKeys) {
+    YAML::Node value = find(own, key);
+    if (value && value.IsScalar() && fs::path(value.as<std::string>()).is_relative())
+      value = (dir / value.as<std::string>()).lexically_normal().string();
+  }
+  YAML::Node result(YAML::NodeType::Map);
+  if (YAML::Node inc = own["include"]) {
+    std::vector<std::string> files;
+    if (inc.IsScalar()) files.push_back(inc.as<std::string>());
+    else if (inc.IsSequence()) for (const auto& f : inc) files.push_back(f.as<std::string>());
+    else throw InputError("'include' in '" + path + "' must be a path or a list of paths");
+    for (const auto& f : files) merge(result, load_with_includes((dir / f).string(), depth + 1), false, "", f);
+    own.remove("include");
+  }
+  merge(result, own, false, "", path);
+  return result;
+}
+
+std::string describe(const YAML::Node& node) {
+  if (!node || node.IsNull()) return "nothing";
+  if (node.IsScalar()) return "'" + node.Scalar() + "'";
+  return node.IsSequence() ? "a list" : "a mapping";
+}
+
+}  // namespace
+
+std::string Config::config_dir() {
+  if (const char* env = std::getenv("FTQUAD_CONFIG_DIR")) return env;
+  return FTQUAD_CONFIG_DIR;
+}
+
+Config::Config() : root_(load_with_includes(config_dir() + "/defaults.yaml", 0)) {}
+
+Config Config::load(const std::string& path) {
+  Config cfg;
+  merge(cfg.root_, load_with_includes(path, 0), true, "", "'" + path + "'");
+  return cfg;
+}
+
+void Config::set(const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw InputError("--set expects key=value, got '" + assignment + "'");
+  YAML::Node value;
+  try {
+    value = YAML::Load(assignment.substr(eq + 1));
+  } catch (const YAML::Exception& e) {
+    throw InputError("malformed value in --set '" + assignment + "': " + e.what());
+  }
+  set(assignment.substr(0, eq), value);
+}
+
+void Config::set(const std::string& key, const YAML::Node& value) {
+  const auto parts = split_key(key);
+  YAML::Node overlay = value;
+  for (auto it = parts.rbegin(); it != parts.rend(); ++it) {
+    YAML::Node wrap(YAML::NodeType::Map);
+    wrap[*it] = overlay;
+    overlay.reset(wrap);
+  }
+  merge(root_, overlay, true, "", "--set");
+}
+
+YAML::Node Config::node(const std::string& key) const {
+  YAML::Node n = find(root_, key);
+  if (!n) throw InputError("missing config key '" + key + "'");
+  return n;
+}
+
+double Config::num(const std::string& key) const {
+  const YAML::Node n = node(key);
+  try {
+    if (!n.IsScalar()) throw YAML::Exception(YAML::Mark(), "");
+    return n.as<double>();
+  } catch (const YAML::Exception&) {
+    throw InputError("config key '" + key + "': expected a number, got " + describe(n));
+  }
+}
+
+int Config::integer(const std::string& key) const {
+  const YAML::Node n = node(key);
+  try {
+    if (!n.IsScalar()) throw YAML::Exception(YAML::Mark(), "");
+    return n.as<int>();
+  } catch (const YAML::Exception&) {
+    throw InputError("config key '" + key + "': expected an integer, got " + describe(n));
+  }
+}
+
+bool Config::boolean(const std::string& key) const {
+  const YAML::Node n = node(key);
+  try {
+    if (!n.IsScalar()) throw YAML::Exception(YAML::Mark(), "");
+    return n.as<bool>();
+  } catch (const YAML::Exception&) {
+    throw InputError("config key '" + key + "': expected true or false, got " + describe(n));
+  }
+}
+
+std::string Config::str(const std::string& key) const {
+  const YAML::Node n = node(key);
+  if (!n.IsScalar()) throw InputError("config key '" + key + "': expected a string, got " + describe(n));
+  return n.Scalar();
+}
+
+std::vector<double> Config::nums(const std::string& key, size_t size) const {
+  const YAML::Node n = node(key);
+  if (!n.IsSequence()) throw InputError("config key '" + key + "': expected a list of numbers, got " + describe(n));
+  if (size > 0 && n.size() != size)
+    throw InputError("config key '" + key + "': expected " + std::to_string(size) + " numbers, got " +
+                     std::to_string(n.size()));
+  std::vector<double> out;
+  for (const auto& v : n) {
+    try {
+      out.push_back(v.as<double>());
+    } catch (const YAML::Exception&) {
+      throw InputError("config key '" + key + "': expected numbers, got " + describe(v));
+    }
+  }
+  return out;
+}
+
+std::vector<std::string> Config::strs(const std::string& key, size_t size) const {
+  const YAML::Node n = node(key);
+  if (!n.IsSequence()) throw InputError("config key '" + key + "': expected a list of names, got " + describe(n));
+  if (size > 0 && n.size() != size)
+    throw InputError("config key '" + key + "': expected " + std::to_string(size) + " names, got " +
+                     std::to_string(n.size()));
+  std::vector<std::string> out;
+  for (const auto& v : n) {
+    if (!v.IsScalar()) throw InputError("config key '" + key + "': expected names, got " + describe(v));
+    out.push_back(v.Scalar());
+  }
+  return out;
+}
+
+std::pair<double, double> Config::range(const std::string& key) const {
+  const auto v = nums(key, 2);
+  if (v[0] > v[1])
+    throw InputError("config key '" + key + "': range [" + std::to_string(v[0]) + ", " + std::to_string(v[1]) +
+                     "] has its low end above its high end");
+  return {v[0], v[1]};
+}
+
+std::string Config::dump() const {
+  YAML::Emitter out;
+  out << root_;
+  return std::string(out.c_str()) + "\n";
+}
+
+}  // namespace ftquad

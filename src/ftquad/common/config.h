@@ -1,0 +1,43 @@
+#pragma once
+// The resolved configuration: configs/defaults.yaml (the schema: every key ftquad knows, with
+// its default), then the user's file, then `--set a.b=c` overrides. A key that the defaults do
+// not have is an error naming the file and key, so a typo never silently does nothing.
+#include <yaml-cpp/yaml.h>
+
+#include <string>
+#include <vector>
+
+namespace ftquad {
+
+class Config {
+ public:
+  // Defaults only.
+  Config();
+  // Defaults overlaid with `path` (and the files it includes).
+  static Config load(const std::string& path);
+  // Directory holding defaults.yaml and the presets (FTQUAD_CONFIG_DIR overrides the built-in one).
+  static std::string config_dir();
+
+  // Applies "a.b=value"; value is parsed as YAML (numbers, booleans, lists such as [1, 2]).
+  void set(const std::string& assignment);
+  void set(const std::string& key, const YAML::Node& value);
+
+  double num(const std::string& key) const;
+  int integer(const std::string& key) const;
+  bool boolean(const std::string& key) const;
+  std::string str(const std::string& key) const;
+  // A list of numbers; `size` > 0 requires exactly that many entries.
+  std::vector<double> nums(const std::string& key, size_t size = 0) const;
+  std::vector<std::string> strs(const std::string& key, size_t size = 0) const;
+  // A [lo, hi] pair with lo <= hi.
+  std::pair<double, double> range(const std::string& key) const;
+  YAML::Node node(const std::string& key) const;
+
+  std::string dump() const;
+
+ private:
+  explicit Config(YAML::Node root) : root_(std::move(root)) {}
+  YAML::Node root_;
+};
+
+}  // namespace ftquad

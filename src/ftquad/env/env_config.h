@@ -1,0 +1,54 @@
+#pragma once
+// Everything the locomotion task reads from config, gathered once.
+#include <array>
+
+#include "ftquad/common/config.h"
+#include "ftquad/env/failure.h"
+#include "ftquad/env/randomization.h"
+#include "ftquad/env/reward.h"
+#include "ftquad/robot/robot.h"
+#include "ftquad/terrain/terrain.h"
+
+namespace ftquad {
+
+// o_t = [q - q_default (12), qdot (12), gravity in the body frame (x, y) (2),
+//        foot contacts (4), previous action (12)], each group times its scale.
+constexpr int kObsDim = 2 * kNumJoints + 2 + kNumFeet + kNumJoints;  // 42
+// Privileged = [d (16), s: base linear and angular velocity, body frame (6), m: height map,
+//               f: failure flag (1)]; 163 with the default 140-point height map.
+constexpr int kStateDim = 6;
+inline int privileged_dim(int height_points) { return DomainParams::kDim + kStateDim + height_points + 1; }
+
+struct ObsSpec {
+  double scale_q = 1, scale_qdot = 1, scale_gravity = 1, scale_action = 1;
+  double noise_q = 0, noise_qdot = 0, noise_gravity = 0;  // half-range of uniform noise, physical units
+  static ObsSpec from_config(const Config& cfg);
+};
+
+struct TaskSpec {
+  double physics_dt = 0.005;
+  int decimation = 4;
+  double episode_length_s = 20;
+  int history = 50;  // H
+  double action_clip = 100;
+  double max_tilt_deg = 60, min_height = 0.15;  // terminations; height above the terrain
+  double init_joint_noise = 0, init_xy_jitter = 0, init_yaw = 0;
+
+  double control_dt() const { return physics_dt * decimation; }
+  int max_episode_steps() const;
+  static TaskSpec from_config(const Config& cfg);
+};
+
+struct EnvSpec {
+  RobotSpec robot;
+  TerrainSpec terrain;
+  TaskSpec task;
+  ObsSpec obs;
+  RewardSpec reward;
+  RandomizationSpec randomization;
+  FailureSpec failure;
+
+  static EnvSpec from_config(const Config& cfg);
+};
+
+}  // namespace ftquad

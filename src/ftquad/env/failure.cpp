@@ -1,0 +1,119 @@
+#include "ftquad/env/failure.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "ftquad/common/error.h"
+
+namespace ftquad {
+
+const char* failure_kind_name(FailureKind kind) { return kind == FailureKind::kLock ? "lock" : "free_swing"; }
+
+FailureKind parse_failure_kind(const std::string& name) {
+  if (name == "lock") return FailureKind::kLock;
+  if (name == "free_swing") return FailureKind::kFreeSwing;
+  throw InputError("unknown failure kind '" + name + "' (kinds: lock, free_swing)");
+}
+
+FailureSpec FailureSpec::from_config(const Config& cfg, const RobotSpec& robot) {
+  FailureSpec s;
+  s.enabled = cfg.boolean("failure.enabled");
+  std::tie(s.time_min, s.time_max) = cfg.range("failure.time");
+  s.theta_max = cfg.num("failure.theta_max");
+  s.count = cfg.integer("failure.count");
+  const std::string placement = cfg.str("failure.placement");
+  if (placement == "any") s.placement = Placement::kAny;
+  else if (placement == "same_leg") s.placement = Placement::kSameLeg;
+  else if (placement == "across_legs") s.placement = Placement::kAcrossLegs;
+  else throw InputError("config key 'failure.placement': unknown '" + placement + "' (any, same_leg, across_legs)");
+  const int max_count = s.placement == Placement::kSameLeg ? 3 : s.placement == Placement::kAcrossLegs ? 4 : kNumJoints;
+  if (s.count < 1 || s.count > max_count)
+    throw InputError("config key 'failure.count': " + std::to_string(s.count) + " is outside 1.." +
+                     std::to_string(max_count) + " for placement '" + placement + "'");
+  s.free_swing_probability = cfg.num("failure.free_swing_probability");
+  const auto solref = cfg.nums("failure.lock_solref", 2);
+  const auto solimp = cfg.nums("failure.lock_solimp", 5);
+  std::copy(solref.begin(), solref.end(), s.lock_solref.begin());
+  std::copy(solimp.begin(), solimp.end(), s.lock_solimp.begin());
+  if (s.time_min < 0 || s.theta_max < 0) throw InputError("config keys 'failure.time' and 'failure.theta_max' must not be negative");
+
+  const YAML::Node schedule = cfg.node("failure.schedule");
+  if (!schedule.IsSequence()) throw InputError("config key 'failure.schedule' must be a list");
+  for (const auto& entry : schedule) {
+    if (!entry.IsMap()) throw InputError("config key 'failure.schedule': each entry must be a mapping");
+    FailureEvent e;
+    for (const auto& kv : entry) {
+      const std::string key = kv.first.as<std::string>();
+      try {
+        if (key == "joint") e.joint = joint_index(robot, kv.second.as<std::string>());
+        else if (key == "time") e.time = kv.second.as<double>();
+        else if (key == "tolerance") e.tolerance = kv.second.as<double>();
+        else if (key == "kind") e.kind = parse_failure_kind(kv.second.as<std::string>());
+        else throw InputError("config key 'failure.schedule': unknown entry key '" + key + "' (joint, time, tolerance, kind)");
+      } catch (const YAML::Exception&) {
+        throw InputError("config key 'failure.schedule': bad value for '" + key + "'");
+      }
+    }
+    if (!entry["joint"] || !entry["time"]) throw InputError("config key 'failure.schedule': each entry needs 'joint' and 'time'");
+    s.schedule.push_back(e);
+  }
+  if (s.schedule.size() > static_cast<size_t>(FailureState::kMax))
+    throw InputError("config key 'failure.schedule': at most 12 failures");
+  return s;
+}
+
+void FailureState::update(double t, const double* q) {
+  for (int k = 0; k < count; ++k) {
+    if (active[k] || t < events[k].time) continue;
+    active[k] = true;
+    center[k] = q[events[k].joint];
+    if (flag == 0) flag = events[k].joint + 1;
+  }
+}
+
+bool FailureState::free_swinging(int joint) const {
+  for (int k = 0; k < count; ++k)
+    if (active[k] && events[k].joint == joint && events[k].kind == FailureKind::kFreeSwing) return true;
+  return false;
+}
+
+namespace {
+
+// Distinct joints for one failure episode, by placement.
+std::vector<int> pick_joints(const FailureSpec& spec, Rng& rng) {
+  constexpr int kJointsPerLeg = kNumJoints / kNumFeet;
+  std::vector<int> pool;
+  if (spec.placement == Placement::kSameLeg) {
+    const int leg = rng.integer(0, kNumFeet - 1);
+    for (int j = 0; j < kJointsPerLeg; ++j) pool.push_back(leg * kJointsPerLeg + j);
+  } else if (spec.placement == Placement::kAcrossLegs) {
+    for (int leg = 0; leg < kNumFeet; ++leg) pool.push_back(leg * kJointsPerLeg + rng.integer(0, kJointsPerLeg - 1));
+  } else {
+    for (int j = 0; j < kNumJoints; ++j) pool.push_back(j);
+  }
+  // Partial Fisher-Yates: the first `count` entries become a uniform sample without replacement.
+  for (int k = 0; k < spec.count; ++k) std::swap(pool[k], pool[rng.integer(k, static_cast<int>(pool.size()) - 1)]);
+  pool.resize(spec.count);
+  return pool;
+}
+
+}  // namespace
+
+void sample_failures(const FailureSpec& spec, Rng& rng, FailureState& state) {
+  state.clear();
+  if (!spec.schedule.empty()) {
+    for (const auto& e : spec.schedule) state.events[state.count++] = e;
+    return;
+  }
+  if (!spec.enabled) return;
+  const double time = rng.uniform(spec.time_min, spec.time_max);
+  for (int joint : pick_joints(spec, rng)) {
+    FailureEvent& e = state.events[state.count++];
+    e.joint = joint;
+    e.time = time;
+    e.tolerance = spec.theta_max * rng.normal();
+    e.kind = rng.uniform() < spec.free_swing_probability ? FailureKind::kFreeSwing : FailureKind::kLock;
+  }
+}
+
+}  // namespace ftquad

@@ -1,0 +1,63 @@
+#pragma once
+// The failure model (paper, section II-A). Per env and episode: failure time
+// T_f ~ U(T_min, T_max), joint J_f ~ U{1..12}, tolerance theta_tol ~ N(0, theta_max^2).
+// At T_f a locked joint's current angle becomes the centre theta_bar and its range is
+// overwritten with [theta_bar - |theta_tol|, theta_bar + |theta_tol|]; its motor keeps
+// applying torque. Beyond the paper: free-swinging joints (motor torque zero, range
+// unchanged), several joints at once, and explicit schedules for tests and evaluation.
+#include <array>
+#include <string>
+#include <vector>
+
+#include "ftquad/common/config.h"
+#include "ftquad/common/rng.h"
+#include "ftquad/robot/robot.h"
+
+namespace ftquad {
+
+enum class FailureKind { kLock, kFreeSwing };
+const char* failure_kind_name(FailureKind kind);  // "lock", "free_swing"
+FailureKind parse_failure_kind(const std::string& name);
+
+enum class Placement { kAny, kSameLeg, kAcrossLegs };
+
+struct FailureEvent {
+  int joint = 0;  // 0-based index in the robot's joint order (the flag shows joint + 1)
+  FailureKind kind = FailureKind::kLock;
+  double time = 0;       // s into the episode
+  double tolerance = 0;  // theta_tol, rad (its magnitude sets the half-width of the range)
+};
+
+struct FailureSpec {
+  bool enabled = false;  // FailureEnv (true) or BaseEnv (false): random failures each episode
+  double time_min = 0, time_max = 0;  // T_f range, s
+  double theta_max = 0;               // std of theta_tol, rad
+  int count = 1;                      // joints failing together
+  Placement placement = Placement::kAny;
+  double free_swing_probability = 0;  // chance that a sampled failure swings free instead of locking
+  std::array<double, 2> lock_solref{}; // stiffer limit for a locked joint (MuJoCo's default is soft)
+  std::array<double, 5> lock_solimp{};
+  std::vector<FailureEvent> schedule;  // when non-empty, used every episode instead of sampling
+
+  static FailureSpec from_config(const Config& cfg, const RobotSpec& robot);
+};
+
+// The failures of one env in the current episode.
+struct FailureState {
+  static constexpr int kMax = kNumJoints;
+  std::array<FailureEvent, kMax> events{};
+  std::array<bool, kMax> active{};
+  std::array<double, kMax> center{};  // theta_bar, set when the event fires
+  int count = 0;
+  int flag = 0;  // f_t: 0 until the first failure fires, then its J_f (1-based)
+
+  void clear() { *this = FailureState(); }
+  // Fires the events whose time has come; `q` holds the current joint angles.
+  void update(double t, const double* q);
+  bool free_swinging(int joint) const;
+};
+
+// Draws this episode's failures (the schedule if one is given; none when disabled).
+void sample_failures(const FailureSpec& spec, Rng& rng, FailureState& state);
+
+}  // namespace ftquad

@@ -1,0 +1,55 @@
+#pragma once
+// Reward terms (paper, section II-B: move forward at 0.5 m/s; penalise other motion, joint
+// acceleration, power and body collisions). Each term is named, scaled in config under
+// reward.scales (zero removes it) and reported on its own. As in legged_gym, a term's
+// contribution is scale * value * control dt, and the total may be clipped at zero.
+#include <array>
+#include <string>
+
+#include "ftquad/common/config.h"
+#include "ftquad/robot/robot.h"
+
+namespace ftquad {
+
+enum RewardTerm {
+  kForwardVelocity,    // exp(-(v_target - vx)^2 / sigma), body frame
+  kLateralVelocity,    // vy^2
+  kYawRate,            // wz^2
+  kVerticalVelocity,   // vz^2
+  kAngularVelocityXY,  // wx^2 + wy^2
+  kJointAcceleration,  // sum qddot^2 (control-rate finite difference)
+  kPower,              // sum |tau * qdot|, mean over the physics substeps
+  kTorque,             // sum tau^2, mean over the physics substeps
+  kActionRate,         // sum (a_t - a_{t-1})^2
+  kCollision,          // number of collision-body geoms touching the ground
+  kFeetAirTime,        // sum over feet touching down of (air time - target)
+  kNumRewardTerms
+};
+
+const std::array<std::string, kNumRewardTerms>& reward_term_names();
+
+struct RewardSpec {
+  std::array<double, kNumRewardTerms> scales{};
+  double target_velocity = 0.5;  // m/s forward
+  double sigma = 0.25;           // width of the velocity tracking kernel
+  double air_time_target = 0.5;  // s
+  bool clip_negative = true;
+
+  static RewardSpec from_config(const Config& cfg);
+};
+
+// What one control step measured, for the reward.
+struct RewardInputs {
+  std::array<double, 3> lin_vel{}, ang_vel{};  // base, body frame
+  std::array<double, kNumJoints> qdot{}, qdot_prev{};
+  const float* action = nullptr;
+  const float* prev_action = nullptr;
+  double power = 0, torque_sq = 0;
+  int collisions = 0;
+  double air_time_reward = 0;
+};
+
+// Writes each term's weighted contribution to `terms` and returns the total.
+float compute_reward(const RewardSpec& spec, const RewardInputs& in, double dt, float* terms);
+
+}  // namespace ftquad

@@ -1,0 +1,288 @@
+#include "ftquad/env/vec_env.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "ftquad/common/error.h"
+
+namespace ftquad {
+namespace {
+
+// Base orientation and velocities from the free joint (MuJoCo: linear velocity in the world
+// frame, angular velocity in the body frame).
+struct BaseState {
+  mjtNum rot[9];  // body to world, row-major
+  std::array<double, 3> lin_vel{}, ang_vel{};  // body frame
+  std::array<double, 3> gravity{};             // unit gravity direction, body frame
+  double x = 0, y = 0, z = 0, yaw = 0;
+};
+
+BaseState base_state(const mjData* d, const RobotIndex& r) {
+  BaseState b;
+  const mjtNum* p = d->qpos + r.root_qpos;
+  const mjtNum* v = d->qvel + r.root_dof;
+  mju_quat2Mat(b.rot, p + 3);
+  for (int i = 0; i < 3; ++i) {
+    b.lin_vel[i] = b.rot[i] * v[0] + b.rot[3 + i] * v[1] + b.rot[6 + i] * v[2];
+    b.ang_vel[i] = v[3 + i];
+    b.gravity[i] = -b.rot[6 + i];
+  }
+  b.x = p[0];
+  b.y = p[1];
+  b.z = p[2];
+  b.yaw = std::atan2(b.rot[3], b.rot[0]);
+  return b;
+}
+
+bool finite_state(const mjModel* m, const mjData* d) {
+  for (int i = 0; i < m->nq; ++i)
+    if (!std::isfinite(d->qpos[i])) return false;
+  for (int i = 0; i < m->nv; ++i)
+    if (!std::isfinite(d->qvel[i])) return false;
+  return d->warning[mjWARN_BADQACC].number == 0;
+}
+
+}  // namespace
+
+VecEnv::VecEnv(const EnvSpec& spec, int num_envs, int threads, unsigned long seed)
+    : spec_(spec),
+      num_envs_(num_envs),
+      privileged_dim_(::ftquad::privileged_dim(spec.terrain.num_points())),
+      terrain_(spec.terrain),
+      scene_(spec.robot, terrain_, spec.task.physics_dt),
+      baseline_(scene_.model(), scene_.robot()),
+      pool_(threads) {
+  if (num_envs < 1) throw InputError("env count must be at least 1, got " + std::to_string(num_envs));
+  for (int w = 0; w < threads; ++w) worker_models_.push_back(scene_.copy_model());
+  envs_.resize(num_envs);
+  for (int i = 0; i < num_envs; ++i) {
+    envs_[i].data.reset(mj_makeData(scene_.model()));
+    envs_[i].rng = Rng(seed, static_cast<uint64_t>(i));
+    envs_[i].column = i % terrain_.num_types();
+  }
+  const size_t n = num_envs;
+  obs_.assign(n * kObsDim, 0);
+  history_.assign(n * 2 * spec_.task.history * kObsDim, 0);
+  privileged_.assign(n * privileged_dim_, 0);
+  reward_.assign(n, 0);
+  reward_terms_.assign(n * kNumRewardTerms, 0);
+  torques_.assign(n * kNumJoints, 0);
+  done_.assign(n, 0);
+  timeout_.assign(n, 0);
+  episode_return_.assign(n, 0);
+  episode_velocity_.assign(n, 0);
+  episode_length_.assign(n, 0);
+  episode_failures_.resize(n);
+  reset();
+}
+
+HistoryView VecEnv::history() const {
+  const int h = spec_.task.history;
+  // Each observation is written to ring slots p and p + H, so slots p+1 .. p+H always
+  // hold the window oldest first, contiguous, with no copy of the window per step.
+  return {history_.data() + static_cast<size_t>(history_head_ + 1) * kObsDim, 2L * h * kObsDim, kObsDim, h, kObsDim};
+}
+
+void VecEnv::set_tile(int env, int level, int column) {
+  if (env < 0 || env >= num_envs_) throw InputError("env index " + std::to_string(env) + " out of range");
+  if (level >= terrain_.levels() || column >= terrain_.num_types())
+    throw InputError("tile (" + std::to_string(level) + ", " + std::to_string(column) + ") is outside the terrain");
+  envs_[env].pinned_level = level;
+  envs_[env].pinned_column = column;
+}
+
+void VecEnv::write_model(int env, mjModel* m) const {
+  write_env_model(baseline_, scene_.robot(), spec_.failure, envs_[env].params, envs_[env].failures, m);
+}
+
+void VecEnv::reset() {
+  history_head_ = spec_.task.history - 1;
+  pool_.parallel_for(num_envs_, [this](int begin, int end, int worker) {
+    for (int i = begin; i < end; ++i) {
+      reset_env(i, worker_models_[worker].get());
+      write_observation(i, true);
+    }
+  });
+}
+
+void VecEnv::step(const float* actions) {
+  history_head_ = (history_head_ + 1) % spec_.task.history;
+  pool_.parallel_for(num_envs_, [this, actions](int begin, int end, int worker) {
+    for (int i = begin; i < end; ++i) step_env(i, worker_models_[worker].get(), actions + static_cast<size_t>(i) * kNumJoints);
+  });
+}
+
+void VecEnv::reset_env(int i, mjModel* m) {
+  Env& e = envs_[i];
+  mjData* d = e.data.get();
+  const RobotIndex& r = scene_.robot();
+  const TaskSpec& task = spec_.task;
+  e.params = DomainParams::sample(spec_.randomization, e.rng);
+  sample_failures(spec_.failure, e.rng, e.failures);
+  write_env_model(baseline_, r, spec_.failure, e.params, e.failures, m);
+  mj_resetData(m, d);
+
+  e.level = e.pinned_level >= 0 ? e.pinned_level : e.rng.integer(0, terrain_.levels() - 1);
+  if (e.pinned_column >= 0) e.column = e.pinned_column;
+  const auto center = terrain_.tile_center(e.level, e.column);
+  const double x = center[0] + e.rng.uniform(-task.init_xy_jitter, task.init_xy_jitter);
+  const double y = center[1] + e.rng.uniform(-task.init_xy_jitter, task.init_xy_jitter);
+  const double yaw = e.rng.uniform(-task.init_yaw, task.init_yaw);
+  mjtNum* root = d->qpos + r.root_qpos;
+  root[0] = x;
+  root[1] = y;
+  root[2] = terrain_.height(x, y) + spec_.robot.spawn_height;
+  root[3] = std::cos(0.5 * yaw);
+  root[4] = root[5] = 0;
+  root[6] = std::sin(0.5 * yaw);
+  for (int j = 0; j < kNumJoints; ++j) {
+    const double q = spec_.robot.default_pose[j] + e.rng.uniform(-task.init_joint_noise, task.init_joint_noise);
+    d->qpos[r.qpos[j]] = std::clamp(q, r.range_lo[j], r.range_hi[j]);
+  }
+  mj_forward(m, d);
+
+  e.steps = 0;
+  e.last_action.fill(0);
+  e.qdot_prev.fill(0);
+  e.air_time.fill(0);
+  e.episode_return = e.episode_velocity = 0;
+  read_contacts(e);
+}
+
+VecEnv::ContactSummary VecEnv::read_contacts(Env& e) const {
+  const mjData* d = e.data.get();
+  const RobotIndex& r = scene_.robot();
+  ContactSummary s;
+  e.contact.fill(false);
+  for (int c = 0; c < d->ncon; ++c) {
+    const int g1 = d->contact[c].geom1, g2 = d->contact[c].geom2;
+    const bool ground1 = r.geom_role[g1] & kRoleGround, ground2 = r.geom_role[g2] & kRoleGround;
+    if (ground1 == ground2) continue;  // robot-robot or ground-ground
+    const int g = ground1 ? g2 : g1;
+    if (r.geom_foot[g] >= 0) e.contact[r.geom_foot[g]] = true;
+    if (r.geom_role[g] & kRoleTerminate) s.terminate = true;
+    if (r.geom_role[g] & kRoleCollision) ++s.collisions;
+  }
+  return s;
+}
+
+void VecEnv::step_env(int i, mjModel* m, const float* action) {
+  Env& e = envs_[i];
+  mjData* d = e.data.get();
+  const RobotIndex& r = scene_.robot();
+  const RobotSpec& robot = spec_.robot;
+  const TaskSpec& task = spec_.task;
+
+  double q[kNumJoints];
+  for (int j = 0; j < kNumJoints; ++j) q[j] = d->qpos[r.qpos[j]];
+  e.failures.update(e.steps * task.control_dt(), q);
+  write_env_model(baseline_, r, spec_.failure, e.params, e.failures, m);
+
+  double target[kNumJoints];
+  bool free_swing[kNumJoints];
+  for (int j = 0; j < kNumJoints; ++j) {
+    const double a = std::clamp(static_cast<double>(action[j]), -task.action_clip, task.action_clip);
+    target[j] = robot.default_pose[j] + robot.action_scale * a;
+    free_swing[j] = e.failures.free_swinging(j);
+  }
+  float* tau_out = torques_.data() + static_cast<size_t>(i) * kNumJoints;
+  double power = 0, torque_sq = 0;
+  for (int k = 0; k < task.decimation; ++k) {
+    for (int j = 0; j < kNumJoints; ++j) {
+      const double qj = d->qpos[r.qpos[j]], vj = d->qvel[r.dof[j]];
+      double tau = e.params.motor_strength[j] * (robot.kp * (target[j] - qj) - robot.kd * vj);
+      tau = free_swing[j] ? 0.0 : std::clamp(tau, -robot.torque_limits[j], robot.torque_limits[j]);
+      if (r.actuator[j] >= 0) d->ctrl[r.actuator[j]] = tau;
+      else d->qfrc_applied[r.dof[j]] = tau;
+      tau_out[j] = static_cast<float>(tau);
+    }
+    mj_step(m, d);
+    for (int j = 0; j < kNumJoints; ++j) {
+      power += std::abs(tau_out[j] * d->qvel[r.dof[j]]);
+      torque_sq += tau_out[j] * tau_out[j];
+    }
+  }
+  ++e.steps;
+
+  const bool finite = finite_state(m, d);
+  const ContactSummary contacts = read_contacts(e);
+  const BaseState base = base_state(d, r);
+
+  RewardInputs in;
+  in.lin_vel = base.lin_vel;
+  in.ang_vel = base.ang_vel;
+  for (int j = 0; j < kNumJoints; ++j) in.qdot[j] = d->qvel[r.dof[j]];
+  in.qdot_prev = e.qdot_prev;
+  in.action = action;
+  in.prev_action = e.last_action.data();
+  in.power = power / task.decimation;
+  in.torque_sq = torque_sq / task.decimation;
+  in.collisions = contacts.collisions;
+  for (int f = 0; f < kNumFeet; ++f) {
+    e.air_time[f] += task.control_dt();
+    if (e.contact[f]) {
+      if (e.air_time[f] > task.control_dt()) in.air_time_reward += e.air_time[f] - spec_.reward.air_time_target;
+      e.air_time[f] = 0;
+    }
+  }
+  float* terms = reward_terms_.data() + static_cast<size_t>(i) * kNumRewardTerms;
+  reward_[i] = finite ? compute_reward(spec_.reward, in, task.control_dt(), terms) : 0.0f;
+  if (!finite) std::fill(terms, terms + kNumRewardTerms, 0.0f);
+  e.qdot_prev = in.qdot;
+  std::copy(action, action + kNumJoints, e.last_action.begin());
+  e.episode_return += reward_[i];
+  e.episode_velocity += base.lin_vel[0];
+
+  const bool fell = !finite || contacts.terminate || base.gravity[2] > -std::cos(task.max_tilt_deg * M_PI / 180.0) ||
+                    base.z - terrain_.height(base.x, base.y) < task.min_height;
+  const bool timed_out = !fell && e.steps >= task.max_episode_steps();
+  done_[i] = fell || timed_out;
+  timeout_[i] = timed_out;
+  if (done_[i]) {
+    episode_return_[i] = static_cast<float>(e.episode_return);
+    episode_length_[i] = e.steps;
+    episode_velocity_[i] = static_cast<float>(e.episode_velocity / e.steps);
+    episode_failures_[i] = e.failures;
+    reset_env(i, m);
+  }
+  write_observation(i, done_[i]);
+}
+
+void VecEnv::write_observation(int i, bool fill_history) {
+  const Env& e = envs_[i];
+  const mjData* d = e.data.get();
+  const RobotIndex& r = scene_.robot();
+  const ObsSpec& os = spec_.obs;
+  const BaseState base = base_state(d, r);
+  Rng& rng = envs_[i].rng;
+  auto noise = [&rng](double half) { return half > 0 ? rng.uniform(-half, half) : 0.0; };
+
+  float* o = obs_.data() + static_cast<size_t>(i) * kObsDim;
+  for (int j = 0; j < kNumJoints; ++j)
+    *o++ = static_cast<float>(os.scale_q * (d->qpos[r.qpos[j]] - spec_.robot.default_pose[j] + noise(os.noise_q)));
+  for (int j = 0; j < kNumJoints; ++j) *o++ = static_cast<float>(os.scale_qdot * (d->qvel[r.dof[j]] + noise(os.noise_qdot)));
+  for (int k = 0; k < 2; ++k) *o++ = static_cast<float>(os.scale_gravity * (base.gravity[k] + noise(os.noise_gravity)));
+  for (int f = 0; f < kNumFeet; ++f) *o++ = e.contact[f] ? 1.0f : 0.0f;
+  for (int j = 0; j < kNumJoints; ++j) *o++ = static_cast<float>(os.scale_action * e.last_action[j]);
+  o -= kObsDim;
+
+  const int h = spec_.task.history;
+  float* ring = history_.data() + static_cast<size_t>(i) * 2 * h * kObsDim;
+  if (fill_history) {
+    for (int s = 0; s < 2 * h; ++s) std::copy(o, o + kObsDim, ring + static_cast<size_t>(s) * kObsDim);
+  } else {
+    std::copy(o, o + kObsDim, ring + static_cast<size_t>(history_head_) * kObsDim);
+    std::copy(o, o + kObsDim, ring + static_cast<size_t>(history_head_ + h) * kObsDim);
+  }
+
+  float* p = privileged_.data() + static_cast<size_t>(i) * privileged_dim_;
+  e.params.write_privileged(p);
+  p += DomainParams::kDim;
+  for (int k = 0; k < 3; ++k) *p++ = static_cast<float>(base.lin_vel[k]);
+  for (int k = 0; k < 3; ++k) *p++ = static_cast<float>(base.ang_vel[k]);
+  terrain_.sample_heights(base.x, base.y, base.yaw, base.z, p);
+  p += spec_.terrain.num_points();
+  *p = static_cast<float>(e.failures.flag);
+}
+
+}  // namespace ftquad

@@ -1,0 +1,112 @@
+#pragma once
+// VecEnv: N locomotion envs (BaseEnv or FailureEnv, by failure.enabled) stepped on a thread
+// pool, with results in contiguous float buffers a learner can wrap without copying.
+// Envs auto-reset: after a step, done/timeout/reward describe the step that ended, and the
+// observation is already the first of the next episode.
+// A fixed seed gives identical results whatever the thread count: each env owns its RNG
+// and mjData, and every per-env model value is written before the env steps.
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "ftquad/common/rng.h"
+#include "ftquad/common/thread_pool.h"
+#include "ftquad/env/env_config.h"
+#include "ftquad/env/scene.h"
+
+namespace ftquad {
+
+// The last `length` observations of every env, oldest first: step k of env i is at
+// data + i * env_stride + k * step_stride, `dim` floats. Valid until the next step.
+struct HistoryView {
+  const float* data;
+  long env_stride, step_stride;
+  int length, dim;
+};
+
+class VecEnv {
+ public:
+  VecEnv(const EnvSpec& spec, int num_envs, int threads, unsigned long seed);
+
+  int num_envs() const { return num_envs_; }
+  int obs_dim() const { return kObsDim; }
+  int privileged_dim() const { return privileged_dim_; }
+  int action_dim() const { return kNumJoints; }
+  const EnvSpec& spec() const { return spec_; }
+  const Scene& scene() const { return scene_; }
+  const Terrain& terrain() const { return terrain_; }
+
+  void reset();                      // every env
+  void step(const float* actions);   // [N, 12], raw policy outputs
+
+  const float* obs() const { return obs_.data(); }                // [N, 42]
+  HistoryView history() const;                                     // [N, H, 42]
+  const float* privileged() const { return privileged_.data(); }  // [N, privileged_dim]
+  const float* reward() const { return reward_.data(); }          // [N]
+  const uint8_t* done() const { return done_.data(); }            // [N] terminated or timed out
+  const uint8_t* timeout() const { return timeout_.data(); }      // [N] ended by the time limit only
+  const float* reward_terms() const { return reward_terms_.data(); }  // [N, kNumRewardTerms]
+  const float* torques() const { return torques_.data(); }        // [N, 12] of the last substep
+  // Where done: the return, length (control steps) and mean forward velocity of the episode that ended.
+  const float* episode_return() const { return episode_return_.data(); }
+  const int* episode_length() const { return episode_length_.data(); }
+  const float* episode_forward_velocity() const { return episode_velocity_.data(); }
+  const FailureState& episode_failures(int env) const { return episode_failures_[env]; }
+
+  const mjData* data(int env) const { return envs_[env].data.get(); }
+  const FailureState& failures(int env) const { return envs_[env].failures; }
+  const DomainParams& params(int env) const { return envs_[env].params; }
+  const std::array<bool, kNumFeet>& contacts(int env) const { return envs_[env].contact; }
+  double episode_time(int env) const { return envs_[env].steps * spec_.task.control_dt(); }
+  std::array<int, 2> tile(int env) const { return {envs_[env].level, envs_[env].column}; }
+  // Pins an env's spawn tile for its next resets (-1 for either: back to the default draw).
+  void set_tile(int env, int level, int column);
+  // Replaces the failure schedule of every env from the next reset on.
+  void set_failure_schedule(const std::vector<FailureEvent>& schedule) { spec_.failure.schedule = schedule; }
+  // The model values env `env` steps with (for checks that nothing leaks between envs).
+  void write_model(int env, mjModel* m) const;
+
+ private:
+  struct Env {
+    DataPtr data;
+    Rng rng;
+    DomainParams params;
+    FailureState failures;
+    int steps = 0;
+    int level = 0, column = 0, pinned_level = -1, pinned_column = -1;
+    std::array<float, kNumJoints> last_action{};
+    std::array<double, kNumJoints> qdot_prev{};
+    std::array<double, kNumFeet> air_time{};
+    std::array<bool, kNumFeet> contact{};
+    double episode_return = 0, episode_velocity = 0;
+  };
+  struct ContactSummary {
+    int collisions = 0;
+    bool terminate = false;
+  };
+
+  void step_env(int i, mjModel* m, const float* action);
+  void reset_env(int i, mjModel* m);
+  ContactSummary read_contacts(Env& e) const;
+  void write_observation(int i, bool fill_history);
+
+  EnvSpec spec_;
+  int num_envs_;
+  int privileged_dim_;
+  Terrain terrain_;
+  Scene scene_;
+  ModelBaseline baseline_;
+  ThreadPool pool_;
+  std::vector<ModelPtr> worker_models_;
+  std::vector<Env> envs_;
+  int history_head_ = 0;  // ring slot of the newest observation, shared by all envs
+
+  std::vector<float> obs_, history_, privileged_, reward_, reward_terms_, torques_;
+  std::vector<uint8_t> done_, timeout_;
+  std::vector<float> episode_return_, episode_velocity_;
+  std::vector<int> episode_length_;
+  std::vector<FailureState> episode_failures_;
+};
+
+}  // namespace ftquad

@@ -1,0 +1,102 @@
+#include "ftquad/robot/robot.h"
+
+#include <algorithm>
+
+#include "ftquad/common/error.h"
+
+namespace ftquad {
+namespace {
+
+template <size_t N>
+std::array<double, N> fixed(const Config& cfg, const std::string& key) {
+  const auto v = cfg.nums(key, N);
+  std::array<double, N> out{};
+  std::copy(v.begin(), v.end(), out.begin());
+  return out;
+}
+
+int require_id(const mjModel* m, int type, const std::string& name, const std::string& what) {
+  const int id = mj_name2id(m, type, name.c_str());
+  if (id < 0) throw InputError(what + " '" + name + "' not found in the robot model");
+  return id;
+}
+
+}  // namespace
+
+RobotSpec RobotSpec::from_config(const Config& cfg) {
+  RobotSpec s;
+  s.model = cfg.str("robot.model");
+  s.joints = cfg.strs("robot.joints", kNumJoints);
+  s.feet = cfg.strs("robot.feet", kNumFeet);
+  s.trunk = cfg.str("robot.trunk");
+  s.termination_bodies = cfg.strs("robot.termination_bodies");
+  s.collision_bodies = cfg.strs("robot.collision_bodies");
+  s.default_pose = fixed<kNumJoints>(cfg, "robot.default_pose");
+  s.torque_limits = fixed<kNumJoints>(cfg, "robot.torque_limits");
+  s.kp = cfg.num("robot.kp");
+  s.kd = cfg.num("robot.kd");
+  s.action_scale = cfg.num("robot.action_scale");
+  s.spawn_height = cfg.num("robot.spawn_height");
+  for (double t : s.torque_limits)
+    if (!(t > 0)) throw InputError("config key 'robot.torque_limits': every limit must be positive");
+  if (s.kp < 0 || s.kd < 0) throw InputError("config keys 'robot.kp' and 'robot.kd' must not be negative");
+  return s;
+}
+
+int joint_index(const RobotSpec& spec, const std::string& name) {
+  const auto it = std::find(spec.joints.begin(), spec.joints.end(), name);
+  if (it != spec.joints.end()) return static_cast<int>(it - spec.joints.begin());
+  std::string names;
+  for (const auto& j : spec.joints) names += (names.empty() ? "" : ", ") + j;
+  throw InputError("unknown joint '" + name + "' (joints: " + names + ")");
+}
+
+RobotIndex RobotIndex::resolve(const mjModel* m, const RobotSpec& spec) {
+  RobotIndex r;
+  r.trunk_body = require_id(m, mjOBJ_BODY, spec.trunk, "trunk body");
+  const int root_joint = m->body_jntadr[r.trunk_body];
+  if (root_joint < 0 || m->jnt_type[root_joint] != mjJNT_FREE)
+    throw InputError("trunk body '" + spec.trunk + "' has no free joint (a URDF needs a floating joint to its base)");
+  r.root_qpos = m->jnt_qposadr[root_joint];
+  r.root_dof = m->jnt_dofadr[root_joint];
+
+  for (int j = 0; j < kNumJoints; ++j) {
+    const int id = require_id(m, mjOBJ_JOINT, spec.joints[j], "joint");
+    if (m->jnt_type[id] != mjJNT_HINGE) throw InputError("joint '" + spec.joints[j] + "' is not a hinge joint");
+    if (!m->jnt_limited[id]) throw InputError("joint '" + spec.joints[j] + "' has no range (limited hinge needed)");
+    r.joint[j] = id;
+    r.qpos[j] = m->jnt_qposadr[id];
+    r.dof[j] = m->jnt_dofadr[id];
+    r.range_lo[j] = m->jnt_range[2 * id];
+    r.range_hi[j] = m->jnt_range[2 * id + 1];
+    r.actuator[j] = -1;
+    for (int a = 0; a < m->nu; ++a)
+      if (m->actuator_trntype[a] == mjTRN_JOINT && m->actuator_trnid[2 * a] == id) r.actuator[j] = a;
+  }
+
+  r.geom_role.assign(m->ngeom, 0);
+  r.geom_foot.assign(m->ngeom, -1);
+  const int root = m->body_rootid[r.trunk_body];
+  for (int g = 0; g < m->ngeom; ++g) {
+    const int body = m->geom_bodyid[g];
+    if (body == 0) r.geom_role[g] |= kRoleGround;
+    else if (m->body_rootid[body] == root) r.geom_role[g] |= kRoleRobot;
+  }
+  auto mark_bodies = [&](const std::vector<std::string>& bodies, uint8_t role) {
+    for (const auto& name : bodies) {
+      const int body = require_id(m, mjOBJ_BODY, name, "body");
+      for (int g = 0; g < m->ngeom; ++g)
+        if (m->geom_bodyid[g] == body) r.geom_role[g] |= role;
+    }
+  };
+  mark_bodies(spec.termination_bodies, kRoleTerminate);
+  mark_bodies(spec.collision_bodies, kRoleCollision);
+  for (int f = 0; f < kNumFeet; ++f) {
+    const int g = require_id(m, mjOBJ_GEOM, spec.feet[f], "foot geom");
+    r.geom_foot[g] = static_cast<int8_t>(f);
+    r.geom_role[g] &= ~(kRoleTerminate | kRoleCollision);  // a foot touching ground is walking
+  }
+  return r;
+}
+
+}  // namespace ftquad

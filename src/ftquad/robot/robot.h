@@ -1,0 +1,58 @@
+#pragma once
+// Robot description: what a quadruped config names (model file, joint order, feet, bodies,
+// gains) and where those parts sit in a compiled MuJoCo model. Another MJCF or URDF plugs
+// in through configs/robots/<name>.yaml alone.
+#include <mujoco/mujoco.h>
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "ftquad/common/config.h"
+
+namespace ftquad {
+
+constexpr int kNumJoints = 12;  // FR, FL, RR, RL x (hip, thigh, calf)
+constexpr int kNumFeet = 4;     // FR, FL, RR, RL
+
+struct RobotSpec {
+  std::string model;                            // robot.model: MJCF or URDF path
+  std::vector<std::string> joints;              // kNumJoints hinge joints, in the order above
+  std::vector<std::string> feet;                // kNumFeet foot geoms
+  std::string trunk;                            // body carrying the free joint
+  std::vector<std::string> termination_bodies;  // their ground contact ends an episode
+  std::vector<std::string> collision_bodies;    // their ground contact is penalised
+  std::array<double, kNumJoints> default_pose{};
+  std::array<double, kNumJoints> torque_limits{};
+  double kp = 0, kd = 0, action_scale = 0;
+  double spawn_height = 0;  // trunk height above the terrain at reset
+
+  static RobotSpec from_config(const Config& cfg);
+};
+
+// Bit flags of a geom's role, for reading contacts in one pass.
+enum GeomRole : uint8_t {
+  kRoleRobot = 1,
+  kRoleTerminate = 2,
+  kRoleCollision = 4,
+  kRoleGround = 8,  // belongs to the world body: terrain
+};
+
+// Where the robot's parts are in a compiled model.
+struct RobotIndex {
+  int trunk_body = -1;
+  int root_qpos = -1, root_dof = -1;  // free joint addresses
+  std::array<int, kNumJoints> joint{}, qpos{}, dof{};
+  std::array<int, kNumJoints> actuator{};  // motor driving the joint, -1: torque via qfrc_applied
+  std::array<double, kNumJoints> range_lo{}, range_hi{};
+  std::vector<uint8_t> geom_role;  // GeomRole bits per geom
+  std::vector<int8_t> geom_foot;   // foot index per geom, -1 for the rest
+
+  // Throws InputError naming the missing or wrong part.
+  static RobotIndex resolve(const mjModel* m, const RobotSpec& spec);
+};
+
+// Index of a joint name in spec.joints; throws InputError listing the valid names.
+int joint_index(const RobotSpec& spec, const std::string& name);
+
+}  // namespace ftquad

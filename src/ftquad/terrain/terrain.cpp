@@ -1,0 +1,97 @@
+#include "ftquad/terrain/terrain.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "ftquad/common/error.h"
+
+namespace ftquad {
+
+const std::vector<std::string>& tile_type_names() {
+  static const std::vector<std::string> names = {"flat", "smooth_slope", "rough_slope", "discrete", "stairs"};
+  return names;
+}
+
+TileType parse_tile_type(const std::string& name) {
+  const auto& names = tile_type_names();
+  const auto it = std::find(names.begin(), names.end(), name);
+  if (it == names.end()) {
+    std::string list;
+    for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+    throw InputError("unknown terrain type '" + name + "' (types: " + list + ")");
+  }
+  return static_cast<TileType>(it - names.begin());
+}
+
+const std::string& tile_type_name(TileType type) { return tile_type_names()[static_cast<int>(type)]; }
+
+TerrainSpec TerrainSpec::from_config(const Config& cfg) {
+  TerrainSpec s;
+  for (const auto& name : cfg.strs("terrain.types")) s.types.push_back(parse_tile_type(name));
+  if (s.types.empty()) throw InputError("config key 'terrain.types' must name at least one type");
+  s.levels = cfg.integer("terrain.levels");
+  s.tile_size = cfg.num("terrain.tile_size");
+  s.resolution = cfg.num("terrain.resolution");
+  s.border = cfg.num("terrain.border");
+  s.platform = cfg.num("terrain.platform");
+  s.seed = static_cast<unsigned long>(cfg.integer("terrain.seed"));
+  s.slope_max_deg = cfg.num("terrain.slope_max_deg");
+  s.rough_noise = cfg.num("terrain.rough_noise");
+  s.discrete_max_height = cfg.num("terrain.discrete.max_height");
+  s.discrete_count = cfg.integer("terrain.discrete.count");
+  s.discrete_min_size = cfg.num("terrain.discrete.min_size");
+  s.discrete_max_size = cfg.num("terrain.discrete.max_size");
+  s.stairs_step_width = cfg.num("terrain.stairs.step_width");
+  s.stairs_max_step_height = cfg.num("terrain.stairs.max_step_height");
+  s.points_x = cfg.nums("terrain.height_points.x");
+  s.points_y = cfg.nums("terrain.height_points.y");
+  if (s.levels < 1) throw InputError("config key 'terrain.levels' must be at least 1");
+  if (!(s.resolution > 0) || !(s.tile_size >= 4 * s.resolution))
+    throw InputError("config keys 'terrain.resolution' and 'terrain.tile_size' must be positive, a tile at least 4 samples wide");
+  if (!(s.border >= 0)) throw InputError("config key 'terrain.border' must not be negative");
+  if (!(s.slope_max_deg >= 0 && s.slope_max_deg < 60))
+    throw InputError("config key 'terrain.slope_max_deg' must be in [0, 60)");
+  return s;
+}
+
+Terrain::Terrain(TerrainSpec spec) : spec_(std::move(spec)) {
+  const int tile_n = static_cast<int>(std::lround(spec_.tile_size / spec_.resolution));
+  const int border_n = static_cast<int>(std::lround(spec_.border / spec_.resolution));
+  nx_ = spec_.levels * tile_n + 2 * border_n + 1;
+  ny_ = num_types() * tile_n + 2 * border_n + 1;
+  heights_.assign(static_cast<size_t>(nx_) * ny_, 0.0f);
+  for (int level = 0; level < spec_.levels; ++level)
+    for (int col = 0; col < num_types(); ++col) {
+      const unsigned long tile_seed = spec_.seed * 1000003ul + static_cast<unsigned long>(level * 1009 + col);
+      float* corner = heights_.data() + static_cast<size_t>(border_n + col * tile_n) * nx_ + border_n + level * tile_n;
+      fill_tile(spec_.types[col], difficulty(level), spec_, tile_seed, tile_n, corner, nx_);
+    }
+}
+
+bool Terrain::is_flat() const {
+  return std::all_of(spec_.types.begin(), spec_.types.end(), [](TileType t) { return t == TileType::kFlat; });
+}
+
+std::array<double, 2> Terrain::tile_center(int level, int column) const {
+  return {(level + 0.5) * spec_.tile_size, (column + 0.5) * spec_.tile_size};
+}
+
+double Terrain::height(double x, double y) const {
+  const auto o = origin();
+  const double gx = std::clamp((x - o[0]) / spec_.resolution, 0.0, nx_ - 1.0);
+  const double gy = std::clamp((y - o[1]) / spec_.resolution, 0.0, ny_ - 1.0);
+  const int ix = std::min(static_cast<int>(gx), nx_ - 2);
+  const int iy = std::min(static_cast<int>(gy), ny_ - 2);
+  const double fx = gx - ix, fy = gy - iy;
+  const float* r0 = heights_.data() + static_cast<size_t>(iy) * nx_ + ix;
+  const float* r1 = r0 + nx_;
+  return (1 - fy) * ((1 - fx) * r0[0] + fx * r0[1]) + fy * ((1 - fx) * r1[0] + fx * r1[1]);
+}
+
+void Terrain::sample_heights(double x, double y, double yaw, double base_z, float* out) const {
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  for (double px : spec_.points_x)
+    for (double py : spec_.points_y) *out++ = static_cast<float>(base_z - height(x + c * px - s * py, y + s * px + c * py));
+}
+
+}  // namespace ftquad

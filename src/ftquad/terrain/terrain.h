@@ -1,0 +1,75 @@
+#pragma once
+// Terrain: a height grid of square tiles, rows of increasing difficulty (levels, along +x)
+// by columns of tile types (along +y), with a flat border around. Deterministic from a seed.
+// MuJoCo gets it as one heightfield; the env samples it for the privileged height map.
+#include <array>
+#include <string>
+#include <vector>
+
+#include "ftquad/common/config.h"
+
+namespace ftquad {
+
+enum class TileType { kFlat, kSmoothSlope, kRoughSlope, kDiscrete, kStairs };
+
+// Names used in config and on the command line: flat, smooth_slope, rough_slope, discrete, stairs.
+const std::vector<std::string>& tile_type_names();
+TileType parse_tile_type(const std::string& name);  // throws InputError listing the names
+const std::string& tile_type_name(TileType type);
+
+struct TerrainSpec {
+  std::vector<TileType> types;  // one column per entry
+  int levels = 1;
+  double tile_size = 8.0;   // m, square tiles
+  double resolution = 0.1;  // m between height samples
+  double border = 10.0;     // m of flat ground around the tiles
+  double platform = 2.0;    // m, flat square at each tile centre where robots spawn
+  unsigned long seed = 1;
+  double slope_max_deg = 20.0;       // smooth and rough slopes at the top level
+  double rough_noise = 0.03;         // m, half-range of the rough slope's uniform bumps
+  double discrete_max_height = 0.15; // m, obstacle height at the top level
+  int discrete_count = 20;
+  double discrete_min_size = 0.5, discrete_max_size = 2.0;  // m
+  double stairs_step_width = 0.31;        // m
+  double stairs_max_step_height = 0.15;   // m at the top level
+  std::vector<double> points_x, points_y;  // height-map pattern in the base's yaw frame
+
+  static TerrainSpec from_config(const Config& cfg);
+  int num_points() const { return static_cast<int>(points_x.size() * points_y.size()); }
+};
+
+class Terrain {
+ public:
+  explicit Terrain(TerrainSpec spec);
+
+  const TerrainSpec& spec() const { return spec_; }
+  bool is_flat() const;  // every column flat: the scene uses a plane instead of a heightfield
+  int levels() const { return spec_.levels; }
+  int num_types() const { return static_cast<int>(spec_.types.size()); }
+  // Difficulty in (0, 1] of a level: (level + 1) / levels.
+  double difficulty(int level) const { return (level + 1.0) / spec_.levels; }
+  std::array<double, 2> tile_center(int level, int column) const;
+
+  // Grid: nx samples along x by ny along y, row-major by y; sample (0, 0) at origin().
+  int nx() const { return nx_; }
+  int ny() const { return ny_; }
+  std::array<double, 2> origin() const { return {-spec_.border, -spec_.border}; }
+  const std::vector<float>& heights() const { return heights_; }
+
+  // Height at a world point, interpolated; the border height outside the grid.
+  double height(double x, double y) const;
+  // The height-map pattern around a base at (x, y) facing yaw: base_z minus terrain height
+  // at each point, x-major; writes spec().num_points() values.
+  void sample_heights(double x, double y, double yaw, double base_z, float* out) const;
+
+ private:
+  TerrainSpec spec_;
+  int nx_ = 0, ny_ = 0;
+  std::vector<float> heights_;
+};
+
+// Fills one tile of n x n samples (spacing spec.resolution) with the given type; tiles.cpp.
+void fill_tile(TileType type, double difficulty, const TerrainSpec& spec, unsigned long tile_seed, int n,
+               float* grid, int row_stride);
+
+}  // namespace ftquad
