@@ -1,1 +1,73 @@
 #include <gtest/gtest.h>
+
+#include "ftquad/common/error.h"
+#include "helpers.h"
+
+namespace ftquad {
+namespace {
+
+using test::ScratchDir;
+
+// Runs `fn`, expects an InputError, and returns its message.
+template <class Fn>
+std::string input_error(Fn fn) {
+  try {
+    fn();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no InputError thrown";
+  return "";
+}
+
+TEST(Config, DefaultsHoldThePapersTiming) {
+  const Config cfg;
+  EXPECT_DOUBLE_EQ(cfg.num("env.physics_dt"), 0.005);
+  EXPECT_EQ(cfg.integer("env.decimation"), 4);
+  EXPECT_EQ(cfg.integer("env.history"), 50);
+  EXPECT_FALSE(cfg.boolean("failure.enabled"));
+}
+
+TEST(Config, IncludesChainAndPathsResolveAgainstTheirFile) {
+  const Config cfg = test::config_with({}, "configs/env/failure.yaml");
+  EXPECT_TRUE(cfg.boolean("failure.enabled"));                   // failure.yaml
+  EXPECT_EQ(cfg.strs("terrain.types").size(), 3u);               // base.yaml, included
+  EXPECT_TRUE(std::filesystem::exists(cfg.str("robot.model")));  // relative to robots/a1.yaml
+}
+
+TEST(Config, SetOverridesTypedValues) {
+  Config cfg;
+  cfg.set("env.episode_length_s=7.5");
+  cfg.set("terrain.types=[stairs, flat]");
+  EXPECT_DOUBLE_EQ(cfg.num("env.episode_length_s"), 7.5);
+  EXPECT_EQ(cfg.strs("terrain.types"), (std::vector<std::string>{"stairs", "flat"}));
+}
+
+TEST(Config, UnknownKeysAreErrorsNamingKeyAndSource) {
+  Config cfg;
+  EXPECT_NE(input_error([&] { cfg.set("env.episode_lenght_s=3"); }).find("env.episode_lenght_s"), std::string::npos);
+  ScratchDir dir;
+  const std::string file = dir.write("typo.yaml", "reward:\n  scales:\n    forward_velocty: 2\n");
+  const std::string msg = input_error([&] { Config::load(file); });
+  EXPECT_NE(msg.find("reward.scales.forward_velocty"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("typo.yaml"), std::string::npos) << msg;
+}
+
+TEST(Config, BadFilesAndValuesAreErrors) {
+  ScratchDir dir;
+  EXPECT_NE(input_error([&] { Config::load((dir.path / "missing.yaml").string()); }).find("does not exist"),
+            std::string::npos);
+  const std::string bad = dir.write("bad.yaml", "env: [unclosed\n");
+  EXPECT_NE(input_error([&] { Config::load(bad); }).find("malformed YAML"), std::string::npos);
+  Config cfg;
+  cfg.set("env.decimation=four");
+  EXPECT_NE(input_error([&] { cfg.integer("env.decimation"); }).find("env.decimation"), std::string::npos);
+  cfg.set("robot.default_pose=[0, 1]");
+  EXPECT_NE(input_error([&] { RobotSpec::from_config(cfg); }).find("expected 12 numbers"), std::string::npos);
+  EXPECT_NE(input_error([&] { cfg.set("no_equals_sign"); }).find("key=value"), std::string::npos);
+  cfg.set("randomization.friction=[2, 1]");
+  EXPECT_NE(input_error([&] { cfg.range("randomization.friction"); }).find("low end"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace ftquad

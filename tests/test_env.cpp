@@ -1,1 +1,177 @@
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <set>
+
+#include "helpers.h"
+
+namespace ftquad {
+namespace {
+
+std::vector<float> random_actions(int n, int steps, unsigned long seed) {
+  Rng rng(seed);
+  std::vector<float> a(static_cast<size_t>(n) * steps * kNumJoints);
+  for (auto& x : a) x = static_cast<float>(rng.uniform(-1, 1));
+  return a;
+}
+
+TEST(VecEnv, DimensionsAreThePapers) {
+  VecEnv env(test::spec_with({}), 2, 1, 1);
+  EXPECT_EQ(env.obs_dim(), 42);
+  EXPECT_EQ(env.history().length, 50);
+  EXPECT_EQ(env.history().dim, 42);
+  EXPECT_EQ(env.privileged_dim(), 163);
+  EXPECT_EQ(env.action_dim(), 12);
+}
+
+TEST(VecEnv, A1StandsForFiveSecondsOnFlatGround) {
+  VecEnv env(test::spec_with({"randomization.enabled=false"}), 1, 1, 1);
+  const float stand[kNumJoints] = {};
+  double lowest = 1e9;
+  for (int s = 0; s < 250; ++s) {
+    env.step(stand);
+    ASSERT_FALSE(env.done()[0]) << "fell at step " << s;
+    lowest = std::min(lowest, env.data(0)->qpos[2]);
+  }
+  EXPECT_GT(lowest, 0.2);
+  for (bool c : env.contacts(0)) EXPECT_TRUE(c);
+  EXPECT_LT(std::abs(env.privileged()[16]), 0.05);  // standing still: base velocity ~ 0
+}
+
+TEST(VecEnv, RandomisedValuesStayInTheirRangesAndDiffer) {
+  const EnvSpec spec = test::spec_with({});
+  VecEnv env(spec, 32, 2, 3);
+  const auto& r = spec.randomization;
+  std::set<double> frictions;
+  for (int i = 0; i < env.num_envs(); ++i) {
+    const DomainParams& p = env.params(i);
+    EXPECT_GE(p.payload_mass, r.payload_mass.first);
+    EXPECT_LE(p.payload_mass, r.payload_mass.second);
+    for (double c : p.payload_com) EXPECT_TRUE(c >= r.payload_com.first && c <= r.payload_com.second);
+    for (double s : p.motor_strength) EXPECT_TRUE(s >= r.motor_strength.first && s <= r.motor_strength.second);
+    EXPECT_TRUE(p.friction >= r.friction.first && p.friction <= r.friction.second);
+    EXPECT_TRUE(p.link_mass_scale >= r.link_mass_scale.first && p.link_mass_scale <= r.link_mass_scale.second);
+    frictions.insert(p.friction);
+    // The privileged d carries the same values.
+    const float* d = env.privileged() + static_cast<size_t>(i) * env.privileged_dim();
+    EXPECT_FLOAT_EQ(d[0], static_cast<float>(p.payload_mass));
+    EXPECT_FLOAT_EQ(d[15], static_cast<float>(p.friction));
+  }
+  EXPECT_EQ(frictions.size(), 32u);
+  // Each env's model values are its own: friction and trunk mass as written for that env.
+  ModelPtr m = env.scene().copy_model();
+  const int trunk = env.scene().robot().trunk_body;
+  for (int i : {0, 1}) {
+    env.write_model(i, m.get());
+    EXPECT_DOUBLE_EQ(m->geom_friction[0], env.params(i).friction);
+    EXPECT_NEAR(m->body_mass[trunk], 4.713 + env.params(i).payload_mass, 1e-9);
+  }
+}
+
+// Steps a FailureEnv on rough ground with random actions and early failures, returning
+// every buffer of env 0..n-1 concatenated over the steps.
+std::vector<float> trace(int envs, int threads, int steps) {
+  VecEnv env(test::spec_with({"failure.time=[0.1, 0.6]", "terrain.types=[rough_slope, discrete]"},
+                             "configs/env/failure.yaml"),
+             envs, threads, 11);
+  const auto actions = random_actions(envs, steps, 5);
+  std::vector<float> out;
+  for (int s = 0; s < steps; ++s) {
+    env.step(actions.data() + static_cast<size_t>(s) * envs * kNumJoints);
+    out.insert(out.end(), env.obs(), env.obs() + envs * env.obs_dim());
+    out.insert(out.end(), env.privileged(), env.privileged() + envs * env.privileged_dim());
+    out.insert(out.end(), env.reward(), env.reward() + envs);
+    out.insert(out.end(), env.done(), env.done() + envs);
+  }
+  return out;
+}
+
+TEST(VecEnv, ResultsDoNotDependOnTheThreadCount) { EXPECT_EQ(trace(6, 1, 120), trace(6, 2, 120)); }
+
+TEST(VecEnv, NothingLeaksBetweenEnvs) {
+  // Env 0 of a batch steps right after env N-1 on the same model copy; its trajectory must
+  // match env 0 stepped alone, although the others have other masses, friction and locks.
+  const int steps = 120;
+  VecEnv a(test::spec_with({"failure.time=[0.1, 0.6]"}, "configs/env/failure.yaml"), 1, 1, 11);
+  VecEnv b(test::spec_with({"failure.time=[0.1, 0.6]"}, "configs/env/failure.yaml"), 4, 1, 11);
+  const auto actions = random_actions(4, steps, 9);
+  for (int s = 0; s < steps; ++s) {
+    const float* frame = actions.data() + static_cast<size_t>(s) * 4 * kNumJoints;
+    a.step(frame);
+    b.step(frame);
+    ASSERT_TRUE(std::equal(a.obs(), a.obs() + kObsDim, b.obs())) << "step " << s;
+    ASSERT_TRUE(std::equal(a.privileged(), a.privileged() + a.privileged_dim(), b.privileged())) << "step " << s;
+  }
+  EXPECT_GT(b.failures(0).flag + b.failures(1).flag, 0);  // locks were active during the run
+}
+
+TEST(VecEnv, HistoryIsTheLastObservationsOldestFirst) {
+  VecEnv env(test::spec_with({}), 3, 2, 2);
+  const auto actions = random_actions(3, 70, 4);
+  std::vector<std::vector<float>> past;
+  for (int s = 0; s < 70; ++s) {
+    env.step(actions.data() + static_cast<size_t>(s) * 3 * kNumJoints);
+    past.emplace_back(env.obs(), env.obs() + 3 * kObsDim);
+  }
+  const HistoryView h = env.history();
+  for (int i = 0; i < 3; ++i)
+    for (int k = 0; k < h.length; ++k) {
+      const float* got = h.data + i * h.env_stride + k * h.step_stride;
+      const float* want = past[past.size() - h.length + k].data() + i * kObsDim;
+      ASSERT_TRUE(std::equal(got, got + kObsDim, want)) << "env " << i << " slot " << k;
+    }
+}
+
+TEST(VecEnv, TimeOutsAreReportedApartFromFalls) {
+  VecEnv env(test::spec_with({"randomization.enabled=false", "env.episode_length_s=0.5"}), 1, 1, 1);
+  const float stand[kNumJoints] = {};
+  for (int s = 1; s <= 25; ++s) {
+    env.step(stand);
+    EXPECT_EQ(env.done()[0], s == 25);
+    EXPECT_EQ(env.timeout()[0], s == 25);
+  }
+  EXPECT_EQ(env.episode_length()[0], 25);
+  EXPECT_EQ(env.episode_time(0), 0.0);  // reset already happened
+}
+
+TEST(VecEnv, FallsTerminateWithoutTimeOut) {
+  // Targets at the joints' far ends fold the legs: the trunk comes down.
+  VecEnv env(test::spec_with({"randomization.enabled=false"}), 1, 1, 1);
+  const float limp[kNumJoints] = {-4, -4, -4, 4, -4, -4, -4, -4, -4, 4, -4, -4};
+  int steps = 0;
+  while (!env.done()[0] && steps < 500) env.step(limp), ++steps;
+  EXPECT_TRUE(env.done()[0]);
+  EXPECT_FALSE(env.timeout()[0]);
+  EXPECT_LT(steps, 500);
+}
+
+TEST(VecEnv, RewardTermsAreReportedSeparatelyAndZeroScaleRemovesThem) {
+  VecEnv env(test::spec_with({"reward.clip_negative=false", "reward.scales.power=0"}), 2, 1, 8);
+  const auto actions = random_actions(2, 30, 1);
+  for (int s = 0; s < 30; ++s) {
+    env.step(actions.data() + static_cast<size_t>(s) * 2 * kNumJoints);
+    for (int i = 0; i < 2; ++i) {
+      const float* t = env.reward_terms() + i * kNumRewardTerms;
+      double sum = 0;
+      for (int k = 0; k < kNumRewardTerms; ++k) sum += t[k];
+      EXPECT_NEAR(sum, env.reward()[i], 1e-5);
+      EXPECT_EQ(t[kPower], 0.0f);
+      EXPECT_LT(t[kActionRate], 0.0f);
+      EXPECT_GT(t[kForwardVelocity], 0.0f);
+    }
+  }
+}
+
+TEST(VecEnv, NonFiniteActionsEndTheEpisodeWithFiniteObservations) {
+  VecEnv env(test::spec_with({}), 1, 1, 1);
+  float bad[kNumJoints] = {};
+  bad[4] = std::numeric_limits<float>::quiet_NaN();
+  env.step(bad);
+  EXPECT_TRUE(env.done()[0]);
+  EXPECT_FALSE(env.timeout()[0]);
+  for (int k = 0; k < kObsDim; ++k) EXPECT_TRUE(std::isfinite(env.obs()[k]));
+}
+
+}  // namespace
+}  // namespace ftquad

@@ -1,1 +1,85 @@
 #include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "ftquad/common/error.h"
+#include "helpers.h"
+
+namespace ftquad {
+namespace {
+
+TerrainSpec terrain_spec(const std::vector<std::string>& sets) { return TerrainSpec::from_config(test::config_with(sets)); }
+
+TEST(Terrain, TilesAreDeterministicFromTheSeed) {
+  const auto spec = terrain_spec({"terrain.types=[rough_slope, discrete, stairs]"});
+  EXPECT_EQ(Terrain(spec).heights(), Terrain(spec).heights());
+  auto other = spec;
+  other.seed = 2;
+  EXPECT_NE(Terrain(spec).heights(), Terrain(other).heights());
+}
+
+TEST(Terrain, SmoothSlopeHasTheConfiguredAngle) {
+  const auto spec = terrain_spec({"terrain.types=[smooth_slope]", "terrain.levels=4", "terrain.slope_max_deg=24"});
+  const Terrain t(spec);
+  for (int level = 0; level < t.levels(); ++level) {
+    const auto c = t.tile_center(level, 0);
+    // Along +x, between the platform and the tile edge: a straight descent.
+    const double x0 = c[0] + 1.5, x1 = c[0] + 3.0;
+    const double grade = (t.height(x0, c[1]) - t.height(x1, c[1])) / (x1 - x0);
+    const double expected = std::tan(24.0 * (level + 1) / 4 * M_PI / 180);
+    EXPECT_NEAR(grade, expected, 1e-4) << "level " << level;
+    EXPECT_NEAR(t.height(c[0] + 4.0, c[1]), 0.0, 1e-4);  // meets its neighbours at 0 on the edge
+  }
+}
+
+TEST(Terrain, LevelsGetHarder) {
+  const auto spec = terrain_spec({"terrain.types=[discrete, stairs]", "terrain.levels=3"});
+  const Terrain t(spec);
+  auto tile_relief = [&](int level, int col) {
+    const auto c = t.tile_center(level, col);
+    double lo = 1e9, hi = -1e9;
+    for (double dx = -3.9; dx <= 3.9; dx += 0.1)
+      for (double dy = -3.9; dy <= 3.9; dy += 0.1) {
+        const double h = t.height(c[0] + dx, c[1] + dy);
+        lo = std::min(lo, h);
+        hi = std::max(hi, h);
+      }
+    return hi - lo;
+  };
+  for (int col = 0; col < 2; ++col) {
+    EXPECT_LT(tile_relief(0, col), tile_relief(2, col)) << tile_type_name(spec.types[col]);
+    EXPECT_GT(tile_relief(0, col), 0.0);
+  }
+}
+
+TEST(Terrain, FlatTerrainIsAPlaneAndOthersAreNot) {
+  EXPECT_TRUE(Terrain(terrain_spec({})).is_flat());
+  EXPECT_FALSE(Terrain(terrain_spec({"terrain.types=[flat, stairs]"})).is_flat());
+}
+
+TEST(Terrain, HeightMapIsRelativeToTheBaseAndFollowsYaw) {
+  const auto spec = terrain_spec({"terrain.types=[smooth_slope]", "terrain.levels=1"});
+  ASSERT_EQ(spec.num_points(), 140);
+  const Terrain t(spec);
+  const auto c = t.tile_center(0, 0);
+  std::vector<float> facing_x(140), facing_y(140);
+  t.sample_heights(c[0] + 2.0, c[1], 0.0, 1.0, facing_x.data());
+  t.sample_heights(c[0] + 2.0, c[1], M_PI / 2, 1.0, facing_y.data());
+  // Facing +x down the slope: points ahead (larger x, later in x-major order) are lower.
+  EXPECT_GT(facing_x.back(), facing_x.front());
+  EXPECT_NEAR(facing_x[7 * 10 + 5], 1.0 - t.height(c[0] + 2.0 + 0.05, c[1] + 0.05), 1e-5);
+  // Facing +y the slope runs across: along the pattern's y the points now go up the slope.
+  EXPECT_NE(facing_x, facing_y);
+}
+
+TEST(Terrain, UnknownTypeIsNamed) {
+  try {
+    terrain_spec({"terrain.types=[lava]"});
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("lava"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace ftquad

@@ -168,6 +168,15 @@ VecEnv::ContactSummary VecEnv::read_contacts(Env& e) const {
 
 void VecEnv::step_env(int i, mjModel* m, const float* action) {
   Env& e = envs_[i];
+  // A non-finite action (a learner's bug) ends the episode like a fall, before it reaches
+  // the physics or the observation.
+  if (!std::all_of(action, action + kNumJoints, [](float a) { return std::isfinite(a); })) {
+    std::fill(reward_terms_.begin() + static_cast<long>(i) * kNumRewardTerms,
+              reward_terms_.begin() + static_cast<long>(i + 1) * kNumRewardTerms, 0.0f);
+    reward_[i] = 0;
+    finish_step(i, m, true, false);
+    return;
+  }
   mjData* d = e.data.get();
   const RobotIndex& r = scene_.robot();
   const RobotSpec& robot = spec_.robot;
@@ -235,13 +244,17 @@ void VecEnv::step_env(int i, mjModel* m, const float* action) {
 
   const bool fell = !finite || contacts.terminate || base.gravity[2] > -std::cos(task.max_tilt_deg * M_PI / 180.0) ||
                     base.z - terrain_.height(base.x, base.y) < task.min_height;
-  const bool timed_out = !fell && e.steps >= task.max_episode_steps();
+  finish_step(i, m, fell, !fell && e.steps >= task.max_episode_steps());
+}
+
+void VecEnv::finish_step(int i, mjModel* m, bool fell, bool timed_out) {
+  Env& e = envs_[i];
   done_[i] = fell || timed_out;
   timeout_[i] = timed_out;
   if (done_[i]) {
     episode_return_[i] = static_cast<float>(e.episode_return);
     episode_length_[i] = e.steps;
-    episode_velocity_[i] = static_cast<float>(e.episode_velocity / e.steps);
+    episode_velocity_[i] = e.steps > 0 ? static_cast<float>(e.episode_velocity / e.steps) : 0.0f;
     episode_failures_[i] = e.failures;
     reset_env(i, m);
   }

@@ -87,6 +87,8 @@ class VecEnv {
   };
 
   void step_env(int i, mjModel* m, const float* action);
+  // Records the end of an episode (and resets the env) where there is one, then observes.
+  void finish_step(int i, mjModel* m, bool fell, bool timed_out);
   void reset_env(int i, mjModel* m);
   ContactSummary read_contacts(Env& e) const;
   void write_observation(int i, bool fill_history);

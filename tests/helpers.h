@@ -1,0 +1,46 @@
+#pragma once
+// Shared test helpers: specs from the project's configs with --set style overrides.
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "ftquad/env/vec_env.h"
+
+namespace ftquad::test {
+
+inline std::string source_path(const std::string& relative) { return std::string(FTQUAD_SOURCE_DIR) + "/" + relative; }
+
+inline Config config_with(const std::vector<std::string>& sets, const std::string& file = "") {
+  Config cfg = file.empty() ? Config() : Config::load(source_path(file));
+  for (const auto& s : sets) cfg.set(s);
+  return cfg;
+}
+
+inline EnvSpec spec_with(const std::vector<std::string>& sets, const std::string& file = "") {
+  return EnvSpec::from_config(config_with(sets, file));
+}
+
+// A scratch folder removed at the end of the test.
+struct ScratchDir {
+  std::filesystem::path path;
+  ScratchDir() {
+    std::string tmpl = (std::filesystem::temp_directory_path() / "ftquad_test_XXXXXX").string();
+    path = mkdtemp(tmpl.data());
+  }
+  ~ScratchDir() { std::filesystem::remove_all(path); }
+  std::string write(const std::string& name, const std::string& content) const {
+    const auto p = path / name;
+    std::ofstream(p) << content;
+    return p.string();
+  }
+};
+
+// Joint angles of env `i`, in the robot's joint order.
+inline std::array<double, kNumJoints> joint_angles(const VecEnv& env, int i) {
+  std::array<double, kNumJoints> q{};
+  for (int j = 0; j < kNumJoints; ++j) q[j] = env.data(i)->qpos[env.scene().robot().qpos[j]];
+  return q;
+}
+
+}  // namespace ftquad::test
