@@ -175,3 +175,30 @@ TEST(VecEnv, NonFiniteActionsEndTheEpisodeWithFiniteObservations) {
 
 }  // namespace
 }  // namespace ftquad
+
+namespace ftquad {
+namespace {
+
+TEST(VecEnv, RobotsSpawnOnTheirTilesAboveTheTerrain) {
+  VecEnv env(test::spec_with({"terrain.types=[smooth_slope, stairs]", "terrain.levels=3"}), 4, 1, 6);
+  env.set_tile(1, 2, 1);
+  const float stand[kNumJoints] = {};
+  for (int s = 0; s < 2; ++s) {
+    env.reset();
+    for (int i = 0; i < 4; ++i) {
+      const auto tile = env.tile(i);
+      EXPECT_EQ(tile[1], i % 2);  // columns by env index
+      const auto c = env.terrain().tile_center(tile[0], tile[1]);
+      const mjtNum* base = env.data(i)->qpos;
+      EXPECT_LE(std::abs(base[0] - c[0]), 0.5);
+      EXPECT_LE(std::abs(base[1] - c[1]), 0.5);
+      EXPECT_NEAR(base[2] - env.terrain().height(base[0], base[1]), 0.42, 1e-6);
+    }
+    EXPECT_EQ(env.tile(1), (std::array<int, 2>{2, 1}));
+    env.step(stand);
+  }
+  EXPECT_GT(env.terrain().height(env.data(1)->qpos[0], env.data(1)->qpos[1]), 0.1);  // on the top stairs' platform
+}
+
+}  // namespace
+}  // namespace ftquad

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include "ftquad/common/error.h"
+#include <sstream>
+
 #include "helpers.h"
 
 namespace ftquad {
@@ -56,6 +58,70 @@ TEST(Robot, BadModelFilesGiveClearErrors) {
       EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
     }
   }
+}
+
+}  // namespace
+}  // namespace ftquad
+
+namespace ftquad {
+namespace {
+
+// An A1-like URDF written from reference/a1.md's figures: primitive shapes, a floating
+// joint to the trunk, feet as links of their own (kept by MuJoCo's fusestatic="false").
+std::string a1_urdf() {
+  std::ostringstream u;
+  auto inertial = [&](double mass, const std::string& com, double i) {
+    u << "<inertial><origin xyz=\"" << com << "\"/><mass value=\"" << mass << "\"/><inertia ixx=\"" << i << "\" iyy=\"" << i
+      << "\" izz=\"" << i << "\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial>";
+  };
+  auto joint = [&](const std::string& name, const std::string& parent, const std::string& xyz, const std::string& axis,
+                   double lo, double hi) {
+    u << "<joint name=\"" << name << "\" type=\"revolute\"><parent link=\"" << parent << "\"/><child link=\"" << name
+      << "\"/><origin xyz=\"" << xyz << "\"/><axis xyz=\"" << axis << "\"/><limit lower=\"" << lo << "\" upper=\"" << hi
+      << "\" effort=\"33.5\" velocity=\"21\"/><dynamics damping=\"0.01\"/></joint>";
+  };
+  u << "<robot name=\"a1_urdf\"><mujoco><compiler fusestatic=\"false\" discardvisual=\"true\"/></mujoco>"
+    << "<link name=\"world\"/><joint name=\"floating\" type=\"floating\"><parent link=\"world\"/><child link=\"trunk\"/></joint>"
+    << "<link name=\"trunk\">";
+  inertial(4.713, "0 0.0041 -0.0005", 0.03);
+  u << "<collision><geometry><box size=\"0.267 0.194 0.114\"/></geometry></collision></link>";
+  for (const std::string leg : {"FR", "FL", "RR", "RL"}) {
+    const double sx = leg[0] == 'F' ? 1 : -1, sy = leg[1] == 'L' ? 1 : -1;
+    joint(leg + "_hip", "trunk", std::to_string(0.183 * sx) + " " + std::to_string(0.047 * sy) + " 0", "1 0 0", -0.802851, 0.802851);
+    u << "<link name=\"" << leg << "_hip\">";
+    inertial(0.696, "0 0 0", 0.0006);
+    u << "</link>";
+    joint(leg + "_thigh", leg + "_hip", "0 " + std::to_string(0.08505 * sy) + " 0", "0 1 0", -1.0472, 4.18879);
+    u << "<link name=\"" << leg << "_thigh\">";
+    inertial(1.013, "0 0 -0.027", 0.005);
+    u << "<collision><origin xyz=\"0 0 -0.09\"/><geometry><cylinder radius=\"0.015\" length=\"0.18\"/></geometry></collision></link>";
+    joint(leg + "_calf", leg + "_thigh", "0 0 -0.2", "0 1 0", -2.69653, -0.916298);
+    u << "<link name=\"" << leg << "_calf\">";
+    inertial(0.216, "0 0 -0.13", 0.003);
+    u << "<collision><origin xyz=\"0 0 -0.09\"/><geometry><cylinder radius=\"0.01\" length=\"0.18\"/></geometry></collision></link>"
+      << "<joint name=\"" << leg << "_foot_fixed\" type=\"fixed\"><parent link=\"" << leg << "_calf\"/><child link=\"" << leg
+      << "_foot\"/><origin xyz=\"0 0 -0.2\"/></joint><link name=\"" << leg << "_foot\">";
+    inertial(0.01, "0 0 0", 1e-6);
+    u << "<collision><geometry><sphere radius=\"0.02\"/></geometry></collision></link>";
+  }
+  u << "</robot>";
+  return u.str();
+}
+
+TEST(Robot, AUrdfQuadrupedPlugsInThroughConfigAlone) {
+  test::ScratchDir dir;
+  const std::string urdf = dir.write("a1.urdf", a1_urdf());
+  VecEnv env(test::spec_with({"robot.model=" + urdf, "robot.feet=[FR_foot, FL_foot, RR_foot, RL_foot]",
+                              "randomization.enabled=false"}),
+             1, 1, 1);
+  for (int j = 0; j < kNumJoints; ++j) EXPECT_EQ(env.scene().robot().actuator[j], -1);  // torque via qfrc_applied
+  const float stand[kNumJoints] = {};
+  for (int s = 0; s < 100; ++s) {
+    env.step(stand);
+    ASSERT_FALSE(env.done()[0]) << "fell at step " << s;
+  }
+  EXPECT_GT(env.data(0)->qpos[2], 0.2);
+  for (bool c : env.contacts(0)) EXPECT_TRUE(c);
 }
 
 }  // namespace

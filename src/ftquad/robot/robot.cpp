@@ -91,10 +91,17 @@ RobotIndex RobotIndex::resolve(const mjModel* m, const RobotSpec& spec) {
   };
   mark_bodies(spec.termination_bodies, kRoleTerminate);
   mark_bodies(spec.collision_bodies, kRoleCollision);
+  // A foot is a geom, or a body whose geoms all count (URDF imports drop geom names).
   for (int f = 0; f < kNumFeet; ++f) {
-    const int g = require_id(m, mjOBJ_GEOM, spec.feet[f], "foot geom");
-    r.geom_foot[g] = static_cast<int8_t>(f);
-    r.geom_role[g] &= ~(kRoleTerminate | kRoleCollision);  // a foot touching ground is walking
+    const std::string& name = spec.feet[f];
+    const int geom = mj_name2id(m, mjOBJ_GEOM, name.c_str());
+    const int body = geom < 0 ? mj_name2id(m, mjOBJ_BODY, name.c_str()) : -1;
+    if (geom < 0 && body < 0) throw InputError("foot '" + name + "' is neither a geom nor a body of the robot model");
+    for (int g = 0; g < m->ngeom; ++g) {
+      if (g != geom && m->geom_bodyid[g] != body) continue;
+      r.geom_foot[g] = static_cast<int8_t>(f);
+      r.geom_role[g] &= ~(kRoleTerminate | kRoleCollision);  // a foot touching ground is walking
+    }
   }
   return r;
 }

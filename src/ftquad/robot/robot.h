@@ -18,7 +18,7 @@ constexpr int kNumFeet = 4;     // FR, FL, RR, RL
 struct RobotSpec {
   std::string model;                            // robot.model: MJCF or URDF path
   std::vector<std::string> joints;              // kNumJoints hinge joints, in the order above
-  std::vector<std::string> feet;                // kNumFeet foot geoms
+  std::vector<std::string> feet;                // kNumFeet foot geoms (or bodies)
   std::string trunk;                            // body carrying the free joint
   std::vector<std::string> termination_bodies;  // their ground contact ends an episode
   std::vector<std::string> collision_bodies;    // their ground contact is penalised
