@@ -65,6 +65,8 @@ TEST(Config, BadFilesAndValuesAreErrors) {
   cfg.set("robot.default_pose=[0, 1]");
   EXPECT_NE(input_error([&] { RobotSpec::from_config(cfg); }).find("expected 12 numbers"), std::string::npos);
   EXPECT_NE(input_error([&] { cfg.set("no_equals_sign"); }).find("key=value"), std::string::npos);
+  cfg.set("robot.kp=.nan");
+  EXPECT_NE(input_error([&] { cfg.num("robot.kp"); }).find("finite"), std::string::npos);
   cfg.set("randomization.friction=[2, 1]");
   EXPECT_NE(input_error([&] { cfg.range("randomization.friction"); }).find("low end"), std::string::npos);
 }

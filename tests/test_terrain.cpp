@@ -72,6 +72,10 @@ TEST(Terrain, HeightMapIsRelativeToTheBaseAndFollowsYaw) {
   EXPECT_NE(facing_x, facing_y);
 }
 
+TEST(Terrain, OversizedGridIsAnInputError) {
+  EXPECT_THROW(Terrain(terrain_spec({"terrain.levels=100000"})), InputError);
+}
+
 TEST(Terrain, UnknownTypeIsNamed) {
   try {
     terrain_spec({"terrain.types=[lava]"});

@@ -38,6 +38,9 @@ int main(int argc, char** argv) {
   } catch (const ftquad::InputError& e) {
     std::cerr << "ftquad: error: " << e.what() << "\n";
     return ftquad::kExitInputError;
+  } catch (const std::exception& e) {
+    std::cerr << "ftquad: internal error: " << e.what() << "\n";
+    return 1;
   }
   return 0;
 }

@@ -1,5 +1,6 @@
 #include "ftquad/common/config.h"
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <sstream>
@@ -142,35 +143,29 @@ YAML::Node Config::node(const std::string& key) const {
   return n;
 }
 
+namespace {
+
+// A scalar of type T at `key`, or an InputError saying what was expected.
+template <class T>
+T scalar(const YAML::Node& n, const std::string& key, const char* expected) {
+  try {
+    if (n.IsScalar()) return n.as<T>();
+  } catch (const YAML::Exception&) {
+  }
+  throw InputError("config key '" + key + "': expected " + expected + ", got " + describe(n));
+}
+
+}  // namespace
+
 double Config::num(const std::string& key) const {
-  const YAML::Node n = node(key);
-  try {
-    if (!n.IsScalar()) throw YAML::Exception(YAML::Mark(), "");
-    return n.as<double>();
-  } catch (const YAML::Exception&) {
-    throw InputError("config key '" + key + "': expected a number, got " + describe(n));
-  }
+  const double v = scalar<double>(node(key), key, "a number");
+  if (!std::isfinite(v)) throw InputError("config key '" + key + "': expected a finite number, got " + describe(node(key)));
+  return v;
 }
 
-int Config::integer(const std::string& key) const {
-  const YAML::Node n = node(key);
-  try {
-    if (!n.IsScalar()) throw YAML::Exception(YAML::Mark(), "");
-    return n.as<int>();
-  } catch (const YAML::Exception&) {
-    throw InputError("config key '" + key + "': expected an integer, got " + describe(n));
-  }
-}
+int Config::integer(const std::string& key) const { return scalar<int>(node(key), key, "an integer"); }
 
-bool Config::boolean(const std::string& key) const {
-  const YAML::Node n = node(key);
-  try {
-    if (!n.IsScalar()) throw YAML::Exception(YAML::Mark(), "");
-    return n.as<bool>();
-  } catch (const YAML::Exception&) {
-    throw InputError("config key '" + key + "': expected true or false, got " + describe(n));
-  }
-}
+bool Config::boolean(const std::string& key) const { return scalar<bool>(node(key), key, "true or false"); }
 
 std::string Config::str(const std::string& key) const {
   const YAML::Node n = node(key);
@@ -186,11 +181,8 @@ std::vector<double> Config::nums(const std::string& key, size_t size) const {
                      std::to_string(n.size()));
   std::vector<double> out;
   for (const auto& v : n) {
-    try {
-      out.push_back(v.as<double>());
-    } catch (const YAML::Exception&) {
-      throw InputError("config key '" + key + "': expected numbers, got " + describe(v));
-    }
+    out.push_back(scalar<double>(v, key, "numbers"));
+    if (!std::isfinite(out.back())) throw InputError("config key '" + key + "': expected finite numbers, got " + describe(v));
   }
   return out;
 }

@@ -59,6 +59,10 @@ Terrain::Terrain(TerrainSpec spec) : spec_(std::move(spec)) {
   const int border_n = static_cast<int>(std::lround(spec_.border / spec_.resolution));
   nx_ = spec_.levels * tile_n + 2 * border_n + 1;
   ny_ = num_types() * tile_n + 2 * border_n + 1;
+  constexpr double kMaxSamples = 1e8;  // 400 MB of floats, far beyond any sensible terrain
+  if (static_cast<double>(nx_) * ny_ > kMaxSamples)
+    throw InputError("terrain of " + std::to_string(nx_) + " x " + std::to_string(ny_) +
+                     " samples is too large: reduce terrain.levels, tile_size, border or types, or raise resolution");
   heights_.assign(static_cast<size_t>(nx_) * ny_, 0.0f);
   for (int level = 0; level < spec_.levels; ++level)
     for (int col = 0; col < num_types(); ++col) {
