@@ -125,7 +125,7 @@ TEST(FailureEnv, LockedJointStaysInItsRangeWhileOthersMove) {
     worst = std::max(worst, std::abs(q[5] - env.failures(0).center[0]));
     for (int j = 0; j < kNumJoints; ++j) lo[j] = std::min(lo[j], q[j]), hi[j] = std::max(hi[j], q[j]);
   }
-  EXPECT_LT(worst, tol + 0.02);  // MuJoCo's limits are soft; the lock's stiffer solref keeps it close
+  EXPECT_LT(worst, tol + 0.01);  // MuJoCo's limits are soft; the lock's stiffer solref keeps it close
   for (int j = 0; j < kNumJoints; ++j) {
     if (j == 5) continue;
     EXPECT_GT(hi[j] - lo[j], 0.1) << "joint " << j << " stopped moving";

@@ -58,7 +58,6 @@ VecEnv::VecEnv(const EnvSpec& spec, int num_envs, int threads, unsigned long see
   for (int i = 0; i < num_envs; ++i) {
     envs_[i].data.reset(mj_makeData(scene_.model()));
     envs_[i].rng = Rng(seed, static_cast<uint64_t>(i));
-    envs_[i].column = i % terrain_.num_types();
   }
   const size_t n = num_envs;
   obs_.assign(n * kObsDim, 0);
@@ -85,7 +84,7 @@ HistoryView VecEnv::history() const {
 
 void VecEnv::set_tile(int env, int level, int column) {
   if (env < 0 || env >= num_envs_) throw InputError("env index " + std::to_string(env) + " out of range");
-  if (level >= terrain_.levels() || column >= terrain_.num_types())
+  if (level < -1 || column < -1 || level >= terrain_.levels() || column >= terrain_.num_types())
     throw InputError("tile (" + std::to_string(level) + ", " + std::to_string(column) + ") is outside the terrain");
   envs_[env].pinned_level = level;
   envs_[env].pinned_column = column;
@@ -123,7 +122,7 @@ void VecEnv::reset_env(int i, mjModel* m) {
   mj_resetData(m, d);
 
   e.level = e.pinned_level >= 0 ? e.pinned_level : e.rng.integer(0, terrain_.levels() - 1);
-  if (e.pinned_column >= 0) e.column = e.pinned_column;
+  e.column = e.pinned_column >= 0 ? e.pinned_column : i % terrain_.num_types();
   const auto center = terrain_.tile_center(e.level, e.column);
   const double x = center[0] + e.rng.uniform(-task.init_xy_jitter, task.init_xy_jitter);
   const double y = center[1] + e.rng.uniform(-task.init_xy_jitter, task.init_xy_jitter);
