@@ -43,6 +43,15 @@ TEST(Config, SetOverridesTypedValues) {
   EXPECT_EQ(cfg.strs("terrain.types"), (std::vector<std::string>{"stairs", "flat"}));
 }
 
+TEST(Config, DumpReloadsToTheSameValues) {
+  Config cfg = test::config_with({"env.episode_length_s=3", "terrain.types=[stairs]"}, "configs/env/failure.yaml");
+  ScratchDir dir;
+  const Config again = Config::load(dir.write("resolved.yaml", cfg.dump()));
+  EXPECT_EQ(again.dump(), cfg.dump());
+  EXPECT_DOUBLE_EQ(again.num("env.episode_length_s"), 3.0);
+  EXPECT_TRUE(again.boolean("failure.enabled"));
+}
+
 TEST(Config, UnknownKeysAreErrorsNamingKeyAndSource) {
   Config cfg;
   EXPECT_NE(input_error([&] { cfg.set("env.episode_lenght_s=3"); }).find("env.episode_lenght_s"), std::string::npos);

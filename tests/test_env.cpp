@@ -124,14 +124,19 @@ TEST(VecEnv, HistoryIsTheLastObservationsOldestFirst) {
 }
 
 TEST(VecEnv, TimeOutsAreReportedApartFromFalls) {
-  VecEnv env(test::spec_with({"randomization.enabled=false", "env.episode_length_s=0.5"}), 1, 1, 1);
+  VecEnv env(test::spec_with({"randomization.enabled=false", "env.episode_length_s=2"}), 1, 1, 1);
   const float stand[kNumJoints] = {};
-  for (int s = 1; s <= 25; ++s) {
+  double sum = 0;
+  for (int s = 1; s <= 100; ++s) {
     env.step(stand);
-    EXPECT_EQ(env.done()[0], s == 25);
-    EXPECT_EQ(env.timeout()[0], s == 25);
+    sum += env.reward()[0];
+    EXPECT_EQ(env.done()[0], s == 100);
+    EXPECT_EQ(env.timeout()[0], s == 100);
   }
-  EXPECT_EQ(env.episode_length()[0], 25);
+  EXPECT_EQ(env.episode_length()[0], 100);
+  EXPECT_NEAR(env.episode_return()[0], sum, 1e-4);
+  EXPECT_GT(sum, 0.0);
+  EXPECT_LT(std::abs(env.episode_forward_velocity()[0]), 0.05);  // it stood (landing shifts it ~6 cm back)
   EXPECT_EQ(env.episode_time(0), 0.0);  // reset already happened
 }
 

@@ -7,7 +7,4 @@ namespace ftquad {
 // a partial file and a failed run leaves nothing behind. Throws InputError when it cannot.
 void write_file_atomic(const std::string& path, const std::string& content);
 
-// Reads a whole file; throws InputError naming the path when it cannot.
-std::string read_file(const std::string& path);
-
 }  // namespace ftquad

@@ -15,6 +15,7 @@ struct BaseState {
   std::array<double, 3> lin_vel{}, ang_vel{};  // body frame
   std::array<double, 3> gravity{};             // unit gravity direction, body frame
   double x = 0, y = 0, z = 0, yaw = 0;
+  double heading_velocity = 0;  // world velocity along the heading: progress over the ground
 };
 
 BaseState base_state(const mjData* d, const RobotIndex& r) {
@@ -31,6 +32,7 @@ BaseState base_state(const mjData* d, const RobotIndex& r) {
   b.y = p[1];
   b.z = p[2];
   b.yaw = std::atan2(b.rot[3], b.rot[0]);
+  b.heading_velocity = std::cos(b.yaw) * v[0] + std::sin(b.yaw) * v[1];
   return b;
 }
 
@@ -239,7 +241,7 @@ void VecEnv::step_env(int i, mjModel* m, const float* action) {
   e.qdot_prev = in.qdot;
   std::copy(action, action + kNumJoints, e.last_action.begin());
   e.episode_return += reward_[i];
-  e.episode_velocity += base.lin_vel[0];
+  e.episode_velocity += base.heading_velocity;
 
   const bool fell = !finite || contacts.terminate || base.gravity[2] > -std::cos(task.max_tilt_deg * M_PI / 180.0) ||
                     base.z - terrain_.height(base.x, base.y) < task.min_height;

@@ -48,7 +48,8 @@ class VecEnv {
   const uint8_t* timeout() const { return timeout_.data(); }      // [N] ended by the time limit only
   const float* reward_terms() const { return reward_terms_.data(); }  // [N, kNumRewardTerms]
   const float* torques() const { return torques_.data(); }        // [N, 12] of the last substep
-  // Where done: the return, length (control steps) and mean forward velocity of the episode that ended.
+  // Where done: the return, length (control steps) and mean forward velocity (world frame,
+  // along the heading) of the episode that ended.
   const float* episode_return() const { return episode_return_.data(); }
   const int* episode_length() const { return episode_length_.data(); }
   const float* episode_forward_velocity() const { return episode_velocity_.data(); }

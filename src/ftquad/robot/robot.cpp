@@ -76,12 +76,8 @@ RobotIndex RobotIndex::resolve(const mjModel* m, const RobotSpec& spec) {
 
   r.geom_role.assign(m->ngeom, 0);
   r.geom_foot.assign(m->ngeom, -1);
-  const int root = m->body_rootid[r.trunk_body];
-  for (int g = 0; g < m->ngeom; ++g) {
-    const int body = m->geom_bodyid[g];
-    if (body == 0) r.geom_role[g] |= kRoleGround;
-    else if (m->body_rootid[body] == root) r.geom_role[g] |= kRoleRobot;
-  }
+  for (int g = 0; g < m->ngeom; ++g)
+    if (m->geom_bodyid[g] == 0) r.geom_role[g] |= kRoleGround;
   auto mark_bodies = [&](const std::vector<std::string>& bodies, uint8_t role) {
     for (const auto& name : bodies) {
       const int body = require_id(m, mjOBJ_BODY, name, "body");

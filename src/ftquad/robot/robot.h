@@ -32,10 +32,9 @@ struct RobotSpec {
 
 // Bit flags of a geom's role, for reading contacts in one pass.
 enum GeomRole : uint8_t {
-  kRoleRobot = 1,
-  kRoleTerminate = 2,
-  kRoleCollision = 4,
-  kRoleGround = 8,  // belongs to the world body: terrain
+  kRoleTerminate = 1,
+  kRoleCollision = 2,
+  kRoleGround = 4,  // belongs to the world body: terrain
 };
 
 // Where the robot's parts are in a compiled model.
