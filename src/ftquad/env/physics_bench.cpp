@@ -56,11 +56,7 @@ EnvBenchResult bench_env(VecEnv& env, int threads, double seconds, unsigned long
       pool.parallel_for(n, [&](int begin, int end, int worker) {
         for (int i = begin; i < end; ++i) {
           mjData* d = raw[i].get();
-          for (int j = 0; j < kNumJoints; ++j) {
-            const double t = tau[i * kNumJoints + j];
-            if (robot.actuator[j] >= 0) d->ctrl[robot.actuator[j]] = t;
-            else d->qfrc_applied[robot.dof[j]] = t;
-          }
+          for (int j = 0; j < kNumJoints; ++j) robot.set_torque(d, j, tau[i * kNumJoints + j]);
           for (int sub = 0; sub < decimation; ++sub) mj_step(models[worker].get(), d);
         }
       });

@@ -180,38 +180,13 @@ void VecEnv::step_env(int i, mjModel* m, const float* action) {
   }
   mjData* d = e.data.get();
   const RobotIndex& r = scene_.robot();
-  const RobotSpec& robot = spec_.robot;
   const TaskSpec& task = spec_.task;
 
   double q[kNumJoints];
   for (int j = 0; j < kNumJoints; ++j) q[j] = d->qpos[r.qpos[j]];
   e.failures.update(e.steps * task.control_dt(), q);
   write_env_model(baseline_, r, spec_.failure, e.params, e.failures, m);
-
-  double target[kNumJoints];
-  bool free_swing[kNumJoints];
-  for (int j = 0; j < kNumJoints; ++j) {
-    const double a = std::clamp(static_cast<double>(action[j]), -task.action_clip, task.action_clip);
-    target[j] = robot.default_pose[j] + robot.action_scale * a;
-    free_swing[j] = e.failures.free_swinging(j);
-  }
-  float* tau_out = torques_.data() + static_cast<size_t>(i) * kNumJoints;
-  double power = 0, torque_sq = 0;
-  for (int k = 0; k < task.decimation; ++k) {
-    for (int j = 0; j < kNumJoints; ++j) {
-      const double qj = d->qpos[r.qpos[j]], vj = d->qvel[r.dof[j]];
-      double tau = e.params.motor_strength[j] * (robot.kp * (target[j] - qj) - robot.kd * vj);
-      tau = free_swing[j] ? 0.0 : std::clamp(tau, -robot.torque_limits[j], robot.torque_limits[j]);
-      if (r.actuator[j] >= 0) d->ctrl[r.actuator[j]] = tau;
-      else d->qfrc_applied[r.dof[j]] = tau;
-      tau_out[j] = static_cast<float>(tau);
-    }
-    mj_step(m, d);
-    for (int j = 0; j < kNumJoints; ++j) {
-      power += std::abs(tau_out[j] * d->qvel[r.dof[j]]);
-      torque_sq += tau_out[j] * tau_out[j];
-    }
-  }
+  const Effort effort = simulate(i, m, action);
   ++e.steps;
 
   const bool finite = finite_state(m, d);
@@ -225,8 +200,8 @@ void VecEnv::step_env(int i, mjModel* m, const float* action) {
   in.qdot_prev = e.qdot_prev;
   in.action = action;
   in.prev_action = e.last_action.data();
-  in.power = power / task.decimation;
-  in.torque_sq = torque_sq / task.decimation;
+  in.power = effort.power;
+  in.torque_sq = effort.torque_sq;
   in.collisions = contacts.collisions;
   for (int f = 0; f < kNumFeet; ++f) {
     e.air_time[f] += task.control_dt();
@@ -246,6 +221,38 @@ void VecEnv::step_env(int i, mjModel* m, const float* action) {
   const bool fell = !finite || contacts.terminate || base.gravity[2] > -std::cos(task.max_tilt_deg * M_PI / 180.0) ||
                     base.z - terrain_.height(base.x, base.y) < task.min_height;
   finish_step(i, m, fell, !fell && e.steps >= task.max_episode_steps());
+}
+
+VecEnv::Effort VecEnv::simulate(int i, mjModel* m, const float* action) {
+  Env& e = envs_[i];
+  mjData* d = e.data.get();
+  const RobotIndex& r = scene_.robot();
+  const RobotSpec& robot = spec_.robot;
+  const TaskSpec& task = spec_.task;
+  double target[kNumJoints];
+  bool free_swing[kNumJoints];
+  for (int j = 0; j < kNumJoints; ++j) {
+    const double a = std::clamp(static_cast<double>(action[j]), -task.action_clip, task.action_clip);
+    target[j] = robot.default_pose[j] + robot.action_scale * a;
+    free_swing[j] = e.failures.free_swinging(j);
+  }
+  float* tau_out = torques_.data() + static_cast<size_t>(i) * kNumJoints;
+  Effort effort;
+  for (int k = 0; k < task.decimation; ++k) {
+    for (int j = 0; j < kNumJoints; ++j) {
+      const double qj = d->qpos[r.qpos[j]], vj = d->qvel[r.dof[j]];
+      double tau = e.params.motor_strength[j] * (robot.kp * (target[j] - qj) - robot.kd * vj);
+      tau = free_swing[j] ? 0.0 : std::clamp(tau, -robot.torque_limits[j], robot.torque_limits[j]);
+      r.set_torque(d, j, tau);
+      tau_out[j] = static_cast<float>(tau);
+    }
+    mj_step(m, d);
+    for (int j = 0; j < kNumJoints; ++j) {
+      effort.power += std::abs(tau_out[j] * d->qvel[r.dof[j]]) / task.decimation;
+      effort.torque_sq += tau_out[j] * tau_out[j] / task.decimation;
+    }
+  }
+  return effort;
 }
 
 void VecEnv::finish_step(int i, mjModel* m, bool fell, bool timed_out) {

@@ -87,7 +87,13 @@ class VecEnv {
     bool terminate = false;
   };
 
+  struct Effort {
+    double power = 0, torque_sq = 0;  // means over the physics substeps
+  };
+
   void step_env(int i, mjModel* m, const float* action);
+  // The physics substeps of one control step, with the PD law at the physics rate.
+  Effort simulate(int i, mjModel* m, const float* action);
   // Records the end of an episode (and resets the env) where there is one, then observes.
   void finish_step(int i, mjModel* m, bool fell, bool timed_out);
   void reset_env(int i, mjModel* m);

@@ -49,6 +49,12 @@ struct RobotIndex {
 
   // Throws InputError naming the missing or wrong part.
   static RobotIndex resolve(const mjModel* m, const RobotSpec& spec);
+
+  // Applies a joint torque through its motor, or directly where the joint has none.
+  void set_torque(mjData* d, int j, double tau) const {
+    if (actuator[j] >= 0) d->ctrl[actuator[j]] = tau;
+    else d->qfrc_applied[dof[j]] = tau;
+  }
 };
 
 // Index of a joint name in spec.joints; throws InputError listing the valid names.
