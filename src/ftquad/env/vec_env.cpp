@@ -172,9 +172,7 @@ void VecEnv::step_env(int i, mjModel* m, const float* action) {
   // A non-finite action (a learner's bug) ends the episode like a fall, before it reaches
   // the physics or the observation.
   if (!std::all_of(action, action + kNumJoints, [](float a) { return std::isfinite(a); })) {
-    std::fill(reward_terms_.begin() + static_cast<long>(i) * kNumRewardTerms,
-              reward_terms_.begin() + static_cast<long>(i + 1) * kNumRewardTerms, 0.0f);
-    reward_[i] = 0;
+    clear_reward(i);
     finish_step(i, m, true, false);
     return;
   }
@@ -210,9 +208,10 @@ void VecEnv::step_env(int i, mjModel* m, const float* action) {
       e.air_time[f] = 0;
     }
   }
-  float* terms = reward_terms_.data() + static_cast<size_t>(i) * kNumRewardTerms;
-  reward_[i] = finite ? compute_reward(spec_.reward, in, task.control_dt(), terms) : 0.0f;
-  if (!finite) std::fill(terms, terms + kNumRewardTerms, 0.0f);
+  if (finite)
+    reward_[i] = compute_reward(spec_.reward, in, task.control_dt(), reward_terms_.data() + static_cast<size_t>(i) * kNumRewardTerms);
+  else
+    clear_reward(i);
   e.qdot_prev = in.qdot;
   std::copy(action, action + kNumJoints, e.last_action.begin());
   e.episode_return += reward_[i];
@@ -253,6 +252,12 @@ VecEnv::Effort VecEnv::simulate(int i, mjModel* m, const float* action) {
     }
   }
   return effort;
+}
+
+void VecEnv::clear_reward(int i) {
+  reward_[i] = 0;
+  float* terms = reward_terms_.data() + static_cast<size_t>(i) * kNumRewardTerms;
+  std::fill(terms, terms + kNumRewardTerms, 0.0f);
 }
 
 void VecEnv::finish_step(int i, mjModel* m, bool fell, bool timed_out) {

@@ -94,6 +94,8 @@ class VecEnv {
   void step_env(int i, mjModel* m, const float* action);
   // The physics substeps of one control step, with the PD law at the physics rate.
   Effort simulate(int i, mjModel* m, const float* action);
+  // A step that went wrong (non-finite action or state) earns nothing.
+  void clear_reward(int i);
   // Records the end of an episode (and resets the env) where there is one, then observes.
   void finish_step(int i, mjModel* m, bool fell, bool timed_out);
   void reset_env(int i, mjModel* m);
