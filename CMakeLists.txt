@@ -19,6 +19,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
+find_package(Torch REQUIRED)
 
 # Where `ftquad` finds configs/ when no path is given (FTQUAD_CONFIG_DIR overrides it).
 set(FTQUAD_CONFIG_DIR "${CMAKE_SOURCE_DIR}/configs")
@@ -47,11 +48,28 @@ add_library(ftquad_env
   src/ftquad/env/physics_bench.cpp)
 target_link_libraries(ftquad_env PUBLIC ftquad_robot ftquad_terrain)
 
+# LibTorch starts here: env, terrain and robot stay free of it (and quick to compile).
+# The schedule, metrics and progress files include no LibTorch headers.
+add_library(ftquad_rl
+  src/ftquad/rl/networks.cpp
+  src/ftquad/rl/rollout.cpp
+  src/ftquad/rl/ppo.cpp
+  src/ftquad/rl/checkpoint.cpp
+  src/ftquad/rl/schedule.cpp
+  src/ftquad/rl/metrics.cpp
+  src/ftquad/rl/progress.cpp
+  src/ftquad/rl/evaluate.cpp
+  src/ftquad/rl/trainer.cpp)
+target_link_libraries(ftquad_rl PUBLIC ftquad_env ${TORCH_LIBRARIES} nlohmann_json::nlohmann_json)
+
 add_library(ftquad_cli_lib
   src/ftquad/cli/info.cpp
   src/ftquad/cli/rollout.cpp
-  src/ftquad/cli/bench.cpp)
-target_link_libraries(ftquad_cli_lib PUBLIC ftquad_env CLI11::CLI11 nlohmann_json::nlohmann_json)
+  src/ftquad/cli/bench.cpp
+  src/ftquad/cli/bench_learn.cpp
+  src/ftquad/cli/train.cpp
+  src/ftquad/cli/eval.cpp)
+target_link_libraries(ftquad_cli_lib PUBLIC ftquad_rl CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 add_executable(ftquad src/ftquad/cli/main.cpp)
 target_link_libraries(ftquad PRIVATE ftquad_cli_lib)
@@ -64,6 +82,7 @@ add_executable(ftquad_tests
   tests/test_terrain.cpp
   tests/test_failure.cpp
   tests/test_env.cpp
+  tests/test_rl.cpp
   tests/test_cli.cpp)
 target_link_libraries(ftquad_tests PRIVATE ftquad_cli_lib GTest::gtest_main)
 target_compile_definitions(ftquad_tests PRIVATE

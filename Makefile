@@ -11,13 +11,16 @@ build: setup
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
 	cmake --build $(BUILD) -j $(JOBS)
 
-# The main job (until the learning issue lands): a demonstration rollout of the A1 on
-# FailureEnv, with a calf lock at 2 s, written to runs/demo_rollout.json.
+# The main job: trains the default FailureEnv JT policy (CNN student) at the small scale
+# (resuming if stopped), then evaluates it with failures off and on.
+RUN_DIR ?= runs/failure_jt_cnn
 run: build
-	mkdir -p runs
-	$(BUILD)/ftquad rollout --config configs/env/failure.yaml --controller sine --seconds 6 \
-	  --lock FR_calf@2.0:0.05 --out runs/demo_rollout.json
-	@echo "demo rollout written to runs/demo_rollout.json"
+	$(BUILD)/ftquad train --config configs/train/failure_jt_cnn.yaml --run-dir $(RUN_DIR) \
+	  $$(test -d $(RUN_DIR)/checkpoints && echo --resume)
+	$(BUILD)/ftquad eval --checkpoint $(RUN_DIR)/policy.pt --failures off --json $(RUN_DIR)/eval_failures_off.json
+	$(BUILD)/ftquad eval --checkpoint $(RUN_DIR)/policy.pt --failures on --json $(RUN_DIR)/eval_failures_on.json
+	@echo "policy: $(RUN_DIR)/policy.pt; curves: $(RUN_DIR)/metrics.jsonl (tensorboard --logdir $(RUN_DIR));" \
+	  "evaluations: $(RUN_DIR)/eval_failures_off.json, $(RUN_DIR)/eval_failures_on.json"
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
@@ -25,6 +28,7 @@ test: build
 bench: build
 	$(BUILD)/ftquad bench env --threads 2 --terrain flat --json
 	$(BUILD)/ftquad bench env --threads 2 --terrain rough_slope --json
+	$(BUILD)/ftquad bench learn --json
 
 clean:
 	rm -rf $(BUILD)

@@ -25,10 +25,12 @@ reward:
   sigma: 0.25
   air_time_target: 0.5     # s
   clip_negative: true
+  # The two tracking kernels also pay for staying up, which keeps the clipped total
+  # positive while the penalties of a learning gait are large (baseline.md's recipe).
   scales:
-    forward_velocity: 1.0
-    lateral_velocity: -1.0
-    yaw_rate: -0.5
+    forward_velocity: 1.0       # exp(-((0.5 - vx)^2 + vy^2) / sigma)
+    lateral_velocity: 0.0       # vy^2 (already in the kernel above)
+    yaw_rate: 0.5               # exp(-wz^2 / sigma)
     vertical_velocity: -2.0
     angular_velocity_xy: -0.05
     joint_acceleration: -2.5e-7
@@ -73,3 +75,67 @@ terrain:
   height_points:                # 14 x 10 = 140 points in the base's yaw frame, m
     x: [-0.65, -0.55, -0.45, -0.35, -0.25, -0.15, -0.05, 0.05, 0.15, 0.25, 0.35, 0.45, 0.55, 0.65]
     y: [-0.45, -0.35, -0.25, -0.15, -0.05, 0.05, 0.15, 0.25, 0.35, 0.45]
+
+# Networks (the small preset's sizes; configs/train/paper/ holds the paper's).
+networks:
+  latent: 8                     # D, size of z and z_hat
+  encoder: [128, 64]            # mu: privileged information -> z
+  policy: [128, 64]             # pi: [o_t, latent] -> joint targets
+  critic: [128, 64]             # value of [o_t, privileged information]
+  init_std: 1.0                 # initial action standard deviation (learned, state-independent)
+  normalize: true               # running mean/std normalisation of o_t and the privileged input
+  adaptor:
+    kind: cnn                   # phi: cnn (RMA's 1-D CNN) | tcn (dilated causal convolutions)
+    embed: 16                   # per-step embedding of o_t before the convolutions
+    channels: 16
+    cnn: {kernels: [8, 5, 5], strides: [4, 1, 1]}
+    tcn: {kernel: 3, dilations: [1, 2, 4, 8]}   # two convolutions per residual block
+
+ppo:
+  steps_per_env: 24
+  epochs: 5
+  minibatches: 4
+  learning_rate: 1.0e-3
+  adaptive_lr: true
+  desired_kl: 0.01
+  lr_range: [1.0e-5, 1.0e-2]
+  clip: 0.2
+  clip_value: true
+  value_coef: 1.0
+  entropy_coef: 0.01
+  gamma: 0.99
+  lambda: 0.95
+  max_grad_norm: 1.0
+
+train:
+  method: jt                    # teacher | jt (joint training) | ss (separate supervised)
+  envs: 128
+  threads: 0                    # 0: every core
+  seed: 1
+  frames: 3000000               # env steps for teacher and jt runs (all envs together)
+  stagger_episodes: true        # random first time limits, so time-outs spread out
+  checkpoint_every: 25          # iterations
+  progress: auto                # auto | line | plain | off
+  # A deterministic check of the deployable policy at checkpoints (0: never), in the
+  # training env on fresh seeds; its time is left out of wall_s.
+  eval:
+    every: 25                   # iterations
+    episodes: 16
+    seconds: 20.0
+    failures: false             # false: failures off, as `ftquad eval --failures off`
+  # Joint training: alpha blends z_hat into the policy's latent once the policy controls well.
+  jt:
+    criterion:                  # all must hold for `hold` iterations in a row
+      episode_length_s: 8.0     # mean length of the episodes that ended
+      forward_velocity: 0.3     # m/s, mean over the iteration's steps
+      hold: 5
+    ramp_iterations: 40         # alpha 0 -> 1 over this many iterations
+    beta: [1.0, 0.1]            # adaptation-loss weight before the ramp -> after it
+    adaptation_moves_mu: false  # false: ||z - z_hat||^2 trains phi only (z is a fixed target)
+  # Separate supervised: phase 1 trains mu + pi with PPO on z, phase 2 trains phi alone.
+  ss:
+    phase1_frames: 1500000
+    phase2_frames: 1500000
+    learning_rate: 1.0e-3
+    epochs: 5
+    minibatches: 4

@@ -5,6 +5,7 @@ packages=(
   build-essential cmake pkg-config
   libmujoco-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libtorch-dev libopenblas0-pthread   # without OpenBLAS LibTorch's matrix work is ~14x slower
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -54,6 +54,7 @@ void add_bench(CLI::App& app) {
   cmd->add_option("--terrain", o->terrain, "terrain type")->check(CLI::IsMember(tile_type_names()));
   cmd->add_flag("--json", o->json, "print JSON");
   cmd->callback([o] { run(*o); });
+  add_bench_learn(bench);
 }
 
 }  // namespace ftquad::cli

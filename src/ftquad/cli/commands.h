@@ -21,5 +21,8 @@ struct ConfigOptions {
 void add_info(CLI::App& app);
 void add_rollout(CLI::App& app);
 void add_bench(CLI::App& app);
+void add_bench_learn(CLI::App* bench);  // `bench learn`, registered by add_bench
+void add_train(CLI::App& app);
+void add_eval(CLI::App& app);
 
 }  // namespace ftquad::cli

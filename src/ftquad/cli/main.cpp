@@ -1,4 +1,7 @@
 // ftquad: train, evaluate and deploy fault-tolerant quadruped locomotion controllers.
+#include <unistd.h>
+
+#include <cstdlib>
 #include <iostream>
 
 #include "ftquad/cli/commands.h"
@@ -21,17 +24,27 @@ Config ConfigOptions::load(const std::string& default_file) const {
 }  // namespace ftquad::cli
 
 int main(int argc, char** argv) {
+  // LibTorch's OpenMP threads spin between calls unless told not to, and then slow the
+  // physics threads; the setting is read when OpenMP loads, so restart with it set.
+  if (!std::getenv("OMP_WAIT_POLICY")) {
+    setenv("OMP_WAIT_POLICY", "PASSIVE", 1);
+    execv("/proc/self/exe", argv);
+  }
   CLI::App app{"ftquad: fault-tolerant quadruped locomotion (RL in MuJoCo)"};
   app.require_subcommand(1);
   ftquad::cli::add_info(app);
   ftquad::cli::add_rollout(app);
   ftquad::cli::add_bench(app);
+  ftquad::cli::add_train(app);
+  ftquad::cli::add_eval(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
+  } catch (const CLI::RuntimeError& e) {  // a deliberate exit code, such as 130 after a stop
+    return e.get_exit_code();
   } catch (const CLI::ParseError& e) {
     app.exit(e);
     return ftquad::kExitInputError;

@@ -113,6 +113,19 @@ Config Config::load(const std::string& path) {
   return cfg;
 }
 
+Config Config::parse(const std::string& text, const std::string& origin) {
+  YAML::Node node;
+  try {
+    node = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw InputError("malformed YAML in " + origin + ": " + e.what());
+  }
+  if (!node.IsMap()) throw InputError(origin + " must hold a YAML mapping");
+  Config cfg;
+  merge(cfg.root_, node, true, "", origin);
+  return cfg;
+}
+
 void Config::set(const std::string& assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)

@@ -15,6 +15,9 @@ class Config {
   Config();
   // Defaults overlaid with `path` (and the files it includes).
   static Config load(const std::string& path);
+  // Defaults overlaid with YAML text (for example a config stored in a checkpoint); `origin`
+  // names it in error messages.
+  static Config parse(const std::string& text, const std::string& origin);
   // Directory holding defaults.yaml and the presets (FTQUAD_CONFIG_DIR overrides the built-in one).
   static std::string config_dir();
 

@@ -28,10 +28,10 @@ double term_value(RewardTerm term, const RewardSpec& spec, const RewardInputs& i
   switch (term) {
     case kForwardVelocity: {
       const double e = spec.target_velocity - in.lin_vel[0];
-      return std::exp(-e * e / spec.sigma);
+      return std::exp(-(e * e + in.lin_vel[1] * in.lin_vel[1]) / spec.sigma);
     }
     case kLateralVelocity: return in.lin_vel[1] * in.lin_vel[1];
-    case kYawRate: return in.ang_vel[2] * in.ang_vel[2];
+    case kYawRate: return std::exp(-in.ang_vel[2] * in.ang_vel[2] / spec.sigma);
     case kVerticalVelocity: return in.lin_vel[2] * in.lin_vel[2];
     case kAngularVelocityXY: return in.ang_vel[0] * in.ang_vel[0] + in.ang_vel[1] * in.ang_vel[1];
     case kJointAcceleration: {

@@ -12,9 +12,9 @@
 namespace ftquad {
 
 enum RewardTerm {
-  kForwardVelocity,    // exp(-(v_target - vx)^2 / sigma), body frame
+  kForwardVelocity,    // exp(-((v_target - vx)^2 + vy^2) / sigma), body frame (legged_gym's tracking_lin_vel)
   kLateralVelocity,    // vy^2
-  kYawRate,            // wz^2
+  kYawRate,            // exp(-wz^2 / sigma): tracking a zero yaw rate (legged_gym's tracking_ang_vel)
   kVerticalVelocity,   // vz^2
   kAngularVelocityXY,  // wx^2 + wy^2
   kJointAcceleration,  // sum qddot^2 (control-rate finite difference)

@@ -72,6 +72,7 @@ VecEnv::VecEnv(const EnvSpec& spec, int num_envs, int threads, unsigned long see
   timeout_.assign(n, 0);
   episode_return_.assign(n, 0);
   episode_velocity_.assign(n, 0);
+  step_velocity_.assign(n, 0);
   episode_length_.assign(n, 0);
   episode_failures_.resize(n);
   reset();
@@ -104,6 +105,10 @@ void VecEnv::reset() {
       write_observation(i, true);
     }
   });
+}
+
+void VecEnv::stagger_episodes() {
+  for (Env& e : envs_) e.time_limit = e.rng.integer(std::max(e.steps, 1), spec_.task.max_episode_steps());
 }
 
 void VecEnv::step(const float* actions) {
@@ -143,6 +148,7 @@ void VecEnv::reset_env(int i, mjModel* m) {
   mj_forward(m, d);
 
   e.steps = 0;
+  e.time_limit = task.max_episode_steps();
   e.last_action.fill(0);
   e.qdot_prev.fill(0);
   e.air_time.fill(0);
@@ -216,10 +222,11 @@ void VecEnv::step_env(int i, mjModel* m, const float* action) {
   std::copy(action, action + kNumJoints, e.last_action.begin());
   e.episode_return += reward_[i];
   e.episode_velocity += base.heading_velocity;
+  step_velocity_[i] = static_cast<float>(base.heading_velocity);
 
   const bool fell = !finite || contacts.terminate || base.gravity[2] > -std::cos(task.max_tilt_deg * M_PI / 180.0) ||
                     base.z - terrain_.height(base.x, base.y) < task.min_height;
-  finish_step(i, m, fell, !fell && e.steps >= task.max_episode_steps());
+  finish_step(i, m, fell, !fell && e.steps >= e.time_limit);
 }
 
 VecEnv::Effort VecEnv::simulate(int i, mjModel* m, const float* action) {
@@ -256,6 +263,7 @@ VecEnv::Effort VecEnv::simulate(int i, mjModel* m, const float* action) {
 
 void VecEnv::clear_reward(int i) {
   reward_[i] = 0;
+  step_velocity_[i] = 0;
   float* terms = reward_terms_.data() + static_cast<size_t>(i) * kNumRewardTerms;
   std::fill(terms, terms + kNumRewardTerms, 0.0f);
 }

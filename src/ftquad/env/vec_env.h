@@ -39,6 +39,9 @@ class VecEnv {
 
   void reset();                      // every env
   void step(const float* actions);   // [N, 12], raw policy outputs
+  // Gives each env's current episode a random time limit in [1, max] steps, so time-outs
+  // spread over iterations instead of arriving together (later episodes run the full length).
+  void stagger_episodes();
 
   const float* obs() const { return obs_.data(); }                // [N, 42]
   HistoryView history() const;                                     // [N, H, 42]
@@ -48,6 +51,8 @@ class VecEnv {
   const uint8_t* timeout() const { return timeout_.data(); }      // [N] ended by the time limit only
   const float* reward_terms() const { return reward_terms_.data(); }  // [N, kNumRewardTerms]
   const float* torques() const { return torques_.data(); }        // [N, 12] of the last substep
+  // [N] forward velocity of the step just taken (world frame, along the heading), m/s.
+  const float* forward_velocity() const { return step_velocity_.data(); }
   // Where done: the return, length (control steps) and mean forward velocity (world frame,
   // along the heading) of the episode that ended.
   const float* episode_return() const { return episode_return_.data(); }
@@ -74,7 +79,7 @@ class VecEnv {
     Rng rng;
     DomainParams params;
     FailureState failures;
-    int steps = 0;
+    int steps = 0, time_limit = 0;
     int level = 0, column = 0, pinned_level = -1, pinned_column = -1;
     std::array<float, kNumJoints> last_action{};
     std::array<double, kNumJoints> qdot_prev{};
@@ -115,7 +120,7 @@ class VecEnv {
 
   std::vector<float> obs_, history_, privileged_, reward_, reward_terms_, torques_;
   std::vector<uint8_t> done_, timeout_;
-  std::vector<float> episode_return_, episode_velocity_;
+  std::vector<float> episode_return_, episode_velocity_, step_velocity_;
   std::vector<int> episode_length_;
   std::vector<FailureState> episode_failures_;
 };

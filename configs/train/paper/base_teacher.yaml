@@ -1,0 +1,6 @@
+# [T] a teacher: mu + pi trained with PPO on z (privileged information).
+# BaseEnv (no failures), paper scale: the paper's three terrains, networks and frame budgets
+# (the half-budget teacher: --frames 300000000).
+include: [../../env/base.yaml, scale.yaml]
+train:
+  method: teacher

@@ -1,0 +1,7 @@
+# [JT] joint training (the paper's method) with the TCN student.
+# FailureEnv (joint locks), paper scale: the paper's three terrains, networks and frame budget.
+include: [../../env/failure.yaml, scale.yaml]
+train:
+  method: jt
+networks:
+  adaptor: {kind: tcn}

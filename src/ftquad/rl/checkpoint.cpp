@@ -1,0 +1,164 @@
+#include "ftquad/rl/checkpoint.h"
+
+#include <cstdio>
+#include <filesystem>
+
+#include "ftquad/common/error.h"
+#include "ftquad/env/env_config.h"
+
+namespace ftquad::rl {
+
+namespace {
+
+const char* kCheckpointFormat = "ftquad-checkpoint-1";
+const char* kPolicyFormat = "ftquad-policy-1";
+
+// What the deployable policy needs: the student's phi or the teacher's mu, and pi.
+std::vector<std::string> deploy_parts(bool student) {
+  if (student) return {"obs_norm", "phi", "pi"};
+  return {"obs_norm", "priv_norm", "mu", "pi"};
+}
+
+std::string read_string(torch::serialize::InputArchive& a, const std::string& key, const std::string& path) {
+  c10::IValue v;
+  if (!a.try_read(key, v) || !v.isString()) throw InputError("'" + path + "' is not an ftquad checkpoint or policy (no " + key + ")");
+  return v.toStringRef();
+}
+
+void open(torch::serialize::InputArchive& a, const std::string& path) {
+  if (!std::filesystem::is_regular_file(path)) throw InputError("checkpoint '" + path + "' does not exist");
+  try {
+    a.load_from(path);
+  } catch (const c10::Error& e) {
+    throw InputError("cannot read '" + path + "' (truncated or not a LibTorch archive): " + e.what_without_backtrace());
+  }
+}
+
+// The architecture the file's config builds, checked against the line stored beside the weights.
+NetSpec spec_of(torch::serialize::InputArchive& a, const std::string& path, Config& cfg) {
+  cfg = Config::parse(read_string(a, "config", path), "the config stored in '" + path + "'");
+  const EnvSpec env = EnvSpec::from_config(cfg);
+  const NetSpec spec = NetSpec::from_config(cfg, privileged_dim(env.terrain.num_points()));
+  const std::string stored = read_string(a, "arch", path);
+  if (stored != spec.describe())
+    throw InputError("'" + path + "' holds networks (" + stored + ") that its config does not build (" + spec.describe() + ")");
+  return spec;
+}
+
+void save_atomic(torch::serialize::OutputArchive& a, const std::string& path) {
+  const std::string tmp = path + ".tmp";
+  a.save_to(tmp);
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error("cannot rename '" + tmp + "' to '" + path + "'");
+}
+
+void write_meta(torch::serialize::OutputArchive& a, const char* format, Agent agent, const std::string& config_yaml) {
+  a.write("format", c10::IValue(std::string(format)));
+  a.write("arch", c10::IValue(agent->spec().describe()));
+  a.write("config", c10::IValue(config_yaml));
+}
+
+void save_optimizer(torch::serialize::OutputArchive& a, const std::string& key, torch::optim::Adam& opt) {
+  torch::serialize::OutputArchive sub;
+  opt.save(sub);
+  a.write(key, sub);
+}
+
+void load_optimizer(torch::serialize::InputArchive& a, const std::string& key, torch::optim::Adam& opt) {
+  torch::serialize::InputArchive sub;
+  a.read(key, sub);
+  opt.load(sub);
+}
+
+int64_t read_int(torch::serialize::InputArchive& a, const std::string& key) {
+  torch::Tensor t;
+  a.read(key, t);
+  return t.item<int64_t>();
+}
+
+double read_double(torch::serialize::InputArchive& a, const std::string& key) {
+  torch::Tensor t;
+  a.read(key, t);
+  return t.item<double>();
+}
+
+}  // namespace
+
+void save_checkpoint(const std::string& path, Agent agent, torch::optim::Adam& optimizer,
+                     torch::optim::Adam& adaptor_optimizer, const TrainState& s, const std::string& config_yaml) {
+  torch::serialize::OutputArchive a;
+  write_meta(a, kCheckpointFormat, agent, config_yaml);
+  agent->save_parts(a, AgentImpl::all_parts());
+  save_optimizer(a, "optimizer", optimizer);
+  save_optimizer(a, "adaptor_optimizer", adaptor_optimizer);
+  a.write("state/iteration", torch::tensor(s.iteration, torch::kInt64));
+  a.write("state/frames", torch::tensor(s.frames, torch::kInt64));
+  a.write("state/wall_s", torch::tensor(s.wall_s, torch::kFloat64));
+  a.write("state/learning_rate", torch::tensor(s.learning_rate, torch::kFloat64));
+  a.write("state/schedule_held", torch::tensor(static_cast<int64_t>(s.schedule_held), torch::kInt64));
+  a.write("state/schedule_ramp", torch::tensor(static_cast<int64_t>(s.schedule_ramp), torch::kInt64));
+  a.write("state/rng", s.rng);
+  save_atomic(a, path);
+}
+
+TrainState load_checkpoint(const std::string& path, Agent& agent, torch::optim::Adam& optimizer,
+                           torch::optim::Adam& adaptor_optimizer) {
+  torch::serialize::InputArchive a;
+  open(a, path);
+  if (read_string(a, "format", path) != kCheckpointFormat) throw InputError("'" + path + "' is not a training checkpoint");
+  if (read_string(a, "arch", path) != agent->spec().describe())
+    throw InputError("checkpoint '" + path + "' holds networks (" + read_string(a, "arch", path) +
+                     ") unlike the config's (" + agent->spec().describe() + ")");
+  TrainState s;
+  try {
+    agent->load_parts(a, AgentImpl::all_parts());
+    load_optimizer(a, "optimizer", optimizer);
+    load_optimizer(a, "adaptor_optimizer", adaptor_optimizer);
+    s.iteration = read_int(a, "state/iteration");
+    s.frames = read_int(a, "state/frames");
+    s.wall_s = read_double(a, "state/wall_s");
+    s.learning_rate = read_double(a, "state/learning_rate");
+    s.schedule_held = static_cast<int>(read_int(a, "state/schedule_held"));
+    s.schedule_ramp = static_cast<int>(read_int(a, "state/schedule_ramp"));
+    a.read("state/rng", s.rng);
+  } catch (const c10::Error& e) {
+    throw InputError("checkpoint '" + path + "' is incomplete: " + e.what_without_backtrace());
+  }
+  return s;
+}
+
+void save_policy(const std::string& path, Agent agent, bool student, const std::string& config_yaml) {
+  torch::serialize::OutputArchive a;
+  write_meta(a, kPolicyFormat, agent, config_yaml);
+  a.write("deploy", c10::IValue(std::string(student ? "student" : "teacher")));
+  agent->save_parts(a, deploy_parts(student));
+  save_atomic(a, path);
+}
+
+Config stored_config(const std::string& path) {
+  torch::serialize::InputArchive a;
+  open(a, path);
+  return Config::parse(read_string(a, "config", path), "the config stored in '" + path + "'");
+}
+
+LoadedPolicy load_policy(const std::string& path) {
+  torch::serialize::InputArchive a;
+  open(a, path);
+  const std::string format = read_string(a, "format", path);
+  LoadedPolicy p;
+  p.agent = Agent(spec_of(a, path, p.config));
+  if (format == kCheckpointFormat) {
+    p.student = p.config.str("train.method") != "teacher";
+    p.has_teacher = true;
+    p.agent->load_parts(a, AgentImpl::all_parts());
+  } else if (format == kPolicyFormat) {
+    p.student = read_string(a, "deploy", path) == "student";
+    p.has_teacher = !p.student;
+    p.agent->load_parts(a, deploy_parts(p.student));
+  } else {
+    throw InputError("'" + path + "' has unknown format '" + format + "'");
+  }
+  p.agent->eval();
+  return p;
+}
+
+}  // namespace ftquad::rl

@@ -1,0 +1,264 @@
+#include "ftquad/rl/networks.h"
+
+#include <sstream>
+
+#include "ftquad/common/error.h"
+
+namespace ftquad::rl {
+
+namespace {
+
+std::vector<int64_t> sizes(const Config& cfg, const std::string& key) {
+  std::vector<int64_t> out;
+  for (double v : cfg.nums(key)) {
+    if (v < 1 || v != static_cast<int64_t>(v)) throw InputError("'" + key + "' must hold positive whole numbers");
+    out.push_back(static_cast<int64_t>(v));
+  }
+  return out;
+}
+
+std::string join(const std::vector<int64_t>& v) {
+  std::string s;
+  for (size_t k = 0; k < v.size(); ++k) s += (k ? "," : "") + std::to_string(v[k]);
+  return s;
+}
+
+// A 1-D convolution over time on [B, T, C] inputs, done as one matrix product over the
+// unfolded windows: LibTorch's CPU conv1d works sample by sample in its backward pass,
+// which at these small channel counts cost most of the update (measured with bench learn).
+class TemporalConvImpl : public torch::nn::Module {
+ public:
+  TemporalConvImpl(int64_t in, int64_t out, int64_t kernel, int64_t stride, int64_t dilation)
+      : kernel_(kernel), stride_(stride), dilation_(dilation) {
+    linear_ = register_module("linear", torch::nn::Linear(in * kernel, out));
+  }
+  int64_t span() const { return (kernel_ - 1) * dilation_ + 1; }
+  torch::Tensor forward(const torch::Tensor& x) {  // [B, T, in] -> [B, (T - span) / stride + 1, out]
+    auto windows = x.unfold(1, span(), stride_);    // [B, T', in, span]
+    if (dilation_ > 1) windows = windows.slice(3, 0, span(), dilation_);
+    return linear_->forward(windows.flatten(2));
+  }
+
+ private:
+  int64_t kernel_, stride_, dilation_;
+  torch::nn::Linear linear_{nullptr};
+};
+TORCH_MODULE(TemporalConv);
+
+// RMA's adaptor: per-step MLP embedding, strided 1-D convolutions over time, linear.
+class CnnAdaptor : public Adaptor {
+ public:
+  explicit CnnAdaptor(const NetSpec& s) {
+    embed_ = register_module("embed", torch::nn::Linear(s.obs_dim, s.embed));
+    int64_t length = s.history, in = s.embed;
+    for (size_t k = 0; k < s.kernels.size(); ++k) {
+      length = (length - s.kernels[k]) / s.strides[k] + 1;
+      if (length < 1) throw InputError("adaptor convolutions shrink a history of " + std::to_string(s.history) + " steps to nothing");
+      convs_.push_back(register_module("conv" + std::to_string(k), TemporalConv(in, s.channels, s.kernels[k], s.strides[k], 1)));
+      in = s.channels;
+    }
+    out_ = register_module("out", torch::nn::Linear(in * length, s.latent));
+  }
+  torch::Tensor forward(const torch::Tensor& history) override {
+    auto x = torch::elu(embed_->forward(history));  // [B, H, E]
+    for (auto& conv : convs_) x = torch::elu(conv->forward(x));
+    return out_->forward(x.flatten(1));
+  }
+
+ private:
+  torch::nn::Linear embed_{nullptr}, out_{nullptr};
+  std::vector<TemporalConv> convs_;
+};
+
+// Temporal convolutional network (Bai et al. 2018): residual blocks of two dilated causal
+// convolutions; z_hat is read from the newest step, whose receptive field spans the history.
+class TcnAdaptor : public Adaptor {
+ public:
+  explicit TcnAdaptor(const NetSpec& s) : dilations_(s.dilations) {
+    embed_ = register_module("embed", torch::nn::Linear(s.obs_dim, s.channels));
+    for (size_t b = 0; b < dilations_.size(); ++b)
+      for (int k = 0; k < 2; ++k)
+        convs_.push_back(register_module("conv" + std::to_string(b) + "_" + std::to_string(k),
+                                         TemporalConv(s.channels, s.channels, s.tcn_kernel, 1, dilations_[b])));
+    out_ = register_module("out", torch::nn::Linear(s.channels, s.latent));
+  }
+  torch::Tensor forward(const torch::Tensor& history) override {
+    auto x = torch::elu(embed_->forward(history));  // [B, H, C]
+    for (size_t b = 0; b < dilations_.size(); ++b) {
+      auto y = x;
+      for (int k = 0; k < 2; ++k) {
+        auto& conv = convs_[2 * b + k];
+        y = conv->forward(torch::constant_pad_nd(y, {0, 0, conv->span() - 1, 0}));  // causal: pad the past only
+        if (k == 0) y = torch::elu(y);
+      }
+      x = torch::elu(x + y);
+    }
+    return out_->forward(x.select(1, -1));
+  }
+
+ private:
+  std::vector<int64_t> dilations_;
+  torch::nn::Linear embed_{nullptr}, out_{nullptr};
+  std::vector<TemporalConv> convs_;
+};
+
+}  // namespace
+
+NetSpec NetSpec::from_config(const Config& cfg, int64_t privileged_dim) {
+  NetSpec s;
+  s.privileged_dim = privileged_dim;
+  s.history = cfg.integer("env.history");
+  s.latent = cfg.integer("networks.latent");
+  if (s.latent < 1) throw InputError("'networks.latent' must be at least 1");
+  s.encoder = sizes(cfg, "networks.encoder");
+  s.policy = sizes(cfg, "networks.policy");
+  s.critic = sizes(cfg, "networks.critic");
+  s.init_std = cfg.num("networks.init_std");
+  if (s.init_std <= 0) throw InputError("'networks.init_std' must be positive");
+  s.normalize = cfg.boolean("networks.normalize");
+  s.adaptor = cfg.str("networks.adaptor.kind");
+  if (s.adaptor != "cnn" && s.adaptor != "tcn")
+    throw InputError("'networks.adaptor.kind' must be cnn or tcn, got '" + s.adaptor + "'");
+  s.embed = cfg.integer("networks.adaptor.embed");
+  s.channels = cfg.integer("networks.adaptor.channels");
+  s.kernels = sizes(cfg, "networks.adaptor.cnn.kernels");
+  s.strides = sizes(cfg, "networks.adaptor.cnn.strides");
+  if (s.kernels.size() != s.strides.size())
+    throw InputError("'networks.adaptor.cnn.kernels' and '.strides' must have the same length");
+  s.tcn_kernel = cfg.integer("networks.adaptor.tcn.kernel");
+  s.dilations = sizes(cfg, "networks.adaptor.tcn.dilations");
+  if (s.embed < 1 || s.channels < 1 || s.tcn_kernel < 1)
+    throw InputError("adaptor embed, channels and kernel must be at least 1");
+  return s;
+}
+
+std::string NetSpec::describe() const {
+  std::ostringstream o;
+  o << "obs=" << obs_dim << " privileged=" << privileged_dim << " actions=" << action_dim << " history=" << history
+    << " latent=" << latent << " encoder=" << join(encoder) << " policy=" << join(policy) << " critic=" << join(critic)
+    << " adaptor=" << adaptor;
+  if (adaptor == "cnn")
+    o << " embed=" << embed << " channels=" << channels << " kernels=" << join(kernels) << " strides=" << join(strides);
+  else
+    o << " channels=" << channels << " kernel=" << tcn_kernel << " dilations=" << join(dilations);
+  return o.str();
+}
+
+NormalizerImpl::NormalizerImpl(int64_t dim, bool enabled) : enabled_(enabled) {
+  mean = register_buffer("mean", torch::zeros({dim}));
+  var = register_buffer("var", torch::ones({dim}));
+  count = register_buffer("count", torch::zeros({}, torch::kFloat64));
+}
+
+torch::Tensor NormalizerImpl::forward(const torch::Tensor& x) const {
+  if (!enabled_) return x;
+  return (x - mean) / (var.sqrt() + 0.01);
+}
+
+void NormalizerImpl::update(const torch::Tensor& x) {
+  if (!enabled_) return;
+  torch::NoGradGuard no_grad;
+  // Chan et al.'s parallel update of mean and variance with a whole batch.
+  const double n = count.item<double>(), b = static_cast<double>(x.size(0)), total = n + b;
+  const auto batch_mean = x.mean(0), batch_var = x.var(0, false);
+  const auto delta = batch_mean - mean;
+  mean.add_(delta * (b / total));
+  var.copy_((var * n + batch_var * b + delta.square() * (n * b / total)) / total);
+  count.fill_(total);
+}
+
+std::shared_ptr<Adaptor> make_adaptor(const NetSpec& spec) {
+  if (spec.adaptor == "tcn") return std::make_shared<TcnAdaptor>(spec);
+  return std::make_shared<CnnAdaptor>(spec);
+}
+
+torch::nn::Sequential mlp(int64_t in, const std::vector<int64_t>& hidden, int64_t out) {
+  torch::nn::Sequential net;
+  for (int64_t h : hidden) {
+    net->push_back(torch::nn::Linear(in, h));
+    net->push_back(torch::nn::ELU());
+    in = h;
+  }
+  net->push_back(torch::nn::Linear(in, out));
+  return net;
+}
+
+AgentImpl::AgentImpl(const NetSpec& spec) : spec_(spec) {
+  obs_norm = register_module("obs_norm", Normalizer(spec.obs_dim, spec.normalize));
+  priv_norm = register_module("priv_norm", Normalizer(spec.privileged_dim, spec.normalize));
+  mu = register_module("mu", mlp(spec.privileged_dim, spec.encoder, spec.latent));
+  phi = register_module("phi", make_adaptor(spec));
+  pi = register_module("pi", mlp(spec.obs_dim + spec.latent, spec.policy, spec.action_dim));
+  critic = register_module("critic", mlp(spec.obs_dim + spec.privileged_dim, spec.critic, 1));
+  log_std = register_parameter("log_std", torch::full({spec.action_dim}, std::log(spec.init_std)));
+}
+
+torch::Tensor AgentImpl::blend(const torch::Tensor& z, const torch::Tensor& z_hat, double alpha) {
+  if (alpha == 0) return z;
+  if (alpha == 1) return z_hat;
+  return alpha * z_hat + (1 - alpha) * z;
+}
+
+torch::Tensor AgentImpl::act(const torch::Tensor& obs, const torch::Tensor& history, const torch::Tensor& priv, bool student) {
+  const auto latent = student ? z_hat(obs_norm->forward(history)) : z(priv_norm->forward(priv));
+  return action_mean(obs_norm->forward(obs), latent);
+}
+
+std::vector<torch::Tensor> AgentImpl::rl_parameters() {
+  std::vector<torch::Tensor> params;
+  for (auto* m : {static_cast<torch::nn::Module*>(mu.get()), static_cast<torch::nn::Module*>(pi.get()),
+                  static_cast<torch::nn::Module*>(critic.get())})
+    for (auto& p : m->parameters()) params.push_back(p);
+  params.push_back(log_std);
+  return params;
+}
+
+const std::vector<std::string>& AgentImpl::all_parts() {
+  static const std::vector<std::string> parts = {"obs_norm", "priv_norm", "mu", "phi", "pi", "critic", "log_std"};
+  return parts;
+}
+
+torch::nn::Module& AgentImpl::part(const std::string& name) {
+  if (name == "obs_norm") return *obs_norm;
+  if (name == "priv_norm") return *priv_norm;
+  if (name == "mu") return *mu;
+  if (name == "phi") return *phi;
+  if (name == "pi") return *pi;
+  if (name == "critic") return *critic;
+  throw InputError("no network part named '" + name + "'");
+}
+
+void AgentImpl::save_parts(torch::serialize::OutputArchive& archive, const std::vector<std::string>& parts) {
+  for (const auto& name : parts) {
+    if (name == "log_std") {
+      archive.write("log_std", log_std);
+      continue;
+    }
+    torch::serialize::OutputArchive sub;
+    part(name).save(sub);
+    archive.write(name, sub);
+  }
+}
+
+void AgentImpl::load_parts(torch::serialize::InputArchive& archive, const std::vector<std::string>& parts) {
+  torch::NoGradGuard no_grad;
+  for (const auto& name : parts) {
+    try {
+      if (name == "log_std") {
+        torch::Tensor t;
+        archive.read("log_std", t);
+        if (!t.sizes().equals(log_std.sizes())) throw InputError("log_std has the wrong size");
+        log_std.copy_(t);
+        continue;
+      }
+      torch::serialize::InputArchive sub;
+      archive.read(name, sub);
+      part(name).load(sub);
+    } catch (const c10::Error& e) {
+      throw InputError("network part '" + name + "' is missing or does not match this architecture: " +
+                       e.what_without_backtrace());
+    }
+  }
+}
+
+}  // namespace ftquad::rl

@@ -1,0 +1,154 @@
+#include "ftquad/rl/ppo.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "ftquad/common/error.h"
+
+namespace ftquad::rl {
+
+namespace {
+
+torch::Tensor gaussian_log_prob(const torch::Tensor& x, const torch::Tensor& mean, const torch::Tensor& log_std) {
+  return (-0.5 * ((x - mean) / log_std.exp()).square() - log_std - 0.5 * std::log(2 * M_PI)).sum(-1);
+}
+
+}  // namespace
+
+PpoSpec PpoSpec::from_config(const Config& cfg) {
+  PpoSpec s;
+  s.steps_per_env = cfg.integer("ppo.steps_per_env");
+  s.epochs = cfg.integer("ppo.epochs");
+  s.minibatches = cfg.integer("ppo.minibatches");
+  if (s.steps_per_env < 1 || s.epochs < 1 || s.minibatches < 1)
+    throw InputError("'ppo.steps_per_env', 'ppo.epochs' and 'ppo.minibatches' must be at least 1");
+  s.learning_rate = cfg.num("ppo.learning_rate");
+  s.adaptive_lr = cfg.boolean("ppo.adaptive_lr");
+  s.desired_kl = cfg.num("ppo.desired_kl");
+  std::tie(s.lr_min, s.lr_max) = cfg.range("ppo.lr_range");
+  s.clip = cfg.num("ppo.clip");
+  s.clip_value = cfg.boolean("ppo.clip_value");
+  s.value_coef = cfg.num("ppo.value_coef");
+  s.entropy_coef = cfg.num("ppo.entropy_coef");
+  s.gamma = cfg.num("ppo.gamma");
+  s.lambda = cfg.num("ppo.lambda");
+  s.max_grad_norm = cfg.num("ppo.max_grad_norm");
+  if (s.learning_rate <= 0 || s.clip <= 0) throw InputError("'ppo.learning_rate' and 'ppo.clip' must be positive");
+  return s;
+}
+
+torch::Tensor adaptation_loss(const torch::Tensor& z, const torch::Tensor& z_hat) {
+  return (z - z_hat).square().sum(-1).mean();
+}
+
+Ppo::Ppo(Agent agent, const PpoSpec& spec)
+    : agent_(agent), spec_(spec), optimizer_(agent->parameters(), torch::optim::AdamOptions(spec.learning_rate)),
+      lr_(spec.learning_rate) {}
+
+void Ppo::set_learning_rate(double lr) {
+  lr_ = lr;
+  for (auto& group : optimizer_.param_groups()) static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
+}
+
+UpdateStats Ppo::update(const Rollout& r, const JointWeights& w) {
+  const int64_t batch = r.steps() * r.envs();
+  const int64_t mb = batch / spec_.minibatches;
+  if (mb < 1) throw InputError("a PPO batch of " + std::to_string(batch) + " samples cannot make " +
+                               std::to_string(spec_.minibatches) + " minibatches");
+  const bool use_phi = w.alpha > 0 || w.beta > 0;
+  const auto obs = r.obs.flatten(0, 1), priv = r.priv.flatten(0, 1), actions = r.actions.flatten(0, 1);
+  const auto old_mean = r.mean.flatten(0, 1), old_log_prob = r.log_prob.flatten(0, 1);
+  const auto old_values = r.values.flatten(0, 1), returns = r.returns.flatten(0, 1);
+  auto adv = r.advantages.flatten(0, 1);
+  adv = (adv - adv.mean()) / (adv.std() + 1e-8);
+  const auto history = use_phi ? r.history.flatten(0, 1) : torch::Tensor();
+  const auto old_std = r.std;
+
+  UpdateStats st;
+  int updates = 0;
+  for (int epoch = 0; epoch < spec_.epochs; ++epoch) {
+    const auto perm = torch::randperm(batch, torch::kLong);
+    for (int k = 0; k < spec_.minibatches; ++k) {
+      const auto idx = perm.narrow(0, k * mb, mb);
+      const auto o = obs.index_select(0, idx), p = priv.index_select(0, idx);
+      const auto z = agent_->z(p);
+      torch::Tensor z_hat, adapt;
+      if (use_phi) {
+        z_hat = agent_->z_hat(history.index_select(0, idx));
+        adapt = adaptation_loss(w.adaptation_moves_mu ? z : z.detach(), z_hat);
+      }
+      const auto mean = agent_->action_mean(o, AgentImpl::blend(z, z_hat, w.alpha));
+      const auto log_std = agent_->log_std;
+      const auto log_prob = gaussian_log_prob(actions.index_select(0, idx), mean, log_std);
+      const auto entropy = (log_std + 0.5 * std::log(2 * M_PI * M_E)).sum();
+      const auto value = agent_->value(o, p);
+
+      {  // KL(old || new) of the diagonal Gaussians, for the adaptive learning rate.
+        torch::NoGradGuard no_grad;
+        const auto std_new = log_std.exp();
+        const auto kl = ((std_new / old_std).log() +
+                         (old_std.square() + (old_mean.index_select(0, idx) - mean).square()) / (2 * std_new.square()) - 0.5)
+                            .sum(-1)
+                            .mean()
+                            .item<double>();
+        st.kl += kl;
+        if (spec_.adaptive_lr) {
+          if (kl > 2 * spec_.desired_kl) set_learning_rate(std::max(spec_.lr_min, lr_ / 1.5));
+          else if (kl < 0.5 * spec_.desired_kl && kl > 0) set_learning_rate(std::min(spec_.lr_max, lr_ * 1.5));
+        }
+      }
+
+      const auto a = adv.index_select(0, idx);
+      const auto ratio = (log_prob - old_log_prob.index_select(0, idx)).exp();
+      const auto surrogate = -torch::min(ratio * a, ratio.clamp(1 - spec_.clip, 1 + spec_.clip) * a).mean();
+      const auto ret = returns.index_select(0, idx);
+      torch::Tensor value_loss;
+      if (spec_.clip_value) {
+        const auto v_old = old_values.index_select(0, idx);
+        const auto v_clipped = v_old + (value - v_old).clamp(-spec_.clip, spec_.clip);
+        value_loss = torch::max((value - ret).square(), (v_clipped - ret).square()).mean();
+      } else {
+        value_loss = (value - ret).square().mean();
+      }
+      auto loss = surrogate + spec_.value_coef * value_loss - spec_.entropy_coef * entropy;
+      if (use_phi && w.beta > 0) loss = loss + w.beta * adapt;
+
+      optimizer_.zero_grad();
+      loss.backward();
+      torch::nn::utils::clip_grad_norm_(agent_->parameters(), spec_.max_grad_norm);
+      optimizer_.step();
+
+      st.surrogate_loss += surrogate.item<double>();
+      st.value_loss += value_loss.item<double>();
+      st.entropy += entropy.item<double>();
+      if (use_phi) st.adaptation_loss += adapt.item<double>();
+      ++updates;
+    }
+  }
+  for (double* v : {&st.surrogate_loss, &st.value_loss, &st.entropy, &st.kl, &st.adaptation_loss}) *v /= updates;
+  st.learning_rate = lr_;
+  st.samples = static_cast<int64_t>(updates) * mb;
+  return st;
+}
+
+double regress_adaptor(Agent agent, torch::optim::Adam& optimizer, const torch::Tensor& history, const torch::Tensor& z,
+                       int epochs, int minibatches) {
+  const int64_t batch = history.size(0), mb = std::max<int64_t>(1, batch / minibatches);
+  double last = 0;
+  for (int epoch = 0; epoch < epochs; ++epoch) {
+    const auto perm = torch::randperm(batch, torch::kLong);
+    double sum = 0;
+    for (int k = 0; k < minibatches && (k + 1) * mb <= batch; ++k) {
+      const auto idx = perm.narrow(0, k * mb, mb);
+      const auto loss = adaptation_loss(z.index_select(0, idx), agent->z_hat(history.index_select(0, idx)));
+      optimizer.zero_grad();
+      loss.backward();
+      optimizer.step();
+      sum += loss.item<double>();
+    }
+    last = sum / minibatches;
+  }
+  return last;
+}
+
+}  // namespace ftquad::rl

@@ -1,0 +1,59 @@
+#pragma once
+// PPO as rsl_rl runs it (clipped surrogate, clipped value loss, entropy bonus, minibatch
+// epochs, adaptive learning rate on a KL target, gradient-norm clipping), extended with the
+// paper's joint training: the policy acts on alpha z_hat + (1 - alpha) z and the loss gains
+// beta ||z - z_hat||^2. Also the supervised regression of phi on z (RMA's phase 2).
+#include <torch/torch.h>
+
+#include "ftquad/common/config.h"
+#include "ftquad/rl/networks.h"
+#include "ftquad/rl/rollout.h"
+
+namespace ftquad::rl {
+
+struct PpoSpec {
+  int steps_per_env = 24, epochs = 5, minibatches = 4;
+  double learning_rate = 1e-3, desired_kl = 0.01, lr_min = 1e-5, lr_max = 1e-2;
+  bool adaptive_lr = true, clip_value = true;
+  double clip = 0.2, value_coef = 1.0, entropy_coef = 0.01, gamma = 0.99, lambda = 0.95, max_grad_norm = 1.0;
+
+  static PpoSpec from_config(const Config& cfg);
+};
+
+// How the latent is formed and how much the adaptation loss weighs.
+struct JointWeights {
+  double alpha = 0, beta = 0;
+  bool adaptation_moves_mu = false;  // false: z is a fixed target of the adaptation loss
+};
+
+struct UpdateStats {
+  double value_loss = 0, surrogate_loss = 0, entropy = 0, kl = 0, adaptation_loss = 0, learning_rate = 0;
+  int64_t samples = 0;  // minibatch samples processed (epochs x batch)
+};
+
+// The adaptation loss ||z - z_hat||^2, mean over the batch.
+torch::Tensor adaptation_loss(const torch::Tensor& z, const torch::Tensor& z_hat);
+
+class Ppo {
+ public:
+  Ppo(Agent agent, const PpoSpec& spec);
+  // Needs r.advantages/returns (compute_gae). Uses r.history when alpha or beta > 0.
+  UpdateStats update(const Rollout& r, const JointWeights& w);
+  torch::optim::Adam& optimizer() { return optimizer_; }
+  double learning_rate() const { return lr_; }
+  void set_learning_rate(double lr);
+  const PpoSpec& spec() const { return spec_; }
+
+ private:
+  Agent agent_;
+  PpoSpec spec_;
+  torch::optim::Adam optimizer_;
+  double lr_;
+};
+
+// Trains phi alone by regression on fixed targets z [M, latent] from histories [M, H, obs]
+// (normalised); returns the mean loss of the last epoch.
+double regress_adaptor(Agent agent, torch::optim::Adam& optimizer, const torch::Tensor& history, const torch::Tensor& z,
+                       int epochs, int minibatches);
+
+}  // namespace ftquad::rl

@@ -1,0 +1,333 @@
+#include "ftquad/rl/trainer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <thread>
+
+#include <ATen/CPUGeneratorImpl.h>
+
+#include "ftquad/common/error.h"
+#include "ftquad/common/io.h"
+#include "ftquad/rl/evaluate.h"
+
+namespace ftquad::rl {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+int64_t frames_key(const Config& cfg, const std::string& key) {
+  const double v = cfg.num(key);
+  if (v < 0) throw InputError("'" + key + "' must not be negative");
+  return static_cast<int64_t>(v);
+}
+
+const int kCheckpointsKept = 3;
+
+}  // namespace
+
+TrainSpec TrainSpec::from_config(const Config& cfg) {
+  TrainSpec s;
+  s.method = cfg.str("train.method");
+  if (s.method != "teacher" && s.method != "jt" && s.method != "ss")
+    throw InputError("'train.method' must be teacher, jt or ss, got '" + s.method + "'");
+  s.envs = cfg.integer("train.envs");
+  if (s.envs < 1) throw InputError("'train.envs' must be at least 1");
+  s.threads = cfg.integer("train.threads");
+  if (s.threads < 0) throw InputError("'train.threads' must not be negative");
+  if (s.threads == 0) s.threads = std::max(1u, std::thread::hardware_concurrency());
+  s.seed = static_cast<unsigned long>(cfg.integer("train.seed"));
+  s.frames = frames_key(cfg, "train.frames");
+  s.ss_phase1 = frames_key(cfg, "train.ss.phase1_frames");
+  s.ss_phase2 = frames_key(cfg, "train.ss.phase2_frames");
+  s.stagger = cfg.boolean("train.stagger_episodes");
+  s.checkpoint_every = cfg.integer("train.checkpoint_every");
+  if (s.checkpoint_every < 1) throw InputError("'train.checkpoint_every' must be at least 1");
+  s.progress = cfg.str("train.progress");
+  s.adaptation_moves_mu = cfg.boolean("train.jt.adaptation_moves_mu");
+  s.eval_every = cfg.integer("train.eval.every");
+  s.eval_episodes = cfg.integer("train.eval.episodes");
+  s.eval_seconds = cfg.num("train.eval.seconds");
+  s.eval_failures = cfg.boolean("train.eval.failures");
+  if (s.eval_every < 0 || s.eval_episodes < 1 || !(s.eval_seconds > 0))
+    throw InputError("'train.eval' needs every >= 0, episodes >= 1 and seconds > 0");
+  s.ss_learning_rate = cfg.num("train.ss.learning_rate");
+  s.ss_epochs = cfg.integer("train.ss.epochs");
+  s.ss_minibatches = cfg.integer("train.ss.minibatches");
+  if (s.ss_epochs < 1 || s.ss_minibatches < 1) throw InputError("'train.ss.epochs' and '.minibatches' must be at least 1");
+  return s;
+}
+
+std::string Trainer::newest_checkpoint(const std::string& run_dir) {
+  const fs::path dir = fs::path(run_dir) / "checkpoints";
+  std::string best;
+  if (!fs::is_directory(dir)) return best;
+  for (const auto& f : fs::directory_iterator(dir)) {
+    const std::string name = f.path().filename().string();
+    if (name.rfind("iter_", 0) == 0 && f.path().extension() == ".pt" && f.path().string() > best) best = f.path().string();
+  }
+  return best;
+}
+
+Trainer::Trainer(const Config& cfg, const std::string& run_dir, bool resume)
+    : cfg_(cfg),
+      config_yaml_(cfg.dump()),
+      run_dir_(run_dir),
+      spec_(TrainSpec::from_config(cfg)),
+      ppo_spec_(PpoSpec::from_config(cfg)),
+      schedule_(ScheduleSpec::from_config(cfg)),
+      progress_(spec_.progress) {
+  const EnvSpec env_spec = EnvSpec::from_config(cfg);
+  const NetSpec net = NetSpec::from_config(cfg, privileged_dim(env_spec.terrain.num_points()));
+  const std::string checkpoint = newest_checkpoint(run_dir);
+  if (resume && checkpoint.empty()) throw InputError("--resume: no checkpoint in '" + run_dir + "/checkpoints'");
+  if (!resume && !checkpoint.empty())
+    throw InputError("run folder '" + run_dir + "' already holds a run; pass --resume to continue it or choose another --run-dir");
+
+  torch::manual_seed(spec_.seed);
+  torch::set_num_threads(spec_.threads);
+  agent_ = Agent(net);
+  ppo_ = std::make_unique<Ppo>(agent_, ppo_spec_);
+  adaptor_optimizer_ = std::make_unique<torch::optim::Adam>(agent_->adaptor_parameters(),
+                                                            torch::optim::AdamOptions(spec_.ss_learning_rate));
+  if (resume) {
+    state_ = load_checkpoint(checkpoint, agent_, ppo_->optimizer(), *adaptor_optimizer_);
+    ppo_->set_learning_rate(state_.learning_rate);
+    schedule_.restore(state_.schedule_held, state_.schedule_ramp);
+    at::Generator generator = at::detail::getDefaultCPUGenerator();
+    generator.set_state(state_.rng);
+  }
+  fs::create_directories(fs::path(run_dir) / "checkpoints");
+  // The env is not in the checkpoint: a resumed run starts fresh episodes, seeded apart.
+  env_ = std::make_unique<VecEnv>(env_spec, spec_.envs, spec_.threads, spec_.seed + 7919ul * state_.iteration);
+  if (spec_.stagger) env_->stagger_episodes();
+  rollout_ = std::make_unique<Rollout>(ppo_spec_.steps_per_env, spec_.envs, net, spec_.student());
+  z_target_ = torch::zeros({ppo_spec_.steps_per_env, spec_.envs, net.latent});
+  write_file_atomic((fs::path(run_dir) / "config.yaml").string(), config_yaml_);
+  log_ = std::make_unique<MetricsLog>(run_dir, resume ? state_.iteration : -1);
+}
+
+JointWeights Trainer::weights() const {
+  JointWeights w;
+  w.adaptation_moves_mu = spec_.adaptation_moves_mu;
+  if (spec_.method == "jt") {
+    w.alpha = schedule_.alpha();
+    w.beta = schedule_.beta();
+  }
+  return w;
+}
+
+void Trainer::collect(double alpha, bool student_drives, bool with_history) {
+  torch::NoGradGuard no_grad;
+  const auto start = Clock::now();
+  Rollout& r = *rollout_;
+  const int64_t T = r.steps(), N = r.envs();
+  const auto& net = agent_->spec();
+  const auto std = agent_->std().detach().clone();
+  r.std = std;
+  double env_s = 0, velocity_sum = 0, return_sum = 0, length_sum = 0;
+  int episodes = 0;
+  std::array<double, kNumRewardTerms> terms{};
+
+  auto inputs = [&](torch::Tensor& on, torch::Tensor& pn) {
+    const auto obs = torch::from_blob(const_cast<float*>(env_->obs()), {N, net.obs_dim});
+    const auto priv = torch::from_blob(const_cast<float*>(env_->privileged()), {N, net.privileged_dim});
+    if (!student_drives) {  // SS phase 2 keeps the normalisers of phase 1 fixed
+      agent_->obs_norm->update(obs);
+      agent_->priv_norm->update(priv);
+    }
+    on = agent_->obs_norm(obs);
+    pn = agent_->priv_norm(priv);
+  };
+
+  for (int64_t t = 0; t < T; ++t) {
+    torch::Tensor on, pn, hn, z_hat;
+    inputs(on, pn);
+    if (with_history) {
+      const HistoryView h = env_->history();
+      hn = agent_->obs_norm(torch::from_blob(const_cast<float*>(h.data), {N, h.length, h.dim}, {h.env_stride, h.step_stride, 1}));
+      r.history[t].copy_(hn);
+    }
+    const auto z = agent_->z(pn);
+    if (alpha > 0 || student_drives) z_hat = agent_->z_hat(hn);
+    const auto mean = agent_->action_mean(on, student_drives ? z_hat : AgentImpl::blend(z, z_hat, alpha));
+    // The student's rollouts (DAgger) follow its deterministic action, as deployed.
+    const auto action = student_drives ? mean : (mean + std * torch::randn_like(mean)).contiguous();
+    const auto value = student_drives ? torch::zeros({N}) : agent_->value(on, pn);
+    r.obs[t].copy_(on);
+    r.priv[t].copy_(pn);
+    r.actions[t].copy_(action);
+    r.mean[t].copy_(mean);
+    r.log_prob[t].copy_((-0.5 * ((action - mean) / std).square() - std.log() - 0.5 * std::log(2 * M_PI)).sum(-1));
+    r.values[t].copy_(value);
+    if (student_drives) z_target_[t].copy_(z);
+
+    const auto env_start = Clock::now();
+    env_->step(action.data_ptr<float>());
+    env_s += since(env_start);
+
+    const auto reward = torch::from_blob(const_cast<float*>(env_->reward()), {N});
+    const auto done = torch::from_blob(const_cast<uint8_t*>(env_->done()), {N}, torch::kUInt8).to(torch::kFloat32);
+    const auto timeout = torch::from_blob(const_cast<uint8_t*>(env_->timeout()), {N}, torch::kUInt8).to(torch::kFloat32);
+    r.rewards[t].copy_(bootstrap_timeouts(reward, value, timeout, ppo_spec_.gamma));
+    r.dones[t].copy_(done);
+
+    const float* vel = env_->forward_velocity();
+    const float* rt = env_->reward_terms();
+    for (int64_t i = 0; i < N; ++i) {
+      velocity_sum += vel[i];
+      for (int k = 0; k < kNumRewardTerms; ++k) terms[k] += rt[i * kNumRewardTerms + k];
+      if (env_->done()[i]) {
+        ++episodes;
+        return_sum += env_->episode_return()[i];
+        length_sum += env_->episode_length()[i];
+      }
+    }
+  }
+  const auto obs = torch::from_blob(const_cast<float*>(env_->obs()), {N, net.obs_dim});
+  const auto priv = torch::from_blob(const_cast<float*>(env_->privileged()), {N, net.privileged_dim});
+  last_value_ = student_drives ? torch::zeros({N}) : agent_->value(agent_->obs_norm(obs), agent_->priv_norm(priv));
+
+  const double samples = static_cast<double>(T * N);
+  last_.collect_s = since(start);
+  last_.env_s = env_s;
+  last_.act_s = last_.collect_s - env_s;
+  last_.forward_velocity = velocity_sum / samples;
+  for (int k = 0; k < kNumRewardTerms; ++k) last_.reward_terms[k] = terms[k] / samples;
+  if (episodes > 0) {  // else the previous iteration's figures stand
+    last_.mean_reward = return_sum / episodes;
+    last_.mean_episode_length = length_sum / episodes;
+  }
+}
+
+void Trainer::iterate(bool with_check) {
+  const auto start = Clock::now();
+  const bool adapt = adapt_phase();
+  const JointWeights w = weights();
+  last_.alpha = adapt ? 1.0 : w.alpha;
+  last_.beta = adapt ? 1.0 : w.beta;
+  last_.phase = adapt ? "adaptation" : spec_.method == "ss" ? "teacher" : spec_.method;
+  agent_->train();
+  collect(w.alpha, adapt, spec_.method == "jt" || adapt);
+
+  const auto update_start = Clock::now();
+  if (adapt) {
+    last_.update = UpdateStats();
+    const auto& net = agent_->spec();
+    last_.update.adaptation_loss =
+        regress_adaptor(agent_, *adaptor_optimizer_, rollout_->history.flatten(0, 1), z_target_.view({-1, net.latent}),
+                        spec_.ss_epochs, spec_.ss_minibatches);
+    last_.update.learning_rate = spec_.ss_learning_rate;
+  } else {
+    compute_gae(rollout_->rewards, rollout_->values, rollout_->dones, last_value_, ppo_spec_.gamma, ppo_spec_.lambda,
+                rollout_->advantages, rollout_->returns);
+    last_.update = ppo_->update(*rollout_, w);
+  }
+  last_.update_s = since(update_start);
+
+  if (spec_.method == "jt")
+    schedule_.observe(last_.mean_episode_length * env_->spec().task.control_dt(), last_.forward_velocity);
+  state_.iteration += 1;
+  state_.frames += rollout_->steps() * rollout_->envs();
+  const double iteration_s = since(start);
+  state_.wall_s += iteration_s;
+  last_fps_ = rollout_->steps() * rollout_->envs() / iteration_s;
+  nlohmann::json line = metrics_line();
+  if (with_check) {
+    const CheckStats c = check();
+    line["check"] = {{"forward_velocity", c.forward_velocity}, {"survival", c.survival}, {"mean_return", c.mean_return},
+                     {"seconds", c.seconds}};
+  }
+  log_->write(line);
+  show_progress();
+}
+
+nlohmann::json Trainer::metrics_line() const {
+  nlohmann::json terms;
+  for (int k = 0; k < kNumRewardTerms; ++k) terms[reward_term_names()[k]] = last_.reward_terms[k];
+  const double dt = env_->spec().task.control_dt();
+  return {{"iteration", state_.iteration},
+          {"frames", state_.frames},
+          {"wall_s", state_.wall_s},
+          {"fps", last_fps_},
+          {"collect_s", last_.collect_s},
+          {"env_s", last_.env_s},
+          {"act_s", last_.act_s},
+          {"update_s", last_.update_s},
+          {"mean_reward", last_.mean_reward},
+          {"mean_episode_length", last_.mean_episode_length},
+          {"mean_episode_length_s", last_.mean_episode_length * dt},
+          {"forward_velocity", last_.forward_velocity},
+          {"reward_terms", terms},
+          {"value_loss", last_.update.value_loss},
+          {"surrogate_loss", last_.update.surrogate_loss},
+          {"entropy", last_.update.entropy},
+          {"kl", last_.update.kl},
+          {"lr", last_.update.learning_rate},
+          {"alpha", last_.alpha},
+          {"beta", last_.beta},
+          {"adaptation_loss", last_.update.adaptation_loss},
+          {"action_std", agent_->std().mean().item<double>()},
+          {"phase", last_.phase}};
+}
+
+CheckStats Trainer::check() {
+  const auto start = Clock::now();
+  LoadedPolicy policy;
+  policy.agent = agent_;
+  policy.student = spec_.student();
+  Config env_cfg = cfg_;
+  env_cfg.set("failure.enabled", YAML::Node(spec_.eval_failures));
+  EvalOptions o;
+  o.episodes = spec_.eval_episodes;
+  o.seconds = spec_.eval_seconds;
+  o.threads = spec_.threads;
+  o.seed = spec_.seed + 104729ul * static_cast<unsigned long>(state_.iteration + 1);
+  agent_->eval();
+  const EvalResult r = evaluate(policy, env_cfg, o);
+  agent_->train();
+  return CheckStats{since(start), r.forward_velocity, r.survival, r.mean_return};
+}
+
+void Trainer::show_progress() {
+  const double left = static_cast<double>(spec_.total_frames() - state_.frames);
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "it %ld  %.2fM/%.2fM frames  %.0f fps  reward %.2f  len %.1fs  v %.2f m/s  alpha %.2f  ETA %s",
+                static_cast<long>(state_.iteration), state_.frames / 1e6, spec_.total_frames() / 1e6, last_fps_,
+                last_.mean_reward, last_.mean_episode_length * env_->spec().task.control_dt(), last_.forward_velocity,
+                last_.alpha, format_duration(std::max(0.0, left) / std::max(last_fps_, 1.0)).c_str());
+  progress_.show(buf);
+}
+
+void Trainer::save() {
+  state_.learning_rate = ppo_->learning_rate();
+  state_.schedule_held = schedule_.held();
+  state_.schedule_ramp = schedule_.ramp();
+  state_.rng = at::detail::getDefaultCPUGenerator().get_state();
+  char name[32];
+  std::snprintf(name, sizeof name, "iter_%06ld.pt", static_cast<long>(state_.iteration));
+  const fs::path dir = fs::path(run_dir_) / "checkpoints";
+  save_checkpoint((dir / name).string(), agent_, ppo_->optimizer(), *adaptor_optimizer_, state_, config_yaml_);
+  save_policy((fs::path(run_dir_) / "policy.pt").string(), agent_, spec_.student(), config_yaml_);
+  std::vector<std::string> old;
+  for (const auto& f : fs::directory_iterator(dir))
+    if (f.path().extension() == ".pt" && f.path().filename().string().rfind("iter_", 0) == 0) old.push_back(f.path().string());
+  std::sort(old.begin(), old.end());
+  for (size_t k = 0; k + kCheckpointsKept < old.size(); ++k) fs::remove(old[k]);
+}
+
+void Trainer::run(const std::atomic<bool>& stop, int64_t max_iterations) {
+  for (int64_t n = 0; !finished() && !stop && (max_iterations < 0 || n < max_iterations); ++n) {
+    iterate(spec_.eval_every > 0 && (state_.iteration + 1) % spec_.eval_every == 0);
+    if (state_.iteration % spec_.checkpoint_every == 0) save();
+  }
+  progress_.finish();
+  save();
+}
+
+}  // namespace ftquad::rl

@@ -1,0 +1,116 @@
+#pragma once
+// The training runner for the three methods: [T] a teacher (mu + pi with PPO on z), [JT]
+// the paper's joint training (mu, phi and pi together, alpha and beta on a schedule) and
+// [SS] RMA's separate supervised transfer (phase 1 as [T], phase 2 trains phi alone by
+// regression on z in rollouts driven by the student). Frames are env steps of all envs,
+// counted the same way for every method and phase.
+//
+// A run folder holds config.yaml, metrics.jsonl, a TensorBoard event file,
+// checkpoints/iter_NNNNNN.pt (the newest few) and policy.pt (the deployable policy).
+#include <torch/torch.h>
+
+#include <atomic>
+#include <memory>
+#include <string>
+
+#include "ftquad/common/config.h"
+#include "ftquad/env/vec_env.h"
+#include "ftquad/rl/checkpoint.h"
+#include "ftquad/rl/metrics.h"
+#include "ftquad/rl/networks.h"
+#include "ftquad/rl/ppo.h"
+#include "ftquad/rl/progress.h"
+#include "ftquad/rl/rollout.h"
+#include "ftquad/rl/schedule.h"
+
+namespace ftquad::rl {
+
+struct TrainSpec {
+  std::string method = "jt";  // teacher | jt | ss
+  int envs = 256, threads = 1;
+  unsigned long seed = 1;
+  int64_t frames = 0;  // teacher and jt budget
+  int64_t ss_phase1 = 0, ss_phase2 = 0;
+  bool stagger = true;
+  int checkpoint_every = 25;
+  std::string progress = "auto";
+  bool adaptation_moves_mu = false;
+  int eval_every = 25, eval_episodes = 16;
+  double eval_seconds = 20;
+  bool eval_failures = false;
+  double ss_learning_rate = 1e-3;
+  int ss_epochs = 5, ss_minibatches = 4;
+
+  int64_t total_frames() const { return method == "ss" ? ss_phase1 + ss_phase2 : frames; }
+  bool student() const { return method != "teacher"; }
+  static TrainSpec from_config(const Config& cfg);
+};
+
+// What one iteration measured; also one line of metrics.jsonl.
+struct IterationStats {
+  double collect_s = 0, env_s = 0, act_s = 0, update_s = 0;
+  double mean_reward = 0, mean_episode_length = 0, forward_velocity = 0;
+  std::array<double, kNumRewardTerms> reward_terms{};
+  UpdateStats update;
+  double alpha = 0, beta = 0;
+  std::string phase;
+};
+
+// The deterministic check of the deployable policy.
+struct CheckStats {
+  double seconds = 0, forward_velocity = 0, survival = 0, mean_return = 0;
+};
+
+class Trainer {
+ public:
+  // A fresh run into an empty (or new) run_dir, or a resume from its newest checkpoint.
+  Trainer(const Config& cfg, const std::string& run_dir, bool resume);
+
+  // Trains until the frame budget is spent, `stop` turns true, or `max_iterations` more
+  // iterations ran (-1: no limit); then writes a checkpoint and policy.pt.
+  void run(const std::atomic<bool>& stop, int64_t max_iterations = -1);
+  // One iteration: collect, update, metrics line (with `check`: after the update, the
+  // deterministic check of the deployable policy, in the same line). No checkpoint.
+  void iterate(bool check = false);
+  void save();     // checkpoint + policy.pt
+
+  bool finished() const { return state_.frames >= spec_.total_frames(); }
+  int64_t iteration() const { return state_.iteration; }
+  int64_t frames() const { return state_.frames; }
+  const IterationStats& last() const { return last_; }
+  const TrainSpec& spec() const { return spec_; }
+  const JointSchedule& schedule() const { return schedule_; }
+  Agent agent() const { return agent_; }
+  VecEnv& env() { return *env_; }
+  const std::string& run_dir() const { return run_dir_; }
+
+  // The newest checkpoint in run_dir ("" when there is none).
+  static std::string newest_checkpoint(const std::string& run_dir);
+
+ private:
+  bool adapt_phase() const { return spec_.method == "ss" && state_.frames >= spec_.ss_phase1; }
+  JointWeights weights() const;
+  void collect(double alpha, bool student_drives, bool with_history);
+  nlohmann::json metrics_line() const;
+  CheckStats check();  // evaluates the deployable policy
+  void show_progress();
+
+  Config cfg_;
+  std::string config_yaml_, run_dir_;
+  TrainSpec spec_;
+  PpoSpec ppo_spec_;
+  std::unique_ptr<VecEnv> env_;
+  Agent agent_{nullptr};
+  std::unique_ptr<Ppo> ppo_;
+  std::unique_ptr<torch::optim::Adam> adaptor_optimizer_;  // SS phase 2: phi only
+  JointSchedule schedule_;
+  std::unique_ptr<Rollout> rollout_;
+  torch::Tensor z_target_, last_value_;
+  TrainState state_;
+  std::unique_ptr<MetricsLog> log_;
+  Progress progress_;
+  IterationStats last_;
+  double last_fps_ = 0;
+};
+
+}  // namespace ftquad::rl

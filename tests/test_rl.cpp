@@ -1,0 +1,324 @@
+// Learning: GAE, the joint-training schedule, where gradients go, PPO learning a small
+// task, SS phase 2, checkpoints and resumed runs.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "ftquad/common/error.h"
+#include "ftquad/rl/checkpoint.h"
+#include "ftquad/rl/ppo.h"
+#include "ftquad/rl/schedule.h"
+#include "ftquad/rl/trainer.h"
+#include "helpers.h"
+
+namespace ftquad {
+namespace {
+
+using rl::Agent;
+
+// Small trainer configs: few envs, one thread, flat FailureEnv.
+Config small_train_config(const std::vector<std::string>& sets) {
+  std::vector<std::string> all = {"train.envs=8", "train.threads=1", "train.progress=off", "ppo.steps_per_env=16"};
+  all.insert(all.end(), sets.begin(), sets.end());
+  return test::config_with(all, "configs/train/failure_jt_cnn.yaml");
+}
+
+std::vector<torch::Tensor> clone_parameters(torch::nn::Module& m) {
+  std::vector<torch::Tensor> out;
+  for (const auto& p : m.parameters()) out.push_back(p.detach().clone());
+  return out;
+}
+
+bool same_parameters(torch::nn::Module& m, const std::vector<torch::Tensor>& before) {
+  const auto now = m.parameters();
+  for (size_t k = 0; k < now.size(); ++k)
+    if (!torch::equal(now[k], before[k])) return false;
+  return true;
+}
+
+TEST(Gae, MatchesValuesWorkedByHandWithFallsAndTimeouts) {
+  // gamma = lambda = 0.5; the episode ends at step 1.
+  const auto rewards = torch::tensor({1.0f, 2.0f, 3.0f}).view({3, 1});
+  const auto values = torch::tensor({0.5f, 1.0f, 1.5f}).view({3, 1});
+  const auto dones = torch::tensor({0.0f, 1.0f, 0.0f}).view({3, 1});
+  const auto last = torch::tensor({2.0f});
+  torch::Tensor adv, ret;
+  // A fall at step 1: A2 = 3 + 0.5 * 2 - 1.5 = 2.5; A1 = 2 - 1 = 1; A0 = (1 + 0.5 * 1 - 0.5) + 0.25 * 1 = 1.25.
+  rl::compute_gae(rewards, values, dones, last, 0.5, 0.5, adv, ret);
+  EXPECT_TRUE(torch::allclose(adv.view(-1), torch::tensor({1.25f, 1.0f, 2.5f})));
+  EXPECT_TRUE(torch::allclose(ret.view(-1), torch::tensor({1.75f, 2.0f, 4.0f})));
+  // A time-out at step 1 instead: r1 = 2 + 0.5 * V(s1) = 2.5, so A1 = 1.5 and A0 = 1 + 0.25 * 1.5.
+  const auto timeouts = torch::tensor({0.0f, 1.0f, 0.0f}).view({3, 1});
+  rl::compute_gae(rl::bootstrap_timeouts(rewards, values, timeouts, 0.5), values, dones, last, 0.5, 0.5, adv, ret);
+  EXPECT_TRUE(torch::allclose(adv.view(-1), torch::tensor({1.375f, 1.5f, 2.5f})));
+  EXPECT_TRUE(torch::allclose(ret.view(-1), torch::tensor({1.875f, 2.5f, 4.0f})));
+}
+
+TEST(JointSchedule, AlphaRampsOnlyAfterTheCriterionHeldAndBetaFallsWithIt) {
+  rl::ScheduleSpec s;
+  s.episode_length_s = 5;
+  s.forward_velocity = 0.3;
+  s.hold = 3;
+  s.ramp_iterations = 4;
+  s.beta_start = 1.0;
+  s.beta_end = 0.2;
+  rl::JointSchedule sch(s);
+  sch.observe(10, 0.5);
+  sch.observe(10, 0.5);
+  sch.observe(10, 0.1);  // broken streak
+  EXPECT_EQ(sch.alpha(), 0.0);
+  EXPECT_DOUBLE_EQ(sch.beta(), 1.0);
+  sch.observe(10, 0.5);
+  sch.observe(4, 0.5);   // too short
+  for (int k = 0; k < 2; ++k) sch.observe(10, 0.5);
+  EXPECT_EQ(sch.alpha(), 0.0);
+  sch.observe(10, 0.5);  // third in a row: the ramp begins
+  EXPECT_EQ(sch.alpha(), 0.0);
+  const double expected[] = {0.25, 0.5, 0.75, 1.0, 1.0, 1.0};
+  for (double a : expected) {
+    sch.observe(0, 0);  // once ramping, statistics no longer matter
+    EXPECT_DOUBLE_EQ(sch.alpha(), a);
+    EXPECT_DOUBLE_EQ(sch.beta(), 1.0 + (0.2 - 1.0) * a);
+  }
+}
+
+// A random rollout for the real networks.
+rl::Rollout random_rollout(const rl::NetSpec& spec) {
+  rl::Rollout r(4, 8, spec, true);
+  for (auto* t : {&r.obs, &r.priv, &r.history, &r.actions, &r.mean, &r.rewards, &r.values}) t->normal_();
+  r.log_prob = -torch::rand({4, 8}) * 10;
+  rl::compute_gae(r.rewards, r.values, r.dones, torch::zeros({8}), 0.99, 0.95, r.advantages, r.returns);
+  return r;
+}
+
+TEST(Ppo, TheRlLossReachesPhiOnlyWhenAlphaIsAboveZero) {
+  const auto spec = rl::NetSpec::from_config(Config(), 163);
+  for (double alpha : {0.0, 0.5}) {
+    torch::manual_seed(3);
+    Agent agent(spec);
+    rl::PpoSpec ps;
+    ps.epochs = 1;
+    ps.minibatches = 1;
+    rl::Ppo ppo(agent, ps);
+    const auto phi = clone_parameters(*agent->phi), pi = clone_parameters(*agent->pi);
+    ppo.update(random_rollout(spec), {alpha, 0.0, false});  // beta = 0: only the RL loss
+    EXPECT_FALSE(same_parameters(*agent->pi, pi));
+    EXPECT_EQ(same_parameters(*agent->phi, phi), alpha == 0) << "alpha " << alpha;
+  }
+}
+
+TEST(Ppo, AdaptationLossMovesMuOnlyWhenSwitchedOn) {
+  const auto spec = rl::NetSpec::from_config(Config(), 163);
+  for (bool moves_mu : {false, true}) {
+    torch::manual_seed(4);
+    Agent agent(spec);
+    // Only the adaptation loss: no policy or value signal (zero advantages and returns).
+    rl::Rollout r = random_rollout(spec);
+    r.advantages.zero_();
+    r.returns = r.values.clone();
+    rl::PpoSpec ps;
+    ps.epochs = 1;
+    ps.minibatches = 1;
+    ps.entropy_coef = 0;
+    rl::Ppo ppo(agent, ps);
+    const auto mu = clone_parameters(*agent->mu);
+    const auto stats = ppo.update(r, {0.0, 1.0, moves_mu});
+    EXPECT_GT(stats.adaptation_loss, 0);
+    EXPECT_EQ(same_parameters(*agent->mu, mu), !moves_mu);
+  }
+}
+
+// A point mass on a line, pushed by the action, must reach x = 0 and stay: reward -x^2 per
+// step, 40-step episodes ended by time-outs (so the bootstrap matters).
+struct PointMass {
+  int n;
+  torch::Tensor x, v, t;
+  explicit PointMass(int envs) : n(envs), x(torch::rand({envs}) * 2 - 1), v(torch::zeros({envs})), t(torch::zeros({envs})) {}
+  torch::Tensor obs() const { return torch::stack({x, v}, 1); }
+  // Returns the reward; fills timeout.
+  torch::Tensor step(const torch::Tensor& action, torch::Tensor& timeout) {
+    v = v + 0.5 * action.squeeze(1).clamp(-1, 1);
+    x = x + 0.1 * v;
+    t = t + 1;
+    const auto reward = -x.square();
+    timeout = (t >= 40).to(torch::kFloat32);
+    const auto restart = timeout.to(torch::kBool);
+    x = torch::where(restart, torch::rand({n}) * 2 - 1, x);
+    v = torch::where(restart, torch::zeros({n}), v);
+    t = torch::where(restart, torch::zeros({n}), t);
+    return reward;
+  }
+};
+
+double point_mass_return(Agent agent) {
+  torch::NoGradGuard no_grad;
+  torch::manual_seed(99);
+  PointMass env(256);
+  torch::Tensor timeout, sum = torch::zeros({256});
+  for (int k = 0; k < 40; ++k) {
+    const auto o = env.obs();
+    sum += env.step(agent->action_mean(o, agent->z(o)), timeout);
+  }
+  return sum.mean().item<double>();
+}
+
+TEST(Ppo, LearnsAPointMassTaskInSeconds) {
+  torch::manual_seed(1);
+  rl::NetSpec spec;
+  spec.obs_dim = spec.privileged_dim = 2;
+  spec.action_dim = 1;
+  spec.latent = 2;
+  spec.history = 8;
+  spec.encoder = {16};
+  spec.policy = spec.critic = {32, 32};
+  spec.normalize = false;
+  spec.kernels = {3};
+  spec.strides = {1};
+  spec.embed = spec.channels = 4;
+  Agent agent(spec);
+  rl::PpoSpec ps;
+  ps.entropy_coef = 0;
+  rl::Ppo ppo(agent, ps);
+  const double before = point_mass_return(agent);
+  const int T = 40, N = 64;
+  PointMass env(N);
+  rl::Rollout r(T, N, spec, false);
+  for (int it = 0; it < 60; ++it) {
+    {
+      torch::NoGradGuard no_grad;
+      r.std = agent->std().clone();
+      for (int t = 0; t < T; ++t) {
+        const auto o = env.obs();
+        const auto mean = agent->action_mean(o, agent->z(o));
+        const auto action = mean + r.std * torch::randn_like(mean);
+        const auto value = agent->value(o, o);
+        r.obs[t] = o;
+        r.priv[t] = o;
+        r.mean[t] = mean;
+        r.actions[t] = action;
+        r.values[t] = value;
+        r.log_prob[t] = (-0.5 * ((action - mean) / r.std).square() - r.std.log() - 0.5 * std::log(2 * M_PI)).sum(-1);
+        torch::Tensor timeout;
+        r.rewards[t] = rl::bootstrap_timeouts(env.step(action, timeout), value, timeout, ps.gamma);
+        r.dones[t] = timeout;
+      }
+      rl::compute_gae(r.rewards, r.values, r.dones, agent->value(env.obs(), env.obs()), ps.gamma, ps.lambda, r.advantages,
+                      r.returns);
+    }
+    ppo.update(r, {});
+  }
+  const double after = point_mass_return(agent);
+  // Doing nothing scores about -13 (x stays where it started); reaching 0 in ~1 s scores > -3.
+  EXPECT_LT(before, -8.0);
+  EXPECT_GT(after, -3.0) << "before " << before;
+}
+
+TEST(Trainer, SeparateSupervisedPhase2TrainsPhiAloneAndItsLossFalls) {
+  test::ScratchDir dir;
+  const Config cfg = small_train_config({"train.method=ss", "train.ss.phase1_frames=0", "train.ss.phase2_frames=100000"});
+  rl::Trainer trainer(cfg, (dir.path / "run").string(), false);
+  Agent agent = trainer.agent();
+  const auto mu = clone_parameters(*agent->mu), pi = clone_parameters(*agent->pi);
+  const auto norm = agent->obs_norm->mean.clone();
+  // A fixed set of histories and privileged inputs, to measure the loss on before and after.
+  VecEnv& env = trainer.env();
+  const HistoryView h = env.history();
+  const auto hist = torch::from_blob(const_cast<float*>(h.data), {env.num_envs(), h.length, h.dim}, {h.env_stride, h.step_stride, 1}).clone();
+  const auto priv = torch::from_blob(const_cast<float*>(env.privileged()), {env.num_envs(), env.privileged_dim()}).clone();
+  auto loss = [&] {
+    torch::NoGradGuard no_grad;
+    return rl::adaptation_loss(agent->z(agent->priv_norm(priv)), agent->z_hat(agent->obs_norm(hist))).item<double>();
+  };
+  const double before = loss();
+  for (int k = 0; k < 20; ++k) {
+    trainer.iterate();
+    EXPECT_EQ(trainer.last().phase, "adaptation");
+  }
+  EXPECT_LT(loss(), 0.5 * before);
+  EXPECT_TRUE(same_parameters(*agent->mu, mu));
+  EXPECT_TRUE(same_parameters(*agent->pi, pi));
+  EXPECT_TRUE(torch::equal(agent->obs_norm->mean, norm));
+}
+
+TEST(Trainer, CheckpointsAndPolicyReproduceTheNetworksExactly) {
+  test::ScratchDir dir;
+  const std::string run = (dir.path / "run").string();
+  rl::Trainer trainer(small_train_config({}), run, false);
+  std::atomic<bool> stop{false};
+  trainer.run(stop, 2);
+  Agent agent = trainer.agent();
+  agent->eval();
+  const auto& s = agent->spec();
+  const auto obs = torch::randn({5, s.obs_dim}), hist = torch::randn({5, s.history, s.obs_dim});
+  const auto priv = torch::randn({5, s.privileged_dim});
+  torch::NoGradGuard no_grad;
+  const auto expected = agent->act(obs, hist, priv, true);
+  for (const std::string& file : {run + "/policy.pt", rl::Trainer::newest_checkpoint(run)}) {
+    rl::LoadedPolicy p = rl::load_policy(file);
+    EXPECT_TRUE(p.student) << file;
+    EXPECT_TRUE(torch::equal(p.agent->act(obs, hist, priv, true), expected)) << file;
+  }
+}
+
+std::vector<int64_t> logged_iterations(const std::string& run) {
+  std::vector<int64_t> its;
+  std::ifstream in(run + "/metrics.jsonl");
+  for (std::string line; std::getline(in, line);) its.push_back(nlohmann::json::parse(line)["iteration"].get<int64_t>());
+  return its;
+}
+
+TEST(Trainer, AResumedRunContinuesItsCountersAndLosesNothing) {
+  test::ScratchDir dir;
+  const std::string run = (dir.path / "run").string();
+  const Config cfg = small_train_config({});
+  std::atomic<bool> stop{false};
+  std::vector<torch::Tensor> saved;
+  double lr = 0;
+  {
+    rl::Trainer trainer(cfg, run, false);
+    trainer.run(stop, 3);
+    saved = clone_parameters(*trainer.agent());
+    lr = trainer.last().update.learning_rate;
+    trainer.iterate();  // an iteration after the checkpoint, lost with the process
+  }
+  EXPECT_THROW(rl::Trainer(cfg, run, false), InputError);  // never overwrites a run
+  rl::Trainer resumed(cfg, run, true);
+  EXPECT_EQ(resumed.iteration(), 3);
+  EXPECT_EQ(resumed.frames(), 3 * 16 * 8);
+  EXPECT_TRUE(same_parameters(*resumed.agent(), saved));
+  resumed.run(stop, 2);
+  EXPECT_EQ(resumed.iteration(), 5);
+  EXPECT_EQ(logged_iterations(run), (std::vector<int64_t>{1, 2, 3, 4, 5}));
+  EXPECT_GT(lr, 0);
+}
+
+TEST(Trainer, BadCheckpointsAndResumesFailWithAClearMessage) {
+  test::ScratchDir dir;
+  const std::string run = (dir.path / "run").string();
+  EXPECT_THROW(rl::Trainer(small_train_config({}), (dir.path / "empty").string(), true), InputError);
+  {
+    rl::Trainer trainer(small_train_config({}), run, false);
+    std::atomic<bool> stop{false};
+    trainer.run(stop, 1);
+  }
+  // Another architecture.
+  try {
+    rl::Trainer(small_train_config({"networks.policy=[32]"}), run, true);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("policy=32"), std::string::npos) << e.what();
+  }
+  // A truncated file.
+  const std::string checkpoint = rl::Trainer::newest_checkpoint(run);
+  const auto size = std::filesystem::file_size(checkpoint);
+  std::filesystem::resize_file(checkpoint, size / 2);
+  EXPECT_THROW(rl::load_policy(checkpoint), InputError);
+  EXPECT_THROW(rl::load_policy(dir.write("junk.pt", "not a checkpoint")), InputError);
+  EXPECT_THROW(rl::load_policy((dir.path / "missing.pt").string()), InputError);
+}
+
+}  // namespace
+}  // namespace ftquad
