@@ -105,5 +105,84 @@ TEST(Cli, BadInputEndsWithExitCode2AndNoOutputFile) {
   EXPECT_EQ(ftquad("frobnicate").code, 2);
 }
 
+const char* kTinyTrain =
+    "train --envs 8 --threads 1 --set ppo.steps_per_env=16 --set train.progress=plain --set train.eval.every=2"
+    " --set train.eval.episodes=2 --set train.eval.seconds=1";
+
+TEST(Cli, TrainWritesARunFolderAndEvalReadsItsPolicy) {
+  test::ScratchDir dir;
+  const std::string run = (dir.path / "run").string();
+  const CliRun r = ftquad(std::string(kTinyTrain) + " --frames 384 --run-dir " + run);
+  ASSERT_EQ(r.code, 0) << r.output;
+  for (const char* f : {"config.yaml", "metrics.jsonl", "policy.pt"}) EXPECT_TRUE(std::filesystem::exists(run + "/" + f)) << f;
+  bool events = false;
+  for (const auto& f : std::filesystem::directory_iterator(run))
+    events |= f.path().filename().string().rfind("events.out.tfevents.", 0) == 0;
+  EXPECT_TRUE(events);
+  std::ifstream in(run + "/metrics.jsonl");
+  int lines = 0;
+  for (std::string line; std::getline(in, line); ++lines) {
+    const auto j = nlohmann::json::parse(line);
+    for (const char* key : {"iteration", "frames", "wall_s", "fps", "collect_s", "update_s", "mean_reward", "mean_episode_length",
+                            "forward_velocity", "reward_terms", "value_loss", "surrogate_loss", "entropy", "kl", "lr", "alpha",
+                            "beta", "adaptation_loss"})
+      EXPECT_TRUE(j.contains(key)) << key;
+    EXPECT_EQ(j["frames"], 128 * (lines + 1));
+    EXPECT_EQ(j.contains("check"), lines == 1);  // the check every 2 iterations
+  }
+  EXPECT_EQ(lines, 3);
+
+  const std::string out = (dir.path / "eval.json").string();
+  const CliRun e = ftquad("eval --checkpoint " + run + "/policy.pt --episodes 4 --seconds 1 --failures on --json " + out);
+  ASSERT_EQ(e.code, 0) << e.output;
+  const auto j = read_json(out);
+  for (const char* key : {"mean_return", "forward_velocity", "survival", "episode_length_s"}) EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["policy"], "student");
+  EXPECT_EQ(j["failures"], true);
+  EXPECT_LE(j["episode_length_s"].get<double>(), 1.0 + 1e-9);
+}
+
+TEST(Cli, TrainStopsOnSigintWithACheckpointAndResumes) {
+  test::ScratchDir dir;
+  const std::string run = (dir.path / "run").string();
+  const std::string log = (dir.path / "log").string();
+  const std::string cmd = std::string(FTQUAD_BINARY) + " " + kTinyTrain + " --frames 100000000 --run-dir " + run + " > " + log +
+                          " 2>&1 & pid=$!; sleep 4; kill -INT $pid; wait $pid";
+  const int status = std::system(("bash -c '" + cmd + "'").c_str());
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  const std::string checkpoint = run + "/checkpoints";
+  ASSERT_TRUE(std::filesystem::exists(checkpoint));
+  std::ifstream in(run + "/metrics.jsonl");
+  int lines = 0;
+  for (std::string line; std::getline(in, line);) ++lines;
+  EXPECT_GT(lines, 0);
+  const CliRun r = ftquad("train --run-dir " + run + " --resume --frames " + std::to_string(128 * (lines + 1)));
+  EXPECT_EQ(r.code, 0) << r.output;
+  std::ifstream again(run + "/metrics.jsonl");
+  int resumed = 0;
+  for (std::string line; std::getline(again, line); ++resumed) EXPECT_EQ(nlohmann::json::parse(line)["iteration"], resumed + 1);
+  EXPECT_EQ(resumed, lines + 1);
+}
+
+TEST(Cli, LearningBadInputEndsWithExitCode2) {
+  test::ScratchDir dir;
+  const std::string out = (dir.path / "e.json").string();
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"train --resume --run-dir " + (dir.path / "none").string(), "no checkpoint"},
+      {"train --resume", "--run-dir"},
+      {"train --set networks.adaptor.kind=lstm --run-dir " + (dir.path / "r").string(), "cnn or tcn"},
+      {"train --set train.method=dagger --run-dir " + (dir.path / "r").string(), "train.method"},
+      {"eval --checkpoint " + (dir.path / "none.pt").string() + " --json " + out, "does not exist"},
+      {"eval --checkpoint " + dir.write("bad.pt", "junk") + " --json " + out, "bad.pt"},
+  };
+  for (const auto& [args, expected] : cases) {
+    const CliRun r = ftquad(args);
+    EXPECT_EQ(r.code, 2) << args << "\n" << r.output;
+    EXPECT_NE(r.output.find(expected), std::string::npos) << args << "\n" << r.output;
+  }
+  EXPECT_FALSE(std::filesystem::exists(out));
+  EXPECT_FALSE(std::filesystem::exists(dir.path / "r" / "metrics.jsonl"));
+}
+
 }  // namespace
 }  // namespace ftquad

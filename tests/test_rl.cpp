@@ -3,12 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "ftquad/common/error.h"
 #include "ftquad/rl/checkpoint.h"
+#include "ftquad/rl/metrics.h"
 #include "ftquad/rl/ppo.h"
 #include "ftquad/rl/schedule.h"
 #include "ftquad/rl/trainer.h"
@@ -200,7 +202,7 @@ TEST(Ppo, LearnsAPointMassTaskInSeconds) {
         r.mean[t] = mean;
         r.actions[t] = action;
         r.values[t] = value;
-        r.log_prob[t] = (-0.5 * ((action - mean) / r.std).square() - r.std.log() - 0.5 * std::log(2 * M_PI)).sum(-1);
+        r.log_prob[t] = rl::gaussian_log_prob(action, mean, r.std.log());
         torch::Tensor timeout;
         r.rewards[t] = rl::bootstrap_timeouts(env.step(action, timeout), value, timeout, ps.gamma);
         r.dones[t] = timeout;
@@ -318,6 +320,44 @@ TEST(Trainer, BadCheckpointsAndResumesFailWithAClearMessage) {
   EXPECT_THROW(rl::load_policy(checkpoint), InputError);
   EXPECT_THROW(rl::load_policy(dir.write("junk.pt", "not a checkpoint")), InputError);
   EXPECT_THROW(rl::load_policy((dir.path / "missing.pt").string()), InputError);
+}
+
+TEST(TensorBoard, EventFileHoldsCheckedRecordsWithTheScalars) {
+  EXPECT_EQ(rl::crc32c("123456789", 9), 0xE3069283u);  // the CRC-32C check value
+  test::ScratchDir dir;
+  std::string path;
+  {
+    rl::MetricsLog log(dir.path.string(), -1);
+    log.write({{"iteration", 1}, {"frames", 100}, {"mean_reward", 2.5}, {"reward_terms", {{"torque", -0.5}}}});
+  }
+  for (const auto& f : std::filesystem::directory_iterator(dir.path))
+    if (f.path().filename().string().rfind("events.out.tfevents.", 0) == 0) path = f.path().string();
+  ASSERT_FALSE(path.empty());
+  std::ifstream in(path, std::ios::binary);
+  const std::string data((std::istreambuf_iterator<char>(in)), {});
+  auto masked = [](const char* p, size_t n) {
+    const uint32_t c = rl::crc32c(p, n);
+    return ((c >> 15) | (c << 17)) + 0xA282EAD8u;
+  };
+  size_t at = 0;
+  int records = 0;
+  std::string payloads;
+  while (at < data.size()) {
+    ASSERT_LE(at + 12, data.size());
+    uint64_t len;
+    uint32_t len_crc, data_crc;
+    std::memcpy(&len, data.data() + at, 8);
+    std::memcpy(&len_crc, data.data() + at + 8, 4);
+    EXPECT_EQ(len_crc, masked(data.data() + at, 8));
+    ASSERT_LE(at + 16 + len, data.size());
+    std::memcpy(&data_crc, data.data() + at + 12 + len, 4);
+    EXPECT_EQ(data_crc, masked(data.data() + at + 12, len));
+    payloads += data.substr(at + 12, len);
+    at += 16 + len;
+    ++records;
+  }
+  EXPECT_EQ(records, 5);  // the version record + iteration, frames, mean_reward, reward_terms/torque
+  for (const char* tag : {"brain.Event:2", "mean_reward", "reward_terms/torque"}) EXPECT_NE(payloads.find(tag), std::string::npos) << tag;
 }
 
 }  // namespace

@@ -24,8 +24,8 @@ std::string join(const std::vector<int64_t>& v) {
 }
 
 // A 1-D convolution over time on [B, T, C] inputs, done as one matrix product over the
-// unfolded windows: LibTorch's CPU conv1d works sample by sample in its backward pass,
-// which at these small channel counts cost most of the update (measured with bench learn).
+// stacked windows: LibTorch's CPU conv1d works sample by sample in its backward pass, and
+// unfold's (as_strided) backward is slow too; strided slices stack and back-propagate cheaply.
 class TemporalConvImpl : public torch::nn::Module {
  public:
   TemporalConvImpl(int64_t in, int64_t out, int64_t kernel, int64_t stride, int64_t dilation)
@@ -34,9 +34,11 @@ class TemporalConvImpl : public torch::nn::Module {
   }
   int64_t span() const { return (kernel_ - 1) * dilation_ + 1; }
   torch::Tensor forward(const torch::Tensor& x) {  // [B, T, in] -> [B, (T - span) / stride + 1, out]
-    auto windows = x.unfold(1, span(), stride_);    // [B, T', in, span]
-    if (dilation_ > 1) windows = windows.slice(3, 0, span(), dilation_);
-    return linear_->forward(windows.flatten(2));
+    const int64_t length = (x.size(1) - span()) / stride_ + 1;
+    std::vector<torch::Tensor> taps;  // tap k of output step t reads input step t * stride + k * dilation
+    for (int64_t k = 0; k < kernel_; ++k)
+      taps.push_back(x.slice(1, k * dilation_, k * dilation_ + (length - 1) * stride_ + 1, stride_));
+    return linear_->forward(torch::stack(taps, -1).flatten(2));  // [B, T', in, kernel] -> [B, T', in * kernel]
   }
 
  private:

@@ -7,14 +7,6 @@
 
 namespace ftquad::rl {
 
-namespace {
-
-torch::Tensor gaussian_log_prob(const torch::Tensor& x, const torch::Tensor& mean, const torch::Tensor& log_std) {
-  return (-0.5 * ((x - mean) / log_std.exp()).square() - log_std - 0.5 * std::log(2 * M_PI)).sum(-1);
-}
-
-}  // namespace
-
 PpoSpec PpoSpec::from_config(const Config& cfg) {
   PpoSpec s;
   s.steps_per_env = cfg.integer("ppo.steps_per_env");
@@ -35,6 +27,10 @@ PpoSpec PpoSpec::from_config(const Config& cfg) {
   s.max_grad_norm = cfg.num("ppo.max_grad_norm");
   if (s.learning_rate <= 0 || s.clip <= 0) throw InputError("'ppo.learning_rate' and 'ppo.clip' must be positive");
   return s;
+}
+
+torch::Tensor gaussian_log_prob(const torch::Tensor& x, const torch::Tensor& mean, const torch::Tensor& log_std) {
+  return (-0.5 * ((x - mean) / log_std.exp()).square() - log_std - 0.5 * std::log(2 * M_PI)).sum(-1);
 }
 
 torch::Tensor adaptation_loss(const torch::Tensor& z, const torch::Tensor& z_hat) {

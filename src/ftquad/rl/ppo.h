@@ -31,6 +31,10 @@ struct UpdateStats {
   int64_t samples = 0;  // minibatch samples processed (epochs x batch)
 };
 
+// Log-density of actions x under the diagonal Gaussian (mean, exp(log_std)), summed over
+// the action dimensions.
+torch::Tensor gaussian_log_prob(const torch::Tensor& x, const torch::Tensor& mean, const torch::Tensor& log_std);
+
 // The adaptation loss ||z - z_hat||^2, mean over the batch.
 torch::Tensor adaptation_loss(const torch::Tensor& z, const torch::Tensor& z_hat);
 

@@ -128,7 +128,7 @@ void Trainer::collect(double alpha, bool student_drives, bool with_history) {
   Rollout& r = *rollout_;
   const int64_t T = r.steps(), N = r.envs();
   const auto& net = agent_->spec();
-  const auto std = agent_->std().detach().clone();
+  const auto log_std = agent_->log_std.detach().clone(), std = log_std.exp();
   r.std = std;
   double env_s = 0, velocity_sum = 0, return_sum = 0, length_sum = 0;
   int episodes = 0;
@@ -163,7 +163,7 @@ void Trainer::collect(double alpha, bool student_drives, bool with_history) {
     r.priv[t].copy_(pn);
     r.actions[t].copy_(action);
     r.mean[t].copy_(mean);
-    r.log_prob[t].copy_((-0.5 * ((action - mean) / std).square() - std.log() - 0.5 * std::log(2 * M_PI)).sum(-1));
+    r.log_prob[t].copy_(gaussian_log_prob(action, mean, log_std));
     r.values[t].copy_(value);
     if (student_drives) z_target_[t].copy_(z);
 
