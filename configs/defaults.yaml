@@ -102,7 +102,7 @@ ppo:
   clip: 0.2
   clip_value: true
   value_coef: 1.0
-  entropy_coef: 0.01
+  entropy_coef: 0.0025          # rsl_rl: 0.01; lower lets the deterministic student walk sooner (README)
   gamma: 0.99
   lambda: 0.95
   max_grad_norm: 1.0
@@ -112,7 +112,7 @@ train:
   envs: 128
   threads: 0                    # 0: every core
   seed: 1
-  frames: 3000000               # env steps for teacher and jt runs (all envs together)
+  frames: 2000000               # env steps for teacher and jt runs (all envs together)
   stagger_episodes: true        # random first time limits, so time-outs spread out
   checkpoint_every: 25          # iterations
   progress: auto                # auto | line | plain | off

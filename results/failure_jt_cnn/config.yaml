@@ -101,7 +101,7 @@ ppo:
   clip: 0.2
   clip_value: true
   value_coef: 1.0
-  entropy_coef: 0.01
+  entropy_coef: 0.0025
   gamma: 0.99
   lambda: 0.95
   max_grad_norm: 1.0
@@ -110,7 +110,7 @@ train:
   envs: 128
   threads: 0
   seed: 1
-  frames: 2000000
+  frames: 1500000
   stagger_episodes: true
   checkpoint_every: 25
   progress: auto

@@ -1,6 +1,6 @@
 # The paper's scale (its section III-A): mu [512, 256, 128] and pi [256, 128] with ELU,
 # D = 8; RMA's CNN adaptor sizes; 2 x 4096 envs; [T] and [JT] 600M frames, [SS]
-# 600M + 600M. The critic takes rsl_rl's default [512, 256, 128].
+# 600M + 600M. The critic takes rsl_rl's default [512, 256, 128], PPO its entropy bonus.
 networks:
   encoder: [512, 256, 128]
   policy: [256, 128]
@@ -8,6 +8,8 @@ networks:
   adaptor:
     embed: 32
     channels: 32
+ppo:
+  entropy_coef: 0.01            # rsl_rl's
 train:
   envs: 8192
   frames: 600000000
