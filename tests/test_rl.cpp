@@ -10,6 +10,7 @@
 
 #include "ftquad/common/error.h"
 #include "ftquad/rl/checkpoint.h"
+#include "ftquad/rl/env_tensors.h"
 #include "ftquad/rl/metrics.h"
 #include "ftquad/rl/ppo.h"
 #include "ftquad/rl/schedule.h"
@@ -227,9 +228,7 @@ TEST(Trainer, SeparateSupervisedPhase2TrainsPhiAloneAndItsLossFalls) {
   const auto norm = agent->obs_norm->mean.clone();
   // A fixed set of histories and privileged inputs, to measure the loss on before and after.
   VecEnv& env = trainer.env();
-  const HistoryView h = env.history();
-  const auto hist = torch::from_blob(const_cast<float*>(h.data), {env.num_envs(), h.length, h.dim}, {h.env_stride, h.step_stride, 1}).clone();
-  const auto priv = torch::from_blob(const_cast<float*>(env.privileged()), {env.num_envs(), env.privileged_dim()}).clone();
+  const auto hist = rl::history_tensor(env).clone(), priv = rl::privileged_tensor(env).clone();
   auto loss = [&] {
     torch::NoGradGuard no_grad;
     return rl::adaptation_loss(agent->z(agent->priv_norm(priv)), agent->z_hat(agent->obs_norm(hist))).item<double>();

@@ -5,6 +5,7 @@
 
 #include "ftquad/common/error.h"
 #include "ftquad/env/vec_env.h"
+#include "ftquad/rl/env_tensors.h"
 
 namespace ftquad::rl {
 
@@ -27,11 +28,7 @@ EvalResult evaluate(const LoadedPolicy& policy, Config env_cfg, const EvalOption
   double velocity_sum = 0, velocity_steps = 0;
   torch::NoGradGuard no_grad;
   for (int t = 0; t < steps; ++t) {
-    const auto obs = torch::from_blob(const_cast<float*>(env.obs()), {n, net.obs_dim});
-    const HistoryView h = env.history();
-    const auto history = torch::from_blob(const_cast<float*>(h.data), {n, h.length, h.dim}, {h.env_stride, h.step_stride, 1});
-    const auto priv = torch::from_blob(const_cast<float*>(env.privileged()), {n, env.privileged_dim()});
-    const auto action = agent->act(obs, history, priv, policy.student).contiguous();
+    const auto action = agent->act(obs_tensor(env), history_tensor(env), privileged_tensor(env), policy.student).contiguous();
     env.step(action.data_ptr<float>());
     for (int i = 0; i < n; ++i) {
       if (ended[i]) continue;

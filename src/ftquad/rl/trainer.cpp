@@ -10,6 +10,7 @@
 
 #include "ftquad/common/error.h"
 #include "ftquad/common/io.h"
+#include "ftquad/rl/env_tensors.h"
 #include "ftquad/rl/evaluate.h"
 
 namespace ftquad::rl {
@@ -127,7 +128,6 @@ void Trainer::collect(double alpha, bool student_drives, bool with_history) {
   const auto start = Clock::now();
   Rollout& r = *rollout_;
   const int64_t T = r.steps(), N = r.envs();
-  const auto& net = agent_->spec();
   const auto log_std = agent_->log_std.detach().clone(), std = log_std.exp();
   r.std = std;
   double env_s = 0, velocity_sum = 0, return_sum = 0, length_sum = 0;
@@ -135,8 +135,7 @@ void Trainer::collect(double alpha, bool student_drives, bool with_history) {
   std::array<double, kNumRewardTerms> terms{};
 
   auto inputs = [&](torch::Tensor& on, torch::Tensor& pn) {
-    const auto obs = torch::from_blob(const_cast<float*>(env_->obs()), {N, net.obs_dim});
-    const auto priv = torch::from_blob(const_cast<float*>(env_->privileged()), {N, net.privileged_dim});
+    const auto obs = obs_tensor(*env_), priv = privileged_tensor(*env_);
     if (!student_drives) {  // SS phase 2 keeps the normalisers of phase 1 fixed
       agent_->obs_norm->update(obs);
       agent_->priv_norm->update(priv);
@@ -149,8 +148,7 @@ void Trainer::collect(double alpha, bool student_drives, bool with_history) {
     torch::Tensor on, pn, hn, z_hat;
     inputs(on, pn);
     if (with_history) {
-      const HistoryView h = env_->history();
-      hn = agent_->obs_norm(torch::from_blob(const_cast<float*>(h.data), {N, h.length, h.dim}, {h.env_stride, h.step_stride, 1}));
+      hn = agent_->obs_norm(history_tensor(*env_));
       r.history[t].copy_(hn);
     }
     const auto z = agent_->z(pn);
@@ -189,9 +187,8 @@ void Trainer::collect(double alpha, bool student_drives, bool with_history) {
       }
     }
   }
-  const auto obs = torch::from_blob(const_cast<float*>(env_->obs()), {N, net.obs_dim});
-  const auto priv = torch::from_blob(const_cast<float*>(env_->privileged()), {N, net.privileged_dim});
-  last_value_ = student_drives ? torch::zeros({N}) : agent_->value(agent_->obs_norm(obs), agent_->priv_norm(priv));
+  last_value_ = student_drives ? torch::zeros({N})
+                               : agent_->value(agent_->obs_norm(obs_tensor(*env_)), agent_->priv_norm(privileged_tensor(*env_)));
 
   const double samples = static_cast<double>(T * N);
   last_.collect_s = since(start);
