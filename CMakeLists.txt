@@ -56,6 +56,7 @@ add_library(ftquad_rl
   src/ftquad/rl/ppo.cpp
   src/ftquad/rl/checkpoint.cpp
   src/ftquad/rl/schedule.cpp
+  src/ftquad/rl/curriculum.cpp
   src/ftquad/rl/metrics.cpp
   src/ftquad/rl/progress.cpp
   src/ftquad/rl/evaluate.cpp

@@ -116,6 +116,11 @@ train:
   stagger_episodes: true        # random first time limits, so time-outs spread out
   checkpoint_every: 25          # iterations
   progress: auto                # auto | line | plain | off
+  # Terrain levels by performance (legged_gym's rule); off: levels drawn at random.
+  curriculum:
+    enabled: false
+    promote_distance: 4.0       # m walked in an episode to move one level up
+    demote_fraction: 0.5        # below this fraction of target velocity x episode length: one down
   # A deterministic check of the deployable policy at checkpoints (0: never), in the
   # training env on fresh seeds; its time is left out of wall_s.
   eval:

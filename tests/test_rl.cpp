@@ -10,6 +10,7 @@
 
 #include "ftquad/common/error.h"
 #include "ftquad/rl/checkpoint.h"
+#include "ftquad/rl/curriculum.h"
 #include "ftquad/rl/env_tensors.h"
 #include "ftquad/rl/metrics.h"
 #include "ftquad/rl/ppo.h"
@@ -319,6 +320,32 @@ TEST(Trainer, BadCheckpointsAndResumesFailWithAClearMessage) {
   EXPECT_THROW(rl::load_policy(checkpoint), InputError);
   EXPECT_THROW(rl::load_policy(dir.write("junk.pt", "not a checkpoint")), InputError);
   EXPECT_THROW(rl::load_policy((dir.path / "missing.pt").string()), InputError);
+}
+
+TEST(Curriculum, StartsAtTheEasiestLevelAndMovesOneLevelByDistance) {
+  const EnvSpec spec = test::spec_with({"terrain.types=[smooth_slope, rough_slope]", "terrain.levels=3", "env.episode_length_s=0.2",
+                                        "terrain.tile_size=4.0"});
+  VecEnv env(spec, 4, 1, 5);
+  rl::CurriculumSpec cs;
+  cs.enabled = true;
+  cs.promote_distance = 3.0;
+  cs.demote_fraction = 0.5;  // 0.5 x 0.5 m/s x 0.2 s = 0.05 m
+  rl::TerrainCurriculum curriculum(cs, env);
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(env.tile(i)[0], 0) << i;
+  EXPECT_EQ(curriculum.next_level(0, 3.5), 1);
+  EXPECT_EQ(curriculum.next_level(1, 3.5), 2);
+  EXPECT_EQ(curriculum.next_level(2, 9.0), 2);  // the top level holds
+  EXPECT_EQ(curriculum.next_level(2, 1.0), 2);  // between the thresholds: stays
+  EXPECT_EQ(curriculum.next_level(2, 0.01), 1);
+  EXPECT_EQ(curriculum.next_level(0, -1.0), 0);
+  // Standing robots cover no distance: after their 0.2 s episodes they stay at level 0.
+  std::vector<float> zero(4 * kNumJoints, 0.0f);
+  for (int k = 0; k < 25; ++k) {
+    env.step(zero.data());
+    curriculum.update();
+  }
+  EXPECT_EQ(curriculum.mean_level(), 0.0);
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(env.tile(i)[0], 0) << i;
 }
 
 TEST(TensorBoard, EventFileHoldsCheckedRecordsWithTheScalars) {

@@ -106,6 +106,7 @@ Trainer::Trainer(const Config& cfg, const std::string& run_dir, bool resume)
   fs::create_directories(fs::path(run_dir) / "checkpoints");
   // The env is not in the checkpoint: a resumed run starts fresh episodes, seeded apart.
   env_ = std::make_unique<VecEnv>(env_spec, spec_.envs, spec_.threads, spec_.seed + 7919ul * state_.iteration);
+  curriculum_ = std::make_unique<TerrainCurriculum>(CurriculumSpec::from_config(cfg), *env_);
   if (spec_.stagger) env_->stagger_episodes();
   rollout_ = std::make_unique<Rollout>(ppo_spec_.steps_per_env, spec_.envs, net, spec_.student());
   z_target_ = torch::zeros({ppo_spec_.steps_per_env, spec_.envs, net.latent});
@@ -168,6 +169,7 @@ void Trainer::collect(double alpha, bool student_drives, bool with_history) {
     const auto env_start = Clock::now();
     env_->step(action.data_ptr<float>());
     env_s += since(env_start);
+    curriculum_->update();
 
     const auto reward = torch::from_blob(const_cast<float*>(env_->reward()), {N});
     const auto done = torch::from_blob(const_cast<uint8_t*>(env_->done()), {N}, torch::kUInt8).to(torch::kFloat32);
@@ -270,6 +272,7 @@ nlohmann::json Trainer::metrics_line() const {
           {"beta", last_.beta},
           {"adaptation_loss", last_.update.adaptation_loss},
           {"action_std", agent_->std().mean().item<double>()},
+          {"terrain_level", curriculum_->mean_level()},
           {"phase", last_.phase}};
 }
 

@@ -16,6 +16,7 @@
 #include "ftquad/common/config.h"
 #include "ftquad/env/vec_env.h"
 #include "ftquad/rl/checkpoint.h"
+#include "ftquad/rl/curriculum.h"
 #include "ftquad/rl/metrics.h"
 #include "ftquad/rl/networks.h"
 #include "ftquad/rl/ppo.h"
@@ -82,6 +83,7 @@ class Trainer {
   const JointSchedule& schedule() const { return schedule_; }
   Agent agent() const { return agent_; }
   VecEnv& env() { return *env_; }
+  const TerrainCurriculum& curriculum() const { return *curriculum_; }
   const std::string& run_dir() const { return run_dir_; }
 
   // The newest checkpoint in run_dir ("" when there is none).
@@ -100,6 +102,7 @@ class Trainer {
   TrainSpec spec_;
   PpoSpec ppo_spec_;
   std::unique_ptr<VecEnv> env_;
+  std::unique_ptr<TerrainCurriculum> curriculum_;
   Agent agent_{nullptr};
   std::unique_ptr<Ppo> ppo_;
   std::unique_ptr<torch::optim::Adam> adaptor_optimizer_;  // SS phase 2: phi only

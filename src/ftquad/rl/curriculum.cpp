@@ -1,0 +1,50 @@
+#include "ftquad/rl/curriculum.h"
+
+#include <algorithm>
+#include <numeric>
+
+#include "ftquad/common/error.h"
+
+namespace ftquad::rl {
+
+CurriculumSpec CurriculumSpec::from_config(const Config& cfg) {
+  CurriculumSpec s;
+  s.enabled = cfg.boolean("train.curriculum.enabled");
+  s.promote_distance = cfg.num("train.curriculum.promote_distance");
+  s.demote_fraction = cfg.num("train.curriculum.demote_fraction");
+  if (s.promote_distance <= 0 || s.demote_fraction < 0)
+    throw InputError("'train.curriculum' needs promote_distance > 0 and demote_fraction >= 0");
+  return s;
+}
+
+TerrainCurriculum::TerrainCurriculum(const CurriculumSpec& spec, VecEnv& env)
+    : spec_(spec),
+      env_(env),
+      demote_distance_(spec.demote_fraction * env.spec().reward.target_velocity * env.spec().task.episode_length_s),
+      levels_(env.num_envs(), 0) {
+  if (!spec_.enabled) return;
+  for (int i = 0; i < env.num_envs(); ++i) env.set_tile(i, 0, -1);
+  env.reset();
+}
+
+int TerrainCurriculum::next_level(int level, double distance) const {
+  if (distance > spec_.promote_distance) return std::min(level + 1, env_.terrain().levels() - 1);
+  if (distance < demote_distance_) return std::max(level - 1, 0);
+  return level;
+}
+
+void TerrainCurriculum::update() {
+  if (!spec_.enabled) return;
+  const double dt = env_.spec().task.control_dt();
+  for (int i = 0; i < env_.num_envs(); ++i) {
+    if (!env_.done()[i]) continue;
+    levels_[i] = next_level(levels_[i], env_.episode_forward_velocity()[i] * env_.episode_length()[i] * dt);
+    env_.set_tile(i, levels_[i], -1);
+  }
+}
+
+double TerrainCurriculum::mean_level() const {
+  return std::accumulate(levels_.begin(), levels_.end(), 0.0) / static_cast<double>(levels_.size());
+}
+
+}  // namespace ftquad::rl

@@ -1,0 +1,39 @@
+#pragma once
+// Terrain curriculum (legged_gym's): every env starts on the easiest level of its terrain
+// column; after each episode it moves one level up if it walked farther than
+// `promote_distance`, one level down if it walked less than `demote_fraction` of what the
+// target velocity would cover in a full episode. The new level applies from the env's
+// next reset (the episode that just began keeps its tile).
+#include <vector>
+
+#include "ftquad/common/config.h"
+#include "ftquad/env/vec_env.h"
+
+namespace ftquad::rl {
+
+struct CurriculumSpec {
+  bool enabled = false;
+  double promote_distance = 4.0;  // m
+  double demote_fraction = 0.5;
+  static CurriculumSpec from_config(const Config& cfg);
+};
+
+class TerrainCurriculum {
+ public:
+  // Pins every env to level 0 and resets the env (when enabled).
+  TerrainCurriculum(const CurriculumSpec& spec, VecEnv& env);
+  // After env.step(): moves the envs whose episode ended.
+  void update();
+  double mean_level() const;  // mean level over envs (0 = easiest)
+  // The level after an episode that covered `distance` metres on `level`.
+  int next_level(int level, double distance) const;
+  int level(int env) const { return levels_[env]; }
+
+ private:
+  CurriculumSpec spec_;
+  VecEnv& env_;
+  double demote_distance_;
+  std::vector<int> levels_;
+};
+
+}  // namespace ftquad::rl
