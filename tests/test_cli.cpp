@@ -170,6 +170,8 @@ TEST(Cli, LearningBadInputEndsWithExitCode2) {
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"train --resume --run-dir " + (dir.path / "none").string(), "no checkpoint"},
       {"train --resume", "--run-dir"},
+      {"train --envs 0 --run-dir " + (dir.path / "r").string(), "--envs"},
+      {"train --frames -5 --run-dir " + (dir.path / "r").string(), "--frames"},
       {"train --set networks.adaptor.kind=lstm --run-dir " + (dir.path / "r").string(), "cnn or tcn"},
       {"train --set train.method=dagger --run-dir " + (dir.path / "r").string(), "train.method"},
       {"eval --checkpoint " + (dir.path / "none.pt").string() + " --json " + out, "does not exist"},

@@ -83,10 +83,11 @@ void add_train(CLI::App& app) {
   auto o = std::make_shared<TrainOptions>();
   CLI::App* cmd = app.add_subcommand("train", "train a teacher, joint-training (JT) or separate-supervised (SS) policy");
   o->config.add_to(cmd, "configs/train/failure_jt_cnn.yaml");
-  cmd->add_option("--frames", o->frames, "frame budget (env steps of all envs; for SS both phases, split equally)");
-  cmd->add_option("--envs", o->envs, "parallel envs");
-  cmd->add_option("--threads", o->threads, "threads for physics and LibTorch (0: every core)");
-  cmd->add_option("--seed", o->seed, "random seed");
+  cmd->add_option("--frames", o->frames, "frame budget (env steps of all envs; for SS both phases, split equally)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--envs", o->envs, "parallel envs")->check(CLI::PositiveNumber);
+  cmd->add_option("--threads", o->threads, "threads for physics and LibTorch (0: every core)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--seed", o->seed, "random seed")->check(CLI::NonNegativeNumber);
   cmd->add_option("--run-dir", o->run_dir, "run folder (default runs/<config>-<time>)");
   cmd->add_flag("--resume", o->resume, "continue the run in --run-dir from its newest checkpoint");
   cmd->callback([o] { run(*o); });
