@@ -164,6 +164,17 @@ TEST(Cli, TrainStopsOnSigintWithACheckpointAndResumes) {
   EXPECT_EQ(resumed, lines + 1);
 }
 
+TEST(Cli, TheShippedPolicyWalks) {
+  test::ScratchDir dir;
+  const std::string out = (dir.path / "e.json").string();
+  const CliRun r = ftquad("eval --checkpoint " + test::source_path("results/failure_jt_cnn/policy.pt") +
+                          " --failures off --episodes 8 --seconds 6 --json " + out);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto j = read_json(out);
+  EXPECT_GT(j["forward_velocity"].get<double>(), 0.4);
+  EXPECT_EQ(j["survival"].get<double>(), 1.0);
+}
+
 TEST(Cli, LearningBadInputEndsWithExitCode2) {
   test::ScratchDir dir;
   const std::string out = (dir.path / "e.json").string();
@@ -176,6 +187,9 @@ TEST(Cli, LearningBadInputEndsWithExitCode2) {
       {"train --set train.method=dagger --run-dir " + (dir.path / "r").string(), "train.method"},
       {"eval --checkpoint " + (dir.path / "none.pt").string() + " --json " + out, "does not exist"},
       {"eval --checkpoint " + dir.write("bad.pt", "junk") + " --json " + out, "bad.pt"},
+      {"eval --checkpoint " + test::source_path("results/failure_jt_cnn/policy.pt") + " --set env.history=30 --json " + out,
+       "history=30"},
+      {"eval --checkpoint " + test::source_path("results/failure_jt_cnn/policy.pt") + " --teacher --json " + out, "no teacher"},
   };
   for (const auto& [args, expected] : cases) {
     const CliRun r = ftquad(args);
