@@ -27,7 +27,6 @@ class TerrainCurriculum {
   double mean_level() const;  // mean level over envs (0 = easiest)
   // The level after an episode that covered `distance` metres on `level`.
   int next_level(int level, double distance) const;
-  int level(int env) const { return levels_[env]; }
 
  private:
   CurriculumSpec spec_;

@@ -206,15 +206,6 @@ torch::Tensor AgentImpl::act(const torch::Tensor& obs, const torch::Tensor& hist
   return action_mean(obs_norm->forward(obs), latent);
 }
 
-std::vector<torch::Tensor> AgentImpl::rl_parameters() {
-  std::vector<torch::Tensor> params;
-  for (auto* m : {static_cast<torch::nn::Module*>(mu.get()), static_cast<torch::nn::Module*>(pi.get()),
-                  static_cast<torch::nn::Module*>(critic.get())})
-    for (auto& p : m->parameters()) params.push_back(p);
-  params.push_back(log_std);
-  return params;
-}
-
 const std::vector<std::string>& AgentImpl::all_parts() {
   static const std::vector<std::string> parts = {"obs_norm", "priv_norm", "mu", "phi", "pi", "critic", "log_std"};
   return parts;

@@ -74,8 +74,7 @@ class AgentImpl : public torch::nn::Module {
   // raw inputs, normalised here. `priv` may be undefined for the student.
   torch::Tensor act(const torch::Tensor& obs, const torch::Tensor& history, const torch::Tensor& priv, bool student);
 
-  // Parameters of each part, for optimisers that train only some of them.
-  std::vector<torch::Tensor> rl_parameters();  // mu, pi, critic, log_std
+  // phi's parameters, for SS phase 2's optimiser that trains it alone.
   std::vector<torch::Tensor> adaptor_parameters() { return phi->parameters(); }
 
   // Writes / reads the named parts ("obs_norm", "priv_norm", "mu", "phi", "pi", "critic",

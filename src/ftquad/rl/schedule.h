@@ -21,7 +21,6 @@ class JointSchedule {
   void observe(double episode_length_s, double forward_velocity);
   double alpha() const;
   double beta() const { return spec_.beta_start + (spec_.beta_end - spec_.beta_start) * alpha(); }
-  bool ramping() const { return ramp_ >= 0; }
 
   // State, for checkpoints.
   int held() const { return held_; }

@@ -80,11 +80,8 @@ class Trainer {
   int64_t frames() const { return state_.frames; }
   const IterationStats& last() const { return last_; }
   const TrainSpec& spec() const { return spec_; }
-  const JointSchedule& schedule() const { return schedule_; }
   Agent agent() const { return agent_; }
   VecEnv& env() { return *env_; }
-  const TerrainCurriculum& curriculum() const { return *curriculum_; }
-  const std::string& run_dir() const { return run_dir_; }
 
   // The newest checkpoint in run_dir ("" when there is none).
   static std::string newest_checkpoint(const std::string& run_dir);
