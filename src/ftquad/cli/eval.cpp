@@ -1,12 +1,12 @@
 // `ftquad eval`: a trained policy's return, forward velocity and survival.
 #include <iostream>
-#include <thread>
 #include <memory>
 #include <nlohmann/json.hpp>
 
 #include "ftquad/cli/commands.h"
 #include "ftquad/common/error.h"
 #include "ftquad/common/io.h"
+#include "ftquad/common/thread_pool.h"
 #include "ftquad/rl/evaluate.h"
 #include "ftquad/terrain/terrain.h"
 
@@ -34,7 +34,7 @@ void run(const EvalCliOptions& o) {
   if (!o.terrain.empty()) cfg.set("terrain.types", YAML::Load("[" + o.terrain + "]"));
   if (!o.failures.empty()) cfg.set("failure.enabled", YAML::Node(o.failures == "on"));
   rl::EvalOptions e = o.eval;
-  e.threads = o.threads > 0 ? o.threads : std::max(1u, std::thread::hardware_concurrency());
+  e.threads = resolve_threads(o.threads);
   torch::set_num_threads(e.threads);
   const rl::EvalResult r = rl::evaluate(policy, cfg, e);
   const nlohmann::json j = {{"checkpoint", o.checkpoint},

@@ -1,6 +1,7 @@
 #pragma once
 // A fixed pool of worker threads for one parallel loop at a time. The calling thread takes
 // part as worker 0, so `threads` = 1 runs everything inline with no synchronisation.
+#include <algorithm>
 #include <condition_variable>
 #include <functional>
 #include <mutex>
@@ -8,6 +9,11 @@
 #include <vector>
 
 namespace ftquad {
+
+// A requested thread count, with 0 meaning every core.
+inline int resolve_threads(int requested) {
+  return requested > 0 ? requested : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
 
 class ThreadPool {
  public:

@@ -25,7 +25,7 @@ EvalResult evaluate(const LoadedPolicy& policy, Config env_cfg, const EvalOption
   const int steps = static_cast<int>(std::lround(o.seconds / env.spec().task.control_dt()));
   std::vector<char> alive(n, 1), ended(n, 0);
   std::vector<double> ret(n, 0), alive_steps(n, 0);
-  double velocity_sum = 0, velocity_steps = 0;
+  double velocity_sum = 0;
   torch::NoGradGuard no_grad;
   for (int t = 0; t < steps; ++t) {
     const auto action = agent->act(obs_tensor(env), history_tensor(env), privileged_tensor(env), policy.student).contiguous();
@@ -35,7 +35,6 @@ EvalResult evaluate(const LoadedPolicy& policy, Config env_cfg, const EvalOption
       ret[i] += env.reward()[i];
       alive_steps[i] += 1;
       velocity_sum += env.forward_velocity()[i];
-      velocity_steps += 1;
       if (env.done()[i]) {
         ended[i] = 1;
         alive[i] = env.timeout()[i];
@@ -45,12 +44,14 @@ EvalResult evaluate(const LoadedPolicy& policy, Config env_cfg, const EvalOption
   EvalResult r;
   r.episodes = n;
   r.seconds = o.seconds;
+  double alive_total = 0;
   for (int i = 0; i < n; ++i) {
+    alive_total += alive_steps[i];
     r.mean_return += ret[i] / n;
     r.survival += alive[i] / static_cast<double>(n);
     r.episode_length_s += alive_steps[i] * env.spec().task.control_dt() / n;
   }
-  r.forward_velocity = velocity_steps > 0 ? velocity_sum / velocity_steps : 0;
+  r.forward_velocity = alive_total > 0 ? velocity_sum / alive_total : 0;
   return r;
 }
 

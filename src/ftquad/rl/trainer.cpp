@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <thread>
 
 #include <ATen/CPUGeneratorImpl.h>
 
@@ -41,7 +40,7 @@ TrainSpec TrainSpec::from_config(const Config& cfg) {
   if (s.envs < 1) throw InputError("'train.envs' must be at least 1");
   s.threads = cfg.integer("train.threads");
   if (s.threads < 0) throw InputError("'train.threads' must not be negative");
-  if (s.threads == 0) s.threads = std::max(1u, std::thread::hardware_concurrency());
+  s.threads = resolve_threads(s.threads);
   s.seed = static_cast<unsigned long>(cfg.integer("train.seed"));
   s.frames = frames_key(cfg, "train.frames");
   s.ss_phase1 = frames_key(cfg, "train.ss.phase1_frames");
