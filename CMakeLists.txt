@@ -59,9 +59,16 @@ add_library(ftquad_rl
   src/ftquad/rl/curriculum.cpp
   src/ftquad/rl/metrics.cpp
   src/ftquad/rl/progress.cpp
+  src/ftquad/rl/episodes.cpp
   src/ftquad/rl/evaluate.cpp
   src/ftquad/rl/trainer.cpp)
 target_link_libraries(ftquad_rl PUBLIC ftquad_env ${TORCH_LIBRARIES} nlohmann_json::nlohmann_json)
+
+# The paper's experiments, the report and the reproduction on top of training.
+add_library(ftquad_eval
+  src/ftquad/eval/stats.cpp
+  src/ftquad/eval/protocols.cpp)
+target_link_libraries(ftquad_eval PUBLIC ftquad_rl)
 
 add_library(ftquad_cli_lib
   src/ftquad/cli/info.cpp
@@ -70,7 +77,7 @@ add_library(ftquad_cli_lib
   src/ftquad/cli/bench_learn.cpp
   src/ftquad/cli/train.cpp
   src/ftquad/cli/eval.cpp)
-target_link_libraries(ftquad_cli_lib PUBLIC ftquad_rl CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(ftquad_cli_lib PUBLIC ftquad_eval CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 add_executable(ftquad src/ftquad/cli/main.cpp)
 target_link_libraries(ftquad PRIVATE ftquad_cli_lib)

@@ -1,4 +1,5 @@
-// `ftquad eval`: a trained policy's return, forward velocity and survival.
+// `ftquad eval`: a trained policy's return, forward velocity and survival; with
+// --protocol, one of the paper's experiments (eval/protocols.h) on paired seeds.
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -7,6 +8,7 @@
 #include "ftquad/common/error.h"
 #include "ftquad/common/io.h"
 #include "ftquad/common/thread_pool.h"
+#include "ftquad/eval/protocols.h"
 #include "ftquad/rl/evaluate.h"
 #include "ftquad/terrain/terrain.h"
 
@@ -15,11 +17,65 @@ namespace {
 
 struct EvalCliOptions {
   ConfigOptions config;
-  std::string checkpoint, terrain, failures, out;
+  std::string checkpoint, terrain, failures, out, protocol;
+  std::vector<std::string> terrains;
   rl::EvalOptions eval;
+  eval::ProtocolOptions protocol_options;
   int threads = 0;
   bool teacher = false;
 };
+
+nlohmann::json basic(const rl::LoadedPolicy& policy, Config cfg, const EvalCliOptions& o, int threads) {
+  if (!o.terrain.empty()) cfg.set("terrain.types", YAML::Load("[" + o.terrain + "]"));
+  if (!o.failures.empty()) cfg.set("failure.enabled", YAML::Node(o.failures == "on"));
+  rl::EvalOptions e = o.eval;
+  e.threads = threads;
+  const rl::EvalResult r = rl::evaluate(policy, cfg, e);
+  return {{"checkpoint", o.checkpoint},
+          {"policy", policy.student ? "student" : "teacher"},
+          {"terrain", cfg.strs("terrain.types")},
+          {"failures", cfg.boolean("failure.enabled")},
+          {"episodes", r.episodes},
+          {"seconds", r.seconds},
+          {"seed", e.seed},
+          {"mean_return", r.mean_return},
+          {"forward_velocity", r.forward_velocity},
+          {"survival", r.survival},
+          {"episode_length_s", r.episode_length_s}};
+}
+
+nlohmann::json protocol(const rl::LoadedPolicy& policy, const Config& cfg, const EvalCliOptions& o, int threads) {
+  eval::ProtocolOptions p = o.protocol_options;
+  p.protocol = o.protocol;
+  p.terrains = o.terrains;
+  p.threads = threads;
+  rl::EpisodeRunStats stats;
+  nlohmann::json j = eval::run_protocol(policy, o.checkpoint, cfg, p, &stats);
+  // Timing goes to the terminal only: the result file depends on the inputs alone.
+  std::cerr << stats.env_steps << " env steps in " << stats.seconds << " s (" << stats.env_steps / stats.seconds
+            << " steps/s, " << threads << " threads)\n";
+  return j;
+}
+
+void print_summary(const nlohmann::json& j) {
+  if (!j.contains("protocol")) {
+    std::cout << j.dump(2) << "\n";
+    return;
+  }
+  std::cout << j["protocol"].get<std::string>() << " of " << j["label"].get<std::string>() << "\n";
+  auto line = [](const std::string& name, const nlohmann::json& row) {
+    std::cout << "  " << name << ":";
+    for (const char* key : {"mean_return", "normalized_return", "velocity_before", "velocity_after", "survival_avg",
+                            "survival_p25", "survival_p50", "heading_drift_deg"})
+      if (row.contains(key)) std::cout << " " << key << " " << row[key].get<double>();
+    std::cout << "\n";
+  };
+  if (j.contains("terrains"))
+    for (const auto& [name, row] : j["terrains"].items()) line(name, row);
+  if (j.contains("modes"))
+    for (const auto& [mode, types] : j["modes"].items())
+      for (const auto& [type, row] : types.items()) line(mode + " " + type, row);
+}
 
 void run(const EvalCliOptions& o) {
   rl::LoadedPolicy policy = rl::load_policy(o.checkpoint);
@@ -31,43 +87,45 @@ void run(const EvalCliOptions& o) {
   Config cfg = o.config.file.empty() ? policy.config : o.config.load();
   if (o.config.file.empty())
     for (const auto& s : o.config.sets) cfg.set(s);
-  if (!o.terrain.empty()) cfg.set("terrain.types", YAML::Load("[" + o.terrain + "]"));
-  if (!o.failures.empty()) cfg.set("failure.enabled", YAML::Node(o.failures == "on"));
-  rl::EvalOptions e = o.eval;
-  e.threads = resolve_threads(o.threads);
-  torch::set_num_threads(e.threads);
-  const rl::EvalResult r = rl::evaluate(policy, cfg, e);
-  const nlohmann::json j = {{"checkpoint", o.checkpoint},
-                            {"policy", policy.student ? "student" : "teacher"},
-                            {"terrain", cfg.strs("terrain.types")},
-                            {"failures", cfg.boolean("failure.enabled")},
-                            {"episodes", r.episodes},
-                            {"seconds", r.seconds},
-                            {"seed", e.seed},
-                            {"mean_return", r.mean_return},
-                            {"forward_velocity", r.forward_velocity},
-                            {"survival", r.survival},
-                            {"episode_length_s", r.episode_length_s}};
+  const int threads = resolve_threads(o.threads);
+  torch::set_num_threads(threads);
+  const nlohmann::json j = o.protocol.empty() ? basic(policy, cfg, o, threads) : protocol(policy, cfg, o, threads);
   write_file_atomic(o.out, j.dump(2) + "\n");
-  std::cout << j.dump(2) << "\n";
+  print_summary(j);
 }
 
 }  // namespace
 
 void add_eval(CLI::App& app) {
   auto o = std::make_shared<EvalCliOptions>();
-  CLI::App* cmd = app.add_subcommand("eval", "evaluate a trained policy (deterministic actions)");
+  CLI::App* cmd = app.add_subcommand("eval", "evaluate a trained policy (deterministic actions), or run one of the paper's protocols");
   o->config.add_to(cmd, "the config stored in the checkpoint");
   cmd->add_option("--checkpoint", o->checkpoint, "training checkpoint or policy.pt")->required();
+  cmd->add_option("--json,--out", o->out, "output JSON file")->required();
+  cmd->add_option("--seed", o->eval.seed, "random seed (the same seed gives every agent the same episodes)");
+  cmd->add_option("--threads", o->threads, "threads (0: every core)");
+  cmd->add_flag("--teacher", o->teacher, "run the teacher (mu + pi on privileged information) of a training checkpoint");
+  // Without --protocol: episodes of fixed length in the training env.
   cmd->add_option("--episodes", o->eval.episodes, "episodes (one per env, run together)");
   cmd->add_option("--seconds", o->eval.seconds, "length of each episode, s");
   cmd->add_option("--terrain", o->terrain, "terrain type")->check(CLI::IsMember(tile_type_names()));
   cmd->add_option("--failures", o->failures, "joint failures on or off (default: as trained)")->check(CLI::IsMember({"on", "off"}));
-  cmd->add_option("--seed", o->eval.seed, "random seed");
-  cmd->add_option("--threads", o->threads, "threads (0: every core)");
-  cmd->add_flag("--teacher", o->teacher, "run the teacher (mu + pi on privileged information) of a training checkpoint");
-  cmd->add_option("--json", o->out, "output JSON file")->required();
-  cmd->callback([o] { run(*o); });
+  // The protocols.
+  auto& p = o->protocol_options;
+  cmd->add_option("--protocol", o->protocol, "survival | return | multi | lock_modes");
+  cmd->add_option("--terrains", o->terrains, "terrain types the robots spawn on, evenly over types and levels")
+      ->delimiter(',');
+  cmd->add_option("--instances", p.instances, "episodes per terrain (lock_modes: per terrain and row)");
+  cmd->add_option("--after", p.after, "seconds each robot runs after its failure (S)");
+  cmd->add_option("--env", p.env, "return protocol: base (no failures) or failure");
+  cmd->add_option("--joints", p.joints, "multi: joints locked at once (K)");
+  cmd->add_option("--placement", p.placement, "multi: same_leg or across_legs");
+  cmd->add_option("--label", p.label, "the agent's name in reports (default: method, student and budget)");
+  cmd->callback([o] {
+    if (!o->protocol.empty() && (!o->terrain.empty() || !o->failures.empty()))
+      throw InputError("--terrain and --failures are for the plain evaluation; protocols take --terrains");
+    run(*o);
+  });
 }
 
 }  // namespace ftquad::cli

@@ -125,6 +125,10 @@ void VecEnv::reset_env(int i, mjModel* m) {
   const TaskSpec& task = spec_.task;
   e.params = DomainParams::sample(spec_.randomization, e.rng);
   sample_failures(spec_.failure, e.rng, e.failures);
+  if (!e.pinned_failures.empty()) {
+    e.failures.clear();
+    for (const auto& f : e.pinned_failures) e.failures.events[e.failures.count++] = f;
+  }
   write_env_model(baseline_, r, spec_.failure, e.params, e.failures, m);
   mj_resetData(m, d);
 
@@ -239,7 +243,7 @@ VecEnv::Effort VecEnv::simulate(int i, mjModel* m, const float* action) {
   bool free_swing[kNumJoints];
   for (int j = 0; j < kNumJoints; ++j) {
     const double a = std::clamp(static_cast<double>(action[j]), -task.action_clip, task.action_clip);
-    target[j] = robot.default_pose[j] + robot.action_scale * a;
+    target[j] = e.failures.softlock_target(j, robot.default_pose[j] + robot.action_scale * a);
     free_swing[j] = e.failures.free_swinging(j);
   }
   float* tau_out = torques_.data() + static_cast<size_t>(i) * kNumJoints;

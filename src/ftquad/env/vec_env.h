@@ -68,6 +68,8 @@ class VecEnv {
   std::array<int, 2> tile(int env) const { return {envs_[env].level, envs_[env].column}; }
   // Pins an env's spawn tile for its next resets (-1 for either: back to the default draw).
   void set_tile(int env, int level, int column);
+  // Pins an env's failures for its next resets (empty: back to the spec's schedule or draw).
+  void set_failures(int env, const std::vector<FailureEvent>& events) { envs_[env].pinned_failures = events; }
   // Replaces the failure schedule of every env from the next reset on.
   void set_failure_schedule(const std::vector<FailureEvent>& schedule) { spec_.failure.schedule = schedule; }
   // The model values env `env` steps with (for checks that nothing leaks between envs).
@@ -81,6 +83,7 @@ class VecEnv {
     FailureState failures;
     int steps = 0, time_limit = 0;
     int level = 0, column = 0, pinned_level = -1, pinned_column = -1;
+    std::vector<FailureEvent> pinned_failures;
     std::array<float, kNumJoints> last_action{};
     std::array<double, kNumJoints> qdot_prev{};
     std::array<double, kNumFeet> air_time{};

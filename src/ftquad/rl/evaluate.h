@@ -22,8 +22,8 @@ struct EvalResult {
   double episode_length_s = 0;  // mean time alive
 };
 
-// `env_cfg` describes the env (terrain, failures, ...); its episode length is set to
-// `seconds`. Throws InputError when the policy's inputs do not fit the env.
-EvalResult evaluate(const LoadedPolicy& policy, Config env_cfg, const EvalOptions& o);
+// `env_cfg` describes the env (terrain, failures, ...); each episode lasts `seconds`.
+// Throws InputError when the policy's inputs do not fit the env.
+EvalResult evaluate(const LoadedPolicy& policy, const Config& env_cfg, const EvalOptions& o);
 
 }  // namespace ftquad::rl

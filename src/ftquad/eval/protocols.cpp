@@ -1,0 +1,253 @@
+#include "ftquad/eval/protocols.h"
+
+#include <algorithm>
+#include <cstdio>
+
+#include "ftquad/common/error.h"
+#include "ftquad/common/rng.h"
+#include "ftquad/eval/stats.h"
+#include "ftquad/rl/trainer.h"
+#include "ftquad/terrain/terrain.h"
+
+namespace ftquad::eval {
+
+namespace {
+
+using rl::EpisodeRecord;
+using rl::EpisodeSetup;
+using Records = std::vector<EpisodeRecord>;
+
+const char* const kJointTypes[] = {"hip", "thigh", "calf"};
+
+std::string millions(int64_t frames) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%gM", frames / 1e6);
+  return buf;
+}
+
+std::string budget(const Config& cfg) {
+  const rl::TrainSpec s = rl::TrainSpec::from_config(cfg);
+  return s.method == "ss" ? millions(s.ss_phase1) + "+" + millions(s.ss_phase2) : millions(s.frames);
+}
+
+// The draws of one failure episode's events: time ~ U(T_min, T_max) shared by all
+// joints, theta_tol ~ N(0, theta_max^2) each, as in FailureEnv.
+std::vector<FailureEvent> draw_events(const FailureSpec& f, const std::vector<int>& joints, FailureKind kind, Rng& rng) {
+  const double time = rng.uniform(f.time_min, f.time_max);
+  std::vector<FailureEvent> events;
+  for (int j : joints) {
+    FailureEvent e;
+    e.joint = j;
+    e.kind = kind;
+    e.time = time;
+    e.tolerance = f.theta_max * rng.normal();
+    events.push_back(e);
+  }
+  return events;
+}
+
+// One group of episodes: every terrain column, `instances` each, levels spread evenly.
+// `events` draws each episode's failures; `length` gives its end time from them.
+template <typename DrawEvents>
+std::vector<EpisodeSetup> spread(int columns, int levels, int instances, DrawEvents events, double after,
+                                 double no_failure_length) {
+  std::vector<EpisodeSetup> setups;
+  for (int c = 0; c < columns; ++c)
+    for (int k = 0; k < instances; ++k) {
+      EpisodeSetup s;
+      s.column = c;
+      s.level = k % levels;
+      s.failures = events();
+      s.end_time = s.failures.empty() ? no_failure_length : s.failures.front().time + after;
+      setups.push_back(s);
+    }
+  return setups;
+}
+
+Records slice(const Records& r, size_t begin, size_t count) {
+  return Records(r.begin() + static_cast<long>(begin), r.begin() + static_cast<long>(begin + count));
+}
+
+// {"<terrain>": summary(records of that column), ..., "all": summary(all)}.
+template <typename Summary>
+nlohmann::json per_terrain(const Records& records, const std::vector<std::string>& terrains, int instances, Summary summary) {
+  nlohmann::json j = nlohmann::json::object();
+  for (size_t c = 0; c < terrains.size(); ++c) j[terrains[c]] = summary(slice(records, c * instances, instances));
+  j["all"] = summary(records);
+  return j;
+}
+
+double mean_return(const Records& r) {
+  std::vector<double> v;
+  for (const auto& e : r) v.push_back(e.ret);
+  return mean(v);
+}
+
+std::vector<int> joints_of_type(const RobotSpec& robot, const std::string& type) {
+  std::vector<int> joints;
+  for (int j = 0; j < kNumJoints; ++j) {
+    const std::string& name = robot.joints[j];
+    if (name.size() > type.size() && name.compare(name.size() - type.size() - 1, std::string::npos, "_" + type) == 0)
+      joints.push_back(j);
+  }
+  if (joints.empty()) throw InputError("the robot has no joint whose name ends in '_" + type + "'");
+  return joints;
+}
+
+}  // namespace
+
+const std::vector<std::string>& protocol_names() {
+  static const std::vector<std::string> names = {"survival", "return", "multi", "lock_modes"};
+  return names;
+}
+
+std::vector<std::string> default_terrains(const std::string& protocol) {
+  if (protocol == "lock_modes") return {"flat"};  // the paper's physical tests: a flat floor
+  return {"smooth_slope", "rough_slope", "discrete"};
+}
+
+std::string default_label(const rl::LoadedPolicy& policy) {
+  const Config& c = policy.config;
+  const std::string method = c.str("train.method");
+  std::string kind = method == "teacher" ? "[T]" : method == "jt" ? "[JT]" : "[SS]";
+  if (policy.student) {
+    std::string adaptor = c.str("networks.adaptor.kind");
+    std::transform(adaptor.begin(), adaptor.end(), adaptor.begin(), ::toupper);
+    kind += " " + adaptor;
+  } else if (method != "teacher") {
+    kind += " teacher";
+  }
+  return kind + " " + budget(c);
+}
+
+nlohmann::json describe_agent(const rl::LoadedPolicy& policy, const std::string& checkpoint) {
+  const Config& c = policy.config;
+  return {{"checkpoint", checkpoint},
+          {"policy", policy.student ? "student" : "teacher"},
+          {"method", c.str("train.method")},
+          {"adaptor", policy.student ? c.str("networks.adaptor.kind") : ""},
+          {"trained_env", c.boolean("failure.enabled") ? "failure" : "base"},
+          {"trained_terrains", c.strs("terrain.types")},
+          {"frames", budget(c)}};
+}
+
+nlohmann::json survival_summary(const Records& records, double window) {
+  std::vector<double> survival, before, after, drift;
+  int fell_before = 0;
+  for (const auto& e : records) {
+    survival.push_back(survival_percent(e.failure_time, e.fall_time, window));
+    if (e.fall_time >= 0 && e.fall_time <= e.failure_time) ++fell_before;
+    if (e.steps_before) before.push_back(e.velocity_before);
+    if (e.steps_after) {
+      after.push_back(e.velocity_after);
+      drift.push_back(e.heading_drift_deg);
+    }
+  }
+  std::vector<double> quantiles;
+  for (int p = 0; p <= 100; ++p) quantiles.push_back(percentile(survival, p));
+  return {{"instances", records.size()},
+          {"velocity_before", mean(before)},
+          {"velocity_after", mean(after)},
+          {"survival_avg", mean(survival)},
+          {"survival_p25", percentile(survival, 25)},
+          {"survival_p50", percentile(survival, 50)},
+          {"fell_before_failure", fell_before},
+          {"heading_drift_deg", mean(drift)},
+          {"survival_quantiles", quantiles}};
+}
+
+nlohmann::json run_protocol(const rl::LoadedPolicy& policy, const std::string& checkpoint, const Config& env_cfg,
+                            const ProtocolOptions& o, rl::EpisodeRunStats* stats) {
+  const auto& names = protocol_names();
+  if (std::find(names.begin(), names.end(), o.protocol) == names.end())
+    throw InputError("unknown protocol '" + o.protocol + "' (survival, return, multi, lock_modes)");
+  if (o.instances < 1) throw InputError("--instances must be at least 1");
+  if (!(o.after > 0)) throw InputError("--after must be positive");
+  if (o.protocol == "return" && o.env != "base" && o.env != "failure")
+    throw InputError("--env must be base or failure, got '" + o.env + "'");
+  const std::vector<std::string> terrains = o.terrains.empty() ? default_terrains(o.protocol) : o.terrains;
+  for (const auto& t : terrains) parse_tile_type(t);  // names the unknown one
+
+  // Failures come from the protocol's own draws; the env only runs them.
+  Config cfg = env_cfg;
+  YAML::Node types(YAML::NodeType::Sequence);
+  for (const auto& t : terrains) types.push_back(t);
+  cfg.set("terrain.types", types);
+  cfg.set("terrain.seed", YAML::Node(static_cast<long>(o.seed)));
+  cfg.set("failure.enabled", YAML::Node(false));
+  cfg.set("failure.schedule", YAML::Load("[]"));
+  const EnvSpec spec = EnvSpec::from_config(cfg);
+  const FailureSpec& f = FailureSpec::from_config(env_cfg, spec.robot);
+  const int columns = static_cast<int>(terrains.size()), levels = spec.terrain.levels;
+  Rng rng(o.seed);
+  auto one_lock = [&] { return draw_events(f, draw_failure_joints(Placement::kAny, 1, rng), FailureKind::kLock, rng); };
+  auto run = [&](const std::vector<EpisodeSetup>& setups, const rl::LoadedPolicy& p) {
+    return rl::run_episodes(p, spec, setups, o.threads, o.seed, stats);
+  };
+  auto summary = [&](const Records& r) { return survival_summary(r, o.after); };
+
+  nlohmann::json j = {{"protocol", o.protocol},
+                      {"label", o.label.empty() ? default_label(policy) : o.label},
+                      {"agent", describe_agent(policy, checkpoint)},
+                      {"seed", o.seed},
+                      {"instances", o.instances}};
+  if (o.protocol == "survival") {
+    j["after_s"] = o.after;
+    j["terrains"] = per_terrain(run(spread(columns, levels, o.instances, one_lock, o.after, 0), policy), terrains,
+                                o.instances, summary);
+  } else if (o.protocol == "multi") {
+    const Placement placement = parse_placement(o.placement);
+    if (placement == Placement::kAny) throw InputError("--placement must be same_leg or across_legs");
+    if (o.joints < 1 || o.joints > max_failure_count(placement))
+      throw InputError("--joints " + std::to_string(o.joints) + ": placement " + o.placement + " has only " +
+                       std::to_string(max_failure_count(placement)) + " joints to lock");
+    auto locks = [&] { return draw_events(f, draw_failure_joints(placement, o.joints, rng), FailureKind::kLock, rng); };
+    j["after_s"] = o.after;
+    j["joints"] = o.joints;
+    j["placement"] = o.placement;
+    j["terrains"] = per_terrain(run(spread(columns, levels, o.instances, locks, o.after, 0), policy), terrains,
+                                o.instances, summary);
+  } else if (o.protocol == "lock_modes") {
+    j["after_s"] = o.after;
+    j["terrain_types"] = terrains;
+    for (const auto& [mode, kind] : {std::pair{"softlock", FailureKind::kSoftLock}, std::pair{"hardlock", FailureKind::kLock}})
+      for (const char* type : kJointTypes) {
+        const auto pool = joints_of_type(spec.robot, type);
+        auto lock = [&] {
+          const int joint = pool[rng.integer(0, static_cast<int>(pool.size()) - 1)];
+          return draw_events(f, {joint}, kind, rng);
+        };
+        j["modes"][mode][type] = summary(run(spread(columns, levels, o.instances, lock, o.after, 0), policy));
+      }
+  } else {  // return
+    const bool failures = o.env == "failure";
+    auto events = [&] { return failures ? one_lock() : std::vector<FailureEvent>{}; };
+    const double length = spec.task.episode_length_s;
+    std::vector<EpisodeSetup> setups = spread(columns, levels, o.instances, events, 0, length);
+    for (auto& s : setups) s.end_time = length;  // full episodes, failure or not
+    const Records student = run(setups, policy);
+    const bool normalise = policy.student && policy.has_teacher;
+    Records teacher;
+    if (normalise) {
+      rl::LoadedPolicy t = policy;
+      t.student = false;
+      teacher = run(setups, t);
+    }
+    j["env"] = o.env;
+    j["episode_length_s"] = length;
+    for (size_t c = 0; c <= terrains.size(); ++c) {
+      const bool all = c == terrains.size();
+      const size_t begin = all ? 0 : c * o.instances, count = all ? setups.size() : o.instances;
+      nlohmann::json row = {{"instances", count}, {"mean_return", mean_return(slice(student, begin, count))}};
+      if (normalise) {
+        const double t = mean_return(slice(teacher, begin, count));
+        row["teacher_return"] = t;
+        row["normalized_return"] = t != 0 ? row["mean_return"].get<double>() / t : 0.0;
+      }
+      j["terrains"][all ? "all" : terrains[c]] = row;
+    }
+  }
+  return j;
+}
+
+}  // namespace ftquad::eval

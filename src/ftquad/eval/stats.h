@@ -1,0 +1,16 @@
+#pragma once
+// Summary statistics of the evaluation protocols, on plain numbers.
+#include <vector>
+
+namespace ftquad::eval {
+
+double mean(const std::vector<double>& v);  // 0 for an empty list
+// The p-th percentile (p in [0, 100]) with linear interpolation between order statistics
+// (numpy's default): p = 0 is the minimum, 100 the maximum, 50 the median.
+double percentile(std::vector<double> v, double p);
+// Survival after a failure, percent of `window`: the clock starts at the failure and stops
+// at the fall or at the end of the window; a fall before the failure counts 0.
+// fall_time < 0: no fall.
+double survival_percent(double failure_time, double fall_time, double window);
+
+}  // namespace ftquad::eval

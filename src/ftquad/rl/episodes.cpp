@@ -1,0 +1,110 @@
+#include "ftquad/rl/episodes.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "ftquad/common/error.h"
+#include "ftquad/rl/env_tensors.h"
+
+namespace ftquad::rl {
+
+namespace {
+
+double heading(const VecEnv& env, int i) {
+  const mjtNum* q = env.data(i)->qpos + env.scene().robot().root_qpos + 3;  // w, x, y, z
+  return std::atan2(2 * (q[0] * q[3] + q[1] * q[2]), 1 - 2 * (q[2] * q[2] + q[3] * q[3]));
+}
+
+double wrapped_degrees(double radians) { return std::abs(std::remainder(radians, 2 * M_PI)) * 180.0 / M_PI; }
+
+double first_failure_time(const FailureState& f) {
+  double t = -1;
+  for (int k = 0; k < f.count; ++k)
+    if (t < 0 || f.events[k].time < t) t = f.events[k].time;
+  return t;
+}
+
+void run_batch(const LoadedPolicy& policy, EnvSpec spec, const EpisodeSetup* setups, EpisodeRecord* records, int n,
+               int threads, unsigned long seed, EpisodeRunStats* stats, const StepObserver& observe) {
+  double end_max = 0;
+  for (int i = 0; i < n; ++i) end_max = std::max(end_max, setups[i].end_time);
+  spec.task.episode_length_s = end_max + 1.0;  // episodes end by their end time, never by a time-out
+  VecEnv env(spec, n, threads, seed);
+  check_policy_fits(policy, env);
+  for (int i = 0; i < n; ++i) {
+    env.set_tile(i, setups[i].level, setups[i].column);
+    env.set_failures(i, setups[i].failures);
+  }
+  env.reset();
+
+  const double dt = spec.task.control_dt();
+  std::vector<char> live(n, 1), seen_failure(n, 0);
+  std::vector<double> yaw_last(n), yaw_failure(n), v_before(n, 0), v_after(n, 0);
+  for (int i = 0; i < n; ++i) {
+    records[i] = EpisodeRecord();
+    records[i].failure_time = first_failure_time(env.failures(i));
+    yaw_last[i] = heading(env, i);
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const int steps = static_cast<int>(std::ceil(end_max / dt - 1e-9));
+  torch::NoGradGuard no_grad;
+  int live_count = n;
+  Agent agent = policy.agent;  // a shared handle; act() is not const
+  for (int k = 1; k <= steps && live_count > 0; ++k) {
+    const auto action = agent->act(obs_tensor(env), history_tensor(env), privileged_tensor(env), policy.student).contiguous();
+    env.step(action.data_ptr<float>());
+    const double t = k * dt;
+    if (stats) stats->env_steps += n;
+    if (observe) observe(env, t);
+    for (int i = 0; i < n; ++i) {
+      if (!live[i]) continue;
+      EpisodeRecord& r = records[i];
+      const bool fell = env.done()[i] && !env.timeout()[i];
+      const bool after = r.failure_time >= 0 && t - dt >= r.failure_time - 1e-9;
+      r.ret += env.reward()[i];
+      (after ? v_after[i] : v_before[i]) += env.forward_velocity()[i];
+      ++(after ? r.steps_after : r.steps_before);
+      if (!fell) yaw_last[i] = heading(env, i);  // after a fall the env has already reset
+      if (r.failure_time >= 0 && !seen_failure[i] && t >= r.failure_time - 1e-9) {
+        seen_failure[i] = 1;
+        yaw_failure[i] = yaw_last[i];
+      }
+      if (fell) r.fall_time = t;
+      if (fell || t >= setups[i].end_time - 1e-9) {
+        live[i] = 0;
+        --live_count;
+        if (seen_failure[i]) r.heading_drift_deg = wrapped_degrees(yaw_last[i] - yaw_failure[i]);
+      }
+    }
+  }
+  if (stats) stats->seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  for (int i = 0; i < n; ++i) {
+    EpisodeRecord& r = records[i];
+    r.velocity_before = r.steps_before ? v_before[i] / r.steps_before : 0;
+    r.velocity_after = r.steps_after ? v_after[i] / r.steps_after : 0;
+  }
+}
+
+}  // namespace
+
+void check_policy_fits(const LoadedPolicy& policy, const VecEnv& env) {
+  const auto& net = policy.agent->spec();
+  if (env.obs_dim() != net.obs_dim || env.spec().task.history != net.history ||
+      (!policy.student && env.privileged_dim() != net.privileged_dim))
+    throw InputError("the policy expects " + net.describe() + ", but the env gives obs=" + std::to_string(env.obs_dim()) +
+                     " privileged=" + std::to_string(env.privileged_dim()) + " history=" + std::to_string(env.spec().task.history));
+}
+
+std::vector<EpisodeRecord> run_episodes(const LoadedPolicy& policy, EnvSpec spec, const std::vector<EpisodeSetup>& setups,
+                                        int threads, unsigned long seed, EpisodeRunStats* stats, const StepObserver& observe) {
+  if (setups.empty()) throw InputError("no episodes to run");
+  std::vector<EpisodeRecord> records(setups.size());
+  for (size_t begin = 0, batch = 0; begin < setups.size(); begin += kMaxBatch, ++batch) {
+    const int n = static_cast<int>(std::min<size_t>(kMaxBatch, setups.size() - begin));
+    run_batch(policy, spec, setups.data() + begin, records.data() + begin, n, threads, seed + batch, stats, observe);
+  }
+  return records;
+}
+
+}  // namespace ftquad::rl
