@@ -67,7 +67,11 @@ target_link_libraries(ftquad_rl PUBLIC ftquad_env ${TORCH_LIBRARIES} nlohmann_js
 # The paper's experiments, the report and the reproduction on top of training.
 add_library(ftquad_eval
   src/ftquad/eval/stats.cpp
-  src/ftquad/eval/protocols.cpp)
+  src/ftquad/eval/protocols.cpp
+  src/ftquad/eval/svg.cpp
+  src/ftquad/eval/gait.cpp
+  src/ftquad/eval/report.cpp
+  src/ftquad/eval/reproduce.cpp)
 target_link_libraries(ftquad_eval PUBLIC ftquad_rl)
 
 add_library(ftquad_cli_lib
@@ -76,7 +80,9 @@ add_library(ftquad_cli_lib
   src/ftquad/cli/bench.cpp
   src/ftquad/cli/bench_learn.cpp
   src/ftquad/cli/train.cpp
-  src/ftquad/cli/eval.cpp)
+  src/ftquad/cli/eval.cpp
+  src/ftquad/cli/analysis.cpp
+  src/ftquad/cli/signals.cpp)
 target_link_libraries(ftquad_cli_lib PUBLIC ftquad_eval CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 add_executable(ftquad src/ftquad/cli/main.cpp)

@@ -141,6 +141,7 @@ train:
   ss:
     phase1_frames: 1500000
     phase2_frames: 1500000
+    teacher: ""                 # a [T] run's checkpoint to take as phase 1 ("": train it here)
     learning_rate: 1.0e-3
     epochs: 5
     minibatches: 4

@@ -37,6 +37,9 @@ int main(int argc, char** argv) {
   ftquad::cli::add_bench(app);
   ftquad::cli::add_train(app);
   ftquad::cli::add_eval(app);
+  ftquad::cli::add_gait(app);
+  ftquad::cli::add_report(app);
+  ftquad::cli::add_reproduce(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

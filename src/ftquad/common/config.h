@@ -13,6 +13,13 @@ class Config {
  public:
   // Defaults only.
   Config();
+  // Copies are deep: YAML nodes are shared handles, and a copy that changes must not change
+  // its original (reset() rebinds a handle, where Node's operator= writes through it).
+  Config(const Config& other) { root_.reset(YAML::Clone(other.root_)); }
+  Config& operator=(const Config& other) {
+    root_.reset(YAML::Clone(other.root_));
+    return *this;
+  }
   // Defaults overlaid with `path` (and the files it includes).
   static Config load(const std::string& path);
   // Defaults overlaid with YAML text (for example a config stored in a checkpoint); `origin`

@@ -7,4 +7,7 @@ namespace ftquad {
 // a partial file and a failed run leaves nothing behind. Throws InputError when it cannot.
 void write_file_atomic(const std::string& path, const std::string& content);
 
+// The whole file; throws InputError naming it when it cannot be read.
+std::string read_file(const std::string& path);
+
 }  // namespace ftquad

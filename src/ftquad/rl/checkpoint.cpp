@@ -126,6 +126,25 @@ TrainState load_checkpoint(const std::string& path, Agent& agent, torch::optim::
   return s;
 }
 
+TrainState load_teacher(const std::string& path, Agent& agent) {
+  torch::serialize::InputArchive a;
+  open(a, path);
+  if (read_string(a, "format", path) != kCheckpointFormat) throw InputError("'" + path + "' is not a training checkpoint");
+  const Config cfg = Config::parse(read_string(a, "config", path), "the config stored in '" + path + "'");
+  if (cfg.str("train.method") != "teacher") throw InputError("'" + path + "' is not a teacher's ([T]) checkpoint");
+  TrainState s;
+  try {
+    agent->load_parts(a, {"obs_norm", "priv_norm", "mu", "pi", "critic", "log_std"});
+    s.iteration = read_int(a, "state/iteration");
+    s.frames = read_int(a, "state/frames");
+    s.wall_s = read_double(a, "state/wall_s");
+    s.learning_rate = read_double(a, "state/learning_rate");
+  } catch (const c10::Error& e) {
+    throw InputError("teacher checkpoint '" + path + "' does not fit this run's networks: " + e.what_without_backtrace());
+  }
+  return s;
+}
+
 void save_policy(const std::string& path, Agent agent, bool student, const std::string& config_yaml) {
   torch::serialize::OutputArchive a;
   write_meta(a, kPolicyFormat, agent, config_yaml);

@@ -45,6 +45,7 @@ TrainSpec TrainSpec::from_config(const Config& cfg) {
   s.frames = frames_key(cfg, "train.frames");
   s.ss_phase1 = frames_key(cfg, "train.ss.phase1_frames");
   s.ss_phase2 = frames_key(cfg, "train.ss.phase2_frames");
+  s.ss_teacher = cfg.str("train.ss.teacher");
   s.stagger = cfg.boolean("train.stagger_episodes");
   s.checkpoint_every = cfg.integer("train.checkpoint_every");
   if (s.checkpoint_every < 1) throw InputError("'train.checkpoint_every' must be at least 1");
@@ -101,6 +102,11 @@ Trainer::Trainer(const Config& cfg, const std::string& run_dir, bool resume)
     schedule_.restore(state_.schedule_held, state_.schedule_ramp);
     at::Generator generator = at::detail::getDefaultCPUGenerator();
     generator.set_state(state_.rng);
+  } else if (spec_.method == "ss" && !spec_.ss_teacher.empty()) {
+    state_ = load_teacher(spec_.ss_teacher, agent_);
+    if (state_.frames < spec_.ss_phase1)
+      throw InputError("'train.ss.teacher': '" + spec_.ss_teacher + "' trained " + std::to_string(state_.frames) +
+                       " frames, fewer than phase 1's " + std::to_string(spec_.ss_phase1));
   }
   fs::create_directories(fs::path(run_dir) / "checkpoints");
   // The env is not in the checkpoint: a resumed run starts fresh episodes, seeded apart.

@@ -32,6 +32,7 @@ struct TrainSpec {
   unsigned long seed = 1;
   int64_t frames = 0;  // teacher and jt budget
   int64_t ss_phase1 = 0, ss_phase2 = 0;
+  std::string ss_teacher;  // checkpoint of a [T] run that stands for phase 1 ("": none)
   bool stagger = true;
   int checkpoint_every = 25;
   std::string progress = "auto";

@@ -1,0 +1,252 @@
+#include "ftquad/eval/reproduce.h"
+
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <filesystem>
+#include <functional>
+#include <iostream>
+#include <thread>
+
+#include "ftquad/common/config.h"
+#include "ftquad/common/error.h"
+#include "ftquad/common/io.h"
+#include "ftquad/common/thread_pool.h"
+#include "ftquad/eval/gait.h"
+#include "ftquad/eval/protocols.h"
+#include "ftquad/eval/report.h"
+#include "ftquad/eval/svg.h"
+#include "ftquad/rl/trainer.h"
+
+namespace ftquad::eval {
+
+namespace fs = std::filesystem;
+
+const Scale& scale_named(const std::string& name) {
+  // tiny: the plumbing in minutes. small: B sized so that the whole reproduction fits about
+  // 8 hours on a 2-core machine (README: [JT] TCN and [SS] TCN set the pace), on the paper's
+  // terrains with the level curriculum. paper: the paper's budgets and networks.
+  static const std::vector<Scale> scales = {
+      {"tiny", 2048, "train",
+       {"train.envs=16", "ppo.steps_per_env=8", "train.eval.every=0", "train.checkpoint_every=8",
+        "env.episode_length_s=4", "failure.time=[0.5, 1.0]", "train.progress=off"},
+       2, 2},
+      {"small", 4e6, "train", {"terrain.types=[smooth_slope, rough_slope, discrete]", "train.curriculum.enabled=true"}, 200, 20},
+      {"paper", 6e8, "train/paper", {}, 1500, 20}};
+  for (const auto& s : scales)
+    if (s.name == name) return s;
+  throw InputError("unknown scale '" + name + "' (tiny, small, paper)");
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct Stage {
+  std::string name, what;
+  double cost;                // relative work, for the ETA
+  std::function<bool()> run;  // false: stopped before the end
+};
+
+// Frames of one method relative to a teacher's frame (measured: bench learn, README).
+double frame_cost(const std::string& method, const std::string& adaptor) {
+  if (method == "teacher") return 1;
+  const bool tcn = adaptor == "tcn";
+  return method == "jt" ? (tcn ? 6.5 : 2.2) : (tcn ? 7.0 : 2.5);
+}
+
+std::string hours(double s) {
+  char buf[32];
+  if (s < 60) return fmt(s, 2) + " s";
+  std::snprintf(buf, sizeof buf, "%dh%02dm", static_cast<int>(s / 3600), static_cast<int>(std::fmod(s, 3600) / 60));
+  return buf;
+}
+
+std::string machine() {
+  std::string cpu = "unknown CPU";
+  try {
+    const std::string info = read_file("/proc/cpuinfo");
+    const auto at = info.find("model name");
+    if (at != std::string::npos) cpu = info.substr(info.find(':', at) + 2, info.find('\n', at) - info.find(':', at) - 2);
+  } catch (const InputError&) {
+  }
+  return cpu + ", " + std::to_string(std::thread::hardware_concurrency()) + " cores";
+}
+
+class Reproduction {
+ public:
+  Reproduction(const ReproduceOptions& o, const std::atomic<bool>& stop)
+      : o_(o), scale_(scale_named(o.scale)), out_(o.out), stop_(stop), threads_(resolve_threads(o.threads)) {
+    if (o.out.empty()) throw InputError("--out is required: the folder of the reproduction");
+    for (const char* d : {"runs", "results", "gait", "stages"}) fs::create_directories(out_ / d);
+    // Cheapest and most telling first, so a stopped reproduction has the main tables.
+    const std::vector<std::string> envs = {"failure", "base"};
+    for (const auto& env : envs) add_teacher(env);
+    for (const auto& env : envs) add_student(env, "jt", "cnn", false);
+    for (const auto& env : envs)
+      for (bool half : {true, false}) add_student(env, "ss", "cnn", half);
+    for (const auto& env : envs) add_student(env, "jt", "tcn", false);
+    for (const auto& env : envs)
+      for (bool half : {true, false}) add_student(env, "ss", "tcn", half);
+    stages_.push_back({"report", "write report.html and report.md", 0, [this] { return write_report(); }});
+  }
+
+  bool run() {
+    double cost_done = 0, seconds_done = 0, cost_left = 0;
+    for (const auto& s : stages_)
+      if (!done(s)) cost_left += s.cost;
+    for (size_t k = 0; k < stages_.size(); ++k) {
+      const Stage& s = stages_[k];
+      if (done(s)) continue;
+      std::cout << "[reproduce " << k + 1 << "/" << stages_.size() << "] " << s.what;
+      if (seconds_done > 0) std::cout << " (ETA of the whole reproduction: " << hours(cost_left * seconds_done / cost_done) << ")";
+      std::cout << std::endl;
+      const auto start = Clock::now();
+      if (!s.run()) return false;
+      const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+      if (s.name != "report") write_file_atomic((out_ / "stages" / (s.name + ".done")).string(), "");
+      cost_done += s.cost, seconds_done += seconds, cost_left -= s.cost;
+      std::cout << "  done in " << hours(seconds) << std::endl;
+    }
+    std::cout << "report: " << (out_ / "report.html").string() << " and " << (out_ / "report.md").string() << "\n";
+    return true;
+  }
+
+ private:
+  bool done(const Stage& s) const { return fs::exists(out_ / "stages" / (s.name + ".done")); }
+  fs::path run_dir(const std::string& agent) const { return out_ / "runs" / agent; }
+
+  Config config(const std::string& preset) const {
+    Config cfg = Config::load(Config::config_dir() + "/" + scale_.presets + "/" + preset + ".yaml");
+    for (const auto& s : scale_.sets) cfg.set(s);
+    cfg.set("train.threads", YAML::Node(o_.threads));
+    cfg.set("train.seed", YAML::Node(static_cast<long>(o_.seed)));
+    return cfg;
+  }
+
+  bool train(const Config& cfg, const fs::path& dir) {
+    rl::Trainer trainer(cfg, dir.string(), !rl::Trainer::newest_checkpoint(dir.string()).empty());
+    trainer.run(stop_);
+    return trainer.finished();
+  }
+
+  // `prepare` runs when the stage starts, on a copy of `cfg` (for what exists only then).
+  void add_train(const std::string& agent, const Config& cfg, double frames, std::function<void(Config&)> prepare = {}) {
+    const double cost = frames * frame_cost(cfg.str("train.method"), cfg.str("networks.adaptor.kind"));
+    const double total = static_cast<double>(rl::TrainSpec::from_config(cfg).total_frames());
+    stages_.push_back({"train_" + agent, "train " + agent + " (to " + fmt(total / 1e6) + "M frames)", cost,
+                       [this, agent, cfg, prepare] {
+                         Config c = cfg;
+                         if (prepare) prepare(c);
+                         return train(c, run_dir(agent));
+                       }});
+  }
+
+  void add_teacher(const std::string& env) {
+    const std::string half = env + "_teacher_half", full = env + "_teacher";
+    Config cfg = config(env + "_teacher");
+    cfg.set("train.frames", YAML::Node(static_cast<long>(scale_.budget / 2)));
+    add_train(half, cfg, scale_.budget / 2);
+    add_evals(half, false);
+    // [T] B continues [T] B/2: the same run, trained on to B.
+    cfg.set("train.frames", YAML::Node(static_cast<long>(scale_.budget)));
+    add_train(full, cfg, scale_.budget / 2, [this, half, full](Config&) {
+      if (!fs::exists(run_dir(full))) fs::copy(run_dir(half), run_dir(full), fs::copy_options::recursive);
+    });
+    add_evals(full, false);
+  }
+
+  void add_student(const std::string& env, const std::string& method, const std::string& adaptor, bool half) {
+    const std::string agent = env + "_" + method + "_" + adaptor + (half ? "_half" : "");
+    Config cfg = config(env + "_" + method + "_" + adaptor);
+    const long b = static_cast<long>(half ? scale_.budget / 2 : scale_.budget);
+    if (method == "jt") {
+      cfg.set("train.frames", YAML::Node(b));
+      add_train(agent, cfg, b);
+    } else {  // phase 1 is the [T] run of the same budget
+      cfg.set("train.ss.phase1_frames", YAML::Node(b));
+      cfg.set("train.ss.phase2_frames", YAML::Node(b));
+      const fs::path teacher = run_dir(env + (half ? "_teacher_half" : "_teacher"));
+      add_train(agent, cfg, b, [teacher](Config& c) {
+        c.set("train.ss.teacher", YAML::Node(rl::Trainer::newest_checkpoint(teacher.string())));
+      });
+    }
+    add_evals(agent, method == "jt" && adaptor == "cnn" && !half);
+  }
+
+  // Return protocol for every agent; the full set of protocols and gait diagrams for the
+  // paper's deployed students ([JT] CNN).
+  void add_evals(const std::string& agent, bool all) {
+    const std::string env = agent.rfind("failure", 0) == 0 ? "failure" : "base";
+    add_protocol(agent, "return", [env](ProtocolOptions& p) { p.env = env; });
+    if (!all) return;
+    add_protocol(agent, "survival", [](ProtocolOptions&) {});
+    add_protocol(agent, "lock_modes", [](ProtocolOptions&) {});
+    for (const auto& [k, placement] : {std::pair{2, "across_legs"}, std::pair{3, "same_leg"}, std::pair{3, "across_legs"}})
+      add_protocol(agent, "multi", [k = k, placement = std::string(placement)](ProtocolOptions& p) {
+        p.joints = k;
+        p.placement = placement;
+      }, "_" + std::to_string(k) + "_" + placement);
+    for (const char* lock : {"FR_thigh", "RL_calf"}) add_gait(agent, lock);
+  }
+
+  void add_protocol(const std::string& agent, const std::string& protocol, std::function<void(ProtocolOptions&)> tune,
+                    const std::string& suffix = "") {
+    const std::string name = agent + "." + protocol + suffix;
+    const double cost = scale_.instances * 3.0 * (protocol == "lock_modes" ? 2 : protocol == "return" ? 2 : 1) * 1000 * 0.5;
+    stages_.push_back({"eval_" + name, "evaluate " + agent + ": " + protocol + suffix, cost, [this, agent, protocol, tune, name] {
+                         ProtocolOptions p;
+                         p.protocol = protocol;
+                         p.instances = scale_.instances;
+                         p.after = scale_.after;
+                         p.seed = o_.seed;
+                         p.threads = threads_;
+                         tune(p);
+                         const std::string checkpoint = rl::Trainer::newest_checkpoint(run_dir(agent).string());
+                         const rl::LoadedPolicy policy = rl::load_policy(checkpoint);
+                         torch::set_num_threads(threads_);
+                         const auto j = run_protocol(policy, checkpoint, policy.config, p);
+                         write_file_atomic((out_ / "results" / (name + ".json")).string(), j.dump(2) + "\n");
+                         return true;
+                       }});
+  }
+
+  void add_gait(const std::string& agent, const std::string& joint) {
+    const std::string name = agent + "_" + joint;
+    stages_.push_back({"gait_" + name, "gait of " + agent + " with " + joint + " locked", 1000, [this, agent, joint, name] {
+                         const std::string checkpoint = rl::Trainer::newest_checkpoint(run_dir(agent).string());
+                         const rl::LoadedPolicy policy = rl::load_policy(checkpoint);
+                         const EnvSpec spec = EnvSpec::from_config(policy.config);
+                         const FailureEvent lock = parse_failure_event("gait", joint + "@3:0.05", FailureKind::kLock, spec.robot);
+                         const GaitTrace trace = record_gait(policy, policy.config, lock, 7, o_.seed, "flat");
+                         write_file_atomic((out_ / "gait" / (name + ".svg")).string(),
+                                           gait_svg(trace, default_label(policy) + ", flat ground"));
+                         return true;
+                       }});
+  }
+
+  bool write_report() {
+    const std::string preface =
+        "Made by `ftquad reproduce --scale " + scale_.name + " --out " + o_.out + "` (B = " + std::to_string(scale_.budget / 1e6) +
+        "M frames, " + std::to_string(scale_.instances) + " instances per terrain, S = " + std::to_string(scale_.after) +
+        " s, seed " + std::to_string(o_.seed) + ") on " + machine() + ".";
+    const Report r = make_report(read_report_inputs({(out_ / "results").string(), (out_ / "gait").string(), (out_ / "runs").string()}),
+                                 "ftquad reproduction (" + scale_.name + " scale)", preface);
+    write_file_atomic((out_ / "report.html").string(), r.html);
+    write_file_atomic((out_ / "report.md").string(), r.markdown);
+    return true;
+  }
+
+  ReproduceOptions o_;
+  const Scale& scale_;
+  fs::path out_;
+  const std::atomic<bool>& stop_;
+  int threads_;
+  std::vector<Stage> stages_;
+};
+
+}  // namespace
+
+bool reproduce(const ReproduceOptions& o, const std::atomic<bool>& stop) { return Reproduction(o, stop).run(); }
+
+}  // namespace ftquad::eval

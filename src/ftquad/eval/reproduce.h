@@ -1,0 +1,35 @@
+#pragma once
+// `ftquad reproduce`: trains every variant the paper compares ([T] at B and B/2, [JT] CNN
+// and TCN at B, [SS] CNN and TCN at B/2+B/2 and B+B, on BaseEnv and FailureEnv),
+// evaluates them all on paired seeds, draws gait diagrams and writes the report. Each stage
+// leaves a marker when it finishes; a second call skips finished stages and resumes a
+// stopped training run from its newest checkpoint.
+//
+// Folder: runs/<agent>/ (run folders), results/<agent>.<protocol>.json, gait/*.svg,
+// report.html, report.md, stages/<stage>.done.
+#include <atomic>
+#include <string>
+#include <vector>
+
+namespace ftquad::eval {
+
+struct Scale {
+  std::string name;
+  double budget = 0;              // B, frames
+  std::string presets;            // folder of the training presets, under configs/
+  std::vector<std::string> sets;  // key=value overrides for every run
+  int instances = 0;              // evaluation episodes per terrain
+  double after = 20;              // S, s
+};
+const Scale& scale_named(const std::string& name);  // tiny | small | paper; InputError otherwise
+
+struct ReproduceOptions {
+  std::string scale = "small", out;
+  int threads = 0;  // 0: every core
+  unsigned long seed = 1;
+};
+
+// Returns false when `stop` ended it early (everything finished so far is kept).
+bool reproduce(const ReproduceOptions& o, const std::atomic<bool>& stop);
+
+}  // namespace ftquad::eval
