@@ -6,6 +6,7 @@ packages=(
   libmujoco-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libtorch-dev libopenblas0-pthread   # without OpenBLAS LibTorch's matrix work is ~14x slower
+  chromium                            # the report test opens the HTML report headless
 )
 missing=()
 for p in "${packages[@]}"; do

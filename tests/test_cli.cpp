@@ -200,5 +200,68 @@ TEST(Cli, LearningBadInputEndsWithExitCode2) {
   EXPECT_FALSE(std::filesystem::exists(dir.path / "r" / "metrics.jsonl"));
 }
 
+
+TEST(Cli, AProtocolRunTwiceGivesTheSameJson) {
+  test::ScratchDir dir;
+  const std::string policy = test::source_path("results/failure_jt_cnn/policy.pt");
+  const std::string a = (dir.path / "a.json").string(), b = (dir.path / "b.json").string();
+  const std::string args = "eval --checkpoint " + policy + " --protocol survival --instances 2 --after 1 --seed 4 --out ";
+  ASSERT_EQ(ftquad(args + a).code, 0);
+  ASSERT_EQ(ftquad(args + b).code, 0);
+  const auto j = read_json(a);
+  EXPECT_EQ(j, read_json(b));
+  EXPECT_EQ(j["protocol"], "survival");
+  EXPECT_EQ(j["terrains"]["all"]["instances"].get<int>(), 6);
+  EXPECT_EQ(j["agent"]["trained_env"], "failure");
+}
+
+TEST(Cli, EvaluationBadInputEndsWithExitCode2AndNoOutputFile) {
+  test::ScratchDir dir;
+  const std::string policy = test::source_path("results/failure_jt_cnn/policy.pt");
+  const std::string out = (dir.path / "out.json").string(), html = (dir.path / "r.html").string();
+  const std::string plain = dir.write("plain.json", R"({"mean_return": 1.0})");
+  const std::vector<std::string> bad = {
+      "eval --checkpoint " + (dir.path / "missing.pt").string() + " --protocol survival --out " + out,
+      "eval --checkpoint " + plain + " --protocol survival --out " + out,
+      "eval --checkpoint " + policy + " --protocol sprint --out " + out,
+      "eval --checkpoint " + policy + " --protocol survival --terrains moon --out " + out,
+      "eval --checkpoint " + policy + " --protocol multi --joints 4 --placement same_leg --out " + out,
+      "eval --checkpoint " + policy + " --protocol multi --joints 5 --placement across_legs --out " + out,
+      "gait --checkpoint " + policy + " --lock FR_knee@1 --out " + out,
+      "report " + plain + " --out " + html,
+      "reproduce --scale huge --out " + (dir.path / "rep").string()};
+  for (const auto& args : bad) {
+    const CliRun r = ftquad(args);
+    EXPECT_EQ(r.code, 2) << args << "\n" << r.output;
+    EXPECT_FALSE(r.output.empty()) << args;  // one message saying what is wrong
+    EXPECT_FALSE(std::filesystem::exists(out)) << args;
+    EXPECT_FALSE(std::filesystem::exists(html)) << args;
+  }
+}
+
+TEST(Cli, ReproduceTinyRunsEveryStageAndASecondCallSkipsThem) {
+  test::ScratchDir dir;
+  const std::string out = (dir.path / "rep").string();
+  const CliRun first = ftquad("reproduce --scale tiny --threads 1 --out " + out);
+  ASSERT_EQ(first.code, 0) << first.output;
+  for (const char* stage : {"train failure_teacher_half", "train base_ss_tcn ", "evaluate failure_jt_cnn: survival",
+                            "gait of base_jt_cnn", "write report"})
+    EXPECT_NE(first.output.find(stage), std::string::npos) << stage;
+  std::ifstream md(out + "/report.md");
+  const std::string report(std::istreambuf_iterator<char>(md), {});
+  for (const char* row : {"| BaseEnv |", "| FailureEnv |", "[JT] CNN", "Softlock hip"}) EXPECT_NE(report.find(row), std::string::npos) << row;
+  EXPECT_TRUE(std::filesystem::exists(out + "/report.html"));
+  // SS phase 1 is the teacher's run: the half-budget SS run logs phase 2 only.
+  std::ifstream ss(out + "/runs/failure_ss_cnn_half/metrics.jsonl");
+  int lines = 0;
+  for (std::string line; std::getline(ss, line); ++lines) EXPECT_EQ(nlohmann::json::parse(line)["phase"], "adaptation");
+  EXPECT_GT(lines, 0);
+
+  const CliRun second = ftquad("reproduce --scale tiny --threads 1 --out " + out);
+  ASSERT_EQ(second.code, 0) << second.output;
+  EXPECT_EQ(second.output.find("train "), std::string::npos) << second.output;
+  EXPECT_NE(second.output.find("write report"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace ftquad

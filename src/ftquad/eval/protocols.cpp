@@ -157,7 +157,7 @@ nlohmann::json survival_summary(const Records& records, double window) {
 }
 
 nlohmann::json run_protocol(const rl::LoadedPolicy& policy, const std::string& checkpoint, const Config& env_cfg,
-                            const ProtocolOptions& o, rl::EpisodeRunStats* stats) {
+                            const ProtocolOptions& o, rl::EpisodeRunStats* stats, const rl::StepObserver& observe) {
   const auto& names = protocol_names();
   if (std::find(names.begin(), names.end(), o.protocol) == names.end())
     throw InputError("unknown protocol '" + o.protocol + "' (survival, return, multi, lock_modes)");
@@ -182,7 +182,7 @@ nlohmann::json run_protocol(const rl::LoadedPolicy& policy, const std::string& c
   Rng rng(o.seed);
   auto one_lock = [&] { return draw_events(f, draw_failure_joints(Placement::kAny, 1, rng), FailureKind::kLock, rng); };
   auto run = [&](const std::vector<EpisodeSetup>& setups, const rl::LoadedPolicy& p) {
-    return rl::run_episodes(p, spec, setups, o.threads, o.seed, stats);
+    return rl::run_episodes(p, spec, setups, o.threads, o.seed, stats, observe);
   };
   auto summary = [&](const Records& r) { return survival_summary(r, o.after); };
 

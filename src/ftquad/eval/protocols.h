@@ -42,9 +42,11 @@ std::string default_label(const rl::LoadedPolicy& policy);
 
 // Runs the protocol for `policy` in the env of `env_cfg` (its failure settings give the
 // failure distributions; terrain types come from the options). Throws InputError on bad
-// options. `stats` (optional) receives the env steps and time taken.
+// options. `stats` (optional) receives the env steps and time taken; `observe` sees every
+// control step of every batch.
 nlohmann::json run_protocol(const rl::LoadedPolicy& policy, const std::string& checkpoint, const Config& env_cfg,
-                            const ProtocolOptions& o, rl::EpisodeRunStats* stats = nullptr);
+                            const ProtocolOptions& o, rl::EpisodeRunStats* stats = nullptr,
+                            const rl::StepObserver& observe = {});
 
 // Survival figures of a set of episodes, window S seconds (percent of S):
 // instances, velocity_before, velocity_after, survival_avg, survival_p25, survival_p50,

@@ -114,15 +114,16 @@ std::string bar_chart(const std::string& title, const std::string& y_label, cons
   Frame f{width, height};
   f.x0 = 0, f.x1 = std::max<size_t>(groups.size(), 1), f.y0 = 0, f.y1 = 0;
   for (const auto& g : values)
-    for (double v : g) f.y1 = std::max(f.y1, v);
-  if (f.y1 <= 0) f.y1 = 1;
+    for (double v : g) f.y0 = std::min(f.y0, v), f.y1 = std::max(f.y1, v);
+  if (f.y1 <= f.y0) f.y1 = f.y0 + 1;
   std::string svg = axes(f, title, "", y_label, false);
   const double group_w = f.x(1) - f.x(0), bar_w = 0.8 * group_w / std::max<size_t>(bars.size(), 1);
   for (size_t g = 0; g < groups.size(); ++g) {
     for (size_t b = 0; b < bars.size() && b < values[g].size(); ++b) {
-      const double x = f.x(g) + 0.1 * group_w + b * bar_w, y = f.y(values[g][b]);
-      svg += "<rect x=\"" + fmt(x, 5) + "\" y=\"" + fmt(y, 5) + "\" width=\"" + fmt(bar_w, 5) + "\" height=\"" +
-             fmt(f.y(0) - y, 5) + "\" fill=\"" + color(b) + "\"><title>" + xml_escape(bars[b]) + ": " + fmt(values[g][b]) +
+      // Bars grow from zero, up or down.
+      const double x = f.x(g) + 0.1 * group_w + b * bar_w, y = f.y(values[g][b]), base = f.y(0);
+      svg += "<rect x=\"" + fmt(x, 5) + "\" y=\"" + fmt(std::min(y, base), 5) + "\" width=\"" + fmt(bar_w, 5) +
+             "\" height=\"" + fmt(std::abs(base - y), 5) + "\" fill=\"" + color(b) + "\"><title>" + xml_escape(bars[b]) + ": " + fmt(values[g][b]) +
              "</title></rect>\n";
     }
     svg += "<text x=\"" + fmt(f.x(g + 0.5), 5) + "\" y=\"" + std::to_string(height - f.bottom + 14) +
