@@ -146,8 +146,9 @@ TEST(Cli, TrainStopsOnSigintWithACheckpointAndResumes) {
   test::ScratchDir dir;
   const std::string run = (dir.path / "run").string();
   const std::string log = (dir.path / "log").string();
+  // SIGINT only once training runs: before the handler is installed a background job ignores it.
   const std::string cmd = std::string(FTQUAD_BINARY) + " " + kTinyTrain + " --frames 100000000 --run-dir " + run + " > " + log +
-                          " 2>&1 & pid=$!; sleep 4; kill -INT $pid; wait $pid";
+                          " 2>&1 & pid=$!; until [ -s " + run + "/metrics.jsonl ] || ! kill -0 $pid 2>/dev/null; do sleep 0.2; done; kill -INT $pid; wait $pid";
   const int status = std::system(("bash -c '" + cmd + "'").c_str());
   EXPECT_EQ(WEXITSTATUS(status), 130);
   const std::string checkpoint = run + "/checkpoints";
@@ -213,6 +214,9 @@ TEST(Cli, AProtocolRunTwiceGivesTheSameJson) {
   EXPECT_EQ(j["protocol"], "survival");
   EXPECT_EQ(j["terrains"]["all"]["instances"].get<int>(), 6);
   EXPECT_EQ(j["agent"]["trained_env"], "failure");
+  const std::string c = (dir.path / "c.json").string();
+  ASSERT_EQ(ftquad("eval --checkpoint " + policy + " --protocol survival --instances 2 --after 1 --seed 5 --out " + c).code, 0);
+  EXPECT_NE(read_json(c)["terrains"], j["terrains"]);  // another seed, other episodes
 }
 
 TEST(Cli, EvaluationBadInputEndsWithExitCode2AndNoOutputFile) {

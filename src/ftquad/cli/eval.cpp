@@ -48,6 +48,7 @@ nlohmann::json protocol(const rl::LoadedPolicy& policy, const Config& cfg, const
   eval::ProtocolOptions p = o.protocol_options;
   p.protocol = o.protocol;
   p.terrains = o.terrains;
+  p.seed = o.eval.seed;
   p.threads = threads;
   rl::EpisodeRunStats stats;
   nlohmann::json j = eval::run_protocol(policy, o.checkpoint, cfg, p, &stats);

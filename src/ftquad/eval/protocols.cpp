@@ -1,6 +1,7 @@
 #include "ftquad/eval/protocols.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cstdio>
 
 #include "ftquad/common/error.h"
@@ -47,10 +48,9 @@ std::vector<FailureEvent> draw_events(const FailureSpec& f, const std::vector<in
 }
 
 // One group of episodes: every terrain column, `instances` each, levels spread evenly.
-// `events` draws each episode's failures; `length` gives its end time from them.
-template <typename DrawEvents>
-std::vector<EpisodeSetup> spread(int columns, int levels, int instances, DrawEvents events, double after,
-                                 double no_failure_length) {
+// `events` draws each episode's failures, `end_time` gives its end from them.
+template <typename DrawEvents, typename EndTime>
+std::vector<EpisodeSetup> spread(int columns, int levels, int instances, DrawEvents events, EndTime end_time) {
   std::vector<EpisodeSetup> setups;
   for (int c = 0; c < columns; ++c)
     for (int k = 0; k < instances; ++k) {
@@ -58,7 +58,7 @@ std::vector<EpisodeSetup> spread(int columns, int levels, int instances, DrawEve
       s.column = c;
       s.level = k % levels;
       s.failures = events();
-      s.end_time = s.failures.empty() ? no_failure_length : s.failures.front().time + after;
+      s.end_time = end_time(s.failures);
       setups.push_back(s);
     }
   return setups;
@@ -185,6 +185,7 @@ nlohmann::json run_protocol(const rl::LoadedPolicy& policy, const std::string& c
     return rl::run_episodes(p, spec, setups, o.threads, o.seed, stats, observe);
   };
   auto summary = [&](const Records& r) { return survival_summary(r, o.after); };
+  auto window = [&](const std::vector<FailureEvent>& f) { return f.front().time + o.after; };
 
   nlohmann::json j = {{"protocol", o.protocol},
                       {"label", o.label.empty() ? default_label(policy) : o.label},
@@ -193,7 +194,7 @@ nlohmann::json run_protocol(const rl::LoadedPolicy& policy, const std::string& c
                       {"instances", o.instances}};
   if (o.protocol == "survival") {
     j["after_s"] = o.after;
-    j["terrains"] = per_terrain(run(spread(columns, levels, o.instances, one_lock, o.after, 0), policy), terrains,
+    j["terrains"] = per_terrain(run(spread(columns, levels, o.instances, one_lock, window), policy), terrains,
                                 o.instances, summary);
   } else if (o.protocol == "multi") {
     const Placement placement = parse_placement(o.placement);
@@ -205,7 +206,7 @@ nlohmann::json run_protocol(const rl::LoadedPolicy& policy, const std::string& c
     j["after_s"] = o.after;
     j["joints"] = o.joints;
     j["placement"] = o.placement;
-    j["terrains"] = per_terrain(run(spread(columns, levels, o.instances, locks, o.after, 0), policy), terrains,
+    j["terrains"] = per_terrain(run(spread(columns, levels, o.instances, locks, window), policy), terrains,
                                 o.instances, summary);
   } else if (o.protocol == "lock_modes") {
     j["after_s"] = o.after;
@@ -217,14 +218,14 @@ nlohmann::json run_protocol(const rl::LoadedPolicy& policy, const std::string& c
           const int joint = pool[rng.integer(0, static_cast<int>(pool.size()) - 1)];
           return draw_events(f, {joint}, kind, rng);
         };
-        j["modes"][mode][type] = summary(run(spread(columns, levels, o.instances, lock, o.after, 0), policy));
+        j["modes"][mode][type] = summary(run(spread(columns, levels, o.instances, lock, window), policy));
       }
   } else {  // return
     const bool failures = o.env == "failure";
     auto events = [&] { return failures ? one_lock() : std::vector<FailureEvent>{}; };
     const double length = spec.task.episode_length_s;
-    std::vector<EpisodeSetup> setups = spread(columns, levels, o.instances, events, 0, length);
-    for (auto& s : setups) s.end_time = length;  // full episodes, failure or not
+    // Full episodes, failure or not.
+    const auto setups = spread(columns, levels, o.instances, events, [&](const std::vector<FailureEvent>&) { return length; });
     const Records student = run(setups, policy);
     const bool normalise = policy.student && policy.has_teacher;
     Records teacher;
