@@ -14,13 +14,15 @@ struct BenchEnvOptions {
   ConfigOptions config;
   int envs = 256, threads = 2;
   double seconds = 6;
-  std::string terrain = "flat";
+  std::vector<std::string> terrains = {"flat"};
   bool json = false;
 };
 
 void run(const BenchEnvOptions& o) {
   Config cfg = o.config.load("env/failure.yaml");
-  cfg.set("terrain.types", YAML::Load("[" + o.terrain + "]"));
+  YAML::Node types(YAML::NodeType::Sequence);
+  for (const auto& t : o.terrains) types.push_back(t);
+  cfg.set("terrain.types", types);
   if (!(o.seconds > 0)) throw InputError("--seconds must be positive");
   VecEnv env(EnvSpec::from_config(cfg), o.envs, o.threads, 1);
   const EnvBenchResult r = bench_env(env, o.threads, o.seconds, 1);
@@ -30,13 +32,13 @@ void run(const BenchEnvOptions& o) {
                             {"ratio", r.ratio()},
                             {"threads", r.threads},
                             {"envs", r.envs},
-                            {"terrain", o.terrain}};
+                            {"terrain", o.terrains}};
   if (o.json) {
     std::cout << j.dump(2) << "\n";
   } else {
     std::cout << "env " << r.env_steps_per_s << " control steps/s, raw " << r.raw_physics_steps_per_s
               << " physics steps/s, ratio " << r.ratio() << " (" << r.threads << " threads, " << r.envs << " envs, "
-              << o.terrain << ")\n";
+              << j["terrain"].dump() << ")\n";
   }
 }
 
@@ -51,7 +53,9 @@ void add_bench(CLI::App& app) {
   cmd->add_option("--envs", o->envs, "number of envs");
   cmd->add_option("--threads", o->threads, "worker threads");
   cmd->add_option("--seconds", o->seconds, "wall time to measure, both sides together");
-  cmd->add_option("--terrain", o->terrain, "terrain type")->check(CLI::IsMember(tile_type_names()));
+  cmd->add_option("--terrain", o->terrains, "terrain types, comma-separated (envs spread over them)")
+      ->delimiter(',')
+      ->check(CLI::IsMember(tile_type_names()));
   cmd->add_flag("--json", o->json, "print JSON");
   cmd->callback([o] { run(*o); });
   add_bench_learn(bench);
