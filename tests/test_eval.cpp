@@ -258,7 +258,9 @@ TEST(Report, RejectsWhatIsNotAProtocolResult) {
   const std::string plain = dir.write("eval.json", R"({"mean_return": 1, "survival": 1})");
   const std::string other = dir.write("other.json", R"({"protocol": "speed", "label": "x"})");
   const std::string broken = dir.write("broken.json", "{");
-  for (const auto& path : {plain, other, broken, (dir.path / "missing.json").string()})
+  const std::string partial = dir.write("partial.json", R"({"protocol": "survival", "label": "x", "agent": {}, "terrains": {"all": 3}})");
+  const std::string no_modes = dir.write("modes.json", R"({"protocol": "lock_modes", "label": "x", "agent": {}, "modes": {}})");
+  for (const auto& path : {plain, other, broken, partial, no_modes, (dir.path / "missing.json").string()})
     EXPECT_THROW(eval::read_report_inputs({path}), InputError) << path;
   EXPECT_THROW(eval::read_report_inputs({}), InputError);
 }

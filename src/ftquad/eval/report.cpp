@@ -33,8 +33,21 @@ json read_result(const fs::path& path) {
   if (std::find(names.begin(), names.end(), protocol) == names.end())
     throw InputError("'" + path.string() + "' is not a protocol result (protocol '" + protocol +
                      "'); the report takes results of `ftquad eval --protocol survival|return|multi|lock_modes`");
-  if (!j.contains("label") || !j.contains("agent") || !(j.contains("terrains") || j.contains("modes")))
-    throw InputError("'" + path.string() + "' is a " + protocol + " result without its label, agent or figures");
+  // Everything the tables read, so that a damaged file is an input error, not a crash.
+  const bool modes = protocol == "lock_modes";
+  bool ok = j.contains("label") && j["label"].is_string() && j.contains("agent") && j["agent"].is_object();
+  if (ok && modes) {
+    for (const char* mode : {"softlock", "hardlock"})
+      for (const char* type : {"hip", "thigh", "calf"})
+        ok = ok && j.contains("modes") && j["modes"].contains(mode) && j["modes"][mode].contains(type) &&
+             j["modes"][mode][type].is_object();
+  } else if (ok) {
+    ok = j.contains("terrains") && j["terrains"].is_object() && j["terrains"].contains("all");
+    if (ok)
+      for (const auto& [name, row] : j["terrains"].items()) ok = ok && row.is_object();
+    if (ok && protocol == "survival") ok = j["terrains"]["all"].contains("survival_quantiles");
+  }
+  if (!ok) throw InputError("'" + path.string() + "' is a " + protocol + " result without its label, agent or figures");
   return j;
 }
 
