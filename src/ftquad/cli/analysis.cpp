@@ -36,14 +36,14 @@ void gait(const GaitOptions& o) {
 
 struct ReportOptions {
   std::vector<std::string> inputs;
-  std::string out, title = "ftquad results";
+  std::string out, title = "ftquad results", note;
 };
 
 void report(const ReportOptions& o) {
   const std::string md_path = o.out.size() > 5 && o.out.substr(o.out.size() - 5) == ".html"
                                   ? o.out.substr(0, o.out.size() - 5) + ".md"
                                   : o.out + ".md";
-  const eval::Report r = eval::make_report(eval::read_report_inputs(o.inputs), o.title, "");
+  const eval::Report r = eval::make_report(eval::read_report_inputs(o.inputs), o.title, o.note);
   write_file_atomic(o.out, r.html);
   write_file_atomic(md_path, r.markdown);
   std::cout << "report: " << o.out << " and " << md_path << "\n";
@@ -71,6 +71,7 @@ void add_report(CLI::App& app) {
       ->required();
   cmd->add_option("--out", o->out, "output HTML file (the Markdown tables go beside it, .md)")->required();
   cmd->add_option("--title", o->title, "the report's title");
+  cmd->add_option("--note", o->note, "paragraphs (Markdown) opening the report: how the results were made");
   cmd->callback([o] { report(*o); });
 }
 

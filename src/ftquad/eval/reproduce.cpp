@@ -227,8 +227,8 @@ class Reproduction {
 
   bool write_report() {
     const std::string preface =
-        "Made by `ftquad reproduce --scale " + scale_.name + " --out " + o_.out + "` (B = " + std::to_string(scale_.budget / 1e6) +
-        "M frames, " + std::to_string(scale_.instances) + " instances per terrain, S = " + std::to_string(scale_.after) +
+        "Made by `ftquad reproduce --scale " + scale_.name + " --out " + o_.out + "` (B = " + fmt(scale_.budget / 1e6) +
+        "M frames, " + std::to_string(scale_.instances) + " instances per terrain, S = " + fmt(scale_.after) +
         " s, seed " + std::to_string(o_.seed) + ") on " + machine() + ".";
     const Report r = make_report(read_report_inputs({(out_ / "results").string(), (out_ / "gait").string(), (out_ / "runs").string()}),
                                  "ftquad reproduction (" + scale_.name + " scale)", preface);

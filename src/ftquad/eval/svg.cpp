@@ -24,7 +24,7 @@ std::vector<double> ticks(double lo, double hi) {
 }
 
 struct Frame {
-  int width, height, left = 60, right = 150, top = 30, bottom = 45;
+  int width, height, left = 60, right = 210, top = 30, bottom = 45;
   double x0 = 0, x1 = 1, y0 = 0, y1 = 1;
   double x(double v) const { return left + (v - x0) / (x1 - x0) * (width - left - right); }
   double y(double v) const { return height - bottom - (v - y0) / (y1 - y0) * (height - top - bottom); }

@@ -17,10 +17,10 @@ struct Series {
 
 // A line chart of several series with axes, ticks and a legend.
 std::string line_chart(const std::string& title, const std::string& x_label, const std::string& y_label,
-                       const std::vector<Series>& series, int width = 560, int height = 300);
+                       const std::vector<Series>& series, int width = 640, int height = 300);
 // Grouped bars: one group per label, one bar per series name (values[group][bar]).
 std::string bar_chart(const std::string& title, const std::string& y_label, const std::vector<std::string>& groups,
                       const std::vector<std::string>& bars, const std::vector<std::vector<double>>& values,
-                      int width = 560, int height = 300);
+                      int width = 640, int height = 300);
 
 }  // namespace ftquad::eval
