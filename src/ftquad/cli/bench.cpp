@@ -55,6 +55,7 @@ void add_bench(CLI::App& app) {
   cmd->add_flag("--json", o->json, "print JSON");
   cmd->callback([o] { run(*o); });
   add_bench_learn(bench);
+  add_bench_infer(bench);
 }
 
 }  // namespace ftquad::cli

@@ -24,5 +24,10 @@ void add_bench(CLI::App& app);
 void add_bench_learn(CLI::App* bench);  // `bench learn`, registered by add_bench
 void add_train(CLI::App& app);
 void add_eval(CLI::App& app);
+void add_export(CLI::App& app);
+void add_infer(CLI::App& app);
+void add_bench_infer(CLI::App* bench);  // `bench infer`, registered by add_bench
+void add_simrobot(CLI::App& app);
+void add_deploy(CLI::App& app);
 
 }  // namespace ftquad::cli

@@ -23,35 +23,6 @@ struct RolloutOptions {
   std::string out;
 };
 
-// "JOINT@TIME[:TOL]" -> event; TOL only where allowed.
-FailureEvent parse_failure(const std::string& text, FailureKind kind, const RobotSpec& robot) {
-  const std::string flag = kind == FailureKind::kLock ? "--lock" : "--free-swing";
-  const auto at = text.find('@');
-  if (at == std::string::npos || at == 0) throw InputError(flag + " expects JOINT@TIME, got '" + text + "'");
-  FailureEvent e;
-  e.kind = kind;
-  e.joint = joint_index(robot, text.substr(0, at));
-  const std::string rest = text.substr(at + 1);
-  const auto colon = rest.find(':');
-  if (colon != std::string::npos && kind != FailureKind::kLock)
-    throw InputError(flag + " takes no tolerance, got '" + text + "'");
-  try {
-    size_t used = 0;
-    const std::string time = rest.substr(0, colon);
-    e.time = std::stod(time, &used);
-    if (used != time.size()) throw std::invalid_argument(time);
-    if (colon != std::string::npos) {
-      const std::string tol = rest.substr(colon + 1);
-      e.tolerance = std::stod(tol, &used);
-      if (used != tol.size()) throw std::invalid_argument(tol);
-    }
-  } catch (const std::logic_error&) {
-    throw InputError(flag + ": cannot read the numbers in '" + text + "'");
-  }
-  if (!(e.time >= 0) || !std::isfinite(e.tolerance)) throw InputError(flag + ": bad time or tolerance in '" + text + "'");
-  return e;
-}
-
 // Scripted actions: stand holds the default pose; sine moves every joint around it.
 void controller_action(const std::string& controller, double t, float* action) {
   for (int j = 0; j < kNumJoints; ++j)
@@ -79,8 +50,8 @@ void run(const RolloutOptions& o) {
   EnvSpec spec = EnvSpec::from_config(cfg);
   if (!o.locks.empty() || !o.free_swings.empty()) {
     spec.failure.schedule.clear();
-    for (const auto& l : o.locks) spec.failure.schedule.push_back(parse_failure(l, FailureKind::kLock, spec.robot));
-    for (const auto& f : o.free_swings) spec.failure.schedule.push_back(parse_failure(f, FailureKind::kFreeSwing, spec.robot));
+    for (const auto& l : o.locks) spec.failure.schedule.push_back(parse_failure_event(l, FailureKind::kLock, spec.robot, "--lock"));
+    for (const auto& f : o.free_swings) spec.failure.schedule.push_back(parse_failure_event(f, FailureKind::kFreeSwing, spec.robot, "--free-swing"));
   }
   if (!(o.seconds > 0)) throw InputError("--seconds must be positive");
   spec.task.episode_length_s = std::max(spec.task.episode_length_s, o.seconds);

@@ -1,11 +1,11 @@
 // `ftquad train`: a teacher, joint-training or separate-supervised run into a run folder.
-#include <csignal>
 #include <ctime>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 
 #include "ftquad/cli/commands.h"
+#include "ftquad/cli/stop_signal.h"
 #include "ftquad/common/error.h"
 #include "ftquad/rl/trainer.h"
 
@@ -13,9 +13,6 @@ namespace ftquad::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::atomic<bool> g_stop{false};
-void request_stop(int) { g_stop = true; }
 
 struct TrainOptions {
   ConfigOptions config;
@@ -63,11 +60,10 @@ void run(const TrainOptions& o) {
   rl::Trainer trainer(cfg, run_dir, o.resume);
   std::cout << "training " << trainer.spec().method << " into " << run_dir << " (" << trainer.spec().envs << " envs, "
             << trainer.spec().threads << " threads, " << trainer.spec().total_frames() / 1e6 << "M frames)\n";
-  std::signal(SIGINT, request_stop);
-  std::signal(SIGTERM, request_stop);
-  trainer.run(g_stop);
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
+  {
+    StopOnSignal stop;
+    trainer.run(StopOnSignal::flag());
+  }
   if (!trainer.finished()) {
     std::cout << "stopped at iteration " << trainer.iteration() << " (" << trainer.frames() << " frames); checkpoint written."
               << " Continue with: ftquad train --run-dir " << run_dir << " --resume\n";

@@ -116,4 +116,31 @@ void sample_failures(const FailureSpec& spec, Rng& rng, FailureState& state) {
   }
 }
 
+FailureEvent parse_failure_event(const std::string& text, FailureKind kind, const RobotSpec& robot, const std::string& flag) {
+  const auto at = text.find('@');
+  if (at == std::string::npos || at == 0) throw InputError(flag + " expects JOINT@TIME, got '" + text + "'");
+  FailureEvent e;
+  e.kind = kind;
+  e.joint = joint_index(robot, text.substr(0, at));
+  const std::string rest = text.substr(at + 1);
+  const auto colon = rest.find(':');
+  if (colon != std::string::npos && kind != FailureKind::kLock)
+    throw InputError(flag + " takes no tolerance, got '" + text + "'");
+  try {
+    size_t used = 0;
+    const std::string time = rest.substr(0, colon);
+    e.time = std::stod(time, &used);
+    if (used != time.size()) throw std::invalid_argument(time);
+    if (colon != std::string::npos) {
+      const std::string tol = rest.substr(colon + 1);
+      e.tolerance = std::stod(tol, &used);
+      if (used != tol.size()) throw std::invalid_argument(tol);
+    }
+  } catch (const std::logic_error&) {
+    throw InputError(flag + ": cannot read the numbers in '" + text + "'");
+  }
+  if (!(e.time >= 0) || !std::isfinite(e.tolerance)) throw InputError(flag + ": bad time or tolerance in '" + text + "'");
+  return e;
+}
+
 }  // namespace ftquad

@@ -57,6 +57,10 @@ struct FailureState {
   bool free_swinging(int joint) const;
 };
 
+// "JOINT@TIME[:TOL]" (a command-line failure; TOL, rad, for locks only) -> event. Bad text
+// throws InputError naming `flag`, the option it came from.
+FailureEvent parse_failure_event(const std::string& text, FailureKind kind, const RobotSpec& robot, const std::string& flag);
+
 // Draws this episode's failures (the schedule if one is given; none when disabled).
 void sample_failures(const FailureSpec& spec, Rng& rng, FailureState& state);
 

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "ftquad/common/error.h"
+#include "ftquad/env/observation.h"
 
 namespace ftquad {
 namespace {
@@ -23,10 +24,10 @@ BaseState base_state(const mjData* d, const RobotIndex& r) {
   const mjtNum* p = d->qpos + r.root_qpos;
   const mjtNum* v = d->qvel + r.root_dof;
   mju_quat2Mat(b.rot, p + 3);
+  b.gravity = body_gravity(p + 3);
   for (int i = 0; i < 3; ++i) {
     b.lin_vel[i] = b.rot[i] * v[0] + b.rot[3 + i] * v[1] + b.rot[6 + i] * v[2];
     b.ang_vel[i] = v[3 + i];
-    b.gravity[i] = -b.rot[6 + i];
   }
   b.x = p[0];
   b.y = p[1];
@@ -153,24 +154,7 @@ void VecEnv::reset_env(int i, mjModel* m) {
   e.qdot_prev.fill(0);
   e.air_time.fill(0);
   e.episode_return = e.episode_velocity = 0;
-  read_contacts(e);
-}
-
-VecEnv::ContactSummary VecEnv::read_contacts(Env& e) const {
-  const mjData* d = e.data.get();
-  const RobotIndex& r = scene_.robot();
-  ContactSummary s;
-  e.contact.fill(false);
-  for (int c = 0; c < d->ncon; ++c) {
-    const int g1 = d->contact[c].geom1, g2 = d->contact[c].geom2;
-    const bool ground1 = r.geom_role[g1] & kRoleGround, ground2 = r.geom_role[g2] & kRoleGround;
-    if (ground1 == ground2) continue;  // robot-robot or ground-ground
-    const int g = ground1 ? g2 : g1;
-    if (r.geom_foot[g] >= 0) e.contact[r.geom_foot[g]] = true;
-    if (r.geom_role[g] & kRoleTerminate) s.terminate = true;
-    if (r.geom_role[g] & kRoleCollision) ++s.collisions;
-  }
-  return s;
+  e.contact = ground_contacts(d, r).feet;
 }
 
 void VecEnv::step_env(int i, mjModel* m, const float* action) {
@@ -194,7 +178,8 @@ void VecEnv::step_env(int i, mjModel* m, const float* action) {
   ++e.steps;
 
   const bool finite = finite_state(m, d);
-  const ContactSummary contacts = read_contacts(e);
+  const GroundContacts contacts = ground_contacts(d, r);
+  e.contact = contacts.feet;
   const BaseState base = base_state(d, r);
 
   RewardInputs in;
@@ -288,17 +273,13 @@ void VecEnv::write_observation(int i, bool fill_history) {
   const RobotIndex& r = scene_.robot();
   const ObsSpec& os = spec_.obs;
   const BaseState base = base_state(d, r);
-  Rng& rng = envs_[i].rng;
-  auto noise = [&rng](double half) { return half > 0 ? rng.uniform(-half, half) : 0.0; };
-
+  double q[kNumJoints], qdot[kNumJoints];
+  for (int j = 0; j < kNumJoints; ++j) {
+    q[j] = d->qpos[r.qpos[j]];
+    qdot[j] = d->qvel[r.dof[j]];
+  }
   float* o = obs_.data() + static_cast<size_t>(i) * kObsDim;
-  for (int j = 0; j < kNumJoints; ++j)
-    *o++ = static_cast<float>(os.scale_q * (d->qpos[r.qpos[j]] - spec_.robot.default_pose[j] + noise(os.noise_q)));
-  for (int j = 0; j < kNumJoints; ++j) *o++ = static_cast<float>(os.scale_qdot * (d->qvel[r.dof[j]] + noise(os.noise_qdot)));
-  for (int k = 0; k < 2; ++k) *o++ = static_cast<float>(os.scale_gravity * (base.gravity[k] + noise(os.noise_gravity)));
-  for (int f = 0; f < kNumFeet; ++f) *o++ = e.contact[f] ? 1.0f : 0.0f;
-  for (int j = 0; j < kNumJoints; ++j) *o++ = static_cast<float>(os.scale_action * e.last_action[j]);
-  o -= kObsDim;
+  build_observation(os, spec_.robot.default_pose, {q, qdot, base.gravity, e.contact, e.last_action.data()}, &envs_[i].rng, o);
 
   const int h = spec_.task.history;
   float* ring = history_.data() + static_cast<size_t>(i) * 2 * h * kObsDim;

@@ -87,11 +87,6 @@ class VecEnv {
     std::array<bool, kNumFeet> contact{};
     double episode_return = 0, episode_velocity = 0;
   };
-  struct ContactSummary {
-    int collisions = 0;
-    bool terminate = false;
-  };
-
   struct Effort {
     double power = 0, torque_sq = 0;  // means over the physics substeps
   };
@@ -104,7 +99,6 @@ class VecEnv {
   // Records the end of an episode (and resets the env) where there is one, then observes.
   void finish_step(int i, mjModel* m, bool fell, bool timed_out);
   void reset_env(int i, mjModel* m);
-  ContactSummary read_contacts(Env& e) const;
   void write_observation(int i, bool fill_history);
 
   EnvSpec spec_;

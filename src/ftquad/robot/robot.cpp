@@ -102,4 +102,18 @@ RobotIndex RobotIndex::resolve(const mjModel* m, const RobotSpec& spec) {
   return r;
 }
 
+GroundContacts ground_contacts(const mjData* d, const RobotIndex& r) {
+  GroundContacts s;
+  for (int c = 0; c < d->ncon; ++c) {
+    const int g1 = d->contact[c].geom1, g2 = d->contact[c].geom2;
+    const bool ground1 = r.geom_role[g1] & kRoleGround, ground2 = r.geom_role[g2] & kRoleGround;
+    if (ground1 == ground2) continue;  // robot-robot or ground-ground
+    const int g = ground1 ? g2 : g1;
+    if (r.geom_foot[g] >= 0) s.feet[r.geom_foot[g]] = true;
+    if (r.geom_role[g] & kRoleTerminate) s.terminate = true;
+    if (r.geom_role[g] & kRoleCollision) ++s.collisions;
+  }
+  return s;
+}
+
 }  // namespace ftquad

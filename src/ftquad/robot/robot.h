@@ -57,6 +57,14 @@ struct RobotIndex {
   }
 };
 
+// The robot's contacts with the ground (world-body geoms) in one pass over d->contact.
+struct GroundContacts {
+  std::array<bool, kNumFeet> feet{};  // foot touches the ground
+  int collisions = 0;                 // contacts of collision-body geoms
+  bool terminate = false;             // a termination body touches the ground
+};
+GroundContacts ground_contacts(const mjData* d, const RobotIndex& r);
+
 // Index of a joint name in spec.joints; throws InputError listing the valid names.
 int joint_index(const RobotSpec& spec, const std::string& name);
 

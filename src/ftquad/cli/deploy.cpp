@@ -1,0 +1,80 @@
+// `ftquad deploy`: an exported policy in the real-time 50 Hz controller against a robot
+// (udp://HOST:PORT) or the simulated robot in-process (sim).
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "ftquad/cli/commands.h"
+#include "ftquad/cli/stop_signal.h"
+#include "ftquad/common/error.h"
+#include "ftquad/common/io.h"
+#include "ftquad/deploy/controller.h"
+#include "ftquad/deploy/policy_export.h"
+#include "ftquad/deploy/sim_robot.h"
+
+namespace ftquad::cli {
+namespace {
+
+struct DeployCliOptions {
+  ConfigOptions config;  // the simulated robot's (--robot sim)
+  std::string policy, robot, log, terrain;
+  std::vector<std::string> softlocks;
+  deploy::DeployOptions deploy;
+  double physics_hz = 1000;
+};
+
+RobotSpec robot_of(const deploy::DeployInfo& info) {
+  RobotSpec r;
+  r.joints = info.joints;
+  return r;
+}
+
+void run(const DeployCliOptions& o) {
+  torch::set_num_threads(1);
+  deploy::ExportedPolicy policy(o.policy);
+  const deploy::DeployInfo& info = policy.info();
+  deploy::DeployOptions options = o.deploy;
+  for (const auto& s : o.softlocks)
+    options.softlocks.push_back(parse_failure_event(s, FailureKind::kLock, robot_of(info), "--softlock"));
+  options.limits.max_tilt_deg = info.max_tilt_deg;
+
+  std::unique_ptr<deploy::SimRobot> sim;
+  std::unique_ptr<deploy::RobotInterface> robot;
+  if (o.robot == "sim") {
+    deploy::SimRobotOptions sim_options;
+    sim_options.physics_hz = o.physics_hz;
+    sim = std::make_unique<deploy::SimRobot>(deploy::sim_robot_spec(o.config.load(), o.terrain), sim_options);
+    robot = std::make_unique<deploy::InProcessRobot>(*sim, info.control_dt);
+  } else {
+    robot = std::make_unique<deploy::UdpRobot>(o.robot);
+  }
+  StopOnSignal stop;
+  options.stop = &StopOnSignal::flag();
+  deploy::Controller controller(info, [&policy](const float* h, float* a) { policy.act(h, a); }, *robot, options);
+  nlohmann::json log = controller.run();
+  log["policy"] = o.policy;
+  log["robot"] = o.robot;
+  if (!o.log.empty()) write_file_atomic(o.log, log.dump(1) + "\n");
+  std::cout << log["summary"].dump(2) << "\n";
+  for (const auto& e : log["events"]) std::cout << "safety: " << e["reason"].get<std::string>() << " at " << e["t"] << " s: "
+                                                << e["detail"].get<std::string>() << " -> damping\n";
+}
+
+}  // namespace
+
+void add_deploy(CLI::App& app) {
+  auto o = std::make_shared<DeployCliOptions>();
+  CLI::App* cmd = app.add_subcommand("deploy", "run an exported policy in the 50 Hz controller against a robot");
+  cmd->add_option("--policy", o->policy, "policy.ts from `ftquad export`")->required();
+  cmd->add_option("--robot", o->robot, "udp://HOST:PORT (a robot or `ftquad simrobot`) or sim (in-process)")->required();
+  cmd->add_option("--softlock", o->softlocks, "clamp JOINT's target into +-TOL rad of its angle at TIME s (repeatable): JOINT@TIME[:TOL]");
+  cmd->add_option("--seconds", o->deploy.seconds, "length of the run, start-up included (default 10)");
+  cmd->add_option("--startup", o->deploy.startup_s, "seconds moving from the measured to the default pose (default 2)");
+  cmd->add_option("--log", o->log, "JSON log: per-tick timing, safety events, summary");
+  o->config.add_to(cmd, "configs/defaults.yaml (--robot sim only)");
+  cmd->add_option("--terrain", o->terrain, "terrain of --robot sim");
+  cmd->add_option("--physics-hz", o->physics_hz, "physics rate of --robot sim (default 1000)");
+  cmd->callback([o] { run(*o); });
+}
+
+}  // namespace ftquad::cli

@@ -1,0 +1,59 @@
+// `ftquad simrobot`: a simulated A1 behind the UDP robot protocol on 127.0.0.1, for running
+// `ftquad deploy` sim-to-sim exactly as against a robot.
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "ftquad/cli/commands.h"
+#include "ftquad/cli/stop_signal.h"
+#include "ftquad/common/error.h"
+#include "ftquad/deploy/sim_server.h"
+
+namespace ftquad::cli {
+namespace {
+
+struct SimRobotCliOptions {
+  ConfigOptions config;
+  int port = 0;
+  std::string terrain;
+  std::vector<std::string> locks;
+  deploy::SimRobotOptions robot;
+  deploy::SimServerOptions server;
+};
+
+}  // namespace
+
+void add_simrobot(CLI::App& app) {
+  auto o = std::make_shared<SimRobotCliOptions>();
+  CLI::App* cmd = app.add_subcommand("simrobot", "a simulated robot speaking the UDP robot protocol on 127.0.0.1");
+  o->config.add_to(cmd, "configs/defaults.yaml (the A1)");
+  cmd->add_option("--port", o->port, "UDP port on 127.0.0.1")->required()->check(CLI::Range(1, 65535));
+  cmd->add_option("--terrain", o->terrain, "terrain type (flat, smooth_slope, rough_slope, discrete, stairs)");
+  cmd->add_option("--lock", o->locks, "hardlock JOINT at TIME s (from the first command), range +-TOL rad (repeatable): JOINT@TIME[:TOL]");
+  cmd->add_option("--physics-hz", o->robot.physics_hz, "physics and PD rate (default 1000)");
+  cmd->add_option("--command-timeout", o->server.command_timeout_s, "seconds without an accepted command before going limp (default 0.1)");
+  cmd->add_option("--seconds", o->server.seconds, "simulated seconds to run after the first command (default: until stopped)");
+  cmd->callback([o] {
+    const EnvSpec spec = deploy::sim_robot_spec(o->config.load(), o->terrain);
+    deploy::SimRobotOptions robot = o->robot;
+    for (const auto& l : o->locks) robot.locks.push_back(parse_failure_event(l, FailureKind::kLock, spec.robot, "--lock"));
+    if (!(o->server.command_timeout_s > 0)) throw InputError("--command-timeout must be positive");
+    deploy::SimRobot sim(spec, robot);
+    deploy::SimServerOptions server = o->server;
+    server.port = o->port;
+    StopOnSignal stop;
+    const deploy::SimServerStats s = deploy::serve(sim, server, StopOnSignal::flag(), [](int port) {
+      std::cout << "simrobot listening on udp://127.0.0.1:" << port << std::endl;
+    });
+    std::cout << nlohmann::json({{"ticks", s.ticks},
+                                 {"seconds", sim.time()},
+                                 {"accepted_commands", s.accepted},
+                                 {"rejected_commands", s.rejected},
+                                 {"rejected_by_reason", s.rejected_by_reason},
+                                 {"limp_events", s.limp_events}})
+                     .dump()
+              << std::endl;
+  });
+}
+
+}  // namespace ftquad::cli

@@ -1,0 +1,171 @@
+#include "ftquad/deploy/controller.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "ftquad/common/error.h"
+#include "ftquad/deploy/realtime.h"
+#include "ftquad/env/observation.h"
+
+namespace ftquad::deploy {
+namespace {
+
+double yaw_of(const std::array<double, 4>& q) {
+  return std::atan2(2 * (q[0] * q[3] + q[1] * q[2]), 1 - 2 * (q[2] * q[2] + q[3] * q[3]));
+}
+
+}  // namespace
+
+const char* phase_name(Phase p) {
+  return p == Phase::kStartup ? "startup" : p == Phase::kPolicy ? "policy" : "damping";
+}
+
+Controller::Controller(const DeployInfo& info, PolicyFn policy, RobotInterface& robot, const DeployOptions& options)
+    : info_(info),
+      policy_(std::move(policy)),
+      robot_(robot),
+      options_(options),
+      safety_(options.limits, info),
+      softlock_(options.softlocks),
+      history_(info.history, kObsDim),
+      obs_(kObsDim, 0.0f) {
+  if (!(options.seconds > 0)) throw InputError("--seconds must be positive");
+  if (!(options.startup_s >= 0)) throw InputError("--startup must not be negative");
+}
+
+void Controller::observe() {
+  const RobotState& s = *state_;
+  build_observation(info_.obs, info_.default_pose, {s.q.data(), s.qdot.data(), body_gravity(s.quat.data()), s.contacts, last_action_.data()},
+                    nullptr, obs_.data());
+}
+
+MotorCommand Controller::startup_command(double t) const {
+  const double alpha = options_.startup_s > 0 ? std::min(1.0, (t + info_.control_dt) / options_.startup_s) : 1.0;
+  MotorCommand c;
+  for (int j = 0; j < kNumJoints; ++j) {
+    c.q[j] = startup_pose_[j] + alpha * (info_.default_pose[j] - startup_pose_[j]);
+    c.kp[j] = info_.kp[j];
+    c.kd[j] = info_.kd[j];
+  }
+  return c;
+}
+
+MotorCommand Controller::policy_command(double t) {
+  const double start = monotonic_s();
+  policy_(history_.data(), action_.data());
+  inference_us_ = (monotonic_s() - start) * 1e6;
+  MotorCommand c;
+  for (int j = 0; j < kNumJoints; ++j) {
+    const double a = std::clamp(static_cast<double>(action_[j]), -info_.action_clip, info_.action_clip);
+    c.q[j] = info_.default_pose[j] + info_.action_scale * a;
+    c.kp[j] = info_.kp[j];
+    c.kd[j] = info_.kd[j];
+  }
+  softlock_.apply(t, state_->q.data(), c.q.data());
+  // Beyond the widened range a target adds nothing (the torque limit saturates first) and robots refuse it.
+  for (int j = 0; j < kNumJoints; ++j)
+    c.q[j] = std::clamp(c.q[j], info_.joint_lower[j] - kTargetMargin, info_.joint_upper[j] + kTargetMargin);
+  last_action_ = action_;
+  return c;
+}
+
+MotorCommand Controller::tick(const std::optional<RobotState>& fresh, bool missed_deadline) {
+  const double t = ticks_ * info_.control_dt;
+  ++ticks_;
+  if (fresh) state_ = fresh;
+  inference_us_ = 0;
+  MotorCommand command = MotorCommand::damping();
+  bool acted = false;
+  if (state_ && phase_ != Phase::kDamping) {
+    if (phase_ == Phase::kStartup && t >= options_.startup_s) {
+      phase_ = Phase::kPolicy;
+      last_action_.fill(0);
+      observe();
+      history_.reset(obs_.data());
+      start_position_ = state_->position;
+      start_yaw_ = yaw_of(state_->quat);
+      start_time_ = t;
+    } else {
+      if (!have_startup_pose_) startup_pose_ = state_->q;
+      have_startup_pose_ = true;
+      observe();
+      if (phase_ == Phase::kPolicy) history_.push(obs_.data());
+    }
+    acted = phase_ == Phase::kPolicy;
+    command = acted ? policy_command(t) : startup_command(t);
+  }
+  const auto event = safety_.check({fresh.has_value(), state_ ? &*state_ : nullptr, state_ ? obs_.data() : nullptr,
+                                    acted ? action_.data() : nullptr, missed_deadline});
+  if (event) {
+    events_.push_back(*event);
+    event_times_.push_back(t);
+  }
+  if (safety_.tripped()) {
+    phase_ = Phase::kDamping;
+    command = MotorCommand::damping();
+  }
+  return command;
+}
+
+nlohmann::json Controller::run() {
+  const double dt = info_.control_dt;
+  const long total = std::lround(options_.seconds / dt);
+  nlohmann::json ticks = nlohmann::json::array();
+  std::vector<double> inference;
+  long misses = 0;
+  bool missed = false;
+  const double start = monotonic_s();
+  long k = 0;
+  for (; k < total && !(options_.stop && *options_.stop); ++k) {
+    const double deadline = start + k * dt;
+    if (options_.realtime) sleep_until(deadline);
+    const double woke = monotonic_s();
+    const MotorCommand command = tick(robot_.poll(), missed);
+    robot_.send(command);
+    const double done = monotonic_s();
+    missed = options_.realtime && done > deadline + dt;
+    misses += missed;
+    if (inference_us_ > 0) inference.push_back(inference_us_);
+    ticks.push_back({{"t", k * dt},
+                     {"phase", phase_name(phase_)},
+                     {"late_us", options_.realtime ? (woke - deadline) * 1e6 : 0.0},
+                     {"cycle_us", (done - woke) * 1e6},
+                     {"inference_us", inference_us_},
+                     {"missed", missed}});
+  }
+  for (int n = 0; n < 3; ++n) robot_.send(MotorCommand::damping());  // never leave the robot on the last target
+
+  nlohmann::json events = nlohmann::json::array();
+  for (size_t e = 0; e < events_.size(); ++e)
+    events.push_back({{"t", event_times_[e]}, {"reason", events_[e].reason}, {"detail", events_[e].detail}});
+  nlohmann::json locks = nlohmann::json::array();
+  const FailureState& ls = softlock_.state();
+  for (int e = 0; e < ls.count; ++e)
+    locks.push_back({{"joint", info_.joints[ls.events[e].joint]},
+                     {"time", ls.events[e].time},
+                     {"tolerance", std::abs(ls.events[e].tolerance)},
+                     {"fired", static_cast<bool>(ls.active[e])},
+                     {"center", ls.active[e] ? nlohmann::json(ls.center[e]) : nlohmann::json()}});
+  double distance = 0, velocity = 0;
+  const double policy_time = start_time_ >= 0 ? k * dt - start_time_ : 0;
+  if (state_ && start_time_ >= 0 && policy_time > 0) {
+    distance = (state_->position[0] - start_position_[0]) * std::cos(start_yaw_) +
+               (state_->position[1] - start_position_[1]) * std::sin(start_yaw_);
+    velocity = distance / policy_time;
+  }
+  const nlohmann::json summary = {{"survived", events_.empty()},
+                                  {"safety_reason", events_.empty() ? nlohmann::json() : nlohmann::json(events_[0].reason)},
+                                  {"seconds", k * dt},
+                                  {"policy_seconds", std::max(0.0, policy_time)},
+                                  {"distance_m", distance},
+                                  {"mean_forward_velocity", velocity},
+                                  {"deadline_misses", misses},
+                                  {"inference_us_p50", percentile(inference, 0.5)},
+                                  {"inference_us_p99", percentile(inference, 0.99)},
+                                  {"rejected_packets", robot_.rejected_packets()},
+                                  {"robot_rejected_commands", state_ ? state_->rejected_commands : 0}};
+  return {{"control_dt", dt}, {"startup_s", options_.startup_s}, {"softlocks", locks},
+          {"events", events}, {"summary", summary}, {"ticks", ticks}};
+}
+
+}  // namespace ftquad::deploy

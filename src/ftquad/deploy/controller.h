@@ -1,0 +1,80 @@
+#pragma once
+// The deployment controller: a 50 Hz loop on absolute deadlines that reads the robot's state,
+// builds o_t and the history with the env's own observation code, and commands joint PD
+// targets. A start-up phase first moves the joints from the measured pose to the default
+// pose; then the policy takes over (its history starting afresh, as at an episode start).
+// Softlocks clamp failed joints' targets; the safety supervisor can switch to damping.
+#include <atomic>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <vector>
+
+#include "ftquad/deploy/deploy_info.h"
+#include "ftquad/deploy/history.h"
+#include "ftquad/deploy/robot_interface.h"
+#include "ftquad/deploy/safety.h"
+#include "ftquad/deploy/softlock.h"
+
+namespace ftquad::deploy {
+
+// history (H x 42, oldest first) -> 12 raw actions.
+using PolicyFn = std::function<void(const float* history, float* action)>;
+
+struct DeployOptions {
+  double seconds = 10;     // the whole run, start-up included
+  double startup_s = 2;    // measured pose -> default pose
+  std::vector<FailureEvent> softlocks;  // times from the start of the run
+  SafetyLimits limits;
+  bool realtime = true;  // false: no sleeping (an in-process robot that steps with each command)
+  const std::atomic<bool>* stop = nullptr;  // set (by a signal) to end the run early
+};
+
+enum class Phase { kStartup, kPolicy, kDamping };
+const char* phase_name(Phase p);
+
+class Controller {
+ public:
+  Controller(const DeployInfo& info, PolicyFn policy, RobotInterface& robot, const DeployOptions& options);
+
+  // Runs the loop and returns the log: per-tick timing, safety events, summary.
+  nlohmann::json run();
+
+  // One tick (the loop's body, public for tests): `fresh` is the state that arrived since
+  // the last tick, if any. Returns the command to send.
+  MotorCommand tick(const std::optional<RobotState>& fresh, bool missed_deadline);
+
+  Phase phase() const { return phase_; }
+  const float* observation() const { return obs_.data(); }
+  const ObservationHistory& history() const { return history_; }
+  const std::vector<SafetyEvent>& events() const { return events_; }
+  const SoftLock& softlock() const { return softlock_; }
+  double last_inference_us() const { return inference_us_; }
+
+ private:
+  void observe();
+  MotorCommand startup_command(double t) const;
+  MotorCommand policy_command(double t);
+
+  DeployInfo info_;
+  PolicyFn policy_;
+  RobotInterface& robot_;
+  DeployOptions options_;
+  SafetySupervisor safety_;
+  SoftLock softlock_;
+  ObservationHistory history_;
+  std::optional<RobotState> state_;
+  std::array<double, kNumJoints> startup_pose_{};
+  std::array<float, kNumJoints> last_action_{}, action_{};
+  std::vector<float> obs_;
+  std::vector<SafetyEvent> events_;
+  std::vector<double> event_times_;
+  Phase phase_ = Phase::kStartup;
+  long ticks_ = 0;
+  double inference_us_ = 0;
+  // Odometry at the policy's start, for the distance walked along the heading then.
+  std::array<double, 3> start_position_{};
+  double start_yaw_ = 0, start_time_ = -1;
+  bool have_startup_pose_ = false;
+};
+
+}  // namespace ftquad::deploy

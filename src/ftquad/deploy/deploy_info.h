@@ -1,0 +1,23 @@
+#pragma once
+// What a controller needs to run an exported policy on a robot, stored in the exported
+// module itself (see policy_export.h) so that policy.ts is the only file to carry.
+#include <array>
+#include <string>
+#include <vector>
+
+#include "ftquad/env/env_config.h"
+
+namespace ftquad::deploy {
+
+struct DeployInfo {
+  std::vector<std::string> joints;  // kNumJoints names, in the order of q, actions and commands
+  std::array<double, kNumJoints> default_pose{}, kp{}, kd{}, torque_limits{};
+  std::array<double, kNumJoints> joint_lower{}, joint_upper{};  // the model's joint ranges, rad
+  double action_scale = 0, action_clip = 0;  // q_target = default_pose + action_scale * clip(action)
+  double control_dt = 0;                     // s per policy step
+  int history = 0;                           // H, observations per forward
+  double max_tilt_deg = 0;                   // the training termination tilt
+  ObsSpec obs;                               // scales (deployment adds no noise)
+};
+
+}  // namespace ftquad::deploy

@@ -1,0 +1,42 @@
+#pragma once
+// The deployable policy as one TorchScript module (policy.ts): its `forward` maps the raw
+// observation history [batch, H, 42] (oldest first) to the 12 raw actions, normaliser,
+// student phi and pi inside, and its attributes carry everything a controller needs
+// (DeployInfo). LibTorch's C++ API cannot script C++ modules, so the module is assembled
+// here: the trained tensors become its parameters and `forward` is TorchScript source
+// generated from the network spec. It loads with torch.jit.load in Python as well.
+#include <torch/script.h>
+
+#include <string>
+
+#include "ftquad/deploy/deploy_info.h"
+#include "ftquad/rl/checkpoint.h"
+
+namespace ftquad::deploy {
+
+// The deployment facts of a policy trained with `config` (robot, observation, timing).
+DeployInfo deploy_info(const Config& config);
+
+// Builds the module of a student policy; a teacher throws InputError (its mu needs
+// privileged information a robot does not measure).
+torch::jit::Module build_module(const rl::LoadedPolicy& policy);
+
+// checkpoint or policy.pt -> policy.ts, written through a temporary file.
+void export_policy(const std::string& checkpoint, const std::string& out);
+
+// A loaded policy.ts.
+class ExportedPolicy {
+ public:
+  // Throws InputError for a missing file or one that is not an ftquad export.
+  explicit ExportedPolicy(const std::string& path);
+  const DeployInfo& info() const { return info_; }
+  // history: [H, 42] floats, oldest first -> 12 raw actions.
+  void act(const float* history, float* action);
+  torch::Tensor forward(const torch::Tensor& history);  // [B, H, 42] -> [B, 12]
+
+ private:
+  torch::jit::Module module_;
+  DeployInfo info_;
+};
+
+}  // namespace ftquad::deploy

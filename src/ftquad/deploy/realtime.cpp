@@ -1,0 +1,31 @@
+#include "ftquad/deploy/realtime.h"
+
+#include <time.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+
+namespace ftquad::deploy {
+
+double monotonic_s() {
+  timespec t{};
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+void sleep_until(double deadline_s) {
+  timespec t{};
+  t.tv_sec = static_cast<time_t>(std::floor(deadline_s));
+  t.tv_nsec = static_cast<long>((deadline_s - std::floor(deadline_s)) * 1e9);
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &t, nullptr) == EINTR) {
+  }
+}
+
+double percentile(std::vector<double> values, double p) {
+  if (values.empty()) return 0;
+  std::sort(values.begin(), values.end());
+  return values[static_cast<size_t>(std::lround(p * static_cast<double>(values.size() - 1)))];
+}
+
+}  // namespace ftquad::deploy

@@ -1,0 +1,50 @@
+#pragma once
+// The controller's safety supervisor: on a non-finite observation or action, a joint beyond
+// its range, excessive tilt, stale state (more than `max_stale_ticks` ticks in a row without
+// a fresh packet) or a run of missed deadlines it trips, says why, and stays tripped: from
+// then on the controller only sends damping.
+#include <optional>
+#include <string>
+
+#include "ftquad/deploy/deploy_info.h"
+#include "ftquad/deploy/robot_interface.h"
+
+namespace ftquad::deploy {
+
+struct SafetyLimits {
+  double max_tilt_deg = 60;       // the policy's training termination by default
+  double joint_margin = 0.1;      // rad beyond the joint range (MuJoCo's and real limits give a little)
+  int max_stale_ticks = 3;
+  int max_missed_deadlines = 5;   // in a row
+};
+
+struct SafetyEvent {
+  std::string reason;  // nan_observation, nan_action, joint_limit, tilt, stale_state, missed_deadlines
+  std::string detail;
+};
+
+// One tick's inputs; `obs` and `action` may be null (no action in the start-up phase).
+struct SafetyInputs {
+  bool fresh = false;         // a new state packet arrived this tick
+  const RobotState* state = nullptr;  // the newest state (null before any)
+  const float* obs = nullptr;         // kObsDim
+  const float* action = nullptr;      // kNumJoints
+  bool missed_deadline = false;       // the previous tick finished late
+};
+
+class SafetySupervisor {
+ public:
+  SafetySupervisor(const SafetyLimits& limits, const DeployInfo& info) : limits_(limits), info_(info) {}
+  // Returns the event when this tick trips the supervisor.
+  std::optional<SafetyEvent> check(const SafetyInputs& in);
+  bool tripped() const { return tripped_; }
+
+ private:
+  std::optional<SafetyEvent> find(const SafetyInputs& in) const;
+  SafetyLimits limits_;
+  DeployInfo info_;
+  int stale_ = 0, missed_ = 0;
+  bool tripped_ = false;
+};
+
+}  // namespace ftquad::deploy

@@ -1,0 +1,34 @@
+#pragma once
+// `ftquad simrobot`'s loop: the simulated robot behind UDP on 127.0.0.1, in real time. The
+// simulation starts with the first valid command (until then the robot hangs still in its
+// spawn pose) and streams one state packet per physics step to whoever sent the last
+// accepted command. It never trusts a packet: malformed, stale (seq not above the last one
+// from that sender) or out-of-range commands are refused and counted, and after
+// `command_timeout_s` without an accepted command the robot goes limp (damping only) until
+// commands come again.
+#include <atomic>
+#include <functional>
+#include <map>
+#include <string>
+
+#include "ftquad/deploy/sim_robot.h"
+
+namespace ftquad::deploy {
+
+struct SimServerOptions {
+  int port = 0;
+  double command_timeout_s = 0.1;
+  double seconds = 0;  // simulated seconds after the first command; 0: until stopped
+};
+
+struct SimServerStats {
+  uint64_t ticks = 0, accepted = 0, rejected = 0, limp_events = 0;
+  std::map<std::string, uint64_t> rejected_by_reason;
+};
+
+// Binds the port (InputError when it is in use), then calls `ready` and serves until `stop`
+// is set or `seconds` have been simulated.
+SimServerStats serve(SimRobot& robot, const SimServerOptions& options, const std::atomic<bool>& stop,
+                     const std::function<void(int port)>& ready = {});
+
+}  // namespace ftquad::deploy

@@ -1,0 +1,428 @@
+// Deployment: export parity, observation parity with the env, softlock, the safety
+// supervisor, the UDP protocol and its robustness, and runs of the controller.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <functional>
+#include <future>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "ftquad/common/error.h"
+#include "ftquad/deploy/controller.h"
+#include "ftquad/deploy/policy_export.h"
+#include "ftquad/deploy/realtime.h"
+#include "ftquad/deploy/sim_server.h"
+#include "ftquad/env/observation.h"
+#include "helpers.h"
+
+namespace ftquad {
+namespace {
+
+using deploy::MotorCommand;
+using deploy::RobotMode;
+using deploy::RobotState;
+
+const std::string kShippedPolicy = "results/failure_jt_cnn/policy.pt";
+
+std::string exported_shipped_policy(const test::ScratchDir& dir) {
+  const std::string out = (dir.path / "policy.ts").string();
+  deploy::export_policy(test::source_path(kShippedPolicy), out);
+  return out;
+}
+
+// The exported module against the training networks on the same histories.
+void expect_export_parity(const std::string& checkpoint) {
+  test::ScratchDir dir;
+  const std::string out = (dir.path / "policy.ts").string();
+  deploy::export_policy(checkpoint, out);
+  rl::LoadedPolicy trained = rl::load_policy(checkpoint);
+  deploy::ExportedPolicy exported(out);
+  torch::NoGradGuard no_grad;
+  torch::manual_seed(3);
+  const auto history = torch::randn({16, 50, kObsDim}) * 2;
+  const auto expected = trained.agent->act(history.select(1, -1), history, {}, true);
+  const auto actual = exported.forward(history);
+  ASSERT_EQ(actual.sizes(), expected.sizes());
+  EXPECT_LT((actual - expected).abs().max().item<float>(), 1e-5);
+  EXPECT_GT(expected.abs().max().item<float>(), 1e-2) << "the actions are not trivially zero";
+  // The single-history call the controller uses gives the same as row 0 of the batch.
+  std::vector<float> one(kNumJoints);
+  const auto first = history[0].contiguous();
+  exported.act(first.data_ptr<float>(), one.data());
+  for (int j = 0; j < kNumJoints; ++j) EXPECT_NEAR(one[j], expected[0][j].item<float>(), 1e-5);
+}
+
+TEST(Export, ShippedCnnStudentMatchesTheTrainingNetworks) { expect_export_parity(test::source_path(kShippedPolicy)); }
+
+TEST(Export, TcnStudentWithNormaliserMatchesTheTrainingNetworks) {
+  test::ScratchDir dir;
+  const Config cfg = test::config_with({"networks.adaptor.kind=tcn"});
+  rl::Agent agent(rl::NetSpec::from_config(cfg, 163));
+  {
+    torch::NoGradGuard no_grad;
+    torch::manual_seed(5);
+    agent->obs_norm->mean.uniform_(-1, 1);
+    agent->obs_norm->var.uniform_(0.2, 3);
+  }
+  const std::string path = (dir.path / "tcn.pt").string();
+  rl::save_policy(path, agent, true, cfg.dump());
+  expect_export_parity(path);
+}
+
+TEST(Export, StoresWhatDeploymentNeeds) {
+  test::ScratchDir dir;
+  const deploy::ExportedPolicy p(exported_shipped_policy(dir));
+  const deploy::DeployInfo& d = p.info();
+  const RobotSpec robot = test::spec_with({}).robot;
+  EXPECT_EQ(d.joints, robot.joints);
+  EXPECT_EQ(d.default_pose, robot.default_pose);
+  EXPECT_EQ(d.kp[4], robot.kp);
+  EXPECT_EQ(d.kd[4], robot.kd);
+  EXPECT_EQ(d.action_scale, robot.action_scale);
+  EXPECT_DOUBLE_EQ(d.control_dt, 0.02);
+  EXPECT_EQ(d.history, 50);
+  EXPECT_DOUBLE_EQ(d.obs.scale_qdot, 0.05);
+  for (int j = 0; j < kNumJoints; ++j) EXPECT_LT(d.joint_lower[j], d.joint_upper[j]);
+}
+
+TEST(Export, RefusesTeachersAndFilesThatAreNotExports) {
+  test::ScratchDir dir;
+  const Config cfg = test::config_with({});
+  rl::Agent agent(rl::NetSpec::from_config(cfg, 163));
+  const std::string teacher = (dir.path / "teacher.pt").string();
+  rl::save_policy(teacher, agent, false, cfg.dump());
+  EXPECT_THROW(deploy::export_policy(teacher, (dir.path / "t.ts").string()), InputError);
+  EXPECT_FALSE(std::filesystem::exists(dir.path / "t.ts"));
+  EXPECT_THROW(deploy::ExportedPolicy(test::source_path(kShippedPolicy)), InputError) << "policy.pt is not policy.ts";
+  EXPECT_THROW(deploy::ExportedPolicy(dir.write("x.ts", "not a module")), InputError);
+  EXPECT_THROW(deploy::ExportedPolicy((dir.path / "missing.ts").string()), InputError);
+}
+
+// A robot whose states the test sets; it records the commands.
+class ScriptedRobot : public deploy::RobotInterface {
+ public:
+  std::optional<RobotState> next;
+  std::vector<MotorCommand> commands;
+  std::optional<RobotState> poll() override { return std::exchange(next, std::nullopt); }
+  void send(const MotorCommand& c) override { commands.push_back(c); }
+};
+
+RobotState state_of(const VecEnv& env) {
+  RobotState s;
+  const mjData* d = env.data(0);
+  const RobotIndex& r = env.scene().robot();
+  for (int j = 0; j < kNumJoints; ++j) {
+    s.q[j] = d->qpos[r.qpos[j]];
+    s.qdot[j] = d->qvel[r.dof[j]];
+  }
+  for (int k = 0; k < 4; ++k) s.quat[k] = d->qpos[r.root_qpos + 3 + k];
+  s.contacts = env.contacts(0);
+  return s;
+}
+
+TEST(Controller, ObservationsAndHistoryMatchTheEnvForTheSameStates) {
+  const EnvSpec spec = test::spec_with({"obs.noise.q=0", "obs.noise.qdot=0", "obs.noise.gravity=0"});
+  VecEnv env(spec, 1, 1, 7);
+  env.reset();
+  deploy::DeployInfo info;
+  info.joints = spec.robot.joints;
+  info.default_pose = spec.robot.default_pose;
+  info.joint_lower.fill(-10);
+  info.joint_upper.fill(10);
+  info.action_clip = 100;
+  info.control_dt = spec.task.control_dt();
+  info.history = spec.task.history;
+  info.obs = spec.obs;
+  std::vector<float> action(kNumJoints);
+  int step = 0;
+  auto policy = [&](const float*, float* a) {  // the sine controller's actions, also given to the env
+    for (int j = 0; j < kNumJoints; ++j) a[j] = action[j] = static_cast<float>(0.4 * std::sin(0.3 * step + j));
+  };
+  ScriptedRobot robot;
+  deploy::DeployOptions options;
+  options.startup_s = 0;
+  options.realtime = false;
+  deploy::Controller controller(info, policy, robot, options);
+  const HistoryView h = env.history();
+  for (step = 0; step < 60; ++step) {
+    robot.next = state_of(env);
+    controller.tick(robot.next, false);
+    ASSERT_EQ(controller.phase(), deploy::Phase::kPolicy);
+    for (int i = 0; i < kObsDim; ++i) ASSERT_EQ(controller.observation()[i], env.obs()[i]) << "step " << step << " value " << i;
+    for (int k = 0; k < h.length; ++k)
+      for (int i = 0; i < kObsDim; ++i)
+        ASSERT_EQ(controller.history().data()[k * kObsDim + i], env.history().data[k * h.step_stride + i]) << "step " << step;
+    env.step(action.data());
+    ASSERT_FALSE(env.done()[0]);
+  }
+}
+
+TEST(SoftLock, ClampsTheTargetIntoTheFailureRangeFromItsTimeOn) {
+  const RobotSpec robot = test::spec_with({}).robot;
+  deploy::SoftLock lock({parse_failure_event("FR_thigh@0.1:0.05", FailureKind::kLock, robot, "--softlock")});
+  std::array<double, kNumJoints> q{}, target{};
+  q[1] = 0.9;
+  target[1] = 1.5;
+  lock.apply(0.08, q.data(), target.data());
+  EXPECT_EQ(target[1], 1.5) << "not yet";
+  lock.apply(0.1, q.data(), target.data());
+  EXPECT_DOUBLE_EQ(target[1], 0.95);
+  q[1] = 1.3;  // theta_bar stays the angle at the failure time
+  target[1] = 0.2;
+  target[0] = 0.7;
+  lock.apply(0.12, q.data(), target.data());
+  EXPECT_DOUBLE_EQ(target[1], 0.85);
+  EXPECT_EQ(target[0], 0.7) << "other joints are untouched";
+  EXPECT_THROW(parse_failure_event("FR_knee@1", FailureKind::kLock, robot, "--softlock"), InputError);
+}
+
+// Safety: each trigger switches the controller to damping, says why, and stays there.
+struct SafetyCase {
+  std::string reason;
+  std::function<void(RobotState&)> corrupt_state;
+  bool nan_action, stale, late;
+};
+
+class Safety : public ::testing::TestWithParam<SafetyCase> {};
+
+TEST_P(Safety, TriggerLeadsToDamping) {
+  const SafetyCase& c = GetParam();
+  test::ScratchDir dir;
+  deploy::ExportedPolicy exported(exported_shipped_policy(dir));
+  bool poison = false;
+  auto policy = [&](const float* h, float* a) {
+    exported.act(h, a);
+    if (poison) a[3] = std::nanf("");
+  };
+  ScriptedRobot robot;
+  deploy::DeployOptions options;
+  options.startup_s = 0.1;
+  options.realtime = false;
+  deploy::Controller controller(exported.info(), policy, robot, options);
+  RobotState s;
+  s.q = exported.info().default_pose;
+  s.contacts.fill(true);
+  for (int k = 0; k < 10; ++k) {  // healthy ticks: start-up, then the policy
+    ASSERT_NE(controller.tick(s, false).mode, RobotMode::kDamping);
+  }
+  ASSERT_EQ(controller.phase(), deploy::Phase::kPolicy);
+  const RobotState healthy = s;
+  if (c.corrupt_state) c.corrupt_state(s);
+  poison = c.nan_action;
+  MotorCommand command;
+  for (int k = 0; k < 6 && controller.phase() != deploy::Phase::kDamping; ++k) {
+    command = controller.tick(c.stale ? std::nullopt : std::optional<RobotState>(s), c.late);
+  }
+  EXPECT_EQ(command.mode, RobotMode::kDamping);
+  ASSERT_EQ(controller.events().size(), 1u);
+  EXPECT_EQ(controller.events()[0].reason, c.reason) << controller.events()[0].detail;
+  poison = false;
+  EXPECT_EQ(controller.tick(healthy, false).mode, RobotMode::kDamping) << "latched";
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Triggers, Safety,
+    ::testing::Values(SafetyCase{"nan_observation", [](RobotState& s) { s.qdot[5] = NAN; }, false, false, false},
+                      SafetyCase{"nan_action", nullptr, true, false, false},
+                      SafetyCase{"joint_limit", [](RobotState& s) { s.q[2] = 1.0; }, false, false, false},
+                      SafetyCase{"tilt", [](RobotState& s) { s.quat = {std::cos(0.6), std::sin(0.6), 0, 0}; }, false, false, false},
+                      SafetyCase{"stale_state", nullptr, false, true, false},
+                      SafetyCase{"missed_deadlines", nullptr, false, false, true}),
+    [](const auto& info) { return info.param.reason; });
+
+TEST(Protocol, RoundTripsAndRejectsMalformedPackets) {
+  deploy::StatePacket s;
+  s.seq = 7;
+  s.tick = 123456789012ull;
+  s.q[3] = 0.25f;
+  s.contacts = 0b1010;
+  s.rejected_commands = 4;
+  const auto bytes = deploy::encode(s);
+  ASSERT_EQ(bytes.size(), deploy::kStateSize);
+  deploy::StatePacket back;
+  ASSERT_EQ(deploy::decode(bytes.data(), bytes.size(), back), deploy::PacketError::kNone);
+  EXPECT_EQ(back.tick, s.tick);
+  EXPECT_EQ(back.q[3], 0.25f);
+  EXPECT_EQ(back.contacts, 0b1010);
+  EXPECT_EQ(back.rejected_commands, 4u);
+
+  deploy::CommandPacket c;
+  c.seq = 9;
+  c.kp.fill(20);
+  auto cmd = deploy::encode(c);
+  ASSERT_EQ(cmd.size(), deploy::kCommandSize);
+  deploy::CommandPacket cb;
+  ASSERT_EQ(deploy::decode(cmd.data(), cmd.size(), cb), deploy::PacketError::kNone);
+  EXPECT_EQ(cb.seq, 9u);
+  EXPECT_EQ(cb.kp[11], 20.0f);
+
+  EXPECT_EQ(deploy::decode(cmd.data(), cmd.size() - 1, cb), deploy::PacketError::kSize);
+  EXPECT_EQ(deploy::decode(bytes.data(), bytes.size(), cb), deploy::PacketError::kSize) << "a state packet is no command";
+  auto bad = cmd;
+  bad[0] ^= 1;
+  EXPECT_EQ(deploy::decode(bad.data(), bad.size(), cb), deploy::PacketError::kMagic);
+  bad = cmd;
+  bad[20] ^= 0x40;
+  EXPECT_EQ(deploy::decode(bad.data(), bad.size(), cb), deploy::PacketError::kChecksum);
+  c.kd[2] = NAN;
+  bad = deploy::encode(c);  // a valid checksum over a NaN
+  EXPECT_EQ(deploy::decode(bad.data(), bad.size(), cb), deploy::PacketError::kNotFinite);
+  EXPECT_EQ(cb.seq, 9u) << "a rejected packet leaves the output alone";
+}
+
+// The simulated robot behind UDP, served on a thread for the test.
+class ServedRobot {
+ public:
+  explicit ServedRobot(double seconds = 0) : robot_(test::spec_with({}), {}) {
+    deploy::SimServerOptions o;
+    o.seconds = seconds;
+    std::promise<int> port;
+    auto ready = port.get_future();
+    thread_ = std::thread([this, o, p = std::move(port)]() mutable {
+      stats_ = deploy::serve(robot_, o, stop_, [&p](int bound) { p.set_value(bound); });
+    });
+    port_ = ready.get();
+  }
+  ~ServedRobot() { finish(); }
+  deploy::SimServerStats finish() {
+    stop_ = true;
+    if (thread_.joinable()) thread_.join();
+    return stats_;
+  }
+  int port() const { return port_; }
+  std::string url() const { return "udp://127.0.0.1:" + std::to_string(port_); }
+
+ private:
+  deploy::SimRobot robot_;
+  std::atomic<bool> stop_{false};
+  deploy::SimServerStats stats_;
+  std::thread thread_;
+  int port_ = 0;
+};
+
+// The newest valid state the robot sent to `socket` within `wait` seconds.
+std::optional<deploy::StatePacket> newest_state(const deploy::UdpSocket& socket, double wait) {
+  std::optional<deploy::StatePacket> newest;
+  uint8_t buffer[512];
+  const double until = deploy::monotonic_s() + wait;
+  while (deploy::monotonic_s() < until) {
+    const long n = socket.receive(buffer, sizeof(buffer), 0.01);
+    deploy::StatePacket p;
+    if (n > 0 && deploy::decode(buffer, n, p) == deploy::PacketError::kNone) newest = p;
+  }
+  return newest;
+}
+
+TEST(SimRobotServer, RejectsAndCountsBadCommandsAndGoesLimpWithoutCommands) {
+  ServedRobot served;
+  deploy::UdpSocket client("127.0.0.1", 0);
+  const deploy::Endpoint robot = deploy::resolve("127.0.0.1", served.port());
+  deploy::CommandPacket good;
+  good.mode = static_cast<uint8_t>(RobotMode::kPd);
+  good.q = {-0.1f, 0.8f, -1.5f, 0.1f, 0.8f, -1.5f, -0.1f, 1.0f, -1.5f, 0.1f, 1.0f, -1.5f};
+  good.kp.fill(20);
+  good.kd.fill(0.5f);
+  good.seq = 1;
+  client.send_to(robot, deploy::encode(good));  // starts the simulation
+  ASSERT_TRUE(newest_state(client, 0.05));
+
+  std::vector<std::vector<uint8_t>> bad;
+  bad.push_back({1, 2, 3});                                // short
+  auto magic = deploy::encode(good);
+  magic[1] ^= 0xFF;
+  bad.push_back(magic);                                    // wrong magic
+  auto crc = deploy::encode(good);
+  crc[40] ^= 1;
+  bad.push_back(crc);                                      // bad checksum
+  deploy::CommandPacket nan = good;
+  nan.seq = 2;
+  nan.q[4] = NAN;
+  bad.push_back(deploy::encode(nan));                      // NaN
+  deploy::CommandPacket gains = good;
+  gains.seq = 3;
+  gains.kp[0] = 5000;
+  bad.push_back(deploy::encode(gains));                    // out of range
+  bad.push_back(deploy::encode(good));                     // seq 1 again: stale
+  for (const auto& b : bad) client.send_to(robot, b);
+  good.seq = 4;
+  client.send_to(robot, deploy::encode(good));
+  const auto state = newest_state(client, 0.05);
+  ASSERT_TRUE(state);
+  EXPECT_EQ(state->rejected_commands, 6u);
+  EXPECT_EQ(state->command_seq, 4u) << "the valid command after the bad ones was taken";
+  EXPECT_EQ(state->mode, static_cast<uint8_t>(RobotMode::kPd));
+
+  const auto later = newest_state(client, 0.4);  // no commands for 4x the timeout
+  ASSERT_TRUE(later);
+  EXPECT_EQ(later->mode, static_cast<uint8_t>(RobotMode::kDamping));
+  const deploy::SimServerStats stats = served.finish();
+  EXPECT_EQ(stats.rejected, 6u);
+  EXPECT_EQ(stats.rejected_by_reason.at("stale sequence number"), 1u);
+  EXPECT_EQ(stats.rejected_by_reason.at("bad checksum"), 1u);
+  EXPECT_EQ(stats.limp_events, 1u);
+}
+
+TEST(UdpRobot, RejectsAndCountsBadStatePackets) {
+  deploy::UdpSocket fake("127.0.0.1", 0);
+  deploy::Endpoint controller;
+  std::thread answer([&] {
+    uint8_t buffer[512];
+    ASSERT_GT(fake.receive(buffer, sizeof(buffer), 2.0, &controller), 0);
+    deploy::StatePacket s;
+    s.tick = 1;
+    fake.send_to(controller, deploy::encode(s));
+  });
+  deploy::UdpRobot robot("udp://127.0.0.1:" + std::to_string(fake.port()), 2.0);
+  answer.join();
+  deploy::StatePacket s;
+  s.tick = 5;
+  auto nan = s;
+  nan.qdot[1] = NAN;
+  auto crc = deploy::encode(s);
+  crc[30] ^= 2;
+  fake.send_to(controller, {9, 9});
+  fake.send_to(controller, crc);
+  fake.send_to(controller, deploy::encode(nan));
+  fake.send_to(controller, deploy::encode(s));
+  s.tick = 4;  // older than the last one
+  fake.send_to(controller, deploy::encode(s));
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  auto first = robot.poll();  // the state that answered the connection or the newest one
+  ASSERT_TRUE(first);
+  EXPECT_EQ(first->tick, 5u);
+  EXPECT_EQ(robot.rejected_packets(), 4u);
+}
+
+TEST(UdpRobot, BadAddressesAndBusyPortsAreInputErrors) {
+  deploy::UdpSocket taken("127.0.0.1", 0);
+  EXPECT_THROW(deploy::UdpSocket("127.0.0.1", taken.port()), InputError);
+  EXPECT_THROW(deploy::UdpRobot("udp://127.0.0.1:" + std::to_string(taken.port()), 0.3), InputError) << "nobody answers";
+  EXPECT_THROW(deploy::UdpRobot("tcp://127.0.0.1:5000"), InputError);
+  EXPECT_THROW(deploy::UdpRobot("udp://127.0.0.1:notaport"), InputError);
+}
+
+TEST(Controller, ShippedPolicyWalksTheInProcessRobotThroughASoftlock) {
+  test::ScratchDir dir;
+  deploy::ExportedPolicy exported(exported_shipped_policy(dir));
+  deploy::SimRobot sim(test::spec_with({}), {});
+  deploy::InProcessRobot robot(sim, exported.info().control_dt);
+  deploy::DeployOptions options;
+  options.seconds = 8;
+  options.realtime = false;
+  options.softlocks = {parse_failure_event("FR_thigh@3", FailureKind::kLock, test::spec_with({}).robot, "--softlock")};
+  deploy::Controller controller(exported.info(), [&](const float* h, float* a) { exported.act(h, a); }, robot, options);
+  const nlohmann::json log = controller.run();
+  const auto& summary = log["summary"];
+  EXPECT_TRUE(summary["survived"].get<bool>()) << log["events"].dump();
+  EXPECT_GT(summary["distance_m"].get<double>(), 1.0) << summary.dump();
+  EXPECT_EQ(log["ticks"].size(), 400u);
+  ASSERT_TRUE(log["softlocks"][0]["fired"].get<bool>());
+  const double center = log["softlocks"][0]["center"].get<double>();
+  EXPECT_LT(std::abs(sim.state().q[1] - center), 0.15) << "the softlocked joint stays near its angle at 3 s";
+}
+
+}  // namespace
+}  // namespace ftquad
