@@ -1,5 +1,8 @@
 #pragma once
 // Shared test helpers: specs from the project's configs with --set style overrides.
+#include <sys/wait.h>
+
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -35,6 +38,20 @@ struct ScratchDir {
     return p.string();
   }
 };
+
+struct CliRun {
+  int code;
+  std::string output;  // stdout and stderr together
+};
+
+// Runs the real `ftquad` binary with `args`.
+inline CliRun ftquad(const std::string& args) {
+  ScratchDir dir;
+  const std::string log = (dir.path / "log").string();
+  const int status = std::system((std::string(FTQUAD_BINARY) + " " + args + " > " + log + " 2>&1").c_str());
+  std::ifstream in(log);
+  return {WEXITSTATUS(status), std::string(std::istreambuf_iterator<char>(in), {})};
+}
 
 // Joint angles of env `i`, in the robot's joint order.
 inline std::array<double, kNumJoints> joint_angles(const VecEnv& env, int i) {

@@ -11,18 +11,8 @@
 namespace ftquad {
 namespace {
 
-struct CliRun {
-  int code;
-  std::string output;  // stdout and stderr together
-};
-
-CliRun ftquad(const std::string& args) {
-  test::ScratchDir dir;
-  const std::string log = (dir.path / "log").string();
-  const int status = std::system((std::string(FTQUAD_BINARY) + " " + args + " > " + log + " 2>&1").c_str());
-  std::ifstream in(log);
-  return {WEXITSTATUS(status), std::string(std::istreambuf_iterator<char>(in), {})};
-}
+using test::CliRun;
+using test::ftquad;
 
 nlohmann::json read_json(const std::string& path) { return nlohmann::json::parse(std::ifstream(path)); }
 

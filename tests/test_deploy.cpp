@@ -424,5 +424,124 @@ TEST(Controller, ShippedPolicyWalksTheInProcessRobotThroughASoftlock) {
   EXPECT_LT(std::abs(sim.state().q[1] - center), 0.15) << "the softlocked joint stays near its angle at 3 s";
 }
 
+// A free UDP port on 127.0.0.1 (bound and released; nobody else is expected to take it at once).
+int free_port() { return deploy::UdpSocket("127.0.0.1", 0).port(); }
+
+// `ftquad simrobot` as a child process, stopped (SIGTERM) at the end of the test.
+class SimRobotProcess {
+ public:
+  SimRobotProcess(const test::ScratchDir& dir, int port) : log_((dir.path / "simrobot.log").string()) {
+    pid_ = fork();
+    if (pid_ == 0) {
+      if (!std::freopen(log_.c_str(), "w", stdout)) _exit(127);
+      const std::string p = std::to_string(port);
+      execl(FTQUAD_BINARY, FTQUAD_BINARY, "simrobot", "--port", p.c_str(), nullptr);
+      _exit(127);
+    }
+  }
+  ~SimRobotProcess() { stop(); }
+  // Waits (up to 20 s) for the "listening" line.
+  bool ready() const {
+    for (int k = 0; k < 400; ++k) {
+      std::ifstream in(log_);
+      if (std::string(std::istreambuf_iterator<char>(in), {}).find("listening") != std::string::npos) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    return false;
+  }
+  // Stops it and returns its summary line (JSON).
+  nlohmann::json stop() {
+    if (pid_ <= 0) return {};
+    kill(pid_, SIGTERM);
+    waitpid(pid_, nullptr, 0);
+    pid_ = -1;
+    std::ifstream in(log_);
+    std::string line, last;
+    while (std::getline(in, line)) last = line;
+    return nlohmann::json::parse(last, nullptr, false);
+  }
+
+ private:
+  std::string log_;
+  pid_t pid_ = -1;
+};
+
+TEST(DeployCli, LoopbackRunWithASoftlockStaysUpAndWalksForward) {
+  test::ScratchDir dir;
+  const std::string ts = (dir.path / "policy.ts").string(), log = (dir.path / "deploy.json").string();
+  const auto exported = test::ftquad("export --checkpoint " + test::source_path(kShippedPolicy) + " --out " + ts);
+  ASSERT_EQ(exported.code, 0) << exported.output;
+  const int port = free_port();
+  SimRobotProcess sim(dir, port);
+  ASSERT_TRUE(sim.ready());
+  const auto r = test::ftquad("deploy --policy " + ts + " --robot udp://127.0.0.1:" + std::to_string(port) +
+                              " --seconds 10 --softlock FR_thigh@3 --log " + log);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const nlohmann::json robot = sim.stop();
+  const auto j = nlohmann::json::parse(std::ifstream(log));
+  const auto& summary = j["summary"];
+  EXPECT_TRUE(summary["survived"].get<bool>()) << j["events"].dump();
+  EXPECT_GT(summary["distance_m"].get<double>(), 0.5) << summary.dump();
+  EXPECT_EQ(j["ticks"].size(), 500u);
+  EXPECT_TRUE(j["softlocks"][0]["fired"].get<bool>());
+  EXPECT_EQ(summary["rejected_packets"], 0);
+  EXPECT_EQ(summary["robot_rejected_commands"], 0);
+  EXPECT_GT(summary["inference_us_p50"].get<double>(), 0);
+  EXPECT_GE(robot["accepted_commands"].get<int>(), 500) << robot.dump();
+  EXPECT_EQ(robot["rejected_commands"], 0);
+}
+
+TEST(DeployCli, BadInputIsOneMessageAndExitCode2) {
+  test::ScratchDir dir;
+  const std::string ts = (dir.path / "policy.ts").string();
+  const std::string pt = test::source_path(kShippedPolicy);
+  auto missing = test::ftquad("export --checkpoint " + (dir.path / "none.pt").string() + " --out " + ts);
+  EXPECT_EQ(missing.code, 2) << missing.output;
+  EXPECT_FALSE(std::filesystem::exists(ts));
+  ASSERT_EQ(test::ftquad("export --checkpoint " + pt + " --out " + ts).code, 0);
+
+  const int port = free_port();
+  const auto silent = test::ftquad("deploy --policy " + ts + " --robot udp://127.0.0.1:" + std::to_string(port));
+  EXPECT_EQ(silent.code, 2);
+  EXPECT_NE(silent.output.find("no valid state from the robot at udp://127.0.0.1:" + std::to_string(port)), std::string::npos) << silent.output;
+  const auto not_ts = test::ftquad("deploy --policy " + pt + " --robot sim");
+  EXPECT_EQ(not_ts.code, 2);
+  EXPECT_NE(not_ts.output.find("not an ftquad policy export"), std::string::npos) << not_ts.output;
+  const auto joint = test::ftquad("deploy --policy " + ts + " --robot sim --softlock FR_knee@3");
+  EXPECT_EQ(joint.code, 2);
+  EXPECT_NE(joint.output.find("FR_knee"), std::string::npos) << joint.output;
+  EXPECT_EQ(test::ftquad("deploy --policy " + ts + " --robot tcp://host:1").code, 2);
+  EXPECT_EQ(test::ftquad("simrobot --port " + std::to_string(port) + " --lock FR_knee@1").code, 2);
+
+  deploy::UdpSocket taken("127.0.0.1", 0);
+  const auto busy = test::ftquad("simrobot --port " + std::to_string(taken.port()));
+  EXPECT_EQ(busy.code, 2);
+  EXPECT_NE(busy.output.find("in use"), std::string::npos) << busy.output;
+
+  const auto bad_history = test::ftquad("infer --policy " + ts + " --history " + dir.write("h.json", "{\"history\": [[1, 2]]}"));
+  EXPECT_EQ(bad_history.code, 2);
+  EXPECT_NE(bad_history.output.find("must hold"), std::string::npos) << bad_history.output;
+}
+
+TEST(DeployCli, InferPrintsTheExportsActions) {
+  test::ScratchDir dir;
+  const std::string ts = exported_shipped_policy(dir);
+  nlohmann::json history = nlohmann::json::array();
+  torch::manual_seed(11);
+  const auto h = torch::randn({50, kObsDim});
+  for (int k = 0; k < 50; ++k) {
+    std::vector<float> row(h[k].data_ptr<float>(), h[k].data_ptr<float>() + kObsDim);
+    history.push_back(row);
+  }
+  const auto r = test::ftquad("infer --json --policy " + ts + " --history " + dir.write("h.json", nlohmann::json({{"history", history}}).dump()));
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto actions = nlohmann::json::parse(r.output)["actions"];
+  ASSERT_EQ(actions.size(), 12u);
+  deploy::ExportedPolicy p(ts);
+  std::vector<float> expected(kNumJoints);
+  p.act(h.contiguous().data_ptr<float>(), expected.data());
+  for (int j = 0; j < kNumJoints; ++j) EXPECT_NEAR(actions[j].get<double>(), expected[j], 1e-6);
+}
+
 }  // namespace
 }  // namespace ftquad

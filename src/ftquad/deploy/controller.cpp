@@ -131,7 +131,8 @@ nlohmann::json Controller::run() {
                      {"late_us", options_.realtime ? (woke - deadline) * 1e6 : 0.0},
                      {"cycle_us", (done - woke) * 1e6},
                      {"inference_us", inference_us_},
-                     {"missed", missed}});
+                     {"missed", missed},
+                     {"position", state_ ? nlohmann::json(state_->position) : nlohmann::json()}});
   }
   for (int n = 0; n < 3; ++n) robot_.send(MotorCommand::damping());  // never leave the robot on the last target
 

@@ -216,6 +216,10 @@ ExportedPolicy::ExportedPolicy(const std::string& path) {
     throw InputError("'" + path + "' lacks deployment data: " + e.what_without_backtrace());
   }
   module_.eval();
+  // The JIT profiles and optimises the graph on its first calls (tens of ms): pay for that
+  // here rather than in the first control ticks.
+  std::vector<float> history(static_cast<size_t>(info_.history) * kObsDim), action(kNumJoints);
+  for (int k = 0; k < 5; ++k) act(history.data(), action.data());
 }
 
 torch::Tensor ExportedPolicy::forward(const torch::Tensor& history) {
