@@ -80,6 +80,11 @@ add_library(ftquad_deploy
   src/ftquad/deploy/controller.cpp)
 target_link_libraries(ftquad_deploy PUBLIC ftquad_rl nlohmann_json::nlohmann_json)
 
+# The viewer: MuJoCo's renderer in a GLFW window, and mp4 through ffmpeg.
+find_package(glfw3 REQUIRED)
+add_library(ftquad_viewer src/ftquad/viewer/renderer.cpp src/ftquad/viewer/video.cpp)
+target_link_libraries(ftquad_viewer PUBLIC ftquad_env glfw)
+
 add_library(ftquad_cli_lib
   src/ftquad/cli/info.cpp
   src/ftquad/cli/rollout.cpp
@@ -91,8 +96,9 @@ add_library(ftquad_cli_lib
   src/ftquad/cli/infer.cpp
   src/ftquad/cli/bench_infer.cpp
   src/ftquad/cli/simrobot.cpp
-  src/ftquad/cli/deploy.cpp)
-target_link_libraries(ftquad_cli_lib PUBLIC ftquad_rl ftquad_deploy CLI11::CLI11 nlohmann_json::nlohmann_json)
+  src/ftquad/cli/deploy.cpp
+  src/ftquad/cli/play.cpp)
+target_link_libraries(ftquad_cli_lib PUBLIC ftquad_rl ftquad_deploy ftquad_viewer CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 add_executable(ftquad src/ftquad/cli/main.cpp)
 target_link_libraries(ftquad PRIVATE ftquad_cli_lib)

@@ -543,5 +543,24 @@ TEST(DeployCli, InferPrintsTheExportsActions) {
   for (int j = 0; j < kNumJoints; ++j) EXPECT_NEAR(actions[j].get<double>(), expected[j], 1e-6);
 }
 
+TEST(PlayCli, RecordsAnMp4WithNoDisplayUnderXvfb) {
+  if (std::system("command -v xvfb-run > /dev/null && command -v ffprobe > /dev/null") != 0)
+    GTEST_SKIP() << "xvfb-run or ffprobe missing (scripts/setup.sh installs them)";
+  test::ScratchDir dir;
+  const std::string video = (dir.path / "walk.mp4").string();
+  const std::string play = "play --checkpoint " + test::source_path(kShippedPolicy) + " --seconds 1 --lock FR_thigh@0.5 --size 320 --headless";
+  EXPECT_EQ(test::ftquad(play).code, 2) << "--headless without --video";
+  const int status = std::system(("xvfb-run -a " + std::string(FTQUAD_BINARY) + " " + play + " --video " + video + " > /dev/null 2>&1").c_str());
+  ASSERT_EQ(WEXITSTATUS(status), 0);
+  const std::string frames = (dir.path / "frames").string();
+  ASSERT_EQ(std::system(("ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=nb_read_frames,width "
+                         "-of default=nw=1 " + video + " > " + frames).c_str()), 0);
+  std::ifstream in(frames);
+  const std::string probe(std::istreambuf_iterator<char>(in), {});
+  EXPECT_NE(probe.find("width=320"), std::string::npos) << probe;
+  EXPECT_NE(probe.find("nb_read_frames=50"), std::string::npos) << probe;
+  EXPECT_FALSE(std::filesystem::exists(video + ".tmp.mp4"));
+}
+
 }  // namespace
 }  // namespace ftquad

@@ -29,5 +29,6 @@ void add_infer(CLI::App& app);
 void add_bench_infer(CLI::App* bench);  // `bench infer`, registered by add_bench
 void add_simrobot(CLI::App& app);
 void add_deploy(CLI::App& app);
+void add_play(CLI::App& app);
 
 }  // namespace ftquad::cli

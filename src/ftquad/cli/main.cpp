@@ -41,6 +41,7 @@ int main(int argc, char** argv) {
   ftquad::cli::add_infer(app);
   ftquad::cli::add_simrobot(app);
   ftquad::cli::add_deploy(app);
+  ftquad::cli::add_play(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -119,6 +119,14 @@ void VecEnv::step(const float* actions) {
   });
 }
 
+void VecEnv::add_failure(int env, const FailureEvent& e) {
+  FailureState& f = envs_[env].failures;
+  if (f.count >= FailureState::kMax) throw InputError("at most " + std::to_string(FailureState::kMax) + " failures at once");
+  f.events[f.count] = e;
+  f.active[f.count] = false;
+  ++f.count;
+}
+
 void VecEnv::reset_env(int i, mjModel* m) {
   Env& e = envs_[i];
   mjData* d = e.data.get();

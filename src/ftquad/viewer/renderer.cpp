@@ -1,0 +1,110 @@
+#include "ftquad/viewer/renderer.h"
+
+#include <GLFW/glfw3.h>
+
+#include "ftquad/common/error.h"
+
+namespace ftquad::viewer {
+
+Renderer::Renderer(const mjModel* model, int width, int height, bool visible)
+    : width_(width), height_(height) {
+  if (!glfwInit())
+    throw InputError("cannot open a display for rendering (no X server? run under `xvfb-run -a`)");
+  glfwWindowHint(GLFW_VISIBLE, visible ? GLFW_TRUE : GLFW_FALSE);
+  window_ = glfwCreateWindow(width, height, "ftquad play", nullptr, nullptr);
+  if (!window_) {
+    glfwTerminate();
+    throw InputError("cannot create an OpenGL window (no X server? run under `xvfb-run -a`)");
+  }
+  glfwMakeContextCurrent(window_);
+  glfwSwapInterval(0);
+  glfwSetWindowUserPointer(window_, this);
+  glfwSetKeyCallback(window_, on_key);
+  mjv_defaultCamera(&camera_);
+  mjv_defaultOption(&option_);
+  rgb_.resize(static_cast<size_t>(width) * height * 3);
+  load(model);
+  mjv_defaultFreeCamera(model_.get(), &camera_);
+  camera_.distance = 1.6;
+  camera_.elevation = -20;
+  camera_.azimuth = 135;
+}
+
+Renderer::~Renderer() {
+  release();
+  glfwDestroyWindow(window_);
+  glfwTerminate();
+}
+
+void Renderer::load(const mjModel* model) {
+  model_.reset(mj_copyModel(nullptr, model));
+  model_->vis.global.offwidth = width_;
+  model_->vis.global.offheight = height_;
+  // The training scene has no lights of its own: a brighter headlight makes it readable.
+  for (int k = 0; k < 3; ++k) {
+    model_->vis.headlight.ambient[k] = 0.45f;
+    model_->vis.headlight.diffuse[k] = 0.75f;
+  }
+  data_.reset(mj_makeData(model_.get()));
+  mjv_defaultScene(&scene_);
+  mjv_makeScene(model_.get(), &scene_, 2000);
+  mjr_defaultContext(&context_);
+  mjr_makeContext(model_.get(), &context_, mjFONTSCALE_150);
+}
+
+void Renderer::release() {
+  mjr_freeContext(&context_);
+  mjv_freeScene(&scene_);
+}
+
+void Renderer::set_model(const mjModel* model) {
+  release();
+  load(model);
+}
+
+void Renderer::update_scene(const mjData* data) {
+  mj_copyData(data_.get(), model_.get(), data);
+  if (follow_body_ >= 0) {
+    camera_.type = mjCAMERA_TRACKING;
+    camera_.trackbodyid = follow_body_;
+  } else if (camera_.type == mjCAMERA_TRACKING) {
+    camera_.type = mjCAMERA_FREE;  // stays where the tracking left it
+  }
+  mjv_updateScene(model_.get(), data_.get(), &option_, nullptr, &camera_, mjCAT_ALL, &scene_);
+}
+
+void Renderer::show(const mjData* data, const std::string& overlay) {
+  update_scene(data);
+  mjr_setBuffer(mjFB_WINDOW, &context_);
+  mjrRect viewport = {0, 0, 0, 0};
+  glfwGetFramebufferSize(window_, &viewport.width, &viewport.height);
+  mjr_render(viewport, &scene_, &context_);
+  if (!overlay.empty()) mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, viewport, overlay.c_str(), nullptr, &context_);
+  glfwSwapBuffers(window_);
+  glfwPollEvents();
+}
+
+const std::vector<unsigned char>& Renderer::frame(const mjData* data) {
+  update_scene(data);
+  mjr_setBuffer(mjFB_OFFSCREEN, &context_);
+  const mjrRect viewport = {0, 0, width_, height_};
+  mjr_render(viewport, &scene_, &context_);
+  mjr_readPixels(rgb_.data(), nullptr, viewport, &context_);
+  mjr_setBuffer(mjFB_WINDOW, &context_);
+  return rgb_;
+}
+
+bool Renderer::closed() const { return glfwWindowShouldClose(window_); }
+
+std::vector<int> Renderer::take_keys() {
+  std::vector<int> out(keys_.begin(), keys_.end());
+  keys_.clear();
+  return out;
+}
+
+void Renderer::on_key(GLFWwindow* window, int key, int, int action, int) {
+  if (action != GLFW_PRESS) return;
+  static_cast<Renderer*>(glfwGetWindowUserPointer(window))->keys_.push_back(key);
+}
+
+}  // namespace ftquad::viewer
