@@ -10,6 +10,7 @@
 #include "ftquad/common/io.h"
 #include "ftquad/deploy/controller.h"
 #include "ftquad/deploy/policy_export.h"
+#include "ftquad/deploy/realtime.h"
 #include "ftquad/deploy/sim_robot.h"
 
 namespace ftquad::cli {
@@ -50,10 +51,12 @@ void run(const DeployCliOptions& o) {
   }
   StopOnSignal stop;
   options.stop = &StopOnSignal::flag();
+  const bool realtime = deploy::use_realtime_scheduling(70);  // below simrobot's 80: the robot's own loop comes first
   deploy::Controller controller(info, [&policy](const float* h, float* a) { policy.act(h, a); }, *robot, options);
   nlohmann::json log = controller.run();
   log["policy"] = o.policy;
   log["robot"] = o.robot;
+  log["realtime_scheduling"] = realtime;
   if (!o.log.empty()) write_file_atomic(o.log, log.dump(1) + "\n");
   std::cout << log["summary"].dump(2) << "\n";
   for (const auto& e : log["events"]) std::cout << "safety: " << e["reason"].get<std::string>() << " at " << e["t"] << " s: "

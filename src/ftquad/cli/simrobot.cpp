@@ -7,6 +7,7 @@
 #include "ftquad/cli/commands.h"
 #include "ftquad/cli/stop_signal.h"
 #include "ftquad/common/error.h"
+#include "ftquad/deploy/realtime.h"
 #include "ftquad/deploy/sim_server.h"
 
 namespace ftquad::cli {
@@ -42,6 +43,7 @@ void add_simrobot(CLI::App& app) {
     deploy::SimServerOptions server = o->server;
     server.port = o->port;
     StopOnSignal stop;
+    if (!deploy::use_realtime_scheduling(80)) std::cerr << "simrobot: no real-time scheduling (SCHED_FIFO refused): expect timing jitter\n";
     const deploy::SimServerStats s = deploy::serve(sim, server, StopOnSignal::flag(), [](int port) {
       std::cout << "simrobot listening on udp://127.0.0.1:" << port << std::endl;
     });

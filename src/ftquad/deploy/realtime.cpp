@@ -1,5 +1,6 @@
 #include "ftquad/deploy/realtime.h"
 
+#include <sched.h>
 #include <time.h>
 
 #include <algorithm>
@@ -20,6 +21,12 @@ void sleep_until(double deadline_s) {
   t.tv_nsec = static_cast<long>((deadline_s - std::floor(deadline_s)) * 1e9);
   while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &t, nullptr) == EINTR) {
   }
+}
+
+bool use_realtime_scheduling(int priority) {
+  sched_param p{};
+  p.sched_priority = priority;
+  return sched_setscheduler(0, SCHED_FIFO, &p) == 0;
 }
 
 double percentile(std::vector<double> values, double p) {
