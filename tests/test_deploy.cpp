@@ -303,15 +303,20 @@ class ServedRobot {
   int port_ = 0;
 };
 
-// The newest valid state the robot sent to `socket` within `wait` seconds.
-std::optional<deploy::StatePacket> newest_state(const deploy::UdpSocket& socket, double wait) {
+// Reads the robot's state packets until one satisfies `done` (returned) or `wait` seconds pass
+// (the newest one then, if any). Waiting for the expected state, not a fixed time, keeps the
+// test right on a busy machine.
+std::optional<deploy::StatePacket> wait_for_state(const deploy::UdpSocket& socket, double wait,
+                                                   const std::function<bool(const deploy::StatePacket&)>& done) {
   std::optional<deploy::StatePacket> newest;
   uint8_t buffer[512];
   const double until = deploy::monotonic_s() + wait;
   while (deploy::monotonic_s() < until) {
     const long n = socket.receive(buffer, sizeof(buffer), 0.01);
     deploy::StatePacket p;
-    if (n > 0 && deploy::decode(buffer, n, p) == deploy::PacketError::kNone) newest = p;
+    if (n <= 0 || deploy::decode(buffer, n, p) != deploy::PacketError::kNone) continue;
+    newest = p;
+    if (done(p)) break;
   }
   return newest;
 }
@@ -327,7 +332,7 @@ TEST(SimRobotServer, RejectsAndCountsBadCommandsAndGoesLimpWithoutCommands) {
   good.kd.fill(0.5f);
   good.seq = 1;
   client.send_to(robot, deploy::encode(good));  // starts the simulation
-  ASSERT_TRUE(newest_state(client, 0.05));
+  ASSERT_TRUE(wait_for_state(client, 5, [](const auto&) { return true; }));
 
   std::vector<std::vector<uint8_t>> bad;
   bad.push_back({1, 2, 3});                                // short
@@ -349,13 +354,13 @@ TEST(SimRobotServer, RejectsAndCountsBadCommandsAndGoesLimpWithoutCommands) {
   for (const auto& b : bad) client.send_to(robot, b);
   good.seq = 4;
   client.send_to(robot, deploy::encode(good));
-  const auto state = newest_state(client, 0.05);
+  const auto state = wait_for_state(client, 5, [](const auto& p) { return p.command_seq == 4; });
   ASSERT_TRUE(state);
   EXPECT_EQ(state->rejected_commands, 6u);
   EXPECT_EQ(state->command_seq, 4u) << "the valid command after the bad ones was taken";
   EXPECT_EQ(state->mode, static_cast<uint8_t>(RobotMode::kPd));
 
-  const auto later = newest_state(client, 0.4);  // no commands for 4x the timeout
+  const auto later = wait_for_state(client, 5, [](const auto& p) { return p.mode != static_cast<uint8_t>(RobotMode::kPd); });
   ASSERT_TRUE(later);
   EXPECT_EQ(later->mode, static_cast<uint8_t>(RobotMode::kDamping));
   const deploy::SimServerStats stats = served.finish();
