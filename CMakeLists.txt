@@ -64,6 +64,18 @@ add_library(ftquad_rl
   src/ftquad/rl/trainer.cpp)
 target_link_libraries(ftquad_rl PUBLIC ftquad_env ${TORCH_LIBRARIES} nlohmann_json::nlohmann_json)
 
+add_library(ftquad_cli_lib
+  src/ftquad/cli/info.cpp
+  src/ftquad/cli/rollout.cpp
+  src/ftquad/cli/bench.cpp
+  src/ftquad/cli/bench_learn.cpp
+  src/ftquad/cli/train.cpp
+  src/ftquad/cli/eval.cpp)
+target_link_libraries(ftquad_cli_lib PUBLIC ftquad_rl CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+add_executable(ftquad src/ftquad/cli/main.cpp)
+target_link_libraries(ftquad PRIVATE ftquad_cli_lib)
+
 # Deployment: export and the real-time controller, robot protocol and simulated robot. Only
 # policy_export.cpp includes LibTorch.
 add_library(ftquad_deploy
@@ -75,7 +87,6 @@ add_library(ftquad_deploy
   src/ftquad/deploy/sim_server.cpp
   src/ftquad/deploy/realtime.cpp
   src/ftquad/deploy/safety.cpp
-  src/ftquad/deploy/softlock.cpp
   src/ftquad/deploy/history.cpp
   src/ftquad/deploy/controller.cpp)
 target_link_libraries(ftquad_deploy PUBLIC ftquad_rl nlohmann_json::nlohmann_json)
@@ -85,23 +96,15 @@ find_package(glfw3 REQUIRED)
 add_library(ftquad_viewer src/ftquad/viewer/renderer.cpp src/ftquad/viewer/video.cpp)
 target_link_libraries(ftquad_viewer PUBLIC ftquad_env glfw)
 
-add_library(ftquad_cli_lib
-  src/ftquad/cli/info.cpp
-  src/ftquad/cli/rollout.cpp
-  src/ftquad/cli/bench.cpp
-  src/ftquad/cli/bench_learn.cpp
-  src/ftquad/cli/train.cpp
-  src/ftquad/cli/eval.cpp
+target_sources(ftquad_cli_lib PRIVATE
+  src/ftquad/cli/signals.cpp
   src/ftquad/cli/export.cpp
   src/ftquad/cli/infer.cpp
   src/ftquad/cli/bench_infer.cpp
   src/ftquad/cli/simrobot.cpp
   src/ftquad/cli/deploy.cpp
   src/ftquad/cli/play.cpp)
-target_link_libraries(ftquad_cli_lib PUBLIC ftquad_rl ftquad_deploy ftquad_viewer CLI11::CLI11 nlohmann_json::nlohmann_json)
-
-add_executable(ftquad src/ftquad/cli/main.cpp)
-target_link_libraries(ftquad PRIVATE ftquad_cli_lib)
+target_link_libraries(ftquad_cli_lib PUBLIC ftquad_deploy ftquad_viewer)
 
 enable_testing()
 find_package(GTest REQUIRED)
@@ -112,8 +115,8 @@ add_executable(ftquad_tests
   tests/test_failure.cpp
   tests/test_env.cpp
   tests/test_rl.cpp
-  tests/test_cli.cpp
-  tests/test_deploy.cpp)
+  tests/test_cli.cpp)
+target_sources(ftquad_tests PRIVATE tests/test_deploy.cpp)
 target_link_libraries(ftquad_tests PRIVATE ftquad_cli_lib GTest::gtest_main)
 target_compile_definitions(ftquad_tests PRIVATE
   FTQUAD_BINARY="$<TARGET_FILE:ftquad>" FTQUAD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

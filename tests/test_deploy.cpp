@@ -160,23 +160,35 @@ TEST(Controller, ObservationsAndHistoryMatchTheEnvForTheSameStates) {
   }
 }
 
-TEST(SoftLock, ClampsTheTargetIntoTheFailureRangeFromItsTimeOn) {
-  const RobotSpec robot = test::spec_with({}).robot;
-  deploy::SoftLock lock({parse_failure_event("FR_thigh@0.1:0.05", FailureKind::kLock, robot, "--softlock")});
-  std::array<double, kNumJoints> q{}, target{};
-  q[1] = 0.9;
-  target[1] = 1.5;
-  lock.apply(0.08, q.data(), target.data());
-  EXPECT_EQ(target[1], 1.5) << "not yet";
-  lock.apply(0.1, q.data(), target.data());
-  EXPECT_DOUBLE_EQ(target[1], 0.95);
-  q[1] = 1.3;  // theta_bar stays the angle at the failure time
-  target[1] = 0.2;
-  target[0] = 0.7;
-  lock.apply(0.12, q.data(), target.data());
-  EXPECT_DOUBLE_EQ(target[1], 0.85);
-  EXPECT_EQ(target[0], 0.7) << "other joints are untouched";
-  EXPECT_THROW(parse_failure_event("FR_knee@1", FailureKind::kLock, robot, "--softlock"), InputError);
+TEST(Controller, SoftlockClampsTheCommandedTargetFromItsTimeOn) {
+  test::ScratchDir dir;
+  deploy::ExportedPolicy exported(exported_shipped_policy(dir));
+  const deploy::DeployInfo& info = exported.info();
+  float push = 0;  // the policy asks FR_thigh to go far up or down
+  auto policy = [&](const float*, float* a) {
+    std::fill(a, a + kNumJoints, 0.0f);
+    a[1] = push;
+  };
+  ScriptedRobot robot;
+  deploy::DeployOptions options;
+  options.startup_s = 0;
+  options.realtime = false;
+  options.softlocks = {parse_failure_event("--softlock", "FR_thigh@0.09:0.05", FailureKind::kSoftLock, test::spec_with({}).robot)};
+  deploy::Controller controller(info, policy, robot, options);
+  RobotState s;
+  s.q = info.default_pose;
+  s.q[1] = 0.9;
+  s.contacts.fill(true);
+  push = 2;
+  for (int k = 0; k < 5; ++k) EXPECT_DOUBLE_EQ(controller.tick(s, false).q[1], info.default_pose[1] + info.action_scale * 2) << "before 0.09 s";
+  EXPECT_DOUBLE_EQ(controller.tick(s, false).q[1], 0.95) << "t = 0.1 s, past 0.09: clamped to 0.9 + 0.05";
+  s.q[1] = 1.3;  // theta_bar stays the angle at the failure time
+  push = -2;
+  const MotorCommand c = controller.tick(s, false);
+  EXPECT_DOUBLE_EQ(c.q[1], 0.85);
+  EXPECT_DOUBLE_EQ(c.q[0], info.default_pose[0]) << "other joints are untouched";
+  EXPECT_TRUE(controller.softlocks().active[0]);
+  EXPECT_THROW(parse_failure_event("--softlock", "FR_knee@1", FailureKind::kSoftLock, test::spec_with({}).robot), InputError);
 }
 
 // Safety: each trigger switches the controller to damping, says why, and stays there.
@@ -417,7 +429,7 @@ TEST(Controller, ShippedPolicyWalksTheInProcessRobotThroughASoftlock) {
   deploy::DeployOptions options;
   options.seconds = 8;
   options.realtime = false;
-  options.softlocks = {parse_failure_event("FR_thigh@3", FailureKind::kLock, test::spec_with({}).robot, "--softlock")};
+  options.softlocks = {parse_failure_event("--softlock", "FR_thigh@3", FailureKind::kSoftLock, test::spec_with({}).robot)};
   deploy::Controller controller(exported.info(), [&](const float* h, float* a) { exported.act(h, a); }, robot, options);
   const nlohmann::json log = controller.run();
   const auto& summary = log["summary"];

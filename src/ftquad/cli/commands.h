@@ -3,6 +3,7 @@
 // InputError for bad input, which main turns into a message and exit code 2.
 #include <CLI/CLI.hpp>
 
+#include <atomic>
 #include <string>
 #include <vector>
 
@@ -18,17 +19,29 @@ struct ConfigOptions {
   Config load(const std::string& default_file = "") const;
 };
 
+// While alive, SIGINT and SIGTERM set flag() instead of killing the process, so a long
+// command can write its checkpoint and stop cleanly.
+class StopOnSignal {
+ public:
+  StopOnSignal();
+  ~StopOnSignal();
+  const std::atomic<bool>& flag() const;
+};
+
 void add_info(CLI::App& app);
 void add_rollout(CLI::App& app);
 void add_bench(CLI::App& app);
 void add_bench_learn(CLI::App* bench);  // `bench learn`, registered by add_bench
-void add_train(CLI::App& app);
-void add_eval(CLI::App& app);
+void add_bench_infer(CLI::App* bench);  // `bench infer`, registered by add_bench
 void add_export(CLI::App& app);
 void add_infer(CLI::App& app);
-void add_bench_infer(CLI::App* bench);  // `bench infer`, registered by add_bench
 void add_simrobot(CLI::App& app);
 void add_deploy(CLI::App& app);
 void add_play(CLI::App& app);
+void add_train(CLI::App& app);
+void add_eval(CLI::App& app);
+void add_gait(CLI::App& app);
+void add_report(CLI::App& app);
+void add_reproduce(CLI::App& app);
 
 }  // namespace ftquad::cli

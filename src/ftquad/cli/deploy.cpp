@@ -5,7 +5,6 @@
 #include <nlohmann/json.hpp>
 
 #include "ftquad/cli/commands.h"
-#include "ftquad/cli/stop_signal.h"
 #include "ftquad/common/error.h"
 #include "ftquad/common/io.h"
 #include "ftquad/deploy/controller.h"
@@ -24,7 +23,8 @@ struct DeployCliOptions {
   double physics_hz = 1000;
 };
 
-RobotSpec robot_of(const deploy::DeployInfo& info) {
+// The policy's joint names as a robot spec, for reading --softlock JOINT@TIME[:TOL].
+RobotSpec joint_names_of(const deploy::DeployInfo& info) {
   RobotSpec r;
   r.joints = info.joints;
   return r;
@@ -36,7 +36,7 @@ void run(const DeployCliOptions& o) {
   const deploy::DeployInfo& info = policy.info();
   deploy::DeployOptions options = o.deploy;
   for (const auto& s : o.softlocks)
-    options.softlocks.push_back(parse_failure_event(s, FailureKind::kLock, robot_of(info), "--softlock"));
+    options.softlocks.push_back(parse_failure_event("--softlock", s, FailureKind::kSoftLock, joint_names_of(info)));
   options.limits.max_tilt_deg = info.max_tilt_deg;
 
   std::unique_ptr<deploy::SimRobot> sim;
@@ -50,7 +50,7 @@ void run(const DeployCliOptions& o) {
     robot = std::make_unique<deploy::UdpRobot>(o.robot);
   }
   StopOnSignal stop;
-  options.stop = &StopOnSignal::flag();
+  options.stop = &stop.flag();
   const bool realtime = deploy::use_realtime_scheduling(70);  // below simrobot's 80: the robot's own loop comes first
   deploy::Controller controller(info, [&policy](const float* h, float* a) { policy.act(h, a); }, *robot, options);
   nlohmann::json log = controller.run();

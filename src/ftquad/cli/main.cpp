@@ -35,13 +35,13 @@ int main(int argc, char** argv) {
   ftquad::cli::add_info(app);
   ftquad::cli::add_rollout(app);
   ftquad::cli::add_bench(app);
-  ftquad::cli::add_train(app);
-  ftquad::cli::add_eval(app);
   ftquad::cli::add_export(app);
   ftquad::cli::add_infer(app);
   ftquad::cli::add_simrobot(app);
   ftquad::cli::add_deploy(app);
   ftquad::cli::add_play(app);
+  ftquad::cli::add_train(app);
+  ftquad::cli::add_eval(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

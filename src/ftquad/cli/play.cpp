@@ -77,7 +77,7 @@ class Player {
     EnvSpec spec = EnvSpec::from_config(cfg);
     if (!o_.locks.empty()) {
       spec.failure.schedule.clear();
-      for (const auto& l : o_.locks) spec.failure.schedule.push_back(parse_failure_event(l, FailureKind::kLock, spec.robot, "--lock"));
+      for (const auto& l : o_.locks) spec.failure.schedule.push_back(parse_failure_event("--lock", l, FailureKind::kLock, spec.robot));
     }
     spec.task.episode_length_s = std::max(spec.task.episode_length_s, o_.seconds);
     env_ = std::make_unique<VecEnv>(spec, 1, 1, o_.seed);

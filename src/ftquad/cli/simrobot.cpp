@@ -5,7 +5,6 @@
 #include <nlohmann/json.hpp>
 
 #include "ftquad/cli/commands.h"
-#include "ftquad/cli/stop_signal.h"
 #include "ftquad/common/error.h"
 #include "ftquad/deploy/realtime.h"
 #include "ftquad/deploy/sim_server.h"
@@ -37,14 +36,14 @@ void add_simrobot(CLI::App& app) {
   cmd->callback([o] {
     const EnvSpec spec = deploy::sim_robot_spec(o->config.load(), o->terrain);
     deploy::SimRobotOptions robot = o->robot;
-    for (const auto& l : o->locks) robot.locks.push_back(parse_failure_event(l, FailureKind::kLock, spec.robot, "--lock"));
+    for (const auto& l : o->locks) robot.locks.push_back(parse_failure_event("--lock", l, FailureKind::kLock, spec.robot));
     if (!(o->server.command_timeout_s > 0)) throw InputError("--command-timeout must be positive");
     deploy::SimRobot sim(spec, robot);
     deploy::SimServerOptions server = o->server;
     server.port = o->port;
     StopOnSignal stop;
     if (!deploy::use_realtime_scheduling(80)) std::cerr << "simrobot: no real-time scheduling (SCHED_FIFO refused): expect timing jitter\n";
-    const deploy::SimServerStats s = deploy::serve(sim, server, StopOnSignal::flag(), [](int port) {
+    const deploy::SimServerStats s = deploy::serve(sim, server, stop.flag(), [](int port) {
       std::cout << "simrobot listening on udp://127.0.0.1:" << port << std::endl;
     });
     std::cout << nlohmann::json({{"ticks", s.ticks},

@@ -5,7 +5,6 @@
 #include <memory>
 
 #include "ftquad/cli/commands.h"
-#include "ftquad/cli/stop_signal.h"
 #include "ftquad/common/error.h"
 #include "ftquad/rl/trainer.h"
 
@@ -62,7 +61,7 @@ void run(const TrainOptions& o) {
             << trainer.spec().threads << " threads, " << trainer.spec().total_frames() / 1e6 << "M frames)\n";
   {
     StopOnSignal stop;
-    trainer.run(StopOnSignal::flag());
+    trainer.run(stop.flag());
   }
   if (!trainer.finished()) {
     std::cout << "stopped at iteration " << trainer.iteration() << " (" << trainer.frames() << " frames); checkpoint written."

@@ -26,11 +26,15 @@ Controller::Controller(const DeployInfo& info, PolicyFn policy, RobotInterface& 
       robot_(robot),
       options_(options),
       safety_(options.limits, info),
-      softlock_(options.softlocks),
       history_(info.history, kObsDim),
       obs_(kObsDim, 0.0f) {
   if (!(options.seconds > 0)) throw InputError("--seconds must be positive");
   if (!(options.startup_s >= 0)) throw InputError("--startup must not be negative");
+  if (options.softlocks.size() > static_cast<size_t>(FailureState::kMax)) throw InputError("at most 12 softlocks");
+  for (const auto& e : options.softlocks) {
+    if (e.kind != FailureKind::kSoftLock) throw InputError("the controller takes softlocks only");
+    softlocks_.events[softlocks_.count++] = e;
+  }
 }
 
 void Controller::observe() {
@@ -61,10 +65,12 @@ MotorCommand Controller::policy_command(double t) {
     c.kp[j] = info_.kp[j];
     c.kd[j] = info_.kd[j];
   }
-  softlock_.apply(t, state_->q.data(), c.q.data());
-  // Beyond the widened range a target adds nothing (the torque limit saturates first) and robots refuse it.
-  for (int j = 0; j < kNumJoints; ++j)
-    c.q[j] = std::clamp(c.q[j], info_.joint_lower[j] - kTargetMargin, info_.joint_upper[j] + kTargetMargin);
+  softlocks_.update(t, state_->q.data());  // a softlock's theta_bar: the joint's angle at its time
+  for (int j = 0; j < kNumJoints; ++j) {
+    // Beyond the widened range a target adds nothing (the torque limit saturates first) and robots refuse it.
+    c.q[j] = std::clamp(softlocks_.softlock_target(j, c.q[j]), info_.joint_lower[j] - kTargetMargin,
+                        info_.joint_upper[j] + kTargetMargin);
+  }
   last_action_ = action_;
   return c;
 }
@@ -140,7 +146,7 @@ nlohmann::json Controller::run() {
   for (size_t e = 0; e < events_.size(); ++e)
     events.push_back({{"t", event_times_[e]}, {"reason", events_[e].reason}, {"detail", events_[e].detail}});
   nlohmann::json locks = nlohmann::json::array();
-  const FailureState& ls = softlock_.state();
+  const FailureState& ls = softlocks_;
   for (int e = 0; e < ls.count; ++e)
     locks.push_back({{"joint", info_.joints[ls.events[e].joint]},
                      {"time", ls.events[e].time},

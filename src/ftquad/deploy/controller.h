@@ -3,7 +3,9 @@
 // builds o_t and the history with the env's own observation code, and commands joint PD
 // targets. A start-up phase first moves the joints from the measured pose to the default
 // pose; then the policy takes over (its history starting afresh, as at an episode start).
-// Softlocks clamp failed joints' targets; the safety supervisor can switch to damping.
+// Softlocks (the paper's physical test: the failed joint's target is clamped into its failure
+// range around its angle at the failure time) and the safety supervisor, which can switch to
+// damping.
 #include <atomic>
 #include <functional>
 #include <nlohmann/json.hpp>
@@ -13,7 +15,7 @@
 #include "ftquad/deploy/history.h"
 #include "ftquad/deploy/robot_interface.h"
 #include "ftquad/deploy/safety.h"
-#include "ftquad/deploy/softlock.h"
+#include "ftquad/env/failure.h"
 
 namespace ftquad::deploy {
 
@@ -23,7 +25,7 @@ using PolicyFn = std::function<void(const float* history, float* action)>;
 struct DeployOptions {
   double seconds = 10;     // the whole run, start-up included
   double startup_s = 2;    // measured pose -> default pose
-  std::vector<FailureEvent> softlocks;  // times from the start of the run
+  std::vector<FailureEvent> softlocks;  // kSoftLock events, times from the start of the run
   SafetyLimits limits;
   bool realtime = true;  // false: no sleeping (an in-process robot that steps with each command)
   const std::atomic<bool>* stop = nullptr;  // set (by a signal) to end the run early
@@ -47,7 +49,7 @@ class Controller {
   const float* observation() const { return obs_.data(); }
   const ObservationHistory& history() const { return history_; }
   const std::vector<SafetyEvent>& events() const { return events_; }
-  const SoftLock& softlock() const { return softlock_; }
+  const FailureState& softlocks() const { return softlocks_; }
   double last_inference_us() const { return inference_us_; }
 
  private:
@@ -60,7 +62,7 @@ class Controller {
   RobotInterface& robot_;
   DeployOptions options_;
   SafetySupervisor safety_;
-  SoftLock softlock_;
+  FailureState softlocks_;
   ObservationHistory history_;
   std::optional<RobotState> state_;
   std::array<double, kNumJoints> startup_pose_{};

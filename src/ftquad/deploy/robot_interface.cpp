@@ -94,6 +94,8 @@ UdpRobot::UdpRobot(const std::string& url, double timeout_s) : socket_("0.0.0.0"
                    " s (is `ftquad simrobot` or the robot running there?)");
 }
 
+UdpRobot::~UdpRobot() { send(MotorCommand::damping()); }
+
 std::optional<RobotState> UdpRobot::receive(double timeout_s) {
   std::optional<RobotState> newest;
   uint8_t buffer[2 * kStateSize];

@@ -54,6 +54,7 @@ class RobotInterface {
 class UdpRobot : public RobotInterface {
  public:
   explicit UdpRobot(const std::string& url, double timeout_s = 1.5);
+  ~UdpRobot() override;  // asks for damping: however the controller ends, the last target does not stay
   std::optional<RobotState> poll() override;
   void send(const MotorCommand& command) override;
   uint64_t rejected_packets() const override { return rejected_; }

@@ -7,6 +7,15 @@
 
 namespace ftquad::deploy {
 
+namespace {
+
+double checked_hz(double hz) {
+  if (!(hz >= 100 && hz <= 10000)) throw InputError("--physics-hz must be within 100..10000, got " + std::to_string(hz));
+  return hz;
+}
+
+}  // namespace
+
 EnvSpec sim_robot_spec(Config config, const std::string& terrain) {
   if (!terrain.empty()) config.set("terrain.types", YAML::Load("[" + terrain + "]"));
   return EnvSpec::from_config(config);
@@ -16,13 +25,11 @@ SimRobot::SimRobot(const EnvSpec& spec, const SimRobotOptions& options)
     : spec_(spec),
       options_(options),
       terrain_(spec.terrain),
-      scene_(spec.robot, terrain_, 1.0 / options.physics_hz),
+      scene_(spec.robot, terrain_, 1.0 / checked_hz(options.physics_hz)),
       baseline_(scene_.model(), scene_.robot()),
       params_(DomainParams::nominal(spec.randomization)),
       model_(scene_.copy_model()),
       data_(mj_makeData(model_.get())) {
-  if (!(options.physics_hz >= 100 && options.physics_hz <= 10000))
-    throw InputError("--physics-hz must be within 100..10000, got " + std::to_string(options.physics_hz));
   if (options.locks.size() > static_cast<size_t>(FailureState::kMax)) throw InputError("at most 12 locks");
   for (const auto& e : options.locks) locks_.events[locks_.count++] = e;
   const RobotIndex& r = scene_.robot();

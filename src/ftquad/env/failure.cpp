@@ -7,12 +7,59 @@
 
 namespace ftquad {
 
-const char* failure_kind_name(FailureKind kind) { return kind == FailureKind::kLock ? "lock" : "free_swing"; }
+const char* failure_kind_name(FailureKind kind) {
+  switch (kind) {
+    case FailureKind::kLock: return "lock";
+    case FailureKind::kFreeSwing: return "free_swing";
+    case FailureKind::kSoftLock: return "softlock";
+  }
+  return "";
+}
 
 FailureKind parse_failure_kind(const std::string& name) {
   if (name == "lock") return FailureKind::kLock;
   if (name == "free_swing") return FailureKind::kFreeSwing;
-  throw InputError("unknown failure kind '" + name + "' (kinds: lock, free_swing)");
+  if (name == "softlock") return FailureKind::kSoftLock;
+  throw InputError("unknown failure kind '" + name + "' (kinds: lock, free_swing, softlock)");
+}
+
+Placement parse_placement(const std::string& name) {
+  if (name == "any") return Placement::kAny;
+  if (name == "same_leg") return Placement::kSameLeg;
+  if (name == "across_legs") return Placement::kAcrossLegs;
+  throw InputError("unknown placement '" + name + "' (any, same_leg, across_legs)");
+}
+
+int max_failure_count(Placement placement) {
+  return placement == Placement::kSameLeg ? 3 : placement == Placement::kAcrossLegs ? kNumFeet : kNumJoints;
+}
+
+FailureEvent parse_failure_event(const std::string& flag, const std::string& text, FailureKind kind,
+                                 const RobotSpec& robot) {
+  const auto at = text.find('@');
+  if (at == std::string::npos || at == 0) throw InputError(flag + " expects JOINT@TIME, got '" + text + "'");
+  FailureEvent e;
+  e.kind = kind;
+  e.joint = joint_index(robot, text.substr(0, at));
+  const std::string rest = text.substr(at + 1);
+  const auto colon = rest.find(':');
+  if (colon != std::string::npos && kind == FailureKind::kFreeSwing)
+    throw InputError(flag + " takes no tolerance, got '" + text + "'");
+  try {
+    size_t used = 0;
+    const std::string time = rest.substr(0, colon);
+    e.time = std::stod(time, &used);
+    if (used != time.size()) throw std::invalid_argument(time);
+    if (colon != std::string::npos) {
+      const std::string tol = rest.substr(colon + 1);
+      e.tolerance = std::stod(tol, &used);
+      if (used != tol.size()) throw std::invalid_argument(tol);
+    }
+  } catch (const std::logic_error&) {
+    throw InputError(flag + ": cannot read the numbers in '" + text + "'");
+  }
+  if (!(e.time >= 0) || !std::isfinite(e.tolerance)) throw InputError(flag + ": bad time or tolerance in '" + text + "'");
+  return e;
 }
 
 FailureSpec FailureSpec::from_config(const Config& cfg, const RobotSpec& robot) {
@@ -22,11 +69,12 @@ FailureSpec FailureSpec::from_config(const Config& cfg, const RobotSpec& robot) 
   s.theta_max = cfg.num("failure.theta_max");
   s.count = cfg.integer("failure.count");
   const std::string placement = cfg.str("failure.placement");
-  if (placement == "any") s.placement = Placement::kAny;
-  else if (placement == "same_leg") s.placement = Placement::kSameLeg;
-  else if (placement == "across_legs") s.placement = Placement::kAcrossLegs;
-  else throw InputError("config key 'failure.placement': unknown '" + placement + "' (any, same_leg, across_legs)");
-  const int max_count = s.placement == Placement::kSameLeg ? 3 : s.placement == Placement::kAcrossLegs ? 4 : kNumJoints;
+  try {
+    s.placement = parse_placement(placement);
+  } catch (const InputError& e) {
+    throw InputError(std::string("config key 'failure.placement': ") + e.what());
+  }
+  const int max_count = max_failure_count(s.placement);
   if (s.count < 1 || s.count > max_count)
     throw InputError("config key 'failure.count': " + std::to_string(s.count) + " is outside 1.." +
                      std::to_string(max_count) + " for placement '" + placement + "'");
@@ -77,27 +125,34 @@ bool FailureState::free_swinging(int joint) const {
   return false;
 }
 
-namespace {
+double FailureState::softlock_target(int joint, double target) const {
+  for (int k = 0; k < count; ++k) {
+    if (!active[k] || events[k].joint != joint || events[k].kind != FailureKind::kSoftLock) continue;
+    const double half = std::abs(events[k].tolerance);
+    target = std::clamp(target, center[k] - half, center[k] + half);
+  }
+  return target;
+}
 
-// Distinct joints for one failure episode, by placement.
-std::vector<int> pick_joints(const FailureSpec& spec, Rng& rng) {
+std::vector<int> draw_failure_joints(Placement placement, int count, Rng& rng) {
   constexpr int kJointsPerLeg = kNumJoints / kNumFeet;
+  if (count < 1 || count > max_failure_count(placement))
+    throw InputError(std::to_string(count) + " failing joints is more than the placement allows (" +
+                     std::to_string(max_failure_count(placement)) + ")");
   std::vector<int> pool;
-  if (spec.placement == Placement::kSameLeg) {
+  if (placement == Placement::kSameLeg) {
     const int leg = rng.integer(0, kNumFeet - 1);
     for (int j = 0; j < kJointsPerLeg; ++j) pool.push_back(leg * kJointsPerLeg + j);
-  } else if (spec.placement == Placement::kAcrossLegs) {
+  } else if (placement == Placement::kAcrossLegs) {
     for (int leg = 0; leg < kNumFeet; ++leg) pool.push_back(leg * kJointsPerLeg + rng.integer(0, kJointsPerLeg - 1));
   } else {
     for (int j = 0; j < kNumJoints; ++j) pool.push_back(j);
   }
   // Partial Fisher-Yates: the first `count` entries become a uniform sample without replacement.
-  for (int k = 0; k < spec.count; ++k) std::swap(pool[k], pool[rng.integer(k, static_cast<int>(pool.size()) - 1)]);
-  pool.resize(spec.count);
+  for (int k = 0; k < count; ++k) std::swap(pool[k], pool[rng.integer(k, static_cast<int>(pool.size()) - 1)]);
+  pool.resize(count);
   return pool;
 }
-
-}  // namespace
 
 void sample_failures(const FailureSpec& spec, Rng& rng, FailureState& state) {
   state.clear();
@@ -107,40 +162,13 @@ void sample_failures(const FailureSpec& spec, Rng& rng, FailureState& state) {
   }
   if (!spec.enabled) return;
   const double time = rng.uniform(spec.time_min, spec.time_max);
-  for (int joint : pick_joints(spec, rng)) {
+  for (int joint : draw_failure_joints(spec.placement, spec.count, rng)) {
     FailureEvent& e = state.events[state.count++];
     e.joint = joint;
     e.time = time;
     e.tolerance = spec.theta_max * rng.normal();
     e.kind = rng.uniform() < spec.free_swing_probability ? FailureKind::kFreeSwing : FailureKind::kLock;
   }
-}
-
-FailureEvent parse_failure_event(const std::string& text, FailureKind kind, const RobotSpec& robot, const std::string& flag) {
-  const auto at = text.find('@');
-  if (at == std::string::npos || at == 0) throw InputError(flag + " expects JOINT@TIME, got '" + text + "'");
-  FailureEvent e;
-  e.kind = kind;
-  e.joint = joint_index(robot, text.substr(0, at));
-  const std::string rest = text.substr(at + 1);
-  const auto colon = rest.find(':');
-  if (colon != std::string::npos && kind != FailureKind::kLock)
-    throw InputError(flag + " takes no tolerance, got '" + text + "'");
-  try {
-    size_t used = 0;
-    const std::string time = rest.substr(0, colon);
-    e.time = std::stod(time, &used);
-    if (used != time.size()) throw std::invalid_argument(time);
-    if (colon != std::string::npos) {
-      const std::string tol = rest.substr(colon + 1);
-      e.tolerance = std::stod(tol, &used);
-      if (used != tol.size()) throw std::invalid_argument(tol);
-    }
-  } catch (const std::logic_error&) {
-    throw InputError(flag + ": cannot read the numbers in '" + text + "'");
-  }
-  if (!(e.time >= 0) || !std::isfinite(e.tolerance)) throw InputError(flag + ": bad time or tolerance in '" + text + "'");
-  return e;
 }
 
 }  // namespace ftquad

@@ -4,7 +4,9 @@
 // At T_f a locked joint's current angle becomes the centre theta_bar and its range is
 // overwritten with [theta_bar - |theta_tol|, theta_bar + |theta_tol|]; its motor keeps
 // applying torque. Beyond the paper: free-swinging joints (motor torque zero, range
-// unchanged), several joints at once, and explicit schedules for tests and evaluation.
+// unchanged), softlocks (the paper's physical-test strategy: the controller clamps the
+// joint's PD target into the failure range; the joint itself stays free), several joints at
+// once, and explicit schedules for tests and evaluation.
 #include <array>
 #include <string>
 #include <vector>
@@ -15,8 +17,8 @@
 
 namespace ftquad {
 
-enum class FailureKind { kLock, kFreeSwing };
-const char* failure_kind_name(FailureKind kind);  // "lock", "free_swing"
+enum class FailureKind { kLock, kFreeSwing, kSoftLock };
+const char* failure_kind_name(FailureKind kind);  // "lock", "free_swing", "softlock"
 FailureKind parse_failure_kind(const std::string& name);
 
 enum class Placement { kAny, kSameLeg, kAcrossLegs };
@@ -55,11 +57,20 @@ struct FailureState {
   // Fires the events whose time has come; `q` holds the current joint angles.
   void update(double t, const double* q);
   bool free_swinging(int joint) const;
+  // The PD target of `joint` after any active softlock clamped it into its failure range.
+  double softlock_target(int joint, double target) const;
 };
 
-// "JOINT@TIME[:TOL]" (a command-line failure; TOL, rad, for locks only) -> event. Bad text
-// throws InputError naming `flag`, the option it came from.
-FailureEvent parse_failure_event(const std::string& text, FailureKind kind, const RobotSpec& robot, const std::string& flag);
+// Distinct joints for `count` failures, drawn uniformly under the placement rule.
+std::vector<int> draw_failure_joints(Placement placement, int count, Rng& rng);
+// The most joints `placement` allows to fail together (same_leg 3, across_legs 4, any 12).
+int max_failure_count(Placement placement);
+Placement parse_placement(const std::string& name);  // any, same_leg, across_legs
+
+// "JOINT@TIME[:TOL]" (TOL only for locks and softlocks), as given to the command-line
+// option `flag`; throws InputError naming the flag and the text.
+FailureEvent parse_failure_event(const std::string& flag, const std::string& text, FailureKind kind,
+                                 const RobotSpec& robot);
 
 // Draws this episode's failures (the schedule if one is given; none when disabled).
 void sample_failures(const FailureSpec& spec, Rng& rng, FailureState& state);

@@ -62,16 +62,16 @@ class VecEnv {
 
   const mjData* data(int env) const { return envs_[env].data.get(); }
   const FailureState& failures(int env) const { return envs_[env].failures; }
+  // Changes env's current episode (the viewer's keys): one more failure, which fires at its
+  // time (at the next step if that is past), or no failures from the next step on.
+  void add_failure(int env, const FailureEvent& e);
+  void clear_failures(int env) { envs_[env].failures.clear(); }
   const DomainParams& params(int env) const { return envs_[env].params; }
   const std::array<bool, kNumFeet>& contacts(int env) const { return envs_[env].contact; }
   double episode_time(int env) const { return envs_[env].steps * spec_.task.control_dt(); }
   std::array<int, 2> tile(int env) const { return {envs_[env].level, envs_[env].column}; }
   // Pins an env's spawn tile for its next resets (-1 for either: back to the default draw).
   void set_tile(int env, int level, int column);
-  // Changes env's current episode (the viewer's keys): one more failure, which fires at its
-  // time (at the next step if that is past), or no failures from the next step on.
-  void add_failure(int env, const FailureEvent& e);
-  void clear_failures(int env) { envs_[env].failures.clear(); }
   // Replaces the failure schedule of every env from the next reset on.
   void set_failure_schedule(const std::vector<FailureEvent>& schedule) { spec_.failure.schedule = schedule; }
   // The model values env `env` steps with (for checks that nothing leaks between envs).
