@@ -116,10 +116,10 @@ add_executable(ftquad_tests
   tests/test_env.cpp
   tests/test_rl.cpp
   tests/test_cli.cpp)
-target_sources(ftquad_tests PRIVATE tests/test_deploy.cpp)
 target_link_libraries(ftquad_tests PRIVATE ftquad_cli_lib GTest::gtest_main)
 target_compile_definitions(ftquad_tests PRIVATE
   FTQUAD_BINARY="$<TARGET_FILE:ftquad>" FTQUAD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_sources(ftquad_tests PRIVATE tests/test_deploy.cpp)
 include(GoogleTest)
 gtest_discover_tests(ftquad_tests DISCOVERY_TIMEOUT 60)
 

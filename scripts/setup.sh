@@ -4,9 +4,9 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config
   libmujoco-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
+  libglfw3-dev ffmpeg xvfb xauth      # `ftquad play`: window, mp4, rendering with no display
   libgtest-dev libgmock-dev libbenchmark-dev
   libtorch-dev libopenblas0-pthread   # without OpenBLAS LibTorch's matrix work is ~14x slower
-  libglfw3-dev ffmpeg xvfb xauth      # `ftquad play`: window, mp4, rendering with no display
 )
 missing=()
 for p in "${packages[@]}"; do
