@@ -232,7 +232,7 @@ VecEnv::Effort VecEnv::simulate(int i, mjModel* m, const float* action) {
   bool free_swing[kNumJoints];
   for (int j = 0; j < kNumJoints; ++j) {
     const double a = std::clamp(static_cast<double>(action[j]), -task.action_clip, task.action_clip);
-    target[j] = robot.default_pose[j] + robot.action_scale * a;
+    target[j] = e.failures.softlock_target(j, robot.default_pose[j] + robot.action_scale * a);
     free_swing[j] = e.failures.free_swinging(j);
   }
   float* tau_out = torques_.data() + static_cast<size_t>(i) * kNumJoints;
