@@ -198,6 +198,8 @@ struct SafetyCase {
   bool nan_action, stale, late;
 };
 
+void PrintTo(const SafetyCase& c, std::ostream* os) { *os << c.reason; }  // test names, not bytes
+
 class Safety : public ::testing::TestWithParam<SafetyCase> {};
 
 TEST_P(Safety, TriggerLeadsToDamping) {
