@@ -43,6 +43,7 @@ add_library(ftquad_env
   src/ftquad/env/env_config.cpp
   src/ftquad/env/randomization.cpp
   src/ftquad/env/failure.cpp
+  src/ftquad/env/observation.cpp
   src/ftquad/env/reward.cpp
   src/ftquad/env/vec_env.cpp
   src/ftquad/env/physics_bench.cpp)
@@ -88,6 +89,36 @@ target_link_libraries(ftquad_cli_lib PUBLIC ftquad_eval CLI11::CLI11 nlohmann_js
 add_executable(ftquad src/ftquad/cli/main.cpp)
 target_link_libraries(ftquad PRIVATE ftquad_cli_lib)
 
+# Deployment: export and the real-time controller, robot protocol and simulated robot. Only
+# policy_export.cpp includes LibTorch.
+add_library(ftquad_deploy
+  src/ftquad/deploy/policy_export.cpp
+  src/ftquad/deploy/protocol.cpp
+  src/ftquad/deploy/udp.cpp
+  src/ftquad/deploy/robot_interface.cpp
+  src/ftquad/deploy/sim_robot.cpp
+  src/ftquad/deploy/sim_server.cpp
+  src/ftquad/deploy/realtime.cpp
+  src/ftquad/deploy/safety.cpp
+  src/ftquad/deploy/history.cpp
+  src/ftquad/deploy/controller.cpp)
+target_link_libraries(ftquad_deploy PUBLIC ftquad_rl nlohmann_json::nlohmann_json)
+
+# The viewer: MuJoCo's renderer in a GLFW window, and mp4 through ffmpeg.
+find_package(glfw3 REQUIRED)
+add_library(ftquad_viewer src/ftquad/viewer/renderer.cpp src/ftquad/viewer/video.cpp)
+target_link_libraries(ftquad_viewer PUBLIC ftquad_env glfw)
+
+target_sources(ftquad_cli_lib PRIVATE
+  src/ftquad/cli/signals.cpp
+  src/ftquad/cli/export.cpp
+  src/ftquad/cli/infer.cpp
+  src/ftquad/cli/bench_infer.cpp
+  src/ftquad/cli/simrobot.cpp
+  src/ftquad/cli/deploy.cpp
+  src/ftquad/cli/play.cpp)
+target_link_libraries(ftquad_cli_lib PUBLIC ftquad_deploy ftquad_viewer)
+
 enable_testing()
 find_package(GTest REQUIRED)
 add_executable(ftquad_tests
@@ -102,6 +133,7 @@ add_executable(ftquad_tests
 target_link_libraries(ftquad_tests PRIVATE ftquad_cli_lib GTest::gtest_main)
 target_compile_definitions(ftquad_tests PRIVATE
   FTQUAD_BINARY="$<TARGET_FILE:ftquad>" FTQUAD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_sources(ftquad_tests PRIVATE tests/test_deploy.cpp)
 include(GoogleTest)
 gtest_discover_tests(ftquad_tests DISCOVERY_TIMEOUT 60)
 

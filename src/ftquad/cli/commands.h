@@ -32,6 +32,12 @@ void add_info(CLI::App& app);
 void add_rollout(CLI::App& app);
 void add_bench(CLI::App& app);
 void add_bench_learn(CLI::App* bench);  // `bench learn`, registered by add_bench
+void add_bench_infer(CLI::App* bench);  // `bench infer`, registered by add_bench
+void add_export(CLI::App& app);
+void add_infer(CLI::App& app);
+void add_simrobot(CLI::App& app);
+void add_deploy(CLI::App& app);
+void add_play(CLI::App& app);
 void add_train(CLI::App& app);
 void add_eval(CLI::App& app);
 void add_gait(CLI::App& app);

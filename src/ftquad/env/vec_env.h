@@ -62,6 +62,10 @@ class VecEnv {
 
   const mjData* data(int env) const { return envs_[env].data.get(); }
   const FailureState& failures(int env) const { return envs_[env].failures; }
+  // Changes env's current episode (the viewer's keys): one more failure, which fires at its
+  // time (at the next step if that is past), or no failures from the next step on.
+  void add_failure(int env, const FailureEvent& e);
+  void clear_failures(int env) { envs_[env].failures.clear(); }
   const DomainParams& params(int env) const { return envs_[env].params; }
   const std::array<bool, kNumFeet>& contacts(int env) const { return envs_[env].contact; }
   double episode_time(int env) const { return envs_[env].steps * spec_.task.control_dt(); }
@@ -90,11 +94,6 @@ class VecEnv {
     std::array<bool, kNumFeet> contact{};
     double episode_return = 0, episode_velocity = 0;
   };
-  struct ContactSummary {
-    int collisions = 0;
-    bool terminate = false;
-  };
-
   struct Effort {
     double power = 0, torque_sq = 0;  // means over the physics substeps
   };
@@ -107,7 +106,6 @@ class VecEnv {
   // Records the end of an episode (and resets the env) where there is one, then observes.
   void finish_step(int i, mjModel* m, bool fell, bool timed_out);
   void reset_env(int i, mjModel* m);
-  ContactSummary read_contacts(Env& e) const;
   void write_observation(int i, bool fill_history);
 
   EnvSpec spec_;

@@ -1,0 +1,593 @@
+// Deployment: export parity, observation parity with the env, softlock, the safety
+// supervisor, the UDP protocol and its robustness, and runs of the controller.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <functional>
+#include <future>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "ftquad/common/error.h"
+#include "ftquad/deploy/controller.h"
+#include "ftquad/deploy/policy_export.h"
+#include "ftquad/deploy/realtime.h"
+#include "ftquad/deploy/sim_server.h"
+#include "ftquad/env/observation.h"
+#include "helpers.h"
+
+namespace ftquad {
+namespace {
+
+using deploy::MotorCommand;
+using deploy::RobotMode;
+using deploy::RobotState;
+
+const std::string kShippedPolicy = "results/failure_jt_cnn/policy.pt";
+
+std::string exported_shipped_policy(const test::ScratchDir& dir) {
+  const std::string out = (dir.path / "policy.ts").string();
+  deploy::export_policy(test::source_path(kShippedPolicy), out);
+  return out;
+}
+
+// The exported module against the training networks on the same histories.
+void expect_export_parity(const std::string& checkpoint) {
+  test::ScratchDir dir;
+  const std::string out = (dir.path / "policy.ts").string();
+  deploy::export_policy(checkpoint, out);
+  rl::LoadedPolicy trained = rl::load_policy(checkpoint);
+  deploy::ExportedPolicy exported(out);
+  torch::NoGradGuard no_grad;
+  torch::manual_seed(3);
+  const auto history = torch::randn({16, 50, kObsDim}) * 2;
+  const auto expected = trained.agent->act(history.select(1, -1), history, {}, true);
+  const auto actual = exported.forward(history);
+  ASSERT_EQ(actual.sizes(), expected.sizes());
+  EXPECT_LT((actual - expected).abs().max().item<float>(), 1e-5);
+  EXPECT_GT(expected.abs().max().item<float>(), 1e-2) << "the actions are not trivially zero";
+  // The single-history call the controller uses gives the same as row 0 of the batch.
+  std::vector<float> one(kNumJoints);
+  const auto first = history[0].contiguous();
+  exported.act(first.data_ptr<float>(), one.data());
+  for (int j = 0; j < kNumJoints; ++j) EXPECT_NEAR(one[j], expected[0][j].item<float>(), 1e-5);
+}
+
+TEST(Export, ShippedCnnStudentMatchesTheTrainingNetworks) { expect_export_parity(test::source_path(kShippedPolicy)); }
+
+TEST(Export, TcnStudentWithNormaliserMatchesTheTrainingNetworks) {
+  test::ScratchDir dir;
+  const Config cfg = test::config_with({"networks.adaptor.kind=tcn"});
+  rl::Agent agent(rl::NetSpec::from_config(cfg, 163));
+  {
+    torch::NoGradGuard no_grad;
+    torch::manual_seed(5);
+    agent->obs_norm->mean.uniform_(-1, 1);
+    agent->obs_norm->var.uniform_(0.2, 3);
+  }
+  const std::string path = (dir.path / "tcn.pt").string();
+  rl::save_policy(path, agent, true, cfg.dump());
+  expect_export_parity(path);
+}
+
+TEST(Export, StoresWhatDeploymentNeeds) {
+  test::ScratchDir dir;
+  const deploy::ExportedPolicy p(exported_shipped_policy(dir));
+  const deploy::DeployInfo& d = p.info();
+  const RobotSpec robot = test::spec_with({}).robot;
+  EXPECT_EQ(d.joints, robot.joints);
+  EXPECT_EQ(d.default_pose, robot.default_pose);
+  EXPECT_EQ(d.kp[4], robot.kp);
+  EXPECT_EQ(d.kd[4], robot.kd);
+  EXPECT_EQ(d.action_scale, robot.action_scale);
+  EXPECT_DOUBLE_EQ(d.control_dt, 0.02);
+  EXPECT_EQ(d.history, 50);
+  EXPECT_DOUBLE_EQ(d.obs.scale_qdot, 0.05);
+  for (int j = 0; j < kNumJoints; ++j) EXPECT_LT(d.joint_lower[j], d.joint_upper[j]);
+}
+
+TEST(Export, RefusesTeachersAndFilesThatAreNotExports) {
+  test::ScratchDir dir;
+  const Config cfg = test::config_with({});
+  rl::Agent agent(rl::NetSpec::from_config(cfg, 163));
+  const std::string teacher = (dir.path / "teacher.pt").string();
+  rl::save_policy(teacher, agent, false, cfg.dump());
+  EXPECT_THROW(deploy::export_policy(teacher, (dir.path / "t.ts").string()), InputError);
+  EXPECT_FALSE(std::filesystem::exists(dir.path / "t.ts"));
+  EXPECT_THROW(deploy::ExportedPolicy(test::source_path(kShippedPolicy)), InputError) << "policy.pt is not policy.ts";
+  EXPECT_THROW(deploy::ExportedPolicy(dir.write("x.ts", "not a module")), InputError);
+  EXPECT_THROW(deploy::ExportedPolicy((dir.path / "missing.ts").string()), InputError);
+}
+
+// A robot whose states the test sets; it records the commands.
+class ScriptedRobot : public deploy::RobotInterface {
+ public:
+  std::optional<RobotState> next;
+  std::vector<MotorCommand> commands;
+  std::optional<RobotState> poll() override { return std::exchange(next, std::nullopt); }
+  void send(const MotorCommand& c) override { commands.push_back(c); }
+};
+
+RobotState state_of(const VecEnv& env) {
+  RobotState s;
+  const mjData* d = env.data(0);
+  const RobotIndex& r = env.scene().robot();
+  for (int j = 0; j < kNumJoints; ++j) {
+    s.q[j] = d->qpos[r.qpos[j]];
+    s.qdot[j] = d->qvel[r.dof[j]];
+  }
+  for (int k = 0; k < 4; ++k) s.quat[k] = d->qpos[r.root_qpos + 3 + k];
+  s.contacts = env.contacts(0);
+  return s;
+}
+
+TEST(Controller, ObservationsAndHistoryMatchTheEnvForTheSameStates) {
+  const EnvSpec spec = test::spec_with({"obs.noise.q=0", "obs.noise.qdot=0", "obs.noise.gravity=0"});
+  VecEnv env(spec, 1, 1, 7);
+  env.reset();
+  deploy::DeployInfo info;
+  info.joints = spec.robot.joints;
+  info.default_pose = spec.robot.default_pose;
+  info.joint_lower.fill(-10);
+  info.joint_upper.fill(10);
+  info.action_clip = 100;
+  info.control_dt = spec.task.control_dt();
+  info.history = spec.task.history;
+  info.obs = spec.obs;
+  std::vector<float> action(kNumJoints);
+  int step = 0;
+  auto policy = [&](const float*, float* a) {  // the sine controller's actions, also given to the env
+    for (int j = 0; j < kNumJoints; ++j) a[j] = action[j] = static_cast<float>(0.4 * std::sin(0.3 * step + j));
+  };
+  ScriptedRobot robot;
+  deploy::DeployOptions options;
+  options.startup_s = 0;
+  options.realtime = false;
+  deploy::Controller controller(info, policy, robot, options);
+  const HistoryView h = env.history();
+  for (step = 0; step < 60; ++step) {
+    robot.next = state_of(env);
+    controller.tick(robot.next, false);
+    ASSERT_EQ(controller.phase(), deploy::Phase::kPolicy);
+    for (int i = 0; i < kObsDim; ++i) ASSERT_EQ(controller.observation()[i], env.obs()[i]) << "step " << step << " value " << i;
+    for (int k = 0; k < h.length; ++k)
+      for (int i = 0; i < kObsDim; ++i)
+        ASSERT_EQ(controller.history().data()[k * kObsDim + i], env.history().data[k * h.step_stride + i]) << "step " << step;
+    env.step(action.data());
+    ASSERT_FALSE(env.done()[0]);
+  }
+}
+
+TEST(Controller, SoftlockClampsTheCommandedTargetFromItsTimeOn) {
+  test::ScratchDir dir;
+  deploy::ExportedPolicy exported(exported_shipped_policy(dir));
+  const deploy::DeployInfo& info = exported.info();
+  float push = 0;  // the policy asks FR_thigh to go far up or down
+  auto policy = [&](const float*, float* a) {
+    std::fill(a, a + kNumJoints, 0.0f);
+    a[1] = push;
+  };
+  ScriptedRobot robot;
+  deploy::DeployOptions options;
+  options.startup_s = 0;
+  options.realtime = false;
+  options.softlocks = {parse_failure_event("--softlock", "FR_thigh@0.09:0.05", FailureKind::kSoftLock, test::spec_with({}).robot)};
+  deploy::Controller controller(info, policy, robot, options);
+  RobotState s;
+  s.q = info.default_pose;
+  s.q[1] = 0.9;
+  s.contacts.fill(true);
+  push = 2;
+  for (int k = 0; k < 5; ++k) EXPECT_DOUBLE_EQ(controller.tick(s, false).q[1], info.default_pose[1] + info.action_scale * 2) << "before 0.09 s";
+  EXPECT_DOUBLE_EQ(controller.tick(s, false).q[1], 0.95) << "t = 0.1 s, past 0.09: clamped to 0.9 + 0.05";
+  s.q[1] = 1.3;  // theta_bar stays the angle at the failure time
+  push = -2;
+  const MotorCommand c = controller.tick(s, false);
+  EXPECT_DOUBLE_EQ(c.q[1], 0.85);
+  EXPECT_DOUBLE_EQ(c.q[0], info.default_pose[0]) << "other joints are untouched";
+  EXPECT_TRUE(controller.softlocks().active[0]);
+  EXPECT_THROW(parse_failure_event("--softlock", "FR_knee@1", FailureKind::kSoftLock, test::spec_with({}).robot), InputError);
+}
+
+// Safety: each trigger switches the controller to damping, says why, and stays there.
+struct SafetyCase {
+  std::string reason;
+  std::function<void(RobotState&)> corrupt_state;
+  bool nan_action, stale, late;
+};
+
+void PrintTo(const SafetyCase& c, std::ostream* os) { *os << c.reason; }  // test names, not bytes
+
+class Safety : public ::testing::TestWithParam<SafetyCase> {};
+
+TEST_P(Safety, TriggerLeadsToDamping) {
+  const SafetyCase& c = GetParam();
+  test::ScratchDir dir;
+  deploy::ExportedPolicy exported(exported_shipped_policy(dir));
+  bool poison = false;
+  auto policy = [&](const float* h, float* a) {
+    exported.act(h, a);
+    if (poison) a[3] = std::nanf("");
+  };
+  ScriptedRobot robot;
+  deploy::DeployOptions options;
+  options.startup_s = 0.1;
+  options.realtime = false;
+  deploy::Controller controller(exported.info(), policy, robot, options);
+  RobotState s;
+  s.q = exported.info().default_pose;
+  s.contacts.fill(true);
+  for (int k = 0; k < 10; ++k) {  // healthy ticks: start-up, then the policy
+    ASSERT_NE(controller.tick(s, false).mode, RobotMode::kDamping);
+  }
+  ASSERT_EQ(controller.phase(), deploy::Phase::kPolicy);
+  const RobotState healthy = s;
+  if (c.corrupt_state) c.corrupt_state(s);
+  poison = c.nan_action;
+  MotorCommand command;
+  for (int k = 0; k < 6 && controller.phase() != deploy::Phase::kDamping; ++k) {
+    command = controller.tick(c.stale ? std::nullopt : std::optional<RobotState>(s), c.late);
+  }
+  EXPECT_EQ(command.mode, RobotMode::kDamping);
+  ASSERT_EQ(controller.events().size(), 1u);
+  EXPECT_EQ(controller.events()[0].reason, c.reason) << controller.events()[0].detail;
+  poison = false;
+  EXPECT_EQ(controller.tick(healthy, false).mode, RobotMode::kDamping) << "latched";
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Triggers, Safety,
+    ::testing::Values(SafetyCase{"nan_observation", [](RobotState& s) { s.qdot[5] = NAN; }, false, false, false},
+                      SafetyCase{"nan_action", nullptr, true, false, false},
+                      SafetyCase{"joint_limit", [](RobotState& s) { s.q[2] = 1.0; }, false, false, false},
+                      SafetyCase{"tilt", [](RobotState& s) { s.quat = {std::cos(0.6), std::sin(0.6), 0, 0}; }, false, false, false},
+                      SafetyCase{"stale_state", nullptr, false, true, false},
+                      SafetyCase{"missed_deadlines", nullptr, false, false, true}),
+    [](const auto& info) { return info.param.reason; });
+
+TEST(Protocol, RoundTripsAndRejectsMalformedPackets) {
+  deploy::StatePacket s;
+  s.seq = 7;
+  s.tick = 123456789012ull;
+  s.q[3] = 0.25f;
+  s.contacts = 0b1010;
+  s.rejected_commands = 4;
+  const auto bytes = deploy::encode(s);
+  ASSERT_EQ(bytes.size(), deploy::kStateSize);
+  deploy::StatePacket back;
+  ASSERT_EQ(deploy::decode(bytes.data(), bytes.size(), back), deploy::PacketError::kNone);
+  EXPECT_EQ(back.tick, s.tick);
+  EXPECT_EQ(back.q[3], 0.25f);
+  EXPECT_EQ(back.contacts, 0b1010);
+  EXPECT_EQ(back.rejected_commands, 4u);
+
+  deploy::CommandPacket c;
+  c.seq = 9;
+  c.kp.fill(20);
+  auto cmd = deploy::encode(c);
+  ASSERT_EQ(cmd.size(), deploy::kCommandSize);
+  deploy::CommandPacket cb;
+  ASSERT_EQ(deploy::decode(cmd.data(), cmd.size(), cb), deploy::PacketError::kNone);
+  EXPECT_EQ(cb.seq, 9u);
+  EXPECT_EQ(cb.kp[11], 20.0f);
+
+  EXPECT_EQ(deploy::decode(cmd.data(), cmd.size() - 1, cb), deploy::PacketError::kSize);
+  EXPECT_EQ(deploy::decode(bytes.data(), bytes.size(), cb), deploy::PacketError::kSize) << "a state packet is no command";
+  auto bad = cmd;
+  bad[0] ^= 1;
+  EXPECT_EQ(deploy::decode(bad.data(), bad.size(), cb), deploy::PacketError::kMagic);
+  bad = cmd;
+  bad[20] ^= 0x40;
+  EXPECT_EQ(deploy::decode(bad.data(), bad.size(), cb), deploy::PacketError::kChecksum);
+  c.kd[2] = NAN;
+  bad = deploy::encode(c);  // a valid checksum over a NaN
+  EXPECT_EQ(deploy::decode(bad.data(), bad.size(), cb), deploy::PacketError::kNotFinite);
+  EXPECT_EQ(cb.seq, 9u) << "a rejected packet leaves the output alone";
+}
+
+// The simulated robot behind UDP, served on a thread for the test.
+class ServedRobot {
+ public:
+  explicit ServedRobot(double seconds = 0) : robot_(test::spec_with({}), {}) {
+    deploy::SimServerOptions o;
+    o.seconds = seconds;
+    std::promise<int> port;
+    auto ready = port.get_future();
+    thread_ = std::thread([this, o, p = std::move(port)]() mutable {
+      stats_ = deploy::serve(robot_, o, stop_, [&p](int bound) { p.set_value(bound); });
+    });
+    port_ = ready.get();
+  }
+  ~ServedRobot() { finish(); }
+  deploy::SimServerStats finish() {
+    stop_ = true;
+    if (thread_.joinable()) thread_.join();
+    return stats_;
+  }
+  int port() const { return port_; }
+  std::string url() const { return "udp://127.0.0.1:" + std::to_string(port_); }
+
+ private:
+  deploy::SimRobot robot_;
+  std::atomic<bool> stop_{false};
+  deploy::SimServerStats stats_;
+  std::thread thread_;
+  int port_ = 0;
+};
+
+// Reads the robot's state packets until one satisfies `done` (returned) or `wait` seconds pass
+// (the newest one then, if any). Waiting for the expected state, not a fixed time, keeps the
+// test right on a busy machine.
+std::optional<deploy::StatePacket> wait_for_state(const deploy::UdpSocket& socket, double wait,
+                                                   const std::function<bool(const deploy::StatePacket&)>& done) {
+  std::optional<deploy::StatePacket> newest;
+  uint8_t buffer[512];
+  const double until = deploy::monotonic_s() + wait;
+  while (deploy::monotonic_s() < until) {
+    const long n = socket.receive(buffer, sizeof(buffer), 0.01);
+    deploy::StatePacket p;
+    if (n <= 0 || deploy::decode(buffer, n, p) != deploy::PacketError::kNone) continue;
+    newest = p;
+    if (done(p)) break;
+  }
+  return newest;
+}
+
+TEST(SimRobotServer, RejectsAndCountsBadCommandsAndGoesLimpWithoutCommands) {
+  ServedRobot served;
+  deploy::UdpSocket client("127.0.0.1", 0);
+  const deploy::Endpoint robot = deploy::resolve("127.0.0.1", served.port());
+  deploy::CommandPacket good;
+  good.mode = static_cast<uint8_t>(RobotMode::kPd);
+  good.q = {-0.1f, 0.8f, -1.5f, 0.1f, 0.8f, -1.5f, -0.1f, 1.0f, -1.5f, 0.1f, 1.0f, -1.5f};
+  good.kp.fill(20);
+  good.kd.fill(0.5f);
+  good.seq = 1;
+  client.send_to(robot, deploy::encode(good));  // starts the simulation
+  ASSERT_TRUE(wait_for_state(client, 5, [](const auto&) { return true; }));
+
+  std::vector<std::vector<uint8_t>> bad;
+  bad.push_back({1, 2, 3});                                // short
+  auto magic = deploy::encode(good);
+  magic[1] ^= 0xFF;
+  bad.push_back(magic);                                    // wrong magic
+  auto crc = deploy::encode(good);
+  crc[40] ^= 1;
+  bad.push_back(crc);                                      // bad checksum
+  deploy::CommandPacket nan = good;
+  nan.seq = 2;
+  nan.q[4] = NAN;
+  bad.push_back(deploy::encode(nan));                      // NaN
+  deploy::CommandPacket gains = good;
+  gains.seq = 3;
+  gains.kp[0] = 5000;
+  bad.push_back(deploy::encode(gains));                    // out of range
+  bad.push_back(deploy::encode(good));                     // seq 1 again: stale
+  for (const auto& b : bad) client.send_to(robot, b);
+  good.seq = 4;
+  client.send_to(robot, deploy::encode(good));
+  const auto state = wait_for_state(client, 5, [](const auto& p) { return p.command_seq == 4; });
+  ASSERT_TRUE(state);
+  EXPECT_EQ(state->rejected_commands, 6u);
+  EXPECT_EQ(state->command_seq, 4u) << "the valid command after the bad ones was taken";
+  EXPECT_EQ(state->mode, static_cast<uint8_t>(RobotMode::kPd));
+
+  const auto later = wait_for_state(client, 5, [](const auto& p) { return p.mode != static_cast<uint8_t>(RobotMode::kPd); });
+  ASSERT_TRUE(later);
+  EXPECT_EQ(later->mode, static_cast<uint8_t>(RobotMode::kDamping));
+  const deploy::SimServerStats stats = served.finish();
+  EXPECT_EQ(stats.rejected, 6u);
+  EXPECT_EQ(stats.rejected_by_reason.at("stale sequence number"), 1u);
+  EXPECT_EQ(stats.rejected_by_reason.at("bad checksum"), 1u);
+  EXPECT_EQ(stats.limp_events, 1u);
+}
+
+TEST(UdpRobot, RejectsAndCountsBadStatePackets) {
+  deploy::UdpSocket fake("127.0.0.1", 0);
+  deploy::Endpoint controller;
+  std::thread answer([&] {
+    uint8_t buffer[512];
+    ASSERT_GT(fake.receive(buffer, sizeof(buffer), 2.0, &controller), 0);
+    deploy::StatePacket s;
+    s.tick = 1;
+    fake.send_to(controller, deploy::encode(s));
+  });
+  deploy::UdpRobot robot("udp://127.0.0.1:" + std::to_string(fake.port()), 2.0);
+  answer.join();
+  deploy::StatePacket s;
+  s.tick = 5;
+  auto nan = s;
+  nan.qdot[1] = NAN;
+  auto crc = deploy::encode(s);
+  crc[30] ^= 2;
+  fake.send_to(controller, {9, 9});
+  fake.send_to(controller, crc);
+  fake.send_to(controller, deploy::encode(nan));
+  fake.send_to(controller, deploy::encode(s));
+  s.tick = 4;  // older than the last one
+  fake.send_to(controller, deploy::encode(s));
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  auto first = robot.poll();  // the state that answered the connection or the newest one
+  ASSERT_TRUE(first);
+  EXPECT_EQ(first->tick, 5u);
+  EXPECT_EQ(robot.rejected_packets(), 4u);
+}
+
+TEST(UdpRobot, BadAddressesAndBusyPortsAreInputErrors) {
+  deploy::UdpSocket taken("127.0.0.1", 0);
+  EXPECT_THROW(deploy::UdpSocket("127.0.0.1", taken.port()), InputError);
+  EXPECT_THROW(deploy::UdpRobot("udp://127.0.0.1:" + std::to_string(taken.port()), 0.3), InputError) << "nobody answers";
+  EXPECT_THROW(deploy::UdpRobot("tcp://127.0.0.1:5000"), InputError);
+  EXPECT_THROW(deploy::UdpRobot("udp://127.0.0.1:notaport"), InputError);
+}
+
+TEST(Controller, ShippedPolicyWalksTheInProcessRobotThroughASoftlock) {
+  test::ScratchDir dir;
+  deploy::ExportedPolicy exported(exported_shipped_policy(dir));
+  deploy::SimRobot sim(test::spec_with({}), {});
+  deploy::InProcessRobot robot(sim, exported.info().control_dt);
+  deploy::DeployOptions options;
+  options.seconds = 8;
+  options.realtime = false;
+  options.softlocks = {parse_failure_event("--softlock", "FR_thigh@3", FailureKind::kSoftLock, test::spec_with({}).robot)};
+  deploy::Controller controller(exported.info(), [&](const float* h, float* a) { exported.act(h, a); }, robot, options);
+  const nlohmann::json log = controller.run();
+  const auto& summary = log["summary"];
+  EXPECT_TRUE(summary["survived"].get<bool>()) << log["events"].dump();
+  EXPECT_GT(summary["distance_m"].get<double>(), 1.0) << summary.dump();
+  EXPECT_EQ(log["ticks"].size(), 400u);
+  ASSERT_TRUE(log["softlocks"][0]["fired"].get<bool>());
+  const double center = log["softlocks"][0]["center"].get<double>();
+  EXPECT_LT(std::abs(sim.state().q[1] - center), 0.15) << "the softlocked joint stays near its angle at 3 s";
+}
+
+// A free UDP port on 127.0.0.1 (bound and released; nobody else is expected to take it at once).
+int free_port() { return deploy::UdpSocket("127.0.0.1", 0).port(); }
+
+// `ftquad simrobot` as a child process, stopped (SIGTERM) at the end of the test.
+class SimRobotProcess {
+ public:
+  SimRobotProcess(const test::ScratchDir& dir, int port) : log_((dir.path / "simrobot.log").string()) {
+    pid_ = fork();
+    if (pid_ == 0) {
+      if (!std::freopen(log_.c_str(), "w", stdout)) _exit(127);
+      const std::string p = std::to_string(port);
+      execl(FTQUAD_BINARY, FTQUAD_BINARY, "simrobot", "--port", p.c_str(), nullptr);
+      _exit(127);
+    }
+  }
+  ~SimRobotProcess() { stop(); }
+  // Waits (up to 20 s) for the "listening" line.
+  bool ready() const {
+    for (int k = 0; k < 400; ++k) {
+      std::ifstream in(log_);
+      if (std::string(std::istreambuf_iterator<char>(in), {}).find("listening") != std::string::npos) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    return false;
+  }
+  // Stops it and returns its summary line (JSON).
+  nlohmann::json stop() {
+    if (pid_ <= 0) return {};
+    kill(pid_, SIGTERM);
+    waitpid(pid_, nullptr, 0);
+    pid_ = -1;
+    std::ifstream in(log_);
+    std::string line, last;
+    while (std::getline(in, line)) last = line;
+    return nlohmann::json::parse(last, nullptr, false);
+  }
+
+ private:
+  std::string log_;
+  pid_t pid_ = -1;
+};
+
+TEST(DeployCli, LoopbackRunWithASoftlockStaysUpAndWalksForward) {
+  test::ScratchDir dir;
+  const std::string ts = (dir.path / "policy.ts").string(), log = (dir.path / "deploy.json").string();
+  const auto exported = test::ftquad("export --checkpoint " + test::source_path(kShippedPolicy) + " --out " + ts);
+  ASSERT_EQ(exported.code, 0) << exported.output;
+  nlohmann::json j, robot;
+  // Two real-time processes on a shared 2-core machine: a run the supervisor stopped for
+  // timing (state starved, deadlines missed) says nothing about the stack and is run again,
+  // at most twice; any other outcome is judged as it is.
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    const int port = free_port();
+    SimRobotProcess sim(dir, port);
+    ASSERT_TRUE(sim.ready());
+    const auto r = test::ftquad("deploy --policy " + ts + " --robot udp://127.0.0.1:" + std::to_string(port) +
+                                " --seconds 10 --softlock FR_thigh@3 --log " + log);
+    ASSERT_EQ(r.code, 0) << r.output;
+    robot = sim.stop();
+    j = nlohmann::json::parse(std::ifstream(log));
+    const auto reason = j["summary"]["safety_reason"];
+    if (reason.is_null() || (reason != "stale_state" && reason != "missed_deadlines")) break;
+    std::cerr << "attempt " << attempt + 1 << " stopped by the machine's timing: " << j["events"].dump() << "\n";
+  }
+  const auto& summary = j["summary"];
+  EXPECT_TRUE(summary["survived"].get<bool>()) << j["events"].dump();
+  EXPECT_GT(summary["distance_m"].get<double>(), 0.5) << summary.dump();
+  EXPECT_EQ(j["ticks"].size(), 500u);
+  EXPECT_TRUE(j["softlocks"][0]["fired"].get<bool>());
+  EXPECT_EQ(summary["rejected_packets"], 0);
+  EXPECT_EQ(summary["robot_rejected_commands"], 0);
+  EXPECT_GT(summary["inference_us_p50"].get<double>(), 0);
+  EXPECT_GE(robot["accepted_commands"].get<int>(), 500) << robot.dump();
+  EXPECT_EQ(robot["rejected_commands"], 0);
+}
+
+TEST(DeployCli, BadInputIsOneMessageAndExitCode2) {
+  test::ScratchDir dir;
+  const std::string ts = (dir.path / "policy.ts").string();
+  const std::string pt = test::source_path(kShippedPolicy);
+  auto missing = test::ftquad("export --checkpoint " + (dir.path / "none.pt").string() + " --out " + ts);
+  EXPECT_EQ(missing.code, 2) << missing.output;
+  EXPECT_FALSE(std::filesystem::exists(ts));
+  deploy::export_policy(pt, ts);
+
+  const int port = free_port();
+  const auto silent = test::ftquad("deploy --policy " + ts + " --robot udp://127.0.0.1:" + std::to_string(port));
+  EXPECT_EQ(silent.code, 2);
+  EXPECT_NE(silent.output.find("no valid state from the robot at udp://127.0.0.1:" + std::to_string(port)), std::string::npos) << silent.output;
+  const auto not_ts = test::ftquad("deploy --policy " + pt + " --robot sim");
+  EXPECT_EQ(not_ts.code, 2);
+  EXPECT_NE(not_ts.output.find("not an ftquad policy export"), std::string::npos) << not_ts.output;
+  const auto joint = test::ftquad("deploy --policy " + ts + " --robot sim --softlock FR_knee@3");
+  EXPECT_EQ(joint.code, 2);
+  EXPECT_NE(joint.output.find("FR_knee"), std::string::npos) << joint.output;
+
+  deploy::UdpSocket taken("127.0.0.1", 0);
+  const auto busy = test::ftquad("simrobot --port " + std::to_string(taken.port()));
+  EXPECT_EQ(busy.code, 2);
+  EXPECT_NE(busy.output.find("in use"), std::string::npos) << busy.output;
+
+  const auto bad_history = test::ftquad("infer --policy " + ts + " --history " + dir.write("h.json", "{\"history\": [[1, 2]]}"));
+  EXPECT_EQ(bad_history.code, 2);
+  EXPECT_NE(bad_history.output.find("must hold"), std::string::npos) << bad_history.output;
+}
+
+TEST(DeployCli, InferPrintsTheExportsActions) {
+  test::ScratchDir dir;
+  const std::string ts = exported_shipped_policy(dir);
+  nlohmann::json history = nlohmann::json::array();
+  torch::manual_seed(11);
+  const auto h = torch::randn({50, kObsDim});
+  for (int k = 0; k < 50; ++k) {
+    std::vector<float> row(h[k].data_ptr<float>(), h[k].data_ptr<float>() + kObsDim);
+    history.push_back(row);
+  }
+  const auto r = test::ftquad("infer --json --policy " + ts + " --history " + dir.write("h.json", nlohmann::json({{"history", history}}).dump()));
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto actions = nlohmann::json::parse(r.output)["actions"];
+  ASSERT_EQ(actions.size(), 12u);
+  deploy::ExportedPolicy p(ts);
+  std::vector<float> expected(kNumJoints);
+  p.act(h.contiguous().data_ptr<float>(), expected.data());
+  for (int j = 0; j < kNumJoints; ++j) EXPECT_NEAR(actions[j].get<double>(), expected[j], 1e-6);
+}
+
+TEST(PlayCli, RecordsAnMp4WithNoDisplayUnderXvfb) {
+  if (std::system("command -v xvfb-run > /dev/null && command -v ffprobe > /dev/null") != 0)
+    GTEST_SKIP() << "xvfb-run or ffprobe missing (scripts/setup.sh installs them)";
+  test::ScratchDir dir;
+  const std::string video = (dir.path / "walk.mp4").string();
+  const std::string play = "play --checkpoint " + test::source_path(kShippedPolicy) + " --seconds 1 --lock FR_thigh@0.5 --size 320 --headless";
+  EXPECT_EQ(test::ftquad(play).code, 2) << "--headless without --video";
+  const int status = std::system(("xvfb-run -a " + std::string(FTQUAD_BINARY) + " " + play + " --video " + video + " > /dev/null 2>&1").c_str());
+  ASSERT_EQ(WEXITSTATUS(status), 0);
+  const std::string frames = (dir.path / "frames").string();
+  ASSERT_EQ(std::system(("ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=nb_read_frames,width "
+                         "-of default=nw=1 " + video + " > " + frames).c_str()), 0);
+  std::ifstream in(frames);
+  const std::string probe(std::istreambuf_iterator<char>(in), {});
+  EXPECT_NE(probe.find("width=320"), std::string::npos) << probe;
+  EXPECT_NE(probe.find("nb_read_frames=50"), std::string::npos) << probe;
+  EXPECT_FALSE(std::filesystem::exists(video + ".tmp.mp4"));
+}
+
+}  // namespace
+}  // namespace ftquad
