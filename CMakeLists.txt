@@ -110,7 +110,6 @@ add_library(ftquad_viewer src/ftquad/viewer/renderer.cpp src/ftquad/viewer/video
 target_link_libraries(ftquad_viewer PUBLIC ftquad_env glfw)
 
 target_sources(ftquad_cli_lib PRIVATE
-  src/ftquad/cli/signals.cpp
   src/ftquad/cli/export.cpp
   src/ftquad/cli/infer.cpp
   src/ftquad/cli/bench_infer.cpp
@@ -129,11 +128,11 @@ add_executable(ftquad_tests
   tests/test_env.cpp
   tests/test_rl.cpp
   tests/test_cli.cpp
-  tests/test_eval.cpp)
+  tests/test_eval.cpp
+  tests/test_deploy.cpp)
 target_link_libraries(ftquad_tests PRIVATE ftquad_cli_lib GTest::gtest_main)
 target_compile_definitions(ftquad_tests PRIVATE
   FTQUAD_BINARY="$<TARGET_FILE:ftquad>" FTQUAD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-target_sources(ftquad_tests PRIVATE tests/test_deploy.cpp)
 include(GoogleTest)
 gtest_discover_tests(ftquad_tests DISCOVERY_TIMEOUT 60)
 
