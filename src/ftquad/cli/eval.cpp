@@ -54,7 +54,8 @@ nlohmann::json protocol(const rl::LoadedPolicy& policy, const Config& cfg, const
   nlohmann::json j = eval::run_protocol(policy, o.checkpoint, cfg, p, &stats);
   // Timing goes to the terminal only: the result file depends on the inputs alone.
   std::cerr << stats.env_steps << " env steps in " << stats.seconds << " s (" << stats.env_steps / stats.seconds
-            << " steps/s, " << threads << " threads)\n";
+            << " steps/s, " << threads << " threads; acting " << stats.act_seconds << " s, env steps " << stats.env_seconds
+            << " s)\n";
   return j;
 }
 

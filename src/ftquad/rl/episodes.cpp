@@ -25,6 +25,21 @@ double first_failure_time(const FailureState& f) {
   return t;
 }
 
+// The policy's actions for every env, in chunks: LibTorch's CPU kernels ran ~4x slower per
+// sample on a thousand histories at once than on a hundred (63k against 17k samples/s,
+// measured with `ftquad eval --protocol survival` at 129 and 1200 robots), the cache's doing.
+constexpr int64_t kActChunk = 256;
+
+torch::Tensor act(Agent& agent, const VecEnv& env, bool student) {
+  const auto obs = obs_tensor(env), history = history_tensor(env), priv = privileged_tensor(env);
+  std::vector<torch::Tensor> parts;
+  for (int64_t b = 0; b < env.num_envs(); b += kActChunk) {
+    const int64_t e = std::min<int64_t>(env.num_envs(), b + kActChunk);
+    parts.push_back(agent->act(obs.slice(0, b, e), history.slice(0, b, e), priv.slice(0, b, e), student));
+  }
+  return torch::cat(parts).contiguous();
+}
+
 void run_batch(const LoadedPolicy& policy, EnvSpec spec, const EpisodeSetup* setups, EpisodeRecord* records, int n,
                int threads, unsigned long seed, EpisodeRunStats* stats, const StepObserver& observe) {
   double end_max = 0;
@@ -52,8 +67,14 @@ void run_batch(const LoadedPolicy& policy, EnvSpec spec, const EpisodeSetup* set
   int live_count = n;
   Agent agent = policy.agent;  // a shared handle; act() is not const
   for (int k = 1; k <= steps && live_count > 0; ++k) {
-    const auto action = agent->act(obs_tensor(env), history_tensor(env), privileged_tensor(env), policy.student).contiguous();
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto action = act(agent, env, policy.student);
+    const auto t1 = std::chrono::steady_clock::now();
     env.step(action.data_ptr<float>());
+    if (stats) {
+      stats->act_seconds += std::chrono::duration<double>(t1 - t0).count();
+      stats->env_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+    }
     const double t = k * dt;
     if (stats) stats->env_steps += n;
     if (observe) observe(env, t);

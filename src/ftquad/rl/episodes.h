@@ -31,7 +31,8 @@ using StepObserver = std::function<void(const VecEnv& env, double t)>;
 
 struct EpisodeRunStats {
   int64_t env_steps = 0;  // control steps of all envs, as `ftquad bench env` counts them
-  double seconds = 0;
+  double seconds = 0;     // the stepping loop: acting, env steps, bookkeeping
+  double act_seconds = 0, env_seconds = 0;
 };
 
 constexpr int kMaxBatch = 4608;
