@@ -193,6 +193,8 @@ class Reproduction {
   void add_protocol(const std::string& agent, const std::string& protocol, std::function<void(ProtocolOptions&)> tune,
                     const std::string& suffix = "") {
     const std::string name = agent + "." + protocol + suffix;
+    // Robot-steps of the protocol (three terrains, ~1000 steps a robot; return runs the
+    // teacher too, lock_modes six rows on one terrain), an env step costing ~half a frame.
     const double cost = scale_.instances * 3.0 * (protocol == "lock_modes" ? 2 : protocol == "return" ? 2 : 1) * 1000 * 0.5;
     stages_.push_back({"eval_" + name, "evaluate " + agent + ": " + protocol + suffix, cost, [this, agent, protocol, tune, name] {
                          ProtocolOptions p;
