@@ -174,10 +174,11 @@ Table table1(const ReportInputs& in) {
   for (const auto& c : paper_table1()) t.header.push_back(c.title);
   for (const std::string env : {"base", "failure"}) {
     std::map<std::string, const json*> cells;
+    // B is the largest teacher budget of either env: an env whose [T] B is not there yet
+    // must not show its [T] B/2 as B.
     double teacher_budget = 0;
     for (const json* r : of_protocol(in, "return"))
-      if ((*r)["env"] == env && (*r)["agent"]["trained_env"] == env && (*r)["agent"]["method"] == "teacher")
-        teacher_budget = std::max(teacher_budget, first_budget(*r));
+      if ((*r)["agent"]["method"] == "teacher") teacher_budget = std::max(teacher_budget, first_budget(*r));
     const json* full_teacher = nullptr;
     for (const json* r : of_protocol(in, "return")) {
       const json& a = (*r)["agent"];
