@@ -187,7 +187,7 @@ Table table1(const ReportInputs& in) {
       const bool half = method != "JT" && teacher_budget > 0 && first_budget(*r) < teacher_budget;
       std::string key = method;
       if (method != "T") key += " " + a["adaptor"].get<std::string>();
-      if (method != "JT") key += half ? " half" : method == "SS" ? " full" : " full";
+      if (method != "JT") key += half ? " half" : " full";
       cells[key] = r;
       if (key == "T full") full_teacher = r;
     }
