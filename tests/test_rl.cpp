@@ -98,6 +98,45 @@ rl::Rollout random_rollout(const rl::NetSpec& spec) {
   return r;
 }
 
+// The TCN over whole sequences with LibTorch's own dilated conv1d, from phi's parameters:
+// what the adaptor's forward, which computes only the steps that reach the newest, must equal.
+torch::Tensor full_sequence_tcn(Agent& agent, const torch::Tensor& history) {
+  const auto& s = agent->spec();
+  auto p = agent->phi->named_parameters();
+  auto linear = [&](const std::string& name, const torch::Tensor& x) {
+    return torch::linear(x, p[name + ".weight"], p[name + ".bias"]);
+  };
+  auto x = torch::elu(linear("embed", history)).transpose(1, 2);  // [B, C, H]
+  for (size_t b = 0; b < s.dilations.size(); ++b) {
+    auto y = x;
+    for (int k = 0; k < 2; ++k) {
+      const std::string name = "conv" + std::to_string(b) + "_" + std::to_string(k) + ".linear";
+      const auto w = p[name + ".weight"].view({s.channels, s.channels, s.tcn_kernel});  // taps flattened [in, kernel]
+      const int64_t d = s.dilations[b];
+      const std::vector<int64_t> stride{1}, padding{0}, dilation{d};
+      y = torch::conv1d(torch::constant_pad_nd(y, {(s.tcn_kernel - 1) * d, 0}), w, p[name + ".bias"], stride,
+                        torch::IntArrayRef(padding), dilation);
+      if (k == 0) y = torch::elu(y);
+    }
+    x = torch::elu(x + y);
+  }
+  return linear("out", x.select(2, -1));
+}
+
+TEST(Networks, TcnAdaptorEqualsTheFullSequenceDilatedConvolutions) {
+  for (const std::string shape : {"kernel: 3, dilations: [1, 2, 4, 8]", "kernel: 2, dilations: [1, 3, 6]",
+                                   "kernel: 4, dilations: [2, 4]"}) {
+    Agent agent(rl::NetSpec::from_config(test::config_with({"networks.adaptor.kind=tcn", "networks.adaptor.tcn={" + shape + "}"}), 163));
+    torch::NoGradGuard no_grad;
+    torch::manual_seed(2);
+    const auto history = torch::randn({5, agent->spec().history, kObsDim});
+    const auto expected = full_sequence_tcn(agent, history);
+    EXPECT_LT((agent->z_hat(history) - expected).abs().max().item<float>(), 1e-5) << shape;
+    EXPECT_GT(expected.abs().max().item<float>(), 1e-2) << shape;
+  }
+  EXPECT_THROW(rl::NetSpec::from_config(test::config_with({"networks.adaptor.tcn.dilations=[1, 2, 3]"}), 163), InputError);
+}
+
 TEST(Ppo, TheRlLossReachesPhiOnlyWhenAlphaIsAboveZero) {
   const auto spec = rl::NetSpec::from_config(Config(), 163);
   for (double alpha : {0.0, 0.5}) {
@@ -295,6 +334,31 @@ TEST(Trainer, AResumedRunContinuesItsCountersAndLosesNothing) {
   EXPECT_EQ(resumed.iteration(), 5);
   EXPECT_EQ(logged_iterations(run), (std::vector<int64_t>{1, 2, 3, 4, 5}));
   EXPECT_GT(lr, 0);
+}
+
+TEST(Trainer, AResumedRunContinuesFromItsTerrainLevels) {
+  test::ScratchDir dir;
+  const std::string run = (dir.path / "run").string();
+  const Config cfg = small_train_config({"terrain.types=[smooth_slope]", "terrain.levels=4", "train.curriculum.enabled=true"});
+  std::atomic<bool> stop{false};
+  {
+    rl::Trainer trainer(cfg, run, false);
+    trainer.run(stop, 1);
+    EXPECT_EQ(trainer.curriculum().levels(), std::vector<int>(8, 0));
+  }
+  // An untrained policy walks backwards and stays at level 0: give the checkpoint levels.
+  const std::string checkpoint = rl::Trainer::newest_checkpoint(run);
+  Agent agent(rl::NetSpec::from_config(cfg, 163));
+  torch::optim::Adam optimizer(agent->parameters()), adaptor_optimizer(agent->adaptor_parameters());
+  rl::TrainState state = rl::load_checkpoint(checkpoint, agent, optimizer, adaptor_optimizer);
+  EXPECT_EQ(state.terrain_levels, std::vector<int>(8, 0));
+  const std::vector<int> levels = {0, 1, 2, 3, 3, 2, 1, 0};
+  state.terrain_levels = levels;
+  rl::save_checkpoint(checkpoint, agent, optimizer, adaptor_optimizer, state, rl::stored_config(checkpoint).dump());
+
+  rl::Trainer resumed(cfg, run, true);
+  EXPECT_EQ(resumed.curriculum().levels(), levels);
+  for (int i = 0; i < 8; ++i) EXPECT_EQ(resumed.env().tile(i)[0], levels[i]) << "env " << i << " spawned on its level";
 }
 
 TEST(Trainer, BadCheckpointsAndResumesFailWithAClearMessage) {

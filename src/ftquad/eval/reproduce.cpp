@@ -52,7 +52,7 @@ struct Stage {
 double frame_cost(const std::string& method, const std::string& adaptor) {
   if (method == "teacher") return 1;
   const bool tcn = adaptor == "tcn";
-  return method == "jt" ? (tcn ? 6.5 : 2.2) : (tcn ? 7.0 : 2.5);
+  return method == "jt" ? (tcn ? 3.1 : 2.2) : (tcn ? 3.3 : 2.5);
 }
 
 std::string hours(double s) {

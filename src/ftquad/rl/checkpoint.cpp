@@ -81,6 +81,14 @@ double read_double(torch::serialize::InputArchive& a, const std::string& key) {
   return t.item<double>();
 }
 
+// Checkpoints written before the curriculum was saved hold none: those runs start at level 0.
+std::vector<int> read_terrain_levels(torch::serialize::InputArchive& a) {
+  torch::Tensor t;
+  if (!a.try_read("state/terrain_levels", t)) return {};
+  const auto v = t.to(torch::kInt64).contiguous();
+  return std::vector<int>(v.data_ptr<int64_t>(), v.data_ptr<int64_t>() + v.numel());
+}
+
 }  // namespace
 
 void save_checkpoint(const std::string& path, Agent agent, torch::optim::Adam& optimizer,
@@ -97,6 +105,8 @@ void save_checkpoint(const std::string& path, Agent agent, torch::optim::Adam& o
   a.write("state/schedule_held", torch::tensor(static_cast<int64_t>(s.schedule_held), torch::kInt64));
   a.write("state/schedule_ramp", torch::tensor(static_cast<int64_t>(s.schedule_ramp), torch::kInt64));
   a.write("state/rng", s.rng);
+  a.write("state/terrain_levels", torch::tensor(std::vector<int64_t>(s.terrain_levels.begin(), s.terrain_levels.end()),
+                                                torch::kInt64));
   save_atomic(a, path);
 }
 
@@ -123,6 +133,7 @@ TrainState load_checkpoint(const std::string& path, Agent& agent, torch::optim::
   } catch (const c10::Error& e) {
     throw InputError("checkpoint '" + path + "' is incomplete: " + e.what_without_backtrace());
   }
+  s.terrain_levels = read_terrain_levels(a);
   return s;
 }
 
@@ -142,6 +153,7 @@ TrainState load_teacher(const std::string& path, Agent& agent) {
   } catch (const c10::Error& e) {
     throw InputError("teacher checkpoint '" + path + "' does not fit this run's networks: " + e.what_without_backtrace());
   }
+  s.terrain_levels = read_terrain_levels(a);  // phase 2 starts where the teacher's curriculum was
   return s;
 }
 

@@ -17,13 +17,17 @@ CurriculumSpec CurriculumSpec::from_config(const Config& cfg) {
   return s;
 }
 
-TerrainCurriculum::TerrainCurriculum(const CurriculumSpec& spec, VecEnv& env)
+TerrainCurriculum::TerrainCurriculum(const CurriculumSpec& spec, VecEnv& env, const std::vector<int>& levels)
     : spec_(spec),
       env_(env),
       demote_distance_(spec.demote_fraction * env.spec().reward.target_velocity * env.spec().task.episode_length_s),
       levels_(env.num_envs(), 0) {
   if (!spec_.enabled) return;
-  for (int i = 0; i < env.num_envs(); ++i) env.set_tile(i, 0, -1);
+  const bool restore = static_cast<int>(levels.size()) == env.num_envs();  // else (another env count): from 0
+  for (int i = 0; i < env.num_envs(); ++i) {
+    if (restore) levels_[i] = std::clamp(levels[i], 0, env.terrain().levels() - 1);
+    env.set_tile(i, levels_[i], -1);
+  }
   env.reset();
 }
 

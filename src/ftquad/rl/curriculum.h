@@ -3,7 +3,8 @@
 // column; after each episode it moves one level up if it walked farther than
 // `promote_distance`, one level down if it walked less than `demote_fraction` of what the
 // target velocity would cover in a full episode. The new level applies from the env's
-// next reset (the episode that just began keeps its tile).
+// next reset (the episode that just began keeps its tile). A resumed run continues from
+// the levels its checkpoint holds.
 #include <vector>
 
 #include "ftquad/common/config.h"
@@ -20,11 +21,13 @@ struct CurriculumSpec {
 
 class TerrainCurriculum {
  public:
-  // Pins every env to level 0 and resets the env (when enabled).
-  TerrainCurriculum(const CurriculumSpec& spec, VecEnv& env);
+  // Pins every env to level 0, or to `levels` (from a checkpoint, when it holds one per
+  // env), and resets the env (when enabled).
+  TerrainCurriculum(const CurriculumSpec& spec, VecEnv& env, const std::vector<int>& levels = {});
   // After env.step(): moves the envs whose episode ended.
   void update();
   double mean_level() const;  // mean level over envs (0 = easiest)
+  const std::vector<int>& levels() const { return levels_; }  // each env's level for its next reset
   // The level after an episode that covered `distance` metres on `level`.
   int next_level(int level, double distance) const;
 

@@ -74,32 +74,45 @@ class CnnAdaptor : public Adaptor {
 
 // Temporal convolutional network (Bai et al. 2018): residual blocks of two dilated causal
 // convolutions; z_hat is read from the newest step, whose receptive field spans the history.
+// Only the steps that reach the newest one are computed: with each dilation dividing the
+// next, block b reads every d_b-th step ending at the newest, on which grid its dilated
+// convolutions are plain ones, and its second convolution strides to the next block's grid.
+// Exact, and ~3x fewer steps than the full sequences for dilations 1, 2, 4, 8.
 class TcnAdaptor : public Adaptor {
  public:
   explicit TcnAdaptor(const NetSpec& s) : dilations_(s.dilations) {
     embed_ = register_module("embed", torch::nn::Linear(s.obs_dim, s.channels));
-    for (size_t b = 0; b < dilations_.size(); ++b)
+    for (size_t b = 0; b < dilations_.size(); ++b) {
+      const int64_t grid = (s.history - 1) / dilations_[b] + 1;  // steps on block b's grid
+      const int64_t stride = b + 1 < dilations_.size() ? dilations_[b + 1] / dilations_[b] : grid;
       for (int k = 0; k < 2; ++k)
         convs_.push_back(register_module("conv" + std::to_string(b) + "_" + std::to_string(k),
-                                         TemporalConv(s.channels, s.channels, s.tcn_kernel, 1, dilations_[b])));
+                                         TemporalConv(s.channels, s.channels, s.tcn_kernel, k == 0 ? 1 : stride, 1)));
+      strides_.push_back(stride);
+    }
     out_ = register_module("out", torch::nn::Linear(s.channels, s.latent));
   }
   torch::Tensor forward(const torch::Tensor& history) override {
-    auto x = torch::elu(embed_->forward(history));  // [B, H, C]
+    auto x = newest_every(torch::elu(embed_->forward(history)), dilations_[0]);  // [B, grid, C]
     for (size_t b = 0; b < dilations_.size(); ++b) {
-      auto y = x;
-      for (int k = 0; k < 2; ++k) {
-        auto& conv = convs_[2 * b + k];
-        y = conv->forward(torch::constant_pad_nd(y, {0, 0, conv->span() - 1, 0}));  // causal: pad the past only
-        if (k == 0) y = torch::elu(y);
-      }
-      x = torch::elu(x + y);
+      auto& first = convs_[2 * b];
+      auto& second = convs_[2 * b + 1];
+      auto y = torch::elu(first->forward(causal_pad(x, first->span())));
+      y = second->forward(causal_pad(y, second->span()).slice(1, (x.size(1) - 1) % strides_[b]));
+      x = torch::elu(newest_every(x, strides_[b]) + y);
     }
     return out_->forward(x.select(1, -1));
   }
 
  private:
-  std::vector<int64_t> dilations_;
+  static torch::Tensor causal_pad(const torch::Tensor& x, int64_t span) {  // zeros before the oldest step
+    return torch::constant_pad_nd(x, {0, 0, span - 1, 0});
+  }
+  static torch::Tensor newest_every(const torch::Tensor& x, int64_t step) {  // every step-th, ending at the newest
+    return x.slice(1, (x.size(1) - 1) % step, x.size(1), step);
+  }
+
+  std::vector<int64_t> dilations_, strides_;  // strides_: block b's second convolution, in its grid's steps
   torch::nn::Linear embed_{nullptr}, out_{nullptr};
   std::vector<TemporalConv> convs_;
 };
@@ -131,6 +144,10 @@ NetSpec NetSpec::from_config(const Config& cfg, int64_t privileged_dim) {
   s.dilations = sizes(cfg, "networks.adaptor.tcn.dilations");
   if (s.embed < 1 || s.channels < 1 || s.tcn_kernel < 1)
     throw InputError("adaptor embed, channels and kernel must be at least 1");
+  for (size_t b = 1; b < s.dilations.size(); ++b)
+    if (s.dilations[b] % s.dilations[b - 1] != 0)
+      throw InputError("'networks.adaptor.tcn.dilations' must each divide the next (e.g. [1, 2, 4, 8])");
+  if (s.dilations.empty()) throw InputError("'networks.adaptor.tcn.dilations' needs at least one block");
   return s;
 }
 

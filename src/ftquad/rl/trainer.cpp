@@ -109,9 +109,10 @@ Trainer::Trainer(const Config& cfg, const std::string& run_dir, bool resume)
                        " frames, fewer than phase 1's " + std::to_string(spec_.ss_phase1));
   }
   fs::create_directories(fs::path(run_dir) / "checkpoints");
-  // The env is not in the checkpoint: a resumed run starts fresh episodes, seeded apart.
+  // The env is not in the checkpoint (its curriculum levels are): a resumed run starts fresh
+  // episodes, seeded apart.
   env_ = std::make_unique<VecEnv>(env_spec, spec_.envs, spec_.threads, spec_.seed + 7919ul * state_.iteration);
-  curriculum_ = std::make_unique<TerrainCurriculum>(CurriculumSpec::from_config(cfg), *env_);
+  curriculum_ = std::make_unique<TerrainCurriculum>(CurriculumSpec::from_config(cfg), *env_, state_.terrain_levels);
   if (spec_.stagger) env_->stagger_episodes();
   rollout_ = std::make_unique<Rollout>(ppo_spec_.steps_per_env, spec_.envs, net, spec_.student());
   z_target_ = torch::zeros({ppo_spec_.steps_per_env, spec_.envs, net.latent});
@@ -314,6 +315,7 @@ void Trainer::save() {
   state_.schedule_held = schedule_.held();
   state_.schedule_ramp = schedule_.ramp();
   state_.rng = at::detail::getDefaultCPUGenerator().get_state();
+  state_.terrain_levels = curriculum_->levels();
   char name[32];
   std::snprintf(name, sizeof name, "iter_%06ld.pt", static_cast<long>(state_.iteration));
   const fs::path dir = fs::path(run_dir_) / "checkpoints";

@@ -83,6 +83,7 @@ class Trainer {
   const TrainSpec& spec() const { return spec_; }
   Agent agent() const { return agent_; }
   VecEnv& env() { return *env_; }
+  const TerrainCurriculum& curriculum() const { return *curriculum_; }
 
   // The newest checkpoint in run_dir ("" when there is none).
   static std::string newest_checkpoint(const std::string& run_dir);
