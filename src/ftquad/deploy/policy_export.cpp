@@ -39,8 +39,9 @@ std::string windows(const std::string& x, int64_t kernel, int64_t stride, int64_
   return s + "], -1).flatten(2)";
 }
 
-// phi's forward as TorchScript lines on `x` (normalised history) ending in `z`; mirrors
-// CnnAdaptor and TcnAdaptor in rl/networks.cpp.
+// phi's forward as TorchScript lines on `x` (normalised history) ending in `z`: CnnAdaptor's,
+// and the TCN over whole sequences, which gives TcnAdaptor's numbers and, one history at a
+// time, ran faster than its newest-steps-only form (p50 130-141 us against 172-176 us).
 std::string adaptor_source(const rl::NetSpec& s) {
   std::ostringstream o;
   o << "        h = torch.elu(" << linear("x", "phi_embed") << ")\n";

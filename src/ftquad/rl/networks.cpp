@@ -28,21 +28,20 @@ std::string join(const std::vector<int64_t>& v) {
 // unfold's (as_strided) backward is slow too; strided slices stack and back-propagate cheaply.
 class TemporalConvImpl : public torch::nn::Module {
  public:
-  TemporalConvImpl(int64_t in, int64_t out, int64_t kernel, int64_t stride, int64_t dilation)
-      : kernel_(kernel), stride_(stride), dilation_(dilation) {
+  TemporalConvImpl(int64_t in, int64_t out, int64_t kernel, int64_t stride) : kernel_(kernel), stride_(stride) {
     linear_ = register_module("linear", torch::nn::Linear(in * kernel, out));
   }
-  int64_t span() const { return (kernel_ - 1) * dilation_ + 1; }
-  torch::Tensor forward(const torch::Tensor& x) {  // [B, T, in] -> [B, (T - span) / stride + 1, out]
-    const int64_t length = (x.size(1) - span()) / stride_ + 1;
-    std::vector<torch::Tensor> taps;  // tap k of output step t reads input step t * stride + k * dilation
+  int64_t kernel() const { return kernel_; }
+  torch::Tensor forward(const torch::Tensor& x) {  // [B, T, in] -> [B, (T - kernel) / stride + 1, out]
+    const int64_t length = (x.size(1) - kernel_) / stride_ + 1;
+    std::vector<torch::Tensor> taps;  // tap k of output step t reads input step t * stride + k
     for (int64_t k = 0; k < kernel_; ++k)
-      taps.push_back(x.slice(1, k * dilation_, k * dilation_ + (length - 1) * stride_ + 1, stride_));
+      taps.push_back(x.slice(1, k, k + (length - 1) * stride_ + 1, stride_));
     return linear_->forward(torch::stack(taps, -1).flatten(2));  // [B, T', in, kernel] -> [B, T', in * kernel]
   }
 
  private:
-  int64_t kernel_, stride_, dilation_;
+  int64_t kernel_, stride_;
   torch::nn::Linear linear_{nullptr};
 };
 TORCH_MODULE(TemporalConv);
@@ -56,7 +55,7 @@ class CnnAdaptor : public Adaptor {
     for (size_t k = 0; k < s.kernels.size(); ++k) {
       length = (length - s.kernels[k]) / s.strides[k] + 1;
       if (length < 1) throw InputError("adaptor convolutions shrink a history of " + std::to_string(s.history) + " steps to nothing");
-      convs_.push_back(register_module("conv" + std::to_string(k), TemporalConv(in, s.channels, s.kernels[k], s.strides[k], 1)));
+      convs_.push_back(register_module("conv" + std::to_string(k), TemporalConv(in, s.channels, s.kernels[k], s.strides[k])));
       in = s.channels;
     }
     out_ = register_module("out", torch::nn::Linear(in * length, s.latent));
@@ -80,39 +79,41 @@ class CnnAdaptor : public Adaptor {
 // Exact, and ~3x fewer steps than the full sequences for dilations 1, 2, 4, 8.
 class TcnAdaptor : public Adaptor {
  public:
-  explicit TcnAdaptor(const NetSpec& s) : dilations_(s.dilations) {
+  explicit TcnAdaptor(const NetSpec& s) : first_dilation_(s.dilations[0]) {
     embed_ = register_module("embed", torch::nn::Linear(s.obs_dim, s.channels));
-    for (size_t b = 0; b < dilations_.size(); ++b) {
-      const int64_t grid = (s.history - 1) / dilations_[b] + 1;  // steps on block b's grid
-      const int64_t stride = b + 1 < dilations_.size() ? dilations_[b + 1] / dilations_[b] : grid;
+    const auto& d = s.dilations;
+    for (size_t b = 0; b < d.size(); ++b) {
+      const int64_t grid = (s.history - 1) / d[b] + 1;  // steps on block b's grid
+      const int64_t stride = b + 1 < d.size() ? d[b + 1] / d[b] : grid;
       for (int k = 0; k < 2; ++k)
         convs_.push_back(register_module("conv" + std::to_string(b) + "_" + std::to_string(k),
-                                         TemporalConv(s.channels, s.channels, s.tcn_kernel, k == 0 ? 1 : stride, 1)));
+                                         TemporalConv(s.channels, s.channels, s.tcn_kernel, k == 0 ? 1 : stride)));
       strides_.push_back(stride);
     }
     out_ = register_module("out", torch::nn::Linear(s.channels, s.latent));
   }
   torch::Tensor forward(const torch::Tensor& history) override {
-    auto x = newest_every(torch::elu(embed_->forward(history)), dilations_[0]);  // [B, grid, C]
-    for (size_t b = 0; b < dilations_.size(); ++b) {
+    auto x = newest_every(torch::elu(embed_->forward(history)), first_dilation_);  // [B, grid, C]
+    for (size_t b = 0; b < strides_.size(); ++b) {
       auto& first = convs_[2 * b];
       auto& second = convs_[2 * b + 1];
-      auto y = torch::elu(first->forward(causal_pad(x, first->span())));
-      y = second->forward(causal_pad(y, second->span()).slice(1, (x.size(1) - 1) % strides_[b]));
+      auto y = torch::elu(first->forward(causal_pad(x, first->kernel())));
+      y = second->forward(causal_pad(y, second->kernel()).slice(1, (x.size(1) - 1) % strides_[b]));
       x = torch::elu(newest_every(x, strides_[b]) + y);
     }
     return out_->forward(x.select(1, -1));
   }
 
  private:
-  static torch::Tensor causal_pad(const torch::Tensor& x, int64_t span) {  // zeros before the oldest step
-    return torch::constant_pad_nd(x, {0, 0, span - 1, 0});
+  static torch::Tensor causal_pad(const torch::Tensor& x, int64_t kernel) {  // zeros before the oldest step
+    return torch::constant_pad_nd(x, {0, 0, kernel - 1, 0});
   }
   static torch::Tensor newest_every(const torch::Tensor& x, int64_t step) {  // every step-th, ending at the newest
     return x.slice(1, (x.size(1) - 1) % step, x.size(1), step);
   }
 
-  std::vector<int64_t> dilations_, strides_;  // strides_: block b's second convolution, in its grid's steps
+  int64_t first_dilation_;
+  std::vector<int64_t> strides_;  // block b's second convolution, in its grid's steps
   torch::nn::Linear embed_{nullptr}, out_{nullptr};
   std::vector<TemporalConv> convs_;
 };
