@@ -60,6 +60,9 @@ TEST(Stats, PercentilesAndMeansOnHandMadeData) {
   EXPECT_DOUBLE_EQ(percentile({7}, 25), 7);
   EXPECT_DOUBLE_EQ(eval::mean({}), 0);
   EXPECT_THROW(percentile(v, 101), InputError);
+  EXPECT_EQ(eval::trailing_mean({2, 4, 6, 8, 10}, 3), (std::vector<double>{2, 3, 4, 6, 8}));
+  EXPECT_EQ(eval::trailing_mean({5, 7}, 1), (std::vector<double>{5, 7}));
+  EXPECT_THROW(eval::trailing_mean(v, 0), InputError);
 }
 
 TEST(Stats, TheSurvivalClockStartsAtTheFailureAndStopsAtAFallOrTheWindow) {

@@ -10,6 +10,7 @@
 #include "ftquad/common/error.h"
 #include "ftquad/common/io.h"
 #include "ftquad/eval/protocols.h"
+#include "ftquad/eval/stats.h"
 #include "ftquad/eval/svg.h"
 
 namespace ftquad::eval {
@@ -297,17 +298,30 @@ Table lock_table(const ReportInputs& in) {
 std::string curves(const ReportInputs& in) {
   if (in.runs.empty()) return "";
   std::string s = "<h2 id=\"curves\">Training curves</h2>\n<div class=\"charts\">\n";
-  const std::vector<std::pair<std::string, std::string>> metrics = {
-      {"mean_reward", "mean reward per step"}, {"forward_velocity", "forward velocity (m/s)"}, {"alpha", "alpha"}, {"beta", "beta"}};
-  for (const auto& [key, title] : metrics) {
+  struct Curve {
+    std::string key, title, y_label;
+    size_t window;  // moving average (1: as logged)
+  };
+  const std::vector<Curve> metrics = {
+      {"mean_reward", "mean return of the episodes that ended (10-iteration mean)", "return", 10},
+      {"forward_velocity", "forward velocity (10-iteration mean)", "m/s", 10},
+      {"alpha", "alpha", "alpha", 1},
+      {"beta", "beta", "beta", 1}};
+  for (const auto& [key, title, y_label, window] : metrics) {
     std::vector<Series> series;
     for (const auto& run : in.runs) {
-      Series sr{run.name, {}};
+      std::vector<double> frames, values;
       for (const auto& l : run.lines)
-        if (l.contains(key) && l[key].is_number() && l.contains("frames")) sr.points.emplace_back(l["frames"].get<double>() / 1e6, l[key].get<double>());
+        if (l.contains(key) && l[key].is_number() && l.contains("frames")) {
+          frames.push_back(l["frames"].get<double>() / 1e6);
+          values.push_back(l[key].get<double>());
+        }
+      values = trailing_mean(values, window);  // one iteration's figures are noisy
+      Series sr{run.name, {}};
+      for (size_t k = 0; k < frames.size(); ++k) sr.points.emplace_back(frames[k], values[k]);
       series.push_back(sr);
     }
-    s += line_chart(title, "frames (M)", title, series);
+    s += line_chart(title, "frames (M)", y_label, series);
   }
   std::vector<Series> checks;
   for (const auto& run : in.runs) {

@@ -22,6 +22,17 @@ double percentile(std::vector<double> v, double p) {
   return v[lo] + (rank - static_cast<double>(lo)) * (v[hi] - v[lo]);
 }
 
+std::vector<double> trailing_mean(const std::vector<double>& v, size_t window) {
+  if (window < 1) throw InputError("a trailing mean needs a window of at least 1");
+  std::vector<double> out;
+  double sum = 0;
+  for (size_t k = 0; k < v.size(); ++k) {
+    sum += v[k] - (k >= window ? v[k - window] : 0.0);
+    out.push_back(sum / static_cast<double>(std::min(k + 1, window)));
+  }
+  return out;
+}
+
 double survival_percent(double failure_time, double fall_time, double window) {
   if (fall_time < 0) return 100.0;
   return 100.0 * std::clamp(fall_time - failure_time, 0.0, window) / window;
