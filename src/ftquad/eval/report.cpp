@@ -199,8 +199,8 @@ Table table1(const ReportInputs& in) {
       std::string cell = "–";
       if (cells.count(c.key)) {
         const json& all = (*cells[c.key])["terrains"]["all"];
-        if (all.contains("normalized_return")) cell = num(all, "normalized_return", 2);
-        else if (full_teacher) cell = fmt(all["mean_return"].get<double>() / (*full_teacher)["terrains"]["all"]["mean_return"].get<double>(), 2);
+        if (all.contains("normalized_return")) cell = num(all, "normalized_return", 3);
+        else if (full_teacher) cell = fmt(all["mean_return"].get<double>() / (*full_teacher)["terrains"]["all"]["mean_return"].get<double>(), 3);
       }
       row.push_back(cell + " (" + fmt(paper, 2) + ")");
     }
@@ -215,7 +215,7 @@ Table returns_table(const ReportInputs& in) {
   for (const json* r : of_protocol(in, "return")) {
     const json& all = (*r)["terrains"]["all"];
     t.rows.push_back({agent_name(*r), env_name((*r)["env"]), num(all, "instances", 6), num(all, "mean_return"),
-                      num(all, "teacher_return"), num(all, "normalized_return", 2)});
+                      num(all, "teacher_return"), num(all, "normalized_return", 3)});
   }
   return t;
 }

@@ -48,11 +48,13 @@ struct Stage {
   std::function<bool()> run;  // false: stopped before the end
 };
 
-// Frames of one method relative to a teacher's frame (measured: bench learn, README).
+// Frames of one method relative to a teacher's frame, for the ETA: the small reproduction's
+// own fps for the CNN students (its [SS] phase 2 is about as fast as a teacher), and bench
+// learn's TCN / CNN ratio (1.65) for the TCN ones.
 double frame_cost(const std::string& method, const std::string& adaptor) {
   if (method == "teacher") return 1;
-  const bool tcn = adaptor == "tcn";
-  return method == "jt" ? (tcn ? 3.1 : 2.2) : (tcn ? 3.3 : 2.5);
+  const double cnn = method == "jt" ? 1.45 : 1.05;
+  return adaptor == "tcn" ? 1.65 * cnn : cnn;
 }
 
 std::string hours(double s) {
