@@ -134,7 +134,9 @@ TEST(Networks, TcnAdaptorEqualsTheFullSequenceDilatedConvolutions) {
     EXPECT_LT((agent->z_hat(history) - expected).abs().max().item<float>(), 1e-5) << shape;
     EXPECT_GT(expected.abs().max().item<float>(), 1e-2) << shape;
   }
-  EXPECT_THROW(rl::NetSpec::from_config(test::config_with({"networks.adaptor.tcn.dilations=[1, 2, 3]"}), 163), InputError);
+  EXPECT_THROW(rl::NetSpec::from_config(
+                   test::config_with({"networks.adaptor.kind=tcn", "networks.adaptor.tcn.dilations=[1, 2, 3]"}), 163),
+               InputError);
 }
 
 TEST(Ppo, TheRlLossReachesPhiOnlyWhenAlphaIsAboveZero) {

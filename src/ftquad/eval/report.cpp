@@ -300,7 +300,7 @@ std::string curves(const ReportInputs& in) {
   std::string s = "<h2 id=\"curves\">Training curves</h2>\n<div class=\"charts\">\n";
   struct Curve {
     std::string key, title, y_label;
-    size_t window;  // moving average (1: as logged)
+    size_t window;  // trailing mean over this many iterations (1: as logged)
   };
   const std::vector<Curve> metrics = {
       {"mean_reward", "mean return of the episodes that ended (10-iteration mean)", "return", 10},

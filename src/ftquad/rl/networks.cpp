@@ -145,10 +145,12 @@ NetSpec NetSpec::from_config(const Config& cfg, int64_t privileged_dim) {
   s.dilations = sizes(cfg, "networks.adaptor.tcn.dilations");
   if (s.embed < 1 || s.channels < 1 || s.tcn_kernel < 1)
     throw InputError("adaptor embed, channels and kernel must be at least 1");
-  for (size_t b = 1; b < s.dilations.size(); ++b)
-    if (s.dilations[b] % s.dilations[b - 1] != 0)
-      throw InputError("'networks.adaptor.tcn.dilations' must each divide the next (e.g. [1, 2, 4, 8])");
-  if (s.dilations.empty()) throw InputError("'networks.adaptor.tcn.dilations' needs at least one block");
+  if (s.adaptor == "tcn") {
+    if (s.dilations.empty()) throw InputError("'networks.adaptor.tcn.dilations' needs at least one block");
+    for (size_t b = 1; b < s.dilations.size(); ++b)
+      if (s.dilations[b] % s.dilations[b - 1] != 0)
+        throw InputError("'networks.adaptor.tcn.dilations' must each divide the next (e.g. [1, 2, 4, 8])");
+  }
   return s;
 }
 
