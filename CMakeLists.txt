@@ -80,6 +80,7 @@ add_library(ftquad_cli_lib
   src/ftquad/cli/rollout.cpp
   src/ftquad/cli/bench.cpp
   src/ftquad/cli/bench_learn.cpp
+  src/ftquad/cli/op_profile.cpp
   src/ftquad/cli/train.cpp
   src/ftquad/cli/eval.cpp
   src/ftquad/cli/analysis.cpp

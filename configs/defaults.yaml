@@ -95,6 +95,9 @@ ppo:
   steps_per_env: 24
   epochs: 5
   minibatches: 4
+  # env: each minibatch takes whole envs (all their steps), so phi computes an env's
+  # overlapping windows once (README, learning page); sample: rsl_rl's random samples.
+  minibatch_by: env
   learning_rate: 1.0e-3
   adaptive_lr: true
   desired_kl: 0.01

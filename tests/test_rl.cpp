@@ -6,6 +6,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <algorithm>
+#include <set>
 #include <nlohmann/json.hpp>
 
 #include "ftquad/common/error.h"
@@ -92,7 +94,9 @@ TEST(JointSchedule, AlphaRampsOnlyAfterTheCriterionHeldAndBetaFallsWithIt) {
 // A random rollout for the real networks.
 rl::Rollout random_rollout(const rl::NetSpec& spec) {
   rl::Rollout r(4, 8, spec, true);
-  for (auto* t : {&r.obs, &r.priv, &r.history, &r.actions, &r.mean, &r.rewards, &r.values}) t->normal_();
+  for (auto* t : {&r.obs, &r.priv, &r.actions, &r.mean, &r.rewards, &r.values}) t->normal_();
+  const uint8_t restarted[8] = {0, 1, 0, 0, 0, 0, 1, 0};
+  for (int t = 0; t < 4; ++t) r.history->record(t, torch::randn({8, spec.history, spec.obs_dim}), restarted);
   r.log_prob = -torch::rand({4, 8}) * 10;
   rl::compute_gae(r.rewards, r.values, r.dones, torch::zeros({8}), 0.99, 0.95, r.advantages, r.returns);
   return r;
@@ -197,6 +201,111 @@ struct PointMass {
     return reward;
   }
 };
+
+// A rollout's histories from a real env whose episodes end every few steps: the windows
+// that HistoryRows keeps as row indices equal the env's own histories at every step.
+struct RecordedHistories {
+  torch::Tensor windows;  // [T, N, H, obs], the env's histories, copied step by step
+  std::unique_ptr<rl::HistoryRows> rows;
+};
+
+RecordedHistories record_histories(int T, int N) {
+  VecEnv env(test::spec_with({"env.episode_length_s=0.3", "failure.enabled=true", "failure.time=[0.05, 0.2]"},
+                             "configs/env/failure_flat.yaml"),
+             N, 1, 5);
+  env.stagger_episodes();
+  RecordedHistories r{torch::zeros({T, N, 50, kObsDim}), std::make_unique<rl::HistoryRows>(T, N, 50, kObsDim)};
+  torch::manual_seed(4);
+  for (int t = 0; t < T; ++t) {
+    const auto h = rl::history_tensor(env);
+    r.windows[t].copy_(h);
+    r.rows->record(t, h, env.done());
+    const auto action = torch::randn({N, 12}) * 0.3;
+    env.step(action.data_ptr<float>());
+  }
+  return r;
+}
+
+TEST(Networks, HistoryRowsHoldEveryStepsWindowsOnceAcrossResets) {
+  const int T = 24, N = 6;
+  const auto rec = record_histories(T, N);
+  const auto all = torch::arange(T * N, torch::kLong);
+  const auto w = rec.rows->windows(all);
+  const auto index = (w.starts.unsqueeze(1) + torch::arange(50, torch::kLong)).flatten();
+  EXPECT_TRUE(torch::equal(w.rows.index_select(0, index).view({T, N, 50, kObsDim}), rec.windows));
+  // Episodes of 0.3 s (15 steps) restart every env at least once in 24 steps, so the rows
+  // hold more than the first windows and their newest rows, and far fewer than T x H.
+  EXPECT_EQ(w.rows.size(0), rec.rows->rows());
+  EXPECT_GT(rec.rows->rows(), N * 50 + (T - 1) * N);
+  EXPECT_LT(rec.rows->rows(), T * N * 50 / 4);
+  // A subset of samples brings only its envs' rows, in the order the samples name them.
+  const auto some = torch::tensor({5 * N + 4, 2 * N + 1, 7 * N + 4}, torch::kLong);
+  const auto ws = rec.rows->windows(some);
+  const auto flat = rec.windows.flatten(0, 1);
+  for (int b = 0; b < 3; ++b)
+    EXPECT_TRUE(torch::equal(ws.rows.narrow(0, ws.starts[b].item<int64_t>(), 50), flat[some[b].item<int64_t>()])) << b;
+  EXPECT_LT(ws.rows.size(0), w.rows.size(0));
+}
+
+TEST(Networks, PhiOnSharedRowsEqualsPhiWindowByWindowInOutputsAndGradients) {
+  const int T = 24, N = 6;
+  const auto rec = record_histories(T, N);
+  for (const std::string kind : {"cnn", "tcn"}) {
+    Agent agent(rl::NetSpec::from_config(test::config_with({"networks.adaptor.kind=" + kind}), 163));
+    // Samples of whole envs (as PPO's minibatches by env) and a random subset (by sample).
+    const auto by_env = rl::draw_minibatches(T, N, 2, rl::MinibatchBy::kEnv)[0];
+    const auto by_sample = rl::draw_minibatches(T, N, 3, rl::MinibatchBy::kSample)[1];
+    for (const auto& samples : {by_env, by_sample}) {
+      const auto w = rec.rows->windows(samples);
+      const auto history_n = agent->obs_norm(rec.windows.flatten(0, 1).index_select(0, samples));
+      const auto rows_n = agent->obs_norm(w.rows);
+      const auto target = torch::randn({samples.size(0), agent->spec().latent});
+      auto grads = [&](const torch::Tensor& z_hat) {
+        agent->zero_grad();
+        rl::adaptation_loss(target, z_hat).backward();
+        std::vector<torch::Tensor> g;
+        for (const auto& p : agent->phi->parameters()) g.push_back(p.grad().clone());
+        return g;
+      };
+      const auto by_window = agent->z_hat(history_n);
+      const auto shared = agent->phi->forward_windows(rows_n, w.starts);
+      EXPECT_GT(by_window.abs().max().item<float>(), 1e-2) << kind;
+      EXPECT_LT((by_window - shared).abs().max().item<float>(), 1e-5) << kind;
+      const auto g_window = grads(by_window), g_shared = grads(shared);
+      ASSERT_EQ(g_window.size(), g_shared.size());
+      for (size_t k = 0; k < g_window.size(); ++k) {
+        const float scale = g_window[k].abs().max().item<float>();
+        EXPECT_GT(scale, 0) << kind << " parameter " << k;
+        EXPECT_LT((g_window[k] - g_shared[k]).abs().max().item<float>(), 1e-4 * scale) << kind << " parameter " << k;
+      }
+    }
+  }
+}
+
+TEST(Ppo, MinibatchesByEnvTakeWholeEnvsAndBySampleAPartition) {
+  const int T = 5, N = 8;
+  const auto env_batches = rl::draw_minibatches(T, N, 4, rl::MinibatchBy::kEnv);
+  ASSERT_EQ(env_batches.size(), 4u);
+  std::vector<int> seen(T * N, 0);
+  for (const auto& b : env_batches) {
+    ASSERT_EQ(b.size(0), T * 2);
+    std::set<int64_t> envs;
+    for (int64_t k = 0; k < b.size(0); ++k) {
+      const int64_t s = b[k].item<int64_t>();
+      envs.insert(s % N);
+      ++seen[s];
+    }
+    EXPECT_EQ(envs.size(), 2u);  // two envs, each with all T steps
+  }
+  for (int c : seen) EXPECT_EQ(c, 1);
+  std::fill(seen.begin(), seen.end(), 0);
+  for (const auto& b : rl::draw_minibatches(T, N, 3, rl::MinibatchBy::kSample)) {
+    EXPECT_EQ(b.size(0), T * N / 3);
+    for (int64_t k = 0; k < b.size(0); ++k) ++seen[b[k].item<int64_t>()];
+  }
+  EXPECT_EQ(std::count(seen.begin(), seen.end(), 1), 3 * (T * N / 3));
+  EXPECT_THROW(rl::draw_minibatches(T, 3, 4, rl::MinibatchBy::kEnv), InputError);
+}
 
 double point_mass_return(Agent agent) {
   torch::NoGradGuard no_grad;

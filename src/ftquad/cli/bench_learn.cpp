@@ -1,15 +1,18 @@
-// `ftquad bench learn`: where a training iteration's time goes, each part against what it
-// could be: env steps, batched acting, PPO minibatch updates against plain LibTorch
-// forward + backward + Adam of the same networks, and the whole iteration against the sum.
+// `ftquad bench learn`: where a [JT] student's training iteration goes, each part against
+// what it could be (env steps, batched acting, PPO minibatch updates against plain LibTorch
+// forward + backward + Adam of the same networks, the whole iteration against the sum), and
+// its frames/s against a teacher's on the same envs, threads and terrains in the same run.
 #include <unistd.h>
 
 #include <chrono>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
 
 #include "ftquad/cli/commands.h"
+#include "ftquad/cli/op_profile.h"
 #include "ftquad/common/error.h"
 #include "ftquad/rl/trainer.h"
 
@@ -21,18 +24,24 @@ namespace fs = std::filesystem;
 struct BenchLearnOptions {
   ConfigOptions config;
   int iterations = 4, envs = -1, threads = -1;
+  std::string adaptor;                // empty: the config's
+  std::vector<std::string> terrains;  // empty: the config's
+  bool profile = false;
   bool json = false;
 };
 
 // Samples/s of forward + backward + Adam through every network the update trains, on
-// random inputs of the update's minibatch shapes, with no PPO around it.
-double raw_update_rate(rl::Agent agent, int64_t minibatch, int repeats) {
+// random inputs of the update's minibatch shapes, with no PPO around it. phi sees the rows
+// of `envs` uninterrupted rollouts of `steps` steps (a minibatch by env).
+double raw_update_rate(rl::Agent agent, int64_t envs, int64_t steps, int repeats) {
   const auto& s = agent->spec();
+  const int64_t minibatch = envs * steps, rows_per_env = s.history + steps - 1;
   torch::optim::Adam opt(agent->parameters(), torch::optim::AdamOptions(1e-4));
   const auto obs = torch::randn({minibatch, s.obs_dim}), priv = torch::randn({minibatch, s.privileged_dim});
-  const auto history = torch::randn({minibatch, s.history, s.obs_dim});
+  const auto rows = torch::randn({envs * rows_per_env, s.obs_dim});
+  const auto starts = (torch::arange(envs, torch::kLong).unsqueeze(1) * rows_per_env + torch::arange(steps, torch::kLong)).flatten();
   auto step = [&] {
-    const auto z = agent->z(priv), z_hat = agent->z_hat(history);
+    const auto z = agent->z(priv), z_hat = agent->phi->forward_windows(rows, starts);
     const auto loss = agent->action_mean(obs, z).square().mean() + agent->value(obs, priv).square().mean() +
                       (z - z_hat).square().mean();
     opt.zero_grad();
@@ -45,53 +54,103 @@ double raw_update_rate(rl::Agent agent, int64_t minibatch, int repeats) {
   return minibatch * repeats / std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// Times `iterations` training iterations of `cfg` after `warmup` untimed ones.
+struct Measured {
+  double env_s = 0, act_s = 0, update_s = 0, wall = 0, frames = 0, samples = 0;
+  double train_fps() const { return frames / wall; }
+};
+
+// `after` sees the trainer once the timed iterations are done.
+Measured measure(Config cfg, int warmup, int iterations, const std::function<void(rl::Trainer&)>& after = {}) {
+  cfg.set("train.progress", YAML::Node("off"));
+  cfg.set("train.frames", YAML::Node(1e12));
+  cfg.set("train.eval.every", YAML::Node(0));
+  const fs::path dir = fs::temp_directory_path() / ("ftquad-bench-learn-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  Measured m;
+  {
+    rl::Trainer trainer(cfg, dir.string(), false);
+    for (int k = 0; k < warmup; ++k) trainer.iterate();  // first allocations, normaliser start, schedule
+    for (int k = 0; k < iterations; ++k) {
+      const auto t0 = std::chrono::steady_clock::now();
+      trainer.iterate();
+      m.wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const auto& s = trainer.last();
+      m.env_s += s.env_s;
+      m.act_s += s.act_s;
+      m.update_s += s.update_s;
+      m.samples += static_cast<double>(s.update.samples);
+      m.frames += static_cast<double>(trainer.rollout_frames());
+    }
+    if (after) after(trainer);
+  }
+  fs::remove_all(dir);
+  return m;
+}
+
 void run(const BenchLearnOptions& o) {
   Config cfg = o.config.load("train/failure_jt_cnn.yaml");
   if (o.envs > 0) cfg.set("train.envs", YAML::Node(o.envs));
   if (o.threads >= 0) cfg.set("train.threads", YAML::Node(o.threads));
   if (o.iterations < 1) throw InputError("--iterations must be at least 1");
-  cfg.set("train.progress", YAML::Node("off"));
-  cfg.set("train.frames", YAML::Node(1e12));
-  const fs::path dir = fs::temp_directory_path() / ("ftquad-bench-learn-" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  double env_s = 0, act_s = 0, update_s = 0, wall = 0, frames = 0, samples = 0;
-  int64_t minibatch = 0;
-  nlohmann::json j;
-  {
-    rl::Trainer trainer(cfg, dir.string(), false);
-    trainer.iterate();  // warm-up: first allocations, normaliser start
-    for (int k = 0; k < o.iterations; ++k) {
-      const auto t0 = std::chrono::steady_clock::now();
-      trainer.iterate();
-      wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      const auto& s = trainer.last();
-      env_s += s.env_s;
-      act_s += s.act_s;
-      update_s += s.update_s;
-      samples += static_cast<double>(s.update.samples);
-    }
-    const auto ppo = rl::PpoSpec::from_config(cfg);
-    frames = static_cast<double>(o.iterations) * ppo.steps_per_env * trainer.spec().envs;
-    minibatch = ppo.steps_per_env * trainer.spec().envs / ppo.minibatches;
-    const double env_rate = frames / env_s, act_rate = frames / act_s, update_rate = samples / update_s;
-    const double raw = raw_update_rate(trainer.agent(), minibatch, 2 * ppo.minibatches);
-    j = {{"config", o.config.file.empty() ? "configs/train/failure_jt_cnn.yaml" : o.config.file},
-         {"envs", trainer.spec().envs},
-         {"threads", trainer.spec().threads},
-         {"iterations", o.iterations},
-         {"networks", trainer.agent()->spec().describe()},
-         {"minibatch", minibatch},
-         {"epochs", ppo.epochs},
-         {"env_steps_per_s", env_rate},
-         {"act_samples_per_s", act_rate},
-         {"update_samples_per_s", update_rate},
-         {"raw_update_samples_per_s", raw},
-         {"update_ratio", update_rate / raw},
-         {"train_fps", frames / wall},
-         {"expected_fps", 1.0 / (1.0 / env_rate + 1.0 / act_rate + ppo.epochs / update_rate)}};
-    j["train_ratio"] = j["train_fps"].get<double>() / j["expected_fps"].get<double>();
+  if (!o.terrains.empty()) {
+    YAML::Node types(YAML::NodeType::Sequence);
+    for (const auto& t : o.terrains) types.push_back(t);
+    cfg.set("terrain.types", types);
   }
-  fs::remove_all(dir);
+  Config student = cfg, teacher = cfg;
+  // The student is timed in the phase that takes most of a [JT] run: alpha = 1, phi drives
+  // the policy while acting and trains in every minibatch. The criterion holds at once.
+  student.set("train.method", YAML::Node("jt"));
+  if (!o.adaptor.empty()) student.set("networks.adaptor.kind", YAML::Node(o.adaptor));
+  student.set("train.jt.criterion.episode_length_s", YAML::Node(0.0));
+  student.set("train.jt.criterion.forward_velocity", YAML::Node(-1e9));
+  student.set("train.jt.criterion.hold", YAML::Node(1));
+  student.set("train.jt.ramp_iterations", YAML::Node(1));
+  teacher.set("train.method", YAML::Node("teacher"));
+
+  nlohmann::json j;
+  double raw = 0, alpha = 0;
+  int64_t minibatch = 0;
+  const auto ppo = rl::PpoSpec::from_config(student);
+  const Measured s = measure(student, 2, o.iterations, [&](rl::Trainer& trainer) {
+    const int64_t envs_per_minibatch = trainer.spec().envs / ppo.minibatches;
+    minibatch = ppo.steps_per_env * envs_per_minibatch;
+    raw = raw_update_rate(trainer.agent(), envs_per_minibatch, ppo.steps_per_env, 2 * ppo.minibatches);
+    alpha = trainer.last().alpha;
+    j["envs"] = trainer.spec().envs;
+    j["threads"] = trainer.spec().threads;
+    j["networks"] = trainer.agent()->spec().describe();
+  });
+  const Measured t = measure(teacher, 1, o.iterations);
+  const double env_rate = s.frames / s.env_s, act_rate = s.frames / s.act_s, update_rate = s.samples / s.update_s;
+  j["config"] = o.config.file.empty() ? "configs/train/failure_jt_cnn.yaml" : o.config.file;
+  j["terrain"] = student.strs("terrain.types");
+  j["iterations"] = o.iterations;
+  j["alpha"] = alpha;
+  j["minibatch"] = minibatch;
+  j["epochs"] = ppo.epochs;
+  j["env_steps_per_s"] = env_rate;
+  j["act_samples_per_s"] = act_rate;
+  j["update_samples_per_s"] = update_rate;
+  j["raw_update_samples_per_s"] = raw;
+  j["update_ratio"] = update_rate / raw;
+  j["train_fps"] = s.train_fps();
+  j["expected_fps"] = 1.0 / (1.0 / env_rate + 1.0 / act_rate + ppo.epochs / update_rate);
+  j["train_ratio"] = s.train_fps() / j["expected_fps"].get<double>();
+  j["teacher_train_fps"] = t.train_fps();
+  j["teacher_env_steps_per_s"] = t.frames / t.env_s;
+  j["teacher_update_samples_per_s"] = t.samples / t.update_s;
+  j["student_teacher_fps_ratio"] = s.train_fps() / t.train_fps();
+  if (o.profile) {
+    // Two more student iterations under LibTorch's profiler: where the operators' time goes.
+    measure(student, 2, 0, [&](rl::Trainer& trainer) {
+      j["profile"] = profile_ops([&] {
+        for (int k = 0; k < 2; ++k) trainer.iterate();
+      });
+      j["profile"]["iterations"] = 2;
+    });
+  }
   if (o.json) {
     std::cout << j.dump(2) << "\n";
   } else {
@@ -105,9 +164,15 @@ void add_bench_learn(CLI::App* bench) {
   auto o = std::make_shared<BenchLearnOptions>();
   CLI::App* cmd = bench->add_subcommand("learn", "a training iteration's parts against their bare costs");
   o->config.add_to(cmd, "configs/train/failure_jt_cnn.yaml");
-  cmd->add_option("--iterations", o->iterations, "timed training iterations (after one warm-up)");
+  cmd->add_option("--iterations", o->iterations, "timed training iterations of each run (after warm-up ones)");
   cmd->add_option("--envs", o->envs, "parallel envs (default: the config's)");
   cmd->add_option("--threads", o->threads, "threads (0: every core; default: the config's)");
+  cmd->add_option("--adaptor", o->adaptor, "the student's phi: cnn | tcn (default: the config's)")
+      ->check(CLI::IsMember({"cnn", "tcn"}));
+  cmd->add_option("--terrain", o->terrains, "terrain types, comma-separated (default: the config's)")
+      ->delimiter(',')
+      ->check(CLI::IsMember(tile_type_names()));
+  cmd->add_flag("--profile", o->profile, "also profile two student iterations by LibTorch operator");
   cmd->add_flag("--json", o->json, "print JSON");
   cmd->callback([o] { run(*o); });
 }

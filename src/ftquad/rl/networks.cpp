@@ -32,15 +32,23 @@ class TemporalConvImpl : public torch::nn::Module {
     linear_ = register_module("linear", torch::nn::Linear(in * kernel, out));
   }
   int64_t kernel() const { return kernel_; }
-  torch::Tensor forward(const torch::Tensor& x) {  // [B, T, in] -> [B, (T - kernel) / stride + 1, out]
-    const int64_t length = (x.size(1) - kernel_) / stride_ + 1;
-    std::vector<torch::Tensor> taps;  // tap k of output step t reads input step t * stride + k
-    for (int64_t k = 0; k < kernel_; ++k)
-      taps.push_back(x.slice(1, k, k + (length - 1) * stride_ + 1, stride_));
-    return linear_->forward(torch::stack(taps, -1).flatten(2));  // [B, T', in, kernel] -> [B, T', in * kernel]
-  }
+  int64_t stride() const { return stride_; }
+  // [B, T, in] -> [B, (T - kernel) / stride + 1, out]
+  torch::Tensor forward(const torch::Tensor& x) { return taps(x, 1, 1, stride_); }
+  // The same convolution at every step of one sequence [L, in] whose steps lie `dilation`
+  // apart: output p reads inputs p, p + dilation, ..., p + (kernel - 1) dilation.
+  torch::Tensor forward_dilated(const torch::Tensor& x, int64_t dilation) { return taps(x, 0, dilation, 1); }
 
  private:
+  // Output step t's tap k reads input step t * stride + k * dilation along `dim`.
+  torch::Tensor taps(const torch::Tensor& x, int64_t dim, int64_t dilation, int64_t stride) {
+    const int64_t length = (x.size(dim) - dilation * (kernel_ - 1) - 1) / stride + 1;
+    std::vector<torch::Tensor> t;
+    for (int64_t k = 0; k < kernel_; ++k)
+      t.push_back(x.slice(dim, k * dilation, k * dilation + (length - 1) * stride + 1, stride));
+    return linear_->forward(torch::stack(t, -1).flatten(dim + 1));  // [..., T', in, kernel] -> [..., T', in * kernel]
+  }
+
   int64_t kernel_, stride_;
   torch::nn::Linear linear_{nullptr};
 };
@@ -49,8 +57,7 @@ TORCH_MODULE(TemporalConv);
 // RMA's adaptor: per-step MLP embedding, strided 1-D convolutions over time, linear.
 class CnnAdaptor : public Adaptor {
  public:
-  explicit CnnAdaptor(const NetSpec& s) {
-    embed_ = register_module("embed", torch::nn::Linear(s.obs_dim, s.embed));
+  explicit CnnAdaptor(const NetSpec& s) : Adaptor(s.obs_dim, s.embed, s.history) {
     int64_t length = s.history, in = s.embed;
     for (size_t k = 0; k < s.kernels.size(); ++k) {
       length = (length - s.kernels[k]) / s.strides[k] + 1;
@@ -59,16 +66,31 @@ class CnnAdaptor : public Adaptor {
       in = s.channels;
     }
     out_ = register_module("out", torch::nn::Linear(in * length, s.latent));
+    length_ = length;
   }
-  torch::Tensor forward(const torch::Tensor& history) override {
-    auto x = torch::elu(embed_->forward(history));  // [B, H, E]
+  torch::Tensor from_embedded(const torch::Tensor& embedded) override {  // [B, H, E]
+    auto x = embedded;
     for (auto& conv : convs_) x = torch::elu(conv->forward(x));
     return out_->forward(x.flatten(1));
   }
+  // Each convolution runs once over the rows instead of once per window: with strides
+  // s_1, s_2, ..., a window's outputs of layer l are every (s_1 ... s_l)-th output of the
+  // same convolution over the whole sequence, dilated by s_1 ... s_(l-1), from its first row.
+  torch::Tensor forward_windows(const torch::Tensor& rows, const torch::Tensor& starts) override {
+    auto x = embed(rows);  // [L, E]
+    int64_t dilation = 1;
+    for (auto& conv : convs_) {
+      x = torch::elu(conv->forward_dilated(x, dilation));
+      dilation *= conv->stride();
+    }
+    const auto index = (starts.unsqueeze(1) + dilation * torch::arange(length_, torch::kLong)).flatten();
+    return out_->forward(x.index_select(0, index).view({starts.size(0), -1}));
+  }
 
  private:
-  torch::nn::Linear embed_{nullptr}, out_{nullptr};
+  torch::nn::Linear out_{nullptr};
   std::vector<TemporalConv> convs_;
+  int64_t length_;  // steps left after the last convolution
 };
 
 // Temporal convolutional network (Bai et al. 2018): residual blocks of two dilated causal
@@ -79,8 +101,7 @@ class CnnAdaptor : public Adaptor {
 // Exact, and ~3x fewer steps than the full sequences for dilations 1, 2, 4, 8.
 class TcnAdaptor : public Adaptor {
  public:
-  explicit TcnAdaptor(const NetSpec& s) : first_dilation_(s.dilations[0]) {
-    embed_ = register_module("embed", torch::nn::Linear(s.obs_dim, s.channels));
+  explicit TcnAdaptor(const NetSpec& s) : Adaptor(s.obs_dim, s.channels, s.history), first_dilation_(s.dilations[0]) {
     const auto& d = s.dilations;
     for (size_t b = 0; b < d.size(); ++b) {
       const int64_t grid = (s.history - 1) / d[b] + 1;  // steps on block b's grid
@@ -92,8 +113,8 @@ class TcnAdaptor : public Adaptor {
     }
     out_ = register_module("out", torch::nn::Linear(s.channels, s.latent));
   }
-  torch::Tensor forward(const torch::Tensor& history) override {
-    auto x = newest_every(torch::elu(embed_->forward(history)), first_dilation_);  // [B, grid, C]
+  torch::Tensor from_embedded(const torch::Tensor& embedded) override {
+    auto x = newest_every(embedded, first_dilation_);  // [B, grid, C]
     for (size_t b = 0; b < strides_.size(); ++b) {
       auto& first = convs_[2 * b];
       auto& second = convs_[2 * b + 1];
@@ -114,7 +135,7 @@ class TcnAdaptor : public Adaptor {
 
   int64_t first_dilation_;
   std::vector<int64_t> strides_;  // block b's second convolution, in its grid's steps
-  torch::nn::Linear embed_{nullptr}, out_{nullptr};
+  torch::nn::Linear out_{nullptr};
   std::vector<TemporalConv> convs_;
 };
 
@@ -187,6 +208,18 @@ void NormalizerImpl::update(const torch::Tensor& x) {
   mean.add_(delta * (b / total));
   var.copy_((var * n + batch_var * b + delta.square() * (n * b / total)) / total);
   count.fill_(total);
+}
+
+Adaptor::Adaptor(int64_t obs_dim, int64_t width, int64_t history) : history_(history) {
+  embed_ = register_module("embed", torch::nn::Linear(obs_dim, width));
+}
+
+// The windows are gathered from the rows before the embedding: gathering embedded rows
+// instead would share the embedding's work, but the gather's backward (index_add) made the
+// TCN's update slower on CPU (bench learn: 9.2k against 19.8k samples/s window by window).
+torch::Tensor Adaptor::forward_windows(const torch::Tensor& rows, const torch::Tensor& starts) {
+  const auto index = (starts.unsqueeze(1) + torch::arange(history_, torch::kLong)).flatten();
+  return forward(rows.index_select(0, index).view({starts.size(0), history_, rows.size(1)}));
 }
 
 std::shared_ptr<Adaptor> make_adaptor(const NetSpec& spec) {

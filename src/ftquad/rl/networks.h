@@ -43,10 +43,25 @@ class NormalizerImpl : public torch::nn::Module {
 };
 TORCH_MODULE(Normalizer);
 
-// phi: normalised history [B, H, obs_dim] (oldest first) -> z_hat [B, latent].
+// phi: normalised history [B, H, obs_dim] (oldest first) -> z_hat [B, latent]. Both kinds
+// start with the same per-step embedding elu(W o + b) of each observation.
 class Adaptor : public torch::nn::Module {
  public:
-  virtual torch::Tensor forward(const torch::Tensor& history) = 0;
+  Adaptor(int64_t obs_dim, int64_t width, int64_t history);
+  torch::Tensor forward(const torch::Tensor& history) { return from_embedded(embed(history)); }
+  // phi of the windows rows[starts[b]], ..., rows[starts[b] + H - 1] (rows [L, obs_dim],
+  // starts [B] int64): equal to forward() on the windows. The CNN runs its layers once per
+  // row instead of once per window slot; the TCN builds the windows and runs forward().
+  virtual torch::Tensor forward_windows(const torch::Tensor& rows, const torch::Tensor& starts);
+  torch::Tensor embed(const torch::Tensor& x) { return torch::elu(embed_->forward(x)); }  // [..., obs] -> [..., width]
+  // The layers after the embedding: [B, H, width] -> z_hat [B, latent].
+  virtual torch::Tensor from_embedded(const torch::Tensor& embedded) = 0;
+
+ protected:
+  int64_t history_;
+
+ private:
+  torch::nn::Linear embed_{nullptr};
 };
 std::shared_ptr<Adaptor> make_adaptor(const NetSpec& spec);
 

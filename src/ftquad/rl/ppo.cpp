@@ -12,6 +12,9 @@ PpoSpec PpoSpec::from_config(const Config& cfg) {
   s.steps_per_env = cfg.integer("ppo.steps_per_env");
   s.epochs = cfg.integer("ppo.epochs");
   s.minibatches = cfg.integer("ppo.minibatches");
+  const std::string by = cfg.str("ppo.minibatch_by");
+  if (by != "env" && by != "sample") throw InputError("'ppo.minibatch_by' must be env or sample, got '" + by + "'");
+  s.minibatch_by = by == "env" ? MinibatchBy::kEnv : MinibatchBy::kSample;
   if (s.steps_per_env < 1 || s.epochs < 1 || s.minibatches < 1)
     throw InputError("'ppo.steps_per_env', 'ppo.epochs' and 'ppo.minibatches' must be at least 1");
   s.learning_rate = cfg.num("ppo.learning_rate");
@@ -27,6 +30,21 @@ PpoSpec PpoSpec::from_config(const Config& cfg) {
   s.max_grad_norm = cfg.num("ppo.max_grad_norm");
   if (s.learning_rate <= 0 || s.clip <= 0) throw InputError("'ppo.learning_rate' and 'ppo.clip' must be positive");
   return s;
+}
+
+std::vector<torch::Tensor> draw_minibatches(int64_t steps, int64_t envs, int count, MinibatchBy by) {
+  const int64_t units = by == MinibatchBy::kEnv ? envs : steps * envs, per = units / count;
+  if (per < 1)
+    throw InputError("a PPO batch of " + std::to_string(units) + (by == MinibatchBy::kEnv ? " envs" : " samples") +
+                     " cannot make " + std::to_string(count) + " minibatches");
+  const auto perm = torch::randperm(units, torch::kLong);
+  std::vector<torch::Tensor> out;
+  for (int k = 0; k < count; ++k) {
+    const auto part = perm.narrow(0, k * per, per);
+    if (by == MinibatchBy::kSample) out.push_back(part);
+    else out.push_back((torch::arange(steps, torch::kLong).unsqueeze(1) * envs + part.unsqueeze(0)).flatten());
+  }
+  return out;
 }
 
 torch::Tensor gaussian_log_prob(const torch::Tensor& x, const torch::Tensor& mean, const torch::Tensor& log_std) {
@@ -47,30 +65,25 @@ void Ppo::set_learning_rate(double lr) {
 }
 
 UpdateStats Ppo::update(const Rollout& r, const JointWeights& w) {
-  const int64_t batch = r.steps() * r.envs();
-  const int64_t mb = batch / spec_.minibatches;
-  if (mb < 1) throw InputError("a PPO batch of " + std::to_string(batch) + " samples cannot make " +
-                               std::to_string(spec_.minibatches) + " minibatches");
   const bool use_phi = w.alpha > 0 || w.beta > 0;
+  if (use_phi && !r.history) throw std::logic_error("Ppo::update: alpha or beta > 0 needs a rollout with history");
   const auto obs = r.obs.flatten(0, 1), priv = r.priv.flatten(0, 1), actions = r.actions.flatten(0, 1);
   const auto old_mean = r.mean.flatten(0, 1), old_log_prob = r.log_prob.flatten(0, 1);
   const auto old_values = r.values.flatten(0, 1), returns = r.returns.flatten(0, 1);
   auto adv = r.advantages.flatten(0, 1);
   adv = (adv - adv.mean()) / (adv.std() + 1e-8);
-  const auto history = use_phi ? r.history.flatten(0, 1) : torch::Tensor();
   const auto old_std = r.std;
 
   UpdateStats st;
   int updates = 0;
   for (int epoch = 0; epoch < spec_.epochs; ++epoch) {
-    const auto perm = torch::randperm(batch, torch::kLong);
-    for (int k = 0; k < spec_.minibatches; ++k) {
-      const auto idx = perm.narrow(0, k * mb, mb);
+    for (const auto& idx : draw_minibatches(r.steps(), r.envs(), spec_.minibatches, spec_.minibatch_by)) {
       const auto o = obs.index_select(0, idx), p = priv.index_select(0, idx);
       const auto z = agent_->z(p);
       torch::Tensor z_hat, adapt;
       if (use_phi) {
-        z_hat = agent_->z_hat(history.index_select(0, idx));
+        const auto windows = r.history->windows(idx);
+        z_hat = agent_->phi->forward_windows(windows.rows, windows.starts);
         adapt = adaptation_loss(w.adaptation_moves_mu ? z : z.detach(), z_hat);
       }
       const auto mean = agent_->action_mean(o, AgentImpl::blend(z, z_hat, w.alpha));
@@ -119,30 +132,31 @@ UpdateStats Ppo::update(const Rollout& r, const JointWeights& w) {
       st.entropy += entropy.item<double>();
       if (use_phi) st.adaptation_loss += adapt.item<double>();
       ++updates;
+      st.samples += idx.size(0);
     }
   }
   for (double* v : {&st.surrogate_loss, &st.value_loss, &st.entropy, &st.kl, &st.adaptation_loss}) *v /= updates;
   st.learning_rate = lr_;
-  st.samples = static_cast<int64_t>(updates) * mb;
   return st;
 }
 
-double regress_adaptor(Agent agent, torch::optim::Adam& optimizer, const torch::Tensor& history, const torch::Tensor& z,
-                       int epochs, int minibatches) {
-  const int64_t batch = history.size(0), mb = std::max<int64_t>(1, batch / minibatches);
+double regress_adaptor(Agent agent, torch::optim::Adam& optimizer, const HistoryRows& history, const torch::Tensor& z,
+                       int epochs, int minibatches, MinibatchBy by) {
+  const auto targets = z.flatten(0, 1);
   double last = 0;
   for (int epoch = 0; epoch < epochs; ++epoch) {
-    const auto perm = torch::randperm(batch, torch::kLong);
     double sum = 0;
-    for (int k = 0; k < minibatches && (k + 1) * mb <= batch; ++k) {
-      const auto idx = perm.narrow(0, k * mb, mb);
-      const auto loss = adaptation_loss(z.index_select(0, idx), agent->z_hat(history.index_select(0, idx)));
+    const auto batches = draw_minibatches(z.size(0), z.size(1), minibatches, by);
+    for (const auto& idx : batches) {
+      const auto windows = history.windows(idx);
+      const auto loss =
+          adaptation_loss(targets.index_select(0, idx), agent->phi->forward_windows(windows.rows, windows.starts));
       optimizer.zero_grad();
       loss.backward();
       optimizer.step();
       sum += loss.item<double>();
     }
-    last = sum / minibatches;
+    last = sum / static_cast<double>(batches.size());
   }
   return last;
 }

@@ -5,14 +5,22 @@
 // beta ||z - z_hat||^2. Also the supervised regression of phi on z (RMA's phase 2).
 #include <torch/torch.h>
 
+#include <vector>
+
 #include "ftquad/common/config.h"
 #include "ftquad/rl/networks.h"
 #include "ftquad/rl/rollout.h"
 
 namespace ftquad::rl {
 
+// How an epoch splits the rollout: by sample (rsl_rl's feed-forward storage), or by env
+// with all its steps (rsl_rl's recurrent storage), which lets phi share the work of an
+// env's overlapping windows (Adaptor::forward_windows).
+enum class MinibatchBy { kSample, kEnv };
+
 struct PpoSpec {
   int steps_per_env = 24, epochs = 5, minibatches = 4;
+  MinibatchBy minibatch_by = MinibatchBy::kEnv;
   double learning_rate = 1e-3, desired_kl = 0.01, lr_min = 1e-5, lr_max = 1e-2;
   bool adaptive_lr = true, clip_value = true;
   double clip = 0.2, value_coef = 1.0, entropy_coef = 0.01, gamma = 0.99, lambda = 0.95, max_grad_norm = 1.0;
@@ -30,6 +38,11 @@ struct UpdateStats {
   double value_loss = 0, surrogate_loss = 0, entropy = 0, kl = 0, adaptation_loss = 0, learning_rate = 0;
   int64_t samples = 0;  // minibatch samples processed (epochs x batch)
 };
+
+// One epoch's minibatches of flat sample indices t * envs + i, in random order; a remainder
+// that does not fill a minibatch sits the epoch out. Throws InputError if a minibatch would
+// be empty.
+std::vector<torch::Tensor> draw_minibatches(int64_t steps, int64_t envs, int count, MinibatchBy by);
 
 // Log-density of actions x under the diagonal Gaussian (mean, exp(log_std)), summed over
 // the action dimensions.
@@ -55,9 +68,9 @@ class Ppo {
   double lr_;
 };
 
-// Trains phi alone by regression on fixed targets z [M, latent] from histories [M, H, obs]
-// (normalised); returns the mean loss of the last epoch.
-double regress_adaptor(Agent agent, torch::optim::Adam& optimizer, const torch::Tensor& history, const torch::Tensor& z,
-                       int epochs, int minibatches);
+// Trains phi alone by regression on fixed targets z [T, N, latent] from the rollout's
+// histories (normalised); returns the mean loss of the last epoch.
+double regress_adaptor(Agent agent, torch::optim::Adam& optimizer, const HistoryRows& history, const torch::Tensor& z,
+                       int epochs, int minibatches, MinibatchBy by);
 
 }  // namespace ftquad::rl

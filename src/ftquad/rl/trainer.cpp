@@ -116,6 +116,8 @@ Trainer::Trainer(const Config& cfg, const std::string& run_dir, bool resume)
   if (spec_.stagger) env_->stagger_episodes();
   rollout_ = std::make_unique<Rollout>(ppo_spec_.steps_per_env, spec_.envs, net, spec_.student());
   z_target_ = torch::zeros({ppo_spec_.steps_per_env, spec_.envs, net.latent});
+  raw_obs_ = torch::zeros({ppo_spec_.steps_per_env, spec_.envs, net.obs_dim});
+  raw_priv_ = torch::zeros({ppo_spec_.steps_per_env, spec_.envs, net.privileged_dim});
   write_file_atomic((fs::path(run_dir) / "config.yaml").string(), config_yaml_);
   log_ = std::make_unique<MetricsLog>(run_dir, resume ? state_.iteration : -1);
 }
@@ -141,22 +143,17 @@ void Trainer::collect(double alpha, bool student_drives, bool with_history) {
   int episodes = 0;
   std::array<double, kNumRewardTerms> terms{};
 
-  auto inputs = [&](torch::Tensor& on, torch::Tensor& pn) {
-    const auto obs = obs_tensor(*env_), priv = privileged_tensor(*env_);
-    if (!student_drives) {  // SS phase 2 keeps the normalisers of phase 1 fixed
-      agent_->obs_norm->update(obs);
-      agent_->priv_norm->update(priv);
-    }
-    on = agent_->obs_norm(obs);
-    pn = agent_->priv_norm(priv);
-  };
-
+  // The normalisers stay fixed through the rollout and take its observations at the end,
+  // so that an observation has one normalised value in every window that holds it.
   for (int64_t t = 0; t < T; ++t) {
-    torch::Tensor on, pn, hn, z_hat;
-    inputs(on, pn);
+    const auto obs = obs_tensor(*env_), priv = privileged_tensor(*env_);
+    raw_obs_[t].copy_(obs);
+    raw_priv_[t].copy_(priv);
+    const auto on = agent_->obs_norm(obs), pn = agent_->priv_norm(priv);
+    torch::Tensor hn, z_hat;
     if (with_history) {
       hn = agent_->obs_norm(history_tensor(*env_));
-      r.history[t].copy_(hn);
+      r.history->record(t, hn, env_->done());
     }
     const auto z = agent_->z(pn);
     if (alpha > 0 || student_drives) z_hat = agent_->z_hat(hn);
@@ -197,6 +194,10 @@ void Trainer::collect(double alpha, bool student_drives, bool with_history) {
   }
   last_value_ = student_drives ? torch::zeros({N})
                                : agent_->value(agent_->obs_norm(obs_tensor(*env_)), agent_->priv_norm(privileged_tensor(*env_)));
+  if (!student_drives) {  // SS phase 2 keeps the normalisers of phase 1 fixed
+    agent_->obs_norm->update(raw_obs_.flatten(0, 1));
+    agent_->priv_norm->update(raw_priv_.flatten(0, 1));
+  }
 
   const double samples = static_cast<double>(T * N);
   last_.collect_s = since(start);
@@ -223,10 +224,9 @@ void Trainer::iterate(bool with_check) {
   const auto update_start = Clock::now();
   if (adapt) {
     last_.update = UpdateStats();
-    const auto& net = agent_->spec();
     last_.update.adaptation_loss =
-        regress_adaptor(agent_, *adaptor_optimizer_, rollout_->history.flatten(0, 1), z_target_.view({-1, net.latent}),
-                        spec_.ss_epochs, spec_.ss_minibatches);
+        regress_adaptor(agent_, *adaptor_optimizer_, *rollout_->history, z_target_, spec_.ss_epochs,
+                        spec_.ss_minibatches, ppo_spec_.minibatch_by);
     last_.update.learning_rate = spec_.ss_learning_rate;
   } else {
     compute_gae(rollout_->rewards, rollout_->values, rollout_->dones, last_value_, ppo_spec_.gamma, ppo_spec_.lambda,

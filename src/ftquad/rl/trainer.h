@@ -79,6 +79,7 @@ class Trainer {
   bool finished() const { return state_.frames >= spec_.total_frames(); }
   int64_t iteration() const { return state_.iteration; }
   int64_t frames() const { return state_.frames; }
+  int64_t rollout_frames() const { return rollout_->steps() * rollout_->envs(); }  // frames per iteration
   const IterationStats& last() const { return last_; }
   const TrainSpec& spec() const { return spec_; }
   Agent agent() const { return agent_; }
@@ -108,6 +109,7 @@ class Trainer {
   JointSchedule schedule_;
   std::unique_ptr<Rollout> rollout_;
   torch::Tensor z_target_, last_value_;
+  torch::Tensor raw_obs_, raw_priv_;  // [T, N, ...] the rollout's inputs before normalisation
   TrainState state_;
   std::unique_ptr<MetricsLog> log_;
   Progress progress_;
