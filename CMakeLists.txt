@@ -68,6 +68,7 @@ target_link_libraries(ftquad_rl PUBLIC ftquad_env ${TORCH_LIBRARIES} nlohmann_js
 # The paper's experiments, the report and the reproduction on top of training.
 add_library(ftquad_eval
   src/ftquad/eval/stats.cpp
+  src/ftquad/eval/survival.cpp
   src/ftquad/eval/protocols.cpp
   src/ftquad/eval/svg.cpp
   src/ftquad/eval/gait.cpp

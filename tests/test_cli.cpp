@@ -1,6 +1,7 @@
 // The CLI as users run it: the real binary, its JSON, its exit codes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -196,7 +197,7 @@ TEST(Cli, AProtocolRunTwiceGivesTheSameJson) {
   test::ScratchDir dir;
   const std::string policy = test::source_path("results/failure_jt_cnn/policy.pt");
   const std::string a = (dir.path / "a.json").string(), b = (dir.path / "b.json").string();
-  const std::string args = "eval --checkpoint " + policy + " --protocol survival --instances 2 --after 1 --seed 4 --out ";
+  const std::string args = "eval --checkpoint " + policy + " --protocol survival --instances 2 --after 1 --stall-window 0.5 --seed 4 --out ";
   ASSERT_EQ(ftquad(args + a).code, 0);
   ASSERT_EQ(ftquad(args + b).code, 0);
   const auto j = read_json(a);
@@ -204,8 +205,13 @@ TEST(Cli, AProtocolRunTwiceGivesTheSameJson) {
   EXPECT_EQ(j["protocol"], "survival");
   EXPECT_EQ(j["terrains"]["all"]["instances"].get<int>(), 6);
   EXPECT_EQ(j["agent"]["trained_env"], "failure");
+  EXPECT_EQ(j["stall_window_s"].get<double>(), 0.5);
+  EXPECT_EQ(j["stall_speed"].get<double>(), 0.1);
+  for (const char* t : {"smooth_slope", "rough_slope", "discrete", "all"})
+    for (const char* key : {"walking_avg", "walking_p25", "walking_p50", "distance_after_m", "still_walking_fraction"})
+      EXPECT_TRUE(j["terrains"][t][key].is_number()) << t << " " << key;
   const std::string c = (dir.path / "c.json").string();
-  ASSERT_EQ(ftquad("eval --checkpoint " + policy + " --protocol survival --instances 2 --after 1 --seed 5 --out " + c).code, 0);
+  ASSERT_EQ(ftquad("eval --checkpoint " + policy + " --protocol survival --instances 2 --after 1 --stall-window 0.5 --seed 5 --out " + c).code, 0);
   EXPECT_NE(read_json(c)["terrains"], j["terrains"]);  // another seed, other episodes
 }
 
@@ -223,13 +229,36 @@ TEST(Cli, EvaluationBadInputEndsWithExitCode2AndNoOutputFile) {
       "eval --checkpoint " + policy + " --protocol multi --joints 5 --placement across_legs --out " + out,
       "gait --checkpoint " + policy + " --lock FR_knee@1 --out " + out,
       "report " + plain + " --out " + html,
-      "reproduce --scale huge --out " + (dir.path / "rep").string()};
+      "reproduce --scale huge --out " + (dir.path / "rep").string(),
+      "reproduce --scale tiny --seeds '' --out " + (dir.path / "rep").string(),
+      "reproduce --scale tiny --seeds 1,,2 --out " + (dir.path / "rep").string()};
   for (const auto& args : bad) {
     const CliRun r = ftquad(args);
     EXPECT_EQ(r.code, 2) << args << "\n" << r.output;
     EXPECT_FALSE(r.output.empty()) << args;  // one message saying what is wrong
     EXPECT_FALSE(std::filesystem::exists(out)) << args;
     EXPECT_FALSE(std::filesystem::exists(html)) << args;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir.path / "rep"));
+  EXPECT_NE(ftquad("reproduce --scale tiny --seeds '' --out " + (dir.path / "rep").string()).output.find("--seeds"),
+            std::string::npos);
+}
+
+TEST(Cli, BadStallRulesAreOneMessageNamingTheOption) {
+  test::ScratchDir dir;
+  const std::string out = (dir.path / "out.json").string();
+  const std::string eval = "eval --checkpoint " + test::source_path("results/failure_jt_cnn/policy.pt") + " --out " + out;
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {" --protocol survival --stall-window -1", "--stall-window"},
+      {" --protocol survival --stall-window 0", "--stall-window"},
+      {" --protocol multi --after 1", "--stall-window"},  // the default 2 s window does not fit S = 1 s
+      {" --protocol lock_modes --stall-speed -0.1", "--stall-speed"}};
+  for (const auto& [args, expected] : cases) {
+    const CliRun r = ftquad(eval + args);
+    EXPECT_EQ(r.code, 2) << args << "\n" << r.output;
+    EXPECT_NE(r.output.find(expected), std::string::npos) << args << "\n" << r.output;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+    EXPECT_FALSE(std::filesystem::exists(out)) << args;
   }
 }
 
@@ -238,7 +267,7 @@ TEST(Cli, ReproduceTinyRunsEveryStageAndASecondCallSkipsThem) {
   const std::string out = (dir.path / "rep").string();
   const CliRun first = ftquad("reproduce --scale tiny --threads 1 --out " + out);
   ASSERT_EQ(first.code, 0) << first.output;
-  for (const char* stage : {"train failure_teacher_half", "train base_ss_tcn ", "evaluate failure_jt_cnn: survival",
+  for (const char* stage : {"train failure_teacher_half", "train base_ss_tcn ", "evaluate failure_jt_cnn.survival", "train failure_jt_cnn_seed2", "evaluate standing_base.return",
                             "gait of base_jt_cnn", "write report"})
     EXPECT_NE(first.output.find(stage), std::string::npos) << stage;
   std::ifstream md(out + "/report.md");

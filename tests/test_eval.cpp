@@ -40,6 +40,14 @@ rl::LoadedPolicy constant_policy(float action) {
   return p;
 }
 
+// A window of `after` seconds with a stall window that fits it.
+eval::SurvivalRule short_window(double after) {
+  eval::SurvivalRule r;
+  r.after = after;
+  r.stall_window = after;
+  return r;
+}
+
 EnvSpec flat_spec() { return test::spec_with({}, "configs/env/failure_flat.yaml"); }
 
 rl::EpisodeSetup lock_at(double time, double end) {
@@ -72,6 +80,78 @@ TEST(Stats, TheSurvivalClockStartsAtTheFailureAndStopsAtAFallOrTheWindow) {
   EXPECT_DOUBLE_EQ(eval::survival_percent(5, 3, 20), 0);     // fell before the failure
 }
 
+TEST(Stats, ARobotStallsWhereItsTrailingMeanSpeedFallsBelowTheThreshold) {
+  const eval::SurvivalRule rule;  // 2 s window, 0.1 m/s
+  const double dt = 0.02;
+  const std::vector<float> standing(500, 0.0f), walking(500, 0.5f);
+  EXPECT_DOUBLE_EQ(eval::stall_start(standing, dt, 10, rule), 0);  // stalled from the failure on
+  EXPECT_DOUBLE_EQ(eval::stall_start(walking, dt, 10, rule), -1);
+  EXPECT_DOUBLE_EQ(eval::stall_start(standing, dt, 1.9, rule), -1);  // no full window judged yet
+  std::vector<float> stops = walking;  // walks 3 s, then stands
+  std::fill(stops.begin() + 150, stops.end(), 0.0f);
+  const double t = eval::stall_start(stops, dt, 10, rule);
+  EXPECT_GT(t, 2.5);  // the window's mean drops below 0.1 m/s only once most of it is standing
+  EXPECT_LE(t, 3.0);
+  std::vector<float> slow(500, 0.09f);
+  EXPECT_DOUBLE_EQ(eval::stall_start(slow, dt, 10, rule), 0);
+  eval::SurvivalRule lenient = rule;
+  lenient.stall_speed = 0.05;
+  EXPECT_DOUBLE_EQ(eval::stall_start(slow, dt, 10, lenient), -1);
+}
+
+TEST(Stats, BothClocksStopAtAFallAndWalkingAlsoAtAStall) {
+  const eval::SurvivalRule rule;  // S = 20 s
+  rl::EpisodeRecord r;
+  r.failure_time = 5;
+  r.velocity_trace.assign(1000, 0.5f);
+  auto clocks = [&] { return eval::survival_clocks(r, 0.02, rule); };
+  EXPECT_DOUBLE_EQ(clocks().survival, 100);
+  EXPECT_DOUBLE_EQ(clocks().walking, 100);
+  EXPECT_TRUE(clocks().still_walking);
+  std::fill(r.velocity_trace.begin() + 500, r.velocity_trace.end(), 0.0f);  // stands from 10 s on
+  EXPECT_DOUBLE_EQ(clocks().survival, 100);
+  EXPECT_NEAR(clocks().walking, 50, 5);
+  EXPECT_FALSE(clocks().still_walking);
+  r.fall_time = 9;  // fell 4 s after the failure, before it stood
+  r.velocity_trace.resize(200);
+  EXPECT_DOUBLE_EQ(clocks().survival, 20);
+  EXPECT_DOUBLE_EQ(clocks().walking, 20);
+  r.left_tile_time = 8;  // it walked off its tile first: the fall is on another level
+  EXPECT_DOUBLE_EQ(clocks().survival, 100);
+  EXPECT_DOUBLE_EQ(clocks().walking, 100);
+  EXPECT_TRUE(clocks().still_walking);
+  r.fall_time = 2;  // fell before the failure
+  r.left_tile_time = -1;
+  r.velocity_trace.clear();
+  EXPECT_DOUBLE_EQ(clocks().survival, 0);
+  EXPECT_DOUBLE_EQ(clocks().walking, 0);
+}
+
+TEST(Protocols, AStandingRobotSurvivesButDoesNotWalkAndAWalkingOneDoesBoth) {
+  eval::ProtocolOptions o;
+  o.terrains = {"flat"};
+  o.instances = 6;
+  o.survival.after = 4;
+  o.seed = 3;
+  auto all = [&](const rl::LoadedPolicy& p) {
+    Config cfg = p.config;
+    cfg.set("failure.time=[0.5, 1.0]");
+    return eval::run_protocol(p, "", cfg, o)["terrains"]["all"];
+  };
+  const auto standing = all(constant_policy(0));
+  EXPECT_DOUBLE_EQ(standing["survival_avg"].get<double>(), 100);
+  EXPECT_LT(standing["walking_avg"].get<double>(), 5);
+  EXPECT_DOUBLE_EQ(standing["still_walking_fraction"].get<double>(), 0);
+  EXPECT_LT(standing["distance_after_m"].get<double>(), 0.2);
+  const auto walking = all(rl::load_policy(test::source_path("results/failure_jt_cnn/policy.pt")));
+  EXPECT_GT(walking["survival_avg"].get<double>(), 90);
+  EXPECT_GT(walking["walking_avg"].get<double>(), 90);
+  EXPECT_GT(walking["still_walking_fraction"].get<double>(), 0.8);
+  EXPECT_GT(walking["distance_after_m"].get<double>(), 1.2);  // about 0.5 m/s for 4 s
+  ASSERT_EQ(walking["per_robot"]["level_at_failure"].size(), 6u);
+  for (const auto& level : walking["per_robot"]["level_at_failure"]) EXPECT_GE(level.get<int>(), 0);
+}
+
 TEST(Episodes, ARobotThatStandsIsCountedFromTheFailureToTheEndOfItsWindow) {
   const auto records = rl::run_episodes(constant_policy(0), flat_spec(), {lock_at(1.0, 1.5), lock_at(0.4, 0.6)}, 1, 3);
   ASSERT_EQ(records.size(), 2u);
@@ -81,7 +161,7 @@ TEST(Episodes, ARobotThatStandsIsCountedFromTheFailureToTheEndOfItsWindow) {
   EXPECT_EQ(records[0].steps_after, 25);   // the window of 0.5 s, then the episode ends
   EXPECT_EQ(records[1].steps_before, 20);
   EXPECT_EQ(records[1].steps_after, 10);
-  const auto summary = eval::survival_summary(records, 0.5);
+  const auto summary = eval::survival_summary(records, 0.02, short_window(0.5));
   EXPECT_DOUBLE_EQ(summary["survival_avg"].get<double>(), 100);
   EXPECT_EQ(summary["fell_before_failure"].get<int>(), 0);
 }
@@ -93,7 +173,8 @@ TEST(Episodes, AFallStopsTheClock) {
   ASSERT_GT(r.fall_time, 0.1);
   ASSERT_LT(r.fall_time, 5.0);
   EXPECT_EQ(r.steps_before + r.steps_after, static_cast<int>(std::lround(r.fall_time / 0.02)));
-  EXPECT_NEAR(eval::survival_summary(records, 4.9)["survival_avg"].get<double>(), 100 * (r.fall_time - 0.1) / 4.9, 1e-9);
+  EXPECT_NEAR(eval::survival_summary(records, 0.02, short_window(4.9))["survival_avg"].get<double>(),
+              100 * (r.fall_time - 0.1) / 4.9, 1e-9);
 }
 
 // What each env meets at its first step: spawn tile, failures, randomised dynamics.
@@ -118,7 +199,7 @@ std::vector<std::string> first_steps(const rl::LoadedPolicy& policy, const eval:
 TEST(Protocols, PairedSeedsGiveEveryAgentTheSameEpisodes) {
   eval::ProtocolOptions o;
   o.instances = 5;
-  o.after = 0.1;
+  o.survival = short_window(0.1);
   o.seed = 11;
   for (const std::string protocol : {"survival", "multi", "lock_modes"}) {
     o.protocol = protocol;
@@ -135,11 +216,12 @@ TEST(Protocols, ResultsHoldEveryFigureOfTheirTable) {
   const auto policy = constant_policy(0);
   eval::ProtocolOptions o;
   o.instances = 2;
-  o.after = 0.2;
+  o.survival = short_window(0.2);
   o.protocol = "survival";
   const auto survival = eval::run_protocol(policy, "x.pt", policy.config, o);
   for (const char* t : {"smooth_slope", "rough_slope", "discrete", "all"})
-    for (const char* key : {"instances", "velocity_before", "velocity_after", "survival_avg", "survival_p25", "survival_p50"})
+    for (const char* key : {"instances", "velocity_before", "velocity_after", "survival_avg", "survival_p25", "survival_p50",
+                            "walking_avg", "walking_p25", "walking_p50", "distance_after_m", "still_walking_fraction"})
       EXPECT_TRUE(survival["terrains"][t].contains(key)) << t << " " << key;
   EXPECT_EQ(survival["terrains"]["all"]["instances"].get<int>(), 6);
   EXPECT_EQ(survival["terrains"]["all"]["survival_quantiles"].size(), 101u);
@@ -163,6 +245,74 @@ TEST(Protocols, ResultsHoldEveryFigureOfTheirTable) {
   EXPECT_THROW(eval::run_protocol(policy, "x.pt", policy.config, o), InputError);  // a leg has 3 joints
   o.placement = "across_legs";
   EXPECT_EQ(eval::run_protocol(policy, "x.pt", policy.config, o)["joints"].get<int>(), 4);
+}
+
+TEST(Protocols, FailuresComeFromTheEnvsSamplerFreeSwingsIncluded) {
+  eval::ProtocolOptions o;
+  o.terrains = {"flat"};
+  o.instances = 3;
+  o.survival = short_window(0.1);
+  for (const double p : {0.0, 1.0}) {
+    rl::LoadedPolicy policy = constant_policy(0);
+    policy.config.set("failure.free_swing_probability=" + std::to_string(p));
+    const std::string expected = p > 0 ? "/free_swing" : "/lock";
+    for (const std::string protocol : {"survival", "multi"}) {
+      o.protocol = protocol;
+      for (const auto& episode : first_steps(policy, o)) EXPECT_NE(episode.find(expected), std::string::npos) << episode;
+    }
+    o.protocol = "lock_modes";  // its rows set the mode themselves
+    for (const auto& episode : first_steps(policy, o)) EXPECT_EQ(episode.find("/free_swing"), std::string::npos) << episode;
+  }
+}
+
+TEST(Protocols, TheTerrainIsHeldOutFromTrainingAndRecorded) {
+  const auto policy = constant_policy(0);
+  eval::ProtocolOptions o;
+  o.instances = 1;
+  o.survival = short_window(0.1);
+  std::vector<unsigned long> seen;
+  auto terrain_seed = [&](const rl::LoadedPolicy& p) {
+    seen.clear();
+    const auto j = eval::run_protocol(p, "", p.config, o, nullptr, [&](const VecEnv& env, double) { seen.push_back(env.spec().terrain.seed); });
+    EXPECT_EQ(seen.front(), j["terrain_seed"].get<unsigned long>());
+    return j;
+  };
+  const auto held_out = terrain_seed(policy);
+  EXPECT_EQ(held_out["terrain_seed"], eval::kHeldOutTerrainSeed);
+  EXPECT_EQ(held_out["trained_terrain_seed"], policy.config.integer("terrain.seed"));
+  EXPECT_NE(held_out["terrain_seed"], held_out["trained_terrain_seed"]);
+  o.terrain_seed = 7;
+  EXPECT_EQ(terrain_seed(policy)["terrain_seed"], 7);
+  rl::LoadedPolicy trained_on_it = policy;
+  trained_on_it.config.set("terrain.seed=" + std::to_string(eval::kHeldOutTerrainSeed));
+  o.terrain_seed = -1;
+  EXPECT_THROW(eval::run_protocol(trained_on_it, "", trained_on_it.config, o), InputError);
+}
+
+TEST(Stats, ThePairedBootstrapSpansTheSeedsAndRepeatsItself) {
+  const auto avg = [](const std::vector<double>& v) { return eval::mean(v); };
+  const auto same = eval::paired_bootstrap({{3, 3, 3}, {3, 3, 3}}, avg, 200, 1);
+  EXPECT_DOUBLE_EQ(same.mean, 3);
+  EXPECT_DOUBLE_EQ(same.lo, 3);
+  EXPECT_DOUBLE_EQ(same.hi, 3);
+  // Seeds that disagree: the interval reaches from one to the other.
+  const auto apart = eval::paired_bootstrap({std::vector<double>(50, 0), std::vector<double>(50, 1)}, avg, 200, 1);
+  EXPECT_DOUBLE_EQ(apart.mean, 0.5);
+  EXPECT_DOUBLE_EQ(apart.lo, 0);
+  EXPECT_DOUBLE_EQ(apart.hi, 1);
+  // Instances that differ, identically for every seed: the interval is inside their range.
+  std::vector<double> spread;
+  for (int i = 0; i < 100; ++i) spread.push_back(i % 10);
+  const auto one = eval::paired_bootstrap({spread, spread}, avg, 500, 4);
+  EXPECT_DOUBLE_EQ(one.mean, 4.5);
+  EXPECT_LT(one.lo, 4.5);
+  EXPECT_GT(one.hi, 4.5);
+  EXPECT_GT(one.lo, 3.5);
+  EXPECT_LT(one.hi, 5.5);
+  const auto again = eval::paired_bootstrap({spread, spread}, avg, 500, 4);
+  EXPECT_EQ(one.lo, again.lo);
+  EXPECT_EQ(one.hi, again.hi);
+  EXPECT_THROW(eval::paired_bootstrap({{1, 2}, {1}}, avg, 10, 1), InputError);  // not paired
 }
 
 TEST(Failures, ASoftlockClampsTheTargetButLeavesTheJointsRange) {
@@ -227,7 +377,7 @@ TEST(Report, HoldsEveryTableAndOpensInHeadlessChromium) {
   const auto policy = constant_policy(0);
   eval::ProtocolOptions o;
   o.instances = 1;
-  o.after = 0.2;
+  o.survival = short_window(0.2);
   for (const std::string protocol : {"survival", "return", "multi", "lock_modes"}) {
     o.protocol = protocol;
     write_file_atomic((dir.path / (protocol + ".json")).string(), eval::run_protocol(policy, "x.pt", policy.config, o).dump());
@@ -239,7 +389,7 @@ TEST(Report, HoldsEveryTableAndOpensInHeadlessChromium) {
   EXPECT_EQ(in.gaits.size(), 1u);
   EXPECT_EQ(in.runs.size(), 1u);
   const auto report = eval::make_report(in, "test report", "Made by a `test`.");
-  for (const char* id : {"table1", "returns", "table2", "multi", "lock_modes", "survival", "curves", "gait"})
+  for (const char* id : {"table1", "returns", "table2", "levels", "multi", "lock_modes", "survival", "curves", "gait"})
     EXPECT_NE(report.html.find("id=\"" + std::string(id) + "\""), std::string::npos) << id;
   for (const char* title : {"## Table I", "## Table II", "## Multiple joints", "## Lock modes"})
     EXPECT_NE(report.markdown.find(title), std::string::npos) << title;
@@ -254,6 +404,50 @@ TEST(Report, HoldsEveryTableAndOpensInHeadlessChromium) {
   EXPECT_NE(page.find("Table II: one joint locked"), std::string::npos);
   EXPECT_EQ(log.find("Uncaught"), std::string::npos) << log;
   EXPECT_EQ(log.find(":CONSOLE"), std::string::npos) << log;
+}
+
+// A return result by hand: agent `method` (teacher, jt, ss, standing) of `frames`.
+nlohmann::json return_result(const std::string& method, const std::string& adaptor, const std::string& frames, double ret) {
+  return {{"protocol", "return"},
+          {"label", method + " " + adaptor + " " + frames},
+          {"env", "failure"},
+          {"agent", {{"method", method}, {"adaptor", adaptor}, {"trained_env", "failure"}, {"frames", frames}}},
+          {"terrains", {{"all", {{"instances", 3}, {"mean_return", ret}}}}}};
+}
+
+TEST(Report, TableIDividesByTheIndependentTeacherAndShowsTheStandingFloor) {
+  eval::ReportInputs in;
+  in.results = {return_result("teacher", "", "4M", 10),   return_result("teacher", "", "2M", 8),
+                return_result("jt", "cnn", "4M", 9),      return_result("ss", "cnn", "2M+2M", 4),
+                return_result("ss", "cnn", "4M+4M", 7.5), return_result("standing", "", "0", 2)};
+  const std::string md = eval::make_report(in, "t", "").markdown;
+  EXPECT_NE(md.find("[SS] CNN B/2+B/2 / [T] B/2"), std::string::npos) << md;  // the header names the denominator
+  for (const char* cell : {"| 1 = 10 / 10 (1) |", "| 0.8 = 8 / 10 (0.85) |", "| 0.9 = 9 / 10 (0.97) |",
+                           "| 0.5 = 4 / 8 (0.2) |", "| 0.75 = 7.5 / 10 (0.81) |", "| 0.2 = 2 / 10 |"})
+    EXPECT_NE(md.find(cell), std::string::npos) << cell << "\n" << md;
+}
+
+TEST(Report, TableIIPoolsTheSeedsOfOneAgentWithAConfidenceInterval) {
+  const auto policy = constant_policy(0);
+  eval::ProtocolOptions o;
+  o.instances = 4;
+  o.survival = short_window(0.2);
+  const auto result = eval::run_protocol(policy, "x.pt", policy.config, o);
+  eval::ReportInputs in;
+  for (int seed : {1, 2}) {  // the same agent, two training seeds, one walks and one does not
+    nlohmann::json r = result;
+    r["agent"]["train_seed"] = seed;
+    for (auto& w : r["terrains"]["all"]["per_robot"]["walking"]) w = seed == 1 ? 0.0 : 100.0;
+    in.results.push_back(r);
+  }
+  const std::string md = eval::make_report(in, "t", "").markdown;
+  const auto row = md.find("| all |");
+  ASSERT_NE(row, std::string::npos) << md;
+  const std::string line = md.substr(md.rfind('\n', row), md.find('\n', row) - md.rfind('\n', row));
+  EXPECT_NE(line.find("| 2 | all | 12 |"), std::string::npos) << line;  // one row, two seeds
+  EXPECT_NE(line.find("| 50 [0, 100] |"), std::string::npos) << line;
+  EXPECT_NE(md.find("Table II by terrain level"), std::string::npos);
+  EXPECT_NE(md.find("train seed 2"), std::string::npos) << md;
 }
 
 TEST(Report, RejectsWhatIsNotAProtocolResult) {

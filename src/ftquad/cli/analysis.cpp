@@ -83,7 +83,11 @@ void add_reproduce(CLI::App& app) {
   cmd->add_option("--out", o->out, "folder of the reproduction (runs, results, report)")->required();
   cmd->add_option("--threads", o->threads, "threads (0: every core)");
   cmd->add_option("--seed", o->seed, "seed of training and of the paired evaluation");
-  cmd->callback([o] {
+  auto seeds = std::make_shared<std::string>("1,2,3");
+  cmd->add_option("--seeds", *seeds, "training seeds of the two Table II agents, comma-separated (besides --seed)")
+      ->capture_default_str();
+  cmd->callback([o, seeds] {
+    o->seeds = eval::parse_seeds(*seeds);
     StopOnSignal stop;
     if (!eval::reproduce(*o, stop.flag())) {
       std::cout << "stopped; finished stages are kept. Continue with the same command.\n";

@@ -22,7 +22,7 @@ struct EvalCliOptions {
   rl::EvalOptions eval;
   eval::ProtocolOptions protocol_options;
   int threads = 0;
-  bool teacher = false;
+  bool teacher = false, standing = false;
 };
 
 nlohmann::json basic(const rl::LoadedPolicy& policy, Config cfg, const EvalCliOptions& o, int threads) {
@@ -67,8 +67,9 @@ void print_summary(const nlohmann::json& j) {
   std::cout << j["protocol"].get<std::string>() << " of " << j["label"].get<std::string>() << "\n";
   auto line = [](const std::string& name, const nlohmann::json& row) {
     std::cout << "  " << name << ":";
-    for (const char* key : {"mean_return", "normalized_return", "velocity_before", "velocity_after", "survival_avg",
-                            "survival_p25", "survival_p50", "heading_drift_deg"})
+    for (const char* key : {"mean_return", "normalized_return", "velocity_before", "velocity_after", "walking_avg",
+                            "walking_p25", "walking_p50", "survival_avg", "survival_p25", "survival_p50",
+                            "distance_after_m", "still_walking_fraction", "heading_drift_deg"})
       if (row.contains(key)) std::cout << " " << key << " " << row[key].get<double>();
     std::cout << "\n";
   };
@@ -79,16 +80,26 @@ void print_summary(const nlohmann::json& j) {
       for (const auto& [type, row] : types.items()) line(mode + " " + type, row);
 }
 
-void run(const EvalCliOptions& o) {
+// The policy to run and the env to run it in: the one it was trained in unless another
+// config is given; the standing controller's is always --config's.
+std::pair<rl::LoadedPolicy, Config> policy_and_env(const EvalCliOptions& o) {
+  if (o.standing) {
+    rl::LoadedPolicy policy = rl::standing_policy(o.config.load());
+    return {policy, policy.config};
+  }
   rl::LoadedPolicy policy = rl::load_policy(o.checkpoint);
   if (o.teacher) {
     if (!policy.has_teacher) throw InputError("'" + o.checkpoint + "' holds no teacher (a student's policy.pt); pass a training checkpoint");
     policy.student = false;
   }
-  // The env the policy was trained in, unless another config is given.
   Config cfg = o.config.file.empty() ? policy.config : o.config.load();
   if (o.config.file.empty())
     for (const auto& s : o.config.sets) cfg.set(s);
+  return {policy, cfg};
+}
+
+void run(const EvalCliOptions& o) {
+  const auto [policy, cfg] = policy_and_env(o);
   const int threads = resolve_threads(o.threads);
   torch::set_num_threads(threads);
   const nlohmann::json j = o.protocol.empty() ? basic(policy, cfg, o, threads) : protocol(policy, cfg, o, threads);
@@ -102,7 +113,9 @@ void add_eval(CLI::App& app) {
   auto o = std::make_shared<EvalCliOptions>();
   CLI::App* cmd = app.add_subcommand("eval", "evaluate a trained policy (deterministic actions), or run one of the paper's protocols");
   o->config.add_to(cmd, "the config stored in the checkpoint");
-  cmd->add_option("--checkpoint", o->checkpoint, "training checkpoint or policy.pt")->required();
+  cmd->add_option("--checkpoint", o->checkpoint, "training checkpoint or policy.pt");
+  cmd->add_flag("--standing", o->standing,
+                "protocols: run the standing controller (zero actions: the default pose) in the env of --config");
   cmd->add_option("--json,--out", o->out, "output JSON file")->required();
   cmd->add_option("--seed", o->eval.seed, "random seed (the same seed gives every agent the same episodes)");
   cmd->add_option("--threads", o->threads, "threads (0: every core)");
@@ -118,12 +131,20 @@ void add_eval(CLI::App& app) {
   cmd->add_option("--terrains", o->terrains, "terrain types the robots spawn on, evenly over types and levels")
       ->delimiter(',');
   cmd->add_option("--instances", p.instances, "episodes per terrain (lock_modes: per terrain and row)");
-  cmd->add_option("--after", p.after, "seconds each robot runs after its failure (S)");
+  cmd->add_option("--after", p.survival.after, "seconds each robot runs after its failure (S)");
+  cmd->add_option("--terrain-seed", p.terrain_seed, "the evaluation terrain's seed (default 1001, held out from training)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--stall-window", p.survival.stall_window,
+                  "s: the trailing window of the stall rule (walking survival; at most --after)");
+  cmd->add_option("--stall-speed", p.survival.stall_speed,
+                  "m/s: a robot whose forward velocity over the window is below this has stalled");
   cmd->add_option("--env", p.env, "return protocol: base (no failures) or failure");
   cmd->add_option("--joints", p.joints, "multi: joints locked at once (K)");
   cmd->add_option("--placement", p.placement, "multi: same_leg or across_legs");
   cmd->add_option("--label", p.label, "the agent's name in reports (default: method, student and budget)");
   cmd->callback([o] {
+    if (o->checkpoint.empty() == !o->standing) throw InputError("give either --checkpoint or --standing");
+    if (o->standing && o->protocol.empty()) throw InputError("--standing runs a protocol: give --protocol");
     if (!o->protocol.empty() && (!o->terrain.empty() || !o->failures.empty()))
       throw InputError("--terrain and --failures are for the plain evaluation; protocols take --terrains");
     run(*o);

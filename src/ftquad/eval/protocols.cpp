@@ -31,20 +31,12 @@ std::string budget(const Config& cfg) {
   return s.method == "ss" ? millions(s.ss_phase1) + "+" + millions(s.ss_phase2) : millions(s.frames);
 }
 
-// The draws of one failure episode's events: time ~ U(T_min, T_max) shared by all
-// joints, theta_tol ~ N(0, theta_max^2) each, as in FailureEnv.
-std::vector<FailureEvent> draw_events(const FailureSpec& f, const std::vector<int>& joints, FailureKind kind, Rng& rng) {
-  const double time = rng.uniform(f.time_min, f.time_max);
-  std::vector<FailureEvent> events;
-  for (int j : joints) {
-    FailureEvent e;
-    e.joint = j;
-    e.kind = kind;
-    e.time = time;
-    e.tolerance = f.theta_max * rng.normal();
-    events.push_back(e);
-  }
-  return events;
+// One episode's failures from the env's own sampler (env/failure.h): time, joints,
+// tolerances and free swings drawn as FailureEnv draws them.
+std::vector<FailureEvent> sample_events(const FailureSpec& f, Rng& rng) {
+  FailureState state;
+  sample_failures(f, rng, state);
+  return std::vector<FailureEvent>(state.events.begin(), state.events.begin() + state.count);
 }
 
 // One group of episodes: every terrain column, `instances` each, levels spread evenly.
@@ -68,12 +60,12 @@ Records slice(const Records& r, size_t begin, size_t count) {
   return Records(r.begin() + static_cast<long>(begin), r.begin() + static_cast<long>(begin + count));
 }
 
-// {"<terrain>": summary(records of that column), ..., "all": summary(all)}.
+// {"<terrain>": summary(records of that column), ..., "all": summary(all, with each robot)}.
 template <typename Summary>
 nlohmann::json per_terrain(const Records& records, const std::vector<std::string>& terrains, int instances, Summary summary) {
   nlohmann::json j = nlohmann::json::object();
-  for (size_t c = 0; c < terrains.size(); ++c) j[terrains[c]] = summary(slice(records, c * instances, instances));
-  j["all"] = summary(records);
+  for (size_t c = 0; c < terrains.size(); ++c) j[terrains[c]] = summary(slice(records, c * instances, instances), false);
+  j["all"] = summary(records, true);
   return j;
 }
 
@@ -107,6 +99,7 @@ std::vector<std::string> default_terrains(const std::string& protocol) {
 }
 
 std::string default_label(const rl::LoadedPolicy& policy) {
+  if (policy.standing) return "standing";
   const Config& c = policy.config;
   const std::string method = c.str("train.method");
   std::string kind = method == "teacher" ? "[T]" : method == "jt" ? "[JT]" : "[SS]";
@@ -122,38 +115,15 @@ std::string default_label(const rl::LoadedPolicy& policy) {
 
 nlohmann::json describe_agent(const rl::LoadedPolicy& policy, const std::string& checkpoint) {
   const Config& c = policy.config;
+  const std::string kind = policy.standing ? "standing" : policy.student ? "student" : "teacher";
   return {{"checkpoint", checkpoint},
-          {"policy", policy.student ? "student" : "teacher"},
-          {"method", c.str("train.method")},
+          {"policy", kind},
+          {"method", policy.standing ? kind : c.str("train.method")},
           {"adaptor", policy.student ? c.str("networks.adaptor.kind") : ""},
           {"trained_env", c.boolean("failure.enabled") ? "failure" : "base"},
           {"trained_terrains", c.strs("terrain.types")},
-          {"frames", budget(c)}};
-}
-
-nlohmann::json survival_summary(const Records& records, double window) {
-  std::vector<double> survival, before, after, drift;
-  int fell_before = 0;
-  for (const auto& e : records) {
-    survival.push_back(survival_percent(e.failure_time, e.fall_time, window));
-    if (e.fall_time >= 0 && e.fall_time <= e.failure_time) ++fell_before;
-    if (e.steps_before) before.push_back(e.velocity_before);
-    if (e.steps_after) {
-      after.push_back(e.velocity_after);
-      drift.push_back(e.heading_drift_deg);
-    }
-  }
-  std::vector<double> quantiles;
-  for (int p = 0; p <= 100; ++p) quantiles.push_back(percentile(survival, p));
-  return {{"instances", records.size()},
-          {"velocity_before", mean(before)},
-          {"velocity_after", mean(after)},
-          {"survival_avg", mean(survival)},
-          {"survival_p25", percentile(survival, 25)},
-          {"survival_p50", percentile(survival, 50)},
-          {"fell_before_failure", fell_before},
-          {"heading_drift_deg", mean(drift)},
-          {"survival_quantiles", quantiles}};
+          {"train_seed", c.integer("train.seed")},
+          {"frames", policy.standing ? "0" : budget(c)}};
 }
 
 nlohmann::json run_protocol(const rl::LoadedPolicy& policy, const std::string& checkpoint, const Config& env_cfg,
@@ -162,39 +132,58 @@ nlohmann::json run_protocol(const rl::LoadedPolicy& policy, const std::string& c
   if (std::find(names.begin(), names.end(), o.protocol) == names.end())
     throw InputError("unknown protocol '" + o.protocol + "' (survival, return, multi, lock_modes)");
   if (o.instances < 1) throw InputError("--instances must be at least 1");
-  if (!(o.after > 0)) throw InputError("--after must be positive");
+  o.survival.check();
   if (o.protocol == "return" && o.env != "base" && o.env != "failure")
     throw InputError("--env must be base or failure, got '" + o.env + "'");
   const std::vector<std::string> terrains = o.terrains.empty() ? default_terrains(o.protocol) : o.terrains;
   for (const auto& t : terrains) parse_tile_type(t);  // names the unknown one
 
-  // Failures come from the protocol's own draws; the env only runs them.
+  // Failures are drawn here, through the env's sampler; the env only runs them. The terrain
+  // is one no training run saw (held-out tiles).
   Config cfg = env_cfg;
   YAML::Node types(YAML::NodeType::Sequence);
   for (const auto& t : terrains) types.push_back(t);
   cfg.set("terrain.types", types);
-  cfg.set("terrain.seed", YAML::Node(static_cast<long>(o.seed)));
+  const long trained_terrain_seed = env_cfg.integer("terrain.seed");
+  const long terrain_seed = o.terrain_seed >= 0 ? o.terrain_seed : kHeldOutTerrainSeed;
+  if (o.terrain_seed < 0 && terrain_seed == trained_terrain_seed)
+    throw InputError("the agent was trained on terrain.seed " + std::to_string(trained_terrain_seed) +
+                     ", the evaluation's default; pass --terrain-seed with another");
+  cfg.set("terrain.seed", YAML::Node(terrain_seed));
   cfg.set("failure.enabled", YAML::Node(false));
   cfg.set("failure.schedule", YAML::Load("[]"));
   const EnvSpec spec = EnvSpec::from_config(cfg);
-  const FailureSpec& f = FailureSpec::from_config(env_cfg, spec.robot);
+  // The failure distribution of the agent's env, always on; a protocol sets count and placement.
+  FailureSpec f = FailureSpec::from_config(env_cfg, spec.robot);
+  f.enabled = true;
+  f.schedule.clear();
+  FailureSpec one = f;
+  one.count = 1;
+  one.placement = Placement::kAny;
   const int columns = static_cast<int>(terrains.size()), levels = spec.terrain.levels;
   Rng rng(o.seed);
-  auto one_lock = [&] { return draw_events(f, draw_failure_joints(Placement::kAny, 1, rng), FailureKind::kLock, rng); };
+  auto one_failure = [&] { return sample_events(one, rng); };
   auto run = [&](const std::vector<EpisodeSetup>& setups, const rl::LoadedPolicy& p) {
     return rl::run_episodes(p, spec, setups, o.threads, o.seed, stats, observe);
   };
-  auto summary = [&](const Records& r) { return survival_summary(r, o.after); };
-  auto window = [&](const std::vector<FailureEvent>& f) { return f.front().time + o.after; };
+  auto summary = [&](const Records& r, bool robots) { return survival_summary(r, spec.task.control_dt(), o.survival, robots); };
+  auto window = [&](const std::vector<FailureEvent>& f) { return f.front().time + o.survival.after; };
 
   nlohmann::json j = {{"protocol", o.protocol},
                       {"label", o.label.empty() ? default_label(policy) : o.label},
                       {"agent", describe_agent(policy, checkpoint)},
                       {"seed", o.seed},
+                      {"terrain_seed", terrain_seed},
+                      {"trained_terrain_seed", trained_terrain_seed},
                       {"instances", o.instances}};
+  if (o.protocol != "return") {
+    j["after_s"] = o.survival.after;
+    j["stall_window_s"] = o.survival.stall_window;
+    j["stall_speed"] = o.survival.stall_speed;
+    j["terrain_types"] = terrains;  // the order of per_robot: `instances` robots of each in turn
+  }
   if (o.protocol == "survival") {
-    j["after_s"] = o.after;
-    j["terrains"] = per_terrain(run(spread(columns, levels, o.instances, one_lock, window), policy), terrains,
+    j["terrains"] = per_terrain(run(spread(columns, levels, o.instances, one_failure, window), policy), terrains,
                                 o.instances, summary);
   } else if (o.protocol == "multi") {
     const Placement placement = parse_placement(o.placement);
@@ -202,27 +191,29 @@ nlohmann::json run_protocol(const rl::LoadedPolicy& policy, const std::string& c
     if (o.joints < 1 || o.joints > max_failure_count(placement))
       throw InputError("--joints " + std::to_string(o.joints) + ": placement " + o.placement + " has only " +
                        std::to_string(max_failure_count(placement)) + " joints to lock");
-    auto locks = [&] { return draw_events(f, draw_failure_joints(placement, o.joints, rng), FailureKind::kLock, rng); };
-    j["after_s"] = o.after;
+    FailureSpec several = f;
+    several.count = o.joints;
+    several.placement = placement;
+    auto failures = [&] { return sample_events(several, rng); };
     j["joints"] = o.joints;
     j["placement"] = o.placement;
-    j["terrains"] = per_terrain(run(spread(columns, levels, o.instances, locks, window), policy), terrains,
+    j["terrains"] = per_terrain(run(spread(columns, levels, o.instances, failures, window), policy), terrains,
                                 o.instances, summary);
   } else if (o.protocol == "lock_modes") {
-    j["after_s"] = o.after;
-    j["terrain_types"] = terrains;
     for (const auto& [mode, kind] : {std::pair{"softlock", FailureKind::kSoftLock}, std::pair{"hardlock", FailureKind::kLock}})
       for (const char* type : kJointTypes) {
         const auto pool = joints_of_type(spec.robot, type);
-        auto lock = [&] {
-          const int joint = pool[rng.integer(0, static_cast<int>(pool.size()) - 1)];
-          return draw_events(f, {joint}, kind, rng);
+        auto lock = [&] {  // the sampler's time and tolerance on a joint of this type, in this mode
+          std::vector<FailureEvent> e = sample_events(one, rng);
+          e.front().joint = pool[rng.integer(0, static_cast<int>(pool.size()) - 1)];
+          e.front().kind = kind;
+          return e;
         };
-        j["modes"][mode][type] = summary(run(spread(columns, levels, o.instances, lock, window), policy));
+        j["modes"][mode][type] = summary(run(spread(columns, levels, o.instances, lock, window), policy), true);
       }
   } else {  // return
     const bool failures = o.env == "failure";
-    auto events = [&] { return failures ? one_lock() : std::vector<FailureEvent>{}; };
+    auto events = [&] { return failures ? sample_events(f, rng) : std::vector<FailureEvent>{}; };
     const double length = spec.task.episode_length_s;
     // Full episodes, failure or not.
     const auto setups = spread(columns, levels, o.instances, events, [&](const std::vector<FailureEvent>&) { return length; });

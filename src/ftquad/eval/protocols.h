@@ -1,20 +1,22 @@
 #pragma once
 // The paper's section III experiments as evaluation protocols on paired seeds:
-//   survival   (Table II): one joint locks at a random time; velocity before and after,
-//              survival time after the failure as a percentage of the window S.
+//   survival   (Table II): one joint fails at a random time; velocity before and after,
+//              survival and walking survival (eval/survival.h) as % of the window S.
 //   return     (Table I): mean episode return in BaseEnv or FailureEnv, beside the return
 //              of the teacher stored in the same checkpoint (the normaliser).
 //   multi:     K joints lock at once, on one leg or across legs; survival and heading drift.
 //   lock_modes (Table III in simulation): softlock (the PD target clamped into the failure
 //              range) and hardlock (the joint's range, as in training) per joint type.
-// Everything random (spawn tiles, failure times, joints, tolerances, terrain, randomised
-// dynamics) follows from the seed alone, so every agent meets the same episodes.
+// Everything random (spawn tiles, failures through the env's sampler, randomised dynamics)
+// follows from the seed alone, and the terrain from the evaluation's terrain seed, so every
+// agent meets the same episodes.
 #include <nlohmann/json.hpp>
 
 #include <string>
 #include <vector>
 
 #include "ftquad/common/config.h"
+#include "ftquad/eval/survival.h"
 #include "ftquad/rl/checkpoint.h"
 #include "ftquad/rl/episodes.h"
 
@@ -24,14 +26,18 @@ struct ProtocolOptions {
   std::string protocol = "survival";
   std::vector<std::string> terrains;  // empty: the protocol's default
   int instances = 1500;               // per terrain (and, for lock_modes, per row)
-  double after = 20;                  // S: seconds a robot runs after its failure
+  SurvivalRule survival;              // S (the window after the failure) and the stall rule
   unsigned long seed = 1;
+  long terrain_seed = -1;             // the evaluation terrain's seed (-1: kHeldOutTerrainSeed)
   int threads = 1;
   std::string env = "failure";        // return: base | failure
   int joints = 2;                     // multi: K
   std::string placement = "across_legs";  // multi: same_leg | across_legs
   std::string label;                  // the agent's name in reports ("": from its config)
 };
+
+// The default evaluation terrain seed: no preset trains on it (they use terrain.seed 1).
+constexpr long kHeldOutTerrainSeed = 1001;
 
 const std::vector<std::string>& protocol_names();  // survival, return, multi, lock_modes
 std::vector<std::string> default_terrains(const std::string& protocol);
@@ -47,10 +53,5 @@ std::string default_label(const rl::LoadedPolicy& policy);
 nlohmann::json run_protocol(const rl::LoadedPolicy& policy, const std::string& checkpoint, const Config& env_cfg,
                             const ProtocolOptions& o, rl::EpisodeRunStats* stats = nullptr,
                             const rl::StepObserver& observe = {});
-
-// Survival figures of a set of episodes, window S seconds (percent of S):
-// instances, velocity_before, velocity_after, survival_avg, survival_p25, survival_p50,
-// fell_before_failure, heading_drift_deg, survival_quantiles (percentiles 0..100).
-nlohmann::json survival_summary(const std::vector<rl::EpisodeRecord>& records, double window);
 
 }  // namespace ftquad::eval

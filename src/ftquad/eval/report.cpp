@@ -153,56 +153,76 @@ std::vector<const json*> of_protocol(const ReportInputs& in, const std::string& 
 // Phase-1 (or only) budget of "4M" / "2M+2M", in millions.
 double first_budget(const json& r) { return std::atof(r["agent"].value("frames", "0").c_str()); }
 
-// The paper's columns of Table I, and its figures (BaseEnv, FailureEnv).
+// The paper's columns of Table I, the column each is divided by (the independent teacher
+// of the same env: [T] B, or [T] B/2 for the [SS] student distilled from it), and the
+// paper's figures (BaseEnv, FailureEnv).
 struct PaperColumn {
-  std::string key, title;
+  std::string key, title, denominator;
   double base, failure;
 };
 const std::vector<PaperColumn>& paper_table1() {
   static const std::vector<PaperColumn> c = {
-      {"T full", "[T] B", 1, 1},           {"T half", "[T] B/2", 0.92, 0.85},
-      {"JT cnn", "[JT] CNN B", 0.89, 0.97}, {"JT tcn", "[JT] TCN B", 0.92, 0.85},
-      {"SS cnn half", "[SS] CNN B/2+B/2", 0.15, 0.20}, {"SS tcn half", "[SS] TCN B/2+B/2", 0.77, 0.73},
-      {"SS cnn full", "[SS] CNN B+B", 0.85, 0.81},     {"SS tcn full", "[SS] TCN B+B", 0.93, 0.84}};
+      {"T full", "[T] B", "T full", 1, 1},
+      {"T half", "[T] B/2", "T full", 0.92, 0.85},
+      {"JT cnn", "[JT] CNN B", "T full", 0.89, 0.97},
+      {"JT tcn", "[JT] TCN B", "T full", 0.92, 0.85},
+      {"SS cnn half", "[SS] CNN B/2+B/2", "T half", 0.15, 0.20},
+      {"SS tcn half", "[SS] TCN B/2+B/2", "T half", 0.77, 0.73},
+      {"SS cnn full", "[SS] CNN B+B", "T full", 0.85, 0.81},
+      {"SS tcn full", "[SS] TCN B+B", "T full", 0.93, 0.84},
+      {"standing", "Standing (floor)", "T full", NAN, NAN}};
   return c;
+}
+
+const PaperColumn& column_keyed(const std::string& key) {
+  for (const auto& c : paper_table1())
+    if (c.key == key) return c;
+  throw InputError("no Table I column '" + key + "'");
 }
 
 Table table1(const ReportInputs& in) {
   Table t{"table1", "Table I: normalised return", "", {"Environment"}, {}};
-  t.note = "Mean episode return on paired episodes (every terrain given), over the return of the teacher each agent was "
-           "trained from (the mu + pi stored in the same checkpoint); [T] B/2 over [T] B. In brackets: the paper's figure "
-           "(B = 600M frames there).";
-  for (const auto& c : paper_table1()) t.header.push_back(c.title);
+  t.note = "Mean episode return on paired episodes (every terrain given), over the return of the independent teacher of "
+           "the same env named in the column's title ([T] B; [T] B/2 for the [SS] student distilled from it), as "
+           "ratio: return / teacher's return. Standing: the standing controller (zero actions, the default pose), the "
+           "return a robot earns for not moving. In brackets: the paper's figure (B = 600M frames there, [T] 600M = 1).";
+  for (const auto& c : paper_table1())
+    t.header.push_back(c.key == c.denominator ? c.title : c.title + " / " + column_keyed(c.denominator).title);
+  // B is the largest teacher budget of either env: an env whose [T] B is not there yet
+  // must not show its [T] B/2 as B.
+  double teacher_budget = 0;
+  for (const json* r : of_protocol(in, "return"))
+    if ((*r)["agent"]["method"] == "teacher") teacher_budget = std::max(teacher_budget, first_budget(*r));
   for (const std::string env : {"base", "failure"}) {
     std::map<std::string, const json*> cells;
-    // B is the largest teacher budget of either env: an env whose [T] B is not there yet
-    // must not show its [T] B/2 as B.
-    double teacher_budget = 0;
-    for (const json* r : of_protocol(in, "return"))
-      if ((*r)["agent"]["method"] == "teacher") teacher_budget = std::max(teacher_budget, first_budget(*r));
-    const json* full_teacher = nullptr;
     for (const json* r : of_protocol(in, "return")) {
       const json& a = (*r)["agent"];
-      if ((*r)["env"] != env || a["trained_env"] != env) continue;
+      if ((*r)["env"] != env) continue;
+      if (a["method"] == "standing") {
+        cells["standing"] = r;
+        continue;
+      }
+      if (a["trained_env"] != env) continue;
       const std::string method = a["method"] == "teacher" ? "T" : a["method"] == "jt" ? "JT" : "SS";
       const bool half = method != "JT" && teacher_budget > 0 && first_budget(*r) < teacher_budget;
       std::string key = method;
       if (method != "T") key += " " + a["adaptor"].get<std::string>();
       if (method != "JT") key += half ? " half" : " full";
       cells[key] = r;
-      if (key == "T full") full_teacher = r;
     }
     if (cells.empty()) continue;
+    auto ret = [&](const std::string& key) { return (*cells[key])["terrains"]["all"]["mean_return"].get<double>(); };
     std::vector<std::string> row = {env_name(env)};
     for (const auto& c : paper_table1()) {
       const double paper = env == "base" ? c.base : c.failure;
       std::string cell = "–";
-      if (cells.count(c.key)) {
-        const json& all = (*cells[c.key])["terrains"]["all"];
-        if (all.contains("normalized_return")) cell = num(all, "normalized_return", 3);
-        else if (full_teacher) cell = fmt(all["mean_return"].get<double>() / (*full_teacher)["terrains"]["all"]["mean_return"].get<double>(), 3);
+      if (cells.count(c.key) && cells.count(c.denominator)) {
+        const double num = ret(c.key), den = ret(c.denominator);
+        cell = (den != 0 ? fmt(num / den, 3) : "–") + " = " + fmt(num) + " / " + fmt(den);
+      } else if (cells.count(c.key)) {
+        cell = "– (" + fmt(ret(c.key)) + ", no " + column_keyed(c.denominator).title + ")";
       }
-      row.push_back(cell + " (" + fmt(paper, 2) + ")");
+      row.push_back(std::isnan(paper) ? cell : cell + " (" + fmt(paper, 2) + ")");
     }
     t.rows.push_back(row);
   }
@@ -210,7 +230,8 @@ Table table1(const ReportInputs& in) {
 }
 
 Table returns_table(const ReportInputs& in) {
-  Table t{"returns", "Returns", "All terrains together; the teacher is the mu + pi of the agent's own checkpoint.",
+  Table t{"returns", "Returns", "All terrains together. Teacher's return: the mu + pi stored in the agent's own checkpoint "
+          "(not Table I's denominator: for a [JT] student it is pi fed a latent it no longer trains on).",
           {"Agent", "Evaluated in", "Instances", "Return", "Teacher's return", "Normalised"}, {}};
   for (const json* r : of_protocol(in, "return")) {
     const json& all = (*r)["terrains"]["all"];
@@ -237,43 +258,181 @@ std::string with_paper(const std::string& ours, double paper) {
   return std::isnan(paper) ? ours : ours + " (" + fmt(paper) + ")";
 }
 
+// Result files of one agent trained with different seeds, evaluated alike (paired).
+struct SeedGroup {
+  std::string key;
+  std::vector<const json*> results;
+};
+
+std::vector<SeedGroup> seed_groups(const ReportInputs& in, const std::string& protocol) {
+  std::vector<SeedGroup> groups;
+  for (const json* r : of_protocol(in, protocol)) {
+    // Everything but the training seed must match for the episodes to be the same.
+    const std::string key = agent_name(*r) + "|" + (*r).value("placement", "") + "|" + num(*r, "joints") + "|" +
+                            num(*r, "seed", 12) + "|" + num(*r, "instances", 12) + "|" + num(*r, "after_s") + "|" +
+                            num(*r, "terrain_seed", 12) + "|" + num(*r, "stall_window_s") + "|" + num(*r, "stall_speed");
+    auto it = std::find_if(groups.begin(), groups.end(), [&](const SeedGroup& g) { return g.key == key; });
+    if (it == groups.end()) it = groups.insert(groups.end(), SeedGroup{key, {}});
+    it->results.push_back(r);
+  }
+  return groups;
+}
+
+double finite_mean(const std::vector<double>& v) {
+  std::vector<double> f;
+  for (double x : v)
+    if (std::isfinite(x)) f.push_back(x);
+  return mean(f);
+}
+
+// The per-robot values of `key` in every result of a group, robots [begin, begin + count).
+std::optional<std::vector<std::vector<double>>> robots_of(const SeedGroup& g, const std::string& key, size_t begin,
+                                                          size_t count) {
+  std::vector<std::vector<double>> values;
+  for (const json* r : g.results) {
+    const json& all = (*r)["terrains"]["all"];
+    if (!all.contains("per_robot") || !all["per_robot"].contains(key) || all["per_robot"][key].size() < begin + count)
+      return std::nullopt;
+    std::vector<double> v;
+    for (size_t i = begin; i < begin + count; ++i) {
+      const json& x = all["per_robot"][key][i];
+      v.push_back(x.is_number() ? x.get<double>() : NAN);  // null: no alive step after the failure
+    }
+    values.push_back(v);
+  }
+  return values;
+}
+
+// "mean [lo, hi]" over the group's seeds for one terrain row (robots [begin, begin + count)
+// of "all"); the mean of the row's figure alone where a file has no per-robot values.
+std::string estimate(const SeedGroup& g, const std::string& terrain, const std::string& robot_key, const char* row_key,
+                     const Statistic& statistic, size_t begin, size_t count) {
+  constexpr int kReplicates = 1000;
+  constexpr uint64_t kBootstrapSeed = 20261215;  // fixed: the same inputs give the same report
+  if (const auto values = robots_of(g, robot_key, begin, count); values && count > 0) {
+    const Estimate e = paired_bootstrap(*values, statistic, kReplicates, kBootstrapSeed);
+    return fmt(e.mean) + " [" + fmt(e.lo) + ", " + fmt(e.hi) + "]";
+  }
+  std::vector<double> v;
+  for (const json* r : g.results)
+    if ((*r)["terrains"].contains(terrain) && (*r)["terrains"][terrain].contains(row_key))
+      v.push_back((*r)["terrains"][terrain][row_key].get<double>());
+  return v.empty() ? "–" : fmt(mean(v));
+}
+
+// The mean over a group's files of a row's figure.
+std::string group_mean(const SeedGroup& g, const std::function<const json&(const json&)>& row, const char* key, int digits = 3) {
+  std::vector<double> v;
+  for (const json* r : g.results)
+    if (row(*r).contains(key) && row(*r)[key].is_number()) v.push_back(row(*r)[key].get<double>());
+  return v.empty() ? "–" : fmt(mean(v), digits);
+}
+
 Table table2(const ReportInputs& in) {
   Table t{"table2", "Table II: one joint locked at a random time",
-          "Forward velocity (m/s) before and after the failure, survival time after it as % of the window S. In brackets: "
-          "the paper's figure for an agent of the same training env.",
-          {"Agent", "Terrain", "Instances", "Velocity before", "Velocity after", "Survival avg %", "P25 %", "P50 %",
-           "Fell before failure"},
+          "Walking survival (the headline): the clock runs from the failure until a fall or a stall (forward velocity "
+          "over a trailing window below a threshold; both in the result files), as % of the window S. Survival: the "
+          "clock stops at a fall only. Velocities in m/s, distance after in m. Mean over the training seeds given "
+          "(Seeds) with a 95 % confidence interval in square brackets (paired bootstrap over seeds and instances, "
+          "1000 replicates, fixed seed). In round brackets: the paper's figure for an agent of the same training env.",
+          {"Agent", "Seeds", "Terrain", "Instances", "Velocity before", "Velocity after", "Walking avg %", "Walking P25 %",
+           "Walking P50 %", "Distance after", "Still walking", "Survival avg %", "P25 %", "P50 %", "Fell before failure"},
           {}};
-  for (const json* r : of_protocol(in, "survival"))
-    for (const auto& [terrain, row] : (*r)["terrains"].items()) {
-      const auto paper = paper_table2((*r)["agent"].value("trained_env", ""), terrain);
-      std::vector<std::string> cells = {agent_name(*r), terrain, num(row, "instances", 6)};
-      const char* keys[] = {"velocity_before", "velocity_after", "survival_avg", "survival_p25", "survival_p50"};
-      for (int k = 0; k < 5; ++k) cells.push_back(paper ? with_paper(num(row, keys[k]), (*paper)[k]) : num(row, keys[k]));
-      cells.push_back(num(row, "fell_before_failure", 6));
+  const Statistic p25 = [](const std::vector<double>& v) { return percentile(v, 25); };
+  const Statistic p50 = [](const std::vector<double>& v) { return percentile(v, 50); };
+  for (const SeedGroup& g : seed_groups(in, "survival")) {
+    const json& first = *g.results.front();
+    std::vector<std::string> terrains = first.value("terrain_types", std::vector<std::string>{});
+    if (terrains.empty())  // an older file: its rows without per-robot figures
+      for (const auto& [name, row] : first["terrains"].items())
+        if (name != "all") terrains.push_back(name);
+    const size_t n = static_cast<size_t>(first.value("instances", 0));
+    terrains.push_back("all");
+    for (size_t c = 0; c < terrains.size(); ++c) {
+      const std::string& terrain = terrains[c];
+      if (!first["terrains"].contains(terrain)) continue;
+      const bool all = terrain == "all";
+      const size_t begin = all ? 0 : c * n, count = all ? (terrains.size() - 1) * n : n;
+      const auto paper = paper_table2(first["agent"].value("trained_env", ""), terrain);
+      auto row = [&](const json& r) -> const json& { return r["terrains"][terrain]; };
+      std::vector<std::string> cells = {agent_name(first), std::to_string(g.results.size()), terrain,
+                                        group_mean(g, row, "instances", 6)};
+      cells.push_back(paper ? with_paper(group_mean(g, row, "velocity_before"), (*paper)[0]) : group_mean(g, row, "velocity_before"));
+      const std::string after = estimate(g, terrain, "velocity_after", "velocity_after", finite_mean, begin, count);
+      cells.push_back(paper ? with_paper(after, (*paper)[1]) : after);
+      cells.push_back(estimate(g, terrain, "walking", "walking_avg", finite_mean, begin, count));
+      cells.push_back(estimate(g, terrain, "walking", "walking_p25", p25, begin, count));
+      cells.push_back(estimate(g, terrain, "walking", "walking_p50", p50, begin, count));
+      cells.push_back(estimate(g, terrain, "distance_after_m", "distance_after_m", finite_mean, begin, count));
+      cells.push_back(group_mean(g, row, "still_walking_fraction"));
+      const char* keys[] = {"survival_avg", "survival_p25", "survival_p50"};
+      for (int k = 0; k < 3; ++k)
+        cells.push_back(paper ? with_paper(group_mean(g, row, keys[k]), (*paper)[2 + k]) : group_mean(g, row, keys[k]));
+      cells.push_back(group_mean(g, row, "fell_before_failure", 6));
       t.rows.push_back(cells);
+    }
+  }
+  return t;
+}
+
+// Robots by the terrain level they were on at their failure (all terrains together).
+Table level_table(const ReportInputs& in) {
+  Table t{"levels", "Table II by terrain level",
+          "Each robot is judged on the tile it stands on at its failure (its level here); a robot that walks off it "
+          "standing counts as walking to S. Ended elsewhere: the share whose last step was on another level.",
+          {"Agent", "Level at failure", "Instances", "Walking avg %", "Survival avg %", "Distance after", "Ended elsewhere"},
+          {}};
+  for (const SeedGroup& g : seed_groups(in, "survival"))
+    for (const json* r : g.results) {
+      const json& all = (*r)["terrains"]["all"];
+      if (!all.contains("per_robot")) continue;
+      const json& robots = all["per_robot"];
+      std::map<int, std::vector<size_t>> by_level;
+      for (size_t i = 0; i < robots["level_at_failure"].size(); ++i) by_level[robots["level_at_failure"][i].get<int>()].push_back(i);
+      for (const auto& [level, members] : by_level) {
+        std::vector<double> walking, survival, distance;
+        int elsewhere = 0;
+        for (size_t i : members) {
+          walking.push_back(robots["walking"][i].get<double>());
+          survival.push_back(robots["survival"][i].get<double>());
+          distance.push_back(robots["distance_after_m"][i].get<double>());
+          elsewhere += robots["level_at_end"][i].get<int>() != level;
+        }
+        const std::string name = agent_name(*r) + (g.results.size() > 1 ? ", train seed " + num((*r)["agent"], "train_seed", 12) : "");
+        t.rows.push_back({name, level < 0 ? "off the tiles" : std::to_string(level), std::to_string(members.size()),
+                          fmt(mean(walking)), fmt(mean(survival)), fmt(mean(distance)),
+                          fmt(elsewhere / static_cast<double>(members.size()), 2)});
+      }
     }
   return t;
 }
 
 Table multi_table(const ReportInputs& in) {
-  Table t{"multi", "Multiple joints locked at once", "Never seen in training; all terrains together.",
-          {"Agent", "Joints", "Placement", "Instances", "Survival avg %", "P25 %", "P50 %", "Velocity after",
-           "Heading drift (deg)"},
+  Table t{"multi", "Multiple joints locked at once",
+          "Never seen in training; all terrains together. Walking survival stops at a fall or a stall, survival at a "
+          "fall only (% of S); mean over the seeds given.",
+          {"Agent", "Seeds", "Joints", "Placement", "Instances", "Walking avg %", "Walking P25 %", "Walking P50 %",
+           "Distance after", "Survival avg %", "P25 %", "P50 %", "Velocity after", "Heading drift (deg)"},
           {}};
-  for (const json* r : of_protocol(in, "multi")) {
-    const json& all = (*r)["terrains"]["all"];
-    t.rows.push_back({agent_name(*r), num(*r, "joints"), (*r).value("placement", ""), num(all, "instances", 6),
-                      num(all, "survival_avg"), num(all, "survival_p25"), num(all, "survival_p50"),
-                      num(all, "velocity_after"), num(all, "heading_drift_deg")});
+  auto all = [](const json& r) -> const json& { return r["terrains"]["all"]; };
+  for (const SeedGroup& g : seed_groups(in, "multi")) {
+    const json& first = *g.results.front();
+    std::vector<std::string> cells = {agent_name(first), std::to_string(g.results.size()), num(first, "joints"),
+                                      first.value("placement", "")};
+    for (const char* key : {"instances", "walking_avg", "walking_p25", "walking_p50", "distance_after_m", "survival_avg",
+                            "survival_p25", "survival_p50", "velocity_after", "heading_drift_deg"})
+      cells.push_back(group_mean(g, all, key, std::string(key) == "instances" ? 6 : 3));
+    t.rows.push_back(cells);
   }
   return t;
 }
 
 Table lock_table(const ReportInputs& in) {
   Table t{"lock_modes", "Lock modes (Table III in simulation)",
-          "Average survival % after the failure. Softlock: the PD target of the failed joint is clamped into its failure "
-          "range; hardlock: its range is (as in training). In brackets: the paper's physical tests (hardlock: calf only).",
+          "Walking survival % / survival % after the failure (walking stops at a fall or a stall, survival at a fall). "
+          "Softlock: the PD target of the failed joint is clamped into its failure range; hardlock: its range is (as in "
+          "training). In brackets: the paper's physical tests, which count a robot that stalls or falls as failed "
+          "(hardlock: calf only).",
           {"Agent", "Softlock hip", "Softlock thigh", "Softlock calf", "Hardlock hip", "Hardlock thigh", "Hardlock calf"},
           {}};
   static const std::map<std::string, std::vector<double>> paper = {{"failure", {100, 100, 100, NAN, NAN, 100}},
@@ -284,7 +443,8 @@ Table lock_table(const ReportInputs& in) {
     int k = 0;
     for (const char* mode : {"softlock", "hardlock"})
       for (const char* type : {"hip", "thigh", "calf"}) {
-        const std::string ours = num((*r)["modes"][mode][type], "survival_avg");
+        const json& row = (*r)["modes"][mode][type];
+        const std::string ours = num(row, "walking_avg") + " / " + num(row, "survival_avg");
         cells.push_back(it != paper.end() ? with_paper(ours, it->second[k]) : ours);
         ++k;
       }
@@ -342,15 +502,18 @@ std::string survival_figures(const ReportInputs& in) {
   std::vector<std::vector<double>> velocities;
   for (const json* r : results) {
     const json& all = (*r)["terrains"]["all"];
-    Series s{agent_name(*r), {}};
-    const auto& q = all["survival_quantiles"];
-    for (size_t p = 0; p < q.size(); ++p) s.points.emplace_back(q[p].get<double>(), static_cast<double>(p));
-    cdf.push_back(s);
+    for (const auto& [key, clock] : {std::pair{"walking_quantiles", "walking"}, std::pair{"survival_quantiles", "survival"}}) {
+      if (!all.contains(key)) continue;
+      Series s{agent_name(*r) + ", " + clock, {}};
+      const auto& q = all[key];
+      for (size_t p = 0; p < q.size(); ++p) s.points.emplace_back(q[p].get<double>(), static_cast<double>(p));
+      cdf.push_back(s);
+    }
     groups.push_back(agent_name(*r));
     velocities.push_back({all["velocity_before"].get<double>(), all["velocity_after"].get<double>()});
   }
   return "<h2 id=\"survival\">Survival and velocity</h2>\n<div class=\"charts\">\n" +
-         line_chart("survival after the failure (CDF)", "survival time (% of S)", "% of instances at or below", cdf) +
+         line_chart("walking survival and survival after the failure (CDF)", "time (% of S)", "% of instances at or below", cdf) +
          bar_chart("forward velocity before and after the failure", "m/s", groups, {"before", "after"}, velocities, 760) +
          "</div>\n";
 }
@@ -391,7 +554,7 @@ ReportInputs read_report_inputs(const std::vector<std::string>& paths) {
 }
 
 Report make_report(const ReportInputs& in, const std::string& title, const std::string& preface) {
-  const std::vector<Table> tables = {table1(in), returns_table(in), table2(in), multi_table(in), lock_table(in)};
+  const std::vector<Table> tables = {table1(in), returns_table(in), table2(in), level_table(in), multi_table(in), lock_table(in)};
   Report r;
   r.markdown = "# " + title + "\n\n" + (preface.empty() ? "" : preface + "\n\n");
   r.html = "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" + xml_escape(title) +

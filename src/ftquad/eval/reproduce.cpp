@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <functional>
 #include <iostream>
+#include <sstream>
 #include <thread>
 
 #include "ftquad/common/config.h"
@@ -36,6 +37,21 @@ const Scale& scale_named(const std::string& name) {
   for (const auto& s : scales)
     if (s.name == name) return s;
   throw InputError("unknown scale '" + name + "' (tiny, small, paper)");
+}
+
+std::vector<unsigned long> parse_seeds(const std::string& text) {
+  std::vector<unsigned long> seeds;
+  std::stringstream in(text);
+  for (std::string item; std::getline(in, item, ',');) {
+    size_t used = 0;
+    try {
+      if (!item.empty() && item[0] != '-') seeds.push_back(std::stoul(item, &used));
+    } catch (const std::logic_error&) {
+    }
+    if (item.empty() || used != item.size()) throw InputError("--seeds: '" + item + "' in '" + text + "' is not a seed");
+  }
+  if (seeds.empty()) throw InputError("--seeds must name at least one training seed, got an empty list");
+  return seeds;
 }
 
 namespace {
@@ -84,7 +100,11 @@ class Reproduction {
     // Cheapest and most telling first, so a stopped reproduction has the main tables.
     const std::vector<std::string> envs = {"failure", "base"};
     for (const auto& env : envs) add_teacher(env);
+    for (const auto& env : envs) add_standing(env);
     for (const auto& env : envs) add_student(env, "jt", "cnn", false);
+    for (const auto& env : envs)
+      for (unsigned long seed : o.seeds)
+        if (seed != o.seed) add_seed(env, seed);
     for (const auto& env : envs)
       for (bool half : {true, false}) add_student(env, "ss", "cnn", half);
     for (const auto& env : envs) add_student(env, "jt", "tcn", false);
@@ -158,6 +178,23 @@ class Reproduction {
     add_evals(full, false);
   }
 
+  // The standing controller in the env's teacher preset: Table I's floor.
+  void add_standing(const std::string& env) {
+    const Config cfg = config(env + "_teacher");
+    add_protocol_run("standing_" + env, "return", [env](ProtocolOptions& p) { p.env = env; },
+                     [cfg] { return std::pair{rl::standing_policy(cfg), std::string()}; });
+  }
+
+  // One more training seed of a Table II agent, evaluated for Table II alone.
+  void add_seed(const std::string& env, unsigned long seed) {
+    const std::string agent = env + "_jt_cnn_seed" + std::to_string(seed);
+    Config cfg = config(env + "_jt_cnn");
+    cfg.set("train.seed", YAML::Node(static_cast<long>(seed)));
+    cfg.set("train.frames", YAML::Node(static_cast<long>(scale_.budget)));
+    add_train(agent, cfg, scale_.budget);
+    add_protocol(agent, "survival", [](ProtocolOptions&) {});
+  }
+
   void add_student(const std::string& env, const std::string& method, const std::string& adaptor, bool half) {
     const std::string agent = env + "_" + method + "_" + adaptor + (half ? "_half" : "");
     Config cfg = config(env + "_" + method + "_" + adaptor);
@@ -194,20 +231,27 @@ class Reproduction {
 
   void add_protocol(const std::string& agent, const std::string& protocol, std::function<void(ProtocolOptions&)> tune,
                     const std::string& suffix = "") {
-    const std::string name = agent + "." + protocol + suffix;
+    add_protocol_run(agent + "." + protocol + suffix, protocol, tune, [this, agent] {
+      const std::string checkpoint = rl::Trainer::newest_checkpoint(run_dir(agent).string());
+      return std::pair{rl::load_policy(checkpoint), checkpoint};
+    });
+  }
+
+  // `load` gives the policy and its checkpoint's path when the stage runs.
+  void add_protocol_run(const std::string& name, const std::string& protocol, std::function<void(ProtocolOptions&)> tune,
+                        std::function<std::pair<rl::LoadedPolicy, std::string>()> load) {
     // Robot-steps of the protocol (three terrains, ~1000 steps a robot; return runs the
     // teacher too, lock_modes six rows on one terrain), an env step costing ~half a frame.
     const double cost = scale_.instances * 3.0 * (protocol == "lock_modes" ? 2 : protocol == "return" ? 2 : 1) * 1000 * 0.5;
-    stages_.push_back({"eval_" + name, "evaluate " + agent + ": " + protocol + suffix, cost, [this, agent, protocol, tune, name] {
+    stages_.push_back({"eval_" + name, "evaluate " + name, cost, [this, protocol, tune, load, name] {
                          ProtocolOptions p;
                          p.protocol = protocol;
                          p.instances = scale_.instances;
-                         p.after = scale_.after;
+                         p.survival.after = scale_.after;
                          p.seed = o_.seed;
                          p.threads = threads_;
                          tune(p);
-                         const std::string checkpoint = rl::Trainer::newest_checkpoint(run_dir(agent).string());
-                         const rl::LoadedPolicy policy = rl::load_policy(checkpoint);
+                         const auto [policy, checkpoint] = load();
                          torch::set_num_threads(threads_);
                          const auto j = run_protocol(policy, checkpoint, policy.config, p);
                          write_file_atomic((out_ / "results" / (name + ".json")).string(), j.dump(2) + "\n");

@@ -5,6 +5,10 @@
 // leaves a marker when it finishes; a second call skips finished stages and resumes a
 // stopped training run from its newest checkpoint.
 //
+// The two Table II agents ([JT] CNN in BaseEnv and FailureEnv) are trained once per seed
+// of `seeds` besides `seed` (runs/<agent>_seed<k>/, survival only), for Table II's
+// confidence intervals over seeds.
+//
 // Folder: runs/<agent>/ (run folders), results/<agent>.<protocol>.json, gait/*.svg,
 // report.html, report.md, stages/<stage>.done.
 #include <atomic>
@@ -27,7 +31,11 @@ struct ReproduceOptions {
   std::string scale = "small", out;
   int threads = 0;  // 0: every core
   unsigned long seed = 1;
+  std::vector<unsigned long> seeds = {1, 2, 3};  // training seeds of the Table II agents
 };
+
+// "1,2,3" -> {1, 2, 3}; InputError naming --seeds when empty or not a list of numbers.
+std::vector<unsigned long> parse_seeds(const std::string& text);
 
 // Returns false when `stop` ended it early (everything finished so far is kept).
 bool reproduce(const ReproduceOptions& o, const std::atomic<bool>& stop);

@@ -5,6 +5,7 @@
 #include <numeric>
 
 #include "ftquad/common/error.h"
+#include "ftquad/common/rng.h"
 
 namespace ftquad::eval {
 
@@ -36,6 +37,33 @@ std::vector<double> trailing_mean(const std::vector<double>& v, size_t window) {
 double survival_percent(double failure_time, double fall_time, double window) {
   if (fall_time < 0) return 100.0;
   return 100.0 * std::clamp(fall_time - failure_time, 0.0, window) / window;
+}
+
+Estimate paired_bootstrap(const std::vector<std::vector<double>>& values, const Statistic& statistic, int replicates,
+                          uint64_t seed) {
+  if (values.empty() || values.front().empty()) throw InputError("a bootstrap needs at least one seed and one instance");
+  const size_t n = values.front().size();
+  for (const auto& v : values)
+    if (v.size() != n) throw InputError("paired seeds must have the same instances");
+  const int seeds = static_cast<int>(values.size());
+  Estimate e;
+  for (const auto& v : values) e.mean += statistic(v) / seeds;
+  Rng rng(seed);
+  std::vector<double> replicate_means, drawn(n);
+  std::vector<size_t> instances(n);
+  for (int b = 0; b < replicates; ++b) {
+    for (auto& i : instances) i = static_cast<size_t>(rng.integer(0, static_cast<int>(n) - 1));
+    double sum = 0;
+    for (int s = 0; s < seeds; ++s) {
+      const auto& v = values[static_cast<size_t>(rng.integer(0, seeds - 1))];
+      for (size_t k = 0; k < n; ++k) drawn[k] = v[instances[k]];
+      sum += statistic(drawn);
+    }
+    replicate_means.push_back(sum / seeds);
+  }
+  e.lo = percentile(replicate_means, 2.5);
+  e.hi = percentile(replicate_means, 97.5);
+  return e;
 }
 
 }  // namespace ftquad::eval

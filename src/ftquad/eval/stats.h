@@ -1,6 +1,8 @@
 #pragma once
 // Summary statistics of the evaluation protocols, on plain numbers.
 #include <cstddef>
+#include <cstdint>
+#include <functional>
 #include <vector>
 
 namespace ftquad::eval {
@@ -15,5 +17,17 @@ std::vector<double> trailing_mean(const std::vector<double>& v, std::size_t wind
 // at the fall or at the end of the window; a fall before the failure counts 0.
 // fall_time < 0: no fall.
 double survival_percent(double failure_time, double fall_time, double window);
+
+// A statistic over seeds with its 95 % confidence interval. values[s][i]: seed s,
+// instance i; every seed met the same instances (paired seeds). The estimate is the mean
+// over seeds of statistic(values[s]); the interval is the 2.5 and 97.5 percentiles of
+// `replicates` bootstrap replicates, each drawing seeds with replacement and instances with
+// replacement, the same instances for every seed drawn. Deterministic for a given seed.
+struct Estimate {
+  double mean = 0, lo = 0, hi = 0;
+};
+using Statistic = std::function<double(const std::vector<double>&)>;
+Estimate paired_bootstrap(const std::vector<std::vector<double>>& values, const Statistic& statistic, int replicates,
+                          uint64_t seed);
 
 }  // namespace ftquad::eval

@@ -192,4 +192,16 @@ LoadedPolicy load_policy(const std::string& path) {
   return p;
 }
 
+LoadedPolicy standing_policy(const Config& env_cfg) {
+  LoadedPolicy p;
+  p.config = env_cfg;
+  p.standing = true;
+  p.student = false;
+  p.agent = Agent(NetSpec::from_config(env_cfg, privileged_dim(EnvSpec::from_config(env_cfg).terrain.num_points())));
+  torch::NoGradGuard no_grad;
+  for (auto& t : p.agent->pi->parameters()) t.zero_();
+  p.agent->eval();
+  return p;
+}
+
 }  // namespace ftquad::rl

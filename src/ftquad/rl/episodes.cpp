@@ -16,6 +16,16 @@ double heading(const VecEnv& env, int i) {
   return std::atan2(2 * (q[0] * q[3] + q[1] * q[2]), 1 - 2 * (q[2] * q[2] + q[3] * q[3]));
 }
 
+// The (level, column) of the tile under env i's base; -1 each off the tiles.
+std::array<int, 2> tile_under(const VecEnv& env, int i) {
+  const mjtNum* p = env.data(i)->qpos + env.scene().robot().root_qpos;
+  const Terrain& t = env.terrain();
+  const int level = static_cast<int>(std::floor(p[0] / t.spec().tile_size));
+  const int column = static_cast<int>(std::floor(p[1] / t.spec().tile_size));
+  if (level < 0 || level >= t.levels() || column < 0 || column >= t.num_types()) return {-1, -1};
+  return {level, column};
+}
+
 double wrapped_degrees(double radians) { return std::abs(std::remainder(radians, 2 * M_PI)) * 180.0 / M_PI; }
 
 double first_failure_time(const FailureState& f) {
@@ -56,6 +66,7 @@ void run_batch(const LoadedPolicy& policy, EnvSpec spec, const EpisodeSetup* set
   const double dt = spec.task.control_dt();
   std::vector<char> live(n, 1), seen_failure(n, 0);
   std::vector<double> yaw_last(n), yaw_failure(n), v_before(n, 0), v_after(n, 0);
+  std::vector<std::array<int, 2>> tile_failure(n);
   for (int i = 0; i < n; ++i) {
     records[i] = EpisodeRecord();
     records[i].failure_time = first_failure_time(env.failures(i));
@@ -86,10 +97,18 @@ void run_batch(const LoadedPolicy& policy, EnvSpec spec, const EpisodeSetup* set
       r.ret += env.reward()[i];
       (after ? v_after[i] : v_before[i]) += env.forward_velocity()[i];
       ++(after ? r.steps_after : r.steps_before);
-      if (!fell) yaw_last[i] = heading(env, i);  // after a fall the env has already reset
+      if (after) r.velocity_trace.push_back(env.forward_velocity()[i]);
+      if (!fell) {  // after a fall the env has already reset
+        yaw_last[i] = heading(env, i);
+        const auto tile = tile_under(env, i);
+        r.level_at_end = tile[0];
+        if (seen_failure[i] && r.left_tile_time < 0 && tile != tile_failure[i]) r.left_tile_time = t;
+      }
       if (r.failure_time >= 0 && !seen_failure[i] && t >= r.failure_time - 1e-9) {
         seen_failure[i] = 1;
         yaw_failure[i] = yaw_last[i];
+        tile_failure[i] = fell ? std::array<int, 2>{-1, -1} : tile_under(env, i);
+        r.level_at_failure = tile_failure[i][0];
       }
       if (fell) r.fall_time = t;
       if (fell || t >= setups[i].end_time - 1e-9) {

@@ -24,6 +24,12 @@ struct EpisodeRecord {
   int steps_before = 0, steps_after = 0;           // alive control steps before / from the failure
   double velocity_before = 0, velocity_after = 0;  // m/s, mean forward velocity over those steps
   double heading_drift_deg = 0;  // |heading change| from the failure to the fall or the end
+  // Forward velocity (m/s) of every alive step from the failure on, for the stall clock.
+  std::vector<float> velocity_trace;
+  // Terrain level of the tile under the base (-1: off the tiles) at the failure and at the
+  // last alive step; when the base first left the tile it was on at the failure (-1: never).
+  int level_at_failure = -1, level_at_end = -1;
+  double left_tile_time = -1;
 };
 
 // Called after every control step with the env and the time reached (for recording).
