@@ -265,14 +265,16 @@ TEST(Cli, BadStallRulesAreOneMessageNamingTheOption) {
 TEST(Cli, ReproduceTinyRunsEveryStageAndASecondCallSkipsThem) {
   test::ScratchDir dir;
   const std::string out = (dir.path / "rep").string();
-  const CliRun first = ftquad("reproduce --scale tiny --threads 1 --out " + out);
+  const CliRun first = ftquad("reproduce --scale tiny --threads 1 --seeds 1,2 --out " + out);
   ASSERT_EQ(first.code, 0) << first.output;
   for (const char* stage : {"train failure_teacher_half", "train base_ss_tcn ", "evaluate failure_jt_cnn.survival", "train failure_jt_cnn_seed2", "evaluate standing_base.return",
                             "gait of base_jt_cnn", "write report"})
     EXPECT_NE(first.output.find(stage), std::string::npos) << stage;
   std::ifstream md(out + "/report.md");
   const std::string report(std::istreambuf_iterator<char>(md), {});
-  for (const char* row : {"| BaseEnv |", "| FailureEnv |", "[JT] CNN", "Softlock hip"}) EXPECT_NE(report.find(row), std::string::npos) << row;
+  for (const char* row : {"| BaseEnv |", "| FailureEnv |", "[JT] CNN", "Softlock hip", "| 2 | all |"})
+    EXPECT_NE(report.find(row), std::string::npos) << row;  // Table II: two seeds of each [JT] CNN
+  EXPECT_TRUE(std::filesystem::exists(out + "/results/standing_failure.return.json"));
   EXPECT_TRUE(std::filesystem::exists(out + "/report.html"));
   // SS phase 1 is the teacher's run: the half-budget SS run logs phase 2 only.
   std::ifstream ss(out + "/runs/failure_ss_cnn_half/metrics.jsonl");
@@ -280,7 +282,7 @@ TEST(Cli, ReproduceTinyRunsEveryStageAndASecondCallSkipsThem) {
   for (std::string line; std::getline(ss, line); ++lines) EXPECT_EQ(nlohmann::json::parse(line)["phase"], "adaptation");
   EXPECT_GT(lines, 0);
 
-  const CliRun second = ftquad("reproduce --scale tiny --threads 1 --out " + out);
+  const CliRun second = ftquad("reproduce --scale tiny --threads 1 --seeds 1,2 --out " + out);
   ASSERT_EQ(second.code, 0) << second.output;
   EXPECT_EQ(second.output.find("train "), std::string::npos) << second.output;
   EXPECT_NE(second.output.find("write report"), std::string::npos);

@@ -181,7 +181,7 @@ class Reproduction {
   // The standing controller in the env's teacher preset: Table I's floor.
   void add_standing(const std::string& env) {
     const Config cfg = config(env + "_teacher");
-    add_protocol_run("standing_" + env, "return", [env](ProtocolOptions& p) { p.env = env; },
+    add_protocol_run("standing_" + env + ".return", "return", [env](ProtocolOptions& p) { p.env = env; },
                      [cfg] { return std::pair{rl::standing_policy(cfg), std::string()}; });
   }
 
