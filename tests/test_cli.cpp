@@ -206,6 +206,8 @@ TEST(Cli, AProtocolRunTwiceGivesTheSameJson) {
   EXPECT_EQ(j["terrains"]["all"]["instances"].get<int>(), 6);
   EXPECT_EQ(j["agent"]["trained_env"], "failure");
   EXPECT_EQ(j["stall_window_s"].get<double>(), 0.5);
+  EXPECT_EQ(j["terrain_seed"], 1001);  // held out: the presets train on terrain.seed 1
+  EXPECT_EQ(j["trained_terrain_seed"], 1);
   EXPECT_EQ(j["stall_speed"].get<double>(), 0.1);
   for (const char* t : {"smooth_slope", "rough_slope", "discrete", "all"})
     for (const char* key : {"walking_avg", "walking_p25", "walking_p50", "distance_after_m", "still_walking_fraction"})
@@ -227,6 +229,9 @@ TEST(Cli, EvaluationBadInputEndsWithExitCode2AndNoOutputFile) {
       "eval --checkpoint " + policy + " --protocol survival --terrains moon --out " + out,
       "eval --checkpoint " + policy + " --protocol multi --joints 4 --placement same_leg --out " + out,
       "eval --checkpoint " + policy + " --protocol multi --joints 5 --placement across_legs --out " + out,
+      "eval --standing --checkpoint " + policy + " --protocol return --out " + out,  // one or the other
+      "eval --standing --out " + out,                                                // the standing controller runs protocols
+      "eval --checkpoint " + policy + " --protocol survival --terrain-seed -3 --out " + out,
       "gait --checkpoint " + policy + " --lock FR_knee@1 --out " + out,
       "report " + plain + " --out " + html,
       "reproduce --scale huge --out " + (dir.path / "rep").string(),
@@ -242,6 +247,18 @@ TEST(Cli, EvaluationBadInputEndsWithExitCode2AndNoOutputFile) {
   EXPECT_FALSE(std::filesystem::exists(dir.path / "rep"));
   EXPECT_NE(ftquad("reproduce --scale tiny --seeds '' --out " + (dir.path / "rep").string()).output.find("--seeds"),
             std::string::npos);
+}
+
+TEST(Cli, TheStandingControllerRunsAProtocolInTheEnvOfItsConfig) {
+  test::ScratchDir dir;
+  const std::string out = (dir.path / "standing.json").string();
+  const CliRun r = ftquad("eval --standing --config " + test::source_path("configs/train/failure_jt_cnn.yaml") +
+                          " --protocol return --env failure --terrains flat --instances 2 --threads 1 --out " + out);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto j = read_json(out);
+  EXPECT_EQ(j["label"], "standing");
+  EXPECT_EQ(j["agent"]["method"], "standing");
+  EXPECT_GT(j["terrains"]["all"]["mean_return"].get<double>(), 0);
 }
 
 TEST(Cli, BadStallRulesAreOneMessageNamingTheOption) {
