@@ -457,7 +457,10 @@ TEST(Report, RejectsWhatIsNotAProtocolResult) {
   const std::string broken = dir.write("broken.json", "{");
   const std::string partial = dir.write("partial.json", R"({"protocol": "survival", "label": "x", "agent": {}, "terrains": {"all": 3}})");
   const std::string no_modes = dir.write("modes.json", R"({"protocol": "lock_modes", "label": "x", "agent": {}, "modes": {}})");
-  for (const auto& path : {plain, other, broken, partial, no_modes, (dir.path / "missing.json").string()})
+  const std::string robots = dir.write("robots.json", R"({"protocol": "multi", "label": "x", "agent": {}, "terrains": {"all":
+      {"per_robot": {"survival": [1], "walking": ["a"], "velocity_after": [null], "distance_after_m": [1],
+                     "level_at_failure": [0], "level_at_end": [0]}}}})");
+  for (const auto& path : {plain, other, broken, partial, no_modes, robots, (dir.path / "missing.json").string()})
     EXPECT_THROW(eval::read_report_inputs({path}), InputError) << path;
   EXPECT_THROW(eval::read_report_inputs({}), InputError);
 }

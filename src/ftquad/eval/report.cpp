@@ -22,6 +22,20 @@ namespace {
 
 // ---- inputs ----
 
+// per_robot (where there is one): lists of one length, of numbers (velocity_after may be null).
+bool per_robot_ok(const json& summary) {
+  if (!summary.contains("per_robot")) return true;
+  const json& robots = summary["per_robot"];
+  if (!robots.is_object() || !robots.contains("level_at_failure") || !robots["level_at_failure"].is_array()) return false;
+  const size_t n = robots["level_at_failure"].size();
+  for (const char* key : {"survival", "walking", "velocity_after", "distance_after_m", "level_at_failure", "level_at_end"}) {
+    if (!robots.contains(key) || !robots[key].is_array() || robots[key].size() != n) return false;
+    for (const auto& v : robots[key])
+      if (!v.is_number() && !(v.is_null() && std::string(key) == "velocity_after")) return false;
+  }
+  return true;
+}
+
 json read_result(const fs::path& path) {
   json j;
   try {
@@ -49,6 +63,8 @@ json read_result(const fs::path& path) {
     if (ok && protocol == "survival") ok = j["terrains"]["all"].contains("survival_quantiles");
   }
   if (!ok) throw InputError("'" + path.string() + "' is a " + protocol + " result without its label, agent or figures");
+  if (!modes && !per_robot_ok(j["terrains"]["all"]))
+    throw InputError("'" + path.string() + "' has per_robot figures that are not lists of numbers of one length");
   return j;
 }
 
