@@ -369,7 +369,10 @@ Table table2(const ReportInputs& in) {
       if (!first["terrains"].contains(terrain)) continue;
       const bool all = terrain == "all";
       const size_t begin = all ? 0 : c * n, count = all ? (terrains.size() - 1) * n : n;
-      const auto paper = paper_table2(first["agent"].value("trained_env", ""), terrain);
+      // The paper's figures beside trained agents only, not beside the standing controller.
+      const auto paper = first["agent"].value("method", "") == "standing"
+                             ? std::nullopt
+                             : paper_table2(first["agent"].value("trained_env", ""), terrain);
       auto row = [&](const json& r) -> const json& { return r["terrains"][terrain]; };
       std::vector<std::string> cells = {agent_name(first), std::to_string(g.results.size()), terrain,
                                         group_mean(g, row, "instances", 6)};
