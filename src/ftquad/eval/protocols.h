@@ -3,8 +3,9 @@
 //   survival   (Table II): one joint fails at a random time; velocity before and after,
 //              survival and walking survival (eval/survival.h) as % of the window S.
 //   return     (Table I): mean episode return in BaseEnv or FailureEnv, beside the return
-//              of the teacher stored in the same checkpoint (the normaliser).
-//   multi:     K joints lock at once, on one leg or across legs; survival and heading drift.
+//              of the teacher stored in the same checkpoint (the report's Table I divides
+//              by the independent [T] teacher of the same env instead).
+//   multi:     K joints fail at once, on one leg or across legs; survival and heading drift.
 //   lock_modes (Table III in simulation): softlock (the PD target clamped into the failure
 //              range) and hardlock (the joint's range, as in training) per joint type.
 // Everything random (spawn tiles, failures through the env's sampler, randomised dynamics)
