@@ -1,6 +1,7 @@
 // The CLI as users run it: the real binary, its JSON, its exit codes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -196,7 +197,7 @@ TEST(Cli, AProtocolRunTwiceGivesTheSameJson) {
   test::ScratchDir dir;
   const std::string policy = test::source_path("results/failure_jt_cnn/policy.pt");
   const std::string a = (dir.path / "a.json").string(), b = (dir.path / "b.json").string();
-  const std::string args = "eval --checkpoint " + policy + " --protocol survival --instances 2 --after 1 --seed 4 --out ";
+  const std::string args = "eval --checkpoint " + policy + " --protocol survival --instances 2 --after 1 --stall-window 0.5 --seed 4 --out ";
   ASSERT_EQ(ftquad(args + a).code, 0);
   ASSERT_EQ(ftquad(args + b).code, 0);
   const auto j = read_json(a);
@@ -204,8 +205,15 @@ TEST(Cli, AProtocolRunTwiceGivesTheSameJson) {
   EXPECT_EQ(j["protocol"], "survival");
   EXPECT_EQ(j["terrains"]["all"]["instances"].get<int>(), 6);
   EXPECT_EQ(j["agent"]["trained_env"], "failure");
+  EXPECT_EQ(j["stall_window_s"].get<double>(), 0.5);
+  EXPECT_EQ(j["terrain_seed"], 1001);  // held out: the presets train on terrain.seed 1
+  EXPECT_EQ(j["trained_terrain_seed"], 1);
+  EXPECT_EQ(j["stall_speed"].get<double>(), 0.1);
+  for (const char* t : {"smooth_slope", "rough_slope", "discrete", "all"})
+    for (const char* key : {"walking_avg", "walking_p25", "walking_p50", "distance_after_m", "still_walking_fraction"})
+      EXPECT_TRUE(j["terrains"][t][key].is_number()) << t << " " << key;
   const std::string c = (dir.path / "c.json").string();
-  ASSERT_EQ(ftquad("eval --checkpoint " + policy + " --protocol survival --instances 2 --after 1 --seed 5 --out " + c).code, 0);
+  ASSERT_EQ(ftquad("eval --checkpoint " + policy + " --protocol survival --instances 2 --after 1 --stall-window 0.5 --seed 5 --out " + c).code, 0);
   EXPECT_NE(read_json(c)["terrains"], j["terrains"]);  // another seed, other episodes
 }
 
@@ -221,9 +229,14 @@ TEST(Cli, EvaluationBadInputEndsWithExitCode2AndNoOutputFile) {
       "eval --checkpoint " + policy + " --protocol survival --terrains moon --out " + out,
       "eval --checkpoint " + policy + " --protocol multi --joints 4 --placement same_leg --out " + out,
       "eval --checkpoint " + policy + " --protocol multi --joints 5 --placement across_legs --out " + out,
+      "eval --standing --checkpoint " + policy + " --protocol return --out " + out,  // one or the other
+      "eval --standing --out " + out,                                                // the standing controller runs protocols
+      "eval --checkpoint " + policy + " --protocol survival --terrain-seed -3 --out " + out,
       "gait --checkpoint " + policy + " --lock FR_knee@1 --out " + out,
       "report " + plain + " --out " + html,
-      "reproduce --scale huge --out " + (dir.path / "rep").string()};
+      "reproduce --scale huge --out " + (dir.path / "rep").string(),
+      "reproduce --scale tiny --seeds '' --out " + (dir.path / "rep").string(),
+      "reproduce --scale tiny --seeds 1,,2 --out " + (dir.path / "rep").string()};
   for (const auto& args : bad) {
     const CliRun r = ftquad(args);
     EXPECT_EQ(r.code, 2) << args << "\n" << r.output;
@@ -231,19 +244,54 @@ TEST(Cli, EvaluationBadInputEndsWithExitCode2AndNoOutputFile) {
     EXPECT_FALSE(std::filesystem::exists(out)) << args;
     EXPECT_FALSE(std::filesystem::exists(html)) << args;
   }
+  EXPECT_FALSE(std::filesystem::exists(dir.path / "rep"));
+  EXPECT_NE(ftquad("reproduce --scale tiny --seeds '' --out " + (dir.path / "rep").string()).output.find("--seeds"),
+            std::string::npos);
+}
+
+TEST(Cli, TheStandingControllerRunsAProtocolInTheEnvOfItsConfig) {
+  test::ScratchDir dir;
+  const std::string out = (dir.path / "standing.json").string();
+  const CliRun r = ftquad("eval --standing --config " + test::source_path("configs/train/failure_jt_cnn.yaml") +
+                          " --protocol return --env failure --terrains flat --instances 2 --threads 1 --out " + out);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto j = read_json(out);
+  EXPECT_EQ(j["label"], "standing");
+  EXPECT_EQ(j["agent"]["method"], "standing");
+  EXPECT_GT(j["terrains"]["all"]["mean_return"].get<double>(), 0);
+}
+
+TEST(Cli, BadStallRulesAreOneMessageNamingTheOption) {
+  test::ScratchDir dir;
+  const std::string out = (dir.path / "out.json").string();
+  const std::string eval = "eval --checkpoint " + test::source_path("results/failure_jt_cnn/policy.pt") + " --out " + out;
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {" --protocol survival --stall-window -1", "--stall-window"},
+      {" --protocol survival --stall-window 0", "--stall-window"},
+      {" --protocol multi --after 1", "--stall-window"},  // the default 2 s window does not fit S = 1 s
+      {" --protocol lock_modes --stall-speed -0.1", "--stall-speed"}};
+  for (const auto& [args, expected] : cases) {
+    const CliRun r = ftquad(eval + args);
+    EXPECT_EQ(r.code, 2) << args << "\n" << r.output;
+    EXPECT_NE(r.output.find(expected), std::string::npos) << args << "\n" << r.output;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+    EXPECT_FALSE(std::filesystem::exists(out)) << args;
+  }
 }
 
 TEST(Cli, ReproduceTinyRunsEveryStageAndASecondCallSkipsThem) {
   test::ScratchDir dir;
   const std::string out = (dir.path / "rep").string();
-  const CliRun first = ftquad("reproduce --scale tiny --threads 1 --out " + out);
+  const CliRun first = ftquad("reproduce --scale tiny --threads 1 --seeds 1,2 --out " + out);
   ASSERT_EQ(first.code, 0) << first.output;
-  for (const char* stage : {"train failure_teacher_half", "train base_ss_tcn ", "evaluate failure_jt_cnn: survival",
+  for (const char* stage : {"train failure_teacher_half", "train base_ss_tcn ", "evaluate failure_jt_cnn.survival", "train failure_jt_cnn_seed2", "evaluate standing_base.return",
                             "gait of base_jt_cnn", "write report"})
     EXPECT_NE(first.output.find(stage), std::string::npos) << stage;
   std::ifstream md(out + "/report.md");
   const std::string report(std::istreambuf_iterator<char>(md), {});
-  for (const char* row : {"| BaseEnv |", "| FailureEnv |", "[JT] CNN", "Softlock hip"}) EXPECT_NE(report.find(row), std::string::npos) << row;
+  for (const char* row : {"| BaseEnv |", "| FailureEnv |", "[JT] CNN", "Softlock hip", "| 2 | all |"})
+    EXPECT_NE(report.find(row), std::string::npos) << row;  // Table II: two seeds of each [JT] CNN
+  EXPECT_TRUE(std::filesystem::exists(out + "/results/standing_failure.return.json"));
   EXPECT_TRUE(std::filesystem::exists(out + "/report.html"));
   // SS phase 1 is the teacher's run: the half-budget SS run logs phase 2 only.
   std::ifstream ss(out + "/runs/failure_ss_cnn_half/metrics.jsonl");
@@ -251,7 +299,7 @@ TEST(Cli, ReproduceTinyRunsEveryStageAndASecondCallSkipsThem) {
   for (std::string line; std::getline(ss, line); ++lines) EXPECT_EQ(nlohmann::json::parse(line)["phase"], "adaptation");
   EXPECT_GT(lines, 0);
 
-  const CliRun second = ftquad("reproduce --scale tiny --threads 1 --out " + out);
+  const CliRun second = ftquad("reproduce --scale tiny --threads 1 --seeds 1,2 --out " + out);
   ASSERT_EQ(second.code, 0) << second.output;
   EXPECT_EQ(second.output.find("train "), std::string::npos) << second.output;
   EXPECT_NE(second.output.find("write report"), std::string::npos);
