@@ -56,6 +56,7 @@ failure:
   count: 1                      # joints failing together
   placement: any                # any | same_leg | across_legs
   free_swing_probability: 0.0   # chance a sampled failure swings free instead of locking
+  softlock_probability: 0.0     # chance a sampled lock is a softlock (PD target clamped); 0: the paper
   lock_solref: [0.01, 1.0]      # stiffer than MuJoCo's soft default, so a lock holds
   lock_solimp: [0.95, 0.99, 0.001, 0.5, 2.0]
   schedule: []                  # [{joint: FR_calf, time: 2.0, tolerance: 0.0, kind: lock}, ...]

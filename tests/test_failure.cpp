@@ -75,6 +75,27 @@ TEST(FailureSampling, PlacementAndKinds) {
   EXPECT_EQ(state.count, 0);
 }
 
+// A deviation from the paper (which trains on hardlocks only): a share of the sampled locks
+// become softlocks, free swings keep their own share.
+TEST(FailureSampling, SoftlocksComeAtTheirProbability) {
+  const FailureSpec spec = failure_spec({"failure.enabled=true", "failure.softlock_probability=0.4",
+                                         "failure.free_swing_probability=0.2"});
+  Rng rng(11);
+  FailureState state;
+  const int n = 20000;
+  std::array<int, 3> kinds{};  // lock, free swing, softlock
+  for (int k = 0; k < n; ++k) {
+    sample_failures(spec, rng, state);
+    ++kinds[static_cast<int>(state.events[0].kind)];
+  }
+  // Binomial standard errors are below 0.0035; 4 of them.
+  EXPECT_NEAR(kinds[static_cast<int>(FailureKind::kFreeSwing)] / static_cast<double>(n), 0.2, 0.014);
+  EXPECT_NEAR(kinds[static_cast<int>(FailureKind::kSoftLock)] / static_cast<double>(n), 0.8 * 0.4, 0.014);
+  EXPECT_NEAR(kinds[static_cast<int>(FailureKind::kLock)] / static_cast<double>(n), 0.8 * 0.6, 0.014);
+  for (const char* bad : {"failure.softlock_probability=1.5", "failure.softlock_probability=-0.1"})
+    EXPECT_THROW(failure_spec({bad}), InputError) << bad;
+}
+
 // One env, no randomisation, a scheduled failure.
 VecEnv scheduled_env(const std::vector<FailureEvent>& schedule, double episode_s = 20) {
   EnvSpec spec = test::spec_with({"randomization.enabled=false", "env.episode_length_s=" + std::to_string(episode_s)});

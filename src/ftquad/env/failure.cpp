@@ -79,6 +79,9 @@ FailureSpec FailureSpec::from_config(const Config& cfg, const RobotSpec& robot) 
     throw InputError("config key 'failure.count': " + std::to_string(s.count) + " is outside 1.." +
                      std::to_string(max_count) + " for placement '" + placement + "'");
   s.free_swing_probability = cfg.num("failure.free_swing_probability");
+  s.softlock_probability = cfg.num("failure.softlock_probability");
+  for (const double p : {s.free_swing_probability, s.softlock_probability})
+    if (!(p >= 0 && p <= 1)) throw InputError("config keys 'failure.free_swing_probability' and '.softlock_probability' must lie in [0, 1]");
   const auto solref = cfg.nums("failure.lock_solref", 2);
   const auto solimp = cfg.nums("failure.lock_solimp", 5);
   std::copy(solref.begin(), solref.end(), s.lock_solref.begin());
@@ -168,6 +171,9 @@ void sample_failures(const FailureSpec& spec, Rng& rng, FailureState& state) {
     e.time = time;
     e.tolerance = spec.theta_max * rng.normal();
     e.kind = rng.uniform() < spec.free_swing_probability ? FailureKind::kFreeSwing : FailureKind::kLock;
+    // Drawn only when softlocks are asked for, so the paper's setting keeps its random stream.
+    if (e.kind == FailureKind::kLock && spec.softlock_probability > 0 && rng.uniform() < spec.softlock_probability)
+      e.kind = FailureKind::kSoftLock;
   }
 }
 

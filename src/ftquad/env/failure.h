@@ -37,6 +37,7 @@ struct FailureSpec {
   int count = 1;                      // joints failing together
   Placement placement = Placement::kAny;
   double free_swing_probability = 0;  // chance that a sampled failure swings free instead of locking
+  double softlock_probability = 0;    // chance that a sampled lock is a softlock (0: the paper's hardlocks)
   std::array<double, 2> lock_solref{}; // stiffer limit for a locked joint (MuJoCo's default is soft)
   std::array<double, 5> lock_solimp{};
   std::vector<FailureEvent> schedule;  // when non-empty, used every episode instead of sampling
