@@ -135,7 +135,9 @@ train:
       episode_length_s: 8.0     # mean length of the episodes that ended
       forward_velocity: 0.3     # m/s, mean over the iteration's steps
       hold: 5
-    ramp_iterations: 40         # alpha 0 -> 1 over this many iterations
+    ramp: budget                # budget: alpha 0 -> 1 from the criterion to ramp_end_fraction x B | iterations
+    ramp_end_fraction: 0.5      # budget ramp: alpha reaches 1 at this fraction of the frame budget B
+    ramp_iterations: 40         # iterations ramp: alpha 0 -> 1 over this many iterations
     beta: [1.0, 0.1]            # adaptation-loss weight before the ramp -> after it
     adaptation_moves_mu: false  # false: ||z - z_hat||^2 trains phi only (z is a fixed target)
   # Separate supervised: phase 1 trains mu + pi with PPO on z, phase 2 trains phi alone.

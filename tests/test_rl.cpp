@@ -61,32 +61,61 @@ TEST(Gae, MatchesValuesWorkedByHandWithFallsAndTimeouts) {
   EXPECT_TRUE(torch::allclose(ret.view(-1), torch::tensor({1.875f, 2.5f, 4.0f})));
 }
 
-TEST(JointSchedule, AlphaRampsOnlyAfterTheCriterionHeldAndBetaFallsWithIt) {
+rl::ScheduleSpec schedule_spec(rl::RampKind ramp) {
   rl::ScheduleSpec s;
   s.episode_length_s = 5;
   s.forward_velocity = 0.3;
   s.hold = 3;
+  s.ramp = ramp;
   s.ramp_iterations = 4;
+  s.budget_frames = 1000;
+  s.ramp_end_fraction = 0.5;
   s.beta_start = 1.0;
   s.beta_end = 0.2;
-  rl::JointSchedule sch(s);
-  sch.observe(10, 0.5);
-  sch.observe(10, 0.5);
-  sch.observe(10, 0.1);  // broken streak
-  EXPECT_EQ(sch.alpha(), 0.0);
-  EXPECT_DOUBLE_EQ(sch.beta(), 1.0);
-  sch.observe(10, 0.5);
-  sch.observe(4, 0.5);   // too short
-  for (int k = 0; k < 2; ++k) sch.observe(10, 0.5);
-  EXPECT_EQ(sch.alpha(), 0.0);
-  sch.observe(10, 0.5);  // third in a row: the ramp begins
-  EXPECT_EQ(sch.alpha(), 0.0);
+  return s;
+}
+
+// Feeds iterations of 10 frames until the criterion has held 3 times in a row (at 100 frames).
+void meet_criterion(rl::JointSchedule& sch) {
+  const double length[] = {10, 10, 10, 10, 4, 10, 10, 10};
+  const double velocity[] = {0.5, 0.5, 0.1, 0.5, 0.5, 0.5, 0.5, 0.5};  // 3rd: slow; 5th: too short
+  for (int k = 0; k < 8; ++k) {
+    sch.observe(length[k], velocity[k], 30 + 10 * k);
+    EXPECT_EQ(sch.alpha(), 0.0) << k;
+    EXPECT_DOUBLE_EQ(sch.beta(), 1.0);
+  }
+}
+
+TEST(JointSchedule, TheIterationsRampRisesOverItsIterationsOnceTheCriterionHeld) {
+  rl::JointSchedule sch(schedule_spec(rl::RampKind::kIterations));
+  meet_criterion(sch);
   const double expected[] = {0.25, 0.5, 0.75, 1.0, 1.0, 1.0};
   for (double a : expected) {
-    sch.observe(0, 0);  // once ramping, statistics no longer matter
+    sch.observe(0, 0, 0);  // once ramping, statistics no longer matter
     EXPECT_DOUBLE_EQ(sch.alpha(), a);
     EXPECT_DOUBLE_EQ(sch.beta(), 1.0 + (0.2 - 1.0) * a);
   }
+}
+
+TEST(JointSchedule, TheBudgetRampEndsAtItsFractionOfTheBudget) {
+  rl::JointSchedule sch(schedule_spec(rl::RampKind::kBudget));
+  meet_criterion(sch);  // the ramp starts at 100 frames and must reach 1 at 500
+  const std::pair<int64_t, double> expected[] = {{200, 0.25}, {300, 0.5}, {480, 0.95}, {500, 1.0}, {700, 1.0}};
+  for (const auto& [frames, a] : expected) {
+    sch.observe(0, 0, frames);
+    EXPECT_DOUBLE_EQ(sch.alpha(), a) << frames;
+    EXPECT_DOUBLE_EQ(sch.beta(), 1.0 + (0.2 - 1.0) * a);
+  }
+  // A resumed schedule continues where it was.
+  rl::JointSchedule resumed(schedule_spec(rl::RampKind::kBudget));
+  resumed.restore(sch.held(), sch.ramp(), 100, 300);
+  EXPECT_DOUBLE_EQ(resumed.alpha(), 0.5);
+  // Met only after half the budget, the ramp runs to the end of it.
+  rl::JointSchedule late(schedule_spec(rl::RampKind::kBudget));
+  for (int64_t frames : {600, 700, 800}) late.observe(10, 0.5, frames);
+  EXPECT_EQ(late.alpha(), 0.0);
+  late.observe(0, 0, 900);
+  EXPECT_DOUBLE_EQ(late.alpha(), 0.5);
 }
 
 // A random rollout for the real networks.

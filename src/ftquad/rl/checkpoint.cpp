@@ -104,6 +104,7 @@ void save_checkpoint(const std::string& path, Agent agent, torch::optim::Adam& o
   a.write("state/learning_rate", torch::tensor(s.learning_rate, torch::kFloat64));
   a.write("state/schedule_held", torch::tensor(static_cast<int64_t>(s.schedule_held), torch::kInt64));
   a.write("state/schedule_ramp", torch::tensor(static_cast<int64_t>(s.schedule_ramp), torch::kInt64));
+  a.write("state/schedule_ramp_start", torch::tensor(s.schedule_ramp_start, torch::kInt64));
   a.write("state/rng", s.rng);
   a.write("state/terrain_levels", torch::tensor(std::vector<int64_t>(s.terrain_levels.begin(), s.terrain_levels.end()),
                                                 torch::kInt64));
@@ -129,6 +130,7 @@ TrainState load_checkpoint(const std::string& path, Agent& agent, torch::optim::
     s.learning_rate = read_double(a, "state/learning_rate");
     s.schedule_held = static_cast<int>(read_int(a, "state/schedule_held"));
     s.schedule_ramp = static_cast<int>(read_int(a, "state/schedule_ramp"));
+    s.schedule_ramp_start = read_int(a, "state/schedule_ramp_start");
     a.read("state/rng", s.rng);
   } catch (const c10::Error& e) {
     throw InputError("checkpoint '" + path + "' is incomplete: " + e.what_without_backtrace());

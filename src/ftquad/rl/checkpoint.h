@@ -18,6 +18,7 @@ struct TrainState {
   int64_t iteration = 0, frames = 0;
   double wall_s = 0, learning_rate = 0;
   int schedule_held = 0, schedule_ramp = -1;
+  int64_t schedule_ramp_start = -1;  // frames when alpha's ramp began
   std::vector<int> terrain_levels;  // the curriculum's, one per env (empty: an older checkpoint)
   torch::Tensor rng;  // LibTorch's CPU generator
 };

@@ -99,7 +99,7 @@ Trainer::Trainer(const Config& cfg, const std::string& run_dir, bool resume)
   if (resume) {
     state_ = load_checkpoint(checkpoint, agent_, ppo_->optimizer(), *adaptor_optimizer_);
     ppo_->set_learning_rate(state_.learning_rate);
-    schedule_.restore(state_.schedule_held, state_.schedule_ramp);
+    schedule_.restore(state_.schedule_held, state_.schedule_ramp, state_.schedule_ramp_start, state_.frames);
     at::Generator generator = at::detail::getDefaultCPUGenerator();
     generator.set_state(state_.rng);
   } else if (spec_.method == "ss" && !spec_.ss_teacher.empty()) {
@@ -235,10 +235,10 @@ void Trainer::iterate(bool with_check) {
   }
   last_.update_s = since(update_start);
 
-  if (spec_.method == "jt")
-    schedule_.observe(last_.mean_episode_length * env_->spec().task.control_dt(), last_.forward_velocity);
   state_.iteration += 1;
   state_.frames += rollout_->steps() * rollout_->envs();
+  if (spec_.method == "jt")
+    schedule_.observe(last_.mean_episode_length * env_->spec().task.control_dt(), last_.forward_velocity, state_.frames);
   const double iteration_s = since(start);
   state_.wall_s += iteration_s;
   last_fps_ = rollout_->steps() * rollout_->envs() / iteration_s;
@@ -314,6 +314,7 @@ void Trainer::save() {
   state_.learning_rate = ppo_->learning_rate();
   state_.schedule_held = schedule_.held();
   state_.schedule_ramp = schedule_.ramp();
+  state_.schedule_ramp_start = schedule_.ramp_start();
   state_.rng = at::detail::getDefaultCPUGenerator().get_state();
   state_.terrain_levels = curriculum_->levels();
   char name[32];
