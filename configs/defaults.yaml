@@ -63,16 +63,17 @@ failure:
 
 terrain:
   types: [flat]                 # columns: flat, smooth_slope, rough_slope, discrete, stairs
-  levels: 5                     # rows of increasing difficulty
+  levels: 10                    # rows of increasing difficulty (legged_gym's 10)
   tile_size: 8.0                # m
   resolution: 0.1               # m
   border: 10.0                  # m of flat ground around the tiles
   platform: 2.0                 # m, flat square at the centre of each tile
   seed: 1
-  slope_max_deg: 20.0           # slopes at the top level
-  rough_noise: 0.03             # m, half-range of the rough slope's bumps
-  discrete: {max_height: 0.15, count: 20, min_size: 0.5, max_size: 2.0}
-  stairs: {step_width: 0.31, max_step_height: 0.15}
+  slope_max_deg: 20.0           # slopes at the top level (0 at level 0); every other slope tile is a pit
+  rough_noise: 0.05             # m, half-range of the rough slope's bumps (legged_gym's +-5 cm)
+  # Obstacles rise from min_height at level 0 to max_height at the top (legged_gym's 5 -> 23 cm).
+  discrete: {min_height: 0.05, max_height: 0.23, count: 20, min_size: 0.5, max_size: 2.0}
+  stairs: {step_width: 0.31, min_step_height: 0.05, max_step_height: 0.21}   # m, level 0 -> top (legged_gym's)
   height_points:                # 14 x 10 = 140 points in the base's yaw frame, m
     x: [-0.65, -0.55, -0.45, -0.35, -0.25, -0.15, -0.05, 0.05, 0.15, 0.25, 0.35, 0.45, 0.55, 0.65]
     y: [-0.45, -0.35, -0.25, -0.15, -0.05, 0.05, 0.15, 0.25, 0.35, 0.45]
@@ -120,8 +121,9 @@ train:
   # Terrain levels by performance (legged_gym's rule); off: levels drawn at random.
   curriculum:
     enabled: false
-    promote_distance: 4.0       # m walked in an episode to move one level up
+    promote_distance: 4.0       # m walked in an episode to move one level up (half a tile)
     demote_fraction: 0.5        # below this fraction of target velocity x episode length: one down
+    max_init_level: 5           # first levels drawn from 0..this (legged_gym's max_init_terrain_level)
   # A deterministic check of the deployable policy at checkpoints (0: never), in the
   # training env on fresh seeds; its time is left out of wall_s.
   eval:

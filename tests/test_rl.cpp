@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "ftquad/common/error.h"
 #include "ftquad/rl/checkpoint.h"
@@ -370,7 +371,8 @@ TEST(Trainer, AResumedRunContinuesItsCountersAndLosesNothing) {
 TEST(Trainer, AResumedRunContinuesFromItsTerrainLevels) {
   test::ScratchDir dir;
   const std::string run = (dir.path / "run").string();
-  const Config cfg = small_train_config({"terrain.types=[smooth_slope]", "terrain.levels=4", "train.curriculum.enabled=true"});
+  const Config cfg = small_train_config({"terrain.types=[smooth_slope]", "terrain.levels=4", "train.curriculum.enabled=true",
+                                         "train.curriculum.max_init_level=0"});
   std::atomic<bool> stop{false};
   {
     rl::Trainer trainer(cfg, run, false);
@@ -417,30 +419,46 @@ TEST(Trainer, BadCheckpointsAndResumesFailWithAClearMessage) {
   EXPECT_THROW(rl::load_policy((dir.path / "missing.pt").string()), InputError);
 }
 
-TEST(Curriculum, StartsAtTheEasiestLevelAndMovesOneLevelByDistance) {
-  const EnvSpec spec = test::spec_with({"terrain.types=[smooth_slope, rough_slope]", "terrain.levels=3", "env.episode_length_s=0.2",
-                                        "terrain.tile_size=4.0"});
-  VecEnv env(spec, 4, 1, 5);
+rl::CurriculumSpec curriculum_spec(int max_init_level) {
   rl::CurriculumSpec cs;
   cs.enabled = true;
   cs.promote_distance = 3.0;
   cs.demote_fraction = 0.5;  // 0.5 x 0.5 m/s x 0.2 s = 0.05 m
-  rl::TerrainCurriculum curriculum(cs, env);
-  for (int i = 0; i < 4; ++i) EXPECT_EQ(env.tile(i)[0], 0) << i;
+  cs.max_init_level = max_init_level;
+  return cs;
+}
+
+TEST(Curriculum, StartsAtRandomLevelsUpToItsMaximumAndMovesOneLevelByDistance) {
+  const EnvSpec spec = test::spec_with({"terrain.types=[smooth_slope, rough_slope]", "terrain.levels=6", "env.episode_length_s=0.2",
+                                        "terrain.tile_size=4.0"});
+  VecEnv env(spec, 64, 1, 5);
+  rl::TerrainCurriculum curriculum(curriculum_spec(2), env, 9);
+  std::set<int> first;
+  for (int i = 0; i < 64; ++i) first.insert(env.tile(i)[0]);
+  EXPECT_EQ(first, (std::set<int>{0, 1, 2}));
   EXPECT_EQ(curriculum.next_level(0, 3.5), 1);
-  EXPECT_EQ(curriculum.next_level(1, 3.5), 2);
-  EXPECT_EQ(curriculum.next_level(2, 9.0), 2);  // the top level holds
+  EXPECT_EQ(curriculum.next_level(4, 3.5), 5);
   EXPECT_EQ(curriculum.next_level(2, 1.0), 2);  // between the thresholds: stays
   EXPECT_EQ(curriculum.next_level(2, 0.01), 1);
   EXPECT_EQ(curriculum.next_level(0, -1.0), 0);
-  // Standing robots cover no distance: after their 0.2 s episodes they stay at level 0.
-  std::vector<float> zero(4 * kNumJoints, 0.0f);
+  // Standing robots cover no distance: each 0.2 s episode moves them one level down, so after
+  // two of them every robot is back at level 0.
+  std::vector<float> zero(64 * kNumJoints, 0.0f);
   for (int k = 0; k < 25; ++k) {
     env.step(zero.data());
     curriculum.update();
   }
   EXPECT_EQ(curriculum.mean_level(), 0.0);
-  for (int i = 0; i < 4; ++i) EXPECT_EQ(env.tile(i)[0], 0) << i;
+  for (int i = 0; i < 64; ++i) EXPECT_EQ(env.tile(i)[0], 0) << i;
+}
+
+TEST(Curriculum, RobotsThatPassTheTopLevelGoToARandomLevel) {
+  const EnvSpec spec = test::spec_with({"terrain.types=[discrete]", "terrain.levels=4", "terrain.tile_size=4.0"});
+  VecEnv env(spec, 2, 1, 5);
+  rl::TerrainCurriculum curriculum(curriculum_spec(9), env, 3);  // a maximum above the top: any level
+  std::array<int, 4> counts{};
+  for (int k = 0; k < 4000; ++k) ++counts[curriculum.next_level(3, 3.5)];
+  for (int level = 0; level < 4; ++level) EXPECT_NEAR(counts[level] / 4000.0, 0.25, 0.03) << level;
 }
 
 TEST(TensorBoard, EventFileHoldsCheckedRecordsWithTheScalars) {

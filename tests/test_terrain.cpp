@@ -18,38 +18,69 @@ TEST(Terrain, TilesAreDeterministicFromTheSeed) {
   EXPECT_NE(Terrain(spec).heights(), Terrain(other).heights());
 }
 
-TEST(Terrain, SmoothSlopeHasTheConfiguredAngle) {
+TEST(Terrain, SmoothSlopeHasTheConfiguredAngleAndEveryOtherLevelIsAPit) {
   const auto spec = terrain_spec({"terrain.types=[smooth_slope]", "terrain.levels=4", "terrain.slope_max_deg=24"});
   const Terrain t(spec);
+  const double degrees[] = {0, 8, 16, 24};  // 0 at level 0, the configured angle at the top
   for (int level = 0; level < t.levels(); ++level) {
     const auto c = t.tile_center(level, 0);
-    // Along +x, between the platform and the tile edge: a straight descent.
+    // Along +x, between the platform and the tile edge: a straight slope, down on a hill
+    // (levels 0 and 2), up out of a pit (levels 1 and 3).
     const double x0 = c[0] + 1.5, x1 = c[0] + 3.0;
     const double grade = (t.height(x0, c[1]) - t.height(x1, c[1])) / (x1 - x0);
-    const double expected = std::tan(24.0 * (level + 1) / 4 * M_PI / 180);
-    EXPECT_NEAR(grade, expected, 1e-4) << "level " << level;
+    const double sign = level % 2 == 1 ? -1 : 1;
+    EXPECT_EQ(t.is_pit(level, 0), level % 2 == 1);
+    EXPECT_NEAR(grade, sign * std::tan(degrees[level] * M_PI / 180), 1e-4) << "level " << level;
     EXPECT_NEAR(t.height(c[0] + 4.0, c[1]), 0.0, 1e-4);  // meets its neighbours at 0 on the edge
   }
 }
 
+// Relief (highest minus lowest point) and largest |height| of a tile.
+std::pair<double, double> relief(const Terrain& t, int level, int col) {
+  const auto c = t.tile_center(level, col);
+  double lo = 1e9, hi = -1e9;
+  for (double dx = -3.9; dx <= 3.9; dx += 0.1)
+    for (double dy = -3.9; dy <= 3.9; dy += 0.1) {
+      const double h = t.height(c[0] + dx, c[1] + dy);
+      lo = std::min(lo, h);
+      hi = std::max(hi, h);
+    }
+  return {hi - lo, std::max(hi, -lo)};
+}
+
 TEST(Terrain, LevelsGetHarder) {
-  const auto spec = terrain_spec({"terrain.types=[discrete, stairs]", "terrain.levels=3"});
+  const auto spec = terrain_spec({"terrain.types=[discrete, stairs, smooth_slope, rough_slope]", "terrain.levels=3"});
   const Terrain t(spec);
-  auto tile_relief = [&](int level, int col) {
-    const auto c = t.tile_center(level, col);
-    double lo = 1e9, hi = -1e9;
-    for (double dx = -3.9; dx <= 3.9; dx += 0.1)
-      for (double dy = -3.9; dy <= 3.9; dy += 0.1) {
-        const double h = t.height(c[0] + dx, c[1] + dy);
-        lo = std::min(lo, h);
-        hi = std::max(hi, h);
-      }
-    return hi - lo;
-  };
-  for (int col = 0; col < 2; ++col) {
-    EXPECT_LT(tile_relief(0, col), tile_relief(2, col)) << tile_type_name(spec.types[col]);
-    EXPECT_GT(tile_relief(0, col), 0.0);
+  for (int col = 0; col < 4; ++col) {
+    EXPECT_LT(relief(t, 0, col).first, relief(t, 1, col).first) << tile_type_name(spec.types[col]);
+    EXPECT_LT(relief(t, 1, col).first, relief(t, 2, col).first) << tile_type_name(spec.types[col]);
   }
+}
+
+TEST(Terrain, TheDefaultsAreLeggedGymsRoughTerrain) {
+  const auto spec = terrain_spec({"terrain.types=[smooth_slope, rough_slope, discrete]"});
+  const Terrain t(spec);
+  ASSERT_EQ(t.levels(), 10);
+  // Discrete obstacles: up to 5 cm at level 0, up to 23 cm at the top (each box 0.5-1 of that).
+  EXPECT_LE(relief(t, 0, 2).second, 0.05 + 1e-6);
+  EXPECT_GT(relief(t, 0, 2).second, 0.04);
+  EXPECT_LE(relief(t, 9, 2).second, 0.23 + 1e-6);
+  EXPECT_GT(relief(t, 9, 2).second, 0.2);
+  // Rough slope at level 0 (no slope yet): bumps of +-5 cm.
+  EXPECT_LE(relief(t, 0, 1).second, 0.05 + 1e-6);
+  EXPECT_GT(relief(t, 0, 1).second, 0.045);
+  // Half of the slope tiles go down to a sunken platform, the others up to a raised one.
+  int pits = 0;
+  for (int col = 0; col < 2; ++col)
+    for (int level = 1; level < 10; ++level) {
+      const auto c = t.tile_center(level, col);
+      const double platform = t.height(c[0], c[1]);
+      pits += t.is_pit(level, col);
+      EXPECT_EQ(platform < -0.1, t.is_pit(level, col)) << level << " " << col;
+      EXPECT_EQ(platform > 0.1, !t.is_pit(level, col)) << level << " " << col;
+    }
+  EXPECT_EQ(pits, 9);  // of 18 tiles above level 0 (at level 0 the slopes are flat)
+  EXPECT_FALSE(t.is_pit(3, 2));  // obstacles are never pits
 }
 
 TEST(Terrain, FlatTerrainIsAPlaneAndOthersAreNot) {

@@ -112,7 +112,8 @@ Trainer::Trainer(const Config& cfg, const std::string& run_dir, bool resume)
   // The env is not in the checkpoint (its curriculum levels are): a resumed run starts fresh
   // episodes, seeded apart.
   env_ = std::make_unique<VecEnv>(env_spec, spec_.envs, spec_.threads, spec_.seed + 7919ul * state_.iteration);
-  curriculum_ = std::make_unique<TerrainCurriculum>(CurriculumSpec::from_config(cfg), *env_, state_.terrain_levels);
+  curriculum_ = std::make_unique<TerrainCurriculum>(CurriculumSpec::from_config(cfg), *env_, spec_.seed + 7919ul * state_.iteration,
+                                                    state_.terrain_levels);
   if (spec_.stagger) env_->stagger_episodes();
   rollout_ = std::make_unique<Rollout>(ppo_spec_.steps_per_env, spec_.envs, net, spec_.student());
   z_target_ = torch::zeros({ppo_spec_.steps_per_env, spec_.envs, net.latent});

@@ -37,11 +37,13 @@ TerrainSpec TerrainSpec::from_config(const Config& cfg) {
   s.seed = static_cast<unsigned long>(cfg.integer("terrain.seed"));
   s.slope_max_deg = cfg.num("terrain.slope_max_deg");
   s.rough_noise = cfg.num("terrain.rough_noise");
+  s.discrete_min_height = cfg.num("terrain.discrete.min_height");
   s.discrete_max_height = cfg.num("terrain.discrete.max_height");
   s.discrete_count = cfg.integer("terrain.discrete.count");
   s.discrete_min_size = cfg.num("terrain.discrete.min_size");
   s.discrete_max_size = cfg.num("terrain.discrete.max_size");
   s.stairs_step_width = cfg.num("terrain.stairs.step_width");
+  s.stairs_min_step_height = cfg.num("terrain.stairs.min_step_height");
   s.stairs_max_step_height = cfg.num("terrain.stairs.max_step_height");
   s.points_x = cfg.nums("terrain.height_points.x");
   s.points_y = cfg.nums("terrain.height_points.y");
@@ -49,6 +51,9 @@ TerrainSpec TerrainSpec::from_config(const Config& cfg) {
   if (!(s.resolution > 0) || !(s.tile_size >= 4 * s.resolution))
     throw InputError("config keys 'terrain.resolution' and 'terrain.tile_size' must be positive, a tile at least 4 samples wide");
   if (!(s.border >= 0)) throw InputError("config key 'terrain.border' must not be negative");
+  if (!(s.discrete_min_height >= 0 && s.discrete_max_height >= s.discrete_min_height) ||
+      !(s.stairs_min_step_height >= 0 && s.stairs_max_step_height >= s.stairs_min_step_height))
+    throw InputError("config keys 'terrain.discrete.*_height' and 'terrain.stairs.*_step_height' need 0 <= min <= max");
   if (!(s.slope_max_deg >= 0 && s.slope_max_deg < 60))
     throw InputError("config key 'terrain.slope_max_deg' must be in [0, 60)");
   return s;
@@ -68,8 +73,13 @@ Terrain::Terrain(TerrainSpec spec) : spec_(std::move(spec)) {
     for (int col = 0; col < num_types(); ++col) {
       const unsigned long tile_seed = spec_.seed * 1000003ul + static_cast<unsigned long>(level * 1009 + col);
       float* corner = heights_.data() + static_cast<size_t>(border_n + col * tile_n) * nx_ + border_n + level * tile_n;
-      fill_tile(spec_.types[col], difficulty(level), spec_, tile_seed, tile_n, corner, nx_);
+      fill_tile(spec_.types[col], difficulty(level), is_pit(level, col), spec_, tile_seed, tile_n, corner, nx_);
     }
+}
+
+bool Terrain::is_pit(int level, int column) const {
+  const TileType t = spec_.types[column];
+  return (t == TileType::kSmoothSlope || t == TileType::kRoughSlope) && (level + column) % 2 == 1;
 }
 
 bool Terrain::is_flat() const {

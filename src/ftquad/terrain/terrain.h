@@ -2,6 +2,7 @@
 // Terrain: a height grid of square tiles, rows of increasing difficulty (levels, along +x)
 // by columns of tile types (along +y), with a flat border around. Deterministic from a seed.
 // MuJoCo gets it as one heightfield; the env samples it for the privileged height map.
+// As in legged_gym's rough terrain, half of the slope tiles are pits (docs/env.md).
 #include <array>
 #include <string>
 #include <vector>
@@ -26,12 +27,14 @@ struct TerrainSpec {
   double platform = 2.0;    // m, flat square at each tile centre where robots spawn
   unsigned long seed = 1;
   double slope_max_deg = 20.0;       // smooth and rough slopes at the top level
-  double rough_noise = 0.03;         // m, half-range of the rough slope's uniform bumps
-  double discrete_max_height = 0.15; // m, obstacle height at the top level
+  double rough_noise = 0.05;         // m, half-range of the rough slope's uniform bumps
+  double discrete_min_height = 0.05; // m, obstacle height at level 0
+  double discrete_max_height = 0.23; // m, obstacle height at the top level
   int discrete_count = 20;
   double discrete_min_size = 0.5, discrete_max_size = 2.0;  // m
   double stairs_step_width = 0.31;        // m
-  double stairs_max_step_height = 0.15;   // m at the top level
+  double stairs_min_step_height = 0.05;   // m at level 0
+  double stairs_max_step_height = 0.21;   // m at the top level
   std::vector<double> points_x, points_y;  // height-map pattern in the base's yaw frame
 
   static TerrainSpec from_config(const Config& cfg);
@@ -46,8 +49,11 @@ class Terrain {
   bool is_flat() const;  // every column flat: the scene uses a plane instead of a heightfield
   int levels() const { return spec_.levels; }
   int num_types() const { return static_cast<int>(spec_.types.size()); }
-  // Difficulty in (0, 1] of a level: (level + 1) / levels.
-  double difficulty(int level) const { return (level + 1.0) / spec_.levels; }
+  // Difficulty in [0, 1] of a level: 0 at level 0, 1 at the top (1 when there is one level).
+  double difficulty(int level) const { return spec_.levels == 1 ? 1.0 : static_cast<double>(level) / (spec_.levels - 1); }
+  // Slope tiles (smooth and rough) of every other level go down to their platform, in turn
+  // with the neighbouring column, so half of them are pits.
+  bool is_pit(int level, int column) const;
   std::array<double, 2> tile_center(int level, int column) const;
 
   // Grid: nx samples along x by ny along y, row-major by y; sample (0, 0) at origin().
@@ -68,8 +74,9 @@ class Terrain {
   std::vector<float> heights_;
 };
 
-// Fills one tile of n x n samples (spacing spec.resolution) with the given type; tiles.cpp.
-void fill_tile(TileType type, double difficulty, const TerrainSpec& spec, unsigned long tile_seed, int n,
+// Fills one tile of n x n samples (spacing spec.resolution) with the given type, a slope
+// downhill to the centre when `pit`; tiles.cpp.
+void fill_tile(TileType type, double difficulty, bool pit, const TerrainSpec& spec, unsigned long tile_seed, int n,
                float* grid, int row_stride);
 
 }  // namespace ftquad

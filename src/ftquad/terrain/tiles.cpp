@@ -24,8 +24,11 @@ double inset(const TerrainSpec& spec, int n, int i, int j) {
   return 0.5 * (n - 1) * spec.resolution - std::max(radius(spec, n, i, j), 0.5 * spec.platform);
 }
 
-void pyramid_slope(double difficulty, const TerrainSpec& spec, int n, float* grid, int stride) {
-  const double grade = std::tan(difficulty * spec.slope_max_deg * M_PI / 180.0);
+// A size that grows from `at_level_0` to `at_top` with the difficulty.
+double grown(double at_level_0, double at_top, double difficulty) { return at_level_0 + difficulty * (at_top - at_level_0); }
+
+void pyramid_slope(double difficulty, bool pit, const TerrainSpec& spec, int n, float* grid, int stride) {
+  const double grade = (pit ? -1 : 1) * std::tan(difficulty * spec.slope_max_deg * M_PI / 180.0);
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i) grid[j * stride + i] = static_cast<float>(grade * inset(spec, n, i, j));
 }
@@ -42,7 +45,8 @@ void discrete(double difficulty, const TerrainSpec& spec, Rng& rng, int n, float
     const double w = rng.uniform(spec.discrete_min_size, spec.discrete_max_size);
     const double l = rng.uniform(spec.discrete_min_size, spec.discrete_max_size);
     const double cx = rng.uniform(0, extent), cy = rng.uniform(0, extent);
-    const double h = (rng.uniform() < 0.5 ? -1 : 1) * rng.uniform(0.5, 1.0) * difficulty * spec.discrete_max_height;
+    const double top = grown(spec.discrete_min_height, spec.discrete_max_height, difficulty);
+    const double h = (rng.uniform() < 0.5 ? -1 : 1) * rng.uniform(0.5, 1.0) * top;
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i)
         if (std::abs(i * spec.resolution - cx) <= 0.5 * w && std::abs(j * spec.resolution - cy) <= 0.5 * l &&
@@ -52,7 +56,7 @@ void discrete(double difficulty, const TerrainSpec& spec, Rng& rng, int n, float
 }
 
 void pyramid_stairs(double difficulty, const TerrainSpec& spec, int n, float* grid, int stride) {
-  const double step = difficulty * spec.stairs_max_step_height;
+  const double step = grown(spec.stairs_min_step_height, spec.stairs_max_step_height, difficulty);
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i)
       grid[j * stride + i] = static_cast<float>(step * std::floor(inset(spec, n, i, j) / spec.stairs_step_width));
@@ -60,16 +64,16 @@ void pyramid_stairs(double difficulty, const TerrainSpec& spec, int n, float* gr
 
 }  // namespace
 
-void fill_tile(TileType type, double difficulty, const TerrainSpec& spec, unsigned long tile_seed, int n, float* grid,
-               int row_stride) {
+void fill_tile(TileType type, double difficulty, bool pit, const TerrainSpec& spec, unsigned long tile_seed, int n,
+               float* grid, int row_stride) {
   Rng rng(tile_seed);
   switch (type) {
     case TileType::kFlat:
       return;
     case TileType::kSmoothSlope:
-      return pyramid_slope(difficulty, spec, n, grid, row_stride);
+      return pyramid_slope(difficulty, pit, spec, n, grid, row_stride);
     case TileType::kRoughSlope:
-      pyramid_slope(difficulty, spec, n, grid, row_stride);
+      pyramid_slope(difficulty, pit, spec, n, grid, row_stride);
       return add_noise(spec, rng, n, grid, row_stride);
     case TileType::kDiscrete:
       return discrete(difficulty, spec, rng, n, grid, row_stride);
