@@ -50,7 +50,7 @@ add_library(ftquad_env
 target_link_libraries(ftquad_env PUBLIC ftquad_robot ftquad_terrain)
 
 # LibTorch starts here: env, terrain and robot stay free of it (and quick to compile).
-# The schedule, metrics and progress files include no LibTorch headers.
+# The schedule, curricula, metrics and progress files include no LibTorch headers.
 add_library(ftquad_rl
   src/ftquad/rl/networks.cpp
   src/ftquad/rl/rollout.cpp
@@ -58,6 +58,7 @@ add_library(ftquad_rl
   src/ftquad/rl/checkpoint.cpp
   src/ftquad/rl/schedule.cpp
   src/ftquad/rl/curriculum.cpp
+  src/ftquad/rl/penalty_curriculum.cpp
   src/ftquad/rl/metrics.cpp
   src/ftquad/rl/progress.cpp
   src/ftquad/rl/episodes.cpp

@@ -22,15 +22,15 @@ obs:
 
 reward:
   target_velocity: 0.5     # m/s forward
-  sigma: 0.25
   air_time_target: 0.5     # s
+  # Clipping the total at 0 keeps a falling, flailing robot from learning that ending the
+  # episode early saves penalties; a standstill earns 0 either way (docs/learning.md).
   clip_negative: true
-  # The two tracking kernels also pay for staying up, which keeps the clipped total
-  # positive while the penalties of a learning gait are large (baseline.md's recipe).
+  # Standing still earns ~0: no term pays for staying up except `alive` (off).
   scales:
-    forward_velocity: 1.0       # exp(-((0.5 - vx)^2 + vy^2) / sigma)
-    lateral_velocity: 0.0       # vy^2 (already in the kernel above)
-    yaw_rate: 0.5               # exp(-wz^2 / sigma)
+    forward_velocity: 2.0       # min(vx, 0.5): walking at the target earns 1 per second
+    lateral_velocity: -4.0      # vy^2 (the old kernel's curvature at the target)
+    yaw_rate: -2.0              # wz^2 (the old yaw kernel's curvature at wz = 0)
     vertical_velocity: -2.0
     angular_velocity_xy: -0.05
     joint_acceleration: -2.5e-7
@@ -38,7 +38,8 @@ reward:
     torque: -2.0e-4
     action_rate: -0.01
     collision: -1.0
-    feet_air_time: 1.0
+    feet_air_time: 0.0          # gait shaping, which the paper does without
+    alive: 0.0                  # an explicit bonus per second alive; 0: the paper's reward has none
 
 randomization:
   enabled: true
@@ -124,6 +125,12 @@ train:
     promote_distance: 4.0       # m walked in an episode to move one level up (half a tile)
     demote_fraction: 0.5        # below this fraction of target velocity x episode length: one down
     max_init_level: 5           # first levels drawn from 0..this (legged_gym's max_init_terrain_level)
+  # RMA's penalty curriculum: PPO sees the penalties (terms of negative scale) times k, which
+  # grows geometrically from `initial` to 1 at end_fraction of the budget; the env's reward,
+  # logged returns and evaluations keep them whole (docs/learning.md).
+  penalty_curriculum:
+    initial: 0.03               # RMA's k_0; 1: no curriculum
+    end_fraction: 0.5           # of the frame budget (teacher and jt: train.frames; ss: phase 1)
   # A deterministic check of the deployable policy at checkpoints (0: never), in the
   # training env on fresh seeds; its time is left out of wall_s.
   eval:

@@ -166,6 +166,29 @@ TEST(Cli, TheShippedPolicyWalks) {
   EXPECT_EQ(j["survival"].get<double>(), 1.0);
 }
 
+// Standing pays nothing: over 10 s the default pose held by PD earns at most 5 % of what the
+// shipped policy earns walking (same reward: the policy's own config).
+TEST(Cli, StandingEarnsAtMostFivePercentOfTheShippedPolicysReturn) {
+  test::ScratchDir dir;
+  const std::string shipped = test::source_path("results/failure_jt_cnn/");
+  const std::string stand = (dir.path / "stand.json").string(), walk = (dir.path / "walk.json").string();
+  const CliRun r = ftquad("rollout --controller stand --seconds 10 --config " + shipped + "config.yaml --set failure.enabled=false --out " + stand);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto j = read_json(stand);
+  ASSERT_EQ(j["ended"], "none");
+  ASSERT_EQ(j["steps"].size(), 500u);
+  double standing = 0;
+  for (const auto& step : j["steps"]) {
+    standing += step["reward"].get<double>();
+    EXPECT_EQ(step["reward_terms"].size(), static_cast<size_t>(kNumRewardTerms));
+  }
+  const CliRun e = ftquad("eval --checkpoint " + shipped + "policy.pt --failures off --episodes 16 --seconds 10 --json " + walk);
+  ASSERT_EQ(e.code, 0) << e.output;
+  const double walking = read_json(walk)["mean_return"].get<double>();
+  EXPECT_GT(walking, 0.0);
+  EXPECT_LE(standing, 0.05 * walking) << "standing " << standing << ", walking " << walking;
+}
+
 TEST(Cli, LearningBadInputEndsWithExitCode2) {
   test::ScratchDir dir;
   const std::string out = (dir.path / "e.json").string();
@@ -176,6 +199,11 @@ TEST(Cli, LearningBadInputEndsWithExitCode2) {
       {"train --frames -5 --run-dir " + (dir.path / "r").string(), "--frames"},
       {"train --set networks.adaptor.kind=lstm --run-dir " + (dir.path / "r").string(), "cnn or tcn"},
       {"train --set train.method=dagger --run-dir " + (dir.path / "r").string(), "train.method"},
+      {"train --set train.jt.ramp=linear --run-dir " + (dir.path / "r").string(), "train.jt.ramp"},
+      {"train --set train.jt.ramp_end_fraction=0 --run-dir " + (dir.path / "r").string(), "ramp_end_fraction"},
+      {"train --set train.penalty_curriculum.initial=0 --run-dir " + (dir.path / "r").string(), "penalty_curriculum"},
+      {"train --set train.curriculum.max_init_level=-1 --run-dir " + (dir.path / "r").string(), "max_init_level"},
+      {"train --set failure.softlock_probability=2 --run-dir " + (dir.path / "r").string(), "softlock_probability"},
       {"eval --checkpoint " + (dir.path / "none.pt").string() + " --json " + out, "does not exist"},
       {"eval --checkpoint " + dir.write("bad.pt", "junk") + " --json " + out, "bad.pt"},
       {"eval --checkpoint " + test::source_path("results/failure_jt_cnn/policy.pt") + " --set env.history=30 --json " + out,

@@ -4,6 +4,7 @@
 #include <limits>
 #include <set>
 
+#include "ftquad/env/reward_total.h"
 #include "helpers.h"
 
 namespace ftquad {
@@ -152,7 +153,7 @@ TEST(VecEnv, FallsTerminateWithoutTimeOut) {
 }
 
 TEST(VecEnv, RewardTermsAreReportedSeparatelyAndZeroScaleRemovesThem) {
-  VecEnv env(test::spec_with({"reward.clip_negative=false", "reward.scales.power=0"}), 2, 1, 8);
+  VecEnv env(test::spec_with({"reward.clip_negative=false", "reward.scales.power=0", "reward.scales.alive=0.5"}), 2, 1, 8);
   const auto actions = random_actions(2, 30, 1);
   for (int s = 0; s < 30; ++s) {
     env.step(actions.data() + static_cast<size_t>(s) * 2 * kNumJoints);
@@ -163,9 +164,42 @@ TEST(VecEnv, RewardTermsAreReportedSeparatelyAndZeroScaleRemovesThem) {
       EXPECT_NEAR(sum, env.reward()[i], 1e-5);
       EXPECT_EQ(t[kPower], 0.0f);
       EXPECT_LT(t[kActionRate], 0.0f);
-      EXPECT_GT(t[kForwardVelocity], 0.0f);
+      EXPECT_FLOAT_EQ(t[kAlive], 0.5f * 0.02f);  // the explicit bonus, when it has a scale
     }
   }
+}
+
+// No term pays for staying up: once it has landed from its spawn height (1 s), a robot holding
+// its default pose earns at most 0.1 from any term over 4 s (unclipped; walking at the target
+// earns 4 from the forward term alone), while the explicit alive bonus pays exactly its scale
+// per second.
+TEST(VecEnv, StandingStillEarnsNothingButTheExplicitAliveBonus) {
+  VecEnv env(test::spec_with({"reward.clip_negative=false", "reward.scales.alive=1.0", "randomization.enabled=false"}), 1, 1, 3);
+  const float zero[kNumJoints] = {};
+  std::array<double, kNumRewardTerms> sums{};
+  for (int s = 0; s < 250; ++s) {
+    env.step(zero);
+    ASSERT_FALSE(env.done()[0]);
+    for (int k = 0; k < kNumRewardTerms && s >= 50; ++k) sums[k] += env.reward_terms()[k];
+  }
+  double total = 0;
+  for (int k = 0; k < kNumRewardTerms; ++k)
+    if (k != kAlive) EXPECT_LT(sums[k], 0.1) << reward_term_names()[k], total += sums[k];
+  EXPECT_LT(total, 0.1);
+  EXPECT_NEAR(sums[kAlive], 4.0, 1e-3);
+}
+
+// The penalty curriculum's total: penalties (negative scales) weighted, the rest whole, clipped.
+TEST(Reward, TotalWeightsOnlyThePenalties) {
+  const EnvSpec spec = test::spec_with({});
+  std::array<float, kNumRewardTerms> terms{};
+  terms[kForwardVelocity] = 0.02f;
+  terms[kYawRate] = -0.03f;
+  terms[kTorque] = -0.01f;
+  EXPECT_NEAR(reward_total(spec.reward, terms.data(), 0.25), 0.01, 1e-7);
+  EXPECT_EQ(reward_total(spec.reward, terms.data(), 1.0), 0.0f);  // clipped at 0
+  terms[kForwardVelocity] = 0;  // standing: nothing at any weight
+  EXPECT_EQ(reward_total(spec.reward, terms.data(), 0.03), 0.0f);
 }
 
 TEST(VecEnv, NonFiniteActionsEndTheEpisodeWithFiniteObservations) {

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <set>
 
+#include "ftquad/common/error.h"
 #include "helpers.h"
 
 namespace ftquad {

@@ -119,6 +119,17 @@ TEST(JointSchedule, TheBudgetRampEndsAtItsFractionOfTheBudget) {
   EXPECT_DOUBLE_EQ(late.alpha(), 0.5);
 }
 
+TEST(PenaltyCurriculum, GrowsGeometricallyFromItsInitialWeightToOneAtItsFractionOfTheBudget) {
+  rl::PenaltyCurriculumSpec spec;
+  spec.initial = 0.01;
+  spec.end_fraction = 0.5;
+  const rl::PenaltyCurriculum k(spec, 1000);
+  const std::pair<int64_t, double> expected[] = {{0, 0.01}, {250, 0.1}, {500, 1.0}, {900, 1.0}};
+  for (const auto& [frames, weight] : expected) EXPECT_NEAR(k.weight(frames), weight, 1e-12) << frames;
+  spec.initial = 1;  // no curriculum
+  EXPECT_EQ(rl::PenaltyCurriculum(spec, 1000).weight(0), 1.0);
+}
+
 // A random rollout for the real networks.
 rl::Rollout random_rollout(const rl::NetSpec& spec) {
   rl::Rollout r(4, 8, spec, true);
@@ -442,9 +453,9 @@ TEST(Curriculum, StartsAtRandomLevelsUpToItsMaximumAndMovesOneLevelByDistance) {
   EXPECT_EQ(curriculum.next_level(2, 0.01), 1);
   EXPECT_EQ(curriculum.next_level(0, -1.0), 0);
   // Standing robots cover no distance: each 0.2 s episode moves them one level down, so after
-  // two of them every robot is back at level 0.
+  // two of them every robot is back at level 0, and on it from the reset after the next.
   std::vector<float> zero(64 * kNumJoints, 0.0f);
-  for (int k = 0; k < 25; ++k) {
+  for (int k = 0; k < 35; ++k) {
     env.step(zero.data());
     curriculum.update();
   }

@@ -77,7 +77,11 @@ void run(const RolloutOptions& o) {
     std::vector<double> q(kNumJoints), tau(env.torques(), env.torques() + kNumJoints);
     for (int j = 0; j < kNumJoints; ++j) q[j] = d->qpos[r.qpos[j]];
     const mjtNum* base = d->qpos + r.root_qpos;
+    nlohmann::json terms;
+    for (int k = 0; k < kNumRewardTerms; ++k) terms[reward_term_names()[k]] = env.reward_terms()[k];
     records.push_back({{"t", env.episode_time(0)},
+                       {"reward", env.reward()[0]},
+                       {"reward_terms", terms},
                        {"q", q},
                        {"tau", tau},
                        {"flag", failures.flag},

@@ -1,5 +1,7 @@
 #include "ftquad/env/reward.h"
 
+#include "ftquad/env/reward_total.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -8,7 +10,7 @@ namespace ftquad {
 const std::array<std::string, kNumRewardTerms>& reward_term_names() {
   static const std::array<std::string, kNumRewardTerms> names = {
       "forward_velocity", "lateral_velocity", "yaw_rate", "vertical_velocity", "angular_velocity_xy",
-      "joint_acceleration", "power", "torque", "action_rate", "collision", "feet_air_time"};
+      "joint_acceleration", "power", "torque", "action_rate", "collision", "feet_air_time", "alive"};
   return names;
 }
 
@@ -16,7 +18,6 @@ RewardSpec RewardSpec::from_config(const Config& cfg) {
   RewardSpec s;
   for (int k = 0; k < kNumRewardTerms; ++k) s.scales[k] = cfg.num("reward.scales." + reward_term_names()[k]);
   s.target_velocity = cfg.num("reward.target_velocity");
-  s.sigma = cfg.num("reward.sigma");
   s.air_time_target = cfg.num("reward.air_time_target");
   s.clip_negative = cfg.boolean("reward.clip_negative");
   return s;
@@ -26,12 +27,9 @@ namespace {
 
 double term_value(RewardTerm term, const RewardSpec& spec, const RewardInputs& in, double dt) {
   switch (term) {
-    case kForwardVelocity: {
-      const double e = spec.target_velocity - in.lin_vel[0];
-      return std::exp(-(e * e + in.lin_vel[1] * in.lin_vel[1]) / spec.sigma);
-    }
+    case kForwardVelocity: return std::min(in.lin_vel[0], spec.target_velocity);
     case kLateralVelocity: return in.lin_vel[1] * in.lin_vel[1];
-    case kYawRate: return std::exp(-in.ang_vel[2] * in.ang_vel[2] / spec.sigma);
+    case kYawRate: return in.ang_vel[2] * in.ang_vel[2];
     case kVerticalVelocity: return in.lin_vel[2] * in.lin_vel[2];
     case kAngularVelocityXY: return in.ang_vel[0] * in.ang_vel[0] + in.ang_vel[1] * in.ang_vel[1];
     case kJointAcceleration: {
@@ -54,6 +52,7 @@ double term_value(RewardTerm term, const RewardSpec& spec, const RewardInputs& i
     }
     case kCollision: return in.collisions;
     case kFeetAirTime: return in.air_time_reward;
+    case kAlive: return 1;
     case kNumRewardTerms: break;
   }
   return 0;
@@ -61,14 +60,16 @@ double term_value(RewardTerm term, const RewardSpec& spec, const RewardInputs& i
 
 }  // namespace
 
-float compute_reward(const RewardSpec& spec, const RewardInputs& in, double dt, float* terms) {
+float reward_total(const RewardSpec& spec, const float* terms, double penalty_weight) {
   double total = 0;
-  for (int k = 0; k < kNumRewardTerms; ++k) {
-    const double v = spec.scales[k] == 0 ? 0 : spec.scales[k] * term_value(static_cast<RewardTerm>(k), spec, in, dt) * dt;
-    terms[k] = static_cast<float>(v);
-    total += v;
-  }
+  for (int k = 0; k < kNumRewardTerms; ++k) total += (spec.scales[k] < 0 ? penalty_weight : 1.0) * terms[k];
   return static_cast<float>(spec.clip_negative ? std::max(total, 0.0) : total);
+}
+
+float compute_reward(const RewardSpec& spec, const RewardInputs& in, double dt, float* terms) {
+  for (int k = 0; k < kNumRewardTerms; ++k)
+    terms[k] = static_cast<float>(spec.scales[k] == 0 ? 0 : spec.scales[k] * term_value(static_cast<RewardTerm>(k), spec, in, dt) * dt);
+  return reward_total(spec, terms, 1.0);
 }
 
 }  // namespace ftquad

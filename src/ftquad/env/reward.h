@@ -3,6 +3,8 @@
 // acceleration, power and body collisions). Each term is named, scaled in config under
 // reward.scales (zero removes it) and reported on its own. As in legged_gym, a term's
 // contribution is scale * value * control dt, and the total may be clipped at zero.
+// Every term is zero for a robot that stands still, except `alive`, the one explicit
+// bonus for staying up (docs/learning.md).
 #include <array>
 #include <string>
 
@@ -12,9 +14,9 @@
 namespace ftquad {
 
 enum RewardTerm {
-  kForwardVelocity,    // exp(-((v_target - vx)^2 + vy^2) / sigma), body frame (legged_gym's tracking_lin_vel)
+  kForwardVelocity,    // min(vx, v_target), body frame (RMA's forward term)
   kLateralVelocity,    // vy^2
-  kYawRate,            // exp(-wz^2 / sigma): tracking a zero yaw rate (legged_gym's tracking_ang_vel)
+  kYawRate,            // wz^2
   kVerticalVelocity,   // vz^2
   kAngularVelocityXY,  // wx^2 + wy^2
   kJointAcceleration,  // sum qddot^2 (control-rate finite difference)
@@ -23,6 +25,7 @@ enum RewardTerm {
   kActionRate,         // sum (a_t - a_{t-1})^2
   kCollision,          // number of collision-body geoms touching the ground
   kFeetAirTime,        // sum over feet touching down of (air time - target)
+  kAlive,              // 1 while the episode runs
   kNumRewardTerms
 };
 
@@ -31,7 +34,6 @@ const std::array<std::string, kNumRewardTerms>& reward_term_names();
 struct RewardSpec {
   std::array<double, kNumRewardTerms> scales{};
   double target_velocity = 0.5;  // m/s forward
-  double sigma = 0.25;           // width of the velocity tracking kernel
   double air_time_target = 0.5;  // s
   bool clip_negative = true;
 

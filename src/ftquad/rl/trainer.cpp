@@ -9,6 +9,7 @@
 
 #include "ftquad/common/error.h"
 #include "ftquad/common/io.h"
+#include "ftquad/env/reward_total.h"
 #include "ftquad/rl/env_tensors.h"
 #include "ftquad/rl/evaluate.h"
 
@@ -82,6 +83,8 @@ Trainer::Trainer(const Config& cfg, const std::string& run_dir, bool resume)
       spec_(TrainSpec::from_config(cfg)),
       ppo_spec_(PpoSpec::from_config(cfg)),
       schedule_(ScheduleSpec::from_config(cfg)),
+      penalties_(PenaltyCurriculumSpec::from_config(cfg), spec_.method == "ss" ? spec_.ss_phase1 : spec_.frames),
+      learner_reward_(spec_.envs),
       progress_(spec_.progress) {
   const EnvSpec env_spec = EnvSpec::from_config(cfg);
   const NetSpec net = NetSpec::from_config(cfg, privileged_dim(env_spec.terrain.num_points()));
@@ -178,7 +181,7 @@ void Trainer::collect(double alpha, bool student_drives, bool with_history) {
     env_s += since(env_start);
     curriculum_->update();
 
-    const auto reward = torch::from_blob(const_cast<float*>(env_->reward()), {N});
+    const auto reward = torch::from_blob(const_cast<float*>(learner_reward()), {N});
     const auto done = torch::from_blob(const_cast<uint8_t*>(env_->done()), {N}, torch::kUInt8).to(torch::kFloat32);
     const auto timeout = torch::from_blob(const_cast<uint8_t*>(env_->timeout()), {N}, torch::kUInt8).to(torch::kFloat32);
     r.rewards[t].copy_(bootstrap_timeouts(reward, value, timeout, ppo_spec_.gamma));
@@ -211,6 +214,14 @@ void Trainer::collect(double alpha, bool student_drives, bool with_history) {
   }
 }
 
+const float* Trainer::learner_reward() {
+  if (last_.penalty_weight >= 1) return env_->reward();
+  const RewardSpec& reward = env_->spec().reward;
+  for (int i = 0; i < env_->num_envs(); ++i)
+    learner_reward_[i] = reward_total(reward, env_->reward_terms() + static_cast<size_t>(i) * kNumRewardTerms, last_.penalty_weight);
+  return learner_reward_.data();
+}
+
 void Trainer::iterate(bool with_check) {
   const auto start = Clock::now();
   const bool adapt = adapt_phase();
@@ -218,6 +229,7 @@ void Trainer::iterate(bool with_check) {
   last_.alpha = adapt ? 1.0 : w.alpha;
   last_.beta = adapt ? 1.0 : w.beta;
   last_.phase = adapt ? "adaptation" : spec_.method == "ss" ? "teacher" : spec_.method;
+  last_.penalty_weight = penalties_.weight(state_.frames);
   agent_->train();
   collect(w.alpha, adapt, spec_.method == "jt" || adapt);
 
@@ -277,6 +289,7 @@ nlohmann::json Trainer::metrics_line() const {
           {"lr", last_.update.learning_rate},
           {"alpha", last_.alpha},
           {"beta", last_.beta},
+          {"penalty_weight", last_.penalty_weight},
           {"adaptation_loss", last_.update.adaptation_loss},
           {"action_std", agent_->std().mean().item<double>()},
           {"terrain_level", curriculum_->mean_level()},

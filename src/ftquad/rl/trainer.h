@@ -19,6 +19,7 @@
 #include "ftquad/rl/curriculum.h"
 #include "ftquad/rl/metrics.h"
 #include "ftquad/rl/networks.h"
+#include "ftquad/rl/penalty_curriculum.h"
 #include "ftquad/rl/ppo.h"
 #include "ftquad/rl/progress.h"
 #include "ftquad/rl/rollout.h"
@@ -55,6 +56,7 @@ struct IterationStats {
   std::array<double, kNumRewardTerms> reward_terms{};
   UpdateStats update;
   double alpha = 0, beta = 0;
+  double penalty_weight = 1;  // k of the penalty curriculum
   std::string phase;
 };
 
@@ -92,6 +94,7 @@ class Trainer {
   bool adapt_phase() const { return spec_.method == "ss" && state_.frames >= spec_.ss_phase1; }
   JointWeights weights() const;
   void collect(double alpha, bool student_drives, bool with_history);
+  const float* learner_reward();  // after env_->step(): the reward PPO learns from
   nlohmann::json metrics_line() const;
   CheckStats check();  // evaluates the deployable policy
   void show_progress();
@@ -106,6 +109,8 @@ class Trainer {
   std::unique_ptr<Ppo> ppo_;
   std::unique_ptr<torch::optim::Adam> adaptor_optimizer_;  // SS phase 2: phi only
   JointSchedule schedule_;
+  PenaltyCurriculum penalties_;
+  std::vector<float> learner_reward_;  // the env's reward terms totalled with the penalties weighted by k
   std::unique_ptr<Rollout> rollout_;
   torch::Tensor z_target_, last_value_;
   TrainState state_;
