@@ -441,7 +441,9 @@ TEST(Controller, ShippedPolicyWalksTheInProcessRobotThroughASoftlock) {
   EXPECT_EQ(log["ticks"].size(), 400u);
   ASSERT_TRUE(log["softlocks"][0]["fired"].get<bool>());
   const double center = log["softlocks"][0]["center"].get<double>();
-  EXPECT_LT(std::abs(sim.state().q[1] - center), 0.15) << "the softlocked joint stays near its angle at 3 s";
+  // A softlock clamps the target only: the PD (kp 20) gives way under the gait's load, 0.2 rad
+  // for 4 N m, where a free thigh swings through most of its range.
+  EXPECT_LT(std::abs(sim.state().q[1] - center), 0.2) << "the softlocked joint stays near its angle at 3 s";
 }
 
 // A free UDP port on 127.0.0.1 (bound and released; nobody else is expected to take it at once).

@@ -29,13 +29,12 @@ obs:
   noise: {q: 0.01, qdot: 1.5, gravity: 0.05}
 reward:
   target_velocity: 0.5
-  sigma: 0.25
   air_time_target: 0.5
   clip_negative: true
   scales:
-    forward_velocity: 1.0
-    lateral_velocity: 0.0
-    yaw_rate: 0.5
+    forward_velocity: 2.0
+    lateral_velocity: -4.0
+    yaw_rate: -2.0
     vertical_velocity: -2.0
     angular_velocity_xy: -0.05
     joint_acceleration: -2.5e-7
@@ -43,7 +42,8 @@ reward:
     torque: -2.0e-4
     action_rate: -0.01
     collision: -1.0
-    feet_air_time: 1.0
+    feet_air_time: 0.0
+    alive: 0.0
 randomization:
   enabled: true
   payload_mass: [-0.5, 2.0]
@@ -59,21 +59,22 @@ failure:
   count: 1
   placement: any
   free_swing_probability: 0.0
+  softlock_probability: 0.0
   lock_solref: [0.01, 1.0]
   lock_solimp: [0.95, 0.99, 0.001, 0.5, 2.0]
   schedule: []
 terrain:
   types: [flat]
-  levels: 5
+  levels: 10
   tile_size: 8.0
   resolution: 0.1
   border: 10.0
   platform: 2.0
   seed: 1
   slope_max_deg: 20.0
-  rough_noise: 0.03
-  discrete: {max_height: 0.15, count: 20, min_size: 0.5, max_size: 2.0}
-  stairs: {step_width: 0.31, max_step_height: 0.15}
+  rough_noise: 0.05
+  discrete: {min_height: 0.05, max_height: 0.23, count: 20, min_size: 0.5, max_size: 2.0}
+  stairs: {step_width: 0.31, min_step_height: 0.05, max_step_height: 0.21}
   height_points:
     x: [-0.65, -0.55, -0.45, -0.35, -0.25, -0.15, -0.05, 0.05, 0.15, 0.25, 0.35, 0.45, 0.55, 0.65]
     y: [-0.45, -0.35, -0.25, -0.15, -0.05, 0.05, 0.15, 0.25, 0.35, 0.45]
@@ -108,12 +109,20 @@ ppo:
 train:
   method: jt
   envs: 128
-  threads: 0
+  threads: 1
   seed: 1
   frames: 1500000
   stagger_episodes: true
   checkpoint_every: 25
   progress: auto
+  curriculum:
+    enabled: false
+    promote_distance: 4.0
+    demote_fraction: 0.5
+    max_init_level: 5
+  penalty_curriculum:
+    initial: 0.03
+    end_fraction: 0.5
   eval:
     every: 25
     episodes: 16
@@ -124,12 +133,15 @@ train:
       episode_length_s: 8.0
       forward_velocity: 0.3
       hold: 5
+    ramp: budget
+    ramp_end_fraction: 0.5
     ramp_iterations: 40
     beta: [1.0, 0.1]
     adaptation_moves_mu: false
   ss:
     phase1_frames: 1500000
     phase2_frames: 1500000
+    teacher: ""
     learning_rate: 1.0e-3
     epochs: 5
     minibatches: 4
