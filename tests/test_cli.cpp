@@ -204,6 +204,7 @@ TEST(Cli, LearningBadInputEndsWithExitCode2) {
       {"train --set train.penalty_curriculum.initial=0 --run-dir " + (dir.path / "r").string(), "penalty_curriculum"},
       {"train --set train.curriculum.max_init_level=-1 --run-dir " + (dir.path / "r").string(), "max_init_level"},
       {"train --set failure.softlock_probability=2 --run-dir " + (dir.path / "r").string(), "softlock_probability"},
+      {"train --set terrain.discrete.min_height=0.3 --run-dir " + (dir.path / "r").string(), "terrain.discrete"},
       {"eval --checkpoint " + (dir.path / "none.pt").string() + " --json " + out, "does not exist"},
       {"eval --checkpoint " + dir.write("bad.pt", "junk") + " --json " + out, "bad.pt"},
       {"eval --checkpoint " + test::source_path("results/failure_jt_cnn/policy.pt") + " --set env.history=30 --json " + out,
