@@ -22,15 +22,15 @@ obs:
 
 reward:
   target_velocity: 0.5     # m/s forward
-  sigma: 0.25
   air_time_target: 0.5     # s
+  # Clipping the total at 0 keeps a falling, flailing robot from learning that ending the
+  # episode early saves penalties; a standstill earns 0 either way (docs/learning.md).
   clip_negative: true
-  # The two tracking kernels also pay for staying up, which keeps the clipped total
-  # positive while the penalties of a learning gait are large (baseline.md's recipe).
+  # Standing still earns ~0: no term pays for staying up except `alive` (off).
   scales:
-    forward_velocity: 1.0       # exp(-((0.5 - vx)^2 + vy^2) / sigma)
-    lateral_velocity: 0.0       # vy^2 (already in the kernel above)
-    yaw_rate: 0.5               # exp(-wz^2 / sigma)
+    forward_velocity: 2.0       # min(vx, 0.5): walking at the target earns 1 per second
+    lateral_velocity: -4.0      # vy^2 (the old kernel's curvature at the target)
+    yaw_rate: -2.0              # wz^2 (the old yaw kernel's curvature at wz = 0)
     vertical_velocity: -2.0
     angular_velocity_xy: -0.05
     joint_acceleration: -2.5e-7
@@ -38,7 +38,8 @@ reward:
     torque: -2.0e-4
     action_rate: -0.01
     collision: -1.0
-    feet_air_time: 1.0
+    feet_air_time: 0.0          # gait shaping, which the paper does without
+    alive: 0.0                  # an explicit bonus per second alive; 0: the paper's reward has none
 
 randomization:
   enabled: true
@@ -56,22 +57,24 @@ failure:
   count: 1                      # joints failing together
   placement: any                # any | same_leg | across_legs
   free_swing_probability: 0.0   # chance a sampled failure swings free instead of locking
+  softlock_probability: 0.0     # chance a sampled lock is a softlock (PD target clamped); 0: the paper
   lock_solref: [0.01, 1.0]      # stiffer than MuJoCo's soft default, so a lock holds
   lock_solimp: [0.95, 0.99, 0.001, 0.5, 2.0]
   schedule: []                  # [{joint: FR_calf, time: 2.0, tolerance: 0.0, kind: lock}, ...]
 
 terrain:
   types: [flat]                 # columns: flat, smooth_slope, rough_slope, discrete, stairs
-  levels: 5                     # rows of increasing difficulty
+  levels: 10                    # rows of increasing difficulty (legged_gym's 10)
   tile_size: 8.0                # m
   resolution: 0.1               # m
   border: 10.0                  # m of flat ground around the tiles
   platform: 2.0                 # m, flat square at the centre of each tile
   seed: 1
-  slope_max_deg: 20.0           # slopes at the top level
-  rough_noise: 0.03             # m, half-range of the rough slope's bumps
-  discrete: {max_height: 0.15, count: 20, min_size: 0.5, max_size: 2.0}
-  stairs: {step_width: 0.31, max_step_height: 0.15}
+  slope_max_deg: 20.0           # slopes at the top level (0 at level 0); every other slope tile is a pit
+  rough_noise: 0.05             # m, half-range of the rough slope's bumps (legged_gym's +-5 cm)
+  # Obstacles rise from min_height at level 0 to max_height at the top (legged_gym's 5 -> 23 cm).
+  discrete: {min_height: 0.05, max_height: 0.23, count: 20, min_size: 0.5, max_size: 2.0}
+  stairs: {step_width: 0.31, min_step_height: 0.05, max_step_height: 0.21}   # m, level 0 -> top (legged_gym's)
   height_points:                # 14 x 10 = 140 points in the base's yaw frame, m
     x: [-0.65, -0.55, -0.45, -0.35, -0.25, -0.15, -0.05, 0.05, 0.15, 0.25, 0.35, 0.45, 0.55, 0.65]
     y: [-0.45, -0.35, -0.25, -0.15, -0.05, 0.05, 0.15, 0.25, 0.35, 0.45]
@@ -122,8 +125,15 @@ train:
   # Terrain levels by performance (legged_gym's rule); off: levels drawn at random.
   curriculum:
     enabled: false
-    promote_distance: 4.0       # m walked in an episode to move one level up
+    promote_distance: 4.0       # m walked in an episode to move one level up (half a tile)
     demote_fraction: 0.5        # below this fraction of target velocity x episode length: one down
+    max_init_level: 5           # first levels drawn from 0..this (legged_gym's max_init_terrain_level)
+  # RMA's penalty curriculum: PPO sees the penalties (terms of negative scale) times k, which
+  # grows geometrically from `initial` to 1 at end_fraction of the budget; the env's reward,
+  # logged returns and evaluations keep them whole (docs/learning.md).
+  penalty_curriculum:
+    initial: 0.03               # RMA's k_0; 1: no curriculum
+    end_fraction: 0.5           # of the frame budget (teacher and jt: train.frames; ss: phase 1)
   # A deterministic check of the deployable policy at checkpoints (0: never), in the
   # training env on fresh seeds; its time is left out of wall_s.
   eval:
@@ -137,7 +147,9 @@ train:
       episode_length_s: 8.0     # mean length of the episodes that ended
       forward_velocity: 0.3     # m/s, mean over the iteration's steps
       hold: 5
-    ramp_iterations: 40         # alpha 0 -> 1 over this many iterations
+    ramp: budget                # budget: alpha 0 -> 1 from the criterion to ramp_end_fraction x B | iterations
+    ramp_end_fraction: 0.5      # budget ramp: alpha reaches 1 at this fraction of the frame budget B
+    ramp_iterations: 40         # iterations ramp: alpha 0 -> 1 over this many iterations
     beta: [1.0, 0.1]            # adaptation-loss weight before the ramp -> after it
     adaptation_moves_mu: false  # false: ||z - z_hat||^2 trains phi only (z is a fixed target)
   # Separate supervised: phase 1 trains mu + pi with PPO on z, phase 2 trains phi alone.

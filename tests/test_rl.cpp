@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <set>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "ftquad/common/error.h"
 #include "ftquad/rl/checkpoint.h"
@@ -63,32 +64,72 @@ TEST(Gae, MatchesValuesWorkedByHandWithFallsAndTimeouts) {
   EXPECT_TRUE(torch::allclose(ret.view(-1), torch::tensor({1.875f, 2.5f, 4.0f})));
 }
 
-TEST(JointSchedule, AlphaRampsOnlyAfterTheCriterionHeldAndBetaFallsWithIt) {
+rl::ScheduleSpec schedule_spec(rl::RampKind ramp) {
   rl::ScheduleSpec s;
   s.episode_length_s = 5;
   s.forward_velocity = 0.3;
   s.hold = 3;
+  s.ramp = ramp;
   s.ramp_iterations = 4;
+  s.budget_frames = 1000;
+  s.ramp_end_fraction = 0.5;
   s.beta_start = 1.0;
   s.beta_end = 0.2;
-  rl::JointSchedule sch(s);
-  sch.observe(10, 0.5);
-  sch.observe(10, 0.5);
-  sch.observe(10, 0.1);  // broken streak
-  EXPECT_EQ(sch.alpha(), 0.0);
-  EXPECT_DOUBLE_EQ(sch.beta(), 1.0);
-  sch.observe(10, 0.5);
-  sch.observe(4, 0.5);   // too short
-  for (int k = 0; k < 2; ++k) sch.observe(10, 0.5);
-  EXPECT_EQ(sch.alpha(), 0.0);
-  sch.observe(10, 0.5);  // third in a row: the ramp begins
-  EXPECT_EQ(sch.alpha(), 0.0);
+  return s;
+}
+
+// Feeds iterations of 10 frames until the criterion has held 3 times in a row (at 100 frames).
+void meet_criterion(rl::JointSchedule& sch) {
+  const double length[] = {10, 10, 10, 10, 4, 10, 10, 10};
+  const double velocity[] = {0.5, 0.5, 0.1, 0.5, 0.5, 0.5, 0.5, 0.5};  // 3rd: slow; 5th: too short
+  for (int k = 0; k < 8; ++k) {
+    sch.observe(length[k], velocity[k], 30 + 10 * k);
+    EXPECT_EQ(sch.alpha(), 0.0) << k;
+    EXPECT_DOUBLE_EQ(sch.beta(), 1.0);
+  }
+}
+
+TEST(JointSchedule, TheIterationsRampRisesOverItsIterationsOnceTheCriterionHeld) {
+  rl::JointSchedule sch(schedule_spec(rl::RampKind::kIterations));
+  meet_criterion(sch);
   const double expected[] = {0.25, 0.5, 0.75, 1.0, 1.0, 1.0};
   for (double a : expected) {
-    sch.observe(0, 0);  // once ramping, statistics no longer matter
+    sch.observe(0, 0, 0);  // once ramping, statistics no longer matter
     EXPECT_DOUBLE_EQ(sch.alpha(), a);
     EXPECT_DOUBLE_EQ(sch.beta(), 1.0 + (0.2 - 1.0) * a);
   }
+}
+
+TEST(JointSchedule, TheBudgetRampEndsAtItsFractionOfTheBudget) {
+  rl::JointSchedule sch(schedule_spec(rl::RampKind::kBudget));
+  meet_criterion(sch);  // the ramp starts at 100 frames and must reach 1 at 500
+  const std::pair<int64_t, double> expected[] = {{200, 0.25}, {300, 0.5}, {480, 0.95}, {500, 1.0}, {700, 1.0}};
+  for (const auto& [frames, a] : expected) {
+    sch.observe(0, 0, frames);
+    EXPECT_DOUBLE_EQ(sch.alpha(), a) << frames;
+    EXPECT_DOUBLE_EQ(sch.beta(), 1.0 + (0.2 - 1.0) * a);
+  }
+  // A resumed schedule continues where it was.
+  rl::JointSchedule resumed(schedule_spec(rl::RampKind::kBudget));
+  resumed.restore(sch.held(), sch.ramp(), 100, 300);
+  EXPECT_DOUBLE_EQ(resumed.alpha(), 0.5);
+  // Met only after half the budget, the ramp runs to the end of it.
+  rl::JointSchedule late(schedule_spec(rl::RampKind::kBudget));
+  for (int64_t frames : {600, 700, 800}) late.observe(10, 0.5, frames);
+  EXPECT_EQ(late.alpha(), 0.0);
+  late.observe(0, 0, 900);
+  EXPECT_DOUBLE_EQ(late.alpha(), 0.5);
+}
+
+TEST(PenaltyCurriculum, GrowsGeometricallyFromItsInitialWeightToOneAtItsFractionOfTheBudget) {
+  rl::PenaltyCurriculumSpec spec;
+  spec.initial = 0.01;
+  spec.end_fraction = 0.5;
+  const rl::PenaltyCurriculum k(spec, 1000);
+  const std::pair<int64_t, double> expected[] = {{0, 0.01}, {250, 0.1}, {500, 1.0}, {900, 1.0}};
+  for (const auto& [frames, weight] : expected) EXPECT_NEAR(k.weight(frames), weight, 1e-12) << frames;
+  spec.initial = 1;  // no curriculum
+  EXPECT_EQ(rl::PenaltyCurriculum(spec, 1000).weight(0), 1.0);
 }
 
 // A random rollout for the real networks.
@@ -450,7 +491,8 @@ TEST(Trainer, AResumedRunContinuesItsCountersAndLosesNothing) {
 TEST(Trainer, AResumedRunContinuesFromItsTerrainLevels) {
   test::ScratchDir dir;
   const std::string run = (dir.path / "run").string();
-  const Config cfg = small_train_config({"terrain.types=[smooth_slope]", "terrain.levels=4", "train.curriculum.enabled=true"});
+  const Config cfg = small_train_config({"terrain.types=[smooth_slope]", "terrain.levels=4", "train.curriculum.enabled=true",
+                                         "train.curriculum.max_init_level=0"});
   std::atomic<bool> stop{false};
   {
     rl::Trainer trainer(cfg, run, false);
@@ -497,30 +539,46 @@ TEST(Trainer, BadCheckpointsAndResumesFailWithAClearMessage) {
   EXPECT_THROW(rl::load_policy((dir.path / "missing.pt").string()), InputError);
 }
 
-TEST(Curriculum, StartsAtTheEasiestLevelAndMovesOneLevelByDistance) {
-  const EnvSpec spec = test::spec_with({"terrain.types=[smooth_slope, rough_slope]", "terrain.levels=3", "env.episode_length_s=0.2",
-                                        "terrain.tile_size=4.0"});
-  VecEnv env(spec, 4, 1, 5);
+rl::CurriculumSpec curriculum_spec(int max_init_level) {
   rl::CurriculumSpec cs;
   cs.enabled = true;
   cs.promote_distance = 3.0;
   cs.demote_fraction = 0.5;  // 0.5 x 0.5 m/s x 0.2 s = 0.05 m
-  rl::TerrainCurriculum curriculum(cs, env);
-  for (int i = 0; i < 4; ++i) EXPECT_EQ(env.tile(i)[0], 0) << i;
+  cs.max_init_level = max_init_level;
+  return cs;
+}
+
+TEST(Curriculum, StartsAtRandomLevelsUpToItsMaximumAndMovesOneLevelByDistance) {
+  const EnvSpec spec = test::spec_with({"terrain.types=[smooth_slope, rough_slope]", "terrain.levels=6", "env.episode_length_s=0.2",
+                                        "terrain.tile_size=4.0"});
+  VecEnv env(spec, 64, 1, 5);
+  rl::TerrainCurriculum curriculum(curriculum_spec(2), env, 9);
+  std::set<int> first;
+  for (int i = 0; i < 64; ++i) first.insert(env.tile(i)[0]);
+  EXPECT_EQ(first, (std::set<int>{0, 1, 2}));
   EXPECT_EQ(curriculum.next_level(0, 3.5), 1);
-  EXPECT_EQ(curriculum.next_level(1, 3.5), 2);
-  EXPECT_EQ(curriculum.next_level(2, 9.0), 2);  // the top level holds
+  EXPECT_EQ(curriculum.next_level(4, 3.5), 5);
   EXPECT_EQ(curriculum.next_level(2, 1.0), 2);  // between the thresholds: stays
   EXPECT_EQ(curriculum.next_level(2, 0.01), 1);
   EXPECT_EQ(curriculum.next_level(0, -1.0), 0);
-  // Standing robots cover no distance: after their 0.2 s episodes they stay at level 0.
-  std::vector<float> zero(4 * kNumJoints, 0.0f);
-  for (int k = 0; k < 25; ++k) {
+  // Standing robots cover no distance: each 0.2 s episode moves them one level down, so after
+  // two of them every robot is back at level 0, and on it from the reset after the next.
+  std::vector<float> zero(64 * kNumJoints, 0.0f);
+  for (int k = 0; k < 35; ++k) {
     env.step(zero.data());
     curriculum.update();
   }
   EXPECT_EQ(curriculum.mean_level(), 0.0);
-  for (int i = 0; i < 4; ++i) EXPECT_EQ(env.tile(i)[0], 0) << i;
+  for (int i = 0; i < 64; ++i) EXPECT_EQ(env.tile(i)[0], 0) << i;
+}
+
+TEST(Curriculum, RobotsThatPassTheTopLevelGoToARandomLevel) {
+  const EnvSpec spec = test::spec_with({"terrain.types=[discrete]", "terrain.levels=4", "terrain.tile_size=4.0"});
+  VecEnv env(spec, 2, 1, 5);
+  rl::TerrainCurriculum curriculum(curriculum_spec(9), env, 3);  // a maximum above the top: any level
+  std::array<int, 4> counts{};
+  for (int k = 0; k < 4000; ++k) ++counts[curriculum.next_level(3, 3.5)];
+  for (int level = 0; level < 4; ++level) EXPECT_NEAR(counts[level] / 4000.0, 0.25, 0.03) << level;
 }
 
 TEST(TensorBoard, EventFileHoldsCheckedRecordsWithTheScalars) {

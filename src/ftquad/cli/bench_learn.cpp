@@ -106,6 +106,7 @@ void run(const BenchLearnOptions& o) {
   student.set("train.jt.criterion.episode_length_s", YAML::Node(0.0));
   student.set("train.jt.criterion.forward_velocity", YAML::Node(-1e9));
   student.set("train.jt.criterion.hold", YAML::Node(1));
+  student.set("train.jt.ramp", YAML::Node("iterations"));
   student.set("train.jt.ramp_iterations", YAML::Node(1));
   teacher.set("train.method", YAML::Node("teacher"));
 
