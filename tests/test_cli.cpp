@@ -69,6 +69,19 @@ TEST(Cli, BenchEnvReportsTheRatio) {
               j["env_steps_per_s"].get<double>() * 4 / j["raw_physics_steps_per_s"].get<double>(), 1e-9);
 }
 
+TEST(Cli, BenchLearnTimesTheStudentAtAlphaOneBesideATeacherOnTheSameTerrains) {
+  const CliRun r = ftquad("bench learn --envs 8 --threads 1 --iterations 1 --adaptor tcn --terrain flat,discrete --json");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output);
+  EXPECT_EQ(j["alpha"], 1.0);  // the phase where phi drives the policy
+  EXPECT_NE(j["networks"].get<std::string>().find("adaptor=tcn"), std::string::npos);
+  EXPECT_EQ(j["terrain"], nlohmann::json({"flat", "discrete"}));
+  for (const char* key : {"train_fps", "teacher_train_fps", "teacher_update_samples_per_s", "student_teacher_fps_ratio"})
+    EXPECT_GT(j[key].get<double>(), 0.0) << key;
+  const CliRun bad = ftquad("bench learn --adaptor lstm --json");
+  EXPECT_EQ(bad.code, 2) << bad.output;
+}
+
 TEST(Cli, BadInputEndsWithExitCode2AndNoOutputFile) {
   test::ScratchDir dir;
   const std::string out = (dir.path / "r.json").string();
