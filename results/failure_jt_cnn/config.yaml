@@ -95,6 +95,7 @@ ppo:
   steps_per_env: 24
   epochs: 5
   minibatches: 4
+  minibatch_by: env
   learning_rate: 1.0e-3
   adaptive_lr: true
   desired_kl: 0.01
@@ -114,7 +115,7 @@ train:
   frames: 1500000
   stagger_episodes: true
   checkpoint_every: 25
-  progress: auto
+  progress: off
   curriculum:
     enabled: false
     promote_distance: 4.0
