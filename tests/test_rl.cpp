@@ -346,6 +346,7 @@ TEST(Ppo, MinibatchesByEnvTakeWholeEnvsAndBySampleAPartition) {
   }
   EXPECT_EQ(std::count(seen.begin(), seen.end(), 1), 3 * (T * N / 3));
   EXPECT_THROW(rl::draw_minibatches(T, 3, 4, rl::MinibatchBy::kEnv), InputError);
+  EXPECT_THROW(rl::PpoSpec::from_config(test::config_with({"ppo.minibatch_by=window"})), InputError);
 }
 
 double point_mass_return(Agent agent) {

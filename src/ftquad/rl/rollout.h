@@ -29,7 +29,6 @@ class HistoryRows {
   };
   Windows windows(const torch::Tensor& samples) const;
   int64_t rows() const;  // rows held over all envs
-  int64_t history() const { return history_; }
 
  private:
   int64_t steps_, envs_, history_, obs_dim_;
