@@ -37,7 +37,6 @@ class SimRobot {
 
   double time() const { return data_->time; }
   double dt() const { return model_->opt.timestep; }
-  const FailureState& locks() const { return locks_; }
 
   static constexpr double kMaxKp = 200, kMaxKd = 20, kMaxQdot = 50;
 

@@ -75,7 +75,6 @@ class VecEnv {
   // Pins an env's failures for its next resets (empty: back to the spec's schedule or draw).
   void set_failures(int env, const std::vector<FailureEvent>& events) { envs_[env].pinned_failures = events; }
   // Replaces the failure schedule of every env from the next reset on.
-  void set_failure_schedule(const std::vector<FailureEvent>& schedule) { spec_.failure.schedule = schedule; }
   // The model values env `env` steps with (for checks that nothing leaks between envs).
   void write_model(int env, mjModel* m) const;
 
