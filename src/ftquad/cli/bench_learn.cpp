@@ -54,13 +54,14 @@ double raw_update_rate(rl::Agent agent, int64_t envs, int64_t steps, int repeats
   return minibatch * repeats / std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// Times `iterations` training iterations of `cfg` after `warmup` untimed ones.
+// What the timed iterations of one run took.
 struct Measured {
   double env_s = 0, act_s = 0, update_s = 0, wall = 0, frames = 0, samples = 0;
   double train_fps() const { return frames / wall; }
 };
 
-// `after` sees the trainer once the timed iterations are done.
+// Times `iterations` training iterations of `cfg` after `warmup` untimed ones; `after` sees
+// the trainer once the timed iterations are done.
 Measured measure(Config cfg, int warmup, int iterations, const std::function<void(rl::Trainer&)>& after = {}) {
   cfg.set("train.progress", YAML::Node("off"));
   cfg.set("train.frames", YAML::Node(1e12));
