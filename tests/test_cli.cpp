@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "helpers.h"
@@ -345,6 +346,38 @@ TEST(Cli, ReproduceTinyRunsEveryStageAndASecondCallSkipsThem) {
   ASSERT_EQ(second.code, 0) << second.output;
   EXPECT_EQ(second.output.find("train "), std::string::npos) << second.output;
   EXPECT_NE(second.output.find("write report"), std::string::npos);
+
+  // Everything but the run folders carries the reproduction to a fresh folder: nothing is
+  // trained or evaluated again, and the report still has its curves and both ramps.
+  const std::string moved = (dir.path / "moved").string();
+  for (const char* d : {"results", "gait", "curves", "teachers"})
+    std::filesystem::copy(out + "/" + d, moved + "/" + d, std::filesystem::copy_options::recursive);
+  const CliRun third = ftquad("reproduce --scale tiny --threads 1 --seeds 1,2 --out " + moved);
+  ASSERT_EQ(third.code, 0) << third.output;
+  EXPECT_EQ(third.output.find("train "), std::string::npos) << third.output;
+  EXPECT_EQ(third.output.find("evaluate "), std::string::npos) << third.output;
+  std::ifstream html(moved + "/report.html");
+  const std::string page(std::istreambuf_iterator<char>(html), {});
+  EXPECT_NE(page.find("id=\"curves\""), std::string::npos);
+  // Table I's fixed-ramp [JT] column has a figure in both rows.
+  std::ifstream table(moved + "/report.md");
+  std::vector<std::string> cells;
+  int column = -1, rows = 0;
+  for (std::string line; std::getline(table, line);) {
+    cells.clear();
+    std::stringstream in(line);
+    for (std::string cell; std::getline(in, cell, '|');) cells.push_back(cell);
+    if (column < 0) {
+      for (size_t k = 0; k < cells.size(); ++k)
+        if (cells[k].find("[JT] CNN B, fixed ramp") != std::string::npos) column = static_cast<int>(k);
+    } else if (line.find("Env |") != std::string::npos && static_cast<int>(cells.size()) > column) {
+      EXPECT_NE(cells[column].find(" = "), std::string::npos) << line;
+      ++rows;
+    } else if (line.empty()) {
+      break;
+    }
+  }
+  EXPECT_EQ(rows, 2);
 }
 
 }  // namespace

@@ -123,6 +123,7 @@ nlohmann::json describe_agent(const rl::LoadedPolicy& policy, const std::string&
           {"trained_env", c.boolean("failure.enabled") ? "failure" : "base"},
           {"trained_terrains", c.strs("terrain.types")},
           {"train_seed", c.integer("train.seed")},
+          {"jt_ramp", !policy.standing && c.str("train.method") == "jt" ? c.str("train.jt.ramp") : ""},
           {"frames", policy.standing ? "0" : budget(c)}};
 }
 

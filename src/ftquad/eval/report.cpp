@@ -68,33 +68,38 @@ json read_result(const fs::path& path) {
   return j;
 }
 
-RunCurves read_run(const fs::path& dir) {
-  RunCurves run{dir.filename().string(), {}};
-  std::istringstream lines(read_file((dir / "metrics.jsonl").string()));
+std::vector<json> parse_lines(const std::string& text, const std::string& path) {
+  std::vector<json> out;
+  std::istringstream lines(text);
   int n = 0;
   for (std::string line; std::getline(lines, line);) {
     ++n;
     if (line.empty()) continue;
     try {
-      run.lines.push_back(json::parse(line));
+      out.push_back(json::parse(line));
     } catch (const json::exception&) {
-      throw InputError("'" + (dir / "metrics.jsonl").string() + "' line " + std::to_string(n) + " is not JSON");
+      throw InputError("'" + path + "' line " + std::to_string(n) + " is not JSON");
     }
   }
-  return run;
+  return out;
+}
+
+RunCurves read_run(const std::string& name, const fs::path& metrics) {
+  return {name, parse_lines(read_file(metrics.string()), metrics.string())};
 }
 
 void read_path(const fs::path& p, ReportInputs& in, bool top) {
   if (fs::is_directory(p)) {
     if (fs::exists(p / "metrics.jsonl")) {
-      in.runs.push_back(read_run(p));
+      in.runs.push_back(read_run(p.filename().string(), p / "metrics.jsonl"));
       return;
     }
     std::vector<fs::path> entries;
     for (const auto& e : fs::directory_iterator(p)) entries.push_back(e.path());
     std::sort(entries.begin(), entries.end());
     for (const auto& e : entries)
-      if (fs::is_directory(e) || e.extension() == ".json" || e.extension() == ".svg") read_path(e, in, false);
+      if (fs::is_directory(e) || e.extension() == ".json" || e.extension() == ".svg" || e.extension() == ".jsonl")
+        read_path(e, in, false);
     return;
   }
   if (!fs::exists(p)) throw InputError("report input '" + p.string() + "' does not exist");
@@ -104,8 +109,10 @@ void read_path(const fs::path& p, ReportInputs& in, bool top) {
     in.gaits.emplace_back(p.stem().string(), svg);
   } else if (p.extension() == ".json") {
     in.results.push_back(read_result(p));
+  } else if (p.extension() == ".jsonl") {
+    in.runs.push_back(read_run(p.stem().string(), p));
   } else if (top) {
-    throw InputError("report input '" + p.string() + "' is neither a result (.json), a gait diagram (.svg) nor a run folder");
+    throw InputError("report input '" + p.string() + "' is neither a result (.json), a gait diagram (.svg), a run's curves (.jsonl) nor a run folder");
   }
 }
 
@@ -182,6 +189,7 @@ const std::vector<PaperColumn>& paper_table1() {
       {"T half", "[T] B/2", "T full", 0.92, 0.85},
       {"JT cnn", "[JT] CNN B", "T full", 0.89, 0.97},
       {"JT tcn", "[JT] TCN B", "T full", 0.92, 0.85},
+      {"JT cnn iterations", "[JT] CNN B, fixed ramp", "T full", NAN, NAN},
       {"SS cnn half", "[SS] CNN B/2+B/2", "T half", 0.15, 0.20},
       {"SS tcn half", "[SS] TCN B/2+B/2", "T half", 0.77, 0.73},
       {"SS cnn full", "[SS] CNN B+B", "T full", 0.85, 0.81},
@@ -200,7 +208,7 @@ Table table1(const ReportInputs& in) {
   Table t{"table1", "Table I: normalised return", "", {"Environment"}, {}};
   t.note = "Mean episode return on paired episodes (every terrain given), over the return of the independent teacher of "
            "the same env named in the column's title ([T] B; [T] B/2 for the [SS] student distilled from it), as "
-           "ratio: return / teacher's return. Standing: the standing controller (zero actions, the default pose), the "
+           "ratio: return / teacher's return. [JT] B: alpha ramps from 0 to 1 between the JT criterion and B / 2 (train.jt.ramp: budget); fixed ramp: over 40 iterations after the criterion (train.jt.ramp: iterations). Standing: the standing controller (zero actions, the default pose), the "
            "return a robot earns for not moving. In brackets: the paper's figure (B = 600M frames there, [T] 600M = 1).";
   for (const auto& c : paper_table1())
     t.header.push_back(c.key == c.denominator ? c.title : c.title + " / " + column_keyed(c.denominator).title);
@@ -224,6 +232,7 @@ Table table1(const ReportInputs& in) {
       std::string key = method;
       if (method != "T") key += " " + a["adaptor"].get<std::string>();
       if (method != "JT") key += half ? " half" : " full";
+      if (method == "JT" && a.value("jt_ramp", "") == "iterations") key += " iterations";
       cells[key] = r;
     }
     if (cells.empty()) continue;
@@ -474,19 +483,24 @@ Table lock_table(const ReportInputs& in) {
 
 // ---- figures ----
 
-std::string curves(const ReportInputs& in) {
-  if (in.runs.empty()) return "";
-  std::string s = "<h2 id=\"curves\">Training curves</h2>\n<div class=\"charts\">\n";
-  struct Curve {
-    std::string key, title, y_label;
-    size_t window;  // trailing mean over this many iterations (1: as logged)
-  };
-  const std::vector<Curve> metrics = {
+struct Curve {
+  std::string key, title, y_label;
+  size_t window;  // trailing mean over this many iterations (1: as logged)
+};
+// The metrics drawn per run, against "frames"; and the deterministic check's velocity.
+const std::vector<Curve>& curve_metrics() {
+  static const std::vector<Curve> metrics = {
       {"mean_reward", "mean return of the episodes that ended (10-iteration mean)", "return", 10},
       {"forward_velocity", "forward velocity (10-iteration mean)", "m/s", 10},
       {"alpha", "alpha", "alpha", 1},
       {"beta", "beta", "beta", 1}};
-  for (const auto& [key, title, y_label, window] : metrics) {
+  return metrics;
+}
+
+std::string curves(const ReportInputs& in) {
+  if (in.runs.empty()) return "";
+  std::string s = "<h2 id=\"curves\">Training curves</h2>\n<div class=\"charts\">\n";
+  for (const auto& [key, title, y_label, window] : curve_metrics()) {
     std::vector<Series> series;
     for (const auto& run : in.runs) {
       std::vector<double> frames, values;
@@ -564,6 +578,21 @@ std::string paragraphs(const std::string& md) {
 }
 
 }  // namespace
+
+std::string curve_lines(const std::string& metrics_jsonl) {
+  std::string out;
+  for (const json& line : parse_lines(metrics_jsonl, "metrics.jsonl")) {
+    json kept;
+    for (const auto& c : curve_metrics())
+      if (line.contains(c.key)) kept[c.key] = line[c.key];
+    if (line.contains("check") && line["check"].contains("forward_velocity"))
+      kept["check"]["forward_velocity"] = line["check"]["forward_velocity"];
+    if (kept.empty() || !line.contains("frames")) continue;
+    kept["frames"] = line["frames"];
+    out += kept.dump() + "\n";
+  }
+  return out;
+}
 
 ReportInputs read_report_inputs(const std::vector<std::string>& paths) {
   if (paths.empty()) throw InputError("the report needs results, run folders or gait diagrams to show");

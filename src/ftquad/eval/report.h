@@ -22,8 +22,13 @@ struct ReportInputs {
 };
 
 // Each path: a protocol result (.json), a gait diagram (.svg), a run folder (holding
-// metrics.jsonl) or a folder of such files and folders. Throws InputError naming the path.
+// metrics.jsonl), a run's curves (<run>.jsonl: metrics lines, e.g. slimmed by
+// curve_lines) or a folder of such files and folders. Throws InputError naming the path.
 ReportInputs read_report_inputs(const std::vector<std::string>& paths);
+
+// metrics.jsonl's text cut to what the report's training curves draw (a fraction of its
+// size, for keeping a run's curves without its folder).
+std::string curve_lines(const std::string& metrics_jsonl);
 
 struct Report {
   std::string html, markdown;

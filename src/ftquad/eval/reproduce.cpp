@@ -59,9 +59,10 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 struct Stage {
-  std::string name, what;
-  double cost;                // relative work, for the ETA
-  std::function<bool()> run;  // false: stopped before the end
+  std::string what;
+  std::vector<std::string> outputs;  // under --out; all there: the stage is done
+  double cost;                       // relative work, for the ETA
+  std::function<bool()> run;         // false: stopped before the end
 };
 
 // Frames of one method relative to a teacher's frame, for the ETA: the small reproduction's
@@ -96,7 +97,7 @@ class Reproduction {
   Reproduction(const ReproduceOptions& o, const std::atomic<bool>& stop)
       : o_(o), scale_(scale_named(o.scale)), out_(o.out), stop_(stop), threads_(resolve_threads(o.threads)) {
     if (o.out.empty()) throw InputError("--out is required: the folder of the reproduction");
-    for (const char* d : {"runs", "results", "gait", "stages"}) fs::create_directories(out_ / d);
+    for (const char* d : {"runs", "results", "gait", "curves", "teachers"}) fs::create_directories(out_ / d);
     // Cheapest and most telling first, so a stopped reproduction has the main tables.
     const std::vector<std::string> envs = {"failure", "base"};
     for (const auto& env : envs) add_teacher(env);
@@ -107,10 +108,12 @@ class Reproduction {
         if (seed != o.seed) add_seed(env, seed);
     for (const auto& env : envs)
       for (bool half : {true, false}) add_student(env, "ss", "cnn", half);
+    // Table I's [JT] under the fixed ramp too (issue: the budget ramp may flatter [JT]).
+    for (const auto& env : envs) add_student(env, "jt", "cnn", false, "iterations");
     for (const auto& env : envs) add_student(env, "jt", "tcn", false);
     for (const auto& env : envs)
       for (bool half : {true, false}) add_student(env, "ss", "tcn", half);
-    stages_.push_back({"report", "write report.html and report.md", 0, [this] { return write_report(); }});
+    stages_.push_back({"write report.html and report.md", {}, 0, [this] { return write_report(); }});
   }
 
   bool run() {
@@ -126,7 +129,6 @@ class Reproduction {
       const auto start = Clock::now();
       if (!s.run()) return false;
       const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
-      if (s.name != "report") write_file_atomic((out_ / "stages" / (s.name + ".done")).string(), "");
       cost_done += s.cost, seconds_done += seconds, cost_left -= s.cost;
       std::cout << "  done in " << hours(seconds) << std::endl;
     }
@@ -135,7 +137,12 @@ class Reproduction {
   }
 
  private:
-  bool done(const Stage& s) const { return fs::exists(out_ / "stages" / (s.name + ".done")); }
+  bool done(const Stage& s) const {
+    if (s.outputs.empty()) return false;
+    for (const auto& o : s.outputs)
+      if (!fs::exists(out_ / o)) return false;
+    return true;
+  }
   fs::path run_dir(const std::string& agent) const { return out_ / "runs" / agent; }
 
   Config config(const std::string& preset) const {
@@ -153,16 +160,30 @@ class Reproduction {
   }
 
   // `prepare` runs when the stage starts, on a copy of `cfg` (for what exists only then).
+  // A finished run leaves its curves (curves/<agent>.jsonl) and, for a teacher, its final
+  // checkpoint (teachers/<agent>.pt, what [SS] distils): with results/ and gait/ they are
+  // all the report and the later stages read, so the run folders may go once they are there.
   void add_train(const std::string& agent, const Config& cfg, double frames, std::function<void(Config&)> prepare = {}) {
     const double cost = frames * frame_cost(cfg.str("train.method"), cfg.str("networks.adaptor.kind"));
     const double total = static_cast<double>(rl::TrainSpec::from_config(cfg).total_frames());
-    stages_.push_back({"train_" + agent, "train " + agent + " (to " + fmt(total / 1e6) + "M frames)", cost,
-                       [this, agent, cfg, prepare] {
+    const bool teacher = cfg.str("train.method") == "teacher";
+    std::vector<std::string> outputs = {curves(agent)};
+    if (teacher) outputs.push_back(teacher_checkpoint(agent));
+    stages_.push_back({"train " + agent + " (to " + fmt(total / 1e6) + "M frames)", outputs, cost,
+                       [this, agent, cfg, prepare, teacher] {
                          Config c = cfg;
                          if (prepare) prepare(c);
-                         return train(c, run_dir(agent));
+                         if (!train(c, run_dir(agent))) return false;
+                         if (teacher)
+                           fs::copy_file(rl::Trainer::newest_checkpoint(run_dir(agent).string()),
+                                         out_ / teacher_checkpoint(agent), fs::copy_options::overwrite_existing);
+                         write_file_atomic((out_ / curves(agent)).string(),
+                                           curve_lines(read_file((run_dir(agent) / "metrics.jsonl").string())));
+                         return true;
                        }});
   }
+  static std::string curves(const std::string& agent) { return "curves/" + agent + ".jsonl"; }
+  static std::string teacher_checkpoint(const std::string& agent) { return "teachers/" + agent + ".pt"; }
 
   void add_teacher(const std::string& env) {
     const std::string half = env + "_teacher_half", full = env + "_teacher";
@@ -173,7 +194,10 @@ class Reproduction {
     // [T] B continues [T] B/2: the same run, trained on to B.
     cfg.set("train.frames", YAML::Node(static_cast<long>(scale_.budget)));
     add_train(full, cfg, scale_.budget / 2, [this, half, full](Config&) {
-      if (!fs::exists(run_dir(full))) fs::copy(run_dir(half), run_dir(full), fs::copy_options::recursive);
+      if (fs::exists(run_dir(full))) return;
+      if (!fs::exists(run_dir(half)))
+        throw InputError("cannot train [T] B on from [T] B/2: its run folder '" + run_dir(half).string() + "' is gone");
+      fs::copy(run_dir(half), run_dir(full), fs::copy_options::recursive);
     });
     add_evals(full, false);
   }
@@ -195,9 +219,12 @@ class Reproduction {
     add_protocol(agent, "survival", [](ProtocolOptions&) {});
   }
 
-  void add_student(const std::string& env, const std::string& method, const std::string& adaptor, bool half) {
-    const std::string agent = env + "_" + method + "_" + adaptor + (half ? "_half" : "");
+  // `ramp`: train.jt.ramp when not the preset's (agent <name>_ramp_<ramp>, return only).
+  void add_student(const std::string& env, const std::string& method, const std::string& adaptor, bool half,
+                   const std::string& ramp = "") {
+    const std::string agent = env + "_" + method + "_" + adaptor + (half ? "_half" : "") + (ramp.empty() ? "" : "_ramp_" + ramp);
     Config cfg = config(env + "_" + method + "_" + adaptor);
+    if (!ramp.empty()) cfg.set("train.jt.ramp", YAML::Node(ramp));
     const long b = static_cast<long>(half ? scale_.budget / 2 : scale_.budget);
     if (method == "jt") {
       cfg.set("train.frames", YAML::Node(b));
@@ -205,12 +232,10 @@ class Reproduction {
     } else {  // phase 1 is the [T] run of the same budget
       cfg.set("train.ss.phase1_frames", YAML::Node(b));
       cfg.set("train.ss.phase2_frames", YAML::Node(b));
-      const fs::path teacher = run_dir(env + (half ? "_teacher_half" : "_teacher"));
-      add_train(agent, cfg, b, [teacher](Config& c) {
-        c.set("train.ss.teacher", YAML::Node(rl::Trainer::newest_checkpoint(teacher.string())));
-      });
+      const fs::path teacher = out_ / teacher_checkpoint(env + (half ? "_teacher_half" : "_teacher"));
+      add_train(agent, cfg, b, [teacher](Config& c) { c.set("train.ss.teacher", YAML::Node(teacher.string())); });
     }
-    add_evals(agent, method == "jt" && adaptor == "cnn" && !half);
+    add_evals(agent, method == "jt" && adaptor == "cnn" && !half && ramp.empty());
   }
 
   // Return protocol for every agent; the full set of protocols and gait diagrams for the
@@ -243,7 +268,7 @@ class Reproduction {
     // Robot-steps of the protocol (three terrains, ~1000 steps a robot; return runs the
     // teacher too, lock_modes six rows on one terrain), an env step costing ~half a frame.
     const double cost = scale_.instances * 3.0 * (protocol == "lock_modes" ? 2 : protocol == "return" ? 2 : 1) * 1000 * 0.5;
-    stages_.push_back({"eval_" + name, "evaluate " + name, cost, [this, protocol, tune, load, name] {
+    stages_.push_back({"evaluate " + name, {"results/" + name + ".json"}, cost, [this, protocol, tune, load, name] {
                          ProtocolOptions p;
                          p.protocol = protocol;
                          p.instances = scale_.instances;
@@ -261,7 +286,8 @@ class Reproduction {
 
   void add_gait(const std::string& agent, const std::string& joint) {
     const std::string name = agent + "_" + joint;
-    stages_.push_back({"gait_" + name, "gait of " + agent + " with " + joint + " locked", 1000, [this, agent, joint, name] {
+    stages_.push_back({"gait of " + agent + " with " + joint + " locked", {"gait/" + name + ".svg"}, 1000,
+                       [this, agent, joint, name] {
                          const std::string checkpoint = rl::Trainer::newest_checkpoint(run_dir(agent).string());
                          const rl::LoadedPolicy policy = rl::load_policy(checkpoint);
                          const EnvSpec spec = EnvSpec::from_config(policy.config);
@@ -278,7 +304,7 @@ class Reproduction {
         "Made by `ftquad reproduce --scale " + scale_.name + " --out " + o_.out + "` (B = " + fmt(scale_.budget / 1e6) +
         "M frames, " + std::to_string(scale_.instances) + " instances per terrain, S = " + fmt(scale_.after) +
         " s, seed " + std::to_string(o_.seed) + ") on " + machine() + ".";
-    const Report r = make_report(read_report_inputs({(out_ / "results").string(), (out_ / "gait").string(), (out_ / "runs").string()}),
+    const Report r = make_report(read_report_inputs({(out_ / "results").string(), (out_ / "gait").string(), (out_ / "curves").string()}),
                                  "ftquad reproduction (" + scale_.name + " scale)", preface);
     write_file_atomic((out_ / "report.html").string(), r.html);
     write_file_atomic((out_ / "report.md").string(), r.markdown);

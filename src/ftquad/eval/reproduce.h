@@ -1,16 +1,18 @@
 #pragma once
 // `ftquad reproduce`: trains every variant the paper compares ([T] at B and B/2, [JT] CNN
-// and TCN at B, [SS] CNN and TCN at B/2+B/2 and B+B, on BaseEnv and FailureEnv),
-// evaluates them all on paired seeds, draws gait diagrams and writes the report. Each stage
-// leaves a marker when it finishes; a second call skips finished stages and resumes a
-// stopped training run from its newest checkpoint.
+// and TCN at B, [SS] CNN and TCN at B/2+B/2 and B+B, on BaseEnv and FailureEnv; [JT] CNN
+// also under the fixed-length alpha ramp), evaluates them all on paired seeds, draws gait
+// diagrams and writes the report. A stage is done when its outputs are there; a second call
+// skips done stages and resumes a stopped training run from its newest checkpoint.
 //
 // The two Table II agents ([JT] CNN in BaseEnv and FailureEnv) are trained once per seed
 // of `seeds` besides `seed` (runs/<agent>_seed<k>/, survival only), for Table II's
 // confidence intervals over seeds.
 //
-// Folder: runs/<agent>/ (run folders), results/<agent>.<protocol>.json, gait/*.svg,
-// report.html, report.md, stages/<stage>.done.
+// Folder: runs/<agent>/ (run folders, large), results/<agent>.<protocol>.json, gait/*.svg,
+// curves/<agent>.jsonl (what the report draws of each run), teachers/<agent>.pt (the [T]
+// checkpoints [SS] distils), report.html, report.md. All but runs/ is small: a copy of it
+// in a fresh folder resumes the reproduction where it was, less the run in progress.
 #include <atomic>
 #include <string>
 #include <vector>
