@@ -20,6 +20,8 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
 find_package(Torch REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)  # the robot protocol's packet tags
 
 # Where `ftquad` finds configs/ when no path is given (FTQUAD_CONFIG_DIR overrides it).
 set(FTQUAD_CONFIG_DIR "${CMAKE_SOURCE_DIR}/configs")
@@ -97,6 +99,7 @@ target_link_libraries(ftquad PRIVATE ftquad_cli_lib)
 add_library(ftquad_deploy
   src/ftquad/deploy/policy_export.cpp
   src/ftquad/deploy/protocol.cpp
+  src/ftquad/deploy/packet_auth.cpp
   src/ftquad/deploy/udp.cpp
   src/ftquad/deploy/robot_interface.cpp
   src/ftquad/deploy/sim_robot.cpp
@@ -105,7 +108,7 @@ add_library(ftquad_deploy
   src/ftquad/deploy/safety.cpp
   src/ftquad/deploy/history.cpp
   src/ftquad/deploy/controller.cpp)
-target_link_libraries(ftquad_deploy PUBLIC ftquad_rl nlohmann_json::nlohmann_json)
+target_link_libraries(ftquad_deploy PUBLIC ftquad_rl nlohmann_json::nlohmann_json PRIVATE PkgConfig::SODIUM)
 
 # The viewer: MuJoCo's renderer in a GLFW window, and mp4 through ffmpeg.
 find_package(glfw3 REQUIRED)

@@ -7,6 +7,7 @@ packages=(
   libglfw3-dev ffmpeg xvfb xauth      # `ftquad play`: window, mp4, rendering with no display
   libgtest-dev libgmock-dev libbenchmark-dev
   libtorch-dev libopenblas0-pthread   # without OpenBLAS LibTorch's matrix work is ~14x slower
+  libsodium-dev                       # HMAC tags of the robot protocol (--key-file)
   chromium                            # the report test opens the HTML report headless
 )
 missing=()

@@ -350,6 +350,7 @@ TEST(Cli, ReproduceTinyRunsEveryStageAndASecondCallSkipsThem) {
   // Everything but the run folders carries the reproduction to a fresh folder: nothing is
   // trained or evaluated again, and the report still has its curves and both ramps.
   const std::string moved = (dir.path / "moved").string();
+  std::filesystem::create_directories(moved);
   for (const char* d : {"results", "gait", "curves", "teachers"})
     std::filesystem::copy(out + "/" + d, moved + "/" + d, std::filesystem::copy_options::recursive);
   const CliRun third = ftquad("reproduce --scale tiny --threads 1 --seeds 1,2 --out " + moved);

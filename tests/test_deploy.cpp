@@ -288,12 +288,53 @@ TEST(Protocol, RoundTripsAndRejectsMalformedPackets) {
   EXPECT_EQ(cb.seq, 9u) << "a rejected packet leaves the output alone";
 }
 
+TEST(Protocol, AKeyTagsEveryPacketAndRefusesPacketsWithoutItsTag) {
+  const deploy::PacketAuth key(std::vector<uint8_t>(32, 7)), other(std::vector<uint8_t>(32, 8));
+  deploy::CommandPacket c;
+  c.seq = 5;
+  c.q[3] = 0.25f;
+  const auto tagged = deploy::encode(c, key);
+  ASSERT_EQ(tagged.size(), deploy::kCommandSize + deploy::PacketAuth::kTagSize);
+  deploy::CommandPacket out;
+  ASSERT_EQ(deploy::decode(tagged.data(), tagged.size(), out, key), deploy::PacketError::kNone);
+  EXPECT_EQ(out.seq, 5u);
+  EXPECT_EQ(out.q[3], 0.25f);
+  EXPECT_EQ(deploy::decode(tagged.data(), tagged.size(), out, other), deploy::PacketError::kMac);
+  auto changed = tagged;
+  changed[20] ^= 1;  // a changed body under the old tag, whatever its checksum
+  EXPECT_EQ(deploy::decode(changed.data(), changed.size(), out, key), deploy::PacketError::kMac);
+  const auto untagged = deploy::encode(c);
+  EXPECT_EQ(deploy::decode(untagged.data(), untagged.size(), out, key), deploy::PacketError::kSize);
+  EXPECT_EQ(deploy::decode(tagged.data(), tagged.size(), out), deploy::PacketError::kSize) << "a receiver without the key";
+
+  deploy::StatePacket st;
+  st.tick = 42;
+  const auto state = deploy::encode(st, key);
+  deploy::StatePacket got;
+  ASSERT_EQ(deploy::decode(state.data(), state.size(), got, key), deploy::PacketError::kNone);
+  EXPECT_EQ(got.tick, 42u);
+  EXPECT_EQ(deploy::decode(state.data(), state.size(), got, other), deploy::PacketError::kMac);
+}
+
+TEST(Protocol, AKeyFileThatIsMissingOrShortIsAnInputError) {
+  test::ScratchDir dir;
+  EXPECT_THROW(deploy::PacketAuth::from_file((dir.path / "none.key").string()), InputError);
+  try {
+    deploy::PacketAuth::from_file(dir.write("short.key", "12345678"));
+    ADD_FAILURE() << "an 8-byte key was taken";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("8 bytes"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(deploy::PacketAuth::from_file(dir.write("good.key", std::string(32, 'k'))).keyed());
+}
+
 // The simulated robot behind UDP, served on a thread for the test.
 class ServedRobot {
  public:
-  explicit ServedRobot(double seconds = 0) : robot_(test::spec_with({}), {}) {
+  explicit ServedRobot(double seconds = 0, deploy::PacketAuth auth = {}) : robot_(test::spec_with({}), {}) {
     deploy::SimServerOptions o;
     o.seconds = seconds;
+    o.auth = std::move(auth);
     std::promise<int> port;
     auto ready = port.get_future();
     thread_ = std::thread([this, o, p = std::move(port)]() mutable {
@@ -322,14 +363,15 @@ class ServedRobot {
 // (the newest one then, if any). Waiting for the expected state, not a fixed time, keeps the
 // test right on a busy machine.
 std::optional<deploy::StatePacket> wait_for_state(const deploy::UdpSocket& socket, double wait,
-                                                   const std::function<bool(const deploy::StatePacket&)>& done) {
+                                                   const std::function<bool(const deploy::StatePacket&)>& done,
+                                                   const deploy::PacketAuth& auth = {}) {
   std::optional<deploy::StatePacket> newest;
   uint8_t buffer[512];
   const double until = deploy::monotonic_s() + wait;
   while (deploy::monotonic_s() < until) {
     const long n = socket.receive(buffer, sizeof(buffer), 0.01);
     deploy::StatePacket p;
-    if (n <= 0 || deploy::decode(buffer, n, p) != deploy::PacketError::kNone) continue;
+    if (n <= 0 || deploy::decode(buffer, n, p, auth) != deploy::PacketError::kNone) continue;
     newest = p;
     if (done(p)) break;
   }
@@ -383,6 +425,80 @@ TEST(SimRobotServer, RejectsAndCountsBadCommandsAndGoesLimpWithoutCommands) {
   EXPECT_EQ(stats.rejected_by_reason.at("stale sequence number"), 1u);
   EXPECT_EQ(stats.rejected_by_reason.at("bad checksum"), 1u);
   EXPECT_EQ(stats.limp_events, 1u);
+}
+
+deploy::CommandPacket standing_command(uint32_t seq) {
+  deploy::CommandPacket c;
+  c.seq = seq;
+  c.mode = static_cast<uint8_t>(RobotMode::kPd);
+  c.q = {-0.1f, 0.8f, -1.5f, 0.1f, 0.8f, -1.5f, -0.1f, 1.0f, -1.5f, 0.1f, 1.0f, -1.5f};
+  c.kp.fill(20);
+  c.kd.fill(0.5f);
+  return c;
+}
+
+TEST(SimRobotServer, BindsToItsFirstClientAndRefusesEveryOtherSender) {
+  ServedRobot served;
+  deploy::UdpSocket first("127.0.0.1", 0), second("127.0.0.1", 0);
+  const deploy::Endpoint robot = deploy::resolve("127.0.0.1", served.port());
+  first.send_to(robot, deploy::encode(standing_command(1)));
+  ASSERT_TRUE(wait_for_state(first, 5, [](const auto&) { return true; }));
+  for (uint32_t seq = 100; seq < 110; ++seq) second.send_to(robot, deploy::encode(standing_command(seq)));
+  first.send_to(robot, deploy::encode(standing_command(2)));
+  const auto state = wait_for_state(first, 5, [](const auto& p) { return p.command_seq == 2; });
+  ASSERT_TRUE(state) << "the first client still drives the robot";
+  EXPECT_EQ(state->rejected_commands, 10u);
+  EXPECT_FALSE(wait_for_state(second, 0.2, [](const auto&) { return true; })) << "no state goes to a foreign sender";
+  const deploy::SimServerStats stats = served.finish();
+  EXPECT_EQ(stats.rejected_by_reason.at("foreign sender"), 10u);
+}
+
+TEST(SimRobotServer, WithAKeyOnlyTaggedCommandsCountAndStatesCarryTheTag) {
+  const deploy::PacketAuth key(std::vector<uint8_t>(32, 3)), forged(std::vector<uint8_t>(32, 4));
+  ServedRobot served(0, key);
+  deploy::UdpSocket attacker("127.0.0.1", 0), client("127.0.0.1", 0);
+  const deploy::Endpoint robot = deploy::resolve("127.0.0.1", served.port());
+  attacker.send_to(robot, deploy::encode(standing_command(1), forged));
+  attacker.send_to(robot, deploy::encode(standing_command(2)));
+  client.send_to(robot, deploy::encode(standing_command(1), key));  // the first valid sender: the client
+  const auto state = wait_for_state(client, 5, [](const auto& p) { return p.command_seq == 1; }, key);
+  ASSERT_TRUE(state) << "a tagged command is taken, and its state is tagged";
+  EXPECT_EQ(state->rejected_commands, 2u);
+  EXPECT_FALSE(wait_for_state(attacker, 0.2, [](const auto&) { return true; }, key)) << "the attacker bound nothing";
+  const deploy::SimServerStats stats = served.finish();
+  EXPECT_EQ(stats.rejected_by_reason.at("bad MAC"), 1u);
+  EXPECT_EQ(stats.rejected_by_reason.at("wrong size"), 1u);
+}
+
+TEST(UdpRobot, WithAKeyTakesOnlyTaggedStatesFromTheRobot) {
+  const deploy::PacketAuth key(std::vector<uint8_t>(24, 9)), forged(std::vector<uint8_t>(24, 1));
+  deploy::UdpSocket fake("127.0.0.1", 0);
+  deploy::Endpoint controller;
+  std::thread answer([&] {
+    uint8_t buffer[512];
+    deploy::CommandPacket c;
+    const long n = fake.receive(buffer, sizeof(buffer), 2.0, &controller);
+    ASSERT_GT(n, 0);
+    EXPECT_EQ(deploy::decode(buffer, n, c, key), deploy::PacketError::kNone) << "the controller tags its commands";
+    deploy::StatePacket s;
+    s.tick = 1;
+    fake.send_to(controller, deploy::encode(s, key));
+  });
+  deploy::UdpRobot robot("udp://127.0.0.1:" + std::to_string(fake.port()), 2.0, key);
+  answer.join();
+  deploy::StatePacket s;
+  s.tick = 5;
+  fake.send_to(controller, deploy::encode(s, forged));
+  s.tick = 6;
+  fake.send_to(controller, deploy::encode(s));
+  s.tick = 7;
+  fake.send_to(controller, deploy::encode(s, key));
+  std::optional<RobotState> newest;
+  for (const double until = deploy::monotonic_s() + 5; deploy::monotonic_s() < until && !(newest && newest->tick == 7);)
+    if (auto p = robot.poll()) newest = p;
+  ASSERT_TRUE(newest);
+  EXPECT_EQ(newest->tick, 7u) << "the tagged state after the forged ones";
+  EXPECT_EQ(robot.rejected_packets(), 2u);
 }
 
 TEST(UdpRobot, RejectsAndCountsBadStatePackets) {
@@ -541,6 +657,12 @@ TEST(DeployCli, BadInputIsOneMessageAndExitCode2) {
   const auto joint = test::ftquad("deploy --policy " + ts + " --robot sim --softlock FR_knee@3");
   EXPECT_EQ(joint.code, 2);
   EXPECT_NE(joint.output.find("FR_knee"), std::string::npos) << joint.output;
+  const auto short_key = test::ftquad("simrobot --port " + std::to_string(port) + " --key-file " + dir.write("k", "abc"));
+  EXPECT_EQ(short_key.code, 2);
+  EXPECT_NE(short_key.output.find("--key-file"), std::string::npos) << short_key.output;
+  const auto sim_key = test::ftquad("deploy --policy " + ts + " --robot sim --key-file " + dir.write("k32", std::string(32, 'k')));
+  EXPECT_EQ(sim_key.code, 2);
+  EXPECT_NE(sim_key.output.find("--key-file"), std::string::npos) << sim_key.output;
 
   deploy::UdpSocket taken("127.0.0.1", 0);
   const auto busy = test::ftquad("simrobot --port " + std::to_string(taken.port()));

@@ -17,7 +17,7 @@ namespace {
 
 struct DeployCliOptions {
   ConfigOptions config;  // the simulated robot's (--robot sim)
-  std::string policy, robot, log, terrain;
+  std::string policy, robot, log, terrain, key_file;
   std::vector<std::string> softlocks;
   deploy::DeployOptions deploy;
   double physics_hz = 1000;
@@ -42,12 +42,14 @@ void run(const DeployCliOptions& o) {
   std::unique_ptr<deploy::SimRobot> sim;
   std::unique_ptr<deploy::RobotInterface> robot;
   if (o.robot == "sim") {
+    if (!o.key_file.empty()) throw InputError("--key-file authenticates a robot over UDP; --robot sim has no packets");
     deploy::SimRobotOptions sim_options;
     sim_options.physics_hz = o.physics_hz;
     sim = std::make_unique<deploy::SimRobot>(deploy::sim_robot_spec(o.config.load(), o.terrain), sim_options);
     robot = std::make_unique<deploy::InProcessRobot>(*sim, info.control_dt);
   } else {
-    robot = std::make_unique<deploy::UdpRobot>(o.robot);
+    robot = std::make_unique<deploy::UdpRobot>(
+        o.robot, 1.5, o.key_file.empty() ? deploy::PacketAuth() : deploy::PacketAuth::from_file(o.key_file));
   }
   StopOnSignal stop;
   options.stop = &stop.flag();
@@ -74,6 +76,7 @@ void add_deploy(CLI::App& app) {
   cmd->add_option("--seconds", o->deploy.seconds, "length of the run, start-up included (default 10)");
   cmd->add_option("--startup", o->deploy.startup_s, "seconds moving from the measured to the default pose (default 2)");
   cmd->add_option("--log", o->log, "JSON log: per-tick timing, safety events, summary");
+  cmd->add_option("--key-file", o->key_file, "shared key of --robot udp://... (the robot's --key-file)");
   o->config.add_to(cmd, "configs/defaults.yaml (--robot sim only)");
   cmd->add_option("--terrain", o->terrain, "terrain of --robot sim");
   cmd->add_option("--physics-hz", o->physics_hz, "physics rate of --robot sim (default 1000)");

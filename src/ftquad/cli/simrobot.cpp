@@ -17,6 +17,7 @@ struct SimRobotCliOptions {
   int port = 0;
   std::string terrain;
   std::vector<std::string> locks;
+  std::string key_file;
   deploy::SimRobotOptions robot;
   deploy::SimServerOptions server;
 };
@@ -33,6 +34,7 @@ void add_simrobot(CLI::App& app) {
   cmd->add_option("--physics-hz", o->robot.physics_hz, "physics and PD rate (default 1000)");
   cmd->add_option("--command-timeout", o->server.command_timeout_s, "seconds without an accepted command before going limp (default 0.1)");
   cmd->add_option("--seconds", o->server.seconds, "simulated seconds to run after the first command (default: until stopped)");
+  cmd->add_option("--key-file", o->key_file, "shared key (at least 16 bytes): every packet carries its HMAC-SHA-256 tag");
   cmd->callback([o] {
     const EnvSpec spec = deploy::sim_robot_spec(o->config.load(), o->terrain);
     deploy::SimRobotOptions robot = o->robot;
@@ -41,6 +43,7 @@ void add_simrobot(CLI::App& app) {
     deploy::SimRobot sim(spec, robot);
     deploy::SimServerOptions server = o->server;
     server.port = o->port;
+    if (!o->key_file.empty()) server.auth = deploy::PacketAuth::from_file(o->key_file);
     StopOnSignal stop;
     if (!deploy::use_realtime_scheduling(80)) std::cerr << "simrobot: no real-time scheduling (SCHED_FIFO refused): expect timing jitter\n";
     const deploy::SimServerStats s = deploy::serve(sim, server, stop.flag(), [](int port) {

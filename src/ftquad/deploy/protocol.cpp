@@ -20,8 +20,9 @@ class Writer {
   void put(const std::array<T, N>& v) {
     for (const T& x : v) put(x);
   }
-  std::vector<uint8_t> finish() {
+  std::vector<uint8_t> finish(const PacketAuth& auth) {
     put(crc32(bytes_.data(), bytes_.size()));
+    auth.append_tag(bytes_);
     return std::move(bytes_);
   }
 
@@ -52,17 +53,20 @@ void put_header(Writer& w, uint32_t magic, uint32_t seq) {
   w.put(seq);
 }
 
-// Size, magic, version and checksum; on success the reader stands after the header.
-PacketError check_frame(const uint8_t* data, size_t size, size_t expected, uint32_t magic, Reader& r, uint32_t& seq) {
-  if (size != expected) return PacketError::kSize;
+// Size, tag, magic, version and checksum (`expected`: the size without a tag); on success
+// the reader stands after the header.
+PacketError check_frame(const uint8_t* data, size_t size, size_t expected, uint32_t magic, const PacketAuth& auth, Reader& r,
+                        uint32_t& seq) {
+  if (size != expected + auth.tag_size()) return PacketError::kSize;
+  if (!auth.verify(data, size)) return PacketError::kMac;
   uint32_t m = 0, crc = 0;
   uint16_t version = 0;
   r.get(m);
   if (m != magic) return PacketError::kMagic;
   r.get(version);
   if (version != kProtocolVersion) return PacketError::kVersion;
-  std::memcpy(&crc, data + size - kChecksumSize, kChecksumSize);
-  if (crc != crc32(data, size - kChecksumSize)) return PacketError::kChecksum;
+  std::memcpy(&crc, data + expected - kChecksumSize, kChecksumSize);
+  if (crc != crc32(data, expected - kChecksumSize)) return PacketError::kChecksum;
   r.get(seq);
   return PacketError::kNone;
 }
@@ -80,6 +84,7 @@ const char* packet_error_name(PacketError e) {
   switch (e) {
     case PacketError::kNone: return "none";
     case PacketError::kSize: return "wrong size";
+    case PacketError::kMac: return "bad MAC";
     case PacketError::kMagic: return "wrong magic";
     case PacketError::kVersion: return "wrong version";
     case PacketError::kChecksum: return "bad checksum";
@@ -104,7 +109,7 @@ uint32_t crc32(const uint8_t* data, size_t size) {
   return c ^ 0xFFFFFFFFu;
 }
 
-std::vector<uint8_t> encode(const StatePacket& p) {
+std::vector<uint8_t> encode(const StatePacket& p, const PacketAuth& auth) {
   Writer w(kStateSize);
   put_header(w, kStateMagic, p.seq);
   w.put(p.tick);
@@ -120,10 +125,10 @@ std::vector<uint8_t> encode(const StatePacket& p) {
   w.put(p.velocity);
   w.put(p.command_seq);
   w.put(p.rejected_commands);
-  return w.finish();
+  return w.finish(auth);
 }
 
-std::vector<uint8_t> encode(const CommandPacket& p) {
+std::vector<uint8_t> encode(const CommandPacket& p, const PacketAuth& auth) {
   Writer w(kCommandSize);
   put_header(w, kCommandMagic, p.seq);
   w.put(p.mode);
@@ -132,13 +137,13 @@ std::vector<uint8_t> encode(const CommandPacket& p) {
   w.put(p.kp);
   w.put(p.kd);
   w.put(p.tau);
-  return w.finish();
+  return w.finish(auth);
 }
 
-PacketError decode(const uint8_t* data, size_t size, StatePacket& out) {
+PacketError decode(const uint8_t* data, size_t size, StatePacket& out, const PacketAuth& auth) {
   Reader r(data);
   StatePacket p;
-  if (const PacketError e = check_frame(data, size, kStateSize, kStateMagic, r, p.seq); e != PacketError::kNone) return e;
+  if (const PacketError e = check_frame(data, size, kStateSize, kStateMagic, auth, r, p.seq); e != PacketError::kNone) return e;
   r.get(p.tick);
   r.get(p.mode);
   r.get(p.q);
@@ -160,10 +165,10 @@ PacketError decode(const uint8_t* data, size_t size, StatePacket& out) {
   return PacketError::kNone;
 }
 
-PacketError decode(const uint8_t* data, size_t size, CommandPacket& out) {
+PacketError decode(const uint8_t* data, size_t size, CommandPacket& out, const PacketAuth& auth) {
   Reader r(data);
   CommandPacket p;
-  if (const PacketError e = check_frame(data, size, kCommandSize, kCommandMagic, r, p.seq); e != PacketError::kNone) return e;
+  if (const PacketError e = check_frame(data, size, kCommandSize, kCommandMagic, auth, r, p.seq); e != PacketError::kNone) return e;
   r.get(p.mode);
   r.get(p.q);
   r.get(p.qdot);

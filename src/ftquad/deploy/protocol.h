@@ -1,6 +1,7 @@
 #pragma once
 // ftquad's robot protocol over UDP: fixed-size little-endian packets, each framed as
 //   magic (u32) | version (u16) | seq (u32) | body | crc32 (u32, IEEE, of every byte before it)
+//   [| HMAC-SHA-256 tag (32 bytes, of every byte before it) when both sides hold a key]
 // State packets go robot -> controller, command packets controller -> robot. Decoding trusts
 // nothing: size, magic, version, checksum and finiteness are checked before a value is used.
 #include <array>
@@ -8,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "ftquad/deploy/packet_auth.h"
 #include "ftquad/robot/robot.h"
 
 namespace ftquad::deploy {
@@ -48,16 +50,18 @@ struct CommandPacket {
 };
 
 constexpr size_t kHeaderSize = 4 + 2 + 4, kChecksumSize = 4;
+// Sizes without a tag.
 constexpr size_t kStateSize = kHeaderSize + 8 + 1 + 4 * (2 * kNumJoints + 4 + 3 + 3 + kNumFeet) + 1 + 4 * 6 + 4 + 4 + kChecksumSize;
 constexpr size_t kCommandSize = kHeaderSize + 1 + 4 * 5 * kNumJoints + kChecksumSize;
 
-enum class PacketError { kNone, kSize, kMagic, kVersion, kChecksum, kNotFinite, kMode };
+enum class PacketError { kNone, kSize, kMac, kMagic, kVersion, kChecksum, kNotFinite, kMode };
 const char* packet_error_name(PacketError e);
 
-std::vector<uint8_t> encode(const StatePacket& p);
-std::vector<uint8_t> encode(const CommandPacket& p);
-PacketError decode(const uint8_t* data, size_t size, StatePacket& out);
-PacketError decode(const uint8_t* data, size_t size, CommandPacket& out);
+// With a keyed `auth` the packet carries its tag, and decode checks it before reading anything.
+std::vector<uint8_t> encode(const StatePacket& p, const PacketAuth& auth = {});
+std::vector<uint8_t> encode(const CommandPacket& p, const PacketAuth& auth = {});
+PacketError decode(const uint8_t* data, size_t size, StatePacket& out, const PacketAuth& auth = {});
+PacketError decode(const uint8_t* data, size_t size, CommandPacket& out, const PacketAuth& auth = {});
 
 uint32_t crc32(const uint8_t* data, size_t size);
 

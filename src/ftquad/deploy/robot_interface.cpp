@@ -82,7 +82,8 @@ MotorCommand from_packet(const CommandPacket& p) {
   return c;
 }
 
-UdpRobot::UdpRobot(const std::string& url, double timeout_s) : socket_("0.0.0.0", 0), robot_(parse_udp_url(url)) {
+UdpRobot::UdpRobot(const std::string& url, double timeout_s, PacketAuth auth)
+    : socket_("0.0.0.0", 0), robot_(parse_udp_url(url)), auth_(std::move(auth)) {
   using clock = std::chrono::steady_clock;
   const auto give_up = clock::now() + std::chrono::duration<double>(timeout_s);
   while (clock::now() < give_up) {
@@ -91,21 +92,21 @@ UdpRobot::UdpRobot(const std::string& url, double timeout_s) : socket_("0.0.0.0"
     if (pending_) return;
   }
   throw InputError("no valid state from the robot at " + url + " within " + std::to_string(timeout_s).substr(0, 3) +
-                   " s (is `ftquad simrobot` or the robot running there?)");
+                   " s (is `ftquad simrobot` or the robot running there, free of another controller, with the same --key-file?)");
 }
 
 UdpRobot::~UdpRobot() { send(MotorCommand::damping()); }
 
 std::optional<RobotState> UdpRobot::receive(double timeout_s) {
   std::optional<RobotState> newest;
-  uint8_t buffer[2 * kStateSize];
+  uint8_t buffer[2 * kStateSize + PacketAuth::kTagSize];
   Endpoint from;
   for (double wait = timeout_s;; wait = 0) {
     const long n = socket_.receive(buffer, sizeof(buffer), wait, &from);
     if (n < 0) return newest;
     StatePacket p;
     // Only the robot's address, well-formed packets and a tick that moves forward count.
-    if (from != robot_ || decode(buffer, static_cast<size_t>(n), p) != PacketError::kNone || (have_tick_ && p.tick <= last_tick_)) {
+    if (from != robot_ || decode(buffer, static_cast<size_t>(n), p, auth_) != PacketError::kNone || (have_tick_ && p.tick <= last_tick_)) {
       ++rejected_;
       continue;
     }
@@ -122,6 +123,6 @@ std::optional<RobotState> UdpRobot::poll() {
   return newest;
 }
 
-void UdpRobot::send(const MotorCommand& command) { socket_.send_to(robot_, encode(to_packet(command, ++seq_))); }
+void UdpRobot::send(const MotorCommand& command) { socket_.send_to(robot_, encode(to_packet(command, ++seq_), auth_)); }
 
 }  // namespace ftquad::deploy

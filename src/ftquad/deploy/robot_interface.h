@@ -50,10 +50,11 @@ class RobotInterface {
 
 // A robot at udp://HOST:PORT. Connecting sends damping commands (which also tell the robot
 // where to stream its state) until a valid state arrives; none within `timeout_s` is an
-// InputError naming the address.
+// InputError naming the address. State counts only from the robot's address (and with a
+// keyed `auth`, only with the key's tag).
 class UdpRobot : public RobotInterface {
  public:
-  explicit UdpRobot(const std::string& url, double timeout_s = 1.5);
+  explicit UdpRobot(const std::string& url, double timeout_s = 1.5, PacketAuth auth = {});
   ~UdpRobot() override;  // asks for damping: however the controller ends, the last target does not stay
   std::optional<RobotState> poll() override;
   void send(const MotorCommand& command) override;
@@ -63,6 +64,7 @@ class UdpRobot : public RobotInterface {
   std::optional<RobotState> receive(double timeout_s);
   UdpSocket socket_;
   Endpoint robot_;
+  PacketAuth auth_;
   uint32_t seq_ = 0;
   uint64_t last_tick_ = 0, rejected_ = 0;
   bool have_tick_ = false;

@@ -12,19 +12,22 @@ class Server {
 
   // Reads every waiting datagram (waiting up to timeout_s for the first).
   void receive(double timeout_s) {
-    uint8_t buffer[2 * kCommandSize];
+    uint8_t buffer[2 * kCommandSize + PacketAuth::kTagSize];
     Endpoint from;
     for (double wait = timeout_s;; wait = 0) {
       const long n = socket_.receive(buffer, sizeof(buffer), wait, &from);
       if (n < 0) return;
+      if (have_client_ && from != client_) {
+        reject("foreign sender");
+        continue;
+      }
       CommandPacket p;
-      const PacketError e = decode(buffer, static_cast<size_t>(n), p);
+      const PacketError e = decode(buffer, static_cast<size_t>(n), p, options_.auth);
       if (e != PacketError::kNone) {
         reject(packet_error_name(e));
         continue;
       }
-      const bool same_sender = have_client_ && from == client_;
-      if (same_sender && p.seq <= last_seq_) {
+      if (have_client_ && p.seq <= last_seq_) {
         reject("stale sequence number");
         continue;
       }
@@ -61,7 +64,7 @@ class Server {
       s.mode = c.mode;
       s.command_seq = last_seq_;
       s.rejected_commands = static_cast<uint32_t>(stats_.rejected);
-      socket_.send_to(client_, encode(to_packet(s, static_cast<uint32_t>(stats_.ticks))));
+      socket_.send_to(client_, encode(to_packet(s, static_cast<uint32_t>(stats_.ticks)), options_.auth));
     }
     return stats_;
   }

@@ -1,11 +1,12 @@
 #pragma once
 // `ftquad simrobot`'s loop: the simulated robot behind UDP on 127.0.0.1, in real time. The
 // simulation starts with the first valid command (until then the robot hangs still in its
-// spawn pose) and streams one state packet per physics step to whoever sent the last
-// accepted command. It never trusts a packet: malformed, stale (seq not above the last one
-// from that sender) or out-of-range commands are refused and counted, and after
-// `command_timeout_s` without an accepted command the robot goes limp (damping only) until
-// commands come again.
+// spawn pose), whose sender becomes the robot's one client for the run: it streams one
+// state packet per physics step to it, and refuses commands from any other address. It
+// never trusts a packet: malformed, foreign, stale (seq not above the last one), untagged
+// or wrongly tagged (with a key) or out-of-range commands are refused and counted, and
+// after `command_timeout_s` without an accepted command the robot goes limp (damping only)
+// until its client's commands come again.
 #include <atomic>
 #include <functional>
 #include <map>
@@ -19,6 +20,7 @@ struct SimServerOptions {
   int port = 0;
   double command_timeout_s = 0.1;
   double seconds = 0;  // simulated seconds after the first command; 0: until stopped
+  PacketAuth auth;     // keyed: commands must carry the key's tag, states carry it too
 };
 
 struct SimServerStats {
