@@ -135,7 +135,8 @@ add_executable(ftquad_tests
   tests/test_rl.cpp
   tests/test_cli.cpp
   tests/test_eval.cpp
-  tests/test_deploy.cpp)
+  tests/test_deploy.cpp
+  tests/test_crash.cpp)
 target_link_libraries(ftquad_tests PRIVATE ftquad_cli_lib GTest::gtest_main)
 target_compile_definitions(ftquad_tests PRIVATE
   FTQUAD_BINARY="$<TARGET_FILE:ftquad>" FTQUAD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -30,6 +30,15 @@ int64_t frames_key(const Config& cfg, const std::string& key) {
 
 const int kCheckpointsKept = 3;
 
+// A run killed while saving leaves its atomic writes' temporary files (`<file>.tmp`) behind;
+// what they were to replace is whole.
+void remove_partial_writes(const fs::path& run_dir) {
+  for (const fs::path& dir : {run_dir, run_dir / "checkpoints"})
+    if (fs::is_directory(dir))
+      for (const auto& f : fs::directory_iterator(dir))
+        if (f.path().extension() == ".tmp") fs::remove(f.path());
+}
+
 }  // namespace
 
 TrainSpec TrainSpec::from_config(const Config& cfg) {
@@ -92,6 +101,7 @@ Trainer::Trainer(const Config& cfg, const std::string& run_dir, bool resume)
   if (resume && checkpoint.empty()) throw InputError("--resume: no checkpoint in '" + run_dir + "/checkpoints'");
   if (!resume && !checkpoint.empty())
     throw InputError("run folder '" + run_dir + "' already holds a run; pass --resume to continue it or choose another --run-dir");
+  remove_partial_writes(run_dir);
 
   torch::manual_seed(spec_.seed);
   torch::set_num_threads(spec_.threads);

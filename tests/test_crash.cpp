@@ -1,0 +1,133 @@
+// Crash consistency: `ftquad train` killed with SIGKILL at random moments (checkpoint
+// writing included) resumes every time from its newest complete checkpoint.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <thread>
+
+#include "helpers.h"
+
+namespace ftquad {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Starts the ftquad binary with `args`, stdout and stderr appended to `log`.
+pid_t spawn(const std::vector<std::string>& args, const std::string& log) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    if (!freopen(log.c_str(), "a", stdout)) _exit(126);
+    dup2(fileno(stdout), STDERR_FILENO);
+    std::vector<char*> argv = {const_cast<char*>(FTQUAD_BINARY)};
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(FTQUAD_BINARY, argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+size_t lines_in(const fs::path& p) {
+  const std::string s = read(p);
+  return static_cast<size_t>(std::count(s.begin(), s.end(), '\n'));
+}
+
+bool has_partial_write(const fs::path& run) {
+  if (!fs::is_directory(run / "checkpoints")) return false;
+  for (const auto& f : fs::directory_iterator(run / "checkpoints"))
+    if (f.path().extension() == ".tmp") return true;
+  return false;
+}
+
+// Iteration of the newest checkpoint (-1: none).
+int64_t newest_checkpoint_iteration(const fs::path& run) {
+  int64_t newest = -1;
+  if (!fs::is_directory(run / "checkpoints")) return newest;
+  for (const auto& f : fs::directory_iterator(run / "checkpoints")) {
+    const std::string name = f.path().filename().string();
+    if (name.rfind("iter_", 0) == 0 && f.path().extension() == ".pt") newest = std::max<int64_t>(newest, std::stol(name.substr(5)));
+  }
+  return newest;
+}
+
+TEST(CrashConsistency, TrainKilledTwentyTimesResumesEachTimeAndLosesNothing) {
+  const int64_t kFrames = 12000;  // ~94 iterations of 16 envs x 8 steps
+  test::ScratchDir dir;
+  const fs::path run = dir.path / "run", metrics = run / "metrics.jsonl";
+  const std::string log = (dir.path / "log").string();
+  const std::vector<std::string> train = {
+      "train", "--config", test::source_path("configs/train/failure_jt_cnn.yaml"), "--run-dir", run.string(),
+      "--frames", std::to_string(kFrames), "--envs", "16", "--threads", "1", "--set", "ppo.steps_per_env=8", "--set",
+      "train.checkpoint_every=1", "--set", "train.eval.every=0", "--set", "train.progress=off"};
+  std::mt19937 rng(20261216);
+  int64_t last = -1;
+  int mid_write = 0;  // kills that left a checkpoint half-written
+  for (int k = 0; k < 20; ++k) {
+    auto args = train;
+    if (newest_checkpoint_iteration(run) >= 0) args.push_back("--resume");
+    const size_t before = fs::exists(metrics) ? lines_in(metrics) : 0;
+    const pid_t pid = spawn(args, log);
+    // Once the run has logged a new iteration, kill it: every other time the moment a
+    // checkpoint is being written, else at a random moment of the next ~0.2 s (an iteration
+    // and its checkpoint take ~0.1 s here).
+    int status = 0;
+    bool exited = false;
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+    auto wait_for = [&](const std::function<bool()>& event) {
+      while (!(exited = waitpid(pid, &status, WNOHANG) == pid) && !event()) {
+        ASSERT_LT(std::chrono::steady_clock::now(), give_up) << "start " << k << " stalled\n" << read(log);
+        std::this_thread::sleep_for(std::chrono::microseconds(500));
+      }
+    };
+    wait_for([&] { return fs::exists(metrics) && lines_in(metrics) > before; });
+    if (k % 2 == 0) wait_for([&] { return has_partial_write(run); });
+    if (!exited) {
+      if (k % 2 == 1) std::this_thread::sleep_for(std::chrono::microseconds(std::uniform_int_distribution<int>(0, 200000)(rng)));
+      kill(pid, SIGKILL);
+      waitpid(pid, &status, 0);
+      mid_write += has_partial_write(run);
+    }
+    ASSERT_TRUE(WIFSIGNALED(status) || (WIFEXITED(status) && WEXITSTATUS(status) == 0))
+        << "start " << k << " failed:\n" << read(log);
+    const int64_t newest = newest_checkpoint_iteration(run);
+    EXPECT_GE(newest, last) << "start " << k << ": the newest checkpoint went backwards";
+    last = newest;
+  }
+  ASSERT_GT(last, 0) << "no kill came after a checkpoint";
+  EXPECT_GE(mid_write, 1) << "no kill landed inside a checkpoint's writing";
+
+  const test::CliRun final_run = test::ftquad([&] {
+    std::string s;
+    for (const auto& a : train) s += "'" + a + "' ";
+    return s + "--resume";
+  }());
+  ASSERT_EQ(final_run.code, 0) << final_run.output;
+  // One whole line per iteration, in order, none repeated; nothing half-written left.
+  std::ifstream in(metrics);
+  int64_t expected = 1;
+  nlohmann::json j;
+  for (std::string line; std::getline(in, line); ++expected) {
+    j = nlohmann::json::parse(line, nullptr, false);
+    ASSERT_FALSE(j.is_discarded()) << "torn line " << expected << ": " << line;
+    ASSERT_EQ(j["iteration"].get<int64_t>(), expected);
+  }
+  EXPECT_EQ(expected - 1, newest_checkpoint_iteration(run));
+  EXPECT_GE(j["frames"].get<int64_t>(), kFrames) << "the last line is the budget's end";
+  for (const auto& f : fs::recursive_directory_iterator(run)) EXPECT_NE(f.path().extension(), ".tmp") << f.path();
+}
+
+}  // namespace
+}  // namespace ftquad
