@@ -48,8 +48,11 @@ add_library(ftquad_env
   src/ftquad/env/observation.cpp
   src/ftquad/env/reward.cpp
   src/ftquad/env/vec_env.cpp
+  src/ftquad/env/layout.cpp
   src/ftquad/env/physics_bench.cpp)
 target_link_libraries(ftquad_env PUBLIC ftquad_robot ftquad_terrain)
+# The env and what it stands on also go into the Python module, a shared library.
+set_target_properties(ftquad_common ftquad_robot ftquad_terrain ftquad_env PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # LibTorch starts here: env, terrain and robot stay free of it (and quick to compile).
 # The schedule, curricula, metrics and progress files include no LibTorch headers.
@@ -124,6 +127,17 @@ target_sources(ftquad_cli_lib PRIVATE
   src/ftquad/cli/play.cpp)
 target_link_libraries(ftquad_cli_lib PUBLIC ftquad_deploy ftquad_viewer)
 
+# The Python module `ftquad` (the env alone, no LibTorch) in build/python, for Debian's
+# python3 (which has numpy): PYTHONPATH=build/python python3 -c 'import ftquad'.
+if(EXISTS /usr/bin/python3 AND NOT DEFINED Python_EXECUTABLE)
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 CONFIG REQUIRED)
+pybind11_add_module(ftquad_python src/ftquad/python/module.cpp)
+target_link_libraries(ftquad_python PRIVATE ftquad_env)
+set_target_properties(ftquad_python PROPERTIES OUTPUT_NAME ftquad LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
+
 enable_testing()
 find_package(GTest REQUIRED)
 add_executable(ftquad_tests
@@ -142,6 +156,9 @@ target_compile_definitions(ftquad_tests PRIVATE
   FTQUAD_BINARY="$<TARGET_FILE:ftquad>" FTQUAD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 include(GoogleTest)
 gtest_discover_tests(ftquad_tests DISCOVERY_TIMEOUT 60)
+add_test(NAME Python.Suite COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_SOURCE_DIR}/tests/python)
+set_tests_properties(Python.Suite PROPERTIES ENVIRONMENT
+  "PYTHONPATH=${CMAKE_BINARY_DIR}/python;FTQUAD_BINARY=$<TARGET_FILE:ftquad>;FTQUAD_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
 
 find_package(benchmark REQUIRED)
 add_executable(ftquad_bench bench/bench_env.cpp)

@@ -29,6 +29,7 @@ bench: build
 	$(BUILD)/ftquad bench env --threads 2 --terrain flat --json
 	$(BUILD)/ftquad bench env --threads 2 --terrain rough_slope --json
 	$(BUILD)/ftquad bench learn --json
+	PYTHONPATH=$(BUILD)/python /usr/bin/python3 scripts/bench_python.py
 
 clean:
 	rm -rf $(BUILD)

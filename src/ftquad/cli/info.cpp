@@ -5,6 +5,7 @@
 
 #include "ftquad/cli/commands.h"
 #include "ftquad/env/env_config.h"
+#include "ftquad/env/layout.h"
 #include "ftquad/env/scene.h"
 
 namespace ftquad::cli {
@@ -30,15 +31,7 @@ void add_info(CLI::App& app) {
     j["terrain_types"] = tile_type_names();
     j["control_dt"] = spec.task.control_dt();
     j["reward_terms"] = reward_term_names();
-    const int s0 = DomainParams::kDim, m0 = s0 + kStateDim;
-    j["privileged_layout"] = {{"payload_mass", {0, 1}},
-                              {"payload_com_xy", {1, 2}},
-                              {"motor_strength", {3, kNumJoints}},
-                              {"friction", {s0 - 1, 1}},
-                              {"base_linear_velocity", {s0, 3}},
-                              {"base_angular_velocity", {s0 + 3, 3}},
-                              {"height_map", {m0, points}},
-                              {"failure_flag", {m0 + points, 1}}};  // [offset, size]
+    for (const Slice& s : privileged_layout(points)) j["privileged_layout"][s.name] = {s.offset, s.size};  // [offset, size]
     if (*json) {
       std::cout << j.dump(2) << "\n";
     } else {
