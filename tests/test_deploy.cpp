@@ -565,15 +565,18 @@ TEST(Controller, ShippedPolicyWalksTheInProcessRobotThroughASoftlock) {
 // A free UDP port on 127.0.0.1 (bound and released; nobody else is expected to take it at once).
 int free_port() { return deploy::UdpSocket("127.0.0.1", 0).port(); }
 
-// `ftquad simrobot` as a child process, stopped (SIGTERM) at the end of the test.
+// `ftquad simrobot` as a child process (of the A1, or of `config`'s robot), stopped
+// (SIGTERM) at the end of the test.
 class SimRobotProcess {
  public:
-  SimRobotProcess(const test::ScratchDir& dir, int port) : log_((dir.path / "simrobot.log").string()) {
+  SimRobotProcess(const test::ScratchDir& dir, int port, const std::string& config = "")
+      : log_((dir.path / "simrobot.log").string()) {
     pid_ = fork();
     if (pid_ == 0) {
       if (!std::freopen(log_.c_str(), "w", stdout)) _exit(127);
       const std::string p = std::to_string(port);
-      execl(FTQUAD_BINARY, FTQUAD_BINARY, "simrobot", "--port", p.c_str(), nullptr);
+      if (config.empty()) execl(FTQUAD_BINARY, FTQUAD_BINARY, "simrobot", "--port", p.c_str(), nullptr);
+      else execl(FTQUAD_BINARY, FTQUAD_BINARY, "simrobot", "--port", p.c_str(), "--config", config.c_str(), nullptr);
       _exit(127);
     }
   }
@@ -636,6 +639,39 @@ TEST(DeployCli, LoopbackRunWithASoftlockStaysUpAndWalksForward) {
   EXPECT_GT(summary["inference_us_p50"].get<double>(), 0);
   EXPECT_GE(robot["accepted_commands"].get<int>(), 500) << robot.dump();
   EXPECT_EQ(robot["rejected_commands"], 0);
+}
+
+// A second robot by config alone: the Go1 through rollout, training, export and a loopback
+// deploy against its own simulated robot.
+TEST(Go1, RunsThroughRolloutTrainingExportAndALoopbackDeployByConfigAlone) {
+  test::ScratchDir dir;
+  const std::string config = test::source_path("configs/train/go1/failure_jt_cnn.yaml");
+  const std::string rollout = (dir.path / "rollout.json").string(), run = (dir.path / "run").string();
+  const auto rolled = test::ftquad("rollout --config " + config + " --controller stand --seconds 2 --out " + rollout);
+  ASSERT_EQ(rolled.code, 0) << rolled.output;
+  const auto r = nlohmann::json::parse(std::ifstream(rollout));
+  EXPECT_EQ(r["ended"], "none") << "the Go1 stands in its default pose";
+  EXPECT_EQ(r["steps"].size(), 100u);
+  EXPECT_LT(r["steps"].back()["base_height"].get<double>(), 0.36) << "it settled from its spawn height";
+
+  const auto trained = test::ftquad("train --config " + config + " --run-dir " + run + " --frames 1024 --envs 16 --threads 1 " +
+                                    "--set ppo.steps_per_env=8 --set train.eval.every=0 --set train.progress=off");
+  ASSERT_EQ(trained.code, 0) << trained.output;
+  const std::string ts = (dir.path / "policy.ts").string();
+  const auto exported = test::ftquad("export --checkpoint " + run + "/policy.pt --out " + ts);
+  ASSERT_EQ(exported.code, 0) << exported.output;
+  const deploy::DeployInfo info = deploy::ExportedPolicy(ts).info();
+  EXPECT_DOUBLE_EQ(info.torque_limits[2], 35.55) << "the Go1's calf motor";
+  EXPECT_DOUBLE_EQ(info.joint_lower[2], -2.818) << "the Go1's calf range";
+
+  const int port = free_port();
+  SimRobotProcess sim(dir, port, config);
+  ASSERT_TRUE(sim.ready());
+  const auto deployed = test::ftquad("deploy --policy " + ts + " --robot udp://127.0.0.1:" + std::to_string(port) + " --seconds 3");
+  ASSERT_EQ(deployed.code, 0) << deployed.output;
+  const auto robot = sim.stop();
+  EXPECT_GT(robot["accepted_commands"].get<int>(), 0) << robot.dump();
+  EXPECT_EQ(robot["rejected_commands"], 0) << robot.dump();
 }
 
 TEST(DeployCli, BadInputIsOneMessageAndExitCode2) {

@@ -66,7 +66,7 @@ TEST(Robot, BadModelFilesGiveClearErrors) {
 namespace ftquad {
 namespace {
 
-// An A1-like URDF written from reference/a1.md's figures: primitive shapes, a floating
+// An A1-like URDF written from the A1's published figures: primitive shapes, a floating
 // joint to the trunk, feet as links of their own (kept by MuJoCo's fusestatic="false").
 std::string a1_urdf() {
   std::ostringstream u;

@@ -1,4 +1,4 @@
-# Unitree A1 (figures from shared/reference/a1.md; gains and pose as legged_gym's A1).
+# Unitree A1 (figures from Unitree's published A1 description; gains and pose as legged_gym's A1).
 robot:
   model: ../../assets/robots/a1/a1.xml   # MJCF or URDF; relative to this file
   joints: [FR_hip, FR_thigh, FR_calf, FL_hip, FL_thigh, FL_calf,

@@ -1,4 +1,4 @@
-<!-- Unitree A1, written for ftquad from the published figures in shared/reference/a1.md.
+<!-- Unitree A1, written for ftquad from the published figures of Unitree's A1 description (as in its URDF).
      Primitive collision shapes, limited hinge joints, one torque motor per joint.
      Joint order: FR, FL, RR, RL x (hip, thigh, calf). -->
 <mujoco model="a1">
