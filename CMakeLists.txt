@@ -34,7 +34,7 @@ target_include_directories(ftquad_common PUBLIC src)
 target_compile_definitions(ftquad_common PRIVATE FTQUAD_CONFIG_DIR="${FTQUAD_CONFIG_DIR}")
 target_link_libraries(ftquad_common PUBLIC yaml-cpp Threads::Threads)
 
-add_library(ftquad_robot src/ftquad/robot/robot.cpp)
+add_library(ftquad_robot src/ftquad/robot/robot.cpp src/ftquad/robot/actuators.cpp)
 target_link_libraries(ftquad_robot PUBLIC ftquad_common mujoco_lib)
 
 add_library(ftquad_terrain src/ftquad/terrain/terrain.cpp src/ftquad/terrain/tiles.cpp)

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include "ftquad/common/error.h"
+#include <cmath>
+#include <fstream>
 #include <sstream>
 
 #include "helpers.h"
@@ -122,6 +124,68 @@ TEST(Robot, AUrdfQuadrupedPlugsInThroughConfigAlone) {
   }
   EXPECT_GT(env.data(0)->qpos[2], 0.2);
   for (bool c : env.contacts(0)) EXPECT_TRUE(c);
+}
+
+// The A1's MJCF with each joint's <motor> replaced by `actuator` (a format string with
+// %s for the joint's name).
+std::string a1_with_actuators(const std::string& actuator) {
+  std::ifstream in(test::source_path("assets/robots/a1/a1.xml"));
+  std::string xml(std::istreambuf_iterator<char>(in), {});
+  const std::string lo = xml.substr(0, xml.find("<actuator>")), hi = xml.substr(xml.find("</actuator>"));
+  std::string acts = "<actuator>";
+  for (const char* leg : {"FR", "FL", "RR", "RL"})
+    for (const char* part : {"hip", "thigh", "calf"}) {
+      const std::string name = std::string(leg) + "_" + part;
+      std::string a = actuator;
+      for (size_t at; (at = a.find("%s")) != std::string::npos;) a.replace(at, 2, name);
+      acts += a;
+    }
+  return lo + acts + hi;
+}
+
+// Joint angles of the robot under the same actions, 50 control steps, in a model file.
+std::vector<double> trajectory(const std::string& model, const std::vector<std::string>& sets = {}) {
+  std::vector<std::string> all = {"robot.model=" + model, "randomization.enabled=false"};
+  all.insert(all.end(), sets.begin(), sets.end());
+  VecEnv env(test::spec_with(all), 1, 1, 3);
+  std::vector<double> q;
+  float action[kNumJoints];
+  for (int s = 0; s < 50; ++s) {
+    for (int j = 0; j < kNumJoints; ++j) action[j] = static_cast<float>(std::sin(0.3 * s + j));
+    env.step(action);
+    const auto angles = test::joint_angles(env, 0);
+    q.insert(q.end(), angles.begin(), angles.end());
+  }
+  return q;
+}
+
+// Menagerie's Unitree models drive joints with <position> servos (kp 100): ftquad's PD
+// torque written into their ctrl would be read as a target angle. Made torque motors at
+// load, they move the robot exactly as the A1's own motors do, and zero torque is limp.
+TEST(Robot, ServosAndGearedMotorsAreMadeTorqueMotorsThatDriveAsTheA1sOwn) {
+  test::ScratchDir dir;
+  const std::string servo = dir.write("servo.xml", a1_with_actuators("<position name=\"%s\" joint=\"%s\" kp=\"100\" ctrlrange=\"-1 1\"/>"));
+  const std::string geared = dir.write("geared.xml", a1_with_actuators("<motor name=\"%s\" joint=\"%s\" gear=\"4\" ctrlrange=\"-8.375 8.375\"/>"));
+  const auto own = trajectory(test::source_path("assets/robots/a1/a1.xml"));
+  EXPECT_EQ(trajectory(servo), own);
+  EXPECT_EQ(trajectory(geared), own);
+  // Zero torque commanded (kp = kd = 0): the servo model folds like the A1, not toward 0 rad.
+  const auto limp = trajectory(servo, {"robot.kp=0", "robot.kd=0"});
+  EXPECT_EQ(limp, trajectory(test::source_path("assets/robots/a1/a1.xml"), {"robot.kp=0", "robot.kd=0"}));
+  EXPECT_LT(limp[limp.size() - kNumJoints + 2], -1.6) << "FR_calf folds past its default -1.5 rad, not toward 0";
+}
+
+TEST(Robot, AnActuatorWithActivationDynamicsIsRefusedByName) {
+  test::ScratchDir dir;
+  const std::string model =
+      dir.write("filtered.xml", a1_with_actuators("<general name=\"%s\" joint=\"%s\" dyntype=\"filter\" dynprm=\"0.05\"/>"));
+  try {
+    VecEnv env(test::spec_with({"robot.model=" + model}), 1, 1, 1);
+    ADD_FAILURE() << "a filtered actuator was taken";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("actuator 'FR_hip'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("activation dynamics"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include "ftquad/cli/commands.h"
 #include "ftquad/env/env_config.h"
 #include "ftquad/env/layout.h"
+#include "ftquad/robot/actuators.h"
 #include "ftquad/env/scene.h"
 
 namespace ftquad::cli {
@@ -32,6 +33,14 @@ void add_info(CLI::App& app) {
     j["control_dt"] = spec.task.control_dt();
     j["reward_terms"] = reward_term_names();
     for (const Slice& s : privileged_layout(points)) j["privileged_layout"][s.name] = {s.offset, s.size};  // [offset, size]
+    // How each joint is driven, as the model has it and as ftquad drives it (Scene made it so).
+    char error[1024] = "";
+    mjModel* bare = mj_loadXML(spec.robot.model.c_str(), nullptr, error, sizeof error);
+    for (const JointDrive& d : make_torque_drives(bare, spec.robot))
+      j["drives"].push_back({{"joint", d.joint}, {"actuator", d.actuator}, {"in_model", d.found},
+                             {"driven_by", d.actuator.empty() ? "torque (qfrc_applied)" : "torque motor (ctrl = N m)"},
+                             {"converted", d.converted}});
+    mj_deleteModel(bare);
     if (*json) {
       std::cout << j.dump(2) << "\n";
     } else {

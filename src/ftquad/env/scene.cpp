@@ -3,10 +3,13 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <mutex>
+#include <set>
 #include <sstream>
 
 #include "ftquad/common/error.h"
+#include "ftquad/robot/actuators.h"
 
 namespace fs = std::filesystem;
 
@@ -93,6 +96,12 @@ Scene::Scene(const RobotSpec& robot, const Terrain& terrain, double physics_dt) 
                              << "<size njmax=\"" << kMaxConstraintRows << "\" nconmax=\"" << kMaxContacts << "\" nstack=\"" << kStack << "\"/>"
                              << terrain_xml(terrain, &lo, &range) << "</mujoco>\n";
     model_ = load(scene_xml, "scene for robot model");
+    // Said once per process and actuator: every env of a run loads the same model.
+    static std::set<std::string> noted;
+    for (const JointDrive& d : make_torque_drives(model_.get(), robot))
+      if (d.converted && noted.insert(robot.model + "/" + d.actuator).second)
+        std::cerr << "ftquad: robot model '" << robot.model << "': actuator '" << d.actuator << "' on joint '" << d.joint
+                  << "' is a " << d.found << "; made a torque motor (gain 1, no bias, gear 1), as ftquad's PD writes torques\n";
   }
   model_->opt.timestep = physics_dt;
   if (!terrain.is_flat()) {
