@@ -22,6 +22,7 @@ find_package(Threads REQUIRED)
 find_package(Torch REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)  # the robot protocol's packet tags
+pkg_check_modules(TINYXML2 REQUIRED IMPORTED_TARGET tinyxml2)  # reading robot models' classes
 
 # Where `ftquad` finds configs/ when no path is given (FTQUAD_CONFIG_DIR overrides it).
 set(FTQUAD_CONFIG_DIR "${CMAKE_SOURCE_DIR}/configs")
@@ -50,7 +51,7 @@ add_library(ftquad_env
   src/ftquad/env/vec_env.cpp
   src/ftquad/env/layout.cpp
   src/ftquad/env/physics_bench.cpp)
-target_link_libraries(ftquad_env PUBLIC ftquad_robot ftquad_terrain)
+target_link_libraries(ftquad_env PUBLIC ftquad_robot ftquad_terrain PRIVATE PkgConfig::TINYXML2)
 # The env and what it stands on also go into the Python module, a shared library.
 set_target_properties(ftquad_common ftquad_robot ftquad_terrain ftquad_env PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

@@ -8,6 +8,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libtorch-dev libopenblas0-pthread   # without OpenBLAS LibTorch's matrix work is ~14x slower
   libsodium-dev                       # HMAC tags of the robot protocol (--key-file)
+  libtinyxml2-dev                     # reading robot models' classes (feet given as BODY/CLASS)
   pybind11-dev python3-dev python3-numpy python3-pytest   # the Python module and its tests
   chromium                            # the report test opens the HTML report headless
 )

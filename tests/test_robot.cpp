@@ -175,6 +175,32 @@ TEST(Robot, ServosAndGearedMotorsAreMadeTorqueMotorsThatDriveAsTheA1sOwn) {
   EXPECT_LT(limp[limp.size() - kNumJoints + 2], -1.6) << "FR_calf folds past its default -1.5 rad, not toward 0";
 }
 
+// Menagerie-style feet: unnamed geoms of a `foot` class inside the calf bodies, named in the
+// config as BODY/CLASS. They stand and move the robot as the A1's named feet do.
+TEST(Robot, FeetGivenAsBodyAndGeomClassNeedNoEditOfTheModel) {
+  test::ScratchDir dir;
+  std::string xml = a1_with_actuators("<motor name=\"%s\" joint=\"%s\"/>");
+  for (const char* leg : {"FR", "FL", "RR", "RL"}) {
+    const std::string named = "<geom name=\"" + std::string(leg) + "_foot\" class=\"foot\"/>";
+    xml.replace(xml.find(named), named.size(), "<geom class=\"foot\"/>");
+  }
+  const std::string model = dir.write("unnamed_feet.xml", xml);
+  const std::string feet = "robot.feet=[FR_calf/foot, FL_calf/foot, RR_calf/foot, RL_calf/foot]";
+  EXPECT_EQ(trajectory(model, {feet}), trajectory(test::source_path("assets/robots/a1/a1.xml")));
+  VecEnv env(test::spec_with({"robot.model=" + model, feet, "randomization.enabled=false"}), 1, 1, 1);
+  const float stand[kNumJoints] = {};
+  for (int s = 0; s < 100; ++s) env.step(stand);
+  for (bool c : env.contacts(0)) EXPECT_TRUE(c) << "every foot on the ground";
+  for (const auto& [bad, why] : {std::pair{"FR_calf/toe", "0 geoms of class 'toe'"}, std::pair{"FR_knee/foot", "no body 'FR_knee'"}}) {
+    try {
+      VecEnv wrong(test::spec_with({"robot.model=" + model, std::string("robot.feet=[") + bad + ", FL_calf/foot, RR_calf/foot, RL_calf/foot]"}), 1, 1, 1);
+      ADD_FAILURE() << bad << " was taken";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(Robot, AnActuatorWithActivationDynamicsIsRefusedByName) {
   test::ScratchDir dir;
   const std::string model =

@@ -3,10 +3,13 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <mutex>
 #include <set>
 #include <sstream>
+
+#include <tinyxml2.h>
 
 #include "ftquad/common/error.h"
 #include "ftquad/robot/actuators.h"
@@ -41,6 +44,44 @@ struct TempDir {
     fs::remove_all(path, ec);
   }
 };
+
+// Feet named BODY/CLASS (Menagerie-style models leave their foot geoms unnamed, in a
+// `foot` class): the one geom of that class in that body (its own class, else the nearest
+// childclass above it, else "main") is the foot. Unnamed, it gets BODY/CLASS as its name in
+// the saved model; `feet` gets the name each foot resolves by.
+void resolve_class_feet(const std::string& xml_path, std::vector<std::string>& feet) {
+  if (std::none_of(feet.begin(), feet.end(), [](const std::string& f) { return f.find('/') != std::string::npos; })) return;
+  tinyxml2::XMLDocument doc;
+  if (doc.LoadFile(xml_path.c_str()) != tinyxml2::XML_SUCCESS) throw InputError("cannot read the robot model back to find its feet");
+  std::vector<std::pair<tinyxml2::XMLElement*, std::string>> bodies;  // with the class their geoms default to
+  std::function<void(tinyxml2::XMLElement*, const std::string&)> walk = [&](tinyxml2::XMLElement* e, const std::string& cls) {
+    for (auto* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) {
+      const std::string tag = c->Name();
+      if (tag == "default" || tag == "asset") continue;
+      const char* child_class = c->Attribute("childclass");
+      if (tag == "body") bodies.emplace_back(c, child_class ? child_class : cls);
+      walk(c, child_class ? child_class : cls);
+    }
+  };
+  walk(doc.RootElement(), "main");
+  for (auto& foot : feet) {
+    const auto at = foot.find('/');
+    if (at == std::string::npos) continue;
+    const std::string body = foot.substr(0, at), cls = foot.substr(at + 1);
+    const auto b = std::find_if(bodies.begin(), bodies.end(),
+                                [&](const auto& x) { return x.first->Attribute("name") && body == x.first->Attribute("name"); });
+    if (b == bodies.end()) throw InputError("foot '" + foot + "': the robot model has no body '" + body + "'");
+    std::vector<tinyxml2::XMLElement*> geoms;
+    for (auto* g = b->first->FirstChildElement("geom"); g; g = g->NextSiblingElement("geom"))
+      if (cls == (g->Attribute("class") ? g->Attribute("class") : b->second)) geoms.push_back(g);
+    if (geoms.size() != 1)
+      throw InputError("foot '" + foot + "': body '" + body + "' has " + std::to_string(geoms.size()) + " geoms of class '" + cls +
+                       "' (a foot given as BODY/CLASS needs exactly one)");
+    if (!geoms[0]->Attribute("name")) geoms[0]->SetAttribute("name", foot.c_str());
+    foot = geoms[0]->Attribute("name");
+  }
+  if (doc.SaveFile(xml_path.c_str()) != tinyxml2::XML_SUCCESS) throw InputError("cannot write the robot model's foot names");
+}
 
 ModelPtr load(const std::string& file, const std::string& what) {
   char error[1024] = "";
@@ -77,6 +118,7 @@ std::string terrain_xml(const Terrain& terrain, float* lo_out, float* range_out)
 
 Scene::Scene(const RobotSpec& robot, const Terrain& terrain, double physics_dt) {
   if (!fs::exists(robot.model)) throw InputError("robot model '" + robot.model + "' (config key 'robot.model') does not exist");
+  RobotSpec resolved = robot;  // feet as the compiled model names them
   mju_user_warning = quiet_warning;
   TempDir dir;
   float lo = 0, range = 1;
@@ -88,6 +130,7 @@ Scene::Scene(const RobotSpec& robot, const Terrain& terrain, double physics_dt) 
     const std::string robot_xml = (dir.path / "robot.xml").string();
     if (!mj_saveLastXML(robot_xml.c_str(), bare.get(), error, sizeof(error)))
       throw InputError("cannot convert robot model '" + robot.model + "': " + error);
+    resolve_class_feet(robot_xml, resolved.feet);
     const std::string scene_xml = (dir.path / "scene.xml").string();
     // MuJoCo's default sizes (500 constraint rows, 100 contacts) make it reserve a 10 MB
     // stack per mjData that mj_resetData clears on every reset. A quadruped on rough ground
@@ -109,7 +152,7 @@ Scene::Scene(const RobotSpec& robot, const Terrain& terrain, double physics_dt) 
     float* data = model_->hfield_data + model_->hfield_adr[0];
     for (size_t i = 0; i < h.size(); ++i) data[i] = (h[i] - lo) / range;
   }
-  index_ = RobotIndex::resolve(model_.get(), robot);
+  index_ = RobotIndex::resolve(model_.get(), resolved);
 }
 
 }  // namespace ftquad
