@@ -201,6 +201,38 @@ TEST(Robot, FeetGivenAsBodyAndGeomClassNeedNoEditOfTheModel) {
   }
 }
 
+// A Menagerie-style A1: position servos, unnamed foot geoms of a foot class, and visual
+// meshes that are not on disk (the model copied without its assets/). By config alone it
+// moves exactly as the A1 (servos made torque motors, feet found by class, geoms for looks
+// skipped); a missing mesh something collides with is an error naming the file.
+TEST(Robot, AMenagerieStyleA1PlugsInByConfigAloneAndMovesAsTheA1) {
+  test::ScratchDir dir;
+  std::string xml = a1_with_actuators("<position name=\"%s\" joint=\"%s\" kp=\"100\" ctrlrange=\"-1 1\"/>");
+  for (const char* leg : {"FR", "FL", "RR", "RL"}) {
+    const std::string named = "<geom name=\"" + std::string(leg) + "_foot\" class=\"foot\"/>";
+    xml.replace(xml.find(named), named.size(), "<geom class=\"foot\"/>");
+  }
+  auto insert_after = [&xml](const std::string& at, const std::string& text) { xml.insert(xml.find(at) + at.size(), text); };
+  insert_after("<default>", "<default class=\"visual\"><geom type=\"mesh\" contype=\"0\" conaffinity=\"0\" group=\"2\"/></default>");
+  xml.replace(xml.find("autolimits=\"true\"/>"), 19, "autolimits=\"true\" meshdir=\"assets\"/>");
+  xml.insert(xml.find("<worldbody>"), "<asset><mesh name=\"trunk\" file=\"trunk.stl\"/><mesh file=\"calf.stl\"/></asset>");
+  insert_after("<geom name=\"trunk\" type=\"box\" size=\"0.1335 0.097 0.057\"/>", "<geom class=\"visual\" mesh=\"trunk\"/>");
+  insert_after("<geom name=\"FR_calf\" class=\"calf\"/>", "<geom class=\"visual\" mesh=\"calf\"/>");
+  const std::string model = dir.write("menagerie_style.xml", xml);
+  const std::string feet = "robot.feet=[FR_calf/foot, FL_calf/foot, RR_calf/foot, RL_calf/foot]";
+  EXPECT_EQ(trajectory(model, {feet}), trajectory(test::source_path("assets/robots/a1/a1.xml")));
+
+  std::string colliding = xml;
+  const std::string visual = "<geom class=\"visual\" mesh=\"trunk\"/>";
+  colliding.replace(colliding.find(visual), visual.size(), "<geom type=\"mesh\" mesh=\"trunk\"/>");
+  try {
+    VecEnv env(test::spec_with({"robot.model=" + dir.write("colliding.xml", colliding), feet}), 1, 1, 1);
+    ADD_FAILURE() << "a missing collision mesh was skipped";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("trunk.stl"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Robot, AnActuatorWithActivationDynamicsIsRefusedByName) {
   test::ScratchDir dir;
   const std::string model =

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <functional>
 #include <iostream>
+#include <map>
 #include <mutex>
 #include <set>
 #include <sstream>
@@ -83,6 +84,107 @@ void resolve_class_feet(const std::string& xml_path, std::vector<std::string>& f
   if (doc.SaveFile(xml_path.c_str()) != tinyxml2::XML_SUCCESS) throw InputError("cannot write the robot model's foot names");
 }
 
+// An attribute of a geom as MJCF resolves it: its own, else its class's default (its class
+// attribute, else the nearest childclass above it), else that default's parents'.
+class GeomDefaults {
+ public:
+  explicit GeomDefaults(tinyxml2::XMLElement* root) {
+    for (auto* d = root->FirstChildElement("default"); d; d = d->NextSiblingElement("default")) add(d, nullptr);
+  }
+  const char* attribute(tinyxml2::XMLElement* geom, const char* name) const {
+    if (const char* v = geom->Attribute(name)) return v;
+    std::string cls = "main";
+    for (auto* e = geom; e; e = e->Parent() ? e->Parent()->ToElement() : nullptr) {
+      const char* c = e == geom ? e->Attribute("class") : e->Attribute("childclass");
+      if (c) {
+        cls = c;
+        break;
+      }
+    }
+    for (auto it = classes_.find(cls); it != classes_.end(); it = classes_.find(it->second.parent)) {
+      auto* g = it->second.element->FirstChildElement("geom");
+      if (const char* v = g ? g->Attribute(name) : nullptr) return v;
+      if (it->second.parent.empty()) break;
+    }
+    return nullptr;
+  }
+
+ private:
+  struct Class {
+    tinyxml2::XMLElement* element;
+    std::string parent;
+  };
+  void add(tinyxml2::XMLElement* d, const char* parent) {
+    const std::string name = d->Attribute("class") ? d->Attribute("class") : "main";
+    classes_[name] = {d, parent ? parent : ""};
+    for (auto* c = d->FirstChildElement("default"); c; c = c->NextSiblingElement("default")) add(c, classes_.find(name)->first.c_str());
+  }
+  std::map<std::string, Class> classes_;
+};
+
+// A model whose mesh files are missing loads without the geoms that use them when those
+// geoms are only for looks (contype and conaffinity 0, as Menagerie's visual class); a
+// missing mesh that something collides with is an error naming the file. Returns the path
+// to load (a copy in `dir` when geoms were dropped) and says what it dropped.
+std::string without_missing_visual_meshes(const std::string& model, const fs::path& dir) {
+  tinyxml2::XMLDocument doc;
+  if (fs::path(model).extension() != ".xml" || doc.LoadFile(model.c_str()) != tinyxml2::XML_SUCCESS) return model;
+  tinyxml2::XMLElement* root = doc.RootElement();
+  const fs::path base = fs::absolute(model).parent_path();
+  fs::path meshdir = base;
+  if (auto* c = root->FirstChildElement("compiler")) {
+    const char* m = c->Attribute("meshdir") ? c->Attribute("meshdir") : c->Attribute("assetdir");
+    if (m) meshdir = base / m;
+  }
+  std::map<std::string, std::string> missing;  // mesh name -> file
+  for (auto* a = root->FirstChildElement("asset"); a; a = a->NextSiblingElement("asset"))
+    for (auto* m = a->FirstChildElement("mesh"); m; m = m->NextSiblingElement("mesh")) {
+      const char* file = m->Attribute("file");
+      if (!file || fs::exists(meshdir / file)) continue;
+      missing[m->Attribute("name") ? m->Attribute("name") : fs::path(file).stem().string()] = file;
+    }
+  if (missing.empty()) return model;
+  const GeomDefaults defaults(root);
+  std::vector<tinyxml2::XMLElement*> dropped;
+  std::function<void(tinyxml2::XMLElement*)> walk = [&](tinyxml2::XMLElement* e) {
+    for (auto* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) {
+      const std::string tag = c->Name();
+      if (tag == "default" || tag == "asset") continue;
+      const char* mesh = tag == "geom" ? defaults.attribute(c, "mesh") : nullptr;
+      if (mesh && missing.count(mesh)) {
+        auto zero = [&](const char* a) { const char* v = defaults.attribute(c, a); return v && std::string(v) == "0"; };
+        if (!zero("contype") || !zero("conaffinity"))
+          throw InputError("robot model '" + model + "': mesh file '" + (meshdir / missing[mesh]).string() +
+                           "' is missing, and a geom that collides uses it (only meshes for looks can be skipped)");
+        dropped.push_back(c);
+      }
+      walk(c);
+    }
+  };
+  walk(root);
+  for (auto* g : dropped) g->Parent()->DeleteChild(g);
+  for (auto* a = root->FirstChildElement("asset"); a; a = a->NextSiblingElement("asset"))
+    for (auto* m = a->FirstChildElement("mesh"); m;) {
+      auto* next = m->NextSiblingElement("mesh");
+      const char* file = m->Attribute("file");
+      if (file && !fs::exists(meshdir / file)) a->DeleteChild(m);
+      m = next;
+    }
+  // The copy lives elsewhere: paths in it are made absolute from the model's folder.
+  auto* compiler = root->FirstChildElement("compiler");
+  if (!compiler) compiler = root->InsertNewChildElement("compiler");
+  compiler->SetAttribute("meshdir", meshdir.string().c_str());
+  compiler->SetAttribute("texturedir", (compiler->Attribute("texturedir") ? base / compiler->Attribute("texturedir") : base).string().c_str());
+  compiler->DeleteAttribute("assetdir");
+  const std::string copy = (dir / "robot_without_missing_meshes.xml").string();
+  if (doc.SaveFile(copy.c_str()) != tinyxml2::XML_SUCCESS) throw InputError("cannot write a copy of robot model '" + model + "'");
+  static std::set<std::string> noted;
+  if (noted.insert(model).second)
+    std::cerr << "ftquad: robot model '" << model << "': " << dropped.size() << " geoms for looks skipped, their "
+              << missing.size() << " mesh files missing (e.g. '" << missing.begin()->second << "')\n";
+  return copy;
+}
+
 ModelPtr load(const std::string& file, const std::string& what) {
   char error[1024] = "";
   mjModel* m = mj_loadXML(file.c_str(), nullptr, error, sizeof(error));
@@ -125,7 +227,7 @@ Scene::Scene(const RobotSpec& robot, const Terrain& terrain, double physics_dt) 
   {
     std::lock_guard<std::mutex> lock(loader_mutex());
     // MJCF or URDF in, MJCF out: the scene includes the robot as MuJoCo saved it.
-    ModelPtr bare = load(robot.model, "robot model");
+    ModelPtr bare = load(without_missing_visual_meshes(robot.model, dir.path), "robot model");
     char error[1024] = "";
     const std::string robot_xml = (dir.path / "robot.xml").string();
     if (!mj_saveLastXML(robot_xml.c_str(), bare.get(), error, sizeof(error)))
