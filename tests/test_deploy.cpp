@@ -525,10 +525,14 @@ TEST(UdpRobot, RejectsAndCountsBadStatePackets) {
   fake.send_to(controller, deploy::encode(s));
   s.tick = 4;  // older than the last one
   fake.send_to(controller, deploy::encode(s));
-  std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  auto first = robot.poll();  // the state that answered the connection or the newest one
-  ASSERT_TRUE(first);
-  EXPECT_EQ(first->tick, 5u);
+  s.tick = 6;  // the last packet: once it is in, every packet before it was judged
+  fake.send_to(controller, deploy::encode(s));
+  std::vector<uint64_t> ticks;
+  for (const double until = deploy::monotonic_s() + 5; deploy::monotonic_s() < until && (ticks.empty() || ticks.back() != 6);)
+    if (auto p = robot.poll()) ticks.push_back(p->tick);
+  ASSERT_FALSE(ticks.empty());
+  EXPECT_EQ(ticks.back(), 6u);
+  for (uint64_t t : ticks) EXPECT_TRUE(t == 1 || t == 5 || t == 6) << "tick " << t << " taken";
   EXPECT_EQ(robot.rejected_packets(), 4u);
 }
 
