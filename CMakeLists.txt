@@ -102,6 +102,7 @@ target_link_libraries(ftquad PRIVATE ftquad_cli_lib)
 # policy_export.cpp includes LibTorch.
 add_library(ftquad_deploy
   src/ftquad/deploy/policy_export.cpp
+  src/ftquad/deploy/policy_graph.cpp
   src/ftquad/deploy/protocol.cpp
   src/ftquad/deploy/packet_auth.cpp
   src/ftquad/deploy/udp.cpp
@@ -133,6 +134,8 @@ target_link_libraries(ftquad_cli_lib PUBLIC ftquad_deploy ftquad_viewer)
 if(EXISTS /usr/bin/python3 AND NOT DEFINED Python_EXECUTABLE)
   set(Python_EXECUTABLE /usr/bin/python3)
 endif()
+# ONNX export runs scripts/export_onnx.py with that python3 (and its python3-onnx).
+target_compile_definitions(ftquad_deploy PRIVATE FTQUAD_PYTHON="${Python_EXECUTABLE}" FTQUAD_SCRIPT_DIR="${CMAKE_SOURCE_DIR}/scripts")
 set(PYBIND11_FINDPYTHON ON)
 find_package(pybind11 CONFIG REQUIRED)
 pybind11_add_module(ftquad_python src/ftquad/python/module.cpp)
@@ -154,7 +157,7 @@ add_executable(ftquad_tests
   tests/test_crash.cpp)
 target_link_libraries(ftquad_tests PRIVATE ftquad_cli_lib GTest::gtest_main)
 target_compile_definitions(ftquad_tests PRIVATE
-  FTQUAD_BINARY="$<TARGET_FILE:ftquad>" FTQUAD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  FTQUAD_BINARY="$<TARGET_FILE:ftquad>" FTQUAD_SOURCE_DIR="${CMAKE_SOURCE_DIR}" FTQUAD_BUILD_DIR="${CMAKE_BINARY_DIR}")
 include(GoogleTest)
 gtest_discover_tests(ftquad_tests DISCOVERY_TIMEOUT 60)
 add_test(NAME Python.Suite COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_SOURCE_DIR}/tests/python)

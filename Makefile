@@ -5,7 +5,7 @@ JOBS ?= $(shell nproc)
 .PHONY: setup build run test bench clean
 
 setup:
-	./scripts/setup.sh
+	./scripts/setup.sh $(BUILD)
 
 build: setup
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release

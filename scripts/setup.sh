@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs the Debian packages ftquad needs, only those missing. Run as root (or with sudo).
+# Installs the Debian packages ftquad needs (only those missing; run as root or with sudo),
+# and the npm package its ONNX test runs. Argument: the build folder (default build).
 set -euo pipefail
 packages=(
   build-essential cmake pkg-config
@@ -10,15 +11,28 @@ packages=(
   libsodium-dev                       # HMAC tags of the robot protocol (--key-file)
   libtinyxml2-dev                     # reading robot models' classes (feet given as BODY/CLASS)
   pybind11-dev python3-dev python3-numpy python3-pytest   # the Python module and its tests
+  python3-onnx                        # ftquad export --format onnx
   chromium                            # the report test opens the HTML report headless
 )
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
-[ ${#missing[@]} -eq 0 ] && exit 0
-echo "setup: installing ${missing[*]}"
-sudo=""
-[ "$(id -u)" -eq 0 ] || sudo="sudo"
-$sudo apt-get update -qq
-DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+command -v node > /dev/null || missing+=(nodejs)   # the ONNX test's runtime (a machine may
+command -v npm > /dev/null || missing+=(npm)       # have Node from elsewhere: then keep it)
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}"
+  sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo="sudo"
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+# An ONNX runtime no one here wrote, for the ONNX export's test, into the build folder. Its
+# install script would fetch optional GPU libraries from elsewhere; the CPU runtime is in
+# the package itself.
+build="${1:-build}"
+if [ ! -d "$build/npm/node_modules/onnxruntime-node" ]; then
+  echo "setup: npm install onnxruntime-node into $build/npm"
+  mkdir -p "$build/npm"
+  npm install --ignore-scripts --silent --prefix "$build/npm" onnxruntime-node
+fi

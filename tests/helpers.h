@@ -44,14 +44,17 @@ struct CliRun {
   std::string output;  // stdout and stderr together
 };
 
-// Runs the real `ftquad` binary with `args`.
-inline CliRun ftquad(const std::string& args) {
+// Runs a shell command line (its stdout and stderr together).
+inline CliRun ftquad_command(const std::string& command) {
   ScratchDir dir;
   const std::string log = (dir.path / "log").string();
-  const int status = std::system((std::string(FTQUAD_BINARY) + " " + args + " > " + log + " 2>&1").c_str());
+  const int status = std::system((command + " > " + log + " 2>&1").c_str());
   std::ifstream in(log);
   return {WEXITSTATUS(status), std::string(std::istreambuf_iterator<char>(in), {})};
 }
+
+// Runs the real `ftquad` binary with `args`.
+inline CliRun ftquad(const std::string& args) { return ftquad_command(std::string(FTQUAD_BINARY) + " " + args); }
 
 // Joint angles of env `i`, in the robot's joint order.
 inline std::array<double, kNumJoints> joint_angles(const VecEnv& env, int i) {

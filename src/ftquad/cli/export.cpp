@@ -8,11 +8,18 @@
 namespace ftquad::cli {
 
 void add_export(CLI::App& app) {
-  auto checkpoint = std::make_shared<std::string>(), out = std::make_shared<std::string>();
-  CLI::App* cmd = app.add_subcommand("export", "export a student policy as one TorchScript module (policy.ts)");
+  auto checkpoint = std::make_shared<std::string>(), out = std::make_shared<std::string>(),
+       format = std::make_shared<std::string>("torchscript");
+  CLI::App* cmd = app.add_subcommand("export", "export a student policy as one TorchScript module (policy.ts) or ONNX graph");
   cmd->add_option("--checkpoint", *checkpoint, "training checkpoint or policy.pt")->required();
-  cmd->add_option("--out", *out, "the TorchScript file to write")->required();
-  cmd->callback([checkpoint, out] {
+  cmd->add_option("--out", *out, "the file to write")->required();
+  cmd->add_option("--format", *format, "torchscript (default) | onnx")->check(CLI::IsMember({"torchscript", "onnx"}));
+  cmd->callback([checkpoint, out, format] {
+    if (*format == "onnx") {
+      deploy::export_onnx(*checkpoint, *out);
+      std::cout << "wrote " << *out << ": ONNX (opset 13), history [batch, H, 42] -> actions [batch, 12], deployment data as metadata_props\n";
+      return;
+    }
     deploy::export_policy(*checkpoint, *out);
     const deploy::ExportedPolicy check(*out);  // what a controller will load
     std::cout << "wrote " << *out << ": history [batch, " << check.info().history << ", 42] -> 12 actions, control dt "

@@ -1,10 +1,13 @@
 #include "ftquad/deploy/policy_export.h"
 
+#include <cstdio>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "ftquad/common/error.h"
 #include "ftquad/common/io.h"
+#include "ftquad/deploy/policy_graph.h"
 #include "ftquad/env/scene.h"
 
 namespace ftquad::deploy {
@@ -24,73 +27,42 @@ void add_tensors(torch::jit::Module& m, const std::string& prefix, const torch::
   }
 }
 
-std::string linear(const std::string& x, const std::string& layer) {
-  return "torch.linear(" + x + ", self." + layer + "_weight, self." + layer + "_bias)";
-}
-
 // TemporalConv's window stack as TorchScript: tap k of output step t reads input step
 // t * stride + k * dilation of a [B, T, C] tensor.
-std::string windows(const std::string& x, int64_t kernel, int64_t stride, int64_t dilation, int64_t out_length) {
+std::string windows(const Op& op) {
   std::string s = "torch.stack([";
-  for (int64_t k = 0; k < kernel; ++k) {
-    const int64_t begin = k * dilation, end = begin + (out_length - 1) * stride + 1;
-    s += (k ? ", " : "") + x + "[:, " + std::to_string(begin) + ":" + std::to_string(end) + ":" + std::to_string(stride) + "]";
+  for (int64_t k = 0; k < op.kernel; ++k) {
+    const int64_t begin = k * op.dilation, end = begin + (op.length - 1) * op.stride + 1;
+    s += (k ? ", " : "") + op.in[0] + "[:, " + std::to_string(begin) + ":" + std::to_string(end) + ":" + std::to_string(op.stride) + "]";
   }
   return s + "], -1).flatten(2)";
 }
 
-// phi's forward as TorchScript lines on `x` (normalised history) ending in `z`: CnnAdaptor's,
-// and the TCN over whole sequences, which gives TcnAdaptor's numbers and, one history at a
-// time, ran faster than its newest-steps-only form (p50 130-141 us against 172-176 us).
-std::string adaptor_source(const rl::NetSpec& s) {
-  std::ostringstream o;
-  o << "        h = torch.elu(" << linear("x", "phi_embed") << ")\n";
-  if (s.adaptor == "cnn") {
-    int64_t length = s.history;
-    for (size_t k = 0; k < s.kernels.size(); ++k) {
-      length = (length - s.kernels[k]) / s.strides[k] + 1;
-      const std::string layer = "phi_conv" + std::to_string(k) + "_linear";
-      o << "        h = torch.elu(" << linear(windows("h", s.kernels[k], s.strides[k], 1, length), layer) << ")\n";
-    }
-    o << "        z = " << linear("h.flatten(1)", "phi_out") << "\n";
-  } else {
-    for (size_t b = 0; b < s.dilations.size(); ++b) {
-      const int64_t span = (s.tcn_kernel - 1) * s.dilations[b] + 1;
-      o << "        y = h\n";
-      for (int k = 0; k < 2; ++k) {
-        const std::string layer = "phi_conv" + std::to_string(b) + "_" + std::to_string(k) + "_linear";
-        o << "        y = torch.constant_pad_nd(y, [0, 0, " << span - 1 << ", 0])\n";
-        o << "        y = " << linear(windows("y", s.tcn_kernel, 1, s.dilations[b], s.history), layer) << "\n";
-        if (k == 0) o << "        y = torch.elu(y)\n";
-      }
-      o << "        h = torch.elu(h + y)\n";
-    }
-    o << "        z = " << linear("h[:, -1]", "phi_out") << "\n";
-  }
-  return o.str();
-}
-
+// One TorchScript line per operation of the student's graph.
 std::string forward_source(const rl::NetSpec& s) {
   std::ostringstream o;
   o << "def forward(self, history):\n"
     << "        assert history.dim() == 3 and history.size(1) == " << s.history << " and history.size(2) == " << s.obs_dim
     << ", 'history must be [batch, " << s.history << ", " << s.obs_dim << "]'\n";
-  if (s.normalize)
-    o << "        x = (history - self.obs_mean) / (torch.sqrt(self.obs_var) + 0.01)\n";
-  else
-    o << "        x = history\n";
-  o << adaptor_source(s);
-  o << "        a = torch.cat([x[:, -1], z], -1)\n";
-  const size_t layers = s.policy.size() + 1;  // Linear at even Sequential indices, ELU between
-  for (size_t l = 0; l < layers; ++l) {
-    o << "        a = " << linear("a", "pi_" + std::to_string(2 * l)) << "\n";
-    if (l + 1 < layers) o << "        a = torch.elu(a)\n";
+  for (const Op& op : student_graph(s)) {
+    const std::string& x = op.in[0];
+    o << "        " << op.out << " = ";
+    switch (op.kind) {
+      case OpKind::kNormalize: o << "(" << x << " - self.obs_mean) / (torch.sqrt(self.obs_var) + 0.01)"; break;
+      case OpKind::kLinear: o << "torch.linear(" << x << ", self." << op.param << "_weight, self." << op.param << "_bias)"; break;
+      case OpKind::kElu: o << "torch.elu(" << x << ")"; break;
+      case OpKind::kWindows: o << windows(op); break;
+      case OpKind::kCausalPad: o << "torch.constant_pad_nd(" << x << ", [0, 0, " << op.pad << ", 0])"; break;
+      case OpKind::kAdd: o << x << " + " << op.in[1]; break;
+      case OpKind::kFlatten: o << x << ".flatten(1)"; break;
+      case OpKind::kLastStep: o << x << "[:, -1]"; break;
+      case OpKind::kConcat: o << "torch.cat([" << x << ", " << op.in[1] << "], -1)"; break;
+    }
+    o << "\n";
   }
-  o << "        return a\n";
+  o << "        return actions\n";
   return o.str();
 }
-
-c10::List<double> doubles(const std::array<double, kNumJoints>& v) { return c10::List<double>(std::vector<double>(v.begin(), v.end())); }
 
 std::array<double, kNumJoints> joint_doubles(const torch::jit::Module& m, const std::string& name) {
   const auto list = m.attr(name).toDoubleList();
@@ -100,27 +72,41 @@ std::array<double, kNumJoints> joint_doubles(const torch::jit::Module& m, const 
   return out;
 }
 
+// What a controller needs, by the attribute names of policy.ts (and the metadata keys of
+// policy.onnx).
+nlohmann::json metadata(const DeployInfo& d) {
+  auto list = [](const std::array<double, kNumJoints>& v) { return std::vector<double>(v.begin(), v.end()); };
+  return {{"format", kFormat},
+          {"joint_names", d.joints},
+          {"default_pose", list(d.default_pose)},
+          {"kp", list(d.kp)},
+          {"kd", list(d.kd)},
+          {"torque_limits", list(d.torque_limits)},
+          {"joint_lower", list(d.joint_lower)},
+          {"joint_upper", list(d.joint_upper)},
+          {"action_scale", d.action_scale},
+          {"action_clip", d.action_clip},
+          {"control_dt", d.control_dt},
+          {"history", static_cast<int64_t>(d.history)},
+          {"obs_dim", static_cast<int64_t>(kObsDim)},
+          {"action_dim", static_cast<int64_t>(kNumJoints)},
+          {"max_tilt_deg", d.max_tilt_deg},
+          {"obs_layout", kObsGroups},
+          {"obs_sizes", kObsSizes},
+          {"obs_scales", std::vector<double>{d.obs.scale_q, d.obs.scale_qdot, d.obs.scale_gravity, 1.0, d.obs.scale_action}}};
+}
+
 void add_info(torch::jit::Module& m, const DeployInfo& d) {
-  using c10::FloatType;
-  using c10::IntType;
   using c10::ListType;
-  m.register_attribute("format", c10::StringType::get(), std::string(kFormat));
-  m.register_attribute("joint_names", ListType::ofStrings(), c10::List<std::string>(d.joints));
-  for (const auto& [name, values] : std::vector<std::pair<std::string, std::array<double, kNumJoints>>>{
-           {"default_pose", d.default_pose}, {"kp", d.kp}, {"kd", d.kd}, {"torque_limits", d.torque_limits},
-           {"joint_lower", d.joint_lower}, {"joint_upper", d.joint_upper}})
-    m.register_attribute(name, ListType::ofFloats(), doubles(values));
-  m.register_attribute("action_scale", FloatType::get(), d.action_scale);
-  m.register_attribute("action_clip", FloatType::get(), d.action_clip);
-  m.register_attribute("control_dt", FloatType::get(), d.control_dt);
-  m.register_attribute("history", IntType::get(), static_cast<int64_t>(d.history));
-  m.register_attribute("obs_dim", IntType::get(), static_cast<int64_t>(kObsDim));
-  m.register_attribute("action_dim", IntType::get(), static_cast<int64_t>(kNumJoints));
-  m.register_attribute("max_tilt_deg", FloatType::get(), d.max_tilt_deg);
-  m.register_attribute("obs_layout", ListType::ofStrings(), c10::List<std::string>(kObsGroups));
-  m.register_attribute("obs_sizes", ListType::ofInts(), c10::List<int64_t>(kObsSizes));
-  m.register_attribute("obs_scales", ListType::ofFloats(),
-                       c10::List<double>({d.obs.scale_q, d.obs.scale_qdot, d.obs.scale_gravity, 1.0, d.obs.scale_action}));
+  const nlohmann::json all = metadata(d);
+  for (const auto& [name, v] : all.items()) {
+    if (v.is_string()) m.register_attribute(name, c10::StringType::get(), v.get<std::string>());
+    else if (v.is_number_integer()) m.register_attribute(name, c10::IntType::get(), v.get<int64_t>());
+    else if (v.is_number()) m.register_attribute(name, c10::FloatType::get(), v.get<double>());
+    else if (v[0].is_string()) m.register_attribute(name, ListType::ofStrings(), c10::List<std::string>(v.get<std::vector<std::string>>()));
+    else if (v[0].is_number_integer()) m.register_attribute(name, ListType::ofInts(), c10::List<int64_t>(v.get<std::vector<int64_t>>()));
+    else m.register_attribute(name, ListType::ofFloats(), c10::List<double>(v.get<std::vector<double>>()));
+  }
 }
 
 DeployInfo read_info(const torch::jit::Module& m) {
@@ -200,6 +186,41 @@ void export_policy(const std::string& checkpoint, const std::string& out) {
   std::ostringstream bytes;
   m.save(bytes);
   write_file_atomic(out, bytes.str());
+}
+
+void export_onnx(const std::string& checkpoint, const std::string& out) {
+  const rl::LoadedPolicy policy = rl::load_policy(checkpoint);
+  const torch::jit::Module m = build_module(policy);
+  nlohmann::json graph;
+  const rl::NetSpec& s = policy.agent->spec();
+  graph["history"] = s.history;
+  graph["obs_dim"] = s.obs_dim;
+  graph["metadata"] = metadata(read_info(m));
+  graph["metadata"]["arch"] = s.describe();
+  for (const Op& op : student_graph(s))
+    graph["ops"].push_back({{"kind", op_name(op.kind)}, {"out", op.out}, {"in", op.in}, {"param", op.param}, {"kernel", op.kernel},
+                            {"stride", op.stride}, {"dilation", op.dilation}, {"length", op.length}, {"pad", op.pad}});
+  auto add = [&graph](const std::string& name, const torch::Tensor& t) {
+    const auto c = t.detach().to(torch::kFloat32).contiguous();
+    graph["params"][name] = {{"shape", c.sizes().vec()}, {"data", std::vector<float>(c.data_ptr<float>(), c.data_ptr<float>() + c.numel())}};
+  };
+  for (const auto& p : m.named_parameters(false)) add(p.name, p.value);
+  for (const auto& b : m.named_buffers(false)) add(b.name, b.value);
+  const std::string json = out + ".graph.json.tmp", onnx = out + ".tmp";
+  write_file_atomic(json, graph.dump());
+  const std::string command = std::string("'") + FTQUAD_PYTHON + "' '" + FTQUAD_SCRIPT_DIR + "/export_onnx.py' '" + json + "' '" + onnx + "' 2>&1";
+  std::string output;
+  if (FILE* pipe = popen(command.c_str(), "r")) {
+    char buf[512];
+    while (size_t n = fread(buf, 1, sizeof buf, pipe)) output.append(buf, n);
+    const int status = pclose(pipe);
+    std::filesystem::remove(json);
+    if (status != 0) {
+      std::filesystem::remove(onnx);
+      throw InputError("ONNX export failed (it needs Debian's python3-onnx; scripts/setup.sh installs it): " + output);
+    }
+  }
+  std::filesystem::rename(onnx, out);
 }
 
 ExportedPolicy::ExportedPolicy(const std::string& path) {

@@ -24,6 +24,11 @@ torch::jit::Module build_module(const rl::LoadedPolicy& policy);
 // checkpoint or policy.pt -> policy.ts, written through a temporary file.
 void export_policy(const std::string& checkpoint, const std::string& out);
 
+// checkpoint or policy.pt -> policy.onnx: the same graph (policy_graph.h), parameters and
+// deployment data (as metadata_props) as ONNX, written by scripts/export_onnx.py with
+// Debian's python3-onnx and checked by its checker.
+void export_onnx(const std::string& checkpoint, const std::string& out);
+
 // A loaded policy.ts.
 class ExportedPolicy {
  public:

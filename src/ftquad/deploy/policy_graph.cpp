@@ -1,0 +1,73 @@
+#include "ftquad/deploy/policy_graph.h"
+
+namespace ftquad::deploy {
+
+const char* op_name(OpKind kind) {
+  switch (kind) {
+    case OpKind::kNormalize: return "normalize";
+    case OpKind::kLinear: return "linear";
+    case OpKind::kElu: return "elu";
+    case OpKind::kWindows: return "windows";
+    case OpKind::kCausalPad: return "causal_pad";
+    case OpKind::kAdd: return "add";
+    case OpKind::kFlatten: return "flatten";
+    case OpKind::kLastStep: return "last_step";
+    case OpKind::kConcat: return "concat";
+  }
+  return "?";
+}
+
+std::vector<Op> student_graph(const rl::NetSpec& s) {
+  std::vector<Op> g;
+  auto op = [&g](OpKind kind, const std::string& out, std::vector<std::string> in, const std::string& param = "") -> Op& {
+    g.push_back({kind, out, std::move(in), param});
+    return g.back();
+  };
+  const std::string x = s.normalize ? "x" : "history";
+  if (s.normalize) op(OpKind::kNormalize, "x", {"history"});
+  op(OpKind::kLinear, "h", {x}, "phi_embed");
+  op(OpKind::kElu, "h", {"h"});
+  if (s.adaptor == "cnn") {
+    // CnnAdaptor: strided convolutions over the embedded history, flattened, linear.
+    int64_t length = s.history;
+    for (size_t k = 0; k < s.kernels.size(); ++k) {
+      length = (length - s.kernels[k]) / s.strides[k] + 1;
+      Op& w = op(OpKind::kWindows, "h", {"h"});
+      w.kernel = s.kernels[k], w.stride = s.strides[k], w.length = length;
+      op(OpKind::kLinear, "h", {"h"}, "phi_conv" + std::to_string(k) + "_linear");
+      op(OpKind::kElu, "h", {"h"});
+    }
+    op(OpKind::kFlatten, "h", {"h"});
+    op(OpKind::kLinear, "z", {"h"}, "phi_out");
+  } else {
+    // TcnAdaptor over the whole history (the same numbers as its newest-steps-only form):
+    // residual blocks of two causal dilated convolutions.
+    for (size_t b = 0; b < s.dilations.size(); ++b) {
+      const int64_t span = (s.tcn_kernel - 1) * s.dilations[b] + 1;
+      std::string y = "h";
+      for (int k = 0; k < 2; ++k) {
+        op(OpKind::kCausalPad, "y", {y}).pad = span - 1;
+        Op& w = op(OpKind::kWindows, "y", {"y"});
+        w.kernel = s.tcn_kernel, w.dilation = s.dilations[b], w.length = s.history;
+        op(OpKind::kLinear, "y", {"y"}, "phi_conv" + std::to_string(b) + "_" + std::to_string(k) + "_linear");
+        if (k == 0) op(OpKind::kElu, "y", {"y"});
+        y = "y";
+      }
+      op(OpKind::kAdd, "h", {"h", "y"});
+      op(OpKind::kElu, "h", {"h"});
+    }
+    op(OpKind::kLastStep, "h", {"h"});
+    op(OpKind::kLinear, "z", {"h"}, "phi_out");
+  }
+  // pi on [o_t, z_hat]: Linear at even Sequential indices, ELU between.
+  op(OpKind::kLastStep, "o", {x});
+  op(OpKind::kConcat, "a", {"o", "z"});
+  const size_t layers = s.policy.size() + 1;
+  for (size_t l = 0; l < layers; ++l) {
+    op(OpKind::kLinear, l + 1 < layers ? "a" : "actions", {"a"}, "pi_" + std::to_string(2 * l));
+    if (l + 1 < layers) op(OpKind::kElu, "a", {"a"});
+  }
+  return g;
+}
+
+}  // namespace ftquad::deploy

@@ -1,0 +1,39 @@
+#pragma once
+// The deployed student (normaliser, phi, pi) as one list of operations on named values,
+// written from the network spec: the single description that both exports (TorchScript and
+// ONNX) are generated from, so a change to a network reaches both or neither. Parameters are
+// named as the exported module's: <param>_weight and <param>_bias of phi's and pi's layers,
+// obs_mean and obs_var of the observation normaliser.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "ftquad/rl/networks.h"
+
+namespace ftquad::deploy {
+
+enum class OpKind {
+  kNormalize,  // (in - obs_mean) / (sqrt(obs_var) + 0.01)
+  kLinear,     // in @ <param>_weight^T + <param>_bias, over the last axis
+  kElu,
+  kWindows,    // [B, T, C] -> [B, length, C * kernel]: tap k of step t reads step t * stride + k * dilation
+  kCausalPad,  // `pad` zero steps before the oldest of [B, T, C]
+  kAdd,        // in[0] + in[1]
+  kFlatten,    // [B, ...] -> [B, -1]
+  kLastStep,   // [B, T, C] -> [B, C], the newest step
+  kConcat,     // in[0] and in[1] along the last axis
+};
+const char* op_name(OpKind kind);
+
+struct Op {
+  OpKind kind;
+  std::string out;
+  std::vector<std::string> in;
+  std::string param;  // kLinear
+  int64_t kernel = 0, stride = 1, dilation = 1, length = 0, pad = 0;
+};
+
+// From the input "history" [B, H, 42] to the output "actions" [B, 12].
+std::vector<Op> student_graph(const rl::NetSpec& s);
+
+}  // namespace ftquad::deploy
