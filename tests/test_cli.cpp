@@ -353,10 +353,18 @@ TEST(Cli, ReproduceTinyRunsEveryStageAndASecondCallSkipsThem) {
   std::filesystem::create_directories(moved);
   for (const char* d : {"results", "gait", "curves", "teachers"})
     std::filesystem::copy(out + "/" + d, moved + "/" + d, std::filesystem::copy_options::recursive);
+  // Stopped inside [T] B: it trains on from [T] B/2's kept checkpoint, to the same curves.
+  for (const char* kept : {"curves/failure_teacher.jsonl", "teachers/failure_teacher.pt"}) std::filesystem::remove(moved + "/" + kept);
   const CliRun third = ftquad("reproduce --scale tiny --threads 1 --seeds 1,2 --out " + moved);
   ASSERT_EQ(third.code, 0) << third.output;
-  EXPECT_EQ(third.output.find("train "), std::string::npos) << third.output;
+  EXPECT_NE(third.output.find("train failure_teacher "), std::string::npos) << third.output;
+  EXPECT_EQ(third.output.find("train failure_teacher_half"), std::string::npos) << third.output;
   EXPECT_EQ(third.output.find("evaluate "), std::string::npos) << third.output;
+  auto text = [](const std::string& path) {
+    std::ifstream in(path);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  EXPECT_EQ(text(moved + "/curves/failure_teacher.jsonl"), text(out + "/curves/failure_teacher.jsonl"));
   std::ifstream html(moved + "/report.html");
   const std::string page(std::istreambuf_iterator<char>(html), {});
   EXPECT_NE(page.find("id=\"curves\""), std::string::npos);

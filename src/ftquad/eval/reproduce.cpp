@@ -195,9 +195,15 @@ class Reproduction {
     cfg.set("train.frames", YAML::Node(static_cast<long>(scale_.budget)));
     add_train(full, cfg, scale_.budget / 2, [this, half, full](Config&) {
       if (fs::exists(run_dir(full))) return;
-      if (!fs::exists(run_dir(half)))
-        throw InputError("cannot train [T] B on from [T] B/2: its run folder '" + run_dir(half).string() + "' is gone");
-      fs::copy(run_dir(half), run_dir(full), fs::copy_options::recursive);
+      if (fs::exists(run_dir(half))) {
+        fs::copy(run_dir(half), run_dir(full), fs::copy_options::recursive);
+        return;
+      }
+      // A sitting without the run folders: [T] B/2's final checkpoint and curves carry it on
+      // (the same checkpoint the copied folder would resume from).
+      fs::create_directories(run_dir(full) / "checkpoints");
+      fs::copy_file(out_ / teacher_checkpoint(half), run_dir(full) / "checkpoints" / "iter_000000.pt");
+      fs::copy_file(out_ / curves(half), run_dir(full) / "metrics.jsonl");
     });
     add_evals(full, false);
   }
