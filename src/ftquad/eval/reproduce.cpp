@@ -25,7 +25,7 @@ namespace fs = std::filesystem;
 
 const Scale& scale_named(const std::string& name) {
   // tiny: the plumbing in minutes. small: B sized so that the whole reproduction fits about
-  // 8 hours on a 2-core machine (README: [JT] TCN and [SS] TCN set the pace), on the paper's
+  // 8 hours on a 2-core machine (docs/evaluation.md: [JT] TCN and [SS] TCN set the pace), on the paper's
   // terrains with the level curriculum. paper: the paper's budgets and networks.
   static const std::vector<Scale> scales = {
       {"tiny", 2048, "train",
