@@ -52,6 +52,22 @@ TEST(Config, DumpReloadsToTheSameValues) {
   EXPECT_TRUE(again.boolean("failure.enabled"));
 }
 
+// A config stored in a checkpoint or run folder names the project's files relative to the
+// project, so it works in any checkout; a path outside the project stays as it is.
+TEST(Config, StoredConfigsNameProjectFilesRelativeToTheProject) {
+  const Config cfg;
+  const std::string model = cfg.str("robot.model");
+  ASSERT_EQ(model, test::source_path("assets/robots/a1/a1.xml"));
+  const std::string text = cfg.dump();
+  EXPECT_NE(text.find("${FTQUAD_ROOT}/assets/robots/a1/a1.xml"), std::string::npos);
+  EXPECT_EQ(text.find(test::source_path("assets")), std::string::npos) << "no absolute project path is stored";
+  EXPECT_EQ(Config::parse(text, "a checkpoint").str("robot.model"), model);
+  ScratchDir dir;
+  EXPECT_EQ(Config::load(dir.write("config.yaml", text)).str("robot.model"), model);
+  const Config outside = test::config_with({"robot.model=/opt/robots/go2.xml"});
+  EXPECT_EQ(Config::parse(outside.dump(), "a checkpoint").str("robot.model"), "/opt/robots/go2.xml");
+}
+
 TEST(Config, UnknownKeysAreErrorsNamingKeyAndSource) {
   Config cfg;
   EXPECT_NE(input_error([&] { cfg.set("env.episode_lenght_s=3"); }).find("env.episode_lenght_s"), std::string::npos);

@@ -1,5 +1,5 @@
 robot:
-  model: /work/main/assets/robots/a1/a1.xml
+  model: ${FTQUAD_ROOT}/assets/robots/a1/a1.xml
   joints: [FR_hip, FR_thigh, FR_calf, FL_hip, FL_thigh, FL_calf, RR_hip, RR_thigh, RR_calf, RL_hip, RL_thigh, RL_calf]
   feet: [FR_foot, FL_foot, RR_foot, RL_foot]
   trunk: trunk

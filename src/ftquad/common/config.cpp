@@ -15,6 +15,17 @@ namespace {
 // Keys whose values are file paths: made absolute relative to the file that sets them.
 const char* const kPathKeys[] = {"robot.model"};
 
+// A path inside the project (the folder above configs/) is stored as kRoot/<path in it>,
+// so that a config kept in a checkpoint or run folder finds the project's files wherever
+// it is checked out.
+const std::string kRoot = "${FTQUAD_ROOT}";
+
+std::string project_root() { return fs::path(Config::config_dir()).parent_path().lexically_normal().string(); }
+
+std::string expand_root(const std::string& path) {
+  return path.rfind(kRoot + "/", 0) == 0 ? project_root() + path.substr(kRoot.size()) : path;
+}
+
 std::vector<std::string> split_key(const std::string& key) {
   std::vector<std::string> parts;
   std::stringstream ss(key);
@@ -76,8 +87,9 @@ YAML::Node load_with_includes(const std::string& path, int depth) {
   const fs::path dir = fs::absolute(path).parent_path();
   for (const char* key : kPathKeys) {
     YAML::Node value = find(own, key);
-    if (value && value.IsScalar() && fs::path(value.as<std::string>()).is_relative())
-      value = (dir / value.as<std::string>()).lexically_normal().string();
+    if (!value || !value.IsScalar()) continue;
+    const std::string path = expand_root(value.as<std::string>());
+    value = fs::path(path).is_relative() ? (dir / path).lexically_normal().string() : path;
   }
   YAML::Node result(YAML::NodeType::Map);
   if (YAML::Node inc = own["include"]) {
@@ -123,6 +135,8 @@ Config Config::parse(const std::string& text, const std::string& origin) {
   if (!node.IsMap()) throw InputError(origin + " must hold a YAML mapping");
   Config cfg;
   merge(cfg.root_, node, true, "", origin);
+  for (const char* key : kPathKeys)
+    if (YAML::Node value = find(cfg.root_, key); value && value.IsScalar()) value = expand_root(value.as<std::string>());
   return cfg;
 }
 
@@ -223,8 +237,13 @@ std::pair<double, double> Config::range(const std::string& key) const {
 }
 
 std::string Config::dump() const {
+  const YAML::Node copy = YAML::Clone(root_);
+  const std::string root = project_root() + "/";
+  for (const char* key : kPathKeys)
+    if (YAML::Node value = find(copy, key); value && value.IsScalar() && value.as<std::string>().rfind(root, 0) == 0)
+      value = kRoot + "/" + value.as<std::string>().substr(root.size());
   YAML::Emitter out;
-  out << root_;
+  out << copy;
   return std::string(out.c_str()) + "\n";
 }
 

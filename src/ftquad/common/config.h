@@ -43,7 +43,7 @@ class Config {
   std::pair<double, double> range(const std::string& key) const;
   YAML::Node node(const std::string& key) const;
 
-  std::string dump() const;
+  std::string dump() const;  // project paths as ${FTQUAD_ROOT}/..., which load and parse read back
 
  private:
   explicit Config(YAML::Node root) : root_(std::move(root)) {}
