@@ -13,6 +13,7 @@ packages=(
   pybind11-dev python3-dev python3-numpy python3-pytest   # the Python module and its tests
   python3-onnx                        # ftquad export --format onnx
   chromium                            # the report test opens the HTML report headless
+  stress-ng                           # the test that loads every core
 )
 missing=()
 for p in "${packages[@]}"; do

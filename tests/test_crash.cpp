@@ -1,5 +1,6 @@
 // Crash consistency: `ftquad train` killed with SIGKILL at random moments (checkpoint
-// writing included) resumes every time from its newest complete checkpoint.
+// writing included) resumes every time from its newest complete checkpoint. And a loaded
+// machine changes no number.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -32,6 +33,18 @@ pid_t spawn(const std::vector<std::string>& args, const std::string& log) {
     execv(FTQUAD_BINARY, argv.data());
     _exit(127);
   }
+  return pid;
+}
+
+// A shell command in its own process group (killed as one with kill(-pid)).
+pid_t spawn_command(const std::string& command) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    setpgid(0, 0);
+    execl("/bin/sh", "sh", "-c", command.c_str(), nullptr);
+    _exit(127);
+  }
+  setpgid(pid, pid);
   return pid;
 }
 
@@ -127,6 +140,37 @@ TEST(CrashConsistency, TrainKilledTwentyTimesResumesEachTimeAndLosesNothing) {
   EXPECT_EQ(expected - 1, newest_checkpoint_iteration(run));
   EXPECT_GE(j["frames"].get<int64_t>(), kFrames) << "the last line is the budget's end";
   for (const auto& f : fs::recursive_directory_iterator(run)) EXPECT_NE(f.path().extension(), ".tmp") << f.path();
+}
+
+// Determinism is not timing's hostage: training and evaluation give the same numbers with
+// every core busy (stress-ng --cpu 2) as without.
+TEST(Load, TrainAndEvalGiveTheSameNumbersOnALoadedMachine) {
+  if (std::system("command -v stress-ng > /dev/null") != 0) GTEST_SKIP() << "stress-ng missing (scripts/setup.sh installs it)";
+  test::ScratchDir dir;
+  auto numbers = [&](const std::string& tag) {
+    const std::string run = (dir.path / ("run_" + tag)).string(), eval = (dir.path / ("eval_" + tag + ".json")).string();
+    const auto trained = test::ftquad("train --config " + test::source_path("configs/train/failure_jt_cnn.yaml") + " --run-dir " + run +
+                                      " --frames 2048 --envs 16 --threads 2 --set ppo.steps_per_env=8 --set train.eval.every=0 --set train.progress=off");
+    EXPECT_EQ(trained.code, 0) << trained.output;
+    const auto evaluated = test::ftquad("eval --checkpoint " + run + "/policy.pt --failures on --episodes 8 --seconds 4 --threads 2 --json " + eval);
+    EXPECT_EQ(evaluated.code, 0) << evaluated.output;
+    std::string lines;  // every figure but the times
+    std::ifstream metrics(run + "/metrics.jsonl");
+    for (std::string line; std::getline(metrics, line);) {
+      auto j = nlohmann::json::parse(line);
+      for (const char* timing : {"act_s", "collect_s", "env_s", "fps", "update_s", "wall_s"}) j.erase(timing);
+      lines += j.dump() + "\n";
+    }
+    auto e = nlohmann::json::parse(std::ifstream(eval));
+    e.erase("checkpoint");
+    return lines + e.dump();
+  };
+  const std::string quiet = numbers("quiet");
+  const pid_t stress = spawn_command("stress-ng --cpu 2 --timeout 300s --quiet");
+  const std::string loaded = numbers("loaded");
+  kill(-stress, SIGKILL);
+  waitpid(stress, nullptr, 0);
+  EXPECT_EQ(loaded, quiet);
 }
 
 }  // namespace
