@@ -502,6 +502,71 @@ TEST(UdpRobot, WithAKeyTakesOnlyTaggedStatesFromTheRobot) {
   EXPECT_EQ(robot.rejected_packets(), 2u);
 }
 
+// A host floods the robot's port while a controller drives it: random bytes, truncated and
+// corrupted commands, and well-formed commands with stale and future sequence numbers, at
+// ~16k packets/s from another address. Nothing crashes, every refused packet is counted by
+// reason, none of the flood is executed (the robot takes only the controller's commands),
+// and the controller stays up or falls to damping with its reason. Without a key the
+// controller connects before the flood (the first valid sender binds the robot); with a key
+// the flood starts first, so every packet reaches the decoder and none binds the robot.
+class Flood : public ::testing::TestWithParam<bool> {};
+
+TEST_P(Flood, HostilePacketsAreRefusedCountedAndNeverExecuted) {
+  const bool keyed = GetParam();
+  const deploy::PacketAuth key = keyed ? deploy::PacketAuth(std::vector<uint8_t>(32, 5)) : deploy::PacketAuth();
+  test::ScratchDir dir;
+  deploy::ExportedPolicy exported(exported_shipped_policy(dir));
+  ServedRobot served(0, key);
+  std::optional<deploy::UdpRobot> robot;
+  if (!keyed) robot.emplace(served.url(), 2.0);
+  std::atomic<bool> flooding{true};
+  std::atomic<uint64_t> sent{0};
+  std::thread flood([&] {
+    deploy::UdpSocket attacker("127.0.0.1", 0);
+    const deploy::Endpoint target = deploy::resolve("127.0.0.1", served.port());
+    std::mt19937 rng(99);
+    const auto valid = deploy::encode(standing_command(1));
+    for (uint64_t k = 0; flooding; ++k) {
+      std::vector<uint8_t> p;
+      switch (k % 4) {
+        case 0: p.resize(rng() % 300); for (auto& b : p) b = static_cast<uint8_t>(rng()); break;  // noise
+        case 1: p.assign(valid.begin(), valid.begin() + static_cast<long>(rng() % valid.size())); break;  // truncated
+        case 2: p = valid; p[rng() % p.size()] ^= static_cast<uint8_t>(1 + rng() % 255); break;  // corrupted
+        case 3: p = deploy::encode(standing_command(rng() % 2 ? 1u : 1u << 30)); break;  // replayed / future
+      }
+      attacker.send_to(target, p);
+      ++sent;
+      if (k % 20 == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+  });
+  if (keyed) {
+    while (sent < 2000) std::this_thread::sleep_for(std::chrono::milliseconds(1));  // the flood is on
+    robot.emplace(served.url(), 2.0, key);
+  }
+  deploy::DeployOptions options;
+  options.seconds = 4;
+  deploy::Controller controller(exported.info(), [&](const float* h, float* a) { exported.act(h, a); }, *robot, options);
+  const nlohmann::json log = controller.run();
+  flooding = false;
+  flood.join();
+  const deploy::SimServerStats stats = served.finish();
+  uint64_t counted = 0;
+  std::cout << sent << " flood packets sent, " << stats.accepted << " commands accepted, " << stats.rejected << " refused:";
+  for (const auto& [reason, n] : stats.rejected_by_reason) counted += n, std::cout << " " << reason << " " << n << ",";
+  std::cout << " controller " << log["summary"].dump() << "\n";
+  EXPECT_EQ(counted, stats.rejected) << "every refused packet has its reason";
+  EXPECT_GT(stats.rejected, 1000u) << sent << " sent";
+  EXPECT_LE(stats.rejected, sent.load()) << "only the flood was refused";
+  if (keyed) EXPECT_GT(stats.rejected_by_reason.count("wrong size") + stats.rejected_by_reason.count("bad MAC"), 0u);
+  const auto& summary = log["summary"];
+  EXPECT_TRUE(summary["survived"].get<bool>() || !summary["safety_reason"].is_null()) << log["events"].dump();
+  EXPECT_GE(stats.accepted, log["ticks"].size()) << "each tick's command was taken";
+  EXPECT_LE(stats.accepted, log["ticks"].size() + 40u) << "only the controller's commands (ticks and its connection's dampings)";
+}
+
+INSTANTIATE_TEST_SUITE_P(Reliability, Flood, ::testing::Values(false, true),
+                         [](const auto& info) { return info.param ? "WithAKey" : "WithoutAKey"; });
+
 TEST(UdpRobot, RejectsAndCountsBadStatePackets) {
   deploy::UdpSocket fake("127.0.0.1", 0);
   deploy::Endpoint controller;
