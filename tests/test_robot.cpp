@@ -233,6 +233,26 @@ TEST(Robot, AMenagerieStyleA1PlugsInByConfigAloneAndMovesAsTheA1) {
   }
 }
 
+// `robot.torque_limits: model` reads each joint's limit from its actuator: a force range (as
+// servos carry), else a torque motor's control range.
+TEST(Robot, TorqueLimitsCanComeFromTheModel) {
+  const std::string go1 = "configs/train/go1/failure_jt_cnn.yaml";
+  EXPECT_EQ(RobotSpec::from_config(test::config_with({"robot.torque_limits=model"}, go1)).torque_limits,
+            RobotSpec::from_config(test::config_with({}, go1)).torque_limits)
+      << "the Go1's motors' control ranges are its limits";
+  test::ScratchDir dir;
+  const std::string servo =
+      dir.write("servo.xml", a1_with_actuators("<position name=\"%s\" joint=\"%s\" kp=\"100\" forcerange=\"-33.5 33.5\"/>"));
+  EXPECT_EQ(trajectory(servo, {"robot.torque_limits=model"}), trajectory(test::source_path("assets/robots/a1/a1.xml")));
+  const std::string bare = dir.write("bare.xml", a1_with_actuators("<position name=\"%s\" joint=\"%s\" kp=\"100\"/>"));
+  try {
+    RobotSpec::from_config(test::config_with({"robot.model=" + bare, "robot.torque_limits=model"}));
+    ADD_FAILURE() << "limits from a model that has none";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("FR_hip"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Robot, AnActuatorWithActivationDynamicsIsRefusedByName) {
   test::ScratchDir dir;
   const std::string model =

@@ -21,6 +21,33 @@ int require_id(const mjModel* m, int type, const std::string& name, const std::s
   return id;
 }
 
+// `robot.torque_limits: model`: each joint's limit from its actuator in the model file, its
+// force range (times the gear), else a torque motor's control range (times gear and gain).
+std::array<double, kNumJoints> model_torque_limits(const RobotSpec& s) {
+  char error[1024] = "";
+  mjModel* m = mj_loadXML(s.model.c_str(), nullptr, error, sizeof error);
+  if (!m) throw InputError("'robot.torque_limits: model' cannot load robot model '" + s.model + "': " + error);
+  std::array<double, kNumJoints> limits{};
+  std::string missing;
+  for (int j = 0; j < kNumJoints; ++j) {
+    const int joint = mj_name2id(m, mjOBJ_JOINT, s.joints[j].c_str());
+    for (int a = 0; a < m->nu && joint >= 0; ++a) {
+      if (m->actuator_trntype[a] != mjTRN_JOINT || m->actuator_trnid[2 * a] != joint) continue;
+      const double gear = std::abs(m->actuator_gear[6 * a]);
+      auto largest = [](const mjtNum* range) { return std::max(std::abs(range[0]), std::abs(range[1])); };
+      if (m->actuator_forcelimited[a]) limits[j] = largest(m->actuator_forcerange + 2 * a) * gear;
+      else if (m->actuator_ctrllimited[a] && m->actuator_biastype[a] == mjBIAS_NONE)
+        limits[j] = largest(m->actuator_ctrlrange + 2 * a) * gear * std::abs(m->actuator_gainprm[a * mjNGAIN]);
+    }
+    if (!(limits[j] > 0)) missing += (missing.empty() ? "" : ", ") + s.joints[j];
+  }
+  mj_deleteModel(m);
+  if (!missing.empty())
+    throw InputError("'robot.torque_limits: model': no force range (nor a torque motor's control range) in the model for " +
+                     missing + "; give robot.torque_limits as 12 numbers");
+  return limits;
+}
+
 }  // namespace
 
 RobotSpec RobotSpec::from_config(const Config& cfg) {
@@ -32,7 +59,8 @@ RobotSpec RobotSpec::from_config(const Config& cfg) {
   s.termination_bodies = cfg.strs("robot.termination_bodies");
   s.collision_bodies = cfg.strs("robot.collision_bodies");
   s.default_pose = fixed<kNumJoints>(cfg, "robot.default_pose");
-  s.torque_limits = fixed<kNumJoints>(cfg, "robot.torque_limits");
+  const YAML::Node limits = cfg.node("robot.torque_limits");
+  s.torque_limits = limits.IsScalar() && limits.Scalar() == "model" ? model_torque_limits(s) : fixed<kNumJoints>(cfg, "robot.torque_limits");
   s.kp = cfg.num("robot.kp");
   s.kd = cfg.num("robot.kd");
   s.action_scale = cfg.num("robot.action_scale");
