@@ -51,7 +51,7 @@ add_library(ftquad_env
   src/ftquad/env/vec_env.cpp
   src/ftquad/env/layout.cpp
   src/ftquad/env/physics_bench.cpp)
-target_link_libraries(ftquad_env PUBLIC ftquad_robot ftquad_terrain PRIVATE PkgConfig::TINYXML2)
+target_link_libraries(ftquad_env PUBLIC ftquad_robot ftquad_terrain nlohmann_json::nlohmann_json PRIVATE PkgConfig::TINYXML2)
 # The env and what it stands on also go into the Python module, a shared library.
 set_target_properties(ftquad_common ftquad_robot ftquad_terrain ftquad_env PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

@@ -21,18 +21,7 @@ void add_info(CLI::App& app) {
     const EnvSpec spec = EnvSpec::from_config(opts->load());
     const Terrain terrain(spec.terrain);
     const Scene scene(spec.robot, terrain, spec.task.physics_dt);  // validates the model against the config
-    const int points = spec.terrain.num_points();
-    nlohmann::json j;
-    j["obs_dim"] = kObsDim;
-    j["history"] = spec.task.history;
-    j["privileged_dim"] = privileged_dim(points);
-    j["action_dim"] = kNumJoints;
-    j["joints"] = spec.robot.joints;
-    j["feet"] = spec.robot.feet;
-    j["terrain_types"] = tile_type_names();
-    j["control_dt"] = spec.task.control_dt();
-    j["reward_terms"] = reward_term_names();
-    for (const Slice& s : privileged_layout(points)) j["privileged_layout"][s.name] = {s.offset, s.size};  // [offset, size]
+    nlohmann::json j = describe_env(spec);
     // How each joint is driven, as the model has it and as ftquad drives it (Scene made it so).
     char error[1024] = "";
     mjModel* bare = mj_loadXML(spec.robot.model.c_str(), nullptr, error, sizeof error);

@@ -1,6 +1,7 @@
 #include "ftquad/env/layout.h"
 
-#include "ftquad/env/env_config.h"
+#include "ftquad/env/reward.h"
+#include "ftquad/terrain/terrain.h"
 
 namespace ftquad {
 
@@ -14,6 +15,22 @@ std::vector<Slice> privileged_layout(int height_points) {
           {"base_angular_velocity", s0 + 3, 3},
           {"height_map", m0, height_points},
           {"failure_flag", m0 + height_points, 1}};
+}
+
+nlohmann::json describe_env(const EnvSpec& spec) {
+  const int points = spec.terrain.num_points();
+  nlohmann::json j;
+  j["obs_dim"] = kObsDim;
+  j["history"] = spec.task.history;
+  j["privileged_dim"] = privileged_dim(points);
+  j["action_dim"] = kNumJoints;
+  j["joints"] = spec.robot.joints;
+  j["feet"] = spec.robot.feet;
+  j["terrain_types"] = tile_type_names();
+  j["control_dt"] = spec.task.control_dt();
+  j["reward_terms"] = reward_term_names();
+  for (const Slice& s : privileged_layout(points)) j["privileged_layout"][s.name] = {s.offset, s.size};
+  return j;
 }
 
 }  // namespace ftquad

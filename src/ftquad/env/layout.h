@@ -1,7 +1,12 @@
 #pragma once
-// Where each part of the privileged input x_t sits, for learners that read it by name.
+// Where each part of the privileged input x_t sits, for learners that read it by name, and
+// the env's whole layout as `ftquad info` and the Python module's spec() give it.
+#include <nlohmann/json.hpp>
+
 #include <string>
 #include <vector>
+
+#include "ftquad/env/env_config.h"
 
 namespace ftquad {
 
@@ -10,5 +15,9 @@ struct Slice {
   int offset, size;
 };
 std::vector<Slice> privileged_layout(int height_points);
+
+// Dimensions, names (joints, feet, terrain types, reward terms), control dt and the
+// privileged layout (name: [offset, size]).
+nlohmann::json describe_env(const EnvSpec& spec);
 
 }  // namespace ftquad

@@ -163,23 +163,7 @@ class PyVecEnv {
   }
 
   // The layout `ftquad info` prints.
-  py::dict spec() const {
-    const int points = spec_.terrain.num_points();
-    py::dict d;
-    d["obs_dim"] = kObsDim;
-    d["history"] = spec_.task.history;
-    d["privileged_dim"] = privileged_dim(points);
-    d["action_dim"] = kNumJoints;
-    d["joints"] = spec_.robot.joints;
-    d["feet"] = spec_.robot.feet;
-    d["terrain_types"] = tile_type_names();
-    d["control_dt"] = spec_.task.control_dt();
-    d["reward_terms"] = reward_term_names();
-    py::dict layout;
-    for (const Slice& s : privileged_layout(points)) layout[py::str(s.name)] = py::make_tuple(s.offset, s.size);
-    d["privileged_layout"] = layout;
-    return d;
-  }
+  py::dict spec() const { return py::module_::import("json").attr("loads")(describe_env(spec_).dump()); }
 
  private:
   void build(unsigned long seed) {
