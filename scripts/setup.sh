@@ -35,5 +35,6 @@ build="${1:-build}"
 if [ ! -d "$build/npm/node_modules/onnxruntime-node" ]; then
   echo "setup: npm install onnxruntime-node into $build/npm"
   mkdir -p "$build/npm"
-  npm install --ignore-scripts --silent --prefix "$build/npm" onnxruntime-node
+  npm install --ignore-scripts --silent --prefix "$build/npm" onnxruntime-node ||
+    echo "setup: npm could not install onnxruntime-node; the ONNX runtime test will be skipped"
 fi

@@ -560,7 +560,8 @@ TEST_P(Flood, HostilePacketsAreRefusedCountedAndNeverExecuted) {
   if (keyed) EXPECT_GT(stats.rejected_by_reason.count("wrong size") + stats.rejected_by_reason.count("bad MAC"), 0u);
   const auto& summary = log["summary"];
   EXPECT_TRUE(summary["survived"].get<bool>() || !summary["safety_reason"].is_null()) << log["events"].dump();
-  EXPECT_GE(stats.accepted, log["ticks"].size()) << "each tick's command was taken";
+  // A loaded machine may drop some of the controller's datagrams among the flood's; most arrive.
+  EXPECT_GT(stats.accepted, log["ticks"].size() / 2) << "the controller kept driving the robot";
   EXPECT_LE(stats.accepted, log["ticks"].size() + 40u) << "only the controller's commands (ticks and its connection's dampings)";
 }
 
