@@ -159,7 +159,9 @@ target_link_libraries(ftquad_tests PRIVATE ftquad_cli_lib GTest::gtest_main)
 target_compile_definitions(ftquad_tests PRIVATE
   FTQUAD_BINARY="$<TARGET_FILE:ftquad>" FTQUAD_SOURCE_DIR="${CMAKE_SOURCE_DIR}" FTQUAD_BUILD_DIR="${CMAKE_BINARY_DIR}")
 include(GoogleTest)
-gtest_discover_tests(ftquad_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(ftquad_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-Load.*")
+# The test that loads every core runs alone, so that it slows no timing-sensitive test.
+gtest_discover_tests(ftquad_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "Load.*" PROPERTIES RUN_SERIAL TRUE)
 add_test(NAME Python.Suite COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_SOURCE_DIR}/tests/python)
 set_tests_properties(Python.Suite PROPERTIES ENVIRONMENT
   "PYTHONPATH=${CMAKE_BINARY_DIR}/python;FTQUAD_BINARY=$<TARGET_FILE:ftquad>;FTQUAD_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
