@@ -69,7 +69,10 @@ add_library(ftquad_rl
   src/ftquad/rl/progress.cpp
   src/ftquad/rl/episodes.cpp
   src/ftquad/rl/evaluate.cpp
+  src/ftquad/rl/data_parallel.cpp
   src/ftquad/rl/trainer.cpp)
+# c10d's Gloo process group is declared only with this set (the headers come from libgloo-dev).
+set_source_files_properties(src/ftquad/rl/data_parallel.cpp PROPERTIES COMPILE_DEFINITIONS USE_C10D_GLOO)
 target_link_libraries(ftquad_rl PUBLIC ftquad_env ${TORCH_LIBRARIES} nlohmann_json::nlohmann_json)
 
 # The paper's experiments, the report and the reproduction on top of training.
@@ -90,6 +93,7 @@ add_library(ftquad_cli_lib
   src/ftquad/cli/bench_learn.cpp
   src/ftquad/cli/op_profile.cpp
   src/ftquad/cli/train.cpp
+  src/ftquad/cli/launcher.cpp
   src/ftquad/cli/eval.cpp
   src/ftquad/cli/analysis.cpp
   src/ftquad/cli/signals.cpp)
@@ -154,7 +158,8 @@ add_executable(ftquad_tests
   tests/test_cli.cpp
   tests/test_eval.cpp
   tests/test_deploy.cpp
-  tests/test_crash.cpp)
+  tests/test_crash.cpp
+  tests/test_data_parallel.cpp)
 target_link_libraries(ftquad_tests PRIVATE ftquad_cli_lib GTest::gtest_main)
 target_compile_definitions(ftquad_tests PRIVATE
   FTQUAD_BINARY="$<TARGET_FILE:ftquad>" FTQUAD_SOURCE_DIR="${CMAKE_SOURCE_DIR}" FTQUAD_BUILD_DIR="${CMAKE_BINARY_DIR}")

@@ -8,6 +8,8 @@ packages=(
   libglfw3-dev ffmpeg xvfb xauth      # `ftquad play`: window, mp4, rendering with no display
   libgtest-dev libgmock-dev libbenchmark-dev
   libtorch-dev libopenblas0-pthread   # without OpenBLAS LibTorch's matrix work is ~14x slower
+  libgloo-dev                         # c10d's Gloo headers: data-parallel training
+  python3-torch                       # torchrun (launching ranks), examples/python
   libsodium-dev                       # HMAC tags of the robot protocol (--key-file)
   libtinyxml2-dev                     # reading robot models' classes (feet given as BODY/CLASS)
   pybind11-dev python3-dev python3-numpy python3-pytest   # the Python module and its tests

@@ -2,6 +2,8 @@
 // what it could be (env steps, batched acting, PPO minibatch updates against plain LibTorch
 // forward + backward + Adam of the same networks, the whole iteration against the sum), and
 // its frames/s against a teacher's on the same envs, threads and terrains in the same run.
+// With --nproc N: the student's figures per rank and in total for N data-parallel ranks,
+// against one rank measured in the same run.
 #include <unistd.h>
 
 #include <chrono>
@@ -12,8 +14,10 @@
 #include <nlohmann/json.hpp>
 
 #include "ftquad/cli/commands.h"
+#include "ftquad/cli/launcher.h"
 #include "ftquad/cli/op_profile.h"
 #include "ftquad/common/error.h"
+#include "ftquad/common/io.h"
 #include "ftquad/rl/trainer.h"
 
 namespace ftquad::cli {
@@ -28,7 +32,11 @@ struct BenchLearnOptions {
   std::vector<std::string> terrains;  // empty: the config's
   bool profile = false;
   bool json = false;
+  int nproc = 0;
 };
+
+// Where rank 0 of a `bench learn --nproc` job leaves the ranks' figures for the launcher.
+const char* kRanksOut = "FTQUAD_BENCH_LEARN_RANKS_OUT";
 
 // Samples/s of forward + backward + Adam through every network the update trains, on
 // random inputs of the update's minibatch shapes, with no PPO around it. phi sees the rows
@@ -54,15 +62,17 @@ double raw_update_rate(rl::Agent agent, int64_t envs, int64_t steps, int repeats
   return minibatch * repeats / std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// What the timed iterations of one run took.
+// What the timed iterations of one run took (frames: all ranks').
 struct Measured {
   double env_s = 0, act_s = 0, update_s = 0, wall = 0, frames = 0, samples = 0;
+  double collective_s = 0;  // in the data-parallel collectives
   double train_fps() const { return frames / wall; }
 };
 
 // Times `iterations` training iterations of `cfg` after `warmup` untimed ones; `after` sees
 // the trainer once the timed iterations are done.
-Measured measure(Config cfg, int warmup, int iterations, const std::function<void(rl::Trainer&)>& after = {}) {
+Measured measure(Config cfg, int warmup, int iterations, const std::function<void(rl::Trainer&)>& after = {},
+                 const rl::DataParallel& dp = rl::single_process()) {
   cfg.set("train.progress", YAML::Node("off"));
   cfg.set("train.frames", YAML::Node(1e12));
   cfg.set("train.eval.every", YAML::Node(0));
@@ -70,8 +80,9 @@ Measured measure(Config cfg, int warmup, int iterations, const std::function<voi
   fs::remove_all(dir);
   Measured m;
   {
-    rl::Trainer trainer(cfg, dir.string(), false);
+    rl::Trainer trainer(cfg, dir.string(), false, dp);
     for (int k = 0; k < warmup; ++k) trainer.iterate();  // first allocations, normaliser start, schedule
+    const double collectives_before = dp.collective_seconds();
     for (int k = 0; k < iterations; ++k) {
       const auto t0 = std::chrono::steady_clock::now();
       trainer.iterate();
@@ -83,10 +94,50 @@ Measured measure(Config cfg, int warmup, int iterations, const std::function<voi
       m.samples += static_cast<double>(s.update.samples);
       m.frames += static_cast<double>(trainer.rollout_frames());
     }
+    m.collective_s = dp.collective_seconds() - collectives_before;
     if (after) after(trainer);
   }
   fs::remove_all(dir);
   return m;
+}
+
+// One rank of a `bench learn --nproc` job: its student's figures, gathered on rank 0.
+void run_rank(const Config& student, int iterations) {
+  const rl::DataParallel dp(rl::WorldSpec::from_environment(300));
+  const Measured m = measure(student, 2, iterations, {}, dp);
+  const int n = dp.world_size(), r = dp.rank();
+  std::vector<double> figures(4 * n, 0.0);  // each rank fills its slots; the sum gathers them
+  const double rank_frames = m.frames / n;
+  figures[4 * r] = rank_frames / m.env_s;
+  figures[4 * r + 1] = m.samples / m.update_s;
+  figures[4 * r + 2] = rank_frames / m.wall;
+  figures[4 * r + 3] = m.collective_s / m.wall;
+  dp.sum(figures);
+  if (!dp.leader()) return;
+  nlohmann::json ranks = nlohmann::json::array();
+  for (int k = 0; k < n; ++k)
+    ranks.push_back({{"rank", k}, {"env_steps_per_s", figures[4 * k]}, {"update_samples_per_s", figures[4 * k + 1]},
+                     {"train_fps", figures[4 * k + 2]}, {"collective_share", figures[4 * k + 3]}});
+  const char* out = std::getenv(kRanksOut);
+  if (!out) throw InputError(std::string(kRanksOut) + " is not set: run `bench learn --nproc N`, not its ranks");
+  write_file_atomic(out, nlohmann::json{{"ranks", ranks}, {"total_train_fps", m.train_fps()}}.dump());
+}
+
+// `--nproc N`: one rank in this process, then N ranks as processes; their figures and ratio.
+nlohmann::json scaling(const Config& student, const BenchLearnOptions& o) {
+  const Measured one = measure(student, 2, o.iterations);
+  const fs::path out = fs::temp_directory_path() / ("ftquad-bench-ranks-" + std::to_string(::getpid()) + ".json");
+  ::setenv(kRanksOut, out.c_str(), 1);
+  const int code = run_ranks(o.nproc);
+  if (code != 0) throw std::runtime_error("bench learn --nproc: the ranks' job failed with exit code " + std::to_string(code));
+  nlohmann::json j = nlohmann::json::parse(read_file(out.string()));
+  fs::remove(out);
+  j["nproc"] = o.nproc;
+  j["one_rank_train_fps"] = one.train_fps();
+  j["one_rank_env_steps_per_s"] = one.frames / one.env_s;
+  j["one_rank_update_samples_per_s"] = one.samples / one.update_s;
+  j["scaling_efficiency"] = j["total_train_fps"].get<double>() / (o.nproc * one.train_fps());
+  return j;
 }
 
 void run(const BenchLearnOptions& o) {
@@ -110,8 +161,17 @@ void run(const BenchLearnOptions& o) {
   student.set("train.jt.ramp", YAML::Node("iterations"));
   student.set("train.jt.ramp_iterations", YAML::Node(1));
   teacher.set("train.method", YAML::Node("teacher"));
+  if (std::getenv("WORLD_SIZE")) return run_rank(student, o.iterations);
 
   nlohmann::json j;
+  if (o.nproc > 0) {
+    j = scaling(student, o);
+    j["envs_per_rank"] = student.integer("train.envs");
+    j["threads_per_rank"] = rl::TrainSpec::from_config(student).threads;
+    j["terrain"] = student.strs("terrain.types");
+    std::cout << (o.json ? j.dump(2) : j.dump()) << "\n";
+    return;
+  }
   double raw = 0, alpha = 0;
   int64_t minibatch = 0;
   const auto ppo = rl::PpoSpec::from_config(student);
@@ -176,6 +236,8 @@ void add_bench_learn(CLI::App* bench) {
       ->check(CLI::IsMember(tile_type_names()));
   cmd->add_flag("--profile", o->profile, "also profile two student iterations by LibTorch operator");
   cmd->add_flag("--json", o->json, "print JSON");
+  cmd->add_option("--nproc", o->nproc, "the student's figures for this many data-parallel ranks (--envs, --threads per rank)"
+                  " against one rank, in the same run")->check(CLI::PositiveNumber);
   cmd->callback([o] { run(*o); });
 }
 

@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "ftquad/cli/commands.h"
+#include "ftquad/cli/launcher.h"
 #include "ftquad/common/error.h"
 
 namespace ftquad::cli {
@@ -25,11 +26,14 @@ Config ConfigOptions::load(const std::string& default_file) const {
 
 int main(int argc, char** argv) {
   // LibTorch's OpenMP threads spin between calls unless told not to, and then slow the
-  // physics threads; the setting is read when OpenMP loads, so restart with it set.
-  if (!std::getenv("OMP_WAIT_POLICY")) {
-    setenv("OMP_WAIT_POLICY", "PASSIVE", 1);
+  // physics threads; c10d's glog lines repeat what our error messages say. Both settings
+  // are read when the libraries load, so restart with them set.
+  if (!std::getenv("OMP_WAIT_POLICY") || !std::getenv("GLOG_minloglevel")) {
+    setenv("OMP_WAIT_POLICY", "PASSIVE", 0);
+    setenv("GLOG_minloglevel", "3", 0);
     execv("/proc/self/exe", argv);
   }
+  ftquad::cli::set_command_line(argc, argv);
   CLI::App app{"ftquad: fault-tolerant quadruped locomotion (RL in MuJoCo)"};
   app.require_subcommand(1);
   ftquad::cli::add_info(app);

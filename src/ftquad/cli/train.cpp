@@ -1,11 +1,14 @@
 // `ftquad train`: a teacher, joint-training or separate-supervised run into a run folder.
+#include <cstdlib>
 #include <ctime>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 
 #include "ftquad/cli/commands.h"
+#include "ftquad/cli/launcher.h"
 #include "ftquad/common/error.h"
+#include "ftquad/rl/data_parallel.h"
 #include "ftquad/rl/trainer.h"
 
 namespace ftquad::cli {
@@ -20,6 +23,8 @@ struct TrainOptions {
   long seed = -1;
   std::string run_dir;
   bool resume = false;
+  int nproc = 0;          // > 0: launch that many local ranks
+  double timeout_s = 300; // data parallel: how long a rank waits for the others
 };
 
 std::string default_run_dir(const std::string& config_file) {
@@ -30,15 +35,17 @@ std::string default_run_dir(const std::string& config_file) {
   return "runs/" + stem + "-" + stamp;
 }
 
-void run(const TrainOptions& o) {
-  if (o.resume && o.run_dir.empty()) throw InputError("--resume needs --run-dir, the run folder to continue");
-  const std::string run_dir = o.run_dir.empty() ? default_run_dir(o.config.file) : o.run_dir;
-  // A resumed run keeps its own config unless another is given.
+// The run's config: the file's (or the checkpoint's, on --resume) with the options applied.
+// Ranks > 0 of a resumed job take rank 0's: its checkpoint may be on another machine.
+Config resolve_config(const TrainOptions& o, const std::string& run_dir, const rl::DataParallel& dp) {
   Config cfg;
   if (o.resume && o.config.file.empty()) {
-    const std::string checkpoint = rl::Trainer::newest_checkpoint(run_dir);
-    if (checkpoint.empty()) throw InputError("--resume: no checkpoint in '" + run_dir + "/checkpoints'");
-    cfg = rl::stored_config(checkpoint);
+    if (dp.leader()) {
+      const std::string checkpoint = rl::Trainer::newest_checkpoint(run_dir);
+      if (checkpoint.empty()) throw InputError("--resume: no checkpoint in '" + run_dir + "/checkpoints'");
+      cfg = rl::stored_config(checkpoint);
+    }
+    cfg = Config::parse(dp.share("resumed_config", cfg.dump()), "rank 0's checkpoint");
     for (const auto& s : o.config.sets) cfg.set(s);
   } else {
     cfg = o.config.load("train/failure_jt_cnn.yaml");
@@ -55,21 +62,53 @@ void run(const TrainOptions& o) {
   if (o.envs >= 0) cfg.set("train.envs", YAML::Node(o.envs));
   if (o.threads >= 0) cfg.set("train.threads", YAML::Node(o.threads));
   if (o.seed >= 0) cfg.set("train.seed", YAML::Node(o.seed));
+  return cfg;
+}
 
-  rl::Trainer trainer(cfg, run_dir, o.resume);
-  std::cout << "training " << trainer.spec().method << " into " << run_dir << " (" << trainer.spec().envs << " envs, "
-            << trainer.spec().threads << " threads, " << trainer.spec().total_frames() / 1e6 << "M frames)\n";
+void train(const TrainOptions& o, const rl::DataParallel& dp) {
+  if (o.resume && o.run_dir.empty()) throw InputError("--resume needs --run-dir, the run folder to continue");
+  const std::string run_dir = o.run_dir.empty() ? default_run_dir(o.config.file) : o.run_dir;
+  rl::Trainer trainer(resolve_config(o, run_dir, dp), run_dir, o.resume, dp);
+  if (dp.leader())
+    std::cout << "training " << trainer.spec().method << " into " << run_dir << " (" << trainer.spec().envs << " envs, "
+              << trainer.spec().threads << " threads" << (dp.world_size() > 1 ? " per rank, " + std::to_string(dp.world_size()) + " ranks" : "")
+              << ", " << trainer.spec().total_frames() / 1e6 << "M frames)\n";
   {
     StopOnSignal stop;
     trainer.run(stop.flag());
   }
   if (!trainer.finished()) {
-    std::cout << "stopped at iteration " << trainer.iteration() << " (" << trainer.frames() << " frames); checkpoint written."
-              << " Continue with: ftquad train --run-dir " << run_dir << " --resume\n";
+    if (dp.leader())
+      std::cout << "stopped at iteration " << trainer.iteration() << " (" << trainer.frames() << " frames); checkpoint written."
+                << " Continue with: ftquad train --run-dir " << run_dir << " --resume\n";
     throw CLI::RuntimeError(130);
   }
-  std::cout << "done: " << trainer.frames() << " frames in " << trainer.iteration() << " iterations; policy in " << run_dir
-            << "/policy.pt\n";
+  if (dp.leader())
+    std::cout << "done: " << trainer.frames() << " frames in " << trainer.iteration() << " iterations; policy in " << run_dir
+              << "/policy.pt\n";
+}
+
+void run(const TrainOptions& o) {
+  if (o.nproc > 0) {
+    if (std::getenv("WORLD_SIZE")) throw InputError("--nproc starts its own ranks: run it outside torchrun or another launcher");
+    if (o.resume && o.run_dir.empty()) throw InputError("--resume needs --run-dir, the run folder to continue");
+    rl::TrainSpec::from_config(resolve_config(o, o.run_dir, rl::single_process()));  // bad input ends here, once
+    if (const int code = run_ranks(o.nproc); code != 0) throw CLI::RuntimeError(code);
+    return;
+  }
+  std::unique_ptr<rl::DataParallel> dp;
+  try {
+    dp = std::make_unique<rl::DataParallel>(rl::WorldSpec::from_environment(o.timeout_s));
+    train(o, *dp);
+  } catch (const rl::PeerError& e) {
+    std::cerr << "ftquad: error: " << e.what() << "\n";
+    throw CLI::RuntimeError(kExitPeerLost);
+  } catch (const CLI::RuntimeError&) {
+    throw;
+  } catch (const std::exception& e) {
+    if (dp) dp->report_failure(e.what());
+    throw;
+  }
 }
 
 }  // namespace
@@ -85,6 +124,10 @@ void add_train(CLI::App& app) {
   cmd->add_option("--seed", o->seed, "random seed")->check(CLI::NonNegativeNumber);
   cmd->add_option("--run-dir", o->run_dir, "run folder (default runs/<config>-<time>)");
   cmd->add_flag("--resume", o->resume, "continue the run in --run-dir from its newest checkpoint");
+  cmd->add_option("--nproc", o->nproc, "data parallel: start this many ranks on this machine (--threads and --envs are per rank)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--timeout", o->timeout_s, "data parallel: seconds a rank waits for the others before the job ends (default 300)")
+      ->check(CLI::PositiveNumber);
   cmd->callback([o] { run(*o); });
 }
 

@@ -12,5 +12,7 @@ class InputError : public std::runtime_error {
 };
 
 constexpr int kExitInputError = 2;
+// A rank of a data-parallel job that ends because another rank died, hung or failed.
+constexpr int kExitPeerLost = 3;
 
 }  // namespace ftquad

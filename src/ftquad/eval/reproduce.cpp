@@ -98,16 +98,17 @@ class Reproduction {
       : o_(o), scale_(scale_named(o.scale)), out_(o.out), stop_(stop), threads_(resolve_threads(o.threads)) {
     if (o.out.empty()) throw InputError("--out is required: the folder of the reproduction");
     for (const char* d : {"runs", "results", "gait", "curves", "teachers"}) fs::create_directories(out_ / d);
-    // Cheapest and most telling first, so a stopped reproduction has the main tables.
+    // Cheapest and most telling first, so a stopped reproduction has the main tables:
+    // Table I's [JT] and [SS] CNN before the extra seeds of Table II's intervals.
     const std::vector<std::string> envs = {"failure", "base"};
     for (const auto& env : envs) add_teacher(env);
     for (const auto& env : envs) add_standing(env);
     for (const auto& env : envs) add_student(env, "jt", "cnn", false);
     for (const auto& env : envs)
+      for (bool half : {true, false}) add_student(env, "ss", "cnn", half);
+    for (const auto& env : envs)
       for (unsigned long seed : o.seeds)
         if (seed != o.seed) add_seed(env, seed);
-    for (const auto& env : envs)
-      for (bool half : {true, false}) add_student(env, "ss", "cnn", half);
     // Table I's [JT] under the fixed ramp too (issue: the budget ramp may flatter [JT]).
     for (const auto& env : envs) add_student(env, "jt", "cnn", false, "iterations");
     for (const auto& env : envs) add_student(env, "jt", "tcn", false);

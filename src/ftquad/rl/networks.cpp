@@ -198,12 +198,11 @@ torch::Tensor NormalizerImpl::forward(const torch::Tensor& x) const {
   return (x - mean) / (var.sqrt() + 0.01);
 }
 
-void NormalizerImpl::update(const torch::Tensor& x) {
+void NormalizerImpl::update(const torch::Tensor& batch_mean, const torch::Tensor& batch_var, double batch_count) {
   if (!enabled_) return;
   torch::NoGradGuard no_grad;
-  // Chan et al.'s parallel update of mean and variance with a whole batch.
-  const double n = count.item<double>(), b = static_cast<double>(x.size(0)), total = n + b;
-  const auto batch_mean = x.mean(0), batch_var = x.var(0, false);
+  // Chan et al.'s parallel update of mean and variance with a whole batch (biased variance).
+  const double n = count.item<double>(), b = batch_count, total = n + b;
   const auto delta = batch_mean - mean;
   mean.add_(delta * (b / total));
   var.copy_((var * n + batch_var * b + delta.square() * (n * b / total)) / total);

@@ -35,7 +35,7 @@ class NormalizerImpl : public torch::nn::Module {
  public:
   NormalizerImpl(int64_t dim, bool enabled);
   torch::Tensor forward(const torch::Tensor& x) const;  // any leading dims, last = dim
-  void update(const torch::Tensor& x);                  // [B, dim] raw values
+  void update(const torch::Tensor& batch_mean, const torch::Tensor& batch_var, double batch_count);  // of raw values
   torch::Tensor mean, var, count;
 
  private:

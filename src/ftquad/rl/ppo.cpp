@@ -55,9 +55,9 @@ torch::Tensor adaptation_loss(const torch::Tensor& z, const torch::Tensor& z_hat
   return (z - z_hat).square().sum(-1).mean();
 }
 
-Ppo::Ppo(Agent agent, const PpoSpec& spec)
+Ppo::Ppo(Agent agent, const PpoSpec& spec, const DataParallel& dp)
     : agent_(agent), spec_(spec), optimizer_(agent->parameters(), torch::optim::AdamOptions(spec.learning_rate)),
-      lr_(spec.learning_rate) {}
+      lr_(spec.learning_rate), dp_(&dp) {}
 
 void Ppo::set_learning_rate(double lr) {
   lr_ = lr;
@@ -71,7 +71,8 @@ UpdateStats Ppo::update(const Rollout& r, const JointWeights& w) {
   const auto old_mean = r.mean.flatten(0, 1), old_log_prob = r.log_prob.flatten(0, 1);
   const auto old_values = r.values.flatten(0, 1), returns = r.returns.flatten(0, 1);
   auto adv = r.advantages.flatten(0, 1);
-  adv = (adv - adv.mean()) / (adv.std() + 1e-8);
+  const auto [adv_mean, adv_std] = dp_->mean_and_std(adv);
+  adv = (adv - adv_mean) / (adv_std + 1e-8);
   const auto old_std = r.std;
 
   UpdateStats st;
@@ -92,19 +93,15 @@ UpdateStats Ppo::update(const Rollout& r, const JointWeights& w) {
       const auto entropy = (log_std + 0.5 * std::log(2 * M_PI * M_E)).sum();
       const auto value = agent_->value(o, p);
 
+      double kl;
       {  // KL(old || new) of the diagonal Gaussians, for the adaptive learning rate.
         torch::NoGradGuard no_grad;
         const auto std_new = log_std.exp();
-        const auto kl = ((std_new / old_std).log() +
-                         (old_std.square() + (old_mean.index_select(0, idx) - mean).square()) / (2 * std_new.square()) - 0.5)
-                            .sum(-1)
-                            .mean()
-                            .item<double>();
-        st.kl += kl;
-        if (spec_.adaptive_lr) {
-          if (kl > 2 * spec_.desired_kl) set_learning_rate(std::max(spec_.lr_min, lr_ / 1.5));
-          else if (kl < 0.5 * spec_.desired_kl && kl > 0) set_learning_rate(std::min(spec_.lr_max, lr_ * 1.5));
-        }
+        kl = ((std_new / old_std).log() +
+              (old_std.square() + (old_mean.index_select(0, idx) - mean).square()) / (2 * std_new.square()) - 0.5)
+                 .sum(-1)
+                 .mean()
+                 .item<double>();
       }
 
       const auto a = adv.index_select(0, idx);
@@ -124,13 +121,22 @@ UpdateStats Ppo::update(const Rollout& r, const JointWeights& w) {
 
       optimizer_.zero_grad();
       loss.backward();
+      // Every rank steps with the same averaged gradient and learning rate, so the copies stay equal.
+      std::vector<double> means{kl, surrogate.item<double>(), value_loss.item<double>(), use_phi ? adapt.item<double>() : 0.0};
+      dp_->average_gradients(agent_->parameters(), means);
+      kl = means[0];
+      if (spec_.adaptive_lr) {
+        if (kl > 2 * spec_.desired_kl) set_learning_rate(std::max(spec_.lr_min, lr_ / 1.5));
+        else if (kl < 0.5 * spec_.desired_kl && kl > 0) set_learning_rate(std::min(spec_.lr_max, lr_ * 1.5));
+      }
       torch::nn::utils::clip_grad_norm_(agent_->parameters(), spec_.max_grad_norm);
       optimizer_.step();
 
-      st.surrogate_loss += surrogate.item<double>();
-      st.value_loss += value_loss.item<double>();
+      st.kl += kl;
+      st.surrogate_loss += means[1];
+      st.value_loss += means[2];
       st.entropy += entropy.item<double>();
-      if (use_phi) st.adaptation_loss += adapt.item<double>();
+      st.adaptation_loss += means[3];
       ++updates;
       st.samples += idx.size(0);
     }
@@ -141,7 +147,7 @@ UpdateStats Ppo::update(const Rollout& r, const JointWeights& w) {
 }
 
 double regress_adaptor(Agent agent, torch::optim::Adam& optimizer, const HistoryRows& history, const torch::Tensor& z,
-                       int epochs, int minibatches, MinibatchBy by) {
+                       int epochs, int minibatches, MinibatchBy by, const DataParallel& dp) {
   const auto targets = z.flatten(0, 1);
   double last = 0;
   for (int epoch = 0; epoch < epochs; ++epoch) {
@@ -153,8 +159,10 @@ double regress_adaptor(Agent agent, torch::optim::Adam& optimizer, const History
           adaptation_loss(targets.index_select(0, idx), agent->phi->forward_windows(windows.rows, windows.starts));
       optimizer.zero_grad();
       loss.backward();
+      std::vector<double> mean_loss{loss.item<double>()};
+      dp.average_gradients(agent->adaptor_parameters(), mean_loss);
       optimizer.step();
-      sum += loss.item<double>();
+      sum += mean_loss[0];
     }
     last = sum / static_cast<double>(batches.size());
   }

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "ftquad/common/config.h"
+#include "ftquad/rl/data_parallel.h"
 #include "ftquad/rl/networks.h"
 #include "ftquad/rl/rollout.h"
 
@@ -51,9 +52,11 @@ torch::Tensor gaussian_log_prob(const torch::Tensor& x, const torch::Tensor& mea
 // The adaptation loss ||z - z_hat||^2, mean over the batch.
 torch::Tensor adaptation_loss(const torch::Tensor& z, const torch::Tensor& z_hat);
 
+// With several ranks (dp), advantages are normalised over all ranks' samples and every
+// minibatch's gradients, KL and losses are averaged over the ranks before the step.
 class Ppo {
  public:
-  Ppo(Agent agent, const PpoSpec& spec);
+  Ppo(Agent agent, const PpoSpec& spec, const DataParallel& dp = single_process());
   // Needs r.advantages/returns (compute_gae). Uses r.history when alpha or beta > 0.
   UpdateStats update(const Rollout& r, const JointWeights& w);
   torch::optim::Adam& optimizer() { return optimizer_; }
@@ -66,11 +69,12 @@ class Ppo {
   PpoSpec spec_;
   torch::optim::Adam optimizer_;
   double lr_;
+  const DataParallel* dp_;
 };
 
 // Trains phi alone by regression on fixed targets z [T, N, latent] from the rollout's
-// histories (normalised); returns the mean loss of the last epoch.
+// histories (normalised); returns the mean loss of the last epoch (over ranks).
 double regress_adaptor(Agent agent, torch::optim::Adam& optimizer, const HistoryRows& history, const torch::Tensor& z,
-                       int epochs, int minibatches, MinibatchBy by);
+                       int epochs, int minibatches, MinibatchBy by, const DataParallel& dp = single_process());
 
 }  // namespace ftquad::rl

@@ -30,6 +30,10 @@ int64_t frames_key(const Config& cfg, const std::string& key) {
 
 const int kCheckpointsKept = 3;
 
+// Rank r > 0 draws its own episodes and action noise: seeds offset by r (rank 0 keeps the
+// one-process seeds).
+unsigned long rank_offset(const DataParallel& dp) { return 1000003ul * static_cast<unsigned long>(dp.rank()); }
+
 // A run killed while saving leaves its atomic writes' temporary files (`<file>.tmp`) behind;
 // what they were to replace is whole.
 void remove_partial_writes(const fs::path& run_dir) {
@@ -85,8 +89,9 @@ std::string Trainer::newest_checkpoint(const std::string& run_dir) {
   return best;
 }
 
-Trainer::Trainer(const Config& cfg, const std::string& run_dir, bool resume)
-    : cfg_(cfg),
+Trainer::Trainer(const Config& cfg, const std::string& run_dir, bool resume, const DataParallel& dp)
+    : dp_(dp),
+      cfg_(cfg),
       config_yaml_(cfg.dump()),
       run_dir_(run_dir),
       spec_(TrainSpec::from_config(cfg)),
@@ -94,19 +99,21 @@ Trainer::Trainer(const Config& cfg, const std::string& run_dir, bool resume)
       schedule_(ScheduleSpec::from_config(cfg)),
       penalties_(PenaltyCurriculumSpec::from_config(cfg), spec_.method == "ss" ? spec_.ss_phase1 : spec_.frames),
       learner_reward_(spec_.envs),
-      progress_(spec_.progress) {
+      progress_(dp.leader() ? spec_.progress : "off") {
   const EnvSpec env_spec = EnvSpec::from_config(cfg);
   const NetSpec net = NetSpec::from_config(cfg, privileged_dim(env_spec.terrain.num_points()));
-  const std::string checkpoint = newest_checkpoint(run_dir);
+  dp_.require_same("config", config_yaml_);
+  std::string checkpoint = newest_checkpoint(run_dir);
+  if (resume && dp_.world_size() > 1) checkpoint = receive_checkpoint(checkpoint);
   if (resume && checkpoint.empty()) throw InputError("--resume: no checkpoint in '" + run_dir + "/checkpoints'");
-  if (!resume && !checkpoint.empty())
+  if (dp_.leader() && !resume && !checkpoint.empty())
     throw InputError("run folder '" + run_dir + "' already holds a run; pass --resume to continue it or choose another --run-dir");
-  remove_partial_writes(run_dir);
+  if (dp_.leader()) remove_partial_writes(run_dir);
 
   torch::manual_seed(spec_.seed);
   torch::set_num_threads(spec_.threads);
   agent_ = Agent(net);
-  ppo_ = std::make_unique<Ppo>(agent_, ppo_spec_);
+  ppo_ = std::make_unique<Ppo>(agent_, ppo_spec_, dp_);
   adaptor_optimizer_ = std::make_unique<torch::optim::Adam>(agent_->adaptor_parameters(),
                                                             torch::optim::AdamOptions(spec_.ss_learning_rate));
   if (resume) {
@@ -114,26 +121,47 @@ Trainer::Trainer(const Config& cfg, const std::string& run_dir, bool resume)
     ppo_->set_learning_rate(state_.learning_rate);
     schedule_.restore(state_.schedule_held, state_.schedule_ramp, state_.schedule_ramp_start, state_.frames);
     at::Generator generator = at::detail::getDefaultCPUGenerator();
-    generator.set_state(state_.rng);
+    generator.set_state(state_.rng);  // rank 0's; the others reseed below
   } else if (spec_.method == "ss" && !spec_.ss_teacher.empty()) {
     state_ = load_teacher(spec_.ss_teacher, agent_);
     if (state_.frames < spec_.ss_phase1)
       throw InputError("'train.ss.teacher': '" + spec_.ss_teacher + "' trained " + std::to_string(state_.frames) +
                        " frames, fewer than phase 1's " + std::to_string(spec_.ss_phase1));
   }
-  fs::create_directories(fs::path(run_dir) / "checkpoints");
+  // Every rank starts from rank 0's parameters and normalisers (equal already, by seed or
+  // checkpoint: this makes it so).
+  dp_.broadcast(agent_->parameters());
+  dp_.broadcast(agent_->buffers());
+  if (dp_.rank() > 0) torch::manual_seed(spec_.seed + rank_offset(dp_) + 7919ul * state_.iteration);
+  if (dp_.leader()) fs::create_directories(fs::path(run_dir) / "checkpoints");
   // The env is not in the checkpoint (its curriculum levels are): a resumed run starts fresh
   // episodes, seeded apart.
-  env_ = std::make_unique<VecEnv>(env_spec, spec_.envs, spec_.threads, spec_.seed + 7919ul * state_.iteration);
-  curriculum_ = std::make_unique<TerrainCurriculum>(CurriculumSpec::from_config(cfg), *env_, spec_.seed + 7919ul * state_.iteration,
-                                                    state_.terrain_levels);
+  const unsigned long env_seed = spec_.seed + rank_offset(dp_) + 7919ul * state_.iteration;
+  env_ = std::make_unique<VecEnv>(env_spec, spec_.envs, spec_.threads, env_seed);
+  curriculum_ = std::make_unique<TerrainCurriculum>(CurriculumSpec::from_config(cfg), *env_, env_seed, state_.terrain_levels);
   if (spec_.stagger) env_->stagger_episodes();
   rollout_ = std::make_unique<Rollout>(ppo_spec_.steps_per_env, spec_.envs, net, spec_.student());
   z_target_ = torch::zeros({ppo_spec_.steps_per_env, spec_.envs, net.latent});
   raw_obs_ = torch::zeros({ppo_spec_.steps_per_env, spec_.envs, net.obs_dim});
   raw_priv_ = torch::zeros({ppo_spec_.steps_per_env, spec_.envs, net.privileged_dim});
-  write_file_atomic((fs::path(run_dir) / "config.yaml").string(), config_yaml_);
-  log_ = std::make_unique<MetricsLog>(run_dir, resume ? state_.iteration : -1);
+  if (dp_.leader()) {
+    write_file_atomic((fs::path(run_dir) / "config.yaml").string(), config_yaml_);
+    log_ = std::make_unique<MetricsLog>(run_dir, resume ? state_.iteration : -1);
+  }
+}
+
+std::string Trainer::receive_checkpoint(const std::string& leader_checkpoint) {
+  const bool has = dp_.share("resume", leader_checkpoint.empty() ? "" : "yes") == "yes";
+  if (!has) return "";
+  const std::string name = dp_.share("resume_name", dp_.leader() ? fs::path(leader_checkpoint).filename().string() : "");
+  const std::string content = dp_.share("resume_checkpoint", dp_.leader() ? read_file(leader_checkpoint) : "");
+  if (dp_.leader()) return leader_checkpoint;
+  const fs::path path = fs::path(run_dir_) / "checkpoints" / name;
+  if (!fs::exists(path) || read_file(path.string()) != content) {  // else a folder shared with rank 0
+    fs::create_directories(path.parent_path());
+    write_file_atomic(path.string(), content);
+  }
+  return path.string();
 }
 
 JointWeights Trainer::weights() const {
@@ -209,11 +237,21 @@ void Trainer::collect(double alpha, bool student_drives, bool with_history) {
   last_value_ = student_drives ? torch::zeros({N})
                                : agent_->value(agent_->obs_norm(obs_tensor(*env_)), agent_->priv_norm(privileged_tensor(*env_)));
   if (!student_drives) {  // SS phase 2 keeps the normalisers of phase 1 fixed
-    agent_->obs_norm->update(raw_obs_.flatten(0, 1));
-    agent_->priv_norm->update(raw_priv_.flatten(0, 1));
+    const Moments o = dp_.moments(raw_obs_.flatten(0, 1)), p = dp_.moments(raw_priv_.flatten(0, 1));
+    agent_->obs_norm->update(o.mean, o.var, o.count);
+    agent_->priv_norm->update(p.mean, p.var, p.count);
   }
 
-  const double samples = static_cast<double>(T * N);
+  // The figures of all ranks' envs: the schedule's criterion moves alpha on every rank at once.
+  std::vector<double> totals{static_cast<double>(T * N), velocity_sum, return_sum, length_sum, static_cast<double>(episodes)};
+  totals.insert(totals.end(), terms.begin(), terms.end());
+  dp_.sum(totals);
+  const double samples = totals[0];
+  velocity_sum = totals[1];
+  return_sum = totals[2];
+  length_sum = totals[3];
+  episodes = static_cast<int>(totals[4]);
+  std::copy(totals.begin() + 5, totals.end(), terms.begin());
   last_.collect_s = since(start);
   last_.env_s = env_s;
   last_.act_s = last_.collect_s - env_s;
@@ -249,7 +287,7 @@ void Trainer::iterate(bool with_check) {
     last_.update = UpdateStats();
     last_.update.adaptation_loss =
         regress_adaptor(agent_, *adaptor_optimizer_, *rollout_->history, z_target_, spec_.ss_epochs,
-                        spec_.ss_minibatches, ppo_spec_.minibatch_by);
+                        spec_.ss_minibatches, ppo_spec_.minibatch_by, dp_);
     last_.update.learning_rate = spec_.ss_learning_rate;
   } else {
     compute_gae(rollout_->rewards, rollout_->values, rollout_->dones, last_value_, ppo_spec_.gamma, ppo_spec_.lambda,
@@ -259,12 +297,13 @@ void Trainer::iterate(bool with_check) {
   last_.update_s = since(update_start);
 
   state_.iteration += 1;
-  state_.frames += rollout_->steps() * rollout_->envs();
+  state_.frames += rollout_frames();
   if (spec_.method == "jt")
     schedule_.observe(last_.mean_episode_length * env_->spec().task.control_dt(), last_.forward_velocity, state_.frames);
   const double iteration_s = since(start);
   state_.wall_s += iteration_s;
-  last_fps_ = rollout_->steps() * rollout_->envs() / iteration_s;
+  last_fps_ = rollout_frames() / iteration_s;
+  if (!dp_.leader()) return;
   nlohmann::json line = metrics_line();
   if (with_check) {
     const CheckStats c = check();
@@ -283,6 +322,7 @@ nlohmann::json Trainer::metrics_line() const {
           {"frames", state_.frames},
           {"wall_s", state_.wall_s},
           {"fps", last_fps_},
+          {"world_size", dp_.world_size()},
           {"collect_s", last_.collect_s},
           {"env_s", last_.env_s},
           {"act_s", last_.act_s},
@@ -335,6 +375,7 @@ void Trainer::show_progress() {
 }
 
 void Trainer::save() {
+  if (!dp_.leader()) return;
   state_.learning_rate = ppo_->learning_rate();
   state_.schedule_held = schedule_.held();
   state_.schedule_ramp = schedule_.ramp();
@@ -354,7 +395,8 @@ void Trainer::save() {
 }
 
 void Trainer::run(const std::atomic<bool>& stop, int64_t max_iterations) {
-  for (int64_t n = 0; !finished() && !stop && (max_iterations < 0 || n < max_iterations); ++n) {
+  // A stop on any rank stops every rank at the same iteration.
+  for (int64_t n = 0; !finished() && !dp_.any(stop) && (max_iterations < 0 || n < max_iterations); ++n) {
     iterate(spec_.eval_every > 0 && (state_.iteration + 1) % spec_.eval_every == 0);
     if (state_.iteration % spec_.checkpoint_every == 0) save();
   }

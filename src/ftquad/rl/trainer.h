@@ -17,6 +17,7 @@
 #include "ftquad/env/vec_env.h"
 #include "ftquad/rl/checkpoint.h"
 #include "ftquad/rl/curriculum.h"
+#include "ftquad/rl/data_parallel.h"
 #include "ftquad/rl/metrics.h"
 #include "ftquad/rl/networks.h"
 #include "ftquad/rl/penalty_curriculum.h"
@@ -67,8 +68,10 @@ struct CheckStats {
 
 class Trainer {
  public:
-  // A fresh run into an empty (or new) run_dir, or a resume from its newest checkpoint.
-  Trainer(const Config& cfg, const std::string& run_dir, bool resume);
+  // A fresh run into an empty (or new) run_dir, or a resume from its newest checkpoint. With
+  // several ranks (dp), each steps its own envs; rank 0 alone writes into run_dir, and a
+  // resume starts every rank from rank 0's newest checkpoint.
+  Trainer(const Config& cfg, const std::string& run_dir, bool resume, const DataParallel& dp = single_process());
 
   // Trains until the frame budget is spent, `stop` turns true, or `max_iterations` more
   // iterations ran (-1: no limit); then writes a checkpoint and policy.pt.
@@ -81,7 +84,7 @@ class Trainer {
   bool finished() const { return state_.frames >= spec_.total_frames(); }
   int64_t iteration() const { return state_.iteration; }
   int64_t frames() const { return state_.frames; }
-  int64_t rollout_frames() const { return rollout_->steps() * rollout_->envs(); }  // frames per iteration
+  int64_t rollout_frames() const { return rollout_->steps() * rollout_->envs() * dp_.world_size(); }  // all ranks'
   const IterationStats& last() const { return last_; }
   const TrainSpec& spec() const { return spec_; }
   Agent agent() const { return agent_; }
@@ -99,7 +102,10 @@ class Trainer {
   nlohmann::json metrics_line() const;
   CheckStats check();  // evaluates the deployable policy
   void show_progress();
+  // Rank 0's newest checkpoint (its path there) copied into this rank's run_dir; its path.
+  std::string receive_checkpoint(const std::string& leader_checkpoint);
 
+  const DataParallel& dp_;
   Config cfg_;
   std::string config_yaml_, run_dir_;
   TrainSpec spec_;
