@@ -164,6 +164,21 @@ TEST(DataParallel, PpoUpdatesOnDifferentSamplesKeepEveryRanksParametersBitIdenti
   EXPECT_EQ(lr[0], lr[1]);                    // the adaptive learning rate followed the mean KL on both
 }
 
+TEST(DataParallel, DivergedCopiesAreCaughtNamingTheRank) {
+  std::string caught[2];
+  on_ranks(2, [&](const rl::DataParallel& dp) {
+    const auto same = torch::ones({3, 4});
+    dp.require_identical({same}, "parameters");  // equal on both: no error
+    const auto diverged = torch::ones({3, 4}) + (dp.rank() == 1 ? 1e-7 : 0.0);
+    try {
+      dp.require_identical({diverged}, "parameters");
+    } catch (const std::logic_error& e) {
+      caught[dp.rank()] = e.what();
+    }
+  });
+  for (const auto& message : caught) EXPECT_NE(message.find("rank 1's parameters differ from rank 0's"), std::string::npos) << message;
+}
+
 // --- `ftquad train` with several ranks as processes ---
 
 const char* kTinyRanks =
@@ -311,6 +326,22 @@ TEST(DataParallel, TorchrunStartsTheRanks) {
   ASSERT_EQ(lines.size(), 2u);
   EXPECT_EQ(lines[1]["world_size"], 2);
   EXPECT_EQ(lines[1]["frames"], 128);
+}
+
+TEST(DataParallel, BenchLearnReportsEachRankTheTotalAndTheScalingEfficiency) {
+  const CliRun r = ftquad("bench learn --nproc 2 --envs 8 --threads 1 --iterations 1 --set ppo.steps_per_env=8 --json");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output.substr(r.output.find('{')));
+  ASSERT_EQ(j["ranks"].size(), 2u);
+  double sum = 0;
+  for (const auto& rank : j["ranks"]) {
+    for (const char* key : {"env_steps_per_s", "update_samples_per_s", "train_fps", "collective_share"})
+      EXPECT_GT(rank[key].get<double>(), 0) << key;
+    sum += rank["train_fps"].get<double>();
+  }
+  EXPECT_NEAR(j["total_train_fps"].get<double>(), sum, 0.05 * sum);  // each rank's share of the same frames
+  EXPECT_GT(j["one_rank_train_fps"].get<double>(), 0);
+  EXPECT_GT(j["scaling_efficiency"].get<double>(), 0);
 }
 
 TEST(DataParallel, MalformedLauncherVariablesAreInputErrors) {

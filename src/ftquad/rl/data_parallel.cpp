@@ -53,10 +53,16 @@ std::string first_difference(const std::string& a, const std::string& b) {
   }
 }
 
-// FNV-1a of the running executable: ranks built from different sources are refused.
+// FNV-1a, 64 bits.
+uint64_t fnv1a(const char* data, size_t size, uint64_t h = 1469598103934665603ull) {
+  for (size_t k = 0; k < size; ++k) h = (h ^ static_cast<uint8_t>(data[k])) * 1099511628211ull;
+  return h;
+}
+
+// Of the running executable: ranks built from different sources are refused.
 std::string executable_fingerprint() {
-  uint64_t h = 1469598103934665603ull;
-  for (const char c : read_file("/proc/self/exe")) h = (h ^ static_cast<uint8_t>(c)) * 1099511628211ull;
+  const std::string exe = read_file("/proc/self/exe");
+  const uint64_t h = fnv1a(exe.data(), exe.size());
   char buf[17];
   std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
   return buf;
@@ -210,6 +216,21 @@ std::pair<torch::Tensor, torch::Tensor> DataParallel::mean_and_std(const torch::
   if (!group_) return {x.mean(), x.std()};
   const Moments m = moments(x.reshape({-1, 1}));
   return {m.mean.squeeze(), (m.var * (m.count / (m.count - 1))).sqrt().squeeze()};
+}
+
+void DataParallel::require_identical(const std::vector<torch::Tensor>& tensors, const std::string& what) const {
+  if (!group_) return;
+  uint64_t h = 1469598103934665603ull;
+  for (const auto& t : tensors) {
+    const auto c = t.detach().contiguous();
+    h = fnv1a(static_cast<const char*>(c.data_ptr()), c.nbytes(), h);
+  }
+  std::vector<double> hashes(world_size(), 0.0);  // 32 bits each: exact in a double sum
+  hashes[rank()] = static_cast<double>(h >> 32);
+  sum(hashes);
+  for (int r = 1; r < world_size(); ++r)
+    if (hashes[r] != hashes[0])
+      throw std::logic_error(group_->me + ": rank " + std::to_string(r) + "'s " + what + " differ from rank 0's");
 }
 
 void DataParallel::broadcast(const std::vector<torch::Tensor>& tensors) const {

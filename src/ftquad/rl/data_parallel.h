@@ -62,6 +62,9 @@ class DataParallel {
   Moments moments(const torch::Tensor& x) const;
   // Mean and standard deviation (Bessel-corrected) of every value; one rank: x.mean(), x.std().
   std::pair<torch::Tensor, torch::Tensor> mean_and_std(const torch::Tensor& x) const;
+  // Throws std::logic_error on every rank unless every rank holds the same bits in `tensors`
+  // (the networks' copies, checked at each checkpoint).
+  void require_identical(const std::vector<torch::Tensor>& tensors, const std::string& what) const;
   // Rank 0's values into every rank's tensors.
   void broadcast(const std::vector<torch::Tensor>& tensors) const;
   // Rank 0's `value` on every rank (through the store; what other ranks pass is ignored).

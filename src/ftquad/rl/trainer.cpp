@@ -375,6 +375,7 @@ void Trainer::show_progress() {
 }
 
 void Trainer::save() {
+  dp_.require_identical(agent_->parameters(), "parameters");
   if (!dp_.leader()) return;
   state_.learning_rate = ppo_->learning_rate();
   state_.schedule_held = schedule_.held();
