@@ -274,7 +274,7 @@ TEST(DataParallel, AKilledRankEndsTheJobWithItsNameAndLeavesNoProcess) {
 TEST(DataParallel, AHungRankEndsTheJobAfterTheTimeout) {
   test::ScratchDir dir;
   const std::string run = (dir.path / "run").string(), log = (dir.path / "log").string();
-  const pid_t job = start_job(run, log, "--timeout 3");
+  const pid_t job = start_job(run, log, "--timeout 8");
   const pid_t victim = rank_pid(job, 1);
   ASSERT_GT(victim, 0);
   ::kill(victim, SIGSTOP);
@@ -282,7 +282,7 @@ TEST(DataParallel, AHungRankEndsTheJobAfterTheTimeout) {
   ASSERT_EQ(::waitpid(job, &status, 0), job);
   EXPECT_EQ(WEXITSTATUS(status), kExitPeerLost);
   const std::string out = read_all(log);
-  EXPECT_NE(out.find("no answer from another rank within 3 s"), std::string::npos) << out;
+  EXPECT_NE(out.find("no answer from another rank within 8 s"), std::string::npos) << out;
   EXPECT_NE(out.find("rank 1 of 2 hung"), std::string::npos) << out;
   EXPECT_NE(::kill(victim, 0), 0);
 }

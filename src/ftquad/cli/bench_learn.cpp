@@ -104,7 +104,17 @@ Measured measure(Config cfg, int warmup, int iterations, const std::function<voi
 // One rank of a `bench learn --nproc` job: its student's figures, gathered on rank 0.
 void run_rank(const Config& student, int iterations) {
   const rl::DataParallel dp(rl::WorldSpec::from_environment(300));
-  const Measured m = measure(student, 2, iterations, {}, dp);
+  // One minibatch's gradient allreduce alone, repeated: the communication term of the cost model.
+  double allreduce_s = 0, bucket_bytes = 0;
+  const Measured m = measure(student, 2, iterations, [&](rl::Trainer& trainer) {
+    const auto params = trainer.agent()->parameters();
+    for (const auto& p : params) bucket_bytes += p.grad().defined() ? static_cast<double>(p.grad().nbytes()) : 0;
+    std::vector<double> scalars(4, 0.0);
+    const int repeats = 50;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int k = 0; k < repeats; ++k) dp.average_gradients(params, scalars);
+    allreduce_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / repeats;
+  }, dp);
   const int n = dp.world_size(), r = dp.rank();
   std::vector<double> figures(4 * n, 0.0);  // each rank fills its slots; the sum gathers them
   const double rank_frames = m.frames / n;
@@ -120,7 +130,13 @@ void run_rank(const Config& student, int iterations) {
                      {"train_fps", figures[4 * k + 2]}, {"collective_share", figures[4 * k + 3]}});
   const char* out = std::getenv(kRanksOut);
   if (!out) throw InputError(std::string(kRanksOut) + " is not set: run `bench learn --nproc N`, not its ranks");
-  write_file_atomic(out, nlohmann::json{{"ranks", ranks}, {"total_train_fps", m.train_fps()}}.dump());
+  write_file_atomic(out, nlohmann::json{{"ranks", ranks},
+                                        {"total_train_fps", m.train_fps()},
+                                        {"gradient_bucket_bytes", bucket_bytes},
+                                        {"gradient_allreduce_s", allreduce_s},
+                                        {"allreduces_per_iteration", rl::PpoSpec::from_config(student).epochs *
+                                                                         rl::PpoSpec::from_config(student).minibatches}}
+                             .dump());
 }
 
 // `--nproc N`: one rank in this process, then N ranks as processes; their figures and ratio.
