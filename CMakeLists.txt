@@ -58,6 +58,7 @@ set_target_properties(ftquad_common ftquad_robot ftquad_terrain ftquad_env PROPE
 # LibTorch starts here: env, terrain and robot stay free of it (and quick to compile).
 # The schedule, curricula, metrics and progress files include no LibTorch headers.
 add_library(ftquad_rl
+  src/ftquad/rl/method.cpp
   src/ftquad/rl/networks.cpp
   src/ftquad/rl/rollout.cpp
   src/ftquad/rl/ppo.cpp

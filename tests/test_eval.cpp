@@ -202,7 +202,7 @@ TEST(Protocols, PairedSeedsGiveEveryAgentTheSameEpisodes) {
   o.survival = short_window(0.1);
   o.seed = 11;
   for (const std::string protocol : {"survival", "multi", "lock_modes"}) {
-    o.protocol = protocol;
+    o.protocol = eval::parse_protocol(protocol);
     const auto a = first_steps(constant_policy(0), o), b = first_steps(built_policy(5), o);
     ASSERT_EQ(a.size(), protocol == "lock_modes" ? 30u : 15u) << protocol;
     EXPECT_EQ(a, b) << protocol;
@@ -217,7 +217,7 @@ TEST(Protocols, ResultsHoldEveryFigureOfTheirTable) {
   eval::ProtocolOptions o;
   o.instances = 2;
   o.survival = short_window(0.2);
-  o.protocol = "survival";
+  o.protocol = eval::Protocol::kSurvival;
   const auto survival = eval::run_protocol(policy, "x.pt", policy.config, o);
   for (const char* t : {"smooth_slope", "rough_slope", "discrete", "all"})
     for (const char* key : {"instances", "velocity_before", "velocity_after", "survival_avg", "survival_p25", "survival_p50",
@@ -226,12 +226,12 @@ TEST(Protocols, ResultsHoldEveryFigureOfTheirTable) {
   EXPECT_EQ(survival["terrains"]["all"]["instances"].get<int>(), 6);
   EXPECT_EQ(survival["terrains"]["all"]["survival_quantiles"].size(), 101u);
 
-  o.protocol = "lock_modes";
+  o.protocol = eval::Protocol::kLockModes;
   const auto locks = eval::run_protocol(policy, "x.pt", policy.config, o);
   for (const char* mode : {"softlock", "hardlock"})
     for (const char* type : {"hip", "thigh", "calf"}) EXPECT_EQ(locks["modes"][mode][type]["instances"].get<int>(), 2);
 
-  o.protocol = "return";
+  o.protocol = eval::Protocol::kReturn;
   o.env = "base";
   rl::LoadedPolicy student = policy;
   student.student = true;
@@ -239,7 +239,7 @@ TEST(Protocols, ResultsHoldEveryFigureOfTheirTable) {
   const auto& all = ret["terrains"]["all"];
   EXPECT_NEAR(all["normalized_return"].get<double>(), all["mean_return"].get<double>() / all["teacher_return"].get<double>(), 1e-12);
 
-  o.protocol = "multi";
+  o.protocol = eval::Protocol::kMulti;
   o.joints = 4;
   o.placement = "same_leg";
   EXPECT_THROW(eval::run_protocol(policy, "x.pt", policy.config, o), InputError);  // a leg has 3 joints
@@ -256,11 +256,11 @@ TEST(Protocols, FailuresComeFromTheEnvsSamplerFreeSwingsIncluded) {
     rl::LoadedPolicy policy = constant_policy(0);
     policy.config.set("failure.free_swing_probability=" + std::to_string(p));
     const std::string expected = p > 0 ? "/free_swing" : "/lock";
-    for (const std::string protocol : {"survival", "multi"}) {
+    for (const eval::Protocol protocol : {eval::Protocol::kSurvival, eval::Protocol::kMulti}) {
       o.protocol = protocol;
       for (const auto& episode : first_steps(policy, o)) EXPECT_NE(episode.find(expected), std::string::npos) << episode;
     }
-    o.protocol = "lock_modes";  // its rows set the mode themselves
+    o.protocol = eval::Protocol::kLockModes;  // its rows set the mode themselves
     for (const auto& episode : first_steps(policy, o)) EXPECT_EQ(episode.find("/free_swing"), std::string::npos) << episode;
   }
 }
@@ -379,7 +379,7 @@ TEST(Report, HoldsEveryTableAndOpensInHeadlessChromium) {
   o.instances = 1;
   o.survival = short_window(0.2);
   for (const std::string protocol : {"survival", "return", "multi", "lock_modes"}) {
-    o.protocol = protocol;
+    o.protocol = eval::parse_protocol(protocol);
     write_file_atomic((dir.path / (protocol + ".json")).string(), eval::run_protocol(policy, "x.pt", policy.config, o).dump());
   }
   const FailureEvent lock = parse_failure_event("--lock", "FR_calf@0.5", FailureKind::kLock, flat_spec().robot);

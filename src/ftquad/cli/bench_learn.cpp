@@ -169,14 +169,14 @@ void run(const BenchLearnOptions& o) {
   Config student = cfg, teacher = cfg;
   // The student is timed in the phase that takes most of a [JT] run: alpha = 1, phi drives
   // the policy while acting and trains in every minibatch. The criterion holds at once.
-  student.set("train.method", YAML::Node("jt"));
+  student.set("train.method", YAML::Node(rl::method_name(rl::Method::kJointTraining)));
   if (!o.adaptor.empty()) student.set("networks.adaptor.kind", YAML::Node(o.adaptor));
   student.set("train.jt.criterion.episode_length_s", YAML::Node(0.0));
   student.set("train.jt.criterion.forward_velocity", YAML::Node(-1e9));
   student.set("train.jt.criterion.hold", YAML::Node(1));
   student.set("train.jt.ramp", YAML::Node("iterations"));
   student.set("train.jt.ramp_iterations", YAML::Node(1));
-  teacher.set("train.method", YAML::Node("teacher"));
+  teacher.set("train.method", YAML::Node(rl::method_name(rl::Method::kTeacher)));
   if (std::getenv("WORLD_SIZE")) return run_rank(student, o.iterations);
 
   nlohmann::json j;

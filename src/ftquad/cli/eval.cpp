@@ -46,7 +46,7 @@ nlohmann::json basic(const rl::LoadedPolicy& policy, Config cfg, const EvalCliOp
 
 nlohmann::json protocol(const rl::LoadedPolicy& policy, const Config& cfg, const EvalCliOptions& o, int threads) {
   eval::ProtocolOptions p = o.protocol_options;
-  p.protocol = o.protocol;
+  p.protocol = eval::parse_protocol(o.protocol);
   p.terrains = o.terrains;
   p.seed = o.eval.seed;
   p.threads = threads;

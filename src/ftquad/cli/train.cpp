@@ -52,7 +52,7 @@ Config resolve_config(const TrainOptions& o, const std::string& run_dir, const r
   }
   if (o.frames >= 0) {
     const auto half = YAML::Node(static_cast<long>(o.frames / 2));
-    if (cfg.str("train.method") == "ss") {  // --frames is the total of both phases
+    if (rl::method_of(cfg) == rl::Method::kSeparateSupervised) {  // --frames is the total of both phases
       cfg.set("train.ss.phase1_frames", half);
       cfg.set("train.ss.phase2_frames", half);
     } else {
@@ -70,7 +70,7 @@ void train(const TrainOptions& o, const rl::DataParallel& dp) {
   const std::string run_dir = o.run_dir.empty() ? default_run_dir(o.config.file) : o.run_dir;
   rl::Trainer trainer(resolve_config(o, run_dir, dp), run_dir, o.resume, dp);
   if (dp.leader())
-    std::cout << "training " << trainer.spec().method << " into " << run_dir << " (" << trainer.spec().envs << " envs, "
+    std::cout << "training " << rl::method_name(trainer.spec().method) << " into " << run_dir << " (" << trainer.spec().envs << " envs, "
               << trainer.spec().threads << " threads" << (dp.world_size() > 1 ? " per rank, " + std::to_string(dp.world_size()) + " ranks" : "")
               << ", " << trainer.spec().total_frames() / 1e6 << "M frames)\n";
   {

@@ -28,7 +28,7 @@ std::string millions(int64_t frames) {
 
 std::string budget(const Config& cfg) {
   const rl::TrainSpec s = rl::TrainSpec::from_config(cfg);
-  return s.method == "ss" ? millions(s.ss_phase1) + "+" + millions(s.ss_phase2) : millions(s.frames);
+  return s.method == rl::Method::kSeparateSupervised ? millions(s.ss_phase1) + "+" + millions(s.ss_phase2) : millions(s.frames);
 }
 
 // One episode's failures from the env's own sampler (env/failure.h): time, joints,
@@ -88,26 +88,38 @@ std::vector<int> joints_of_type(const RobotSpec& robot, const std::string& type)
 
 }  // namespace
 
-const std::vector<std::string>& protocol_names() {
-  static const std::vector<std::string> names = {"survival", "return", "multi", "lock_modes"};
-  return names;
+namespace {
+constexpr std::pair<Protocol, const char*> kProtocolNames[] = {
+    {Protocol::kSurvival, "survival"}, {Protocol::kReturn, "return"}, {Protocol::kMulti, "multi"}, {Protocol::kLockModes, "lock_modes"}};
+}  // namespace
+
+Protocol parse_protocol(const std::string& text) {
+  for (const auto& [p, name] : kProtocolNames)
+    if (text == name) return p;
+  throw InputError("unknown protocol '" + text + "' (survival, return, multi, lock_modes)");
 }
 
-std::vector<std::string> default_terrains(const std::string& protocol) {
-  if (protocol == "lock_modes") return {"flat"};  // the paper's physical tests: a flat floor
+const char* protocol_name(Protocol p) {
+  for (const auto& [q, name] : kProtocolNames)
+    if (q == p) return name;
+  throw std::logic_error("protocol_name: a Protocol without a name");
+}
+
+std::vector<std::string> default_terrains(Protocol protocol) {
+  if (protocol == Protocol::kLockModes) return {"flat"};  // the paper's physical tests: a flat floor
   return {"smooth_slope", "rough_slope", "discrete"};
 }
 
 std::string default_label(const rl::LoadedPolicy& policy) {
   if (policy.standing) return "standing";
   const Config& c = policy.config;
-  const std::string method = c.str("train.method");
-  std::string kind = method == "teacher" ? "[T]" : method == "jt" ? "[JT]" : "[SS]";
+  const rl::Method method = rl::method_of(c);
+  std::string kind = std::string("[") + rl::method_label(method) + "]";
   if (policy.student) {
     std::string adaptor = c.str("networks.adaptor.kind");
     std::transform(adaptor.begin(), adaptor.end(), adaptor.begin(), ::toupper);
     kind += " " + adaptor;
-  } else if (method != "teacher") {
+  } else if (rl::trains_student(method)) {
     kind += " teacher";
   }
   return kind + " " + budget(c);
@@ -123,18 +135,15 @@ nlohmann::json describe_agent(const rl::LoadedPolicy& policy, const std::string&
           {"trained_env", c.boolean("failure.enabled") ? "failure" : "base"},
           {"trained_terrains", c.strs("terrain.types")},
           {"train_seed", c.integer("train.seed")},
-          {"jt_ramp", !policy.standing && c.str("train.method") == "jt" ? c.str("train.jt.ramp") : ""},
+          {"jt_ramp", !policy.standing && rl::method_of(c) == rl::Method::kJointTraining ? c.str("train.jt.ramp") : ""},
           {"frames", policy.standing ? "0" : budget(c)}};
 }
 
 nlohmann::json run_protocol(const rl::LoadedPolicy& policy, const std::string& checkpoint, const Config& env_cfg,
                             const ProtocolOptions& o, rl::EpisodeRunStats* stats, const rl::StepObserver& observe) {
-  const auto& names = protocol_names();
-  if (std::find(names.begin(), names.end(), o.protocol) == names.end())
-    throw InputError("unknown protocol '" + o.protocol + "' (survival, return, multi, lock_modes)");
   if (o.instances < 1) throw InputError("--instances must be at least 1");
   o.survival.check();
-  if (o.protocol == "return" && o.env != "base" && o.env != "failure")
+  if (o.protocol == Protocol::kReturn && o.env != "base" && o.env != "failure")
     throw InputError("--env must be base or failure, got '" + o.env + "'");
   const std::vector<std::string> terrains = o.terrains.empty() ? default_terrains(o.protocol) : o.terrains;
   for (const auto& t : terrains) parse_tile_type(t);  // names the unknown one
@@ -170,23 +179,25 @@ nlohmann::json run_protocol(const rl::LoadedPolicy& policy, const std::string& c
   auto summary = [&](const Records& r, bool robots) { return survival_summary(r, spec.task.control_dt(), o.survival, robots); };
   auto window = [&](const std::vector<FailureEvent>& f) { return f.front().time + o.survival.after; };
 
-  nlohmann::json j = {{"protocol", o.protocol},
+  nlohmann::json j = {{"protocol", protocol_name(o.protocol)},
                       {"label", o.label.empty() ? default_label(policy) : o.label},
                       {"agent", describe_agent(policy, checkpoint)},
                       {"seed", o.seed},
                       {"terrain_seed", terrain_seed},
                       {"trained_terrain_seed", trained_terrain_seed},
                       {"instances", o.instances}};
-  if (o.protocol != "return") {
+  if (o.protocol != Protocol::kReturn) {
     j["after_s"] = o.survival.after;
     j["stall_window_s"] = o.survival.stall_window;
     j["stall_speed"] = o.survival.stall_speed;
     j["terrain_types"] = terrains;  // the order of per_robot: `instances` robots of each in turn
   }
-  if (o.protocol == "survival") {
+  switch (o.protocol) {
+  case Protocol::kSurvival:
     j["terrains"] = per_terrain(run(spread(columns, levels, o.instances, one_failure, window), policy), terrains,
                                 o.instances, summary);
-  } else if (o.protocol == "multi") {
+    break;
+  case Protocol::kMulti: {
     const Placement placement = parse_placement(o.placement);
     if (placement == Placement::kAny) throw InputError("--placement must be same_leg or across_legs");
     if (o.joints < 1 || o.joints > max_failure_count(placement))
@@ -200,7 +211,9 @@ nlohmann::json run_protocol(const rl::LoadedPolicy& policy, const std::string& c
     j["placement"] = o.placement;
     j["terrains"] = per_terrain(run(spread(columns, levels, o.instances, failures, window), policy), terrains,
                                 o.instances, summary);
-  } else if (o.protocol == "lock_modes") {
+    break;
+  }
+  case Protocol::kLockModes:
     for (const auto& [mode, kind] : {std::pair{"softlock", FailureKind::kSoftLock}, std::pair{"hardlock", FailureKind::kLock}})
       for (const char* type : kJointTypes) {
         const auto pool = joints_of_type(spec.robot, type);
@@ -212,7 +225,8 @@ nlohmann::json run_protocol(const rl::LoadedPolicy& policy, const std::string& c
         };
         j["modes"][mode][type] = summary(run(spread(columns, levels, o.instances, lock, window), policy), true);
       }
-  } else {  // return
+    break;
+  case Protocol::kReturn: {
     const bool failures = o.env == "failure";
     auto events = [&] { return failures ? sample_events(f, rng) : std::vector<FailureEvent>{}; };
     const double length = spec.task.episode_length_s;
@@ -239,6 +253,8 @@ nlohmann::json run_protocol(const rl::LoadedPolicy& policy, const std::string& c
       }
       j["terrains"][all ? "all" : terrains[c]] = row;
     }
+    break;
+  }
   }
   return j;
 }

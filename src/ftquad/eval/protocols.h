@@ -23,8 +23,14 @@
 
 namespace ftquad::eval {
 
+// The protocols, one name each. Their text (--protocol, a result's "protocol") is read and
+// written by parse_protocol and protocol_name alone.
+enum class Protocol { kSurvival, kReturn, kMulti, kLockModes };
+Protocol parse_protocol(const std::string& text);  // InputError naming the four
+const char* protocol_name(Protocol p);             // survival, return, multi, lock_modes
+
 struct ProtocolOptions {
-  std::string protocol = "survival";
+  Protocol protocol = Protocol::kSurvival;
   std::vector<std::string> terrains;  // empty: the protocol's default
   int instances = 1500;               // per terrain (and, for lock_modes, per row)
   SurvivalRule survival;              // S (the window after the failure) and the stall rule
@@ -40,8 +46,7 @@ struct ProtocolOptions {
 // The default evaluation terrain seed: no preset trains on it (they use terrain.seed 1).
 constexpr long kHeldOutTerrainSeed = 1001;
 
-const std::vector<std::string>& protocol_names();  // survival, return, multi, lock_modes
-std::vector<std::string> default_terrains(const std::string& protocol);
+std::vector<std::string> default_terrains(Protocol protocol);
 
 // The agent's description in every result file: method, student kind, training env, budget.
 nlohmann::json describe_agent(const rl::LoadedPolicy& policy, const std::string& checkpoint);

@@ -9,6 +9,7 @@
 
 #include "ftquad/common/error.h"
 #include "ftquad/common/io.h"
+#include "ftquad/rl/method.h"
 #include "ftquad/eval/protocols.h"
 #include "ftquad/eval/stats.h"
 #include "ftquad/eval/svg.h"
@@ -43,13 +44,16 @@ json read_result(const fs::path& path) {
   } catch (const json::exception& e) {
     throw InputError("'" + path.string() + "' is not valid JSON: " + e.what());
   }
-  const auto& names = protocol_names();
   const std::string protocol = j.is_object() && j.contains("protocol") && j["protocol"].is_string() ? j["protocol"].get<std::string>() : "";
-  if (std::find(names.begin(), names.end(), protocol) == names.end())
+  Protocol kind;
+  try {
+    kind = parse_protocol(protocol);
+  } catch (const InputError&) {
     throw InputError("'" + path.string() + "' is not a protocol result (protocol '" + protocol +
                      "'); the report takes results of `ftquad eval --protocol survival|return|multi|lock_modes`");
+  }
   // Everything the tables read, so that a damaged file is an input error, not a crash.
-  const bool modes = protocol == "lock_modes";
+  const bool modes = kind == Protocol::kLockModes;
   bool ok = j.contains("label") && j["label"].is_string() && j.contains("agent") && j["agent"].is_object();
   if (ok && modes) {
     for (const char* mode : {"softlock", "hardlock"})
@@ -60,7 +64,7 @@ json read_result(const fs::path& path) {
     ok = j.contains("terrains") && j["terrains"].is_object() && j["terrains"].contains("all");
     if (ok)
       for (const auto& [name, row] : j["terrains"].items()) ok = ok && row.is_object();
-    if (ok && protocol == "survival") ok = j["terrains"]["all"].contains("survival_quantiles");
+    if (ok && kind == Protocol::kSurvival) ok = j["terrains"]["all"].contains("survival_quantiles");
   }
   if (!ok) throw InputError("'" + path.string() + "' is a " + protocol + " result without its label, agent or figures");
   if (!modes && !per_robot_ok(j["terrains"]["all"]))
@@ -166,10 +170,10 @@ std::string agent_name(const json& r) {
   return r["label"].get<std::string>() + " (" + env_name(r["agent"].value("trained_env", "")) + ")";
 }
 
-std::vector<const json*> of_protocol(const ReportInputs& in, const std::string& protocol) {
+std::vector<const json*> of_protocol(const ReportInputs& in, Protocol protocol) {
   std::vector<const json*> out;
   for (const auto& r : in.results)
-    if (r["protocol"] == protocol) out.push_back(&r);
+    if (r["protocol"] == protocol_name(protocol)) out.push_back(&r);
   return out;
 }
 
@@ -215,11 +219,11 @@ Table table1(const ReportInputs& in) {
   // B is the largest teacher budget of either env: an env whose [T] B is not there yet
   // must not show its [T] B/2 as B.
   double teacher_budget = 0;
-  for (const json* r : of_protocol(in, "return"))
-    if ((*r)["agent"]["method"] == "teacher") teacher_budget = std::max(teacher_budget, first_budget(*r));
+  for (const json* r : of_protocol(in, Protocol::kReturn))
+    if ((*r)["agent"]["method"] == rl::method_name(rl::Method::kTeacher)) teacher_budget = std::max(teacher_budget, first_budget(*r));
   for (const std::string env : {"base", "failure"}) {
     std::map<std::string, const json*> cells;
-    for (const json* r : of_protocol(in, "return")) {
+    for (const json* r : of_protocol(in, Protocol::kReturn)) {
       const json& a = (*r)["agent"];
       if ((*r)["env"] != env) continue;
       if (a["method"] == "standing") {
@@ -227,7 +231,7 @@ Table table1(const ReportInputs& in) {
         continue;
       }
       if (a["trained_env"] != env) continue;
-      const std::string method = a["method"] == "teacher" ? "T" : a["method"] == "jt" ? "JT" : "SS";
+      const std::string method = rl::method_label(rl::parse_method(a["method"]));
       const bool half = method != "JT" && teacher_budget > 0 && first_budget(*r) < teacher_budget;
       std::string key = method;
       if (method != "T") key += " " + a["adaptor"].get<std::string>();
@@ -258,7 +262,7 @@ Table returns_table(const ReportInputs& in) {
   Table t{"returns", "Returns", "All terrains together. Teacher's return: the mu + pi stored in the agent's own checkpoint "
           "(not Table I's denominator: for a [JT] student it is pi fed a latent it no longer trains on).",
           {"Agent", "Evaluated in", "Instances", "Return", "Teacher's return", "Normalised"}, {}};
-  for (const json* r : of_protocol(in, "return")) {
+  for (const json* r : of_protocol(in, Protocol::kReturn)) {
     const json& all = (*r)["terrains"]["all"];
     t.rows.push_back({agent_name(*r), env_name((*r)["env"]), num(all, "instances", 6), num(all, "mean_return"),
                       num(all, "teacher_return"), num(all, "normalized_return", 3)});
@@ -289,7 +293,7 @@ struct SeedGroup {
   std::vector<const json*> results;
 };
 
-std::vector<SeedGroup> seed_groups(const ReportInputs& in, const std::string& protocol) {
+std::vector<SeedGroup> seed_groups(const ReportInputs& in, Protocol protocol) {
   std::vector<SeedGroup> groups;
   for (const json* r : of_protocol(in, protocol)) {
     // Everything but the training seed must match for the episodes to be the same.
@@ -365,7 +369,7 @@ Table table2(const ReportInputs& in) {
           {}};
   const Statistic p25 = [](const std::vector<double>& v) { return percentile(v, 25); };
   const Statistic p50 = [](const std::vector<double>& v) { return percentile(v, 50); };
-  for (const SeedGroup& g : seed_groups(in, "survival")) {
+  for (const SeedGroup& g : seed_groups(in, Protocol::kSurvival)) {
     const json& first = *g.results.front();
     std::vector<std::string> terrains = first.value("terrain_types", std::vector<std::string>{});
     if (terrains.empty())  // an older file: its rows without per-robot figures
@@ -410,7 +414,7 @@ Table level_table(const ReportInputs& in) {
           "standing counts as walking to S. Ended elsewhere: the share whose last step was on another level.",
           {"Agent", "Level at failure", "Instances", "Walking avg %", "Survival avg %", "Distance after", "Ended elsewhere"},
           {}};
-  for (const SeedGroup& g : seed_groups(in, "survival"))
+  for (const SeedGroup& g : seed_groups(in, Protocol::kSurvival))
     for (const json* r : g.results) {
       const json& all = (*r)["terrains"]["all"];
       if (!all.contains("per_robot")) continue;
@@ -443,7 +447,7 @@ Table multi_table(const ReportInputs& in) {
            "Distance after", "Survival avg %", "P25 %", "P50 %", "Velocity after", "Heading drift (deg)"},
           {}};
   auto all = [](const json& r) -> const json& { return r["terrains"]["all"]; };
-  for (const SeedGroup& g : seed_groups(in, "multi")) {
+  for (const SeedGroup& g : seed_groups(in, Protocol::kMulti)) {
     const json& first = *g.results.front();
     std::vector<std::string> cells = {agent_name(first), std::to_string(g.results.size()), num(first, "joints"),
                                       first.value("placement", "")};
@@ -465,7 +469,7 @@ Table lock_table(const ReportInputs& in) {
           {}};
   static const std::map<std::string, std::vector<double>> paper = {{"failure", {100, 100, 100, NAN, NAN, 100}},
                                                                   {"base", {100, 20, 5, NAN, NAN, 35}}};
-  for (const json* r : of_protocol(in, "lock_modes")) {
+  for (const json* r : of_protocol(in, Protocol::kLockModes)) {
     const auto it = paper.find((*r)["agent"].value("trained_env", ""));
     std::vector<std::string> cells = {agent_name(*r)};
     int k = 0;
@@ -528,7 +532,7 @@ std::string curves(const ReportInputs& in) {
 }
 
 std::string survival_figures(const ReportInputs& in) {
-  const auto results = of_protocol(in, "survival");
+  const auto results = of_protocol(in, Protocol::kSurvival);
   if (results.empty()) return "";
   std::vector<Series> cdf;
   std::vector<std::string> groups;
@@ -616,7 +620,7 @@ Report make_report(const ReportInputs& in, const std::string& title, const std::
     r.html += html_table(t);
   }
   r.html += survival_figures(in) + curves(in) + gaits(in) + "</body></html>\n";
-  if (!in.gaits.empty() || !in.runs.empty() || !of_protocol(in, "survival").empty())
+  if (!in.gaits.empty() || !in.runs.empty() || !of_protocol(in, Protocol::kSurvival).empty())
     r.markdown += "Figures (training curves, survival CDFs, velocities, gait diagrams): see the HTML report beside this file.\n";
   return r;
 }

@@ -68,9 +68,9 @@ struct Stage {
 // Frames of one method relative to a teacher's frame, for the ETA: the small reproduction's
 // own fps for the CNN students (its [SS] phase 2 is about as fast as a teacher), and bench
 // learn's TCN / CNN ratio (1.65) for the TCN ones.
-double frame_cost(const std::string& method, const std::string& adaptor) {
-  if (method == "teacher") return 1;
-  const double cnn = method == "jt" ? 1.45 : 1.05;
+double frame_cost(rl::Method method, const std::string& adaptor) {
+  if (method == rl::Method::kTeacher) return 1;
+  const double cnn = method == rl::Method::kJointTraining ? 1.45 : 1.05;
   return adaptor == "tcn" ? 1.65 * cnn : cnn;
 }
 
@@ -103,17 +103,17 @@ class Reproduction {
     const std::vector<std::string> envs = {"failure", "base"};
     for (const auto& env : envs) add_teacher(env);
     for (const auto& env : envs) add_standing(env);
-    for (const auto& env : envs) add_student(env, "jt", "cnn", false);
+    for (const auto& env : envs) add_student(env, rl::Method::kJointTraining, "cnn", false);
     for (const auto& env : envs)
-      for (bool half : {true, false}) add_student(env, "ss", "cnn", half);
+      for (bool half : {true, false}) add_student(env, rl::Method::kSeparateSupervised, "cnn", half);
     for (const auto& env : envs)
       for (unsigned long seed : o.seeds)
         if (seed != o.seed) add_seed(env, seed);
     // Table I's [JT] under the fixed ramp too (issue: the budget ramp may flatter [JT]).
-    for (const auto& env : envs) add_student(env, "jt", "cnn", false, "iterations");
-    for (const auto& env : envs) add_student(env, "jt", "tcn", false);
+    for (const auto& env : envs) add_student(env, rl::Method::kJointTraining, "cnn", false, "iterations");
+    for (const auto& env : envs) add_student(env, rl::Method::kJointTraining, "tcn", false);
     for (const auto& env : envs)
-      for (bool half : {true, false}) add_student(env, "ss", "tcn", half);
+      for (bool half : {true, false}) add_student(env, rl::Method::kSeparateSupervised, "tcn", half);
     stages_.push_back({"write report.html and report.md", {}, 0, [this] { return write_report(); }});
   }
 
@@ -165,9 +165,9 @@ class Reproduction {
   // checkpoint (teachers/<agent>.pt, what [SS] distils): with results/ and gait/ they are
   // all the report and the later stages read, so the run folders may go once they are there.
   void add_train(const std::string& agent, const Config& cfg, double frames, std::function<void(Config&)> prepare = {}) {
-    const double cost = frames * frame_cost(cfg.str("train.method"), cfg.str("networks.adaptor.kind"));
+    const double cost = frames * frame_cost(rl::method_of(cfg), cfg.str("networks.adaptor.kind"));
     const double total = static_cast<double>(rl::TrainSpec::from_config(cfg).total_frames());
-    const bool teacher = cfg.str("train.method") == "teacher";
+    const bool teacher = rl::method_of(cfg) == rl::Method::kTeacher;
     std::vector<std::string> outputs = {curves(agent)};
     if (teacher) outputs.push_back(teacher_checkpoint(agent));
     stages_.push_back({"train " + agent + " (to " + fmt(total / 1e6) + "M frames)", outputs, cost,
@@ -212,7 +212,7 @@ class Reproduction {
   // The standing controller in the env's teacher preset: Table I's floor.
   void add_standing(const std::string& env) {
     const Config cfg = config(env + "_teacher");
-    add_protocol_run("standing_" + env + ".return", "return", [env](ProtocolOptions& p) { p.env = env; },
+    add_protocol_run("standing_" + env + ".return", Protocol::kReturn, [env](ProtocolOptions& p) { p.env = env; },
                      [cfg] { return std::pair{rl::standing_policy(cfg), std::string()}; });
   }
 
@@ -223,17 +223,17 @@ class Reproduction {
     cfg.set("train.seed", YAML::Node(static_cast<long>(seed)));
     cfg.set("train.frames", YAML::Node(static_cast<long>(scale_.budget)));
     add_train(agent, cfg, scale_.budget);
-    add_protocol(agent, "survival", [](ProtocolOptions&) {});
+    add_protocol(agent, Protocol::kSurvival, [](ProtocolOptions&) {});
   }
 
   // `ramp`: train.jt.ramp when not the preset's (agent <name>_ramp_<ramp>, return only).
-  void add_student(const std::string& env, const std::string& method, const std::string& adaptor, bool half,
-                   const std::string& ramp = "") {
+  void add_student(const std::string& env, rl::Method m, const std::string& adaptor, bool half, const std::string& ramp = "") {
+    const std::string method = rl::method_name(m);
     const std::string agent = env + "_" + method + "_" + adaptor + (half ? "_half" : "") + (ramp.empty() ? "" : "_ramp_" + ramp);
     Config cfg = config(env + "_" + method + "_" + adaptor);
     if (!ramp.empty()) cfg.set("train.jt.ramp", YAML::Node(ramp));
     const long b = static_cast<long>(half ? scale_.budget / 2 : scale_.budget);
-    if (method == "jt") {
+    if (m == rl::Method::kJointTraining) {
       cfg.set("train.frames", YAML::Node(b));
       add_train(agent, cfg, b);
     } else {  // phase 1 is the [T] run of the same budget
@@ -242,39 +242,39 @@ class Reproduction {
       const fs::path teacher = out_ / teacher_checkpoint(env + (half ? "_teacher_half" : "_teacher"));
       add_train(agent, cfg, b, [teacher](Config& c) { c.set("train.ss.teacher", YAML::Node(teacher.string())); });
     }
-    add_evals(agent, method == "jt" && adaptor == "cnn" && !half && ramp.empty());
+    add_evals(agent, m == rl::Method::kJointTraining && adaptor == "cnn" && !half && ramp.empty());
   }
 
   // Return protocol for every agent; the full set of protocols and gait diagrams for the
   // paper's deployed students ([JT] CNN).
   void add_evals(const std::string& agent, bool all) {
     const std::string env = agent.rfind("failure", 0) == 0 ? "failure" : "base";
-    add_protocol(agent, "return", [env](ProtocolOptions& p) { p.env = env; });
+    add_protocol(agent, Protocol::kReturn, [env](ProtocolOptions& p) { p.env = env; });
     if (!all) return;
-    add_protocol(agent, "survival", [](ProtocolOptions&) {});
-    add_protocol(agent, "lock_modes", [](ProtocolOptions&) {});
+    add_protocol(agent, Protocol::kSurvival, [](ProtocolOptions&) {});
+    add_protocol(agent, Protocol::kLockModes, [](ProtocolOptions&) {});
     for (const auto& [k, placement] : {std::pair{2, "across_legs"}, std::pair{3, "same_leg"}, std::pair{3, "across_legs"}})
-      add_protocol(agent, "multi", [k = k, placement = std::string(placement)](ProtocolOptions& p) {
+      add_protocol(agent, Protocol::kMulti, [k = k, placement = std::string(placement)](ProtocolOptions& p) {
         p.joints = k;
         p.placement = placement;
       }, "_" + std::to_string(k) + "_" + placement);
     for (const char* lock : {"FR_thigh", "RL_calf"}) add_gait(agent, lock);
   }
 
-  void add_protocol(const std::string& agent, const std::string& protocol, std::function<void(ProtocolOptions&)> tune,
+  void add_protocol(const std::string& agent, Protocol protocol, std::function<void(ProtocolOptions&)> tune,
                     const std::string& suffix = "") {
-    add_protocol_run(agent + "." + protocol + suffix, protocol, tune, [this, agent] {
+    add_protocol_run(agent + "." + protocol_name(protocol) + suffix, protocol, tune, [this, agent] {
       const std::string checkpoint = rl::Trainer::newest_checkpoint(run_dir(agent).string());
       return std::pair{rl::load_policy(checkpoint), checkpoint};
     });
   }
 
   // `load` gives the policy and its checkpoint's path when the stage runs.
-  void add_protocol_run(const std::string& name, const std::string& protocol, std::function<void(ProtocolOptions&)> tune,
+  void add_protocol_run(const std::string& name, Protocol protocol, std::function<void(ProtocolOptions&)> tune,
                         std::function<std::pair<rl::LoadedPolicy, std::string>()> load) {
     // Robot-steps of the protocol (three terrains, ~1000 steps a robot; return runs the
     // teacher too, lock_modes six rows on one terrain), an env step costing ~half a frame.
-    const double cost = scale_.instances * 3.0 * (protocol == "lock_modes" ? 2 : protocol == "return" ? 2 : 1) * 1000 * 0.5;
+    const double cost = scale_.instances * 3.0 * (protocol == Protocol::kLockModes || protocol == Protocol::kReturn ? 2 : 1) * 1000 * 0.5;
     stages_.push_back({"evaluate " + name, {"results/" + name + ".json"}, cost, [this, protocol, tune, load, name] {
                          ProtocolOptions p;
                          p.protocol = protocol;

@@ -5,6 +5,7 @@
 
 #include "ftquad/common/error.h"
 #include "ftquad/env/env_config.h"
+#include "ftquad/rl/method.h"
 
 namespace ftquad::rl {
 
@@ -144,7 +145,7 @@ TrainState load_teacher(const std::string& path, Agent& agent) {
   open(a, path);
   if (read_string(a, "format", path) != kCheckpointFormat) throw InputError("'" + path + "' is not a training checkpoint");
   const Config cfg = Config::parse(read_string(a, "config", path), "the config stored in '" + path + "'");
-  if (cfg.str("train.method") != "teacher") throw InputError("'" + path + "' is not a teacher's ([T]) checkpoint");
+  if (method_of(cfg) != Method::kTeacher) throw InputError("'" + path + "' is not a teacher's ([T]) checkpoint");
   TrainState s;
   try {
     agent->load_parts(a, {"obs_norm", "priv_norm", "mu", "pi", "critic", "log_std"});
@@ -180,7 +181,7 @@ LoadedPolicy load_policy(const std::string& path) {
   LoadedPolicy p;
   p.agent = Agent(spec_of(a, path, p.config));
   if (format == kCheckpointFormat) {
-    p.student = p.config.str("train.method") != "teacher";
+    p.student = trains_student(method_of(p.config));
     p.has_teacher = true;
     p.agent->load_parts(a, AgentImpl::all_parts());
   } else if (format == kPolicyFormat) {

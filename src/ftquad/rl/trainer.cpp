@@ -47,9 +47,7 @@ void remove_partial_writes(const fs::path& run_dir) {
 
 TrainSpec TrainSpec::from_config(const Config& cfg) {
   TrainSpec s;
-  s.method = cfg.str("train.method");
-  if (s.method != "teacher" && s.method != "jt" && s.method != "ss")
-    throw InputError("'train.method' must be teacher, jt or ss, got '" + s.method + "'");
+  s.method = method_of(cfg);
   s.envs = cfg.integer("train.envs");
   if (s.envs < 1) throw InputError("'train.envs' must be at least 1");
   s.threads = cfg.integer("train.threads");
@@ -97,7 +95,7 @@ Trainer::Trainer(const Config& cfg, const std::string& run_dir, bool resume, con
       spec_(TrainSpec::from_config(cfg)),
       ppo_spec_(PpoSpec::from_config(cfg)),
       schedule_(ScheduleSpec::from_config(cfg)),
-      penalties_(PenaltyCurriculumSpec::from_config(cfg), spec_.method == "ss" ? spec_.ss_phase1 : spec_.frames),
+      penalties_(PenaltyCurriculumSpec::from_config(cfg), spec_.method == Method::kSeparateSupervised ? spec_.ss_phase1 : spec_.frames),
       learner_reward_(spec_.envs),
       progress_(dp.leader() ? spec_.progress : "off") {
   const EnvSpec env_spec = EnvSpec::from_config(cfg);
@@ -122,7 +120,7 @@ Trainer::Trainer(const Config& cfg, const std::string& run_dir, bool resume, con
     schedule_.restore(state_.schedule_held, state_.schedule_ramp, state_.schedule_ramp_start, state_.frames);
     at::Generator generator = at::detail::getDefaultCPUGenerator();
     generator.set_state(state_.rng);  // rank 0's; the others reseed below
-  } else if (spec_.method == "ss" && !spec_.ss_teacher.empty()) {
+  } else if (spec_.method == Method::kSeparateSupervised && !spec_.ss_teacher.empty()) {
     state_ = load_teacher(spec_.ss_teacher, agent_);
     if (state_.frames < spec_.ss_phase1)
       throw InputError("'train.ss.teacher': '" + spec_.ss_teacher + "' trained " + std::to_string(state_.frames) +
@@ -167,7 +165,7 @@ std::string Trainer::receive_checkpoint(const std::string& leader_checkpoint) {
 JointWeights Trainer::weights() const {
   JointWeights w;
   w.adaptation_moves_mu = spec_.adaptation_moves_mu;
-  if (spec_.method == "jt") {
+  if (spec_.method == Method::kJointTraining) {
     w.alpha = schedule_.alpha();
     w.beta = schedule_.beta();
   }
@@ -277,10 +275,12 @@ void Trainer::iterate(bool with_check) {
   const JointWeights w = weights();
   last_.alpha = adapt ? 1.0 : w.alpha;
   last_.beta = adapt ? 1.0 : w.beta;
-  last_.phase = adapt ? "adaptation" : spec_.method == "ss" ? "teacher" : spec_.method;
+  // [SS] phase 1 trains a teacher.
+  last_.phase = adapt ? "adaptation"
+                      : method_name(spec_.method == Method::kSeparateSupervised ? Method::kTeacher : spec_.method);
   last_.penalty_weight = penalties_.weight(state_.frames);
   agent_->train();
-  collect(w.alpha, adapt, spec_.method == "jt" || adapt);
+  collect(w.alpha, adapt, spec_.method == Method::kJointTraining || adapt);
 
   const auto update_start = Clock::now();
   if (adapt) {
@@ -298,7 +298,7 @@ void Trainer::iterate(bool with_check) {
 
   state_.iteration += 1;
   state_.frames += rollout_frames();
-  if (spec_.method == "jt")
+  if (spec_.method == Method::kJointTraining)
     schedule_.observe(last_.mean_episode_length * env_->spec().task.control_dt(), last_.forward_velocity, state_.frames);
   const double iteration_s = since(start);
   state_.wall_s += iteration_s;

@@ -18,6 +18,7 @@
 #include "ftquad/rl/checkpoint.h"
 #include "ftquad/rl/curriculum.h"
 #include "ftquad/rl/data_parallel.h"
+#include "ftquad/rl/method.h"
 #include "ftquad/rl/metrics.h"
 #include "ftquad/rl/networks.h"
 #include "ftquad/rl/penalty_curriculum.h"
@@ -29,7 +30,7 @@
 namespace ftquad::rl {
 
 struct TrainSpec {
-  std::string method = "jt";  // teacher | jt | ss
+  Method method = Method::kJointTraining;
   int envs = 256, threads = 1;
   unsigned long seed = 1;
   int64_t frames = 0;  // teacher and jt budget
@@ -45,8 +46,8 @@ struct TrainSpec {
   double ss_learning_rate = 1e-3;
   int ss_epochs = 5, ss_minibatches = 4;
 
-  int64_t total_frames() const { return method == "ss" ? ss_phase1 + ss_phase2 : frames; }
-  bool student() const { return method != "teacher"; }
+  int64_t total_frames() const { return method == Method::kSeparateSupervised ? ss_phase1 + ss_phase2 : frames; }
+  bool student() const { return trains_student(method); }
   static TrainSpec from_config(const Config& cfg);
 };
 
@@ -95,7 +96,7 @@ class Trainer {
   static std::string newest_checkpoint(const std::string& run_dir);
 
  private:
-  bool adapt_phase() const { return spec_.method == "ss" && state_.frames >= spec_.ss_phase1; }
+  bool adapt_phase() const { return spec_.method == Method::kSeparateSupervised && state_.frames >= spec_.ss_phase1; }
   JointWeights weights() const;
   void collect(double alpha, bool student_drives, bool with_history);
   const float* learner_reward();  // after env_->step(): the reward PPO learns from
