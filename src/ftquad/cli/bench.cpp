@@ -20,9 +20,7 @@ struct BenchEnvOptions {
 
 void run(const BenchEnvOptions& o) {
   Config cfg = o.config.load("env/failure.yaml");
-  YAML::Node types(YAML::NodeType::Sequence);
-  for (const auto& t : o.terrains) types.push_back(t);
-  cfg.set("terrain.types", types);
+  cfg.set("terrain.types", YAML::Node(o.terrains));
   if (!(o.seconds > 0)) throw InputError("--seconds must be positive");
   VecEnv env(EnvSpec::from_config(cfg), o.envs, o.threads, 1);
   const EnvBenchResult r = bench_env(env, o.threads, o.seconds, 1);

@@ -162,9 +162,7 @@ void run(const BenchLearnOptions& o) {
   if (o.threads >= 0) cfg.set("train.threads", YAML::Node(o.threads));
   if (o.iterations < 1) throw InputError("--iterations must be at least 1");
   if (!o.terrains.empty()) {
-    YAML::Node types(YAML::NodeType::Sequence);
-    for (const auto& t : o.terrains) types.push_back(t);
-    cfg.set("terrain.types", types);
+    cfg.set("terrain.types", YAML::Node(o.terrains));
   }
   Config student = cfg, teacher = cfg;
   // The student is timed in the phase that takes most of a [JT] run: alpha = 1, phi drives

@@ -17,6 +17,9 @@ struct ConfigOptions {
   std::vector<std::string> sets;  // --set key=value, applied in order
   void add_to(CLI::App* app, const std::string& default_hint);
   Config load(const std::string& default_file = "") const;
+  // A run's own config (stored in its checkpoint) with the --set overrides, unless --config
+  // names another file.
+  Config load_over(const Config& stored) const;
 };
 
 // While alive, SIGINT and SIGTERM set flag() instead of killing the process, so a long

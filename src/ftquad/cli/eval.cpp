@@ -26,7 +26,7 @@ struct EvalCliOptions {
 };
 
 nlohmann::json basic(const rl::LoadedPolicy& policy, Config cfg, const EvalCliOptions& o, int threads) {
-  if (!o.terrain.empty()) cfg.set("terrain.types", YAML::Load("[" + o.terrain + "]"));
+  if (!o.terrain.empty()) cfg.set("terrain.types", YAML::Node(std::vector<std::string>{o.terrain}));
   if (!o.failures.empty()) cfg.set("failure.enabled", YAML::Node(o.failures == "on"));
   rl::EvalOptions e = o.eval;
   e.threads = threads;
@@ -92,10 +92,7 @@ std::pair<rl::LoadedPolicy, Config> policy_and_env(const EvalCliOptions& o) {
     if (!policy.has_teacher) throw InputError("'" + o.checkpoint + "' holds no teacher (a student's policy.pt); pass a training checkpoint");
     policy.student = false;
   }
-  Config cfg = o.config.file.empty() ? policy.config : o.config.load();
-  if (o.config.file.empty())
-    for (const auto& s : o.config.sets) cfg.set(s);
-  return {policy, cfg};
+  return {policy, o.config.load_over(policy.config)};
 }
 
 void run(const EvalCliOptions& o) {

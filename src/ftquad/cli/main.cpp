@@ -22,6 +22,13 @@ Config ConfigOptions::load(const std::string& default_file) const {
   return cfg;
 }
 
+Config ConfigOptions::load_over(const Config& stored) const {
+  if (!file.empty()) return load();
+  Config cfg = stored;
+  for (const auto& s : sets) cfg.set(s);
+  return cfg;
+}
+
 }  // namespace ftquad::cli
 
 int main(int argc, char** argv) {

@@ -34,9 +34,7 @@ const std::vector<std::string> kTerrains = {"flat", "smooth_slope", "rough_slope
 class Player {
  public:
   Player(const PlayOptions& o) : o_(o), policy_(rl::load_policy(o.checkpoint)) {
-    cfg_ = o.config.file.empty() ? policy_.config : o.config.load();
-    if (o.config.file.empty())
-      for (const auto& s : o.config.sets) cfg_.set(s);
+    cfg_ = o.config.load_over(policy_.config);
     const std::string first = o.terrain.empty() ? cfg_.strs("terrain.types").at(0) : o.terrain;
     const auto it = std::find(kTerrains.begin(), kTerrains.end(), first);
     if (it == kTerrains.end()) throw InputError("unknown terrain '" + first + "' (flat, smooth_slope, rough_slope, discrete, stairs)");
@@ -73,7 +71,7 @@ class Player {
  private:
   void make_env() {
     Config cfg = cfg_;
-    cfg.set("terrain.types", YAML::Load("[" + kTerrains[terrain_] + "]"));
+    cfg.set("terrain.types", YAML::Node(std::vector<std::string>{kTerrains[terrain_]}));
     EnvSpec spec = EnvSpec::from_config(cfg);
     if (!o_.locks.empty()) {
       spec.failure.schedule.clear();

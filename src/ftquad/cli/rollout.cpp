@@ -46,7 +46,7 @@ nlohmann::json failures_json(const FailureState& state, const RobotSpec& robot) 
 
 void run(const RolloutOptions& o) {
   Config cfg = o.config.load();
-  if (!o.terrain.empty()) cfg.set("terrain.types", YAML::Load("[" + o.terrain + "]"));
+  if (!o.terrain.empty()) cfg.set("terrain.types", YAML::Node(std::vector<std::string>{o.terrain}));
   EnvSpec spec = EnvSpec::from_config(cfg);
   if (!o.locks.empty() || !o.free_swings.empty()) {
     spec.failure.schedule.clear();

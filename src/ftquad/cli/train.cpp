@@ -45,8 +45,7 @@ Config resolve_config(const TrainOptions& o, const std::string& run_dir, const r
       if (checkpoint.empty()) throw InputError("--resume: no checkpoint in '" + run_dir + "/checkpoints'");
       cfg = rl::stored_config(checkpoint);
     }
-    cfg = Config::parse(dp.share("resumed_config", cfg.dump()), "rank 0's checkpoint");
-    for (const auto& s : o.config.sets) cfg.set(s);
+    cfg = o.config.load_over(Config::parse(dp.share("resumed_config", cfg.dump()), "rank 0's checkpoint"));
   } else {
     cfg = o.config.load("train/failure_jt_cnn.yaml");
   }

@@ -139,7 +139,7 @@ DeployInfo read_info(const torch::jit::Module& m) {
 
 DeployInfo deploy_info(const Config& config) {
   Config flat = config;  // the joint ranges need the robot compiled; terrain does not matter
-  flat.set("terrain.types", YAML::Load("[flat]"));
+  flat.set("terrain.types", YAML::Node(std::vector<std::string>{"flat"}));
   const EnvSpec spec = EnvSpec::from_config(flat);
   const Terrain terrain(spec.terrain);
   const Scene scene(spec.robot, terrain, spec.task.physics_dt);

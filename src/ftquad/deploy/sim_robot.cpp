@@ -17,7 +17,7 @@ double checked_hz(double hz) {
 }  // namespace
 
 EnvSpec sim_robot_spec(Config config, const std::string& terrain) {
-  if (!terrain.empty()) config.set("terrain.types", YAML::Load("[" + terrain + "]"));
+  if (!terrain.empty()) config.set("terrain.types", YAML::Node(std::vector<std::string>{terrain}));
   return EnvSpec::from_config(config);
 }
 

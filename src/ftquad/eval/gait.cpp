@@ -27,7 +27,7 @@ std::vector<int> drawing_order(const std::vector<std::string>& feet) {
 
 GaitTrace record_gait(const rl::LoadedPolicy& policy, Config env_cfg, const FailureEvent& failure, double seconds,
                       unsigned long seed, const std::string& terrain) {
-  env_cfg.set("terrain.types", YAML::Load("[" + terrain + "]"));
+  env_cfg.set("terrain.types", YAML::Node(std::vector<std::string>{terrain}));
   env_cfg.set("failure.enabled", YAML::Node(false));
   const EnvSpec spec = EnvSpec::from_config(env_cfg);
   const std::vector<int> order = drawing_order(spec.robot.feet);

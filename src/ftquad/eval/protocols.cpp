@@ -151,9 +151,7 @@ nlohmann::json run_protocol(const rl::LoadedPolicy& policy, const std::string& c
   // Failures are drawn here, through the env's sampler; the env only runs them. The terrain
   // is one no training run saw (held-out tiles).
   Config cfg = env_cfg;
-  YAML::Node types(YAML::NodeType::Sequence);
-  for (const auto& t : terrains) types.push_back(t);
-  cfg.set("terrain.types", types);
+  cfg.set("terrain.types", YAML::Node(terrains));
   const long trained_terrain_seed = env_cfg.integer("terrain.seed");
   const long terrain_seed = o.terrain_seed >= 0 ? o.terrain_seed : kHeldOutTerrainSeed;
   if (o.terrain_seed < 0 && terrain_seed == trained_terrain_seed)
