@@ -1,4 +1,4 @@
-// The `ftquad` Python module: the vectorised env (BaseEnv or FailureEnv, by its config)
+// The `ftquad` Python package's C++ part (`ftquad._ftquad`): the vectorised env (BaseEnv or FailureEnv, by its config)
 // with gymnasium.vector.VectorEnv's calls and return tuples, written against that interface
 // without depending on gymnasium. Every array it returns views the env's own buffers: the
 // env's next step shows through it (copy an array to keep a step's values). They stay valid
@@ -183,7 +183,7 @@ class PyVecEnv {
 }  // namespace
 }  // namespace ftquad::python
 
-PYBIND11_MODULE(ftquad, m) {
+PYBIND11_MODULE(_ftquad, m) {
   using ftquad::InputError;
   using ftquad::python::PyVecEnv;
   m.doc() = "ftquad's vectorised quadruped env with joint failures (gymnasium.vector.VectorEnv's calls)";
