@@ -27,7 +27,7 @@ std::vector<Op> student_graph(const rl::NetSpec& s) {
   if (s.normalize) op(OpKind::kNormalize, "x", {"history"});
   op(OpKind::kLinear, "h", {x}, "phi_embed");
   op(OpKind::kElu, "h", {"h"});
-  if (s.adaptor == "cnn") {
+  if (s.adaptor == rl::AdaptorKind::kCnn) {
     // CnnAdaptor: strided convolutions over the embedded history, flattened, linear.
     int64_t length = s.history;
     for (size_t k = 0; k < s.kernels.size(); ++k) {

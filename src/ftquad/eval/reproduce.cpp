@@ -68,10 +68,10 @@ struct Stage {
 // Frames of one method relative to a teacher's frame, for the ETA: the small reproduction's
 // own fps for the CNN students (its [SS] phase 2 is about as fast as a teacher), and bench
 // learn's TCN / CNN ratio (1.65) for the TCN ones.
-double frame_cost(rl::Method method, const std::string& adaptor) {
+double frame_cost(rl::Method method, rl::AdaptorKind adaptor) {
   if (method == rl::Method::kTeacher) return 1;
   const double cnn = method == rl::Method::kJointTraining ? 1.45 : 1.05;
-  return adaptor == "tcn" ? 1.65 * cnn : cnn;
+  return adaptor == rl::AdaptorKind::kTcn ? 1.65 * cnn : cnn;
 }
 
 std::string hours(double s) {
@@ -103,17 +103,17 @@ class Reproduction {
     const std::vector<std::string> envs = {"failure", "base"};
     for (const auto& env : envs) add_teacher(env);
     for (const auto& env : envs) add_standing(env);
-    for (const auto& env : envs) add_student(env, rl::Method::kJointTraining, "cnn", false);
+    for (const auto& env : envs) add_student(env, rl::Method::kJointTraining, rl::AdaptorKind::kCnn, false);
     for (const auto& env : envs)
-      for (bool half : {true, false}) add_student(env, rl::Method::kSeparateSupervised, "cnn", half);
+      for (bool half : {true, false}) add_student(env, rl::Method::kSeparateSupervised, rl::AdaptorKind::kCnn, half);
     for (const auto& env : envs)
       for (unsigned long seed : o.seeds)
         if (seed != o.seed) add_seed(env, seed);
     // Table I's [JT] under the fixed ramp too (issue: the budget ramp may flatter [JT]).
-    for (const auto& env : envs) add_student(env, rl::Method::kJointTraining, "cnn", false, "iterations");
-    for (const auto& env : envs) add_student(env, rl::Method::kJointTraining, "tcn", false);
+    for (const auto& env : envs) add_student(env, rl::Method::kJointTraining, rl::AdaptorKind::kCnn, false, "iterations");
+    for (const auto& env : envs) add_student(env, rl::Method::kJointTraining, rl::AdaptorKind::kTcn, false);
     for (const auto& env : envs)
-      for (bool half : {true, false}) add_student(env, rl::Method::kSeparateSupervised, "tcn", half);
+      for (bool half : {true, false}) add_student(env, rl::Method::kSeparateSupervised, rl::AdaptorKind::kTcn, half);
     stages_.push_back({"write report.html and report.md", {}, 0, [this] { return write_report(); }});
   }
 
@@ -165,7 +165,7 @@ class Reproduction {
   // checkpoint (teachers/<agent>.pt, what [SS] distils): with results/ and gait/ they are
   // all the report and the later stages read, so the run folders may go once they are there.
   void add_train(const std::string& agent, const Config& cfg, double frames, std::function<void(Config&)> prepare = {}) {
-    const double cost = frames * frame_cost(rl::method_of(cfg), cfg.str("networks.adaptor.kind"));
+    const double cost = frames * frame_cost(rl::method_of(cfg), rl::parse_adaptor(cfg.str("networks.adaptor.kind")));
     const double total = static_cast<double>(rl::TrainSpec::from_config(cfg).total_frames());
     const bool teacher = rl::method_of(cfg) == rl::Method::kTeacher;
     std::vector<std::string> outputs = {curves(agent)};
@@ -227,8 +227,8 @@ class Reproduction {
   }
 
   // `ramp`: train.jt.ramp when not the preset's (agent <name>_ramp_<ramp>, return only).
-  void add_student(const std::string& env, rl::Method m, const std::string& adaptor, bool half, const std::string& ramp = "") {
-    const std::string method = rl::method_name(m);
+  void add_student(const std::string& env, rl::Method m, rl::AdaptorKind kind, bool half, const std::string& ramp = "") {
+    const std::string method = rl::method_name(m), adaptor = rl::adaptor_name(kind);
     const std::string agent = env + "_" + method + "_" + adaptor + (half ? "_half" : "") + (ramp.empty() ? "" : "_ramp_" + ramp);
     Config cfg = config(env + "_" + method + "_" + adaptor);
     if (!ramp.empty()) cfg.set("train.jt.ramp", YAML::Node(ramp));
@@ -242,7 +242,7 @@ class Reproduction {
       const fs::path teacher = out_ / teacher_checkpoint(env + (half ? "_teacher_half" : "_teacher"));
       add_train(agent, cfg, b, [teacher](Config& c) { c.set("train.ss.teacher", YAML::Node(teacher.string())); });
     }
-    add_evals(agent, m == rl::Method::kJointTraining && adaptor == "cnn" && !half && ramp.empty());
+    add_evals(agent, m == rl::Method::kJointTraining && kind == rl::AdaptorKind::kCnn && !half && ramp.empty());
   }
 
   // Return protocol for every agent; the full set of protocols and gait diagrams for the

@@ -153,9 +153,7 @@ NetSpec NetSpec::from_config(const Config& cfg, int64_t privileged_dim) {
   s.init_std = cfg.num("networks.init_std");
   if (s.init_std <= 0) throw InputError("'networks.init_std' must be positive");
   s.normalize = cfg.boolean("networks.normalize");
-  s.adaptor = cfg.str("networks.adaptor.kind");
-  if (s.adaptor != "cnn" && s.adaptor != "tcn")
-    throw InputError("'networks.adaptor.kind' must be cnn or tcn, got '" + s.adaptor + "'");
+  s.adaptor = parse_adaptor(cfg.str("networks.adaptor.kind"));
   s.embed = cfg.integer("networks.adaptor.embed");
   s.channels = cfg.integer("networks.adaptor.channels");
   s.kernels = sizes(cfg, "networks.adaptor.cnn.kernels");
@@ -166,7 +164,7 @@ NetSpec NetSpec::from_config(const Config& cfg, int64_t privileged_dim) {
   s.dilations = sizes(cfg, "networks.adaptor.tcn.dilations");
   if (s.embed < 1 || s.channels < 1 || s.tcn_kernel < 1)
     throw InputError("adaptor embed, channels and kernel must be at least 1");
-  if (s.adaptor == "tcn") {
+  if (s.adaptor == AdaptorKind::kTcn) {
     if (s.dilations.empty()) throw InputError("'networks.adaptor.tcn.dilations' needs at least one block");
     for (size_t b = 1; b < s.dilations.size(); ++b)
       if (s.dilations[b] % s.dilations[b - 1] != 0)
@@ -175,12 +173,20 @@ NetSpec NetSpec::from_config(const Config& cfg, int64_t privileged_dim) {
   return s;
 }
 
+AdaptorKind parse_adaptor(const std::string& text) {
+  if (text == "cnn") return AdaptorKind::kCnn;
+  if (text == "tcn") return AdaptorKind::kTcn;
+  throw InputError("'networks.adaptor.kind' must be cnn or tcn, got '" + text + "'");
+}
+
+const char* adaptor_name(AdaptorKind kind) { return kind == AdaptorKind::kCnn ? "cnn" : "tcn"; }
+
 std::string NetSpec::describe() const {
   std::ostringstream o;
   o << "obs=" << obs_dim << " privileged=" << privileged_dim << " actions=" << action_dim << " history=" << history
     << " latent=" << latent << " encoder=" << join(encoder) << " policy=" << join(policy) << " critic=" << join(critic)
-    << " adaptor=" << adaptor;
-  if (adaptor == "cnn")
+    << " adaptor=" << adaptor_name(adaptor);
+  if (adaptor == AdaptorKind::kCnn)
     o << " embed=" << embed << " channels=" << channels << " kernels=" << join(kernels) << " strides=" << join(strides);
   else
     o << " channels=" << channels << " kernel=" << tcn_kernel << " dilations=" << join(dilations);
@@ -222,7 +228,7 @@ torch::Tensor Adaptor::forward_windows(const torch::Tensor& rows, const torch::T
 }
 
 std::shared_ptr<Adaptor> make_adaptor(const NetSpec& spec) {
-  if (spec.adaptor == "tcn") return std::make_shared<TcnAdaptor>(spec);
+  if (spec.adaptor == AdaptorKind::kTcn) return std::make_shared<TcnAdaptor>(spec);
   return std::make_shared<CnnAdaptor>(spec);
 }
 

@@ -14,12 +14,17 @@
 
 namespace ftquad::rl {
 
+// phi's two kinds; networks.adaptor.kind's text (cnn, tcn) is read and written here alone.
+enum class AdaptorKind { kCnn, kTcn };
+AdaptorKind parse_adaptor(const std::string& text);  // InputError naming the key
+const char* adaptor_name(AdaptorKind kind);          // cnn, tcn
+
 struct NetSpec {
   int64_t obs_dim = 42, privileged_dim = 163, action_dim = 12, history = 50, latent = 8;
   std::vector<int64_t> encoder, policy, critic;
   double init_std = 1.0;
   bool normalize = true;
-  std::string adaptor = "cnn";  // cnn | tcn
+  AdaptorKind adaptor = AdaptorKind::kCnn;
   int64_t embed = 16, channels = 16;
   std::vector<int64_t> kernels, strides;  // cnn: one conv per entry
   int64_t tcn_kernel = 3;
