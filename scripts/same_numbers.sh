@@ -1,0 +1,46 @@
+#!/bin/bash
+# scripts/same_numbers.sh OLD NEW: a refactor changes no number. Runs the same short trainings
+# ([JT], [T], [SS]), an eval and the four protocols with both ftquad binaries and compares
+# their metrics, policy.pt files and result JSON (timings aside). Prints ALL EQUAL or DIFFERENT.
+set -e
+cd "$(dirname "$0")/.."
+P=results/failure_jt_cnn/policy.pt
+for tag in old new; do
+  B=$1; [ $tag = new ] && B=$2
+  D=/tmp/same_$tag; rm -rf $D; mkdir -p $D
+  T="--envs 16 --threads 2 --set ppo.steps_per_env=16 --set train.progress=off --set train.eval.every=2 --set train.eval.episodes=2 --set train.eval.seconds=1"
+  $B train $T --frames 1024 --run-dir $D/jt > /dev/null
+  $B train $T --frames 768 --set train.method=teacher --run-dir $D/t > /dev/null
+  $B train $T --frames 1024 --set train.method=ss --run-dir $D/ss > /dev/null
+  $B eval --checkpoint $P --episodes 8 --seconds 3 --threads 2 --json $D/eval.json > /dev/null
+  $B eval --checkpoint $P --protocol survival --instances 4 --threads 2 --json $D/survival.json > /dev/null
+  $B eval --checkpoint $D/jt/checkpoints/$(ls $D/jt/checkpoints | tail -1) --protocol return --env failure --instances 2 --threads 2 --json $D/return.json > /dev/null
+  $B eval --checkpoint $P --protocol multi --joints 2 --instances 2 --threads 2 --json $D/multi.json > /dev/null
+  $B eval --checkpoint $P --protocol lock_modes --instances 2 --threads 2 --json $D/lock_modes.json > /dev/null
+done
+/usr/bin/python3 - <<'PY'
+import json, filecmp
+def metrics(p):
+    out=[]
+    for l in open(p):
+        j=json.loads(l)
+        for k in ["wall_s","fps","collect_s","env_s","act_s","update_s"]: j.pop(k,None)
+        if "check" in j: j["check"].pop("seconds",None)
+        out.append(j)
+    return out
+def result(p):
+    j=json.load(open(p))
+    for k in ["seconds","env_steps_per_s","wall_s","steps_per_s"]: j.pop(k,None)
+    j.get("agent",{}).pop("checkpoint",None); j.pop("checkpoint",None)
+    return j
+ok=True
+for run in ["jt","t","ss"]:
+    same = metrics(f"/tmp/same_old/{run}/metrics.jsonl")==metrics(f"/tmp/same_new/{run}/metrics.jsonl")
+    pol = filecmp.cmp(f"/tmp/same_old/{run}/policy.pt", f"/tmp/same_new/{run}/policy.pt", shallow=False)
+    print(f"train {run}: metrics equal {same}, policy.pt identical {pol}"); ok &= same and pol
+for r in ["eval","survival","return","multi","lock_modes"]:
+    same = result(f"/tmp/same_old/{r}.json")==result(f"/tmp/same_new/{r}.json")
+    print(f"{r}: JSON equal {same}"); ok &= same
+print("ALL EQUAL" if ok else "DIFFERENT")
+raise SystemExit(0 if ok else 1)
+PY
