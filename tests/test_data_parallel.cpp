@@ -312,6 +312,23 @@ TEST(DataParallel, RanksWithDifferentConfigsAreRefused) {
   EXPECT_NE(log.find("rank 1's config differs from rank 0's: '  seed: 2' against rank 0's '  seed: 1'"), std::string::npos) << log;
 }
 
+TEST(DataParallel, ARankThatFailsByItselfIsNamedByTheOthers) {
+  test::ScratchDir dir;
+  const std::string run = (dir.path / "run").string();
+  ASSERT_EQ(ftquad(std::string(kTinyRanks) + " --frames 32 --run-dir " + run).code, 0);
+  // A resume whose rank 1 cannot place rank 0's checkpoint: its run folder cannot be made.
+  const std::string vars = "WORLD_SIZE=2 MASTER_ADDR=127.0.0.1 MASTER_PORT=" + std::to_string(cli::free_local_port());
+  auto rank = [&](int r, const std::string& run_dir) {
+    return "RANK=" + std::to_string(r) + " " + vars + " " + FTQUAD_BINARY + " train --resume --frames 64 --timeout 60 --run-dir " +
+           run_dir + " > " + (dir.path / ("log" + std::to_string(r))).string() + " 2>&1";
+  };
+  ftquad_command("{ " + rank(0, run) + " & " + rank(1, "/proc/ftquad_cannot_be_made") + "; wait; }");
+  const std::string log = read_all((dir.path / "log0").string());
+  EXPECT_NE(log.find("rank 0: "), std::string::npos) << log;
+  EXPECT_NE(log.find("stopping because rank 1 failed: "), std::string::npos) << log;
+  EXPECT_NE(read_all((dir.path / "log1").string()).find("ftquad_cannot_be_made"), std::string::npos);
+}
+
 TEST(DataParallel, TorchrunStartsTheRanks) {
   if (!std::filesystem::exists("/usr/bin/torchrun")) GTEST_SKIP() << "no torchrun (Debian's python3-torch)";
   test::ScratchDir dir;
