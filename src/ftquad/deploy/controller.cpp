@@ -116,8 +116,18 @@ MotorCommand Controller::tick(const std::optional<RobotState>& fresh, bool misse
 nlohmann::json Controller::run() {
   const double dt = info_.control_dt;
   const long total = std::lround(options_.seconds / dt);
-  nlohmann::json ticks = nlohmann::json::array();
+  // The loop only fills preallocated records; the JSON is built after the last tick, so that
+  // no tick allocates.
+  struct TickRecord {
+    Phase phase;
+    double late_us, cycle_us, inference_us;
+    bool missed, has_position;
+    std::array<double, 3> position;
+  };
+  std::vector<TickRecord> records;
   std::vector<double> inference;
+  records.reserve(static_cast<size_t>(std::max(total, 0L)));
+  inference.reserve(records.capacity());
   long misses = 0;
   bool missed = false;
   const double start = monotonic_s();
@@ -132,15 +142,22 @@ nlohmann::json Controller::run() {
     missed = options_.realtime && done > deadline + dt;
     misses += missed;
     if (inference_us_ > 0) inference.push_back(inference_us_);
-    ticks.push_back({{"t", k * dt},
-                     {"phase", phase_name(phase_)},
-                     {"late_us", options_.realtime ? (woke - deadline) * 1e6 : 0.0},
-                     {"cycle_us", (done - woke) * 1e6},
-                     {"inference_us", inference_us_},
-                     {"missed", missed},
-                     {"position", state_ ? nlohmann::json(state_->position) : nlohmann::json()}});
+    records.push_back({phase_, options_.realtime ? (woke - deadline) * 1e6 : 0.0, (done - woke) * 1e6, inference_us_, missed,
+                       state_.has_value(), state_ ? state_->position : std::array<double, 3>{}});
   }
   for (int n = 0; n < 3; ++n) robot_.send(MotorCommand::damping());  // never leave the robot on the last target
+
+  nlohmann::json ticks = nlohmann::json::array();
+  for (size_t i = 0; i < records.size(); ++i) {
+    const TickRecord& r = records[i];
+    ticks.push_back({{"t", static_cast<long>(i) * dt},
+                     {"phase", phase_name(r.phase)},
+                     {"late_us", r.late_us},
+                     {"cycle_us", r.cycle_us},
+                     {"inference_us", r.inference_us},
+                     {"missed", r.missed},
+                     {"position", r.has_position ? nlohmann::json(r.position) : nlohmann::json()}});
+  }
 
   nlohmann::json events = nlohmann::json::array();
   for (size_t e = 0; e < events_.size(); ++e)
