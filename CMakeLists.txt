@@ -30,6 +30,7 @@ set(FTQUAD_CONFIG_DIR "${CMAKE_SOURCE_DIR}/configs")
 add_library(ftquad_common
   src/ftquad/common/config.cpp
   src/ftquad/common/io.cpp
+  src/ftquad/common/percentile.cpp
   src/ftquad/common/thread_pool.cpp)
 target_include_directories(ftquad_common PUBLIC src)
 target_compile_definitions(ftquad_common PRIVATE FTQUAD_CONFIG_DIR="${FTQUAD_CONFIG_DIR}")

@@ -6,6 +6,7 @@
 
 #include "ftquad/cli/commands.h"
 #include "ftquad/common/error.h"
+#include "ftquad/common/percentile.h"
 #include "ftquad/deploy/policy_export.h"
 #include "ftquad/deploy/realtime.h"
 
@@ -33,7 +34,7 @@ void add_bench_infer(CLI::App* bench) {
       p.act(history.data_ptr<float>(), action.data());
       t = (deploy::monotonic_s() - start) * 1e6;
     }
-    const double p50 = deploy::percentile(us, 0.5), p99 = deploy::percentile(us, 0.99);
+    const double p50 = percentile(us, 50), p99 = percentile(us, 99);
     const double max = *std::max_element(us.begin(), us.end());
     const nlohmann::json j = {{"policy", *policy}, {"iterations", *iterations}, {"threads", 1},
                               {"inference_us_p50", p50}, {"inference_us_p99", p99}, {"inference_us_max", max}};

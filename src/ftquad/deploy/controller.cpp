@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "ftquad/common/error.h"
+#include "ftquad/common/percentile.h"
 #include "ftquad/deploy/realtime.h"
 #include "ftquad/env/observation.h"
 
@@ -184,8 +185,8 @@ nlohmann::json Controller::run() {
                                   {"distance_m", distance},
                                   {"mean_forward_velocity", velocity},
                                   {"deadline_misses", misses},
-                                  {"inference_us_p50", percentile(inference, 0.5)},
-                                  {"inference_us_p99", percentile(inference, 0.99)},
+                                  {"inference_us_p50", percentile(inference, 50)},
+                                  {"inference_us_p99", percentile(inference, 99)},
                                   {"rejected_packets", robot_.rejected_packets()},
                                   {"robot_rejected_commands", state_ ? state_->rejected_commands : 0}};
   return {{"control_dt", dt}, {"startup_s", options_.startup_s}, {"softlocks", locks},

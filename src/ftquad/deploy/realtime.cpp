@@ -29,10 +29,4 @@ bool use_realtime_scheduling(int priority) {
   return sched_setscheduler(0, SCHED_FIFO, &p) == 0;
 }
 
-double percentile(std::vector<double> values, double p) {
-  if (values.empty()) return 0;
-  std::sort(values.begin(), values.end());
-  return values[static_cast<size_t>(std::lround(p * static_cast<double>(values.size() - 1)))];
-}
-
 }  // namespace ftquad::deploy

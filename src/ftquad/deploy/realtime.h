@@ -1,6 +1,5 @@
 #pragma once
-// Monotonic time, sleeping until an absolute deadline (no drift from relative sleeps), and
-// latency percentiles.
+// Monotonic time, and sleeping until an absolute deadline (no drift from relative sleeps).
 #include <vector>
 
 namespace ftquad::deploy {
@@ -11,7 +10,5 @@ void sleep_until(double deadline_s);
 // not wait behind batch work on a busy machine; false where the system refuses (no
 // CAP_SYS_NICE), which only costs timing jitter.
 bool use_realtime_scheduling(int priority);
-// The p-quantile (0..1, nearest rank) of `values`; 0 when empty.
-double percentile(std::vector<double> values, double p);
 
 }  // namespace ftquad::deploy

@@ -13,16 +13,6 @@ double mean(const std::vector<double>& v) {
   return v.empty() ? 0.0 : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
 }
 
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  if (!(p >= 0 && p <= 100)) throw InputError("percentile must be within 0..100");
-  std::sort(v.begin(), v.end());
-  const double rank = p / 100.0 * static_cast<double>(v.size() - 1);
-  const size_t lo = static_cast<size_t>(std::floor(rank));
-  const size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (rank - static_cast<double>(lo)) * (v[hi] - v[lo]);
-}
-
 std::vector<double> trailing_mean(const std::vector<double>& v, size_t window) {
   if (window < 1) throw InputError("a trailing mean needs a window of at least 1");
   std::vector<double> out;

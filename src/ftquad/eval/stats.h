@@ -5,12 +5,13 @@
 #include <functional>
 #include <vector>
 
+#include "ftquad/common/percentile.h"
+
 namespace ftquad::eval {
 
+using ftquad::percentile;
+
 double mean(const std::vector<double>& v);  // 0 for an empty list
-// The p-th percentile (p in [0, 100]) with linear interpolation between order statistics
-// (numpy's default): p = 0 is the minimum, 100 the maximum, 50 the median.
-double percentile(std::vector<double> v, double p);
 // Each value replaced by the mean of it and the window - 1 before it (fewer at the start).
 std::vector<double> trailing_mean(const std::vector<double>& v, std::size_t window);
 // Survival after a failure, percent of `window`: the clock starts at the failure and stops
