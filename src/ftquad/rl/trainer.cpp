@@ -149,9 +149,9 @@ Trainer::Trainer(const Config& cfg, const std::string& run_dir, bool resume, con
 }
 
 std::string Trainer::receive_checkpoint(const std::string& leader_checkpoint) {
-  const bool has = dp_.share("resume", leader_checkpoint.empty() ? "" : "yes") == "yes";
-  if (!has) return "";
-  const std::string name = dp_.share("resume_name", dp_.leader() ? fs::path(leader_checkpoint).filename().string() : "");
+  // An empty name: rank 0 has no checkpoint, and every rank reports it.
+  const std::string name = dp_.share("resume_name", fs::path(leader_checkpoint).filename().string());
+  if (name.empty()) return "";
   const std::string content = dp_.share("resume_checkpoint", dp_.leader() ? read_file(leader_checkpoint) : "");
   if (dp_.leader()) return leader_checkpoint;
   const fs::path path = fs::path(run_dir_) / "checkpoints" / name;
