@@ -95,6 +95,7 @@ int run_ranks(int nproc) {
   ::sigaction(SIGTERM, &sa, nullptr);
   ::sigaction(SIGALRM, &sa, nullptr);
   std::map<pid_t, int> running;  // pid -> rank
+  std::map<int, int> ended;      // rank -> wait status
   for (int r = 0; r < nproc; ++r) running[start_rank(r, nproc, port, args)] = r;
   // A rank that ends with kExitPeerLost only saw another rank go: the cause is a rank
   // that failed otherwise, or one that had to be killed after the grace period (it hung).
@@ -120,6 +121,7 @@ int run_ranks(int nproc) {
     }
     const int rank = running[pid];
     running.erase(pid);
+    ended[rank] = status;
     if (WIFEXITED(status) && WEXITSTATUS(status) == 130) stopped = true;
     if (WIFEXITED(status) && (WEXITSTATUS(status) == 0 || WEXITSTATUS(status) == 130)) continue;
     const bool consequence = (WIFEXITED(status) && WEXITSTATUS(status) == kExitPeerLost) || (ending && WIFSIGNALED(status));
@@ -139,8 +141,12 @@ int run_ranks(int nproc) {
     std::cerr << "ftquad: rank " << hung_rank << " of " << nproc << " hung: rank " << cause_rank
               << " lost it, and it did not end within 10 s of SIGTERM, so the launcher killed it\n";
   else
-    std::cerr << "ftquad: rank " << cause_rank << " of " << nproc << " " << describe(cause_status)
-              << "; the launcher ended the other ranks\n";
+  {
+    std::cerr << "ftquad: rank " << cause_rank << " of " << nproc << " " << describe(cause_status) << "; the launcher ended the other ranks:";
+    for (const auto& [rank, status] : ended)
+      if (rank != cause_rank) std::cerr << " rank " << rank << " " << describe(status) << ";";
+    std::cerr << "\n";
+  }
   return exit_code(cause_status);
 }
 

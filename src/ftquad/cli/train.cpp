@@ -64,7 +64,7 @@ Config resolve_config(const TrainOptions& o, const std::string& run_dir, const r
   return cfg;
 }
 
-void train(const TrainOptions& o, const rl::DataParallel& dp) {
+void train(const TrainOptions& o, const rl::DataParallel& dp, const std::atomic<bool>& stop) {
   if (o.resume && o.run_dir.empty()) throw InputError("--resume needs --run-dir, the run folder to continue");
   const std::string run_dir = o.run_dir.empty() ? default_run_dir(o.config.file) : o.run_dir;
   rl::Trainer trainer(resolve_config(o, run_dir, dp), run_dir, o.resume, dp);
@@ -72,10 +72,7 @@ void train(const TrainOptions& o, const rl::DataParallel& dp) {
     std::cout << "training " << rl::method_name(trainer.spec().method) << " into " << run_dir << " (" << trainer.spec().envs << " envs, "
               << trainer.spec().threads << " threads" << (dp.world_size() > 1 ? " per rank, " + std::to_string(dp.world_size()) + " ranks" : "")
               << ", " << trainer.spec().total_frames() / 1e6 << "M frames)\n";
-  {
-    StopOnSignal stop;
-    trainer.run(stop.flag());
-  }
+  trainer.run(stop);
   if (!trainer.finished()) {
     if (dp.leader())
       std::cout << "stopped at iteration " << trainer.iteration() << " (" << trainer.frames() << " frames); checkpoint written."
@@ -95,10 +92,13 @@ void run(const TrainOptions& o) {
     if (const int code = run_ranks(o.nproc); code != 0) throw CLI::RuntimeError(code);
     return;
   }
+  // Installed until the error is printed: the launcher's SIGTERM to a rank that already
+  // lost its peer must not end it before it says why.
+  StopOnSignal stop;
   std::unique_ptr<rl::DataParallel> dp;
   try {
     dp = std::make_unique<rl::DataParallel>(rl::WorldSpec::from_environment(o.timeout_s));
-    train(o, *dp);
+    train(o, *dp, stop.flag());
   } catch (const rl::PeerError& e) {
     std::cerr << "ftquad: error: " << e.what() << "\n";
     throw CLI::RuntimeError(kExitPeerLost);
