@@ -51,7 +51,8 @@ add_library(ftquad_env
   src/ftquad/env/reward.cpp
   src/ftquad/env/vec_env.cpp
   src/ftquad/env/layout.cpp
-  src/ftquad/env/physics_bench.cpp)
+  src/ftquad/env/physics_bench.cpp
+  src/ftquad/env/sim_fault.cpp)
 target_link_libraries(ftquad_env PUBLIC ftquad_robot ftquad_terrain nlohmann_json::nlohmann_json PRIVATE PkgConfig::TINYXML2)
 # The env and what it stands on also go into the Python module, a shared library.
 set_target_properties(ftquad_common ftquad_robot ftquad_terrain ftquad_env PROPERTIES POSITION_INDEPENDENT_CODE ON)
@@ -162,7 +163,8 @@ add_executable(ftquad_tests
   tests/test_eval.cpp
   tests/test_deploy.cpp
   tests/test_crash.cpp
-  tests/test_data_parallel.cpp)
+  tests/test_data_parallel.cpp
+  tests/test_sim_fault.cpp)
 target_link_libraries(ftquad_tests PRIVATE ftquad_cli_lib GTest::gtest_main)
 target_compile_definitions(ftquad_tests PRIVATE
   FTQUAD_BINARY="$<TARGET_FILE:ftquad>" FTQUAD_SOURCE_DIR="${CMAKE_SOURCE_DIR}" FTQUAD_BUILD_DIR="${CMAKE_BINARY_DIR}")

@@ -24,7 +24,7 @@ def metrics(p):
     out=[]
     for l in open(p):
         j=json.loads(l)
-        for k in ["wall_s","fps","collect_s","env_s","act_s","update_s"]: j.pop(k,None)
+        for k in ["wall_s","fps","collect_s","env_s","act_s","update_s","sim_faults"]: j.pop(k,None)  # sim_faults: a key older binaries lack
         if "check" in j: j["check"].pop("seconds",None)
         out.append(j)
     return out

@@ -13,6 +13,7 @@
 #include <tinyxml2.h>
 
 #include "ftquad/common/error.h"
+#include "ftquad/env/sim_fault.h"
 #include "ftquad/robot/actuators.h"
 
 namespace fs = std::filesystem;
@@ -222,6 +223,7 @@ Scene::Scene(const RobotSpec& robot, const Terrain& terrain, double physics_dt) 
   if (!fs::exists(robot.model)) throw InputError("robot model '" + robot.model + "' (config key 'robot.model') does not exist");
   RobotSpec resolved = robot;  // feet as the compiled model names them
   mju_user_warning = quiet_warning;
+  catch_mujoco_errors();
   TempDir dir;
   float lo = 0, range = 1;
   {

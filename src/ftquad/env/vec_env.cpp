@@ -5,6 +5,7 @@
 
 #include "ftquad/common/error.h"
 #include "ftquad/env/observation.h"
+#include "ftquad/env/sim_fault.h"
 
 namespace ftquad {
 namespace {
@@ -35,14 +36,6 @@ BaseState base_state(const mjData* d, const RobotIndex& r) {
   b.yaw = std::atan2(b.rot[3], b.rot[0]);
   b.heading_velocity = std::cos(b.yaw) * v[0] + std::sin(b.yaw) * v[1];
   return b;
-}
-
-bool finite_state(const mjModel* m, const mjData* d) {
-  for (int i = 0; i < m->nq; ++i)
-    if (!std::isfinite(d->qpos[i])) return false;
-  for (int i = 0; i < m->nv; ++i)
-    if (!std::isfinite(d->qvel[i])) return false;
-  return d->warning[mjWARN_BADQACC].number == 0;
 }
 
 }  // namespace
@@ -119,6 +112,13 @@ void VecEnv::step(const float* actions) {
   });
 }
 
+SimFaultCounts VecEnv::sim_faults() const {
+  SimFaultCounts total{};
+  for (const Env& e : envs_)
+    for (int k = 0; k < kNumSimFaults; ++k) total[k] += e.faults[k];
+  return total;
+}
+
 void VecEnv::add_failure(int env, const FailureEvent& e) {
   FailureState& f = envs_[env].failures;
   if (f.count >= FailureState::kMax) throw InputError("at most " + std::to_string(FailureState::kMax) + " failures at once");
@@ -174,6 +174,7 @@ void VecEnv::step_env(int i, mjModel* m, const float* action) {
   // A non-finite action (a learner's bug) ends the episode like a fall, before it reaches
   // the physics or the observation.
   if (!std::all_of(action, action + kNumJoints, [](float a) { return std::isfinite(a); })) {
+    ++e.faults[static_cast<int>(SimFault::kNonFiniteAction)];
     clear_reward(i);
     finish_step(i, m, true, false);
     return;
@@ -186,10 +187,13 @@ void VecEnv::step_env(int i, mjModel* m, const float* action) {
   for (int j = 0; j < kNumJoints; ++j) q[j] = d->qpos[r.qpos[j]];
   e.failures.update(e.steps * task.control_dt(), q);
   write_env_model(baseline_, r, spec_.failure, e.params, e.failures, m);
+  clear_warnings(d);
   const Effort effort = simulate(i, m, action);
   ++e.steps;
 
-  const bool finite = finite_state(m, d);
+  const std::optional<SimFault> fault = step_fault(m, d, effort.completed);
+  if (fault) ++e.faults[static_cast<int>(*fault)];
+  const bool finite = !fault;
   const GroundContacts contacts = ground_contacts(d, r);
   e.contact = contacts.feet;
   const BaseState base = base_state(d, r);
@@ -249,7 +253,10 @@ VecEnv::Effort VecEnv::simulate(int i, mjModel* m, const float* action) {
       r.set_torque(d, j, tau);
       tau_out[j] = static_cast<float>(tau);
     }
-    mj_step(m, d);
+    if (!guarded(mj_step, m, d)) {
+      effort.completed = false;
+      break;
+    }
     for (int j = 0; j < kNumJoints; ++j) {
       effort.power += std::abs(tau_out[j] * d->qvel[r.dof[j]]) / task.decimation;
       effort.torque_sq += tau_out[j] * tau_out[j] / task.decimation;

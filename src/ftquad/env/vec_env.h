@@ -14,6 +14,7 @@
 #include "ftquad/common/thread_pool.h"
 #include "ftquad/env/env_config.h"
 #include "ftquad/env/scene.h"
+#include "ftquad/env/sim_fault.h"
 
 namespace ftquad {
 
@@ -59,6 +60,8 @@ class VecEnv {
   const int* episode_length() const { return episode_length_.data(); }
   const float* episode_forward_velocity() const { return episode_velocity_.data(); }
   const FailureState& episode_failures(int env) const { return episode_failures_[env]; }
+  // Steps that went wrong since construction, by cause, over all envs (each ended its episode).
+  SimFaultCounts sim_faults() const;
 
   const mjData* data(int env) const { return envs_[env].data.get(); }
   const FailureState& failures(int env) const { return envs_[env].failures; }
@@ -74,7 +77,6 @@ class VecEnv {
   void set_tile(int env, int level, int column);
   // Pins an env's failures for its next resets (empty: back to the spec's schedule or draw).
   void set_failures(int env, const std::vector<FailureEvent>& events) { envs_[env].pinned_failures = events; }
-  // Replaces the failure schedule of every env from the next reset on.
   // The model values env `env` steps with (for checks that nothing leaks between envs).
   void write_model(int env, mjModel* m) const;
 
@@ -92,15 +94,17 @@ class VecEnv {
     std::array<double, kNumFeet> air_time{};
     std::array<bool, kNumFeet> contact{};
     double episode_return = 0, episode_velocity = 0;
+    SimFaultCounts faults{};
   };
   struct Effort {
     double power = 0, torque_sq = 0;  // means over the physics substeps
+    bool completed = true;            // false: mju_error cut the step short
   };
 
   void step_env(int i, mjModel* m, const float* action);
   // The physics substeps of one control step, with the PD law at the physics rate.
   Effort simulate(int i, mjModel* m, const float* action);
-  // A step that went wrong (non-finite action or state) earns nothing.
+  // A step that went wrong (a SimFault) earns nothing.
   void clear_reward(int i);
   // Records the end of an episode (and resets the env) where there is one, then observes.
   void finish_step(int i, mjModel* m, bool fell, bool timed_out);

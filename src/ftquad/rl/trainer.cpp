@@ -182,6 +182,7 @@ void Trainer::collect(double alpha, bool student_drives, bool with_history) {
   double env_s = 0, velocity_sum = 0, return_sum = 0, length_sum = 0;
   int episodes = 0;
   std::array<double, kNumRewardTerms> terms{};
+  const SimFaultCounts faults_before = env_->sim_faults();
 
   // The normalisers stay fixed through the rollout and take its observations at the end,
   // so that an observation has one normalised value in every window that holds it.
@@ -243,13 +244,16 @@ void Trainer::collect(double alpha, bool student_drives, bool with_history) {
   // The figures of all ranks' envs: the schedule's criterion moves alpha on every rank at once.
   std::vector<double> totals{static_cast<double>(T * N), velocity_sum, return_sum, length_sum, static_cast<double>(episodes)};
   totals.insert(totals.end(), terms.begin(), terms.end());
+  const SimFaultCounts faults_after = env_->sim_faults();
+  for (int k = 0; k < kNumSimFaults; ++k) totals.push_back(static_cast<double>(faults_after[k] - faults_before[k]));
   dp_.sum(totals);
   const double samples = totals[0];
   velocity_sum = totals[1];
   return_sum = totals[2];
   length_sum = totals[3];
   episodes = static_cast<int>(totals[4]);
-  std::copy(totals.begin() + 5, totals.end(), terms.begin());
+  std::copy(totals.begin() + 5, totals.begin() + 5 + kNumRewardTerms, terms.begin());
+  for (int k = 0; k < kNumSimFaults; ++k) last_.sim_faults[k] = static_cast<int64_t>(totals[5 + kNumRewardTerms + k]);
   last_.collect_s = since(start);
   last_.env_s = env_s;
   last_.act_s = last_.collect_s - env_s;
@@ -317,6 +321,8 @@ void Trainer::iterate(bool with_check) {
 nlohmann::json Trainer::metrics_line() const {
   nlohmann::json terms;
   for (int k = 0; k < kNumRewardTerms; ++k) terms[reward_term_names()[k]] = last_.reward_terms[k];
+  nlohmann::json faults;
+  for (int k = 0; k < kNumSimFaults; ++k) faults[sim_fault_name(static_cast<SimFault>(k))] = last_.sim_faults[k];
   const double dt = env_->spec().task.control_dt();
   return {{"iteration", state_.iteration},
           {"frames", state_.frames},
@@ -332,6 +338,7 @@ nlohmann::json Trainer::metrics_line() const {
           {"mean_episode_length_s", last_.mean_episode_length * dt},
           {"forward_velocity", last_.forward_velocity},
           {"reward_terms", terms},
+          {"sim_faults", faults},
           {"value_loss", last_.update.value_loss},
           {"surrogate_loss", last_.update.surrogate_loss},
           {"entropy", last_.update.entropy},

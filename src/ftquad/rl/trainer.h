@@ -56,6 +56,7 @@ struct IterationStats {
   double collect_s = 0, env_s = 0, act_s = 0, update_s = 0;
   double mean_reward = 0, mean_episode_length = 0, forward_velocity = 0;
   std::array<double, kNumRewardTerms> reward_terms{};
+  SimFaultCounts sim_faults{};  // this iteration's, over all ranks' envs
   UpdateStats update;
   double alpha = 0, beta = 0;
   double penalty_weight = 1;  // k of the penalty curriculum

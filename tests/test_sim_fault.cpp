@@ -1,0 +1,107 @@
+// Faults inside the simulation end the env's episode, are counted by cause, and never end
+// the process (training and evaluation go on).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <nlohmann/json.hpp>
+
+#include "ftquad/env/sim_fault.h"
+#include "helpers.h"
+
+namespace ftquad {
+namespace {
+
+int64_t count(const VecEnv& env, SimFault f) { return env.sim_faults()[static_cast<int>(f)]; }
+
+int64_t total(const VecEnv& env) {
+  int64_t n = 0;
+  for (const int64_t c : env.sim_faults()) n += c;
+  return n;
+}
+
+// A box on a plane.
+ModelPtr box_model(const test::ScratchDir& dir) {
+  const std::string path = dir.write("box.xml", "<mujoco><worldbody><geom type=\"plane\" size=\"1 1 .1\"/>"
+                                                "<body pos=\"0 0 .2\"><freejoint/><geom type=\"box\" size=\".1 .1 .1\"/>"
+                                                "</body></worldbody></mujoco>");
+  char error[512] = "";
+  ModelPtr m(mj_loadXML(path.c_str(), nullptr, error, sizeof error));
+  EXPECT_TRUE(m) << error;
+  return m;
+}
+
+TEST(SimFault, AMujocoErrorIsCaughtAndTheDataWorksAgainAfterAReset) {
+  catch_mujoco_errors();
+  test::ScratchDir dir;
+  ModelPtr tiny = box_model(dir);
+  ASSERT_TRUE(tiny);
+  tiny->nstack = 10;  // scratch memory too small for one step: MuJoCo's "Stack overflow"
+  DataPtr d(mj_makeData(tiny.get()));
+  ASSERT_TRUE(d);
+  EXPECT_FALSE(guarded(mj_step, tiny.get(), d.get()));
+  EXPECT_EQ(step_fault(tiny.get(), d.get(), false), SimFault::kMujocoError);
+
+  ModelPtr roomy = box_model(dir);  // the process is still here, and steps on
+  DataPtr e(mj_makeData(roomy.get()));
+  clear_warnings(e.get());
+  for (int k = 0; k < 10; ++k) ASSERT_TRUE(guarded(mj_step, roomy.get(), e.get()));
+  EXPECT_EQ(step_fault(roomy.get(), e.get(), true), std::nullopt);
+  EXPECT_LT(e->qpos[2], 0.2);  // it fell towards the plane
+}
+
+TEST(SimFault, ANaNWrittenIntoTheStateEndsTheEpisodeAndIsCountedAsMujocosReset) {
+  VecEnv env(test::spec_with({"randomization.enabled=false"}), 2, 1, 3);
+  const float zero[2 * kNumJoints] = {};
+  env.step(zero);
+  ASSERT_EQ(total(env), 0);
+  const_cast<mjData*>(env.data(1))->qpos[env.scene().robot().qpos[3]] = std::numeric_limits<double>::quiet_NaN();
+  env.step(zero);
+  EXPECT_FALSE(env.done()[0]);
+  EXPECT_TRUE(env.done()[1]);
+  EXPECT_FALSE(env.timeout()[1]);
+  EXPECT_EQ(env.reward()[1], 0.0f);
+  EXPECT_EQ(count(env, SimFault::kBadState), 1);
+  EXPECT_EQ(total(env), 1);
+  for (int k = 0; k < 2 * kObsDim; ++k) EXPECT_TRUE(std::isfinite(env.obs()[k])) << k;
+  for (int s = 0; s < 20; ++s) env.step(zero);  // the new episode runs clean
+  EXPECT_EQ(total(env), 1);
+}
+
+TEST(SimFault, ANonFiniteActionIsCountedByItsCause) {
+  VecEnv env(test::spec_with({}), 1, 1, 1);
+  float bad[kNumJoints] = {};
+  bad[7] = std::numeric_limits<float>::infinity();
+  env.step(bad);
+  EXPECT_TRUE(env.done()[0]);
+  EXPECT_EQ(count(env, SimFault::kNonFiniteAction), 1);
+  EXPECT_EQ(total(env), 1);
+}
+
+// Stiff gains on a 50 ms physics step: the integration blows up within a step or two.
+const char* kUnstablePhysics = "--set robot.kp=1000 --set env.physics_dt=0.05";
+
+TEST(SimFault, UnstablePhysicsEndsEpisodesAndTrainingGoesOnCountingItInItsMetrics) {
+  test::ScratchDir dir;
+  const std::string run = (dir.path / "run").string();
+  const test::CliRun r = test::ftquad("train --config " + test::source_path("configs/train/failure_teacher.yaml") + " --envs 4 --threads 1 --frames 256 " +
+                          "--set ppo.steps_per_env=16 --set train.eval.every=0 --set train.progress=off " + kUnstablePhysics +
+                          " --run-dir " + run);
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::ifstream in(run + "/metrics.jsonl");
+  int64_t faults = 0;
+  int lines = 0;
+  for (std::string line; std::getline(in, line); ++lines) {
+    const auto metrics = nlohmann::json::parse(line);
+    EXPECT_LT(metrics.at("mean_episode_length").get<double>(), 2.0);  // episodes end at once
+    const auto counts = metrics.at("sim_faults");
+    ASSERT_EQ(counts.size(), static_cast<size_t>(kNumSimFaults));
+    for (int k = 0; k < kNumSimFaults; ++k) faults += counts.at(sim_fault_name(static_cast<SimFault>(k))).get<int64_t>();
+  }
+  EXPECT_EQ(lines, 4);  // every iteration ran
+  EXPECT_GT(faults, 0);
+}
+
+}  // namespace
+}  // namespace ftquad
