@@ -2,7 +2,7 @@
 BUILD ?= build
 JOBS ?= $(shell nproc)
 
-.PHONY: setup build run test bench clean
+.PHONY: setup build run test bench fuzz clean
 
 setup:
 	./scripts/setup.sh $(BUILD)
@@ -31,5 +31,14 @@ bench: build
 	$(BUILD)/ftquad bench learn --json
 	PYTHONPATH=$(BUILD)/python /usr/bin/python3 scripts/bench_python.py
 
+# libFuzzer targets (clang, ASan + UBSan) for the parsers of untrusted input, each run for
+# FUZZ_SECONDS: docs/reliability.md.
+FUZZ_SECONDS ?= 60
+fuzz:
+	FTQUAD_FUZZ=1 ./scripts/setup.sh $(BUILD)
+	cmake -S fuzz -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo
+	cmake --build build-fuzz -j $(JOBS)
+	./scripts/fuzz.sh build-fuzz $(FUZZ_SECONDS)
+
 clean:
-	rm -rf $(BUILD)
+	rm -rf $(BUILD) build-fuzz

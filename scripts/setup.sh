@@ -17,6 +17,8 @@ packages=(
   chromium                            # the report test opens the HTML report headless
   stress-ng                           # the test that loads every core
 )
+# `make fuzz` only: clang and its libFuzzer runtime.
+[ "${FTQUAD_FUZZ:-0}" = 1 ] && packages+=(clang libclang-rt-14-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -14,6 +14,7 @@
 
 #include "ftquad/common/error.h"
 #include "ftquad/deploy/controller.h"
+#include "ftquad/deploy/history.h"
 #include "ftquad/deploy/policy_export.h"
 #include "ftquad/deploy/realtime.h"
 #include "ftquad/deploy/sim_server.h"
@@ -864,6 +865,15 @@ TEST(PlayCli, RecordsAnMp4WithNoDisplayUnderXvfb) {
   EXPECT_NE(probe.find("width=320"), std::string::npos) << probe;
   EXPECT_NE(probe.find("nb_read_frames=50"), std::string::npos) << probe;
   EXPECT_FALSE(std::filesystem::exists(video + ".tmp.mp4"));
+}
+
+TEST(History, JsonHistoriesAreReadOldestFirstAndOnlyAsFiniteFloats) {
+  using deploy::parse_history;
+  EXPECT_EQ(parse_history("{\"history\": [[1, 2], [3, -4.5]]}", "h", 2, 2), (std::vector<float>{1, 2, 3, -4.5f}));
+  // 1e300 is valid JSON but no float: it would reach the policy as infinity.
+  for (const char* bad : {"{\"history\": [[1e300, 0], [0, 0]]}", "{\"history\": [[1, 2]]}", "{\"history\": [[1, 2], [3]]}",
+                          "{\"history\": [[1, 2], [3, \"4\"]]}", "[[1, 2], [3, 4]]", "{\"history\": [[1, 2], [3, 4]"})
+    EXPECT_THROW(parse_history(bad, "h", 2, 2), InputError) << bad;
 }
 
 }  // namespace

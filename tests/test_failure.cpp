@@ -14,6 +14,18 @@ FailureSpec failure_spec(const std::vector<std::string>& sets) {
   return spec.failure;
 }
 
+TEST(FailureFlags, ReadJointTimeAndToleranceAndRefuseWhatIsNotAFailure) {
+  const RobotSpec robot = test::spec_with({}).robot;
+  const FailureEvent e = parse_failure_event("--lock", "RL_thigh@1.5:-0.2", FailureKind::kLock, robot);
+  EXPECT_EQ(robot.joints[e.joint], "RL_thigh");
+  EXPECT_EQ(e.time, 1.5);
+  EXPECT_EQ(e.tolerance, -0.2);
+  // "inf" reads as a number (std::stod), and a lock at t = inf never comes.
+  for (const char* bad : {"FR_hip@inf", "FR_hip@-1", "FR_hip@nan", "FR_hip@1:inf", "FR_hip@", "@1", "FR_hip@1x", "FR_knee@1", "3@1"})
+    EXPECT_THROW(parse_failure_event("--lock", bad, FailureKind::kLock, robot), InputError) << bad;
+  EXPECT_THROW(parse_failure_event("--free-swing", "FR_hip@1:0.1", FailureKind::kFreeSwing, robot), InputError);
+}
+
 TEST(FailureSampling, FollowsThePapersDistributions) {
   const FailureSpec spec = failure_spec({"failure.enabled=true", "failure.time=[2, 8]", "failure.theta_max=0.2"});
   Rng rng(7);

@@ -2,6 +2,7 @@
 // The controller's last H observations, oldest first, with the env's semantics: the first
 // observation of a run fills every slot (as an episode start does in VecEnv).
 #include <cstddef>
+#include <string>
 #include <vector>
 
 namespace ftquad::deploy {
@@ -17,5 +18,10 @@ class ObservationHistory {
   int length_, dim_;
   std::vector<float> data_;
 };
+
+// A history given as JSON text, {"history": [[dim numbers] x length]}, oldest first, as
+// `ftquad infer` reads it; InputError naming `origin` for anything else, a value that is not
+// a finite float included.
+std::vector<float> parse_history(const std::string& text, const std::string& origin, int length, int dim);
 
 }  // namespace ftquad::deploy

@@ -58,7 +58,9 @@ FailureEvent parse_failure_event(const std::string& flag, const std::string& tex
   } catch (const std::logic_error&) {
     throw InputError(flag + ": cannot read the numbers in '" + text + "'");
   }
-  if (!(e.time >= 0) || !std::isfinite(e.tolerance)) throw InputError(flag + ": bad time or tolerance in '" + text + "'");
+  // A lock at an infinite time would never come: refused with the negative and NaN ones.
+  if (!std::isfinite(e.time) || e.time < 0 || !std::isfinite(e.tolerance))
+    throw InputError(flag + ": bad time or tolerance in '" + text + "'");
   return e;
 }
 

@@ -1,0 +1,43 @@
+# libFuzzer targets for ftquad's parsers of untrusted input, built with clang and
+# AddressSanitizer + UndefinedBehaviorSanitizer: `make fuzz FUZZ_SECONDS=N` from the top.
+# They compile the parsers' own sources (no LibTorch), so the build takes a few minutes.
+cmake_minimum_required(VERSION 3.16)
+project(ftquad_fuzz CXX)
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "the fuzzers need clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
+endif()
+set(SANITIZE -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+add_compile_options(-g -O1 ${SANITIZE} -fsanitize=fuzzer-no-link)
+add_link_options(${SANITIZE})
+
+set(ROOT ${CMAKE_CURRENT_SOURCE_DIR}/..)
+find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
+find_library(MUJOCO_LIBRARY mujoco REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
+pkg_check_modules(TINYXML2 REQUIRED IMPORTED_TARGET tinyxml2)
+
+file(GLOB ENV_SOURCES ${ROOT}/src/ftquad/env/*.cpp)
+add_library(parsers STATIC
+  ${ROOT}/src/ftquad/common/config.cpp ${ROOT}/src/ftquad/common/io.cpp
+  ${ROOT}/src/ftquad/common/percentile.cpp ${ROOT}/src/ftquad/common/thread_pool.cpp
+  ${ROOT}/src/ftquad/robot/robot.cpp ${ROOT}/src/ftquad/robot/actuators.cpp
+  ${ROOT}/src/ftquad/terrain/terrain.cpp ${ROOT}/src/ftquad/terrain/tiles.cpp
+  ${ENV_SOURCES}
+  ${ROOT}/src/ftquad/deploy/protocol.cpp ${ROOT}/src/ftquad/deploy/packet_auth.cpp
+  ${ROOT}/src/ftquad/deploy/history.cpp)
+target_include_directories(parsers PUBLIC ${ROOT}/src ${MUJOCO_INCLUDE_DIR})
+target_compile_definitions(parsers PRIVATE FTQUAD_CONFIG_DIR="${ROOT}/configs")
+target_link_libraries(parsers PUBLIC ${MUJOCO_LIBRARY} yaml-cpp nlohmann_json::nlohmann_json Threads::Threads
+                      PkgConfig::SODIUM PkgConfig::TINYXML2)
+
+foreach(target config packets history lock)
+  add_executable(fuzz_${target} fuzz_${target}.cpp)
+  target_link_libraries(fuzz_${target} PRIVATE parsers)
+  target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
+endforeach()

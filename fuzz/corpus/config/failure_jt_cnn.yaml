@@ -1,0 +1,8 @@
+# [JT] joint training (the paper's method) with the 1-D CNN student.
+# FailureEnv (joint locks), small scale: flat ground, the small networks of defaults.yaml,
+# a budget that fits a 2-core machine.
+include: ../env/failure_flat.yaml
+train:
+  method: jt
+networks:
+  adaptor: {kind: cnn}
