@@ -1,15 +1,16 @@
 #!/bin/bash
-# scripts/fuzz.sh BUILD SECONDS: runs each libFuzzer target of fuzz/ for SECONDS, starting
-# from its seed corpus (fuzz/corpus/T, read only) and the inputs earlier runs found
-# (BUILD/corpus/T). Keeps libFuzzer's own summary lines, then one line per target:
-# executions, coverage (edges), features and corpus size. A crash, hang, leak or sanitizer
-# report leaves its input in BUILD/findings and makes the script fail.
+# scripts/fuzz.sh BUILD SECONDS [TARGETS]: runs each libFuzzer target of fuzz/ (or those
+# named, e.g. "config lock") for SECONDS, starting from its seed corpus (fuzz/corpus/T, read
+# only) and the inputs earlier runs found (BUILD/corpus/T). Keeps libFuzzer's own summary
+# lines, then one line per target: executions, coverage (edges), features and corpus size.
+# A crash, hang, leak or sanitizer report leaves its input in BUILD/findings and makes the
+# script fail.
 set -uo pipefail
 cd "$(dirname "$0")/.."
-BUILD=$1 SECONDS_EACH=$2
+BUILD=$1 SECONDS_EACH=$2 TARGETS=${3:-config packets history lock}
 status=0
 summary=""
-for target in config packets history lock; do
+for target in $TARGETS; do
   mkdir -p "$BUILD/corpus/$target" "$BUILD/findings"
   log="$BUILD/fuzz_$target.log"
   "$BUILD/fuzz_$target" -max_total_time="$SECONDS_EACH" -print_final_stats=1 -timeout=10 -rss_limit_mb=2048 \

@@ -210,6 +210,8 @@ TEST(VecEnv, NonFiniteActionsEndTheEpisodeWithFiniteObservations) {
   EXPECT_TRUE(env.done()[0]);
   EXPECT_FALSE(env.timeout()[0]);
   for (int k = 0; k < kObsDim; ++k) EXPECT_TRUE(std::isfinite(env.obs()[k]));
+  const SimFaultCounts faults = env.sim_faults();  // counted by its cause, and only there
+  for (int k = 0; k < kNumSimFaults; ++k) EXPECT_EQ(faults[k], k == static_cast<int>(SimFault::kNonFiniteAction) ? 1 : 0);
 }
 
 }  // namespace

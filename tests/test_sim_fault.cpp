@@ -69,16 +69,6 @@ TEST(SimFault, ANaNWrittenIntoTheStateEndsTheEpisodeAndIsCountedAsMujocosReset) 
   EXPECT_EQ(total(env), 1);
 }
 
-TEST(SimFault, ANonFiniteActionIsCountedByItsCause) {
-  VecEnv env(test::spec_with({}), 1, 1, 1);
-  float bad[kNumJoints] = {};
-  bad[7] = std::numeric_limits<float>::infinity();
-  env.step(bad);
-  EXPECT_TRUE(env.done()[0]);
-  EXPECT_EQ(count(env, SimFault::kNonFiniteAction), 1);
-  EXPECT_EQ(total(env), 1);
-}
-
 // Stiff gains on a 50 ms physics step: the integration blows up within a step or two.
 const char* kUnstablePhysics = "--set robot.kp=1000 --set env.physics_dt=0.05";
 
