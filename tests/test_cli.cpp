@@ -325,8 +325,13 @@ TEST(Cli, BadStallRulesAreOneMessageNamingTheOption) {
 TEST(Cli, ReproduceTinyRunsEveryStageAndASecondCallSkipsThem) {
   test::ScratchDir dir;
   const std::string out = (dir.path / "rep").string();
+  // What a kill while [T] B's run folder was being built would leave: it is not resumed.
+  const auto torn = std::filesystem::path(out) / "runs" / "failure_teacher.tmp" / "checkpoints";
+  std::filesystem::create_directories(torn);
+  std::ofstream(torn / "iter_000009.pt") << "torn";
   const CliRun first = ftquad("reproduce --scale tiny --threads 1 --seeds 1,2 --out " + out);
   ASSERT_EQ(first.code, 0) << first.output;
+  EXPECT_FALSE(std::filesystem::exists(torn.parent_path()));
   for (const char* stage : {"train failure_teacher_half", "train base_ss_tcn ", "evaluate failure_jt_cnn.survival", "train failure_jt_cnn_seed2", "evaluate standing_base.return",
                             "gait of base_jt_cnn", "write report"})
     EXPECT_NE(first.output.find(stage), std::string::npos) << stage;

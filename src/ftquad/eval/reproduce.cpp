@@ -196,15 +196,20 @@ class Reproduction {
     cfg.set("train.frames", YAML::Node(static_cast<long>(scale_.budget)));
     add_train(full, cfg, scale_.budget / 2, [this, half, full](Config&) {
       if (fs::exists(run_dir(full))) return;
+      // Built under a temporary name and renamed: a kill while it is built leaves no partial
+      // run folder for the next sitting to resume from.
+      const fs::path tmp = run_dir(full).string() + ".tmp";
+      fs::remove_all(tmp);
       if (fs::exists(run_dir(half))) {
-        fs::copy(run_dir(half), run_dir(full), fs::copy_options::recursive);
-        return;
+        fs::copy(run_dir(half), tmp, fs::copy_options::recursive);
+      } else {
+        // A sitting without the run folders: [T] B/2's final checkpoint and curves carry it on
+        // (the same checkpoint the copied folder would resume from).
+        fs::create_directories(tmp / "checkpoints");
+        fs::copy_file(out_ / teacher_checkpoint(half), tmp / "checkpoints" / "iter_000000.pt");
+        fs::copy_file(out_ / curves(half), tmp / "metrics.jsonl");
       }
-      // A sitting without the run folders: [T] B/2's final checkpoint and curves carry it on
-      // (the same checkpoint the copied folder would resume from).
-      fs::create_directories(run_dir(full) / "checkpoints");
-      fs::copy_file(out_ / teacher_checkpoint(half), run_dir(full) / "checkpoints" / "iter_000000.pt");
-      fs::copy_file(out_ / curves(half), run_dir(full) / "metrics.jsonl");
+      fs::rename(tmp, run_dir(full));
     });
     add_evals(full, false);
   }
