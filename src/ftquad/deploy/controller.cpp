@@ -9,13 +9,6 @@
 #include "ftquad/env/observation.h"
 
 namespace ftquad::deploy {
-namespace {
-
-double yaw_of(const std::array<double, 4>& q) {
-  return std::atan2(2 * (q[0] * q[3] + q[1] * q[2]), 1 - 2 * (q[2] * q[2] + q[3] * q[3]));
-}
-
-}  // namespace
 
 const char* phase_name(Phase p) {
   return p == Phase::kStartup ? "startup" : p == Phase::kPolicy ? "policy" : "damping";
@@ -90,7 +83,7 @@ MotorCommand Controller::tick(const std::optional<RobotState>& fresh, bool misse
       observe();
       history_.reset(obs_.data());
       start_position_ = state_->position;
-      start_yaw_ = yaw_of(state_->quat);
+      start_yaw_ = yaw_of(state_->quat.data());
       start_time_ = t;
     } else {
       if (!have_startup_pose_) startup_pose_ = state_->q;

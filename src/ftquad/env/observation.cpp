@@ -1,5 +1,7 @@
 #include "ftquad/env/observation.h"
 
+#include <cmath>
+
 #include <mujoco/mujoco.h>
 
 namespace ftquad {
@@ -20,6 +22,10 @@ std::array<double, 3> body_gravity(const double* quat) {
   mjtNum rot[9];
   mju_quat2Mat(rot, quat);
   return {-rot[6], -rot[7], -rot[8]};  // world -z in the body frame: the third row of body-to-world
+}
+
+double yaw_of(const double* q) {
+  return std::atan2(2 * (q[0] * q[3] + q[1] * q[2]), 1 - 2 * (q[2] * q[2] + q[3] * q[3]));
 }
 
 }  // namespace ftquad

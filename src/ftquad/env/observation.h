@@ -26,5 +26,8 @@ void build_observation(const ObsSpec& spec, const std::array<double, kNumJoints>
 // Unit gravity direction in the body frame from the base orientation quaternion (w, x, y, z,
 // body to world), as an IMU reports it.
 std::array<double, 3> body_gravity(const double* quat);
+// Heading (rad, about world z) of the same quaternion. VecEnv takes it from the rotation
+// matrix it already has, which can differ from this in the last bit.
+double yaw_of(const double* quat);
 
 }  // namespace ftquad

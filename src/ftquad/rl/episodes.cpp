@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "ftquad/common/error.h"
+#include "ftquad/env/observation.h"
 #include "ftquad/rl/env_tensors.h"
 
 namespace ftquad::rl {
@@ -12,8 +13,7 @@ namespace ftquad::rl {
 namespace {
 
 double heading(const VecEnv& env, int i) {
-  const mjtNum* q = env.data(i)->qpos + env.scene().robot().root_qpos + 3;  // w, x, y, z
-  return std::atan2(2 * (q[0] * q[3] + q[1] * q[2]), 1 - 2 * (q[2] * q[2] + q[3] * q[3]));
+  return yaw_of(env.data(i)->qpos + env.scene().robot().root_qpos + 3);  // w, x, y, z
 }
 
 // The (level, column) of the tile under env i's base; -1 each off the tiles.
