@@ -137,12 +137,12 @@ int run_ranks(int nproc) {
   }
   ::alarm(0);
   if (cause_rank < 0) return stopped ? 130 : 0;
-  if (hung_rank >= 0 && exit_code(cause_status) == kExitPeerLost)
+  if (hung_rank >= 0 && exit_code(cause_status) == kExitPeerLost) {
     std::cerr << "ftquad: rank " << hung_rank << " of " << nproc << " hung: rank " << cause_rank
               << " lost it, and it did not end within 10 s of SIGTERM, so the launcher killed it\n";
-  else
-  {
-    std::cerr << "ftquad: rank " << cause_rank << " of " << nproc << " " << describe(cause_status) << "; the launcher ended the other ranks:";
+  } else {
+    std::cerr << "ftquad: rank " << cause_rank << " of " << nproc << " " << describe(cause_status)
+              << "; the launcher ended the other ranks:";
     for (const auto& [rank, status] : ended)
       if (rank != cause_rank) std::cerr << " rank " << rank << " " << describe(status) << ";";
     std::cerr << "\n";

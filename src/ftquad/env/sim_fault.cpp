@@ -1,7 +1,7 @@
 #include "ftquad/env/sim_fault.h"
 
-#include <csetjmp>
 #include <cmath>
+#include <csetjmp>
 #include <cstdio>
 #include <cstdlib>
 #include <mutex>

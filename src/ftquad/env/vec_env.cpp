@@ -193,7 +193,6 @@ void VecEnv::step_env(int i, mjModel* m, const float* action) {
 
   const std::optional<SimFault> fault = step_fault(m, d, effort.completed);
   if (fault) ++e.faults[static_cast<int>(*fault)];
-  const bool finite = !fault;
   const GroundContacts contacts = ground_contacts(d, r);
   e.contact = contacts.feet;
   const BaseState base = base_state(d, r);
@@ -215,7 +214,7 @@ void VecEnv::step_env(int i, mjModel* m, const float* action) {
       e.air_time[f] = 0;
     }
   }
-  if (finite)
+  if (!fault)
     reward_[i] = compute_reward(spec_.reward, in, task.control_dt(), reward_terms_.data() + static_cast<size_t>(i) * kNumRewardTerms);
   else
     clear_reward(i);
@@ -225,7 +224,7 @@ void VecEnv::step_env(int i, mjModel* m, const float* action) {
   e.episode_velocity += base.heading_velocity;
   step_velocity_[i] = static_cast<float>(base.heading_velocity);
 
-  const bool fell = !finite || contacts.terminate || base.gravity[2] > -std::cos(task.max_tilt_deg * M_PI / 180.0) ||
+  const bool fell = fault || contacts.terminate || base.gravity[2] > -std::cos(task.max_tilt_deg * M_PI / 180.0) ||
                     base.z - terrain_.height(base.x, base.y) < task.min_height;
   finish_step(i, m, fell, !fell && e.steps >= e.time_limit);
 }
