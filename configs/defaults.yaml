@@ -92,7 +92,9 @@ networks:
     embed: 16                   # per-step embedding of o_t before the convolutions
     channels: 16
     cnn: {kernels: [8, 5, 5], strides: [4, 1, 1]}
-    tcn: {kernel: 3, dilations: [1, 2, 4, 8]}   # two convolutions per residual block
+    # two convolutions per residual block; a receptive field (1 + 2 (kernel - 1) sum of the
+    # dilations: 43 steps) inside env.history lets the update share each step's work
+    tcn: {kernel: 4, dilations: [1, 2, 4]}
 
 ppo:
   steps_per_env: 24

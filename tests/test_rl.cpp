@@ -291,8 +291,13 @@ TEST(Networks, HistoryRowsHoldEveryStepsWindowsOnceAcrossResets) {
 TEST(Networks, PhiOnSharedRowsEqualsPhiWindowByWindowInOutputsAndGradients) {
   const int T = 24, N = 6;
   const auto rec = record_histories(T, N);
-  for (const std::string kind : {"cnn", "tcn"}) {
-    Agent agent(rl::NetSpec::from_config(test::config_with({"networks.adaptor.kind=" + kind}), 163));
+  // The default TCN's receptive field (43 steps) fits the history, so it shares each row's
+  // work; kernel 3 with dilations 1, 2, 4, 8 (61 steps) reads the padding: window by window.
+  for (const std::string kind : {"cnn", "tcn", "tcn_61"}) {
+    std::vector<std::string> sets = {"networks.adaptor.kind=" + kind.substr(0, 3)};
+    if (kind == "tcn_61") sets.push_back("networks.adaptor.tcn={kernel: 3, dilations: [1, 2, 4, 8]}");
+    Agent agent(rl::NetSpec::from_config(test::config_with(sets), 163));
+    EXPECT_EQ(agent->spec().tcn_receptive_field() <= 50, kind != "tcn_61") << kind;
     // Samples of whole envs (as PPO's minibatches by env) and a random subset (by sample).
     const auto by_env = rl::draw_minibatches(T, N, 2, rl::MinibatchBy::kEnv)[0];
     const auto by_sample = rl::draw_minibatches(T, N, 3, rl::MinibatchBy::kSample)[1];

@@ -101,7 +101,9 @@ class CnnAdaptor : public Adaptor {
 // Exact, and ~3x fewer steps than the full sequences for dilations 1, 2, 4, 8.
 class TcnAdaptor : public Adaptor {
  public:
-  explicit TcnAdaptor(const NetSpec& s) : Adaptor(s.obs_dim, s.channels, s.history), first_dilation_(s.dilations[0]) {
+  explicit TcnAdaptor(const NetSpec& s)
+      : Adaptor(s.obs_dim, s.channels, s.history), first_dilation_(s.dilations[0]), dilations_(s.dilations),
+        receptive_field_(s.tcn_receptive_field()) {
     const auto& d = s.dilations;
     for (size_t b = 0; b < d.size(); ++b) {
       const int64_t grid = (s.history - 1) / d[b] + 1;  // steps on block b's grid
@@ -124,6 +126,24 @@ class TcnAdaptor : public Adaptor {
     }
     return out_->forward(x.select(1, -1));
   }
+  // With the receptive field inside the window, no newest step reads the causal padding, so
+  // each block's dilated convolutions run once over the rows (valid, no padding; output p
+  // belongs to the row of its last tap) and each window reads z_hat at its newest row.
+  // Otherwise z_hat depends on where its window starts: window by window.
+  torch::Tensor forward_windows(const torch::Tensor& rows, const torch::Tensor& starts) override {
+    if (receptive_field_ > history_) return Adaptor::forward_windows(rows, starts);
+    auto x = embed(rows);  // [L, C]; x[p] belongs to row p + lag
+    int64_t lag = 0;
+    for (size_t b = 0; b < dilations_.size(); ++b) {
+      auto& first = convs_[2 * b];
+      auto& second = convs_[2 * b + 1];
+      const auto y = second->forward_dilated(torch::elu(first->forward_dilated(x, dilations_[b])), dilations_[b]);
+      const int64_t shift = (first->kernel() - 1 + second->kernel() - 1) * dilations_[b];
+      x = torch::elu(x.slice(0, shift) + y);
+      lag += shift;
+    }
+    return out_->forward(x.index_select(0, starts + (history_ - 1 - lag)));
+  }
 
  private:
   static torch::Tensor causal_pad(const torch::Tensor& x, int64_t kernel) {  // zeros before the oldest step
@@ -134,6 +154,8 @@ class TcnAdaptor : public Adaptor {
   }
 
   int64_t first_dilation_;
+  std::vector<int64_t> dilations_;
+  int64_t receptive_field_;
   std::vector<int64_t> strides_;  // block b's second convolution, in its grid's steps
   torch::nn::Linear out_{nullptr};
   std::vector<TemporalConv> convs_;
@@ -180,6 +202,12 @@ AdaptorKind parse_adaptor(const std::string& text) {
 }
 
 const char* adaptor_name(AdaptorKind kind) { return kind == AdaptorKind::kCnn ? "cnn" : "tcn"; }
+
+int64_t NetSpec::tcn_receptive_field() const {
+  int64_t field = 1;
+  for (int64_t d : dilations) field += 2 * (tcn_kernel - 1) * d;
+  return field;
+}
 
 std::string NetSpec::describe() const {
   std::ostringstream o;

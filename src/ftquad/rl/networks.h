@@ -31,6 +31,8 @@ struct NetSpec {
   std::vector<int64_t> dilations;  // tcn: one residual block per entry
 
   static NetSpec from_config(const Config& cfg, int64_t privileged_dim);
+  // Steps the TCN's z_hat reads: 1 + 2 (kernel - 1) (d_1 + d_2 + ...).
+  int64_t tcn_receptive_field() const;
   // One line naming every size; two agents load each other's weights iff their lines match.
   std::string describe() const;
 };
