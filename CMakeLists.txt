@@ -120,7 +120,8 @@ add_library(ftquad_deploy
   src/ftquad/deploy/safety.cpp
   src/ftquad/deploy/history.cpp
   src/ftquad/deploy/controller.cpp)
-target_link_libraries(ftquad_deploy PUBLIC ftquad_rl nlohmann_json::nlohmann_json PRIVATE PkgConfig::SODIUM)
+find_package(ZLIB REQUIRED)  # the protocol's CRC-32
+target_link_libraries(ftquad_deploy PUBLIC ftquad_rl nlohmann_json::nlohmann_json PRIVATE PkgConfig::SODIUM ZLIB::ZLIB)
 
 # The viewer: MuJoCo's renderer in a GLFW window, and mp4 through ffmpeg.
 find_package(glfw3 REQUIRED)

@@ -18,6 +18,7 @@ find_library(MUJOCO_LIBRARY mujoco REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
+find_package(ZLIB REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
 pkg_check_modules(TINYXML2 REQUIRED IMPORTED_TARGET tinyxml2)
@@ -34,7 +35,7 @@ add_library(parsers STATIC
 target_include_directories(parsers PUBLIC ${ROOT}/src ${MUJOCO_INCLUDE_DIR})
 target_compile_definitions(parsers PRIVATE FTQUAD_CONFIG_DIR="${ROOT}/configs")
 target_link_libraries(parsers PUBLIC ${MUJOCO_LIBRARY} yaml-cpp nlohmann_json::nlohmann_json Threads::Threads
-                      PkgConfig::SODIUM PkgConfig::TINYXML2)
+                      PkgConfig::SODIUM PkgConfig::TINYXML2 ZLIB::ZLIB)
 
 foreach(target config packets history lock)
   add_executable(fuzz_${target} fuzz_${target}.cpp)

@@ -11,6 +11,7 @@ packages=(
   libgloo-dev                         # c10d's Gloo headers: data-parallel training
   python3-torch                       # torchrun (launching ranks), examples/python
   libsodium-dev                       # HMAC tags of the robot protocol (--key-file)
+  zlib1g-dev                          # the robot protocol's CRC-32
   libtinyxml2-dev                     # reading robot models' classes (feet given as BODY/CLASS)
   pybind11-dev python3-dev python3-numpy python3-pytest   # the Python module and its tests
   python3-onnx                        # ftquad export --format onnx

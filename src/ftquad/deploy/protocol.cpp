@@ -1,7 +1,10 @@
 #include "ftquad/deploy/protocol.h"
 
+#include <zlib.h>
+
 #include <cmath>
 #include <cstring>
+#include <type_traits>
 
 namespace ftquad::deploy {
 namespace {
@@ -71,11 +74,29 @@ PacketError check_frame(const uint8_t* data, size_t size, size_t expected, uint3
   return PacketError::kNone;
 }
 
-template <size_t N>
-bool finite(const std::array<float, N>& v) {
-  for (float x : v)
-    if (!std::isfinite(x)) return false;
-  return true;
+// Each packet's body in wire order: encode, decode and the finiteness check walk this one
+// list (the robot interface pairs the same fields with its own structs).
+template <typename Packet, typename F>  // Packet: [const] StatePacket
+void state_body(Packet& p, F&& f) {
+  f(p.tick), f(p.mode), f(p.q), f(p.qdot), f(p.quat), f(p.gyro), f(p.accel), f(p.foot_force), f(p.contacts),
+      f(p.position), f(p.velocity), f(p.command_seq), f(p.rejected_commands);
+}
+template <typename Packet, typename F>  // Packet: [const] CommandPacket
+void command_body(Packet& p, F&& f) {
+  f(p.mode), f(p.q), f(p.qdot), f(p.kp), f(p.kd), f(p.tau);
+}
+
+template <typename T>  // a number or an array of numbers
+bool finite(const T& v) {
+  if constexpr (std::is_floating_point_v<T>) {
+    return std::isfinite(v);
+  } else if constexpr (std::is_integral_v<T>) {
+    return true;
+  } else {
+    for (const auto& x : v)
+      if (!finite(x)) return false;
+    return true;
+  }
 }
 
 }  // namespace
@@ -94,49 +115,19 @@ const char* packet_error_name(PacketError e) {
   return "?";
 }
 
-uint32_t crc32(const uint8_t* data, size_t size) {
-  static const auto table = [] {
-    std::array<uint32_t, 256> t{};
-    for (uint32_t i = 0; i < 256; ++i) {
-      uint32_t c = i;
-      for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-      t[i] = c;
-    }
-    return t;
-  }();
-  uint32_t c = 0xFFFFFFFFu;
-  for (size_t i = 0; i < size; ++i) c = table[(c ^ data[i]) & 0xFF] ^ (c >> 8);
-  return c ^ 0xFFFFFFFFu;
-}
+uint32_t crc32(const uint8_t* data, size_t size) { return static_cast<uint32_t>(crc32_z(0, data, size)); }
 
 std::vector<uint8_t> encode(const StatePacket& p, const PacketAuth& auth) {
   Writer w(kStateSize);
   put_header(w, kStateMagic, p.seq);
-  w.put(p.tick);
-  w.put(p.mode);
-  w.put(p.q);
-  w.put(p.qdot);
-  w.put(p.quat);
-  w.put(p.gyro);
-  w.put(p.accel);
-  w.put(p.foot_force);
-  w.put(p.contacts);
-  w.put(p.position);
-  w.put(p.velocity);
-  w.put(p.command_seq);
-  w.put(p.rejected_commands);
+  state_body(p, [&](const auto& field) { w.put(field); });
   return w.finish(auth);
 }
 
 std::vector<uint8_t> encode(const CommandPacket& p, const PacketAuth& auth) {
   Writer w(kCommandSize);
   put_header(w, kCommandMagic, p.seq);
-  w.put(p.mode);
-  w.put(p.q);
-  w.put(p.qdot);
-  w.put(p.kp);
-  w.put(p.kd);
-  w.put(p.tau);
+  command_body(p, [&](const auto& field) { w.put(field); });
   return w.finish(auth);
 }
 
@@ -144,23 +135,10 @@ PacketError decode(const uint8_t* data, size_t size, StatePacket& out, const Pac
   Reader r(data);
   StatePacket p;
   if (const PacketError e = check_frame(data, size, kStateSize, kStateMagic, auth, r, p.seq); e != PacketError::kNone) return e;
-  r.get(p.tick);
-  r.get(p.mode);
-  r.get(p.q);
-  r.get(p.qdot);
-  r.get(p.quat);
-  r.get(p.gyro);
-  r.get(p.accel);
-  r.get(p.foot_force);
-  r.get(p.contacts);
-  r.get(p.position);
-  r.get(p.velocity);
-  r.get(p.command_seq);
-  r.get(p.rejected_commands);
+  bool all_finite = true;
+  state_body(p, [&](auto& field) { r.get(field), all_finite = all_finite && finite(field); });
   if (p.mode > static_cast<uint8_t>(RobotMode::kDamping)) return PacketError::kMode;
-  if (!finite(p.q) || !finite(p.qdot) || !finite(p.quat) || !finite(p.gyro) || !finite(p.accel) || !finite(p.foot_force) ||
-      !finite(p.position) || !finite(p.velocity))
-    return PacketError::kNotFinite;
+  if (!all_finite) return PacketError::kNotFinite;
   out = p;
   return PacketError::kNone;
 }
@@ -169,15 +147,11 @@ PacketError decode(const uint8_t* data, size_t size, CommandPacket& out, const P
   Reader r(data);
   CommandPacket p;
   if (const PacketError e = check_frame(data, size, kCommandSize, kCommandMagic, auth, r, p.seq); e != PacketError::kNone) return e;
-  r.get(p.mode);
-  r.get(p.q);
-  r.get(p.qdot);
-  r.get(p.kp);
-  r.get(p.kd);
-  r.get(p.tau);
+  bool all_finite = true;
+  command_body(p, [&](auto& field) { r.get(field), all_finite = all_finite && finite(field); });
   if (p.mode != static_cast<uint8_t>(RobotMode::kPd) && p.mode != static_cast<uint8_t>(RobotMode::kDamping))
     return PacketError::kMode;
-  if (!finite(p.q) || !finite(p.qdot) || !finite(p.kp) || !finite(p.kd) || !finite(p.tau)) return PacketError::kNotFinite;
+  if (!all_finite) return PacketError::kNotFinite;
   out = p;
   return PacketError::kNone;
 }

@@ -7,12 +7,39 @@
 namespace ftquad::deploy {
 namespace {
 
-template <typename To, typename From, size_t N>
-std::array<To, N> cast(const std::array<From, N>& v) {
-  std::array<To, N> out{};
-  for (size_t i = 0; i < N; ++i) out[i] = static_cast<To>(v[i]);
-  return out;
+// `to` takes `from`'s value in the other side's representation: float on the wire, double
+// here; the mode as its byte; the contacts as bit f for foot f.
+template <typename To, typename From>
+void carry(To& to, const From& from) {
+  to = static_cast<To>(from);
 }
+template <typename To, typename From, size_t N>
+void carry(std::array<To, N>& to, const std::array<From, N>& from) {
+  for (size_t i = 0; i < N; ++i) to[i] = static_cast<To>(from[i]);
+}
+void carry(uint8_t& bits, const std::array<bool, kNumFeet>& contacts) {
+  bits = 0;
+  for (int f = 0; f < kNumFeet; ++f) bits |= contacts[f] ? (1u << f) : 0u;
+}
+void carry(std::array<bool, kNumFeet>& contacts, const uint8_t& bits) {
+  for (int f = 0; f < kNumFeet; ++f) contacts[f] = bits & (1u << f);
+}
+
+// Each packet field beside the field that it carries: to_packet and from_packet walk this
+// one list, f(packet's, robot side's).
+template <typename Packet, typename State, typename F>  // [const] StatePacket, [const] RobotState
+void state_fields(Packet& p, State& s, F&& f) {
+  f(p.tick, s.tick), f(p.mode, s.mode), f(p.q, s.q), f(p.qdot, s.qdot), f(p.quat, s.quat), f(p.gyro, s.gyro),
+      f(p.accel, s.accel), f(p.foot_force, s.foot_force), f(p.contacts, s.contacts), f(p.position, s.position),
+      f(p.velocity, s.velocity), f(p.command_seq, s.command_seq), f(p.rejected_commands, s.rejected_commands);
+}
+template <typename Packet, typename Command, typename F>  // [const] CommandPacket, [const] MotorCommand
+void command_fields(Packet& p, Command& c, F&& f) {
+  f(p.mode, c.mode), f(p.q, c.q), f(p.qdot, c.qdot), f(p.kp, c.kp), f(p.kd, c.kd), f(p.tau, c.tau);
+}
+
+const auto to_wire = [](auto& packet_field, const auto& field) { carry(packet_field, field); };
+const auto from_wire = [](const auto& packet_field, auto& field) { carry(field, packet_field); };
 
 }  // namespace
 
@@ -25,60 +52,26 @@ MotorCommand MotorCommand::damping() {
 StatePacket to_packet(const RobotState& s, uint32_t seq) {
   StatePacket p;
   p.seq = seq;
-  p.tick = s.tick;
-  p.mode = static_cast<uint8_t>(s.mode);
-  p.q = cast<float>(s.q);
-  p.qdot = cast<float>(s.qdot);
-  p.quat = cast<float>(s.quat);
-  p.gyro = cast<float>(s.gyro);
-  p.accel = cast<float>(s.accel);
-  p.foot_force = cast<float>(s.foot_force);
-  for (int f = 0; f < kNumFeet; ++f) p.contacts |= s.contacts[f] ? (1u << f) : 0u;
-  p.position = cast<float>(s.position);
-  p.velocity = cast<float>(s.velocity);
-  p.command_seq = s.command_seq;
-  p.rejected_commands = s.rejected_commands;
+  state_fields(p, s, to_wire);
   return p;
 }
 
 RobotState from_packet(const StatePacket& p) {
   RobotState s;
-  s.tick = p.tick;
-  s.mode = static_cast<RobotMode>(p.mode);
-  s.q = cast<double>(p.q);
-  s.qdot = cast<double>(p.qdot);
-  s.quat = cast<double>(p.quat);
-  s.gyro = cast<double>(p.gyro);
-  s.accel = cast<double>(p.accel);
-  s.foot_force = cast<double>(p.foot_force);
-  for (int f = 0; f < kNumFeet; ++f) s.contacts[f] = p.contacts & (1u << f);
-  s.position = cast<double>(p.position);
-  s.velocity = cast<double>(p.velocity);
-  s.command_seq = p.command_seq;
-  s.rejected_commands = p.rejected_commands;
+  state_fields(p, s, from_wire);
   return s;
 }
 
 CommandPacket to_packet(const MotorCommand& c, uint32_t seq) {
   CommandPacket p;
   p.seq = seq;
-  p.mode = static_cast<uint8_t>(c.mode);
-  p.q = cast<float>(c.q);
-  p.qdot = cast<float>(c.qdot);
-  p.kp = cast<float>(c.kp);
-  p.kd = cast<float>(c.kd);
-  p.tau = cast<float>(c.tau);
+  command_fields(p, c, to_wire);
   return p;
 }
 
 MotorCommand from_packet(const CommandPacket& p) {
   MotorCommand c;
-  c.mode = static_cast<RobotMode>(p.mode);
-  c.q = cast<double>(p.q);
-  c.qdot = cast<double>(p.qdot);
-  c.kp = cast<double>(p.kp);
-  c.kd = cast<double>(p.kd);
-  c.tau = cast<double>(p.tau);
+  command_fields(p, c, from_wire);
   return c;
 }
 
