@@ -82,6 +82,7 @@ target_link_libraries(ftquad_rl PUBLIC ftquad_env ${TORCH_LIBRARIES} nlohmann_js
 add_library(ftquad_eval
   src/ftquad/eval/stats.cpp
   src/ftquad/eval/survival.cpp
+  src/ftquad/eval/protocol_kind.cpp
   src/ftquad/eval/protocols.cpp
   src/ftquad/eval/svg.cpp
   src/ftquad/eval/gait.cpp

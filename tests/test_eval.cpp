@@ -460,7 +460,10 @@ TEST(Report, RejectsWhatIsNotAProtocolResult) {
   const std::string robots = dir.write("robots.json", R"({"protocol": "multi", "label": "x", "agent": {}, "terrains": {"all":
       {"per_robot": {"survival": [1], "walking": ["a"], "velocity_after": [null], "distance_after_m": [1],
                      "level_at_failure": [0], "level_at_end": [0]}}}})");
-  for (const auto& path : {plain, other, broken, partial, no_modes, robots, (dir.path / "missing.json").string()})
+  // Found by fuzz/fuzz_report.cpp: a return result whose agent's method is a number.
+  const std::string method = dir.write("method.json", R"({"protocol": "return", "label": "x", "env": "failure",
+      "agent": {"method": 3, "trained_env": "failure"}, "terrains": {"all": {"mean_return": 1}}})");
+  for (const auto& path : {plain, other, broken, partial, no_modes, robots, method, (dir.path / "missing.json").string()})
     EXPECT_THROW(eval::read_report_inputs({path}), InputError) << path;
   EXPECT_THROW(eval::read_report_inputs({}), InputError);
 }

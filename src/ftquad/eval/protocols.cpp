@@ -88,23 +88,6 @@ std::vector<int> joints_of_type(const RobotSpec& robot, const std::string& type)
 
 }  // namespace
 
-namespace {
-constexpr std::pair<Protocol, const char*> kProtocolNames[] = {
-    {Protocol::kSurvival, "survival"}, {Protocol::kReturn, "return"}, {Protocol::kMulti, "multi"}, {Protocol::kLockModes, "lock_modes"}};
-}  // namespace
-
-Protocol parse_protocol(const std::string& text) {
-  for (const auto& [p, name] : kProtocolNames)
-    if (text == name) return p;
-  throw InputError("unknown protocol '" + text + "' (survival, return, multi, lock_modes)");
-}
-
-const char* protocol_name(Protocol p) {
-  for (const auto& [q, name] : kProtocolNames)
-    if (q == p) return name;
-  throw std::logic_error("protocol_name: a Protocol without a name");
-}
-
 std::vector<std::string> default_terrains(Protocol protocol) {
   if (protocol == Protocol::kLockModes) return {"flat"};  // the paper's physical tests: a flat floor
   return {"smooth_slope", "rough_slope", "discrete"};

@@ -17,17 +17,12 @@
 #include <vector>
 
 #include "ftquad/common/config.h"
+#include "ftquad/eval/protocol_kind.h"
 #include "ftquad/eval/survival.h"
 #include "ftquad/rl/checkpoint.h"
 #include "ftquad/rl/episodes.h"
 
 namespace ftquad::eval {
-
-// The protocols, one name each. Their text (--protocol, a result's "protocol") is read and
-// written by parse_protocol and protocol_name alone.
-enum class Protocol { kSurvival, kReturn, kMulti, kLockModes };
-Protocol parse_protocol(const std::string& text);  // InputError naming the four
-const char* protocol_name(Protocol p);             // survival, return, multi, lock_modes
 
 struct ProtocolOptions {
   Protocol protocol = Protocol::kSurvival;

@@ -9,8 +9,8 @@
 
 #include "ftquad/common/error.h"
 #include "ftquad/common/io.h"
+#include "ftquad/eval/protocol_kind.h"
 #include "ftquad/rl/method.h"
-#include "ftquad/eval/protocols.h"
 #include "ftquad/eval/stats.h"
 #include "ftquad/eval/svg.h"
 
@@ -26,9 +26,9 @@ namespace {
 // per_robot (where there is one): lists of one length, of numbers (velocity_after may be null).
 bool per_robot_ok(const json& summary) {
   if (!summary.contains("per_robot")) return true;
-  const json& robots = summary["per_robot"];
+  const json& robots = summary.at("per_robot");
   if (!robots.is_object() || !robots.contains("level_at_failure") || !robots["level_at_failure"].is_array()) return false;
-  const size_t n = robots["level_at_failure"].size();
+  const size_t n = robots.at("level_at_failure").size();
   for (const char* key : {"survival", "walking", "velocity_after", "distance_after_m", "level_at_failure", "level_at_end"}) {
     if (!robots.contains(key) || !robots[key].is_array() || robots[key].size() != n) return false;
     for (const auto& v : robots[key])
@@ -36,6 +36,8 @@ bool per_robot_ok(const json& summary) {
   }
   return true;
 }
+
+Report report_of(const ReportInputs& in, const std::string& title, const std::string& preface);  // below
 
 json read_result(const fs::path& path) {
   json j;
@@ -59,16 +61,23 @@ json read_result(const fs::path& path) {
     for (const char* mode : {"softlock", "hardlock"})
       for (const char* type : {"hip", "thigh", "calf"})
         ok = ok && j.contains("modes") && j["modes"].contains(mode) && j["modes"][mode].contains(type) &&
-             j["modes"][mode][type].is_object();
+             j.at("modes")[mode][type].is_object();
   } else if (ok) {
     ok = j.contains("terrains") && j["terrains"].is_object() && j["terrains"].contains("all");
     if (ok)
-      for (const auto& [name, row] : j["terrains"].items()) ok = ok && row.is_object();
+      for (const auto& [name, row] : j.at("terrains").items()) ok = ok && row.is_object();
     if (ok && kind == Protocol::kSurvival) ok = j["terrains"]["all"].contains("survival_quantiles");
   }
   if (!ok) throw InputError("'" + path.string() + "' is a " + protocol + " result without its label, agent or figures");
-  if (!modes && !per_robot_ok(j["terrains"]["all"]))
+  if (!modes && !per_robot_ok(j.at("terrains").at("all")))
     throw InputError("'" + path.string() + "' has per_robot figures that are not lists of numbers of one length");
+  // The tables read many more fields: the result alone through all of them, so that one of
+  // the wrong type is an input error naming this file (fuzz/fuzz_report.cpp found such).
+  try {
+    report_of(ReportInputs{{j}, {}, {}}, "", "");
+  } catch (const json::exception& e) {
+    throw InputError("'" + path.string() + "' has a field the report cannot read: " + e.what());
+  }
   return j;
 }
 
@@ -167,18 +176,18 @@ std::string num(const json& row, const char* key, int digits = 3) {
 std::string env_name(const std::string& env) { return env == "failure" ? "FailureEnv" : "BaseEnv"; }
 
 std::string agent_name(const json& r) {
-  return r["label"].get<std::string>() + " (" + env_name(r["agent"].value("trained_env", "")) + ")";
+  return r.at("label").get<std::string>() + " (" + env_name(r.at("agent").value("trained_env", "")) + ")";
 }
 
 std::vector<const json*> of_protocol(const ReportInputs& in, Protocol protocol) {
   std::vector<const json*> out;
   for (const auto& r : in.results)
-    if (r["protocol"] == protocol_name(protocol)) out.push_back(&r);
+    if (r.at("protocol") == protocol_name(protocol)) out.push_back(&r);
   return out;
 }
 
 // Phase-1 (or only) budget of "4M" / "2M+2M", in millions.
-double first_budget(const json& r) { return std::atof(r["agent"].value("frames", "0").c_str()); }
+double first_budget(const json& r) { return std::atof(r.at("agent").value("frames", "0").c_str()); }
 
 // The paper's columns of Table I, the column each is divided by (the independent teacher
 // of the same env: [T] B, or [T] B/2 for the [SS] student distilled from it), and the
@@ -220,27 +229,27 @@ Table table1(const ReportInputs& in) {
   // must not show its [T] B/2 as B.
   double teacher_budget = 0;
   for (const json* r : of_protocol(in, Protocol::kReturn))
-    if ((*r)["agent"]["method"] == rl::method_name(rl::Method::kTeacher)) teacher_budget = std::max(teacher_budget, first_budget(*r));
+    if ((*r).at("agent").at("method") == rl::method_name(rl::Method::kTeacher)) teacher_budget = std::max(teacher_budget, first_budget(*r));
   for (const std::string env : {"base", "failure"}) {
     std::map<std::string, const json*> cells;
     for (const json* r : of_protocol(in, Protocol::kReturn)) {
-      const json& a = (*r)["agent"];
-      if ((*r)["env"] != env) continue;
-      if (a["method"] == "standing") {
+      const json& a = (*r).at("agent");
+      if ((*r).at("env") != env) continue;
+      if (a.at("method") == "standing") {
         cells["standing"] = r;
         continue;
       }
-      if (a["trained_env"] != env) continue;
-      const std::string method = rl::method_label(rl::parse_method(a["method"]));
+      if (a.at("trained_env") != env) continue;
+      const std::string method = rl::method_label(rl::parse_method(a.at("method")));
       const bool half = method != "JT" && teacher_budget > 0 && first_budget(*r) < teacher_budget;
       std::string key = method;
-      if (method != "T") key += " " + a["adaptor"].get<std::string>();
+      if (method != "T") key += " " + a.at("adaptor").get<std::string>();
       if (method != "JT") key += half ? " half" : " full";
       if (method == "JT" && a.value("jt_ramp", "") == "iterations") key += " iterations";
       cells[key] = r;
     }
     if (cells.empty()) continue;
-    auto ret = [&](const std::string& key) { return (*cells[key])["terrains"]["all"]["mean_return"].get<double>(); };
+    auto ret = [&](const std::string& key) { return (*cells[key]).at("terrains").at("all").at("mean_return").get<double>(); };
     std::vector<std::string> row = {env_name(env)};
     for (const auto& c : paper_table1()) {
       const double paper = env == "base" ? c.base : c.failure;
@@ -263,8 +272,8 @@ Table returns_table(const ReportInputs& in) {
           "(not Table I's denominator: for a [JT] student it is pi fed a latent it no longer trains on).",
           {"Agent", "Evaluated in", "Instances", "Return", "Teacher's return", "Normalised"}, {}};
   for (const json* r : of_protocol(in, Protocol::kReturn)) {
-    const json& all = (*r)["terrains"]["all"];
-    t.rows.push_back({agent_name(*r), env_name((*r)["env"]), num(all, "instances", 6), num(all, "mean_return"),
+    const json& all = (*r).at("terrains").at("all");
+    t.rows.push_back({agent_name(*r), env_name((*r).at("env")), num(all, "instances", 6), num(all, "mean_return"),
                       num(all, "teacher_return"), num(all, "normalized_return", 3)});
   }
   return t;
@@ -319,12 +328,12 @@ std::optional<std::vector<std::vector<double>>> robots_of(const SeedGroup& g, co
                                                           size_t count) {
   std::vector<std::vector<double>> values;
   for (const json* r : g.results) {
-    const json& all = (*r)["terrains"]["all"];
-    if (!all.contains("per_robot") || !all["per_robot"].contains(key) || all["per_robot"][key].size() < begin + count)
+    const json& all = (*r).at("terrains").at("all");
+    if (!all.contains("per_robot") || !all.at("per_robot").contains(key) || all.at("per_robot").at(key).size() < begin + count)
       return std::nullopt;
     std::vector<double> v;
     for (size_t i = begin; i < begin + count; ++i) {
-      const json& x = all["per_robot"][key][i];
+      const json& x = all.at("per_robot").at(key).at(i);
       v.push_back(x.is_number() ? x.get<double>() : NAN);  // null: no alive step after the failure
     }
     values.push_back(v);
@@ -344,8 +353,8 @@ std::string estimate(const SeedGroup& g, const std::string& terrain, const std::
   }
   std::vector<double> v;
   for (const json* r : g.results)
-    if ((*r)["terrains"].contains(terrain) && (*r)["terrains"][terrain].contains(row_key))
-      v.push_back((*r)["terrains"][terrain][row_key].get<double>());
+    if ((*r).at("terrains").contains(terrain) && (*r).at("terrains").at(terrain).contains(row_key))
+      v.push_back((*r).at("terrains").at(terrain).at(row_key).get<double>());
   return v.empty() ? "–" : fmt(mean(v));
 }
 
@@ -373,20 +382,20 @@ Table table2(const ReportInputs& in) {
     const json& first = *g.results.front();
     std::vector<std::string> terrains = first.value("terrain_types", std::vector<std::string>{});
     if (terrains.empty())  // an older file: its rows without per-robot figures
-      for (const auto& [name, row] : first["terrains"].items())
+      for (const auto& [name, row] : first.at("terrains").items())
         if (name != "all") terrains.push_back(name);
     const size_t n = static_cast<size_t>(first.value("instances", 0));
     terrains.push_back("all");
     for (size_t c = 0; c < terrains.size(); ++c) {
       const std::string& terrain = terrains[c];
-      if (!first["terrains"].contains(terrain)) continue;
+      if (!first.at("terrains").contains(terrain)) continue;
       const bool all = terrain == "all";
       const size_t begin = all ? 0 : c * n, count = all ? (terrains.size() - 1) * n : n;
       // The paper's figures beside trained agents only, not beside the standing controller.
-      const auto paper = first["agent"].value("method", "") == "standing"
+      const auto paper = first.at("agent").value("method", "") == "standing"
                              ? std::nullopt
-                             : paper_table2(first["agent"].value("trained_env", ""), terrain);
-      auto row = [&](const json& r) -> const json& { return r["terrains"][terrain]; };
+                             : paper_table2(first.at("agent").value("trained_env", ""), terrain);
+      auto row = [&](const json& r) -> const json& { return r.at("terrains").at(terrain); };
       std::vector<std::string> cells = {agent_name(first), std::to_string(g.results.size()), terrain,
                                         group_mean(g, row, "instances", 6)};
       cells.push_back(paper ? with_paper(group_mean(g, row, "velocity_before"), (*paper)[0]) : group_mean(g, row, "velocity_before"));
@@ -416,21 +425,21 @@ Table level_table(const ReportInputs& in) {
           {}};
   for (const SeedGroup& g : seed_groups(in, Protocol::kSurvival))
     for (const json* r : g.results) {
-      const json& all = (*r)["terrains"]["all"];
+      const json& all = (*r).at("terrains").at("all");
       if (!all.contains("per_robot")) continue;
-      const json& robots = all["per_robot"];
+      const json& robots = all.at("per_robot");
       std::map<int, std::vector<size_t>> by_level;
-      for (size_t i = 0; i < robots["level_at_failure"].size(); ++i) by_level[robots["level_at_failure"][i].get<int>()].push_back(i);
+      for (size_t i = 0; i < robots.at("level_at_failure").size(); ++i) by_level[robots.at("level_at_failure").at(i).get<int>()].push_back(i);
       for (const auto& [level, members] : by_level) {
         std::vector<double> walking, survival, distance;
         int elsewhere = 0;
         for (size_t i : members) {
-          walking.push_back(robots["walking"][i].get<double>());
-          survival.push_back(robots["survival"][i].get<double>());
-          distance.push_back(robots["distance_after_m"][i].get<double>());
-          elsewhere += robots["level_at_end"][i].get<int>() != level;
+          walking.push_back(robots.at("walking").at(i).get<double>());
+          survival.push_back(robots.at("survival").at(i).get<double>());
+          distance.push_back(robots.at("distance_after_m").at(i).get<double>());
+          elsewhere += robots.at("level_at_end").at(i).get<int>() != level;
         }
-        const std::string name = agent_name(*r) + (g.results.size() > 1 ? ", train seed " + num((*r)["agent"], "train_seed", 12) : "");
+        const std::string name = agent_name(*r) + (g.results.size() > 1 ? ", train seed " + num((*r).at("agent"), "train_seed", 12) : "");
         t.rows.push_back({name, level < 0 ? "off the tiles" : std::to_string(level), std::to_string(members.size()),
                           fmt(mean(walking)), fmt(mean(survival)), fmt(mean(distance)),
                           fmt(elsewhere / static_cast<double>(members.size()), 2)});
@@ -446,7 +455,7 @@ Table multi_table(const ReportInputs& in) {
           {"Agent", "Seeds", "Joints", "Placement", "Instances", "Walking avg %", "Walking P25 %", "Walking P50 %",
            "Distance after", "Survival avg %", "P25 %", "P50 %", "Velocity after", "Heading drift (deg)"},
           {}};
-  auto all = [](const json& r) -> const json& { return r["terrains"]["all"]; };
+  auto all = [](const json& r) -> const json& { return r.at("terrains").at("all"); };
   for (const SeedGroup& g : seed_groups(in, Protocol::kMulti)) {
     const json& first = *g.results.front();
     std::vector<std::string> cells = {agent_name(first), std::to_string(g.results.size()), num(first, "joints"),
@@ -470,12 +479,12 @@ Table lock_table(const ReportInputs& in) {
   static const std::map<std::string, std::vector<double>> paper = {{"failure", {100, 100, 100, NAN, NAN, 100}},
                                                                   {"base", {100, 20, 5, NAN, NAN, 35}}};
   for (const json* r : of_protocol(in, Protocol::kLockModes)) {
-    const auto it = paper.find((*r)["agent"].value("trained_env", ""));
+    const auto it = paper.find((*r).at("agent").value("trained_env", ""));
     std::vector<std::string> cells = {agent_name(*r)};
     int k = 0;
     for (const char* mode : {"softlock", "hardlock"})
       for (const char* type : {"hip", "thigh", "calf"}) {
-        const json& row = (*r)["modes"][mode][type];
+        const json& row = (*r).at("modes").at(mode).at(type);
         const std::string ours = num(row, "walking_avg") + " / " + num(row, "survival_avg");
         cells.push_back(it != paper.end() ? with_paper(ours, it->second[k]) : ours);
         ++k;
@@ -510,7 +519,7 @@ std::string curves(const ReportInputs& in) {
       std::vector<double> frames, values;
       for (const auto& l : run.lines)
         if (l.contains(key) && l[key].is_number() && l.contains("frames")) {
-          frames.push_back(l["frames"].get<double>() / 1e6);
+          frames.push_back(l.at("frames").get<double>() / 1e6);
           values.push_back(l[key].get<double>());
         }
       values = trailing_mean(values, window);  // one iteration's figures are noisy
@@ -524,7 +533,7 @@ std::string curves(const ReportInputs& in) {
   for (const auto& run : in.runs) {
     Series sr{run.name, {}};
     for (const auto& l : run.lines)
-      if (l.contains("check")) sr.points.emplace_back(l["frames"].get<double>() / 1e6, l["check"]["forward_velocity"].get<double>());
+      if (l.contains("check")) sr.points.emplace_back(l.at("frames").get<double>() / 1e6, l.at("check").at("forward_velocity").get<double>());
     if (!sr.points.empty()) checks.push_back(sr);
   }
   if (!checks.empty()) s += line_chart("deterministic check: forward velocity (m/s)", "frames (M)", "m/s", checks);
@@ -538,7 +547,7 @@ std::string survival_figures(const ReportInputs& in) {
   std::vector<std::string> groups;
   std::vector<std::vector<double>> velocities;
   for (const json* r : results) {
-    const json& all = (*r)["terrains"]["all"];
+    const json& all = (*r).at("terrains").at("all");
     for (const auto& [key, clock] : {std::pair{"walking_quantiles", "walking"}, std::pair{"survival_quantiles", "survival"}}) {
       if (!all.contains(key)) continue;
       Series s{agent_name(*r) + ", " + clock, {}};
@@ -547,7 +556,7 @@ std::string survival_figures(const ReportInputs& in) {
       cdf.push_back(s);
     }
     groups.push_back(agent_name(*r));
-    velocities.push_back({all["velocity_before"].get<double>(), all["velocity_after"].get<double>()});
+    velocities.push_back({all.at("velocity_before").get<double>(), all.at("velocity_after").get<double>()});
   }
   return "<h2 id=\"survival\">Survival and velocity</h2>\n<div class=\"charts\">\n" +
          line_chart("walking survival and survival after the failure (CDF)", "time (% of S)", "% of instances at or below", cdf) +
@@ -589,7 +598,7 @@ std::string curve_lines(const std::string& metrics_jsonl) {
     json kept;
     for (const auto& c : curve_metrics())
       if (line.contains(c.key)) kept[c.key] = line[c.key];
-    if (line.contains("check") && line["check"].contains("forward_velocity"))
+    if (line.contains("check") && line.at("check").contains("forward_velocity"))
       kept["check"]["forward_velocity"] = line["check"]["forward_velocity"];
     if (kept.empty() || !line.contains("frames")) continue;
     kept["frames"] = line["frames"];
@@ -605,7 +614,9 @@ ReportInputs read_report_inputs(const std::vector<std::string>& paths) {
   return in;
 }
 
-Report make_report(const ReportInputs& in, const std::string& title, const std::string& preface) {
+namespace {
+
+Report report_of(const ReportInputs& in, const std::string& title, const std::string& preface) {
   const std::vector<Table> tables = {table1(in), returns_table(in), table2(in), level_table(in), multi_table(in), lock_table(in)};
   Report r;
   r.markdown = "# " + title + "\n\n" + (preface.empty() ? "" : preface + "\n\n");
@@ -623,6 +634,16 @@ Report make_report(const ReportInputs& in, const std::string& title, const std::
   if (!in.gaits.empty() || !in.runs.empty() || !of_protocol(in, Protocol::kSurvival).empty())
     r.markdown += "Figures (training curves, survival CDFs, velocities, gait diagrams): see the HTML report beside this file.\n";
   return r;
+}
+
+}  // namespace
+
+Report make_report(const ReportInputs& in, const std::string& title, const std::string& preface) {
+  try {
+    return report_of(in, title, preface);
+  } catch (const json::exception& e) {  // each result passed alone (read_result): together they did not, or a run's curves
+    throw InputError(std::string("the report cannot read these inputs together: ") + e.what());
+  }
 }
 
 }  // namespace ftquad::eval
