@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <fstream>
 #include <functional>
 #include <future>
 #include <iostream>
@@ -56,6 +57,41 @@ void expect_export_parity(const std::string& checkpoint) {
   const auto first = history[0].contiguous();
   exported.act(first.data_ptr<float>(), one.data());
   for (int j = 0; j < kNumJoints; ++j) EXPECT_NEAR(one[j], expected[0][j].item<float>(), 1e-5);
+}
+
+// A damaged policy.pt or export (bytes flipped, or cut short) loads or is an InputError,
+// never another exception or a crash: 40 damaged copies of each, from a fixed seed.
+TEST(Export, DamagedPoliciesAndExportsAreInputErrors) {
+  test::ScratchDir dir;
+  const std::string ts = (dir.path / "p.ts").string();
+  deploy::export_policy(test::source_path(kShippedPolicy), ts);
+  std::mt19937 rng(11);
+  int refused = 0;
+  for (const std::string& original : {test::source_path(kShippedPolicy), ts}) {
+    std::ifstream in(original, std::ios::binary);
+    const std::string bytes(std::istreambuf_iterator<char>(in), {});
+    for (int k = 0; k < 40; ++k) {
+      std::string damaged = bytes;
+      if (k % 4 == 0) {
+        damaged.resize(rng() % bytes.size());
+      } else {
+        for (int flips = 1 + static_cast<int>(rng() % 8); flips > 0; --flips) damaged[rng() % bytes.size()] ^= static_cast<char>(1 + rng() % 255);
+      }
+      const std::string path = dir.write("damaged.pt", damaged);
+      try {
+        if (original == ts) {
+          deploy::ExportedPolicy p(path);
+        } else {
+          rl::load_policy(path);
+        }
+      } catch (const InputError&) {
+        ++refused;
+      } catch (const std::exception& e) {
+        ADD_FAILURE() << "copy " << k << " of " << original << ": " << e.what();
+      }
+    }
+  }
+  EXPECT_GT(refused, 20);  // most damage is seen (flips inside tensor data may load)
 }
 
 TEST(Export, ShippedCnnStudentMatchesTheTrainingNetworks) { expect_export_parity(test::source_path(kShippedPolicy)); }

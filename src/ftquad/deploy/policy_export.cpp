@@ -227,7 +227,7 @@ ExportedPolicy::ExportedPolicy(const std::string& path) {
   if (!std::filesystem::is_regular_file(path)) throw InputError("policy '" + path + "' does not exist");
   try {
     module_ = torch::jit::load(path);
-  } catch (const c10::Error& e) {
+  } catch (const std::exception&) {  // c10::Error, or TorchScript's parser on damaged code (jit::ErrorReport)
     throw InputError("cannot read '" + path + "' as a TorchScript module (export one with `ftquad export`)");
   }
   try {
@@ -241,7 +241,11 @@ ExportedPolicy::ExportedPolicy(const std::string& path) {
   // The JIT profiles and optimises the graph on its first calls (tens of ms): pay for that
   // here rather than in the first control ticks.
   std::vector<float> history(static_cast<size_t>(info_.history) * kObsDim), action(kNumJoints);
-  for (int k = 0; k < 5; ++k) act(history.data(), action.data());
+  try {
+    for (int k = 0; k < 5; ++k) act(history.data(), action.data());
+  } catch (const c10::Error& e) {
+    throw InputError("'" + path + "' does not run on a history of its own size: " + e.what_without_backtrace());
+  }
 }
 
 torch::Tensor ExportedPolicy::forward(const torch::Tensor& history) {

@@ -32,6 +32,9 @@ void open(torch::serialize::InputArchive& a, const std::string& path) {
     a.load_from(path);
   } catch (const c10::Error& e) {
     throw InputError("cannot read '" + path + "' (truncated or not a LibTorch archive): " + e.what_without_backtrace());
+  } catch (const std::exception& e) {  // a damaged archive's code fails TorchScript's parser (jit::ErrorReport)
+    const std::string what = e.what();
+    throw InputError("cannot read '" + path + "' (a damaged LibTorch archive): " + what.substr(0, what.find('\n')));
   }
 }
 
