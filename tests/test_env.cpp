@@ -162,9 +162,9 @@ TEST(VecEnv, RewardTermsAreReportedSeparatelyAndZeroScaleRemovesThem) {
       double sum = 0;
       for (int k = 0; k < kNumRewardTerms; ++k) sum += t[k];
       EXPECT_NEAR(sum, env.reward()[i], 1e-5);
-      EXPECT_EQ(t[kPower], 0.0f);
-      EXPECT_LT(t[kActionRate], 0.0f);
-      EXPECT_FLOAT_EQ(t[kAlive], 0.5f * 0.02f);  // the explicit bonus, when it has a scale
+      EXPECT_EQ(t[reward_term("power")], 0.0f);
+      EXPECT_LT(t[reward_term("action_rate")], 0.0f);
+      EXPECT_FLOAT_EQ(t[reward_term("alive")], 0.5f * 0.02f);  // the explicit bonus, when it has a scale
     }
   }
 }
@@ -183,22 +183,26 @@ TEST(VecEnv, StandingStillEarnsNothingButTheExplicitAliveBonus) {
     for (int k = 0; k < kNumRewardTerms && s >= 50; ++k) sums[k] += env.reward_terms()[k];
   }
   double total = 0;
-  for (int k = 0; k < kNumRewardTerms; ++k)
-    if (k != kAlive) EXPECT_LT(sums[k], 0.1) << reward_term_names()[k], total += sums[k];
+  const int alive = reward_term("alive");
+  for (int k = 0; k < kNumRewardTerms; ++k) {
+    if (k == alive) continue;
+    EXPECT_LT(sums[k], 0.1) << reward_term_names()[k];
+    total += sums[k];
+  }
   EXPECT_LT(total, 0.1);
-  EXPECT_NEAR(sums[kAlive], 4.0, 1e-3);
+  EXPECT_NEAR(sums[alive], 4.0, 1e-3);
 }
 
 // The penalty curriculum's total: penalties (negative scales) weighted, the rest whole, clipped.
 TEST(Reward, TotalWeightsOnlyThePenalties) {
   const EnvSpec spec = test::spec_with({});
   std::array<float, kNumRewardTerms> terms{};
-  terms[kForwardVelocity] = 0.02f;
-  terms[kYawRate] = -0.03f;
-  terms[kTorque] = -0.01f;
+  terms[reward_term("forward_velocity")] = 0.02f;
+  terms[reward_term("yaw_rate")] = -0.03f;
+  terms[reward_term("torque")] = -0.01f;
   EXPECT_NEAR(reward_total(spec.reward, terms.data(), 0.25), 0.01, 1e-7);
   EXPECT_EQ(reward_total(spec.reward, terms.data(), 1.0), 0.0f);  // clipped at 0
-  terms[kForwardVelocity] = 0;  // standing: nothing at any weight
+  terms[reward_term("forward_velocity")] = 0;  // standing: nothing at any weight
   EXPECT_EQ(reward_total(spec.reward, terms.data(), 0.03), 0.0f);
 }
 

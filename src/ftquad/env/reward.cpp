@@ -4,14 +4,73 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
+#include <stdexcept>
 
 namespace ftquad {
 
+namespace {
+
+double sum_of_squares(const double* v) {
+  double sum = 0;
+  for (int j = 0; j < kNumJoints; ++j) sum += v[j] * v[j];
+  return sum;
+}
+
+struct Term {
+  const char* name;  // reward.scales.<name>, reward_terms.<name>
+  double (*value)(const RewardSpec& spec, const RewardInputs& in, double dt);
+};
+
+const Term kTerms[] = {
+    // min(vx, v_target), body frame (RMA's forward term)
+    {"forward_velocity", [](const RewardSpec& s, const RewardInputs& in, double) { return std::min(in.lin_vel[0], s.target_velocity); }},
+    {"lateral_velocity", [](const RewardSpec&, const RewardInputs& in, double) { return in.lin_vel[1] * in.lin_vel[1]; }},
+    {"yaw_rate", [](const RewardSpec&, const RewardInputs& in, double) { return in.ang_vel[2] * in.ang_vel[2]; }},
+    {"vertical_velocity", [](const RewardSpec&, const RewardInputs& in, double) { return in.lin_vel[2] * in.lin_vel[2]; }},
+    {"angular_velocity_xy",
+     [](const RewardSpec&, const RewardInputs& in, double) { return in.ang_vel[0] * in.ang_vel[0] + in.ang_vel[1] * in.ang_vel[1]; }},
+    // sum qddot^2, the control-rate finite difference
+    {"joint_acceleration",
+     [](const RewardSpec&, const RewardInputs& in, double dt) {
+       std::array<double, kNumJoints> a{};
+       for (int j = 0; j < kNumJoints; ++j) a[j] = (in.qdot[j] - in.qdot_prev[j]) / dt;
+       return sum_of_squares(a.data());
+     }},
+    // sum |tau * qdot| and sum tau^2, means over the physics substeps
+    {"power", [](const RewardSpec&, const RewardInputs& in, double) { return in.power; }},
+    {"torque", [](const RewardSpec&, const RewardInputs& in, double) { return in.torque_sq; }},
+    // sum (a_t - a_{t-1})^2
+    {"action_rate",
+     [](const RewardSpec&, const RewardInputs& in, double) {
+       std::array<double, kNumJoints> d{};
+       for (int j = 0; j < kNumJoints; ++j) d[j] = in.action[j] - in.prev_action[j];
+       return sum_of_squares(d.data());
+     }},
+    // collision-body geoms touching the ground
+    {"collision", [](const RewardSpec&, const RewardInputs& in, double) { return static_cast<double>(in.collisions); }},
+    // sum over feet touching down of (air time - target)
+    {"feet_air_time", [](const RewardSpec&, const RewardInputs& in, double) { return in.air_time_reward; }},
+    // 1 while the episode runs: the one explicit bonus for staying up
+    {"alive", [](const RewardSpec&, const RewardInputs&, double) { return 1.0; }},
+};
+static_assert(std::size(kTerms) == kNumRewardTerms, "kNumRewardTerms (reward.h) must count kTerms");
+
+}  // namespace
+
 const std::array<std::string, kNumRewardTerms>& reward_term_names() {
-  static const std::array<std::string, kNumRewardTerms> names = {
-      "forward_velocity", "lateral_velocity", "yaw_rate", "vertical_velocity", "angular_velocity_xy",
-      "joint_acceleration", "power", "torque", "action_rate", "collision", "feet_air_time", "alive"};
+  static const std::array<std::string, kNumRewardTerms> names = [] {
+    std::array<std::string, kNumRewardTerms> n;
+    for (int k = 0; k < kNumRewardTerms; ++k) n[k] = kTerms[k].name;
+    return n;
+  }();
   return names;
+}
+
+int reward_term(const std::string& name) {
+  for (int k = 0; k < kNumRewardTerms; ++k)
+    if (name == kTerms[k].name) return k;
+  throw std::logic_error("no reward term '" + name + "'");
 }
 
 RewardSpec RewardSpec::from_config(const Config& cfg) {
@@ -23,43 +82,6 @@ RewardSpec RewardSpec::from_config(const Config& cfg) {
   return s;
 }
 
-namespace {
-
-double term_value(RewardTerm term, const RewardSpec& spec, const RewardInputs& in, double dt) {
-  switch (term) {
-    case kForwardVelocity: return std::min(in.lin_vel[0], spec.target_velocity);
-    case kLateralVelocity: return in.lin_vel[1] * in.lin_vel[1];
-    case kYawRate: return in.ang_vel[2] * in.ang_vel[2];
-    case kVerticalVelocity: return in.lin_vel[2] * in.lin_vel[2];
-    case kAngularVelocityXY: return in.ang_vel[0] * in.ang_vel[0] + in.ang_vel[1] * in.ang_vel[1];
-    case kJointAcceleration: {
-      double sum = 0;
-      for (int j = 0; j < kNumJoints; ++j) {
-        const double a = (in.qdot[j] - in.qdot_prev[j]) / dt;
-        sum += a * a;
-      }
-      return sum;
-    }
-    case kPower: return in.power;
-    case kTorque: return in.torque_sq;
-    case kActionRate: {
-      double sum = 0;
-      for (int j = 0; j < kNumJoints; ++j) {
-        const double d = in.action[j] - in.prev_action[j];
-        sum += d * d;
-      }
-      return sum;
-    }
-    case kCollision: return in.collisions;
-    case kFeetAirTime: return in.air_time_reward;
-    case kAlive: return 1;
-    case kNumRewardTerms: break;
-  }
-  return 0;
-}
-
-}  // namespace
-
 float reward_total(const RewardSpec& spec, const float* terms, double penalty_weight) {
   double total = 0;
   for (int k = 0; k < kNumRewardTerms; ++k) total += (spec.scales[k] < 0 ? penalty_weight : 1.0) * terms[k];
@@ -68,7 +90,7 @@ float reward_total(const RewardSpec& spec, const float* terms, double penalty_we
 
 float compute_reward(const RewardSpec& spec, const RewardInputs& in, double dt, float* terms) {
   for (int k = 0; k < kNumRewardTerms; ++k)
-    terms[k] = static_cast<float>(spec.scales[k] == 0 ? 0 : spec.scales[k] * term_value(static_cast<RewardTerm>(k), spec, in, dt) * dt);
+    terms[k] = static_cast<float>(spec.scales[k] == 0 ? 0 : spec.scales[k] * kTerms[k].value(spec, in, dt) * dt);
   return reward_total(spec, terms, 1.0);
 }
 

@@ -13,23 +13,12 @@
 
 namespace ftquad {
 
-enum RewardTerm {
-  kForwardVelocity,    // min(vx, v_target), body frame (RMA's forward term)
-  kLateralVelocity,    // vy^2
-  kYawRate,            // wz^2
-  kVerticalVelocity,   // vz^2
-  kAngularVelocityXY,  // wx^2 + wy^2
-  kJointAcceleration,  // sum qddot^2 (control-rate finite difference)
-  kPower,              // sum |tau * qdot|, mean over the physics substeps
-  kTorque,             // sum tau^2, mean over the physics substeps
-  kActionRate,         // sum (a_t - a_{t-1})^2
-  kCollision,          // number of collision-body geoms touching the ground
-  kFeetAirTime,        // sum over feet touching down of (air time - target)
-  kAlive,              // 1 while the episode runs
-  kNumRewardTerms
-};
-
-const std::array<std::string, kNumRewardTerms>& reward_term_names();
+// The terms are one table in reward.cpp (name, value); adding one is an entry there and
+// its default scale in configs/defaults.yaml (docs/extending.md). The count sizes every
+// per-term array; a static_assert keeps it equal to the table's length.
+inline constexpr int kNumRewardTerms = 12;
+const std::array<std::string, kNumRewardTerms>& reward_term_names();  // in the table's order
+int reward_term(const std::string& name);  // a term's index; std::logic_error for no such term
 
 struct RewardSpec {
   std::array<double, kNumRewardTerms> scales{};
