@@ -51,7 +51,7 @@ void on_ranks(int world, const std::function<void(const rl::DataParallel&)>& fn)
 }
 
 const rl::NetSpec& net() {
-  static const rl::NetSpec spec = rl::NetSpec::from_config(Config(), 163);
+  static const rl::NetSpec spec = rl::NetSpec::from_config(Config(), EnvSpec::from_config(Config()));
   return spec;
 }
 

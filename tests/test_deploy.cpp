@@ -99,7 +99,7 @@ TEST(Export, ShippedCnnStudentMatchesTheTrainingNetworks) { expect_export_parity
 TEST(Export, TcnStudentWithNormaliserMatchesTheTrainingNetworks) {
   test::ScratchDir dir;
   const Config cfg = test::config_with({"networks.adaptor.kind=tcn"});
-  rl::Agent agent(rl::NetSpec::from_config(cfg, 163));
+  rl::Agent agent(rl::NetSpec::from_config(cfg, EnvSpec::from_config(cfg)));
   {
     torch::NoGradGuard no_grad;
     torch::manual_seed(5);
@@ -130,7 +130,7 @@ TEST(Export, StoresWhatDeploymentNeeds) {
 TEST(Export, RefusesTeachersAndFilesThatAreNotExports) {
   test::ScratchDir dir;
   const Config cfg = test::config_with({});
-  rl::Agent agent(rl::NetSpec::from_config(cfg, 163));
+  rl::Agent agent(rl::NetSpec::from_config(cfg, EnvSpec::from_config(cfg)));
   const std::string teacher = (dir.path / "teacher.pt").string();
   rl::save_policy(teacher, agent, false, cfg.dump());
   EXPECT_THROW(deploy::export_policy(teacher, (dir.path / "t.ts").string()), InputError);

@@ -4,6 +4,7 @@
 #include <limits>
 #include <set>
 
+#include "ftquad/env/layout.h"
 #include "ftquad/env/reward_total.h"
 #include "helpers.h"
 
@@ -37,7 +38,11 @@ TEST(VecEnv, A1StandsForFiveSecondsOnFlatGround) {
   }
   EXPECT_GT(lowest, 0.2);
   for (bool c : env.contacts(0)) EXPECT_TRUE(c);
-  EXPECT_LT(std::abs(env.privileged()[16]), 0.05);  // standing still: base velocity ~ 0
+  for (const Slice& s : privileged_layout(env.spec().terrain.num_points())) {
+    if (s.name == "base_linear_velocity") {
+      EXPECT_LT(std::abs(env.privileged()[s.offset]), 0.05);  // standing still: vx ~ 0
+    }
+  }
 }
 
 TEST(VecEnv, RandomisedValuesStayInTheirRangesAndDiffer) {

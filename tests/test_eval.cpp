@@ -24,8 +24,7 @@ rl::LoadedPolicy built_policy(int seed) {
   torch::manual_seed(seed);
   rl::LoadedPolicy p;
   p.config = test::config_with({}, "configs/train/failure_jt_cnn.yaml");
-  const EnvSpec spec = EnvSpec::from_config(p.config);
-  p.agent = rl::Agent(rl::NetSpec::from_config(p.config, privileged_dim(spec.terrain.num_points())));
+  p.agent = rl::Agent(rl::NetSpec::from_config(p.config, EnvSpec::from_config(p.config)));
   p.agent->eval();
   p.has_teacher = true;
   return p;

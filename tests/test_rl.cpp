@@ -7,7 +7,6 @@
 #include <filesystem>
 #include <fstream>
 #include <algorithm>
-#include <set>
 #include <nlohmann/json.hpp>
 #include <set>
 
@@ -25,6 +24,12 @@ namespace ftquad {
 namespace {
 
 using rl::Agent;
+
+// The networks a config builds for its env's sizes.
+rl::NetSpec net_spec(const std::vector<std::string>& sets) {
+  const Config cfg = test::config_with(sets);
+  return rl::NetSpec::from_config(cfg, EnvSpec::from_config(cfg));
+}
 
 // Small trainer configs: few envs, one thread, flat FailureEnv.
 Config small_train_config(const std::vector<std::string>& sets) {
@@ -171,7 +176,7 @@ torch::Tensor full_sequence_tcn(Agent& agent, const torch::Tensor& history) {
 TEST(Networks, TcnAdaptorEqualsTheFullSequenceDilatedConvolutions) {
   for (const std::string shape : {"kernel: 3, dilations: [1, 2, 4, 8]", "kernel: 2, dilations: [1, 3, 6]",
                                    "kernel: 4, dilations: [2, 4]"}) {
-    Agent agent(rl::NetSpec::from_config(test::config_with({"networks.adaptor.kind=tcn", "networks.adaptor.tcn={" + shape + "}"}), 163));
+    Agent agent(net_spec({"networks.adaptor.kind=tcn", "networks.adaptor.tcn={" + shape + "}"}));
     torch::NoGradGuard no_grad;
     torch::manual_seed(2);
     const auto history = torch::randn({5, agent->spec().history, kObsDim});
@@ -179,13 +184,11 @@ TEST(Networks, TcnAdaptorEqualsTheFullSequenceDilatedConvolutions) {
     EXPECT_LT((agent->z_hat(history) - expected).abs().max().item<float>(), 1e-5) << shape;
     EXPECT_GT(expected.abs().max().item<float>(), 1e-2) << shape;
   }
-  EXPECT_THROW(rl::NetSpec::from_config(
-                   test::config_with({"networks.adaptor.kind=tcn", "networks.adaptor.tcn.dilations=[1, 2, 3]"}), 163),
-               InputError);
+  EXPECT_THROW(net_spec({"networks.adaptor.kind=tcn", "networks.adaptor.tcn.dilations=[1, 2, 3]"}), InputError);
 }
 
 TEST(Ppo, TheRlLossReachesPhiOnlyWhenAlphaIsAboveZero) {
-  const auto spec = rl::NetSpec::from_config(Config(), 163);
+  const auto spec = net_spec({});
   for (double alpha : {0.0, 0.5}) {
     torch::manual_seed(3);
     Agent agent(spec);
@@ -201,7 +204,7 @@ TEST(Ppo, TheRlLossReachesPhiOnlyWhenAlphaIsAboveZero) {
 }
 
 TEST(Ppo, AdaptationLossMovesMuOnlyWhenSwitchedOn) {
-  const auto spec = rl::NetSpec::from_config(Config(), 163);
+  const auto spec = net_spec({});
   for (bool moves_mu : {false, true}) {
     torch::manual_seed(4);
     Agent agent(spec);
@@ -296,7 +299,7 @@ TEST(Networks, PhiOnSharedRowsEqualsPhiWindowByWindowInOutputsAndGradients) {
   for (const std::string kind : {"cnn", "tcn", "tcn_61"}) {
     std::vector<std::string> sets = {"networks.adaptor.kind=" + kind.substr(0, 3)};
     if (kind == "tcn_61") sets.push_back("networks.adaptor.tcn={kernel: 3, dilations: [1, 2, 4, 8]}");
-    Agent agent(rl::NetSpec::from_config(test::config_with(sets), 163));
+    Agent agent(net_spec(sets));
     EXPECT_EQ(agent->spec().tcn_receptive_field() <= 50, kind != "tcn_61") << kind;
     // Samples of whole envs (as PPO's minibatches by env) and a random subset (by sample).
     const auto by_env = rl::draw_minibatches(T, N, 2, rl::MinibatchBy::kEnv)[0];
@@ -507,7 +510,7 @@ TEST(Trainer, AResumedRunContinuesFromItsTerrainLevels) {
   }
   // An untrained policy walks backwards and stays at level 0: give the checkpoint levels.
   const std::string checkpoint = rl::Trainer::newest_checkpoint(run);
-  Agent agent(rl::NetSpec::from_config(cfg, 163));
+  Agent agent(rl::NetSpec::from_config(cfg, EnvSpec::from_config(cfg)));
   torch::optim::Adam optimizer(agent->parameters()), adaptor_optimizer(agent->adaptor_parameters());
   rl::TrainState state = rl::load_checkpoint(checkpoint, agent, optimizer, adaptor_optimizer);
   EXPECT_EQ(state.terrain_levels, std::vector<int>(8, 0));

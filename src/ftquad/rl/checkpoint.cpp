@@ -41,8 +41,7 @@ void open(torch::serialize::InputArchive& a, const std::string& path) {
 // The architecture the file's config builds, checked against the line stored beside the weights.
 NetSpec spec_of(torch::serialize::InputArchive& a, const std::string& path, Config& cfg) {
   cfg = Config::parse(read_string(a, "config", path), "the config stored in '" + path + "'");
-  const EnvSpec env = EnvSpec::from_config(cfg);
-  const NetSpec spec = NetSpec::from_config(cfg, privileged_dim(env.terrain.num_points()));
+  const NetSpec spec = NetSpec::from_config(cfg, EnvSpec::from_config(cfg));
   const std::string stored = read_string(a, "arch", path);
   if (stored != spec.describe())
     throw InputError("'" + path + "' holds networks (" + stored + ") that its config does not build (" + spec.describe() + ")");
@@ -203,7 +202,7 @@ LoadedPolicy standing_policy(const Config& env_cfg) {
   p.config = env_cfg;
   p.standing = true;
   p.student = false;
-  p.agent = Agent(NetSpec::from_config(env_cfg, privileged_dim(EnvSpec::from_config(env_cfg).terrain.num_points())));
+  p.agent = Agent(NetSpec::from_config(env_cfg, EnvSpec::from_config(env_cfg)));
   torch::NoGradGuard no_grad;
   for (auto& t : p.agent->pi->parameters()) t.zero_();
   p.agent->eval();

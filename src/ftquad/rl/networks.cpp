@@ -163,10 +163,10 @@ class TcnAdaptor : public Adaptor {
 
 }  // namespace
 
-NetSpec NetSpec::from_config(const Config& cfg, int64_t privileged_dim) {
+NetSpec NetSpec::from_config(const Config& cfg, const EnvSpec& env) {
   NetSpec s;
-  s.privileged_dim = privileged_dim;
-  s.history = cfg.integer("env.history");
+  s.privileged_dim = ::ftquad::privileged_dim(env.terrain.num_points());
+  s.history = env.task.history;
   s.latent = cfg.integer("networks.latent");
   if (s.latent < 1) throw InputError("'networks.latent' must be at least 1");
   s.encoder = sizes(cfg, "networks.encoder");

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "ftquad/common/config.h"
+#include "ftquad/env/env_config.h"
 
 namespace ftquad::rl {
 
@@ -20,7 +21,8 @@ AdaptorKind parse_adaptor(const std::string& text);  // InputError naming the ke
 const char* adaptor_name(AdaptorKind kind);          // cnn, tcn
 
 struct NetSpec {
-  int64_t obs_dim = 42, privileged_dim = 163, action_dim = 12, history = 50, latent = 8;
+  // The input and output sizes are the env's (from_config); set by hand only for toy tasks.
+  int64_t obs_dim = kObsDim, privileged_dim = 0, action_dim = kNumJoints, history = 0, latent = 8;
   std::vector<int64_t> encoder, policy, critic;
   double init_std = 1.0;
   bool normalize = true;
@@ -30,7 +32,9 @@ struct NetSpec {
   int64_t tcn_kernel = 3;
   std::vector<int64_t> dilations;  // tcn: one residual block per entry
 
-  static NetSpec from_config(const Config& cfg, int64_t privileged_dim);
+  // Sizes from `env` (its observation, privileged input, actions and history H), the
+  // networks from cfg's networks.* keys.
+  static NetSpec from_config(const Config& cfg, const EnvSpec& env);
   // Steps the TCN's z_hat reads: 1 + 2 (kernel - 1) (d_1 + d_2 + ...).
   int64_t tcn_receptive_field() const;
   // One line naming every size; two agents load each other's weights iff their lines match.

@@ -99,7 +99,7 @@ Trainer::Trainer(const Config& cfg, const std::string& run_dir, bool resume, con
       learner_reward_(spec_.envs),
       progress_(dp.leader() ? spec_.progress : "off") {
   const EnvSpec env_spec = EnvSpec::from_config(cfg);
-  const NetSpec net = NetSpec::from_config(cfg, privileged_dim(env_spec.terrain.num_points()));
+  const NetSpec net = NetSpec::from_config(cfg, env_spec);
   dp_.require_same("config", config_yaml_);
   std::string checkpoint = newest_checkpoint(run_dir);
   if (resume && dp_.world_size() > 1) checkpoint = receive_checkpoint(checkpoint);
