@@ -16,6 +16,7 @@
 #include "ftquad/common/error.h"
 #include "ftquad/rl/data_parallel.h"
 #include "ftquad/rl/ppo.h"
+#include "ftquad/rl/trainer.h"
 #include "helpers.h"
 
 namespace ftquad {
@@ -216,7 +217,8 @@ TEST(DataParallel, TrainWithTwoRanksCountsBothAndResumesTheirCounters) {
   }
 }
 
-// Starts a `--nproc 2` run in the background; returns the launcher's pid once the ranks train.
+// Starts a `--nproc 2` run in the background; returns the launcher's pid once the ranks have
+// trained and checkpointed an iteration.
 pid_t start_job(const std::string& run, const std::string& log, const std::string& extra) {
   const pid_t pid = ::fork();
   if (pid == 0) {
@@ -225,7 +227,9 @@ pid_t start_job(const std::string& run, const std::string& log, const std::strin
     ::execl("/bin/sh", "sh", "-c", ("exec " + cmd).c_str(), nullptr);
     ::_exit(127);
   }
-  while (metrics(run).empty()) {  // the first iteration's line: every rank has joined
+  // The first iteration's line (every rank has joined) and its checkpoint (written after
+  // the line: a kill in between would leave nothing to resume).
+  while (metrics(run).empty() || rl::Trainer::newest_checkpoint(run).empty()) {
     int status;
     if (::waitpid(pid, &status, WNOHANG) == pid) ADD_FAILURE() << "the job ended before training";
     ::usleep(100000);
