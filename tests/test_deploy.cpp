@@ -326,16 +326,25 @@ TEST(Protocol, RoundTripsAndRejectsMalformedPackets) {
   EXPECT_EQ(cb.seq, 9u) << "a rejected packet leaves the output alone";
 }
 
+// `value` (a RobotState or a MotorCommand) sent as packet `seq`: its bytes in hex, once they
+// have decoded into `back`, whose bytes are the same.
+template <typename Packet, typename Value>
+std::string wire_hex(const Value& value, uint32_t seq, Value& back) {
+  const auto bytes = deploy::encode(deploy::to_packet(value, seq));
+  Packet p;
+  EXPECT_EQ(deploy::decode(bytes.data(), bytes.size(), p), deploy::PacketError::kNone);
+  back = deploy::from_packet(p);
+  EXPECT_EQ(deploy::encode(deploy::to_packet(back, seq)), bytes);
+  std::string h;
+  char b[3];
+  for (uint8_t x : bytes) std::snprintf(b, sizeof b, "%02x", x), h += b;
+  return h;
+}
+
 // Version 1 of the wire format, byte for byte: a state and a command with every field set,
 // through the robot interface's conversions and back (a change here breaks every robot and
 // controller in use).
 TEST(Protocol, AStateAndACommandHaveVersionOnesBytesAndConvertBack) {
-  auto hex = [](const std::vector<uint8_t>& bytes) {
-    std::string h;
-    char b[3];
-    for (uint8_t x : bytes) std::snprintf(b, sizeof b, "%02x", x), h += b;
-    return h;
-  };
   RobotState s;
   s.tick = 123456789012;
   s.mode = RobotMode::kPd;
@@ -349,36 +358,27 @@ TEST(Protocol, AStateAndACommandHaveVersionOnesBytesAndConvertBack) {
   s.velocity = {0.5, 0, -0.125};
   s.command_seq = 41;
   s.rejected_commands = 3;
-  const auto state = deploy::encode(deploy::to_packet(s, 7));
-  EXPECT_EQ(hex(state),
+  RobotState back;
+  EXPECT_EQ(wire_hex<deploy::StatePacket>(s, 7, back),
             "46545153010007000000141a99be1c00000001000080bf000040bf000000bf000080be000000000000803e0000003f00"
             "00403f0000803f0000a03f0000c03f0000e03f000000000000003f0000803f0000c03f00000040000020400000404000"
             "00604000008040000090400000a0400000b0400000003f0000003f000000bf0000003f0000803f000000400000404000"
             "0080bf000000c000001c41000020410000a0410000f041000020420d0000c03f000010c00000803e0000003f00000000"
             "000000be2900000003000000fa2c0492");
-  deploy::StatePacket sp;
-  ASSERT_EQ(deploy::decode(state.data(), state.size(), sp), deploy::PacketError::kNone);
-  const RobotState back = deploy::from_packet(sp);
   EXPECT_EQ(back.q, s.q);
   EXPECT_EQ(back.contacts, s.contacts);
   EXPECT_EQ(back.mode, s.mode);
-  EXPECT_EQ(deploy::encode(deploy::to_packet(back, 7)), state);
 
-  MotorCommand c;
+  MotorCommand c, c_back;
   for (int j = 0; j < kNumJoints; ++j) c.q[j] = 0.125 * j, c.qdot[j] = -0.25 * j, c.kp[j] = 20 + j, c.kd[j] = 0.5, c.tau[j] = j - 6;
-  const auto command = deploy::encode(deploy::to_packet(c, 9));
-  EXPECT_EQ(hex(command),
+  EXPECT_EQ(wire_hex<deploy::CommandPacket>(c, 9, c_back),
             "4654514301000900000001000000000000003e0000803e0000c03e0000003f0000203f0000403f0000603f0000803f00"
             "00903f0000a03f0000b03f00000080000080be000000bf000040bf000080bf0000a0bf0000c0bf0000e0bf000000c000"
             "0010c0000020c0000030c00000a0410000a8410000b0410000b8410000c0410000c8410000d0410000d8410000e04100"
             "00e8410000f0410000f8410000003f0000003f0000003f0000003f0000003f0000003f0000003f0000003f0000003f00"
             "00003f0000003f0000003f0000c0c00000a0c0000080c0000040c0000000c0000080bf000000000000803f0000004000"
             "004040000080400000a040ca798b2a");
-  deploy::CommandPacket cp;
-  ASSERT_EQ(deploy::decode(command.data(), command.size(), cp), deploy::PacketError::kNone);
-  const MotorCommand c_back = deploy::from_packet(cp);
   EXPECT_EQ(c_back.tau, c.tau);
-  EXPECT_EQ(deploy::encode(deploy::to_packet(c_back, 9)), command);
   EXPECT_EQ(deploy::crc32(reinterpret_cast<const uint8_t*>("123456789"), 9), 0xCBF43926u);  // CRC-32's check value
 }
 
