@@ -74,17 +74,34 @@ PacketError check_frame(const uint8_t* data, size_t size, size_t expected, uint3
   return PacketError::kNone;
 }
 
-// Each packet's body in wire order: encode, decode and the finiteness check walk this one
-// list (the robot interface pairs the same fields with its own structs).
-template <typename Packet, typename F>  // Packet: [const] StatePacket
-void state_body(Packet& p, F&& f) {
-  f(p.tick), f(p.mode), f(p.q), f(p.qdot), f(p.quat), f(p.gyro), f(p.accel), f(p.foot_force), f(p.contacts),
-      f(p.position), f(p.velocity), f(p.command_seq), f(p.rejected_commands);
-}
-template <typename Packet, typename F>  // Packet: [const] CommandPacket
-void command_body(Packet& p, F&& f) {
-  f(p.mode), f(p.q), f(p.qdot), f(p.kp), f(p.kd), f(p.tau);
-}
+// Each packet type's frame and body: its size, its magic, its fields in wire order (one
+// list, walked by encode, decode and the finiteness check; the robot interface pairs the
+// same fields with its own structs) and the modes it may carry.
+template <typename Packet>
+struct Wire;
+template <>
+struct Wire<StatePacket> {
+  static constexpr size_t kSize = kStateSize;
+  static constexpr uint32_t kMagic = kStateMagic;
+  template <typename P, typename F>  // P: [const] StatePacket
+  static void body(P& p, F&& f) {
+    f(p.tick), f(p.mode), f(p.q), f(p.qdot), f(p.quat), f(p.gyro), f(p.accel), f(p.foot_force), f(p.contacts),
+        f(p.position), f(p.velocity), f(p.command_seq), f(p.rejected_commands);
+  }
+  static bool mode_known(uint8_t m) { return m <= static_cast<uint8_t>(RobotMode::kDamping); }
+};
+template <>
+struct Wire<CommandPacket> {
+  static constexpr size_t kSize = kCommandSize;
+  static constexpr uint32_t kMagic = kCommandMagic;
+  template <typename P, typename F>  // P: [const] CommandPacket
+  static void body(P& p, F&& f) {
+    f(p.mode), f(p.q), f(p.qdot), f(p.kp), f(p.kd), f(p.tau);
+  }
+  static bool mode_known(uint8_t m) {  // a controller asks for PD or damping, nothing else
+    return m == static_cast<uint8_t>(RobotMode::kPd) || m == static_cast<uint8_t>(RobotMode::kDamping);
+  }
+};
 
 template <typename T>  // a number or an array of numbers
 bool finite(const T& v) {
@@ -117,43 +134,39 @@ const char* packet_error_name(PacketError e) {
 
 uint32_t crc32(const uint8_t* data, size_t size) { return static_cast<uint32_t>(crc32_z(0, data, size)); }
 
-std::vector<uint8_t> encode(const StatePacket& p, const PacketAuth& auth) {
-  Writer w(kStateSize);
-  put_header(w, kStateMagic, p.seq);
-  state_body(p, [&](const auto& field) { w.put(field); });
+namespace {
+
+template <typename Packet>
+std::vector<uint8_t> encode_packet(const Packet& p, const PacketAuth& auth) {
+  Writer w(Wire<Packet>::kSize);
+  put_header(w, Wire<Packet>::kMagic, p.seq);
+  Wire<Packet>::body(p, [&](const auto& field) { w.put(field); });
   return w.finish(auth);
 }
 
-std::vector<uint8_t> encode(const CommandPacket& p, const PacketAuth& auth) {
-  Writer w(kCommandSize);
-  put_header(w, kCommandMagic, p.seq);
-  command_body(p, [&](const auto& field) { w.put(field); });
-  return w.finish(auth);
+template <typename Packet>
+PacketError decode_packet(const uint8_t* data, size_t size, Packet& out, const PacketAuth& auth) {
+  Reader r(data);
+  Packet p;
+  if (const PacketError e = check_frame(data, size, Wire<Packet>::kSize, Wire<Packet>::kMagic, auth, r, p.seq); e != PacketError::kNone)
+    return e;
+  bool all_finite = true;
+  Wire<Packet>::body(p, [&](auto& field) { r.get(field), all_finite = all_finite && finite(field); });
+  if (!Wire<Packet>::mode_known(p.mode)) return PacketError::kMode;
+  if (!all_finite) return PacketError::kNotFinite;
+  out = p;
+  return PacketError::kNone;
 }
 
+}  // namespace
+
+std::vector<uint8_t> encode(const StatePacket& p, const PacketAuth& auth) { return encode_packet(p, auth); }
+std::vector<uint8_t> encode(const CommandPacket& p, const PacketAuth& auth) { return encode_packet(p, auth); }
 PacketError decode(const uint8_t* data, size_t size, StatePacket& out, const PacketAuth& auth) {
-  Reader r(data);
-  StatePacket p;
-  if (const PacketError e = check_frame(data, size, kStateSize, kStateMagic, auth, r, p.seq); e != PacketError::kNone) return e;
-  bool all_finite = true;
-  state_body(p, [&](auto& field) { r.get(field), all_finite = all_finite && finite(field); });
-  if (p.mode > static_cast<uint8_t>(RobotMode::kDamping)) return PacketError::kMode;
-  if (!all_finite) return PacketError::kNotFinite;
-  out = p;
-  return PacketError::kNone;
+  return decode_packet(data, size, out, auth);
 }
-
 PacketError decode(const uint8_t* data, size_t size, CommandPacket& out, const PacketAuth& auth) {
-  Reader r(data);
-  CommandPacket p;
-  if (const PacketError e = check_frame(data, size, kCommandSize, kCommandMagic, auth, r, p.seq); e != PacketError::kNone) return e;
-  bool all_finite = true;
-  command_body(p, [&](auto& field) { r.get(field), all_finite = all_finite && finite(field); });
-  if (p.mode != static_cast<uint8_t>(RobotMode::kPd) && p.mode != static_cast<uint8_t>(RobotMode::kDamping))
-    return PacketError::kMode;
-  if (!all_finite) return PacketError::kNotFinite;
-  out = p;
-  return PacketError::kNone;
+  return decode_packet(data, size, out, auth);
 }
 
 }  // namespace ftquad::deploy
