@@ -2,7 +2,7 @@
 BUILD ?= build
 JOBS ?= $(shell nproc)
 
-.PHONY: setup build run test bench fuzz clean
+.PHONY: setup build run test bench fuzz test-asan test-tsan clean
 
 setup:
 	./scripts/setup.sh $(BUILD)
@@ -40,5 +40,12 @@ fuzz:
 	cmake --build build-fuzz -j $(JOBS)
 	./scripts/fuzz.sh build-fuzz $(FUZZ_SECONDS)
 
+# The simulation core's tests (common, robot, terrain, env) under AddressSanitizer +
+# UndefinedBehaviorSanitizer, and under ThreadSanitizer: docs/reliability.md.
+test-asan test-tsan: build
+	cmake -S sanitize -B build-$(@:test-%=%) -DSANITIZER=$(if $(filter test-asan,$@),address,thread)
+	cmake --build build-$(@:test-%=%) -j $(JOBS)
+	$(if $(filter test-tsan,$@),TSAN_OPTIONS=halt_on_error=1,ASAN_OPTIONS=detect_leaks=1) ./build-$(@:test-%=%)/core_tests
+
 clean:
-	rm -rf $(BUILD) build-fuzz
+	rm -rf $(BUILD) build-fuzz build-asan build-tsan

@@ -232,7 +232,7 @@ namespace {
 TEST(VecEnv, RobotsSpawnOnTheirTilesAboveTheTerrain) {
   VecEnv env(test::spec_with({"terrain.types=[smooth_slope, stairs]", "terrain.levels=3"}), 4, 1, 6);
   env.set_tile(1, 2, 1);
-  const float stand[kNumJoints] = {};
+  const std::vector<float> stand(4 * kNumJoints, 0.0f);  // every env's action (AddressSanitizer: one env's was read past)
   for (int s = 0; s < 2; ++s) {
     env.reset();
     for (int i = 0; i < 4; ++i) {
@@ -245,7 +245,7 @@ TEST(VecEnv, RobotsSpawnOnTheirTilesAboveTheTerrain) {
       EXPECT_NEAR(base[2] - env.terrain().height(base[0], base[1]), 0.42, 1e-6);
     }
     EXPECT_EQ(env.tile(1), (std::array<int, 2>{2, 1}));
-    env.step(stand);
+    env.step(stand.data());
   }
   EXPECT_GT(env.terrain().height(env.data(1)->qpos[0], env.data(1)->qpos[1]), 0.1);  // on the top stairs' platform
 }

@@ -1,0 +1,44 @@
+# The simulation core (common, robot, terrain, env: everything below LibTorch) and its unit
+# tests under a sanitizer: `make test-asan` (AddressSanitizer + UndefinedBehaviorSanitizer)
+# and `make test-tsan` (ThreadSanitizer: the VecEnv's thread pool) from the top. The code
+# that links LibTorch (rl, eval, deploy, cli) is not built here: see docs/reliability.md.
+cmake_minimum_required(VERSION 3.16)
+project(ftquad_sanitize CXX)
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(SANITIZER "address" CACHE STRING "address (with undefined) or thread")
+if(SANITIZER STREQUAL "address")
+  set(FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined)
+elseif(SANITIZER STREQUAL "thread")
+  set(FLAGS -fsanitize=thread)
+else()
+  message(FATAL_ERROR "SANITIZER must be address or thread, got '${SANITIZER}'")
+endif()
+add_compile_options(-g -O1 -fno-omit-frame-pointer ${FLAGS})
+add_link_options(${FLAGS})
+
+get_filename_component(ROOT "${CMAKE_CURRENT_SOURCE_DIR}/.." ABSOLUTE)  # tests compare paths
+find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
+find_library(MUJOCO_LIBRARY mujoco REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(Threads REQUIRED)
+find_package(GTest REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TINYXML2 REQUIRED IMPORTED_TARGET tinyxml2)
+
+file(GLOB CORE_SOURCES ${ROOT}/src/ftquad/common/*.cpp ${ROOT}/src/ftquad/robot/*.cpp ${ROOT}/src/ftquad/terrain/*.cpp
+     ${ROOT}/src/ftquad/env/*.cpp)
+add_library(core STATIC ${CORE_SOURCES})
+target_include_directories(core PUBLIC ${ROOT}/src ${MUJOCO_INCLUDE_DIR})
+target_compile_definitions(core PRIVATE FTQUAD_CONFIG_DIR="${ROOT}/configs")
+target_link_libraries(core PUBLIC ${MUJOCO_LIBRARY} yaml-cpp nlohmann_json::nlohmann_json Threads::Threads PkgConfig::TINYXML2)
+
+# The core's tests. test_sim_fault's CLI case runs the main build's (unsanitized) ftquad.
+set(TESTS test_config test_robot test_terrain test_env test_failure test_sim_fault)
+list(TRANSFORM TESTS PREPEND ${ROOT}/tests/)
+list(TRANSFORM TESTS APPEND .cpp)
+add_executable(core_tests ${TESTS})
+target_link_libraries(core_tests PRIVATE core GTest::gtest GTest::gtest_main)
+target_compile_definitions(core_tests PRIVATE FTQUAD_SOURCE_DIR="${ROOT}" FTQUAD_BUILD_DIR="${ROOT}/build"
+                           FTQUAD_BINARY="${ROOT}/build/ftquad")
