@@ -602,6 +602,7 @@ TEST(UdpRobot, WithAKeyTakesOnlyTaggedStatesFromTheRobot) {
 // and the controller stays up or falls to damping with its reason. Without a key the
 // controller connects before the flood (the first valid sender binds the robot); with a key
 // the flood starts first, so every packet reaches the decoder and none binds the robot.
+// The controller runs 4 s; FTQUAD_FLOOD_SECONDS sets a longer run (docs/reliability.md: 30 s).
 class Flood : public ::testing::TestWithParam<bool> {};
 
 TEST_P(Flood, HostilePacketsAreRefusedCountedAndNeverExecuted) {
@@ -637,7 +638,7 @@ TEST_P(Flood, HostilePacketsAreRefusedCountedAndNeverExecuted) {
     robot.emplace(served.url(), 2.0, key);
   }
   deploy::DeployOptions options;
-  options.seconds = 4;
+  options.seconds = std::getenv("FTQUAD_FLOOD_SECONDS") ? std::atof(std::getenv("FTQUAD_FLOOD_SECONDS")) : 4;
   deploy::Controller controller(exported.info(), [&](const float* h, float* a) { exported.act(h, a); }, *robot, options);
   const nlohmann::json log = controller.run();
   flooding = false;
