@@ -229,12 +229,12 @@ Table table1(const ReportInputs& in) {
   // must not show its [T] B/2 as B.
   double teacher_budget = 0;
   for (const json* r : of_protocol(in, Protocol::kReturn))
-    if ((*r).at("agent").at("method") == rl::method_name(rl::Method::kTeacher)) teacher_budget = std::max(teacher_budget, first_budget(*r));
+    if (r->at("agent").at("method") == rl::method_name(rl::Method::kTeacher)) teacher_budget = std::max(teacher_budget, first_budget(*r));
   for (const std::string env : {"base", "failure"}) {
     std::map<std::string, const json*> cells;
     for (const json* r : of_protocol(in, Protocol::kReturn)) {
-      const json& a = (*r).at("agent");
-      if ((*r).at("env") != env) continue;
+      const json& a = r->at("agent");
+      if (r->at("env") != env) continue;
       if (a.at("method") == "standing") {
         cells["standing"] = r;
         continue;
@@ -249,7 +249,7 @@ Table table1(const ReportInputs& in) {
       cells[key] = r;
     }
     if (cells.empty()) continue;
-    auto ret = [&](const std::string& key) { return (*cells[key]).at("terrains").at("all").at("mean_return").get<double>(); };
+    auto ret = [&](const std::string& key) { return cells[key]->at("terrains").at("all").at("mean_return").get<double>(); };
     std::vector<std::string> row = {env_name(env)};
     for (const auto& c : paper_table1()) {
       const double paper = env == "base" ? c.base : c.failure;
@@ -272,8 +272,8 @@ Table returns_table(const ReportInputs& in) {
           "(not Table I's denominator: for a [JT] student it is pi fed a latent it no longer trains on).",
           {"Agent", "Evaluated in", "Instances", "Return", "Teacher's return", "Normalised"}, {}};
   for (const json* r : of_protocol(in, Protocol::kReturn)) {
-    const json& all = (*r).at("terrains").at("all");
-    t.rows.push_back({agent_name(*r), env_name((*r).at("env")), num(all, "instances", 6), num(all, "mean_return"),
+    const json& all = r->at("terrains").at("all");
+    t.rows.push_back({agent_name(*r), env_name(r->at("env")), num(all, "instances", 6), num(all, "mean_return"),
                       num(all, "teacher_return"), num(all, "normalized_return", 3)});
   }
   return t;
@@ -328,7 +328,7 @@ std::optional<std::vector<std::vector<double>>> robots_of(const SeedGroup& g, co
                                                           size_t count) {
   std::vector<std::vector<double>> values;
   for (const json* r : g.results) {
-    const json& all = (*r).at("terrains").at("all");
+    const json& all = r->at("terrains").at("all");
     if (!all.contains("per_robot") || !all.at("per_robot").contains(key) || all.at("per_robot").at(key).size() < begin + count)
       return std::nullopt;
     std::vector<double> v;
@@ -353,8 +353,8 @@ std::string estimate(const SeedGroup& g, const std::string& terrain, const std::
   }
   std::vector<double> v;
   for (const json* r : g.results)
-    if ((*r).at("terrains").contains(terrain) && (*r).at("terrains").at(terrain).contains(row_key))
-      v.push_back((*r).at("terrains").at(terrain).at(row_key).get<double>());
+    if (r->at("terrains").contains(terrain) && r->at("terrains").at(terrain).contains(row_key))
+      v.push_back(r->at("terrains").at(terrain).at(row_key).get<double>());
   return v.empty() ? "–" : fmt(mean(v));
 }
 
@@ -425,7 +425,7 @@ Table level_table(const ReportInputs& in) {
           {}};
   for (const SeedGroup& g : seed_groups(in, Protocol::kSurvival))
     for (const json* r : g.results) {
-      const json& all = (*r).at("terrains").at("all");
+      const json& all = r->at("terrains").at("all");
       if (!all.contains("per_robot")) continue;
       const json& robots = all.at("per_robot");
       std::map<int, std::vector<size_t>> by_level;
@@ -439,7 +439,7 @@ Table level_table(const ReportInputs& in) {
           distance.push_back(robots.at("distance_after_m").at(i).get<double>());
           elsewhere += robots.at("level_at_end").at(i).get<int>() != level;
         }
-        const std::string name = agent_name(*r) + (g.results.size() > 1 ? ", train seed " + num((*r).at("agent"), "train_seed", 12) : "");
+        const std::string name = agent_name(*r) + (g.results.size() > 1 ? ", train seed " + num(r->at("agent"), "train_seed", 12) : "");
         t.rows.push_back({name, level < 0 ? "off the tiles" : std::to_string(level), std::to_string(members.size()),
                           fmt(mean(walking)), fmt(mean(survival)), fmt(mean(distance)),
                           fmt(elsewhere / static_cast<double>(members.size()), 2)});
@@ -479,12 +479,12 @@ Table lock_table(const ReportInputs& in) {
   static const std::map<std::string, std::vector<double>> paper = {{"failure", {100, 100, 100, NAN, NAN, 100}},
                                                                   {"base", {100, 20, 5, NAN, NAN, 35}}};
   for (const json* r : of_protocol(in, Protocol::kLockModes)) {
-    const auto it = paper.find((*r).at("agent").value("trained_env", ""));
+    const auto it = paper.find(r->at("agent").value("trained_env", ""));
     std::vector<std::string> cells = {agent_name(*r)};
     int k = 0;
     for (const char* mode : {"softlock", "hardlock"})
       for (const char* type : {"hip", "thigh", "calf"}) {
-        const json& row = (*r).at("modes").at(mode).at(type);
+        const json& row = r->at("modes").at(mode).at(type);
         const std::string ours = num(row, "walking_avg") + " / " + num(row, "survival_avg");
         cells.push_back(it != paper.end() ? with_paper(ours, it->second[k]) : ours);
         ++k;
@@ -547,7 +547,7 @@ std::string survival_figures(const ReportInputs& in) {
   std::vector<std::string> groups;
   std::vector<std::vector<double>> velocities;
   for (const json* r : results) {
-    const json& all = (*r).at("terrains").at("all");
+    const json& all = r->at("terrains").at("all");
     for (const auto& [key, clock] : {std::pair{"walking_quantiles", "walking"}, std::pair{"survival_quantiles", "survival"}}) {
       if (!all.contains(key)) continue;
       Series s{agent_name(*r) + ", " + clock, {}};
