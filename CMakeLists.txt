@@ -64,6 +64,7 @@ add_library(ftquad_rl
   src/ftquad/rl/networks.cpp
   src/ftquad/rl/rollout.cpp
   src/ftquad/rl/ppo.cpp
+  src/ftquad/rl/adaptor_regression.cpp
   src/ftquad/rl/checkpoint.cpp
   src/ftquad/rl/schedule.cpp
   src/ftquad/rl/curriculum.cpp

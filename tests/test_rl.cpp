@@ -385,34 +385,23 @@ TEST(Ppo, LearnsAPointMassTaskInSeconds) {
   Agent agent(spec);
   rl::PpoSpec ps;
   ps.entropy_coef = 0;
+  ps.steps_per_env = 40;
   rl::Ppo ppo(agent, ps);
   const double before = point_mass_return(agent);
-  const int T = 40, N = 64;
+  // The runner's loop (rl/trainer.h) over the algorithm's four calls.
+  const int N = 64;
   PointMass env(N);
-  rl::Rollout r(T, N, spec, false);
+  ppo.init_storage(N, false);
   for (int it = 0; it < 60; ++it) {
-    {
-      torch::NoGradGuard no_grad;
-      r.std = agent->std().clone();
-      for (int t = 0; t < T; ++t) {
-        const auto o = env.obs();
-        const auto mean = agent->action_mean(o, agent->z(o));
-        const auto action = mean + r.std * torch::randn_like(mean);
-        const auto value = agent->value(o, o);
-        r.obs[t] = o;
-        r.priv[t] = o;
-        r.mean[t] = mean;
-        r.actions[t] = action;
-        r.values[t] = value;
-        r.log_prob[t] = rl::gaussian_log_prob(action, mean, r.std.log());
-        torch::Tensor timeout;
-        r.rewards[t] = rl::bootstrap_timeouts(env.step(action, timeout), value, timeout, ps.gamma);
-        r.dones[t] = timeout;
-      }
-      rl::compute_gae(r.rewards, r.values, r.dones, agent->value(env.obs(), env.obs()), ps.gamma, ps.lambda, r.advantages,
-                      r.returns);
+    for (int t = 0; t < ps.steps_per_env; ++t) {
+      const auto o = env.obs();
+      const auto action = ppo.act({o, o, torch::Tensor(), nullptr});
+      torch::Tensor timeout;
+      const auto reward = env.step(action, timeout);
+      ppo.process_step(reward, timeout, timeout);
     }
-    ppo.update(r, {});
+    ppo.compute_returns({env.obs(), env.obs(), torch::Tensor(), nullptr});
+    ppo.update();
   }
   const double after = point_mass_return(agent);
   // Doing nothing scores about -13 (x stays where it started); reaching 0 in ~1 s scores > -3.

@@ -33,7 +33,7 @@ ModelPtr box_model(const test::ScratchDir& dir) {
 }
 
 TEST(SimFault, AMujocoErrorIsCaughtAndTheDataWorksAgainAfterAReset) {
-  catch_mujoco_errors();
+  install_mujoco_handlers();
   test::ScratchDir dir;
   ModelPtr tiny = box_model(dir);
   ASSERT_TRUE(tiny);

@@ -27,8 +27,6 @@ std::mutex& loader_mutex() {
   return m;
 }
 
-void quiet_warning(const char*) {}
-
 constexpr int kMaxConstraintRows = 200;
 constexpr int kMaxContacts = 50;
 constexpr int kStack = 50000;  // per-env warnings are read from mjData::warning instead
@@ -222,8 +220,7 @@ std::string terrain_xml(const Terrain& terrain, float* lo_out, float* range_out)
 Scene::Scene(const RobotSpec& robot, const Terrain& terrain, double physics_dt) {
   if (!fs::exists(robot.model)) throw InputError("robot model '" + robot.model + "' (config key 'robot.model') does not exist");
   RobotSpec resolved = robot;  // feet as the compiled model names them
-  mju_user_warning = quiet_warning;
-  catch_mujoco_errors();
+  install_mujoco_handlers();
   TempDir dir;
   float lo = 0, range = 1;
   {

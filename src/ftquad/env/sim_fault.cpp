@@ -19,6 +19,9 @@ void on_mujoco_error(const char* message) {
   std::exit(1);
 }
 
+// MuJoCo's warnings also land in mjData::warning, per env, where step_fault() reads them.
+void quiet_warning(const char*) {}
+
 }  // namespace
 
 const char* sim_fault_name(SimFault f) {
@@ -35,9 +38,12 @@ const char* sim_fault_name(SimFault f) {
   return "?";
 }
 
-void catch_mujoco_errors() {
+void install_mujoco_handlers() {
   static std::once_flag once;
-  std::call_once(once, [] { mju_user_error = on_mujoco_error; });
+  std::call_once(once, [] {
+    mju_user_error = on_mujoco_error;
+    mju_user_warning = quiet_warning;
+  });
 }
 
 bool guarded(void (*fn)(const mjModel*, mjData*), const mjModel* m, mjData* d) {

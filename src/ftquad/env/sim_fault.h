@@ -26,9 +26,11 @@ const char* sim_fault_name(SimFault f);
 
 using SimFaultCounts = std::array<int64_t, kNumSimFaults>;
 
-// Makes MuJoCo's errors catchable by guarded() in every thread (once per process; an error
-// outside guarded() still ends the process, with MuJoCo's message).
-void catch_mujoco_errors();
+// MuJoCo's process-wide handlers, installed once by the first Scene (so for every user of
+// the library, the CLI and the Python module alike): errors become catchable by guarded()
+// in every thread (one outside guarded() still ends the process, with MuJoCo's message), and
+// warnings are read per env from mjData (step_fault) instead of printed.
+void install_mujoco_handlers();
 
 // Runs fn (mj_step, mj_forward) with mju_error caught: false where it was raised, and d is
 // then inconsistent until mj_resetData.

@@ -64,6 +64,61 @@ void Ppo::set_learning_rate(double lr) {
   for (auto& group : optimizer_.param_groups()) static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
 }
 
+void Ppo::init_storage(int64_t envs, bool with_history) {
+  const NetSpec& net = agent_->spec();
+  storage_ = std::make_unique<Rollout>(spec_.steps_per_env, envs, net, with_history);
+  raw_obs_ = torch::zeros({spec_.steps_per_env, envs, net.obs_dim});
+  raw_priv_ = torch::zeros({spec_.steps_per_env, envs, net.privileged_dim});
+  step_ = 0;
+}
+
+torch::Tensor Ppo::act(const StepInputs& in) {
+  torch::NoGradGuard no_grad;
+  Rollout& r = *storage_;
+  const int64_t t = step_;
+  if (t == 0) {
+    log_std_ = agent_->log_std.detach().clone();
+    r.std = log_std_.exp();
+  }
+  raw_obs_[t].copy_(in.obs);
+  raw_priv_[t].copy_(in.priv);
+  const auto on = agent_->obs_norm(in.obs), pn = agent_->priv_norm(in.priv);
+  torch::Tensor z_hat;
+  if (r.history) {
+    const auto hn = agent_->obs_norm(in.history);
+    r.history->record(t, hn, in.restarted);
+    if (weights_.alpha > 0) z_hat = agent_->z_hat(hn);
+  }
+  const auto mean = agent_->action_mean(on, AgentImpl::blend(agent_->z(pn), z_hat, weights_.alpha));
+  const auto action = (mean + r.std * torch::randn_like(mean)).contiguous();
+  r.obs[t].copy_(on);
+  r.priv[t].copy_(pn);
+  r.actions[t].copy_(action);
+  r.mean[t].copy_(mean);
+  r.log_prob[t].copy_(gaussian_log_prob(action, mean, log_std_));
+  r.values[t].copy_(agent_->value(on, pn));
+  return action;
+}
+
+void Ppo::process_step(const torch::Tensor& reward, const torch::Tensor& done, const torch::Tensor& timeout) {
+  Rollout& r = *storage_;
+  r.rewards[step_].copy_(bootstrap_timeouts(reward, r.values[step_], timeout, spec_.gamma));
+  r.dones[step_].copy_(done);
+  ++step_;
+}
+
+void Ppo::compute_returns(const StepInputs& last) {
+  torch::NoGradGuard no_grad;
+  Rollout& r = *storage_;
+  if (step_ != r.steps()) throw std::logic_error("Ppo::compute_returns: the rollout is not full");
+  const auto last_value = agent_->value(agent_->obs_norm(last.obs), agent_->priv_norm(last.priv));
+  const Moments o = dp_->moments(raw_obs_.flatten(0, 1)), p = dp_->moments(raw_priv_.flatten(0, 1));
+  agent_->obs_norm->update(o.mean, o.var, o.count);
+  agent_->priv_norm->update(p.mean, p.var, p.count);
+  compute_gae(r.rewards, r.values, r.dones, last_value, spec_.gamma, spec_.lambda, r.advantages, r.returns);
+  step_ = 0;
+}
+
 UpdateStats Ppo::update(const Rollout& r, const JointWeights& w) {
   const bool use_phi = w.alpha > 0 || w.beta > 0;
   if (use_phi && !r.history) throw std::logic_error("Ppo::update: alpha or beta > 0 needs a rollout with history");
@@ -144,29 +199,6 @@ UpdateStats Ppo::update(const Rollout& r, const JointWeights& w) {
   for (double* v : {&st.surrogate_loss, &st.value_loss, &st.entropy, &st.kl, &st.adaptation_loss}) *v /= updates;
   st.learning_rate = lr_;
   return st;
-}
-
-double regress_adaptor(Agent agent, torch::optim::Adam& optimizer, const HistoryRows& history, const torch::Tensor& z,
-                       int epochs, int minibatches, MinibatchBy by, const DataParallel& dp) {
-  const auto targets = z.flatten(0, 1);
-  double last = 0;
-  for (int epoch = 0; epoch < epochs; ++epoch) {
-    double sum = 0;
-    const auto batches = draw_minibatches(z.size(0), z.size(1), minibatches, by);
-    for (const auto& idx : batches) {
-      const auto windows = history.windows(idx);
-      const auto loss =
-          adaptation_loss(targets.index_select(0, idx), agent->phi->forward_windows(windows.rows, windows.starts));
-      optimizer.zero_grad();
-      loss.backward();
-      std::vector<double> mean_loss{loss.item<double>()};
-      dp.average_gradients(agent->adaptor_parameters(), mean_loss);
-      optimizer.step();
-      sum += mean_loss[0];
-    }
-    last = sum / static_cast<double>(batches.size());
-  }
-  return last;
 }
 
 }  // namespace ftquad::rl

@@ -2,13 +2,15 @@
 // PPO as rsl_rl runs it (clipped surrogate, clipped value loss, entropy bonus, minibatch
 // epochs, adaptive learning rate on a KL target, gradient-norm clipping), extended with the
 // paper's joint training: the policy acts on alpha z_hat + (1 - alpha) z and the loss gains
-// beta ||z - z_hat||^2. Also the supervised regression of phi on z (RMA's phase 2).
+// beta ||z - z_hat||^2.
 #include <torch/torch.h>
 
+#include <memory>
 #include <vector>
 
 #include "ftquad/common/config.h"
 #include "ftquad/rl/data_parallel.h"
+#include "ftquad/rl/learner.h"
 #include "ftquad/rl/networks.h"
 #include "ftquad/rl/rollout.h"
 
@@ -35,11 +37,6 @@ struct JointWeights {
   bool adaptation_moves_mu = false;  // false: z is a fixed target of the adaptation loss
 };
 
-struct UpdateStats {
-  double value_loss = 0, surrogate_loss = 0, entropy = 0, kl = 0, adaptation_loss = 0, learning_rate = 0;
-  int64_t samples = 0;  // minibatch samples processed (epochs x batch)
-};
-
 // One epoch's minibatches of flat sample indices t * envs + i, in random order; a remainder
 // that does not fill a minibatch sits the epoch out. Throws InputError if a minibatch would
 // be empty.
@@ -54,10 +51,26 @@ torch::Tensor adaptation_loss(const torch::Tensor& z, const torch::Tensor& z_hat
 
 // With several ranks (dp), advantages are normalised over all ranks' samples and every
 // minibatch's gradients, KL and losses are averaged over the ranks before the step.
-class Ppo {
+class Ppo : public Learner {
  public:
   Ppo(Agent agent, const PpoSpec& spec, const DataParallel& dp = single_process());
-  // Needs r.advantages/returns (compute_gae). Uses r.history when alpha or beta > 0.
+
+  // The storage for rollouts of `envs` envs; with_history for [JT], whose phi acts and learns.
+  void init_storage(int64_t envs, bool with_history);
+  // The latent's blend and the adaptation loss's weight, for the next rollout and its update
+  // ([T]: the defaults, pi on z alone).
+  void set_weights(const JointWeights& w) { weights_ = w; }
+  bool needs_history() const override { return storage_ && storage_->history; }
+  // Samples pi(o, alpha z_hat + (1 - alpha) z) and stores the step with its value. The
+  // normalisers stay fixed through the rollout and take its observations in
+  // compute_returns(), so that an observation has one normalised value in every window.
+  torch::Tensor act(const StepInputs& in) override;
+  void process_step(const torch::Tensor& reward, const torch::Tensor& done, const torch::Tensor& timeout) override;
+  void compute_returns(const StepInputs& last) override;
+  UpdateStats update() override { return update(*storage_, weights_); }
+
+  // The update on any rollout. Needs r.advantages/returns (compute_gae). Uses r.history
+  // when alpha or beta > 0.
   UpdateStats update(const Rollout& r, const JointWeights& w);
   torch::optim::Adam& optimizer() { return optimizer_; }
   double learning_rate() const { return lr_; }
@@ -70,11 +83,11 @@ class Ppo {
   torch::optim::Adam optimizer_;
   double lr_;
   const DataParallel* dp_;
+  JointWeights weights_;
+  std::unique_ptr<Rollout> storage_;
+  torch::Tensor raw_obs_, raw_priv_;  // [T, N, ...] the rollout's inputs before normalisation
+  torch::Tensor log_std_;             // at the rollout's start
+  int64_t step_ = 0;                  // the next step's index in the rollout
 };
-
-// Trains phi alone by regression on fixed targets z [T, N, latent] from the rollout's
-// histories (normalised); returns the mean loss of the last epoch (over ranks).
-double regress_adaptor(Agent agent, torch::optim::Adam& optimizer, const HistoryRows& history, const torch::Tensor& z,
-                       int epochs, int minibatches, MinibatchBy by, const DataParallel& dp = single_process());
 
 }  // namespace ftquad::rl

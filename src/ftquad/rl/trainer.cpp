@@ -34,6 +34,37 @@ const int kCheckpointsKept = 3;
 // one-process seeds).
 unsigned long rank_offset(const DataParallel& dp) { return 1000003ul * static_cast<unsigned long>(dp.rank()); }
 
+// [N] uint8 flags as a float tensor.
+torch::Tensor flags(const uint8_t* f, int64_t n) {
+  return torch::from_blob(const_cast<uint8_t*>(f), {n}, torch::kUInt8).to(torch::kFloat32);
+}
+
+// The rollout's figures for the metrics line: sums over its steps and envs.
+struct RolloutTally {
+  double velocity = 0, returns = 0, lengths = 0, episodes = 0;
+  std::array<double, kNumRewardTerms> terms{};
+
+  void add(const VecEnv& env) {
+    const float* vel = env.forward_velocity();
+    const float* rt = env.reward_terms();
+    for (int i = 0; i < env.num_envs(); ++i) {
+      velocity += vel[i];
+      for (int k = 0; k < kNumRewardTerms; ++k) terms[k] += rt[i * kNumRewardTerms + k];
+      if (env.done()[i]) {
+        ++episodes;
+        returns += env.episode_return()[i];
+        lengths += env.episode_length()[i];
+      }
+    }
+  }
+  // {samples, velocity, returns, lengths, episodes, terms...}, to sum over ranks.
+  std::vector<double> totals(int64_t samples) const {
+    std::vector<double> v{static_cast<double>(samples), velocity, returns, lengths, episodes};
+    v.insert(v.end(), terms.begin(), terms.end());
+    return v;
+  }
+};
+
 // A run killed while saving leaves its atomic writes' temporary files (`<file>.tmp`) behind;
 // what they were to replace is whole.
 void remove_partial_writes(const fs::path& run_dir) {
@@ -112,10 +143,12 @@ Trainer::Trainer(const Config& cfg, const std::string& run_dir, bool resume, con
   torch::set_num_threads(spec_.threads);
   agent_ = Agent(net);
   ppo_ = std::make_unique<Ppo>(agent_, ppo_spec_, dp_);
-  adaptor_optimizer_ = std::make_unique<torch::optim::Adam>(agent_->adaptor_parameters(),
-                                                            torch::optim::AdamOptions(spec_.ss_learning_rate));
+  regression_ = std::make_unique<AdaptorRegression>(
+      agent_, RegressionSpec{ppo_spec_.steps_per_env, spec_.ss_epochs, spec_.ss_minibatches, ppo_spec_.minibatch_by,
+                             spec_.ss_learning_rate},
+      dp_);
   if (resume) {
-    state_ = load_checkpoint(checkpoint, agent_, ppo_->optimizer(), *adaptor_optimizer_);
+    state_ = load_checkpoint(checkpoint, agent_, ppo_->optimizer(), regression_->optimizer());
     ppo_->set_learning_rate(state_.learning_rate);
     schedule_.restore(state_.schedule_held, state_.schedule_ramp, state_.schedule_ramp_start, state_.frames);
     at::Generator generator = at::detail::getDefaultCPUGenerator();
@@ -138,10 +171,8 @@ Trainer::Trainer(const Config& cfg, const std::string& run_dir, bool resume, con
   env_ = std::make_unique<VecEnv>(env_spec, spec_.envs, spec_.threads, env_seed);
   curriculum_ = std::make_unique<TerrainCurriculum>(CurriculumSpec::from_config(cfg), *env_, env_seed, state_.terrain_levels);
   if (spec_.stagger) env_->stagger_episodes();
-  rollout_ = std::make_unique<Rollout>(ppo_spec_.steps_per_env, spec_.envs, net, spec_.student());
-  z_target_ = torch::zeros({ppo_spec_.steps_per_env, spec_.envs, net.latent});
-  raw_obs_ = torch::zeros({ppo_spec_.steps_per_env, spec_.envs, net.obs_dim});
-  raw_priv_ = torch::zeros({ppo_spec_.steps_per_env, spec_.envs, net.privileged_dim});
+  ppo_->init_storage(spec_.envs, spec_.method == Method::kJointTraining);
+  if (spec_.method == Method::kSeparateSupervised) regression_->init_storage(spec_.envs);
   if (dp_.leader()) {
     write_file_atomic((fs::path(run_dir) / "config.yaml").string(), config_yaml_);
     log_ = std::make_unique<MetricsLog>(run_dir, resume ? state_.iteration : -1);
@@ -172,93 +203,39 @@ JointWeights Trainer::weights() const {
   return w;
 }
 
-void Trainer::collect(double alpha, bool student_drives, bool with_history) {
-  torch::NoGradGuard no_grad;
+void Trainer::collect(Learner& learner) {
   const auto start = Clock::now();
-  Rollout& r = *rollout_;
-  const int64_t T = r.steps(), N = r.envs();
-  const auto log_std = agent_->log_std.detach().clone(), std = log_std.exp();
-  r.std = std;
-  double env_s = 0, velocity_sum = 0, return_sum = 0, length_sum = 0;
-  int episodes = 0;
-  std::array<double, kNumRewardTerms> terms{};
+  const int64_t T = ppo_spec_.steps_per_env, N = spec_.envs;
+  const bool with_history = learner.needs_history();
+  double env_s = 0;
+  RolloutTally tally;
   const SimFaultCounts faults_before = env_->sim_faults();
-
-  // The normalisers stay fixed through the rollout and take its observations at the end,
-  // so that an observation has one normalised value in every window that holds it.
   for (int64_t t = 0; t < T; ++t) {
-    const auto obs = obs_tensor(*env_), priv = privileged_tensor(*env_);
-    raw_obs_[t].copy_(obs);
-    raw_priv_[t].copy_(priv);
-    const auto on = agent_->obs_norm(obs), pn = agent_->priv_norm(priv);
-    torch::Tensor hn, z_hat;
-    if (with_history) {
-      hn = agent_->obs_norm(history_tensor(*env_));
-      r.history->record(t, hn, env_->done());
-    }
-    const auto z = agent_->z(pn);
-    if (alpha > 0 || student_drives) z_hat = agent_->z_hat(hn);
-    const auto mean = agent_->action_mean(on, student_drives ? z_hat : AgentImpl::blend(z, z_hat, alpha));
-    // The student's rollouts (DAgger) follow its deterministic action, as deployed.
-    const auto action = student_drives ? mean : (mean + std * torch::randn_like(mean)).contiguous();
-    const auto value = student_drives ? torch::zeros({N}) : agent_->value(on, pn);
-    r.obs[t].copy_(on);
-    r.priv[t].copy_(pn);
-    r.actions[t].copy_(action);
-    r.mean[t].copy_(mean);
-    r.log_prob[t].copy_(gaussian_log_prob(action, mean, log_std));
-    r.values[t].copy_(value);
-    if (student_drives) z_target_[t].copy_(z);
-
+    const torch::Tensor action = learner.act(
+        {obs_tensor(*env_), privileged_tensor(*env_), with_history ? history_tensor(*env_) : torch::Tensor(), env_->done()});
     const auto env_start = Clock::now();
     env_->step(action.data_ptr<float>());
     env_s += since(env_start);
     curriculum_->update();
-
-    const auto reward = torch::from_blob(const_cast<float*>(learner_reward()), {N});
-    const auto done = torch::from_blob(const_cast<uint8_t*>(env_->done()), {N}, torch::kUInt8).to(torch::kFloat32);
-    const auto timeout = torch::from_blob(const_cast<uint8_t*>(env_->timeout()), {N}, torch::kUInt8).to(torch::kFloat32);
-    r.rewards[t].copy_(bootstrap_timeouts(reward, value, timeout, ppo_spec_.gamma));
-    r.dones[t].copy_(done);
-
-    const float* vel = env_->forward_velocity();
-    const float* rt = env_->reward_terms();
-    for (int64_t i = 0; i < N; ++i) {
-      velocity_sum += vel[i];
-      for (int k = 0; k < kNumRewardTerms; ++k) terms[k] += rt[i * kNumRewardTerms + k];
-      if (env_->done()[i]) {
-        ++episodes;
-        return_sum += env_->episode_return()[i];
-        length_sum += env_->episode_length()[i];
-      }
-    }
+    learner.process_step(torch::from_blob(const_cast<float*>(learner_reward()), {N}), flags(env_->done(), N),
+                         flags(env_->timeout(), N));
+    tally.add(*env_);
   }
-  last_value_ = student_drives ? torch::zeros({N})
-                               : agent_->value(agent_->obs_norm(obs_tensor(*env_)), agent_->priv_norm(privileged_tensor(*env_)));
-  if (!student_drives) {  // SS phase 2 keeps the normalisers of phase 1 fixed
-    const Moments o = dp_.moments(raw_obs_.flatten(0, 1)), p = dp_.moments(raw_priv_.flatten(0, 1));
-    agent_->obs_norm->update(o.mean, o.var, o.count);
-    agent_->priv_norm->update(p.mean, p.var, p.count);
-  }
+  learner.compute_returns({obs_tensor(*env_), privileged_tensor(*env_), torch::Tensor(), nullptr});
 
   // The figures of all ranks' envs: the schedule's criterion moves alpha on every rank at once.
-  std::vector<double> totals{static_cast<double>(T * N), velocity_sum, return_sum, length_sum, static_cast<double>(episodes)};
-  totals.insert(totals.end(), terms.begin(), terms.end());
+  std::vector<double> totals = tally.totals(T * N);
   const SimFaultCounts faults_after = env_->sim_faults();
   for (int k = 0; k < kNumSimFaults; ++k) totals.push_back(static_cast<double>(faults_after[k] - faults_before[k]));
   dp_.sum(totals);
-  const double samples = totals[0];
-  velocity_sum = totals[1];
-  return_sum = totals[2];
-  length_sum = totals[3];
-  episodes = static_cast<int>(totals[4]);
-  std::copy(totals.begin() + 5, totals.begin() + 5 + kNumRewardTerms, terms.begin());
+  const double samples = totals[0], velocity_sum = totals[1], return_sum = totals[2], length_sum = totals[3];
+  const int episodes = static_cast<int>(totals[4]);
   for (int k = 0; k < kNumSimFaults; ++k) last_.sim_faults[k] = static_cast<int64_t>(totals[5 + kNumRewardTerms + k]);
   last_.collect_s = since(start);
   last_.env_s = env_s;
   last_.act_s = last_.collect_s - env_s;
   last_.forward_velocity = velocity_sum / samples;
-  for (int k = 0; k < kNumRewardTerms; ++k) last_.reward_terms[k] = terms[k] / samples;
+  for (int k = 0; k < kNumRewardTerms; ++k) last_.reward_terms[k] = totals[5 + k] / samples;
   if (episodes > 0) {  // else the previous iteration's figures stand
     last_.mean_reward = return_sum / episodes;
     last_.mean_episode_length = length_sum / episodes;
@@ -284,20 +261,11 @@ void Trainer::iterate(bool with_check) {
                       : method_name(spec_.method == Method::kSeparateSupervised ? Method::kTeacher : spec_.method);
   last_.penalty_weight = penalties_.weight(state_.frames);
   agent_->train();
-  collect(w.alpha, adapt, spec_.method == Method::kJointTraining || adapt);
-
+  ppo_->set_weights(w);
+  Learner& learner = adapt ? static_cast<Learner&>(*regression_) : *ppo_;
+  collect(learner);
   const auto update_start = Clock::now();
-  if (adapt) {
-    last_.update = UpdateStats();
-    last_.update.adaptation_loss =
-        regress_adaptor(agent_, *adaptor_optimizer_, *rollout_->history, z_target_, spec_.ss_epochs,
-                        spec_.ss_minibatches, ppo_spec_.minibatch_by, dp_);
-    last_.update.learning_rate = spec_.ss_learning_rate;
-  } else {
-    compute_gae(rollout_->rewards, rollout_->values, rollout_->dones, last_value_, ppo_spec_.gamma, ppo_spec_.lambda,
-                rollout_->advantages, rollout_->returns);
-    last_.update = ppo_->update(*rollout_, w);
-  }
+  last_.update = learner.update();
   last_.update_s = since(update_start);
 
   state_.iteration += 1;
@@ -393,7 +361,7 @@ void Trainer::save() {
   char name[32];
   std::snprintf(name, sizeof name, "iter_%06ld.pt", static_cast<long>(state_.iteration));
   const fs::path dir = fs::path(run_dir_) / "checkpoints";
-  save_checkpoint((dir / name).string(), agent_, ppo_->optimizer(), *adaptor_optimizer_, state_, config_yaml_);
+  save_checkpoint((dir / name).string(), agent_, ppo_->optimizer(), regression_->optimizer(), state_, config_yaml_);
   save_policy((fs::path(run_dir_) / "policy.pt").string(), agent_, spec_.student(), config_yaml_);
   std::vector<std::string> old;
   for (const auto& f : fs::directory_iterator(dir))

@@ -1,8 +1,9 @@
 #pragma once
-// The training runner for the three methods: [T] a teacher (mu + pi with PPO on z), [JT]
-// the paper's joint training (mu, phi and pi together, alpha and beta on a schedule) and
-// [SS] RMA's separate supervised transfer (phase 1 as [T], phase 2 trains phi alone by
-// regression on z in rollouts driven by the student). Frames are env steps of all envs,
+// The training runner for the three methods, rsl_rl's OnPolicyRunner: the loop, the metrics,
+// checkpoints and checks around an algorithm (rl/learner.h). [T] a teacher: PPO on z. [JT]
+// the paper's joint training: PPO whose pi acts on a blend of z and z_hat, alpha and beta on
+// a schedule. [SS] RMA's separate supervised transfer: phase 1 as [T], phase 2 the
+// regression of phi on z (rl/adaptor_regression.h). Frames are env steps of all envs,
 // counted the same way for every method and phase.
 //
 // A run folder holds config.yaml, metrics.jsonl, a TensorBoard event file,
@@ -14,6 +15,7 @@
 #include <string>
 
 #include "ftquad/common/config.h"
+#include "ftquad/rl/adaptor_regression.h"
 #include "ftquad/env/vec_env.h"
 #include "ftquad/rl/checkpoint.h"
 #include "ftquad/rl/curriculum.h"
@@ -24,7 +26,6 @@
 #include "ftquad/rl/penalty_curriculum.h"
 #include "ftquad/rl/ppo.h"
 #include "ftquad/rl/progress.h"
-#include "ftquad/rl/rollout.h"
 #include "ftquad/rl/schedule.h"
 
 namespace ftquad::rl {
@@ -86,7 +87,7 @@ class Trainer {
   bool finished() const { return state_.frames >= spec_.total_frames(); }
   int64_t iteration() const { return state_.iteration; }
   int64_t frames() const { return state_.frames; }
-  int64_t rollout_frames() const { return rollout_->steps() * rollout_->envs() * dp_.world_size(); }  // all ranks'
+  int64_t rollout_frames() const { return int64_t{ppo_spec_.steps_per_env} * spec_.envs * dp_.world_size(); }  // all ranks'
   const IterationStats& last() const { return last_; }
   const TrainSpec& spec() const { return spec_; }
   Agent agent() const { return agent_; }
@@ -99,7 +100,7 @@ class Trainer {
  private:
   bool adapt_phase() const { return spec_.method == Method::kSeparateSupervised && state_.frames >= spec_.ss_phase1; }
   JointWeights weights() const;
-  void collect(double alpha, bool student_drives, bool with_history);
+  void collect(Learner& learner);
   const float* learner_reward();  // after env_->step(): the reward PPO learns from
   nlohmann::json metrics_line() const;
   CheckStats check();  // evaluates the deployable policy
@@ -116,13 +117,10 @@ class Trainer {
   std::unique_ptr<TerrainCurriculum> curriculum_;
   Agent agent_{nullptr};
   std::unique_ptr<Ppo> ppo_;
-  std::unique_ptr<torch::optim::Adam> adaptor_optimizer_;  // SS phase 2: phi only
+  std::unique_ptr<AdaptorRegression> regression_;  // [SS] phase 2
   JointSchedule schedule_;
   PenaltyCurriculum penalties_;
   std::vector<float> learner_reward_;  // the env's reward terms totalled with the penalties weighted by k
-  std::unique_ptr<Rollout> rollout_;
-  torch::Tensor z_target_, last_value_;
-  torch::Tensor raw_obs_, raw_priv_;  // [T, N, ...] the rollout's inputs before normalisation
   TrainState state_;
   std::unique_ptr<MetricsLog> log_;
   Progress progress_;
