@@ -85,6 +85,7 @@ add_library(ftquad_eval
   src/ftquad/eval/survival.cpp
   src/ftquad/eval/protocol_kind.cpp
   src/ftquad/eval/protocols.cpp
+  src/ftquad/eval/result.cpp
   src/ftquad/eval/svg.cpp
   src/ftquad/eval/gait.cpp
   src/ftquad/eval/report.cpp

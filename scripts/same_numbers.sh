@@ -32,6 +32,12 @@ def result(p):
     j=json.load(open(p))
     for k in ["seconds","env_steps_per_s","wall_s","steps_per_s"]: j.pop(k,None)
     j.get("agent",{}).pop("checkpoint",None); j.pop("checkpoint",None)
+    # Result version 2 writes the budget as frames; version 1 as text: compare as text.
+    j.pop("version",None); a=j.get("agent",{})
+    if isinstance(a.get("frames"),int):
+        m=lambda x: "%gM" % (x/1e6)
+        p2=a.pop("phase2_frames",0)
+        a["frames"]="0" if a.get("method")=="standing" else m(a["frames"])+("+"+m(p2) if a.get("method")=="ss" else "")
     return j
 ok=True
 for run in ["jt","t","ss"]:

@@ -3,6 +3,7 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <tuple>
 #include <nlohmann/json.hpp>
 
 #include "ftquad/common/error.h"
@@ -449,6 +450,47 @@ TEST(Report, TableIIPoolsTheSeedsOfOneAgentWithAConfidenceInterval) {
   EXPECT_NE(md.find("train seed 2"), std::string::npos) << md;
 }
 
+TEST(Report, AResultReadsBackAsWrittenAndVersionOneBudgetsReadAsFrames) {
+  const auto policy = constant_policy(0);
+  eval::ProtocolOptions o;
+  o.instances = 2;
+  o.survival = short_window(0.2);
+  const nlohmann::json written = eval::run_protocol(policy, "x.pt", policy.config, o);
+  EXPECT_EQ(written.at("version"), eval::kResultVersion);
+  const nlohmann::json header = eval::ResultHeader::from_json(written).to_json();
+  for (const auto& [key, value] : header.items()) EXPECT_EQ(written.at(key), value) << key;
+
+  // Version 1 wrote budgets as text; the same results in version 2 make the same report.
+  eval::ReportInputs v1, v2;
+  v1.results = {return_result("teacher", "", "4M", 10), return_result("teacher", "", "2M", 8),
+                return_result("ss", "cnn", "2M+2M", 4), return_result("jt", "cnn", "4M", 9)};
+  for (nlohmann::json r : v1.results) {
+    r["agent"] = eval::AgentInfo::from_json(r.at("agent"), 1).to_json();
+    r["version"] = eval::kResultVersion;
+    v2.results.push_back(r);
+  }
+  EXPECT_EQ(v2.results[2]["agent"]["frames"], 2000000);
+  EXPECT_EQ(v2.results[2]["agent"]["phase2_frames"], 2000000);
+  EXPECT_EQ(v2.results[0]["agent"]["frames"], 4000000);
+  EXPECT_EQ(eval::make_report(v1, "t", "").markdown, eval::make_report(v2, "t", "").markdown);
+
+  test::ScratchDir dir;
+  nlohmann::json newer = v2.results[0], bad_budget = v1.results[0];
+  newer["version"] = eval::kResultVersion + 1;
+  bad_budget["agent"]["frames"] = "4 million";
+  for (const auto& [name, r, says] : {std::tuple{"newer.json", newer, "a newer ftquad wrote it"},
+                                      std::tuple{"budget.json", bad_budget, "'4 million' is not a budget"}}) {
+    const std::string path = dir.write(name, r.dump());
+    try {
+      eval::read_report_inputs({path});
+      ADD_FAILURE() << name << " was read";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(says), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(Report, RejectsWhatIsNotAProtocolResult) {
   test::ScratchDir dir;
   const std::string plain = dir.write("eval.json", R"({"mean_return": 1, "survival": 1})");
@@ -462,7 +504,10 @@ TEST(Report, RejectsWhatIsNotAProtocolResult) {
   // Found by fuzz/fuzz_report.cpp: a return result whose agent's method is a number.
   const std::string method = dir.write("method.json", R"({"protocol": "return", "label": "x", "env": "failure",
       "agent": {"method": 3, "trained_env": "failure"}, "terrains": {"all": {"mean_return": 1}}})");
-  for (const auto& path : {plain, other, broken, partial, no_modes, robots, method, (dir.path / "missing.json").string()})
+  // Found by fuzz/fuzz_report.cpp: a seed too large for an integer (its conversion was undefined).
+  const std::string seed = dir.write("seed.json", R"({"protocol": "return", "label": "x", "env": "failure", "seed": 1e40,
+      "agent": {"method": "jt", "trained_env": "failure"}, "terrains": {"all": {"mean_return": 1}}})");
+  for (const auto& path : {plain, other, broken, partial, no_modes, robots, method, seed, (dir.path / "missing.json").string()})
     EXPECT_THROW(eval::read_report_inputs({path}), InputError) << path;
   EXPECT_THROW(eval::read_report_inputs({}), InputError);
 }

@@ -20,17 +20,6 @@ using Records = std::vector<EpisodeRecord>;
 
 const char* const kJointTypes[] = {"hip", "thigh", "calf"};
 
-std::string millions(int64_t frames) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%gM", frames / 1e6);
-  return buf;
-}
-
-std::string budget(const Config& cfg) {
-  const rl::TrainSpec s = rl::TrainSpec::from_config(cfg);
-  return s.method == rl::Method::kSeparateSupervised ? millions(s.ss_phase1) + "+" + millions(s.ss_phase2) : millions(s.frames);
-}
-
 // One episode's failures from the env's own sampler (env/failure.h): time, joints,
 // tolerances and free swings drawn as FailureEnv draws them.
 std::vector<FailureEvent> sample_events(const FailureSpec& f, Rng& rng) {
@@ -105,21 +94,25 @@ std::string default_label(const rl::LoadedPolicy& policy) {
   } else if (rl::trains_student(method)) {
     kind += " teacher";
   }
-  return kind + " " + budget(c);
+  return kind + " " + describe_agent(policy, "").budget_text();
 }
 
-nlohmann::json describe_agent(const rl::LoadedPolicy& policy, const std::string& checkpoint) {
+AgentInfo describe_agent(const rl::LoadedPolicy& policy, const std::string& checkpoint) {
   const Config& c = policy.config;
-  const std::string kind = policy.standing ? "standing" : policy.student ? "student" : "teacher";
-  return {{"checkpoint", checkpoint},
-          {"policy", kind},
-          {"method", policy.standing ? kind : c.str("train.method")},
-          {"adaptor", policy.student ? c.str("networks.adaptor.kind") : ""},
-          {"trained_env", c.boolean("failure.enabled") ? "failure" : "base"},
-          {"trained_terrains", c.strs("terrain.types")},
-          {"train_seed", c.integer("train.seed")},
-          {"jt_ramp", !policy.standing && rl::method_of(c) == rl::Method::kJointTraining ? c.str("train.jt.ramp") : ""},
-          {"frames", policy.standing ? "0" : budget(c)}};
+  AgentInfo a;
+  a.checkpoint = checkpoint;
+  a.policy = policy.standing ? "standing" : policy.student ? "student" : "teacher";
+  a.method = policy.standing ? a.policy : c.str("train.method");
+  a.adaptor = policy.student ? c.str("networks.adaptor.kind") : "";
+  a.trained_env = c.boolean("failure.enabled") ? "failure" : "base";
+  a.trained_terrains = c.strs("terrain.types");
+  a.train_seed = c.integer("train.seed");
+  if (policy.standing) return a;
+  const rl::TrainSpec s = rl::TrainSpec::from_config(c);
+  if (s.method == rl::Method::kJointTraining) a.jt_ramp = c.str("train.jt.ramp");
+  a.frames = s.method == rl::Method::kSeparateSupervised ? s.ss_phase1 : s.frames;
+  if (s.method == rl::Method::kSeparateSupervised) a.phase2_frames = s.ss_phase2;
+  return a;
 }
 
 nlohmann::json run_protocol(const rl::LoadedPolicy& policy, const std::string& checkpoint, const Config& env_cfg,
@@ -160,13 +153,15 @@ nlohmann::json run_protocol(const rl::LoadedPolicy& policy, const std::string& c
   auto summary = [&](const Records& r, bool robots) { return survival_summary(r, spec.task.control_dt(), o.survival, robots); };
   auto window = [&](const std::vector<FailureEvent>& f) { return f.front().time + o.survival.after; };
 
-  nlohmann::json j = {{"protocol", protocol_name(o.protocol)},
-                      {"label", o.label.empty() ? default_label(policy) : o.label},
-                      {"agent", describe_agent(policy, checkpoint)},
-                      {"seed", o.seed},
-                      {"terrain_seed", terrain_seed},
-                      {"trained_terrain_seed", trained_terrain_seed},
-                      {"instances", o.instances}};
+  ResultHeader header;
+  header.protocol = o.protocol;
+  header.label = o.label.empty() ? default_label(policy) : o.label;
+  header.agent = describe_agent(policy, checkpoint);
+  header.seed = o.seed;
+  header.terrain_seed = terrain_seed;
+  header.trained_terrain_seed = trained_terrain_seed;
+  header.instances = o.instances;
+  nlohmann::json j = header.to_json();
   if (o.protocol != Protocol::kReturn) {
     j["after_s"] = o.survival.after;
     j["stall_window_s"] = o.survival.stall_window;

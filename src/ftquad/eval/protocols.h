@@ -18,6 +18,7 @@
 
 #include "ftquad/common/config.h"
 #include "ftquad/eval/protocol_kind.h"
+#include "ftquad/eval/result.h"
 #include "ftquad/eval/survival.h"
 #include "ftquad/rl/checkpoint.h"
 #include "ftquad/rl/episodes.h"
@@ -44,7 +45,7 @@ constexpr long kHeldOutTerrainSeed = 1001;
 std::vector<std::string> default_terrains(Protocol protocol);
 
 // The agent's description in every result file: method, student kind, training env, budget.
-nlohmann::json describe_agent(const rl::LoadedPolicy& policy, const std::string& checkpoint);
+AgentInfo describe_agent(const rl::LoadedPolicy& policy, const std::string& checkpoint);
 std::string default_label(const rl::LoadedPolicy& policy);
 
 // Runs the protocol for `policy` in the env of `env_cfg` (its failure settings give the

@@ -10,6 +10,7 @@
 #include "ftquad/common/error.h"
 #include "ftquad/common/io.h"
 #include "ftquad/eval/protocol_kind.h"
+#include "ftquad/eval/result.h"
 #include "ftquad/rl/method.h"
 #include "ftquad/eval/stats.h"
 #include "ftquad/eval/svg.h"
@@ -53,6 +54,11 @@ json read_result(const fs::path& path) {
   } catch (const InputError&) {
     throw InputError("'" + path.string() + "' is not a protocol result (protocol '" + protocol +
                      "'); the report takes results of `ftquad eval --protocol survival|return|multi|lock_modes`");
+  }
+  try {
+    ResultHeader::from_json(j);  // the version and the agent's fields
+  } catch (const InputError& e) {
+    throw InputError("'" + path.string() + "': " + e.what());
   }
   // Everything the tables read, so that a damaged file is an input error, not a crash.
   const bool modes = kind == Protocol::kLockModes;
@@ -175,9 +181,9 @@ std::string num(const json& row, const char* key, int digits = 3) {
 
 std::string env_name(const std::string& env) { return env == "failure" ? "FailureEnv" : "BaseEnv"; }
 
-std::string agent_name(const json& r) {
-  return r.at("label").get<std::string>() + " (" + env_name(r.at("agent").value("trained_env", "")) + ")";
-}
+AgentInfo agent_of(const json& r) { return AgentInfo::from_json(r.at("agent"), result_version(r)); }
+
+std::string agent_name(const json& r) { return r.at("label").get<std::string>() + " (" + env_name(agent_of(r).trained_env) + ")"; }
 
 std::vector<const json*> of_protocol(const ReportInputs& in, Protocol protocol) {
   std::vector<const json*> out;
@@ -185,9 +191,6 @@ std::vector<const json*> of_protocol(const ReportInputs& in, Protocol protocol) 
     if (r.at("protocol") == protocol_name(protocol)) out.push_back(&r);
   return out;
 }
-
-// Phase-1 (or only) budget of "4M" / "2M+2M", in millions.
-double first_budget(const json& r) { return std::atof(r.at("agent").value("frames", "0").c_str()); }
 
 // The paper's columns of Table I, the column each is divided by (the independent teacher
 // of the same env: [T] B, or [T] B/2 for the [SS] student distilled from it), and the
@@ -227,25 +230,27 @@ Table table1(const ReportInputs& in) {
     t.header.push_back(c.key == c.denominator ? c.title : c.title + " / " + column_keyed(c.denominator).title);
   // B is the largest teacher budget of either env: an env whose [T] B is not there yet
   // must not show its [T] B/2 as B.
-  double teacher_budget = 0;
-  for (const json* r : of_protocol(in, Protocol::kReturn))
-    if (r->at("agent").at("method") == rl::method_name(rl::Method::kTeacher)) teacher_budget = std::max(teacher_budget, first_budget(*r));
+  int64_t teacher_budget = 0;
+  for (const json* r : of_protocol(in, Protocol::kReturn)) {
+    const AgentInfo a = agent_of(*r);
+    if (a.method == rl::method_name(rl::Method::kTeacher)) teacher_budget = std::max(teacher_budget, a.frames);
+  }
   for (const std::string env : {"base", "failure"}) {
     std::map<std::string, const json*> cells;
     for (const json* r : of_protocol(in, Protocol::kReturn)) {
-      const json& a = r->at("agent");
+      const AgentInfo a = agent_of(*r);
       if (r->at("env") != env) continue;
-      if (a.at("method") == "standing") {
+      if (a.method == "standing") {
         cells["standing"] = r;
         continue;
       }
-      if (a.at("trained_env") != env) continue;
-      const std::string method = rl::method_label(rl::parse_method(a.at("method")));
-      const bool half = method != "JT" && teacher_budget > 0 && first_budget(*r) < teacher_budget;
+      if (a.trained_env != env) continue;
+      const std::string method = rl::method_label(rl::parse_method(a.method));
+      const bool half = method != "JT" && teacher_budget > 0 && a.frames < teacher_budget;
       std::string key = method;
-      if (method != "T") key += " " + a.at("adaptor").get<std::string>();
+      if (method != "T") key += " " + a.adaptor;
       if (method != "JT") key += half ? " half" : " full";
-      if (method == "JT" && a.value("jt_ramp", "") == "iterations") key += " iterations";
+      if (method == "JT" && a.jt_ramp == "iterations") key += " iterations";
       cells[key] = r;
     }
     if (cells.empty()) continue;
@@ -392,9 +397,9 @@ Table table2(const ReportInputs& in) {
       const bool all = terrain == "all";
       const size_t begin = all ? 0 : c * n, count = all ? (terrains.size() - 1) * n : n;
       // The paper's figures beside trained agents only, not beside the standing controller.
-      const auto paper = first.at("agent").value("method", "") == "standing"
+      const auto paper = agent_of(first).method == "standing"
                              ? std::nullopt
-                             : paper_table2(first.at("agent").value("trained_env", ""), terrain);
+                             : paper_table2(agent_of(first).trained_env, terrain);
       auto row = [&](const json& r) -> const json& { return r.at("terrains").at(terrain); };
       std::vector<std::string> cells = {agent_name(first), std::to_string(g.results.size()), terrain,
                                         group_mean(g, row, "instances", 6)};
@@ -439,7 +444,7 @@ Table level_table(const ReportInputs& in) {
           distance.push_back(robots.at("distance_after_m").at(i).get<double>());
           elsewhere += robots.at("level_at_end").at(i).get<int>() != level;
         }
-        const std::string name = agent_name(*r) + (g.results.size() > 1 ? ", train seed " + num(r->at("agent"), "train_seed", 12) : "");
+        const std::string name = agent_name(*r) + (g.results.size() > 1 ? ", train seed " + std::to_string(agent_of(*r).train_seed) : "");
         t.rows.push_back({name, level < 0 ? "off the tiles" : std::to_string(level), std::to_string(members.size()),
                           fmt(mean(walking)), fmt(mean(survival)), fmt(mean(distance)),
                           fmt(elsewhere / static_cast<double>(members.size()), 2)});
@@ -479,7 +484,7 @@ Table lock_table(const ReportInputs& in) {
   static const std::map<std::string, std::vector<double>> paper = {{"failure", {100, 100, 100, NAN, NAN, 100}},
                                                                   {"base", {100, 20, 5, NAN, NAN, 35}}};
   for (const json* r : of_protocol(in, Protocol::kLockModes)) {
-    const auto it = paper.find(r->at("agent").value("trained_env", ""));
+    const auto it = paper.find(agent_of(*r).trained_env);
     std::vector<std::string> cells = {agent_name(*r)};
     int k = 0;
     for (const char* mode : {"softlock", "hardlock"})
