@@ -17,6 +17,7 @@ packages=(
   python3-onnx                        # ftquad export --format onnx
   chromium                            # the report test opens the HTML report headless
   stress-ng                           # the test that loads every core
+  protobuf-compiler                   # protoc --decode_raw: the TensorBoard test's independent decoder
 )
 # `make fuzz` only: clang and its libFuzzer runtime.
 [ "${FTQUAD_FUZZ:-0}" = 1 ] && packages+=(clang libclang-rt-14-dev)

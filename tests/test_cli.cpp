@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -65,9 +66,11 @@ TEST(Cli, BenchEnvReportsTheRatio) {
   const auto j = nlohmann::json::parse(r.output);
   for (const char* key : {"env_steps_per_s", "raw_physics_steps_per_s", "decimation", "ratio", "threads", "envs"})
     EXPECT_TRUE(j.contains(key)) << key;
-  EXPECT_GT(j["ratio"].get<double>(), 0.0);
-  EXPECT_NEAR(j["ratio"].get<double>(),
-              j["env_steps_per_s"].get<double>() * 4 / j["raw_physics_steps_per_s"].get<double>(), 1e-9);
+  // The default task: PD at 200 Hz under a 50 Hz policy. Speeds are not asserted (timing).
+  EXPECT_EQ(j["decimation"].get<int>(), 4);
+  EXPECT_EQ(j["envs"].get<int>(), 8);
+  EXPECT_EQ(j["threads"].get<int>(), 1);
+  EXPECT_TRUE(std::isfinite(j["ratio"].get<double>()) && j["ratio"].get<double>() > 0) << j.dump();
 }
 
 TEST(Cli, BenchLearnTimesTheStudentAtAlphaOneBesideATeacherOnTheSameTerrains) {

@@ -1,5 +1,6 @@
 // Crash consistency: `ftquad train` killed with SIGKILL at random moments (checkpoint
-// writing included) resumes every time from its newest complete checkpoint. And a loaded
+// writing included) resumes every time from its newest complete checkpoint, and `ftquad
+// reproduce` killed between and inside stages goes on from where it stood. And a loaded
 // machine changes no number.
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -7,6 +8,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -140,6 +142,70 @@ TEST(CrashConsistency, TrainKilledTwentyTimesResumesEachTimeAndLosesNothing) {
   EXPECT_EQ(expected - 1, newest_checkpoint_iteration(run));
   EXPECT_GE(j["frames"].get<int64_t>(), kFrames) << "the last line is the budget's end";
   for (const auto& f : fs::recursive_directory_iterator(run)) EXPECT_NE(f.path().extension(), ".tmp") << f.path();
+}
+
+// The stage numbers K of the "[reproduce K/N]" lines in `log`, in order.
+std::vector<int> announced_stages(const std::string& log) {
+  std::vector<int> k;
+  const std::string text = read(log);
+  for (size_t at = text.find("[reproduce "); at != std::string::npos; at = text.find("[reproduce ", at + 1))
+    k.push_back(std::atoi(text.c_str() + at + 11));
+  return k;
+}
+
+TEST(CrashConsistency, ReproduceKilledBetweenAndInsideStagesGoesOnAndEndsWhole) {
+  test::ScratchDir dir;
+  const fs::path out = dir.path / "rep";
+  const std::vector<std::string> reproduce = {"reproduce", "--scale", "tiny", "--threads", "1", "--seeds", "1", "--out", out.string()};
+  std::mt19937 rng(20261217);
+  int kills = 0, last_stage = 0;
+  for (int k = 0; k < 8; ++k) {
+    const std::string log = (dir.path / ("log_" + std::to_string(k))).string();
+    const pid_t pid = spawn(reproduce, log);
+    int status = 0;
+    bool exited = false;
+    // Wait for the run's second stage line: the first may be the stage the last kill cut.
+    while (!(exited = waitpid(pid, &status, WNOHANG) == pid) && announced_stages(log).size() < 2)
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    if (exited) break;  // it finished
+    // Every other kill as a stage begins (between stages), else a random moment inside it.
+    if (k % 2 == 1) std::this_thread::sleep_for(std::chrono::milliseconds(std::uniform_int_distribution<int>(0, 3000)(rng)));
+    kill(pid, SIGKILL);
+    waitpid(pid, &status, 0);
+    ++kills;
+    const std::vector<int> stages = announced_stages(log);
+    // A finished stage is never run again: a run starts at the stage the last one was in, or later.
+    EXPECT_GE(stages.front(), last_stage) << read(log);
+    last_stage = stages.back();
+  }
+  EXPECT_GE(kills, 4) << "the reproduction ended before the kills";
+
+  const test::CliRun rest = test::ftquad([&] {
+    std::string s;
+    for (const auto& a : reproduce) s += "'" + a + "' ";
+    return s;
+  }());
+  ASSERT_EQ(rest.code, 0) << rest.output;
+  EXPECT_TRUE(fs::exists(out / "report.md"));
+  int results = 0;
+  for (const auto& f : fs::recursive_directory_iterator(out)) {
+    EXPECT_EQ(f.path().string().find(".tmp"), std::string::npos) << f.path();
+    if (f.path().parent_path().filename() == "results") {
+      ++results;
+      EXPECT_FALSE(nlohmann::json::parse(read(f.path()), nullptr, false).is_discarded()) << f.path();
+    }
+    if (f.path().filename() == "metrics.jsonl") {  // whole lines, each iteration once, in order
+      int64_t previous = -1;
+      std::ifstream in(f.path());
+      for (std::string line; std::getline(in, line);) {
+        const auto j = nlohmann::json::parse(line, nullptr, false);
+        ASSERT_FALSE(j.is_discarded()) << f.path() << ": torn line " << line;
+        if (previous >= 0) EXPECT_EQ(j["iteration"].get<int64_t>(), previous + 1) << f.path();
+        previous = j["iteration"].get<int64_t>();
+      }
+    }
+  }
+  EXPECT_GT(results, 10);
 }
 
 // Determinism is not timing's hostage: training and evaluation give the same numbers with

@@ -237,7 +237,11 @@ TEST(Protocols, ResultsHoldEveryFigureOfTheirTable) {
   student.student = true;
   const auto ret = eval::run_protocol(student, "x.pt", policy.config, o);
   const auto& all = ret["terrains"]["all"];
-  EXPECT_NEAR(all["normalized_return"].get<double>(), all["mean_return"].get<double>() / all["teacher_return"].get<double>(), 1e-12);
+  // pi ignores its latent here, so student and teacher act alike: on paired episodes (the
+  // teacher's the same as the student's) their returns are equal, and the ratio exactly 1.
+  EXPECT_NE(all["mean_return"].get<double>(), 0.0);
+  EXPECT_EQ(all["teacher_return"].get<double>(), all["mean_return"].get<double>());
+  EXPECT_EQ(all["normalized_return"].get<double>(), 1.0);
 
   o.protocol = eval::Protocol::kMulti;
   o.joints = 4;
@@ -395,6 +399,8 @@ TEST(Report, HoldsEveryTableAndOpensInHeadlessChromium) {
     EXPECT_NE(report.markdown.find(title), std::string::npos) << title;
   EXPECT_EQ(report.html.find("<script"), std::string::npos);  // nothing to run, nothing to fetch
 
+  if (std::system("command -v chromium > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "chromium is not installed (scripts/setup.sh installs it): the report was not opened in a browser";
   const std::string html = (dir.path / "report.html").string(), dom = (dir.path / "dom.txt").string();
   write_file_atomic(html, report.html);
   const std::string cmd = "chromium --headless --no-sandbox --disable-gpu --enable-logging=stderr --dump-dom file://" +

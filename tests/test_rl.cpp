@@ -11,6 +11,7 @@
 #include <set>
 
 #include "ftquad/common/error.h"
+#include "ftquad/common/io.h"
 #include "ftquad/rl/checkpoint.h"
 #include "ftquad/rl/curriculum.h"
 #include "ftquad/rl/env_tensors.h"
@@ -579,8 +580,20 @@ TEST(Curriculum, RobotsThatPassTheTopLevelGoToARandomLevel) {
   for (int level = 0; level < 4; ++level) EXPECT_NEAR(counts[level] / 4000.0, 0.25, 0.03) << level;
 }
 
+// CRC-32C bit by bit (Castagnoli, reflected polynomial 0x82F63B78), apart from the table-driven one under test.
+uint32_t crc32c_bitwise(const char* p, size_t n) {
+  uint32_t c = 0xFFFFFFFFu;
+  for (size_t i = 0; i < n; ++i) {
+    c ^= static_cast<uint8_t>(p[i]);
+    for (int k = 0; k < 8; ++k) c = (c >> 1) ^ (0x82F63B78u & (0u - (c & 1u)));
+  }
+  return ~c;
+}
+
 TEST(TensorBoard, EventFileHoldsCheckedRecordsWithTheScalars) {
-  EXPECT_EQ(rl::crc32c("123456789", 9), 0xE3069283u);  // the CRC-32C check value
+  if (std::system("command -v protoc > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "protoc is not installed (scripts/setup.sh installs protobuf-compiler): no independent decoder";
+  EXPECT_EQ(crc32c_bitwise("123456789", 9), 0xE3069283u);  // the CRC-32C check value
   test::ScratchDir dir;
   std::string path;
   {
@@ -590,16 +603,15 @@ TEST(TensorBoard, EventFileHoldsCheckedRecordsWithTheScalars) {
   for (const auto& f : std::filesystem::directory_iterator(dir.path))
     if (f.path().filename().string().rfind("events.out.tfevents.", 0) == 0) path = f.path().string();
   ASSERT_FALSE(path.empty());
-  std::ifstream in(path, std::ios::binary);
-  const std::string data((std::istreambuf_iterator<char>(in)), {});
-  auto masked = [](const char* p, size_t n) {
-    const uint32_t c = rl::crc32c(p, n);
+  const std::string data = read_file(path);
+  auto masked = [](const char* p, size_t n) {  // TFRecord's masked CRC
+    const uint32_t c = crc32c_bitwise(p, n);
     return ((c >> 15) | (c << 17)) + 0xA282EAD8u;
   };
-  size_t at = 0;
-  int records = 0;
-  std::string payloads;
-  while (at < data.size()) {
+  // Each record's Event, decoded by protoc without a schema: wall_time is field 1, step 2,
+  // file_version 3, summary 5 { value 1 { tag 1, simple_value 2 (a float's bits) } }.
+  std::vector<std::string> events;
+  for (size_t at = 0; at < data.size();) {
     ASSERT_LE(at + 12, data.size());
     uint64_t len;
     uint32_t len_crc, data_crc;
@@ -609,12 +621,22 @@ TEST(TensorBoard, EventFileHoldsCheckedRecordsWithTheScalars) {
     ASSERT_LE(at + 16 + len, data.size());
     std::memcpy(&data_crc, data.data() + at + 12 + len, 4);
     EXPECT_EQ(data_crc, masked(data.data() + at + 12, len));
-    payloads += data.substr(at + 12, len);
+    const std::string record = (dir.path / "record.pb").string(), decoded = (dir.path / "record.txt").string();
+    write_file_atomic(record, data.substr(at + 12, len));
+    ASSERT_EQ(std::system(("protoc --decode_raw < " + record + " > " + decoded).c_str()), 0) << "record at byte " << at;
+    std::string text = read_file(decoded);
+    text.erase(std::remove_if(text.begin(), text.end(), ::isspace), text.end());
+    events.push_back(text);
     at += 16 + len;
-    ++records;
   }
-  EXPECT_EQ(records, 5);  // the version record + iteration, frames, mean_reward, reward_terms/torque
-  for (const char* tag : {"brain.Event:2", "mean_reward", "reward_terms/torque"}) EXPECT_NE(payloads.find(tag), std::string::npos) << tag;
+  ASSERT_EQ(events.size(), 5u);  // the version record + iteration, frames, mean_reward, reward_terms/torque
+  EXPECT_NE(events[0].find("3:\"brain.Event:2\""), std::string::npos) << events[0];
+  // At step 100 (the line's frames): 2.5f is 0x40200000 and -0.5f 0xbf000000.
+  for (const char* scalar : {"2:1005{1{1:\"mean_reward\"2:0x40200000}}", "2:1005{1{1:\"reward_terms/torque\"2:0xbf000000}}"}) {
+    const bool found =
+        std::any_of(events.begin(), events.end(), [&](const std::string& e) { return e.find(scalar) != std::string::npos; });
+    EXPECT_TRUE(found) << scalar << " in none of the events";
+  }
 }
 
 }  // namespace
