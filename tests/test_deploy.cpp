@@ -602,6 +602,8 @@ TEST(UdpRobot, WithAKeyTakesOnlyTaggedStatesFromTheRobot) {
 // and the controller stays up or falls to damping with its reason. Without a key the
 // controller connects before the flood (the first valid sender binds the robot); with a key
 // the flood starts first, so every packet reaches the decoder and none binds the robot.
+// A second host floods the controller's port the same way with state packets: they are
+// refused and counted there, since state counts only from the robot's address.
 // The controller runs 4 s; FTQUAD_FLOOD_SECONDS sets a longer run (docs/reliability.md: 30 s).
 class Flood : public ::testing::TestWithParam<bool> {};
 
@@ -614,25 +616,33 @@ TEST_P(Flood, HostilePacketsAreRefusedCountedAndNeverExecuted) {
   std::optional<deploy::UdpRobot> robot;
   if (!keyed) robot.emplace(served.url(), 2.0);
   std::atomic<bool> flooding{true};
-  std::atomic<uint64_t> sent{0};
-  std::thread flood([&] {
+  std::atomic<uint64_t> sent{0}, sent_to_controller{0};
+  // Noise, truncated, corrupted and replayed or future copies of `valid`, to `port`.
+  auto flood_port = [&](std::function<int()> port, std::vector<uint8_t> valid, std::function<std::vector<uint8_t>(uint64_t)> with_tick,
+                        std::atomic<uint64_t>& count, unsigned seed) {
     deploy::UdpSocket attacker("127.0.0.1", 0);
-    const deploy::Endpoint target = deploy::resolve("127.0.0.1", served.port());
-    std::mt19937 rng(99);
-    const auto valid = deploy::encode(standing_command(1));
+    const deploy::Endpoint target = deploy::resolve("127.0.0.1", port());
+    std::mt19937 rng(seed);
     for (uint64_t k = 0; flooding; ++k) {
       std::vector<uint8_t> p;
       switch (k % 4) {
         case 0: p.resize(rng() % 300); for (auto& b : p) b = static_cast<uint8_t>(rng()); break;  // noise
         case 1: p.assign(valid.begin(), valid.begin() + static_cast<long>(rng() % valid.size())); break;  // truncated
         case 2: p = valid; p[rng() % p.size()] ^= static_cast<uint8_t>(1 + rng() % 255); break;  // corrupted
-        case 3: p = deploy::encode(standing_command(rng() % 2 ? 1u : 1u << 30)); break;  // replayed / future
+        case 3: p = with_tick(rng() % 2 ? 1u : 1u << 30); break;  // replayed / future
       }
       attacker.send_to(target, p);
-      ++sent;
+      ++count;
       if (k % 20 == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
-  });
+  };
+  auto state_with_tick = [](uint64_t tick) {
+    deploy::StatePacket s;
+    s.tick = tick;
+    return deploy::encode(s);
+  };
+  std::thread flood(flood_port, [&] { return served.port(); }, deploy::encode(standing_command(1)),
+                    [](uint64_t seq) { return deploy::encode(standing_command(static_cast<uint32_t>(seq))); }, std::ref(sent), 99u);
   if (keyed) {
     while (sent < 2000) std::this_thread::sleep_for(std::chrono::milliseconds(1));  // the flood is on
     robot.emplace(served.url(), 2.0, key);
@@ -640,14 +650,21 @@ TEST_P(Flood, HostilePacketsAreRefusedCountedAndNeverExecuted) {
   deploy::DeployOptions options;
   options.seconds = std::getenv("FTQUAD_FLOOD_SECONDS") ? std::atof(std::getenv("FTQUAD_FLOOD_SECONDS")) : 4;
   deploy::Controller controller(exported.info(), [&](const float* h, float* a) { exported.act(h, a); }, *robot, options);
+  // The controller's own port is flooded too: false states from a host that is not the robot.
+  std::thread flood_controller(flood_port, [&] { return robot->local_port(); }, state_with_tick(1), state_with_tick,
+                               std::ref(sent_to_controller), 7u);
   const nlohmann::json log = controller.run();
   flooding = false;
   flood.join();
+  flood_controller.join();
   const deploy::SimServerStats stats = served.finish();
   uint64_t counted = 0;
   std::cout << sent << " flood packets sent, " << stats.accepted << " commands accepted, " << stats.rejected << " refused:";
   for (const auto& [reason, n] : stats.rejected_by_reason) counted += n, std::cout << " " << reason << " " << n << ",";
-  std::cout << " controller " << log["summary"].dump() << "\n";
+  std::cout << " controller " << log["summary"].dump() << "; " << sent_to_controller << " sent to the controller, "
+            << robot->rejected_packets() << " refused there\n";
+  EXPECT_GT(robot->rejected_packets(), 1000u) << sent_to_controller << " sent";
+  EXPECT_LE(robot->rejected_packets(), sent_to_controller.load() + 40u) << "besides the flood, at most a few of the robot's own states (late ones)";
   EXPECT_EQ(counted, stats.rejected) << "every refused packet has its reason";
   EXPECT_GT(stats.rejected, 1000u) << sent << " sent";
   EXPECT_LE(stats.rejected, sent.load()) << "only the flood was refused";

@@ -59,6 +59,7 @@ class UdpRobot : public RobotInterface {
   std::optional<RobotState> poll() override;
   void send(const MotorCommand& command) override;
   uint64_t rejected_packets() const override { return rejected_; }
+  int local_port() const { return socket_.port(); }  // where the robot's state arrives
 
  private:
   std::optional<RobotState> receive(double timeout_s);
