@@ -8,6 +8,16 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 add_compile_options(-Wall -Wextra)
 
+# Everything under AddressSanitizer + UndefinedBehaviorSanitizer: `make test-asan`
+# (docs/reliability.md). The libraries from Debian (LibTorch, MuJoCo, ...) stay unsanitized:
+# an error inside them is seen only where it passes ASan's interceptors (malloc, memcpy, ...).
+option(FTQUAD_ASAN "build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+if(FTQUAD_ASAN)
+  set(sanitize -fsanitize=address,undefined -fno-sanitize-recover=undefined)
+  add_compile_options(${sanitize} -O1 -g -fno-omit-frame-pointer)
+  add_link_options(${sanitize})
+endif()
+
 # Debian's mujoco CMake package names a qhull include folder it does not install: find
 # the header and library directly instead.
 find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
@@ -177,8 +187,18 @@ gtest_discover_tests(ftquad_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-Load.*")
 # The test that loads every core runs alone, so that it slows no timing-sensitive test.
 gtest_discover_tests(ftquad_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "Load.*" PROPERTIES RUN_SERIAL TRUE)
 add_test(NAME Python.Suite COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_SOURCE_DIR}/tests/python)
-set_tests_properties(Python.Suite PROPERTIES ENVIRONMENT
-  "PYTHONPATH=${CMAKE_BINARY_DIR}/python;FTQUAD_BINARY=$<TARGET_FILE:ftquad>;FTQUAD_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+set(python_env "PYTHONPATH=${CMAKE_BINARY_DIR}/python;FTQUAD_BINARY=$<TARGET_FILE:ftquad>;FTQUAD_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+if(FTQUAD_ASAN)
+  # python3 is not sanitized: the module's runtime must be loaded first, and Python's own
+  # allocations at exit are not ftquad's leaks.
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE asan_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
+  list(APPEND python_env "LD_PRELOAD=${asan_runtime}" "ASAN_OPTIONS=detect_leaks=0")
+endif()
+set_tests_properties(Python.Suite PROPERTIES ENVIRONMENT "${python_env}")
+
+# One precompiled <torch/torch.h> for the files that use LibTorch (cmake/torch_pch.cmake).
+include(cmake/torch_pch.cmake)
+ftquad_precompile_torch(ftquad_rl ftquad_eval ftquad_deploy ftquad_cli_lib ftquad_tests)
 
 find_package(benchmark REQUIRED)
 add_executable(ftquad_bench bench/bench_env.cpp)

@@ -2,7 +2,7 @@
 BUILD ?= build
 JOBS ?= $(shell nproc)
 
-.PHONY: setup build run test bench fuzz test-asan test-tsan clean
+.PHONY: setup build run test bench fuzz build-fuzz check-sanitized test-asan test-tsan clean
 
 setup:
 	./scripts/setup.sh $(BUILD)
@@ -34,18 +34,35 @@ bench: build
 # libFuzzer targets (clang, ASan + UBSan) for the parsers of untrusted input, each run for
 # FUZZ_SECONDS: docs/reliability.md.
 FUZZ_SECONDS ?= 60
-fuzz:
+fuzz: build-fuzz
+	./scripts/fuzz.sh build-fuzz $(FUZZ_SECONDS)
+
+build-fuzz: setup
 	FTQUAD_FUZZ=1 ./scripts/setup.sh $(BUILD)
 	cmake -S fuzz -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo
 	cmake --build build-fuzz -j $(JOBS)
-	./scripts/fuzz.sh build-fuzz $(FUZZ_SECONDS)
 
-# The simulation core's tests (common, robot, terrain, env) under AddressSanitizer +
-# UndefinedBehaviorSanitizer, and under ThreadSanitizer: docs/reliability.md.
-test-asan test-tsan: build
-	cmake -S sanitize -B build-$(@:test-%=%) -DSANITIZER=$(if $(filter test-asan,$@),address,thread)
-	cmake --build build-$(@:test-%=%) -j $(JOBS)
-	$(if $(filter test-tsan,$@),TSAN_OPTIONS=halt_on_error=1,ASAN_OPTIONS=detect_leaks=1) ./build-$(@:test-%=%)/core_tests
+# What CI runs beside `make test`: the core's tests under ASan + UBSan (clang, from the fuzz
+# build) and each fuzz target for CI_FUZZ_SECONDS. The main build's ftquad must exist.
+CI_FUZZ_SECONDS ?= 10
+check-sanitized: build-fuzz
+	$(ASAN_ENV) ./build-fuzz/core_tests
+	./scripts/fuzz.sh build-fuzz $(CI_FUZZ_SECONDS)
+
+# The whole suite under AddressSanitizer + UndefinedBehaviorSanitizer (build-asan), and the
+# simulation core's tests (VecEnv and its thread pool) under ThreadSanitizer (build-tsan,
+# from sanitize/): docs/reliability.md.
+ASAN_ENV = ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS=suppressions=$(CURDIR)/sanitize/lsan.supp \
+  UBSAN_OPTIONS=print_stacktrace=1
+test-asan: setup
+	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFTQUAD_ASAN=ON
+	cmake --build build-asan -j $(JOBS)
+	cd build-asan && $(ASAN_ENV) ctest --output-on-failure -j $(JOBS)
+
+test-tsan: build
+	cmake -S sanitize -B build-tsan
+	cmake --build build-tsan -j $(JOBS)
+	TSAN_OPTIONS=halt_on_error=1 ./build-tsan/core_tests
 
 clean:
 	rm -rf $(BUILD) build-fuzz build-asan build-tsan

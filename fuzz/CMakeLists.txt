@@ -1,6 +1,8 @@
 # libFuzzer targets for ftquad's parsers of untrusted input, built with clang and
 # AddressSanitizer + UndefinedBehaviorSanitizer: `make fuzz FUZZ_SECONDS=N` from the top.
-# They compile the parsers' own sources (no LibTorch), so the build takes a few minutes.
+# They compile the parsers' own sources; only the checkpoint reader's target links LibTorch.
+# The simulation core's unit tests (core_tests) are built here too, under the same
+# sanitizers, so that CI compiles the sanitized core once for both (`make check-sanitized`).
 cmake_minimum_required(VERSION 3.16)
 project(ftquad_fuzz CXX)
 set(CMAKE_CXX_STANDARD 17)
@@ -12,13 +14,15 @@ set(SANITIZE -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-o
 add_compile_options(-g -O1 ${SANITIZE} -fsanitize=fuzzer-no-link)
 add_link_options(${SANITIZE})
 
-set(ROOT ${CMAKE_CURRENT_SOURCE_DIR}/..)
+get_filename_component(ROOT "${CMAKE_CURRENT_SOURCE_DIR}/.." ABSOLUTE)  # tests compare paths
 find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
 find_library(MUJOCO_LIBRARY mujoco REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
 find_package(ZLIB REQUIRED)
+find_package(Torch REQUIRED)
+find_package(GTest REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
 pkg_check_modules(TINYXML2 REQUIRED IMPORTED_TARGET tinyxml2)
@@ -39,8 +43,23 @@ target_compile_definitions(parsers PRIVATE FTQUAD_CONFIG_DIR="${ROOT}/configs")
 target_link_libraries(parsers PUBLIC ${MUJOCO_LIBRARY} yaml-cpp nlohmann_json::nlohmann_json Threads::Threads
                       PkgConfig::SODIUM PkgConfig::TINYXML2 ZLIB::ZLIB)
 
-foreach(target config packets history lock report)
+# Checkpoints and policy.pt: the networks and their loader, on Debian's (unsanitized) LibTorch.
+add_library(checkpoint_reader STATIC ${ROOT}/src/ftquad/rl/networks.cpp ${ROOT}/src/ftquad/rl/checkpoint.cpp)
+target_link_libraries(checkpoint_reader PUBLIC parsers ${TORCH_LIBRARIES})
+
+foreach(target config packets history lock report checkpoint)
   add_executable(fuzz_${target} fuzz_${target}.cpp)
   target_link_libraries(fuzz_${target} PRIVATE parsers)
   target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
 endforeach()
+target_link_libraries(fuzz_checkpoint PRIVATE checkpoint_reader)
+
+# The core's tests (common, robot, terrain, env). test_sim_fault's CLI case runs the main
+# build's (unsanitized) ftquad.
+set(CORE_TESTS test_config test_robot test_terrain test_env test_failure test_sim_fault)
+list(TRANSFORM CORE_TESTS PREPEND ${ROOT}/tests/)
+list(TRANSFORM CORE_TESTS APPEND .cpp)
+add_executable(core_tests ${CORE_TESTS})
+target_link_libraries(core_tests PRIVATE parsers GTest::gtest GTest::gtest_main)
+target_compile_definitions(core_tests PRIVATE FTQUAD_SOURCE_DIR="${ROOT}" FTQUAD_BUILD_DIR="${ROOT}/build"
+                           FTQUAD_BINARY="${ROOT}/build/ftquad")

@@ -1,21 +1,13 @@
 # The simulation core (common, robot, terrain, env: everything below LibTorch) and its unit
-# tests under a sanitizer: `make test-asan` (AddressSanitizer + UndefinedBehaviorSanitizer)
-# and `make test-tsan` (ThreadSanitizer: the VecEnv's thread pool) from the top. The code
-# that links LibTorch (rl, eval, deploy, cli) is not built here: see docs/reliability.md.
+# tests under ThreadSanitizer: `make test-tsan` from the top (the VecEnv's thread pool).
+# ASan + UBSan runs of the whole suite come from the top build (`make test-asan`), and of
+# the core in CI from fuzz/ (`make check-sanitized`): see docs/reliability.md.
 cmake_minimum_required(VERSION 3.16)
-project(ftquad_sanitize CXX)
+project(ftquad_tsan CXX)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
-set(SANITIZER "address" CACHE STRING "address (with undefined) or thread")
-if(SANITIZER STREQUAL "address")
-  set(FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined)
-elseif(SANITIZER STREQUAL "thread")
-  set(FLAGS -fsanitize=thread)
-else()
-  message(FATAL_ERROR "SANITIZER must be address or thread, got '${SANITIZER}'")
-endif()
-add_compile_options(-g -O1 -fno-omit-frame-pointer ${FLAGS})
-add_link_options(${FLAGS})
+add_compile_options(-g -O1 -fno-omit-frame-pointer -fsanitize=thread)
+add_link_options(-fsanitize=thread)
 
 get_filename_component(ROOT "${CMAKE_CURRENT_SOURCE_DIR}/.." ABSOLUTE)  # tests compare paths
 find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)

@@ -7,7 +7,7 @@
 # script fail.
 set -uo pipefail
 cd "$(dirname "$0")/.."
-BUILD=$1 SECONDS_EACH=$2 TARGETS=${3:-config packets history lock report}
+BUILD=$1 SECONDS_EACH=$2 TARGETS=${3:-config packets history lock report checkpoint}
 status=0
 summary=""
 for target in $TARGETS; do

@@ -200,7 +200,9 @@ TEST(CrashConsistency, ReproduceKilledBetweenAndInsideStagesGoesOnAndEndsWhole) 
       for (std::string line; std::getline(in, line);) {
         const auto j = nlohmann::json::parse(line, nullptr, false);
         ASSERT_FALSE(j.is_discarded()) << f.path() << ": torn line " << line;
-        if (previous >= 0) EXPECT_EQ(j["iteration"].get<int64_t>(), previous + 1) << f.path();
+        if (previous >= 0) {
+          EXPECT_EQ(j["iteration"].get<int64_t>(), previous + 1) << f.path();
+        }
         previous = j["iteration"].get<int64_t>();
       }
     }

@@ -9,6 +9,7 @@
 #include <functional>
 #include <future>
 #include <iostream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <thread>
@@ -92,6 +93,31 @@ TEST(Export, DamagedPoliciesAndExportsAreInputErrors) {
     }
   }
   EXPECT_GT(refused, 20);  // most damage is seen (flips inside tensor data may load)
+}
+
+// A NaN in a weight or a normaliser loads as a valid tensor; it must not reach the robot.
+TEST(Export, NonFiniteWeightsAreInputErrorsNamingThePart) {
+  test::ScratchDir dir;
+  const Config cfg = test::config_with({});
+  for (const char* part : {"pi", "obs_norm"}) {
+    rl::Agent agent(rl::NetSpec::from_config(cfg, EnvSpec::from_config(cfg)));
+    {
+      torch::NoGradGuard no_grad;
+      if (std::string(part) == "pi") {
+        agent->pi->parameters()[0].view(-1)[3] = std::nan("");
+      } else {
+        agent->obs_norm->mean[2] = std::numeric_limits<float>::infinity();
+      }
+    }
+    const std::string path = (dir.path / (std::string(part) + ".pt")).string();
+    rl::save_policy(path, agent, true, cfg.dump());
+    try {
+      rl::load_policy(path);
+      ADD_FAILURE() << part << ": a non-finite value was loaded";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("'" + std::string(part) + "' holds non-finite values"), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(Export, ShippedCnnStudentMatchesTheTrainingNetworks) { expect_export_parity(test::source_path(kShippedPolicy)); }

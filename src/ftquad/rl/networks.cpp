@@ -319,6 +319,16 @@ void AgentImpl::save_parts(torch::serialize::OutputArchive& archive, const std::
   }
 }
 
+namespace {
+
+// A damaged file can hold NaN weights that load without complaint and act as NaN actions.
+void require_finite(const std::string& name, const std::vector<torch::Tensor>& tensors) {
+  for (const auto& t : tensors)
+    if (!torch::isfinite(t).all().item<bool>()) throw InputError("network part '" + name + "' holds non-finite values");
+}
+
+}  // namespace
+
 void AgentImpl::load_parts(torch::serialize::InputArchive& archive, const std::vector<std::string>& parts) {
   torch::NoGradGuard no_grad;
   for (const auto& name : parts) {
@@ -328,11 +338,15 @@ void AgentImpl::load_parts(torch::serialize::InputArchive& archive, const std::v
         archive.read("log_std", t);
         if (!t.sizes().equals(log_std.sizes())) throw InputError("log_std has the wrong size");
         log_std.copy_(t);
+        require_finite(name, {log_std});
         continue;
       }
       torch::serialize::InputArchive sub;
       archive.read(name, sub);
-      part(name).load(sub);
+      torch::nn::Module& module = part(name);
+      module.load(sub);
+      require_finite(name, module.parameters());
+      require_finite(name, module.buffers());
     } catch (const c10::Error& e) {
       throw InputError("network part '" + name + "' is missing or does not match this architecture: " +
                        e.what_without_backtrace());
