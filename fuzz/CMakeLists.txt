@@ -54,12 +54,5 @@ foreach(target config packets history lock report checkpoint)
 endforeach()
 target_link_libraries(fuzz_checkpoint PRIVATE checkpoint_reader)
 
-# The core's tests (common, robot, terrain, env). test_sim_fault's CLI case runs the main
-# build's (unsanitized) ftquad.
-set(CORE_TESTS test_config test_robot test_terrain test_env test_failure test_sim_fault)
-list(TRANSFORM CORE_TESTS PREPEND ${ROOT}/tests/)
-list(TRANSFORM CORE_TESTS APPEND .cpp)
-add_executable(core_tests ${CORE_TESTS})
-target_link_libraries(core_tests PRIVATE parsers GTest::gtest GTest::gtest_main)
-target_compile_definitions(core_tests PRIVATE FTQUAD_SOURCE_DIR="${ROOT}" FTQUAD_BUILD_DIR="${ROOT}/build"
-                           FTQUAD_BINARY="${ROOT}/build/ftquad")
+include(${ROOT}/cmake/core_tests.cmake)
+ftquad_add_core_tests(${ROOT} parsers)

@@ -26,11 +26,5 @@ target_include_directories(core PUBLIC ${ROOT}/src ${MUJOCO_INCLUDE_DIR})
 target_compile_definitions(core PRIVATE FTQUAD_CONFIG_DIR="${ROOT}/configs")
 target_link_libraries(core PUBLIC ${MUJOCO_LIBRARY} yaml-cpp nlohmann_json::nlohmann_json Threads::Threads PkgConfig::TINYXML2)
 
-# The core's tests. test_sim_fault's CLI case runs the main build's (unsanitized) ftquad.
-set(TESTS test_config test_robot test_terrain test_env test_failure test_sim_fault)
-list(TRANSFORM TESTS PREPEND ${ROOT}/tests/)
-list(TRANSFORM TESTS APPEND .cpp)
-add_executable(core_tests ${TESTS})
-target_link_libraries(core_tests PRIVATE core GTest::gtest GTest::gtest_main)
-target_compile_definitions(core_tests PRIVATE FTQUAD_SOURCE_DIR="${ROOT}" FTQUAD_BUILD_DIR="${ROOT}/build"
-                           FTQUAD_BINARY="${ROOT}/build/ftquad")
+include(${ROOT}/cmake/core_tests.cmake)
+ftquad_add_core_tests(${ROOT} core)

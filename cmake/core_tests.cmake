@@ -1,0 +1,13 @@
+# The simulation core's unit tests (common, robot, terrain, env) as `core_tests`, for the
+# sanitized projects fuzz/ (ASan + UBSan) and sanitize/ (TSan), linked with CORE: that
+# project's sanitized build of the core. test_sim_fault's CLI case runs the main build's
+# (unsanitized) ftquad.
+function(ftquad_add_core_tests root core)
+  set(tests test_config test_robot test_terrain test_env test_failure test_sim_fault)
+  list(TRANSFORM tests PREPEND ${root}/tests/)
+  list(TRANSFORM tests APPEND .cpp)
+  add_executable(core_tests ${tests})
+  target_link_libraries(core_tests PRIVATE ${core} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(core_tests PRIVATE FTQUAD_SOURCE_DIR="${root}" FTQUAD_BUILD_DIR="${root}/build"
+                             FTQUAD_BINARY="${root}/build/ftquad")
+endfunction()
