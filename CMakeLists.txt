@@ -76,6 +76,7 @@ add_library(ftquad_rl
   src/ftquad/rl/ppo.cpp
   src/ftquad/rl/adaptor_regression.cpp
   src/ftquad/rl/checkpoint.cpp
+  src/ftquad/rl/archive_check.cpp
   src/ftquad/rl/schedule.cpp
   src/ftquad/rl/curriculum.cpp
   src/ftquad/rl/penalty_curriculum.cpp
@@ -87,7 +88,8 @@ add_library(ftquad_rl
   src/ftquad/rl/trainer.cpp)
 # c10d's Gloo process group is declared only with this set (the headers come from libgloo-dev).
 set_source_files_properties(src/ftquad/rl/data_parallel.cpp PROPERTIES COMPILE_DEFINITIONS USE_C10D_GLOO)
-target_link_libraries(ftquad_rl PUBLIC ftquad_env ${TORCH_LIBRARIES} nlohmann_json::nlohmann_json)
+find_package(ZLIB REQUIRED)  # CRC-32: archives' entries (rl), the robot protocol's packets (deploy)
+target_link_libraries(ftquad_rl PUBLIC ftquad_env ${TORCH_LIBRARIES} nlohmann_json::nlohmann_json PRIVATE ZLIB::ZLIB)
 
 # The paper's experiments, the report and the reproduction on top of training.
 add_library(ftquad_eval
@@ -133,7 +135,6 @@ add_library(ftquad_deploy
   src/ftquad/deploy/safety.cpp
   src/ftquad/deploy/history.cpp
   src/ftquad/deploy/controller.cpp)
-find_package(ZLIB REQUIRED)  # the protocol's CRC-32
 target_link_libraries(ftquad_deploy PUBLIC ftquad_rl nlohmann_json::nlohmann_json PRIVATE PkgConfig::SODIUM ZLIB::ZLIB)
 
 # The viewer: MuJoCo's renderer in a GLFW window, and mp4 through ffmpeg.

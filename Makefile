@@ -43,14 +43,11 @@ build-fuzz: setup
 	cmake --build build-fuzz -j $(JOBS)
 
 # What CI runs beside `make test`: the core's tests under ASan + UBSan (clang, from the fuzz
-# build), each parser's fuzz target for CI_FUZZ_SECONDS, and the checkpoint target over its
-# seeds only: mutating checkpoints can crash LibTorch's own parser, an open finding
-# (docs/reliability.md). The main build's ftquad must exist.
+# build) and each fuzz target for CI_FUZZ_SECONDS. The main build's ftquad must exist.
 CI_FUZZ_SECONDS ?= 10
 check-sanitized: build-fuzz
 	$(ASAN_ENV) ./build-fuzz/core_tests
-	./scripts/fuzz.sh build-fuzz $(CI_FUZZ_SECONDS) "config packets history lock report"
-	$(ASAN_ENV) ./build-fuzz/fuzz_checkpoint -runs=0 fuzz/corpus/checkpoint
+	./scripts/fuzz.sh build-fuzz $(CI_FUZZ_SECONDS)
 
 # The whole suite under AddressSanitizer + UndefinedBehaviorSanitizer (build-asan), and the
 # simulation core's tests (VecEnv and its thread pool) under ThreadSanitizer (build-tsan,

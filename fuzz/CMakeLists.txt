@@ -44,7 +44,8 @@ target_link_libraries(parsers PUBLIC ${MUJOCO_LIBRARY} yaml-cpp nlohmann_json::n
                       PkgConfig::SODIUM PkgConfig::TINYXML2 ZLIB::ZLIB)
 
 # Checkpoints and policy.pt: the networks and their loader, on Debian's (unsanitized) LibTorch.
-add_library(checkpoint_reader STATIC ${ROOT}/src/ftquad/rl/networks.cpp ${ROOT}/src/ftquad/rl/checkpoint.cpp)
+add_library(checkpoint_reader STATIC ${ROOT}/src/ftquad/rl/networks.cpp ${ROOT}/src/ftquad/rl/checkpoint.cpp
+            ${ROOT}/src/ftquad/rl/archive_check.cpp)
 target_link_libraries(checkpoint_reader PUBLIC parsers ${TORCH_LIBRARIES})
 
 foreach(target config packets history lock report checkpoint)

@@ -95,6 +95,18 @@ TEST(Export, DamagedPoliciesAndExportsAreInputErrors) {
   EXPECT_GT(refused, 20);  // most damage is seen (flips inside tensor data may load)
 }
 
+// fuzz_checkpoint's finding: LibTorch's TorchScript parser crashed (SIGSEGV) on this damaged
+// checkpoint. Its damaged entry fails the zip's CRC-32, checked before LibTorch parses it.
+TEST(Export, ACheckpointThatCrashedLibTorchsParserIsAnInputErrorNamingItsEntry) {
+  try {
+    rl::load_policy(test::source_path("fuzz/corpus/checkpoint/regression_libtorch_script_parser_segv"));
+    ADD_FAILURE() << "the damaged checkpoint was loaded";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("the zip entry 'iter_000001.pt/code/__torch__/___torch_mangle_17.py.debug_pkl' fails its CRC-32"),
+              std::string::npos) << e.what();
+  }
+}
+
 // A NaN in a weight or a normaliser loads as a valid tensor; it must not reach the robot.
 TEST(Export, NonFiniteWeightsAreInputErrorsNamingThePart) {
   test::ScratchDir dir;

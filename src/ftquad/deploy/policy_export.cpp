@@ -9,6 +9,7 @@
 #include "ftquad/common/io.h"
 #include "ftquad/deploy/policy_graph.h"
 #include "ftquad/env/scene.h"
+#include "ftquad/rl/archive_check.h"
 
 namespace ftquad::deploy {
 namespace {
@@ -225,6 +226,7 @@ void export_onnx(const std::string& checkpoint, const std::string& out) {
 
 ExportedPolicy::ExportedPolicy(const std::string& path) {
   if (!std::filesystem::is_regular_file(path)) throw InputError("policy '" + path + "' does not exist");
+  rl::check_archive(path);
   try {
     module_ = torch::jit::load(path);
   } catch (const std::exception&) {  // c10::Error, or TorchScript's parser on damaged code (jit::ErrorReport)

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "ftquad/common/error.h"
+#include "ftquad/rl/archive_check.h"
 #include "ftquad/env/env_config.h"
 #include "ftquad/rl/method.h"
 
@@ -28,6 +29,7 @@ std::string read_string(torch::serialize::InputArchive& a, const std::string& ke
 
 void open(torch::serialize::InputArchive& a, const std::string& path) {
   if (!std::filesystem::is_regular_file(path)) throw InputError("checkpoint '" + path + "' does not exist");
+  check_archive(path);
   try {
     a.load_from(path);
   } catch (const c10::Error& e) {
