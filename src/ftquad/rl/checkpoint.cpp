@@ -4,8 +4,8 @@
 #include <filesystem>
 
 #include "ftquad/common/error.h"
-#include "ftquad/rl/archive_check.h"
 #include "ftquad/env/env_config.h"
+#include "ftquad/rl/archive_check.h"
 #include "ftquad/rl/method.h"
 
 namespace ftquad::rl {
