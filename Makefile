@@ -50,8 +50,8 @@ check-sanitized: build-fuzz
 	./scripts/fuzz.sh build-fuzz $(CI_FUZZ_SECONDS)
 
 # The whole suite under AddressSanitizer + UndefinedBehaviorSanitizer (build-asan), and the
-# simulation core's tests (VecEnv and its thread pool) under ThreadSanitizer (build-tsan,
-# from sanitize/): docs/reliability.md.
+# tests of the simulation core (VecEnv and its thread pool) and of the deploy stack under
+# ThreadSanitizer (build-tsan, from sanitize/; LibTorch on one thread): docs/reliability.md.
 ASAN_ENV = ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS=suppressions=$(CURDIR)/sanitize/lsan.supp \
   UBSAN_OPTIONS=print_stacktrace=1
 test-asan: setup
@@ -63,6 +63,7 @@ test-tsan: build
 	cmake -S sanitize -B build-tsan
 	cmake --build build-tsan -j $(JOBS)
 	TSAN_OPTIONS=halt_on_error=1 ./build-tsan/core_tests
+	OMP_NUM_THREADS=1 TSAN_OPTIONS=halt_on_error=1 ./build-tsan/deploy_tests
 
 clean:
 	rm -rf $(BUILD) build-fuzz build-asan build-tsan

@@ -1,5 +1,9 @@
-# The simulation core (common, robot, terrain, env: everything below LibTorch) and its unit
-# tests under ThreadSanitizer: `make test-tsan` from the top (the VecEnv's thread pool).
+# ThreadSanitizer builds, `make test-tsan` from the top: the simulation core (common, robot,
+# terrain, env: everything below LibTorch) with its unit tests (the VecEnv's thread pool), and
+# the deploy stack with its tests (the robot server, the controller and the floods, each on
+# its own thread). Debian's LibTorch stays uninstrumented: its OpenMP threads would be
+# invisible to TSan, so the deploy tests run with OMP_NUM_THREADS=1, which keeps every
+# LibTorch call on the instrumented thread that makes it.
 # ASan + UBSan runs of the whole suite come from the top build (`make test-asan`), and of
 # the core in CI from fuzz/ (`make check-sanitized`): see docs/reliability.md.
 cmake_minimum_required(VERSION 3.16)
@@ -18,6 +22,9 @@ find_package(Threads REQUIRED)
 find_package(GTest REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TINYXML2 REQUIRED IMPORTED_TARGET tinyxml2)
+pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
+find_package(ZLIB REQUIRED)
+find_package(Torch REQUIRED)
 
 file(GLOB CORE_SOURCES ${ROOT}/src/ftquad/common/*.cpp ${ROOT}/src/ftquad/robot/*.cpp ${ROOT}/src/ftquad/terrain/*.cpp
      ${ROOT}/src/ftquad/env/*.cpp)
@@ -28,3 +35,14 @@ target_link_libraries(core PUBLIC ${MUJOCO_LIBRARY} yaml-cpp nlohmann_json::nloh
 
 include(${ROOT}/cmake/core_tests.cmake)
 ftquad_add_core_tests(${ROOT} core)
+
+# The deploy stack: the networks and their loader, then export, protocol, robots, controller.
+file(GLOB DEPLOY_SOURCES ${ROOT}/src/ftquad/deploy/*.cpp)
+add_library(deploy STATIC ${ROOT}/src/ftquad/rl/method.cpp ${ROOT}/src/ftquad/rl/networks.cpp ${ROOT}/src/ftquad/rl/checkpoint.cpp
+            ${ROOT}/src/ftquad/rl/archive_check.cpp ${DEPLOY_SOURCES})
+target_link_libraries(deploy PUBLIC core ${TORCH_LIBRARIES} PRIVATE PkgConfig::SODIUM ZLIB::ZLIB)
+target_compile_definitions(deploy PRIVATE FTQUAD_PYTHON="/usr/bin/python3" FTQUAD_SCRIPT_DIR="${ROOT}/scripts")
+add_executable(deploy_tests ${ROOT}/tests/test_deploy.cpp)
+target_link_libraries(deploy_tests PRIVATE deploy GTest::gtest GTest::gtest_main)
+target_compile_definitions(deploy_tests PRIVATE FTQUAD_SOURCE_DIR="${ROOT}" FTQUAD_BUILD_DIR="${ROOT}/build"
+                           FTQUAD_BINARY="${ROOT}/build/ftquad")
