@@ -78,7 +78,7 @@ void add_report(CLI::App& app) {
 void add_reproduce(CLI::App& app) {
   auto o = std::make_shared<eval::ReproduceOptions>();
   CLI::App* cmd = app.add_subcommand("reproduce", "train, evaluate and report every variant the paper compares (resumable)");
-  cmd->add_option("--scale", o->scale, "tiny (minutes) | small (about 8 h on 2 cores) | paper (the paper's budgets)")
+  cmd->add_option("--scale", o->scale, "tiny (minutes) | small (B = 4M: about 28 h on 2 cores, resumable) | paper (the paper's budgets)")
       ->check(CLI::IsMember({"tiny", "small", "paper"}));
   cmd->add_option("--out", o->out, "folder of the reproduction (runs, results, report)")->required();
   cmd->add_option("--threads", o->threads, "threads (0: every core)");
