@@ -6,7 +6,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "helpers.h"
@@ -323,78 +322,6 @@ TEST(Cli, BadStallRulesAreOneMessageNamingTheOption) {
     EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
     EXPECT_FALSE(std::filesystem::exists(out)) << args;
   }
-}
-
-TEST(Cli, ReproduceTinyRunsEveryStageAndASecondCallSkipsThem) {
-  test::ScratchDir dir;
-  const std::string out = (dir.path / "rep").string();
-  // What a kill while [T] B's run folder was being built would leave: it is not resumed.
-  const auto torn = std::filesystem::path(out) / "runs" / "failure_teacher.tmp" / "checkpoints";
-  std::filesystem::create_directories(torn);
-  std::ofstream(torn / "iter_000009.pt") << "torn";
-  const CliRun first = ftquad("reproduce --scale tiny --threads 1 --seeds 1,2 --out " + out);
-  ASSERT_EQ(first.code, 0) << first.output;
-  EXPECT_FALSE(std::filesystem::exists(torn.parent_path()));
-  for (const char* stage : {"train failure_teacher_half", "train base_ss_tcn ", "evaluate failure_jt_cnn.survival", "train failure_jt_cnn_seed2", "evaluate standing_base.return",
-                            "gait of base_jt_cnn", "write report"})
-    EXPECT_NE(first.output.find(stage), std::string::npos) << stage;
-  std::ifstream md(out + "/report.md");
-  const std::string report(std::istreambuf_iterator<char>(md), {});
-  for (const char* row : {"| BaseEnv |", "| FailureEnv |", "[JT] CNN", "Softlock hip", "| 2 | all |"})
-    EXPECT_NE(report.find(row), std::string::npos) << row;  // Table II: two seeds of each [JT] CNN
-  EXPECT_TRUE(std::filesystem::exists(out + "/results/standing_failure.return.json"));
-  EXPECT_TRUE(std::filesystem::exists(out + "/report.html"));
-  // SS phase 1 is the teacher's run: the half-budget SS run logs phase 2 only.
-  std::ifstream ss(out + "/runs/failure_ss_cnn_half/metrics.jsonl");
-  int lines = 0;
-  for (std::string line; std::getline(ss, line); ++lines) EXPECT_EQ(nlohmann::json::parse(line)["phase"], "adaptation");
-  EXPECT_GT(lines, 0);
-
-  const CliRun second = ftquad("reproduce --scale tiny --threads 1 --seeds 1,2 --out " + out);
-  ASSERT_EQ(second.code, 0) << second.output;
-  EXPECT_EQ(second.output.find("train "), std::string::npos) << second.output;
-  EXPECT_NE(second.output.find("write report"), std::string::npos);
-
-  // Everything but the run folders carries the reproduction to a fresh folder: nothing is
-  // trained or evaluated again, and the report still has its curves and both ramps.
-  const std::string moved = (dir.path / "moved").string();
-  std::filesystem::create_directories(moved);
-  for (const char* d : {"results", "gait", "curves", "teachers"})
-    std::filesystem::copy(out + "/" + d, moved + "/" + d, std::filesystem::copy_options::recursive);
-  // Stopped inside [T] B: it trains on from [T] B/2's kept checkpoint, to the same curves.
-  for (const char* kept : {"curves/failure_teacher.jsonl", "teachers/failure_teacher.pt"}) std::filesystem::remove(moved + "/" + kept);
-  const CliRun third = ftquad("reproduce --scale tiny --threads 1 --seeds 1,2 --out " + moved);
-  ASSERT_EQ(third.code, 0) << third.output;
-  EXPECT_NE(third.output.find("train failure_teacher "), std::string::npos) << third.output;
-  EXPECT_EQ(third.output.find("train failure_teacher_half"), std::string::npos) << third.output;
-  EXPECT_EQ(third.output.find("evaluate "), std::string::npos) << third.output;
-  auto text = [](const std::string& path) {
-    std::ifstream in(path);
-    return std::string(std::istreambuf_iterator<char>(in), {});
-  };
-  EXPECT_EQ(text(moved + "/curves/failure_teacher.jsonl"), text(out + "/curves/failure_teacher.jsonl"));
-  std::ifstream html(moved + "/report.html");
-  const std::string page(std::istreambuf_iterator<char>(html), {});
-  EXPECT_NE(page.find("id=\"curves\""), std::string::npos);
-  // Table I's fixed-ramp [JT] column has a figure in both rows.
-  std::ifstream table(moved + "/report.md");
-  std::vector<std::string> cells;
-  int column = -1, rows = 0;
-  for (std::string line; std::getline(table, line);) {
-    cells.clear();
-    std::stringstream in(line);
-    for (std::string cell; std::getline(in, cell, '|');) cells.push_back(cell);
-    if (column < 0) {
-      for (size_t k = 0; k < cells.size(); ++k)
-        if (cells[k].find("[JT] CNN B, fixed ramp") != std::string::npos) column = static_cast<int>(k);
-    } else if (line.find("Env |") != std::string::npos && static_cast<int>(cells.size()) > column) {
-      EXPECT_NE(cells[column].find(" = "), std::string::npos) << line;
-      ++rows;
-    } else if (line.empty()) {
-      break;
-    }
-  }
-  EXPECT_EQ(rows, 2);
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <random>
+#include <sstream>
 #include <thread>
 
 #include "helpers.h"
@@ -153,26 +154,44 @@ std::vector<int> announced_stages(const std::string& log) {
   return k;
 }
 
-TEST(CrashConsistency, ReproduceKilledBetweenAndInsideStagesGoesOnAndEndsWhole) {
+// The tiny reproduction, killed up to 8 times, then run to its end, run again, and carried
+// to a fresh folder: the whole of `reproduce`'s bookkeeping in one run of its stages.
+TEST(CrashConsistency, ReproduceKilledBetweenAndInsideStagesGoesOnEndsWholeAndSkipsWhatIsDone) {
   test::ScratchDir dir;
   const fs::path out = dir.path / "rep";
-  const std::vector<std::string> reproduce = {"reproduce", "--scale", "tiny", "--threads", "1", "--seeds", "1", "--out", out.string()};
+  auto reproduce = [](const fs::path& folder) {
+    return std::vector<std::string>{"reproduce", "--scale", "tiny", "--threads", "1", "--seeds", "1,2", "--out", folder.string()};
+  };
+  auto run_to_end = [&](const fs::path& folder) {
+    std::string s;
+    for (const auto& a : reproduce(folder)) s += "'" + a + "' ";
+    return test::ftquad(s);
+  };
+  // What a kill while [T] B's run folder was being built would leave: it is not resumed.
+  const fs::path torn = out / "runs" / "failure_teacher.tmp" / "checkpoints";
+  fs::create_directories(torn);
+  std::ofstream(torn / "iter_000009.pt") << "torn";
   std::mt19937 rng(20261217);
   int kills = 0, last_stage = 0;
+  std::string logs;  // every run's output, for the stages announced
   for (int k = 0; k < 8; ++k) {
     const std::string log = (dir.path / ("log_" + std::to_string(k))).string();
-    const pid_t pid = spawn(reproduce, log);
+    const pid_t pid = spawn(reproduce(out), log);
     int status = 0;
     bool exited = false;
     // Wait for the run's second stage line: the first may be the stage the last kill cut.
     while (!(exited = waitpid(pid, &status, WNOHANG) == pid) && announced_stages(log).size() < 2)
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    if (exited) break;  // it finished
+    if (exited) {  // it finished
+      logs += read(log);
+      break;
+    }
     // Every other kill as a stage begins (between stages), else a random moment inside it.
     if (k % 2 == 1) std::this_thread::sleep_for(std::chrono::milliseconds(std::uniform_int_distribution<int>(0, 3000)(rng)));
     kill(pid, SIGKILL);
     waitpid(pid, &status, 0);
     ++kills;
+    logs += read(log);
     const std::vector<int> stages = announced_stages(log);
     // A finished stage is never run again: a run starts at the stage the last one was in, or later.
     EXPECT_GE(stages.front(), last_stage) << read(log);
@@ -180,13 +199,18 @@ TEST(CrashConsistency, ReproduceKilledBetweenAndInsideStagesGoesOnAndEndsWhole) 
   }
   EXPECT_GE(kills, 4) << "the reproduction ended before the kills";
 
-  const test::CliRun rest = test::ftquad([&] {
-    std::string s;
-    for (const auto& a : reproduce) s += "'" + a + "' ";
-    return s;
-  }());
+  const test::CliRun rest = run_to_end(out);
   ASSERT_EQ(rest.code, 0) << rest.output;
-  EXPECT_TRUE(fs::exists(out / "report.md"));
+  logs += rest.output;
+  EXPECT_FALSE(fs::exists(torn.parent_path()));
+  for (const char* stage : {"train failure_teacher_half", "train base_ss_tcn ", "evaluate failure_jt_cnn.survival", "train failure_jt_cnn_seed2",
+                            "evaluate standing_base.return", "gait of base_jt_cnn", "write report"})
+    EXPECT_NE(logs.find(stage), std::string::npos) << stage;
+  const std::string report = read(out / "report.md");
+  for (const char* row : {"| BaseEnv |", "| FailureEnv |", "[JT] CNN", "Softlock hip", "| 2 | all |"})
+    EXPECT_NE(report.find(row), std::string::npos) << row;  // Table II: two seeds of each [JT] CNN
+  EXPECT_TRUE(fs::exists(out / "results" / "standing_failure.return.json"));
+  EXPECT_TRUE(fs::exists(out / "report.html"));
   int results = 0;
   for (const auto& f : fs::recursive_directory_iterator(out)) {
     EXPECT_EQ(f.path().string().find(".tmp"), std::string::npos) << f.path();
@@ -208,6 +232,50 @@ TEST(CrashConsistency, ReproduceKilledBetweenAndInsideStagesGoesOnAndEndsWhole) 
     }
   }
   EXPECT_GT(results, 10);
+  // SS phase 1 is the teacher's run: the half-budget SS run logs phase 2 only.
+  std::ifstream ss(out / "runs" / "failure_ss_cnn_half" / "metrics.jsonl");
+  int lines = 0;
+  for (std::string line; std::getline(ss, line); ++lines) EXPECT_EQ(nlohmann::json::parse(line)["phase"], "adaptation");
+  EXPECT_GT(lines, 0);
+
+  const test::CliRun second = run_to_end(out);
+  ASSERT_EQ(second.code, 0) << second.output;
+  EXPECT_EQ(second.output.find("train "), std::string::npos) << second.output;
+  EXPECT_NE(second.output.find("write report"), std::string::npos);
+
+  // Everything but the run folders carries the reproduction to a fresh folder: nothing is
+  // trained or evaluated again, and the report still has its curves and both ramps.
+  const fs::path moved = dir.path / "moved";
+  fs::create_directories(moved);
+  for (const char* d : {"results", "gait", "curves", "teachers"}) fs::copy(out / d, moved / d, fs::copy_options::recursive);
+  // Stopped inside [T] B: it trains on from [T] B/2's kept checkpoint, to the same curves.
+  for (const char* kept : {"curves/failure_teacher.jsonl", "teachers/failure_teacher.pt"}) fs::remove(moved / kept);
+  const test::CliRun third = run_to_end(moved);
+  ASSERT_EQ(third.code, 0) << third.output;
+  EXPECT_NE(third.output.find("train failure_teacher "), std::string::npos) << third.output;
+  EXPECT_EQ(third.output.find("train failure_teacher_half"), std::string::npos) << third.output;
+  EXPECT_EQ(third.output.find("evaluate "), std::string::npos) << third.output;
+  EXPECT_EQ(read(moved / "curves" / "failure_teacher.jsonl"), read(out / "curves" / "failure_teacher.jsonl"));
+  EXPECT_NE(read(moved / "report.html").find("id=\"curves\""), std::string::npos);
+  // Table I's fixed-ramp [JT] column has a figure in both rows.
+  std::stringstream table(read(moved / "report.md"));
+  std::vector<std::string> cells;
+  int column = -1, rows = 0;
+  for (std::string line; std::getline(table, line);) {
+    cells.clear();
+    std::stringstream in(line);
+    for (std::string cell; std::getline(in, cell, '|');) cells.push_back(cell);
+    if (column < 0) {
+      for (size_t k = 0; k < cells.size(); ++k)
+        if (cells[k].find("[JT] CNN B, fixed ramp") != std::string::npos) column = static_cast<int>(k);
+    } else if (line.find("Env |") != std::string::npos && static_cast<int>(cells.size()) > column) {
+      EXPECT_NE(cells[column].find(" = "), std::string::npos) << line;
+      ++rows;
+    } else if (line.empty()) {
+      break;
+    }
+  }
+  EXPECT_EQ(rows, 2);
 }
 
 // Determinism is not timing's hostage: training and evaluation give the same numbers with
