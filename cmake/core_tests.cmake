@@ -8,6 +8,12 @@ function(ftquad_add_core_tests root core)
   list(TRANSFORM tests APPEND .cpp)
   add_executable(core_tests ${tests})
   target_link_libraries(core_tests PRIVATE ${core} GTest::gtest GTest::gtest_main)
-  target_compile_definitions(core_tests PRIVATE FTQUAD_SOURCE_DIR="${root}" FTQUAD_BUILD_DIR="${root}/build"
+  ftquad_test_paths(core_tests ${root})
+endfunction()
+
+# What tests/helpers.h needs of a test program built outside the main build: the sources,
+# and the main build with its (unsanitized) ftquad for the cases that run the CLI.
+function(ftquad_test_paths target root)
+  target_compile_definitions(${target} PRIVATE FTQUAD_SOURCE_DIR="${root}" FTQUAD_BUILD_DIR="${root}/build"
                              FTQUAD_BINARY="${root}/build/ftquad")
 endfunction()

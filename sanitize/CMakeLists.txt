@@ -44,5 +44,4 @@ target_link_libraries(deploy PUBLIC core ${TORCH_LIBRARIES} PRIVATE PkgConfig::S
 target_compile_definitions(deploy PRIVATE FTQUAD_PYTHON="/usr/bin/python3" FTQUAD_SCRIPT_DIR="${ROOT}/scripts")
 add_executable(deploy_tests ${ROOT}/tests/test_deploy.cpp)
 target_link_libraries(deploy_tests PRIVATE deploy GTest::gtest GTest::gtest_main)
-target_compile_definitions(deploy_tests PRIVATE FTQUAD_SOURCE_DIR="${ROOT}" FTQUAD_BUILD_DIR="${ROOT}/build"
-                           FTQUAD_BINARY="${ROOT}/build/ftquad")
+ftquad_test_paths(deploy_tests ${ROOT})
