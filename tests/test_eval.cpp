@@ -3,6 +3,7 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <sstream>
 #include <tuple>
 #include <nlohmann/json.hpp>
 
@@ -319,6 +320,30 @@ TEST(Stats, ThePairedBootstrapSpansTheSeedsAndRepeatsItself) {
   EXPECT_THROW(eval::paired_bootstrap({{1, 2}, {1}}, avg, 10, 1), InputError);  // not paired
 }
 
+TEST(Stats, ThePairedDifferenceDrawsTheSameInstancesForBothAgents) {
+  const auto avg = [](const std::vector<double>& v) { return eval::mean(v); };
+  // Instances that differ widely, the same for both agents, one agent 1 ahead on each: the
+  // pairing leaves the difference exactly 1 in every replicate.
+  std::vector<double> b, a;
+  for (int i = 0; i < 100; ++i) {
+    b.push_back(i % 10);
+    a.push_back(i % 10 + 1);
+  }
+  const auto ahead = eval::paired_difference({a, a}, {b}, avg, 300, 2);
+  EXPECT_DOUBLE_EQ(ahead.mean, 1);
+  EXPECT_DOUBLE_EQ(ahead.lo, 1);
+  EXPECT_DOUBLE_EQ(ahead.hi, 1);
+  // Seeds of one agent that disagree (0 and 2 ahead) give an interval from 0 to 2.
+  std::vector<double> a2;
+  for (double x : b) a2.push_back(x + 2);
+  const auto seeds = eval::paired_difference({b, a2}, {b}, avg, 300, 2);
+  EXPECT_DOUBLE_EQ(seeds.mean, 1);
+  EXPECT_DOUBLE_EQ(seeds.lo, 0);
+  EXPECT_DOUBLE_EQ(seeds.hi, 2);
+  EXPECT_THROW(eval::paired_difference({a}, {{1, 2}}, avg, 10, 1), InputError);  // other instances
+  EXPECT_THROW(eval::paired_difference({a}, {}, avg, 10, 1), InputError);         // no seed
+}
+
 TEST(Failures, ASoftlockClampsTheTargetButLeavesTheJointsRange) {
   FailureState f;
   f.events[0] = FailureEvent{1, FailureKind::kSoftLock, 0.5, -0.05};
@@ -433,12 +458,26 @@ TEST(Report, TableIDividesByTheIndependentTeacherAndShowsTheStandingFloor) {
     EXPECT_NE(md.find(cell), std::string::npos) << cell << "\n" << md;
 }
 
-TEST(Report, TableIIPoolsTheSeedsOfOneAgentWithAConfidenceInterval) {
+// The survival result of the standing controller: 4 robots on each terrain, a 0.2 s window.
+nlohmann::json standing_survival() {
   const auto policy = constant_policy(0);
   eval::ProtocolOptions o;
   o.instances = 4;
   o.survival = short_window(0.2);
-  const auto result = eval::run_protocol(policy, "x.pt", policy.config, o);
+  return eval::run_protocol(policy, "x.pt", policy.config, o);
+}
+
+// The cells of the Markdown table row that holds position `at` of `md`.
+std::vector<std::string> row_cells(const std::string& md, size_t at) {
+  const size_t begin = md.rfind('\n', at) + 1;
+  std::vector<std::string> out;
+  std::istringstream line(md.substr(begin, md.find('\n', at) - begin));
+  for (std::string cell; std::getline(line, cell, '|');) out.push_back(cell.size() > 1 ? cell.substr(1, cell.size() - 2) : cell);
+  return out;
+}
+
+TEST(Report, TableIIPoolsTheSeedsOfOneAgentWithAConfidenceInterval) {
+  const auto result = standing_survival();
   eval::ReportInputs in;
   for (int seed : {1, 2}) {  // the same agent, two training seeds, one walks and one does not
     nlohmann::json r = result;
@@ -454,6 +493,41 @@ TEST(Report, TableIIPoolsTheSeedsOfOneAgentWithAConfidenceInterval) {
   EXPECT_NE(line.find("| 50 [0, 100] |"), std::string::npos) << line;
   EXPECT_NE(md.find("Table II by terrain level"), std::string::npos);
   EXPECT_NE(md.find("train seed 2"), std::string::npos) << md;
+}
+
+TEST(Report, TableIIComparesFailureEnvsAgentWithBaseEnvsOnTheSameEpisodes) {
+  const auto result = standing_survival();
+  const size_t robots = result["terrains"]["all"]["per_robot"]["walking"].size();
+  ASSERT_EQ(robots, 12u);
+  eval::ReportInputs in;
+  for (const std::string env : {"failure", "base"}) {  // one walks on, the other stops; robot 0 fell before its failure
+    nlohmann::json r = result;
+    r["agent"]["trained_env"] = env;
+    auto& per_robot = r["terrains"]["all"]["per_robot"];
+    for (auto& w : per_robot["walking"]) w = env == "failure" ? 100.0 : 40.0;
+    per_robot["walking"][0] = 0.0;
+    per_robot["velocity_after"][0] = nullptr;
+    in.results.push_back(r);
+  }
+  const std::string md = eval::make_report(in, "t", "").markdown;
+  const auto table = md.find("## Table II: FailureEnv's agent against BaseEnv's");
+  ASSERT_NE(table, std::string::npos) << md;
+  const auto row = md.find("| all |", table);
+  ASSERT_NE(row, std::string::npos) << md;
+  // Velocity after, walking over all 12 robots (11 of them 60 ahead, robot 0 level), over
+  // the 11 up at their failure (60 each, so no spread), distance after.
+  const auto difference = row_cells(md, row);
+  ASSERT_GE(difference.size(), 8u) << md;
+  EXPECT_EQ(difference[4], "0 [0, 0]");
+  EXPECT_EQ(difference[5].substr(0, 4), "55 [") << difference[5];
+  EXPECT_EQ(difference[6], "60 [60, 60]");
+  EXPECT_EQ(difference[7], "0 [0, 0]");
+  // Table II's own columns for FailureEnv's agent: walking over all 12, then over the 11.
+  const auto own = row_cells(md, md.find("(FailureEnv) | 1 | all |"));
+  ASSERT_GE(own.size(), 9u) << md;
+  EXPECT_EQ(own[7].substr(0, 6), "91.7 [") << own[7];
+  EXPECT_EQ(own[8], "100 [100, 100]");
+  EXPECT_NE(md.find("| fell by the failure | 1 | 0 |"), std::string::npos) << md;
 }
 
 TEST(Report, AResultReadsBackAsWrittenAndVersionOneBudgetsReadAsFrames) {

@@ -303,7 +303,7 @@ std::string with_paper(const std::string& ours, double paper) {
 
 // Result files of one agent trained with different seeds, evaluated alike (paired).
 struct SeedGroup {
-  std::string key;
+  std::string agent, setup;  // agent_name; the evaluation's settings (same setup: same episodes)
   std::vector<const json*> results;
 };
 
@@ -311,11 +311,12 @@ std::vector<SeedGroup> seed_groups(const ReportInputs& in, Protocol protocol) {
   std::vector<SeedGroup> groups;
   for (const json* r : of_protocol(in, protocol)) {
     // Everything but the training seed must match for the episodes to be the same.
-    const std::string key = agent_name(*r) + "|" + (*r).value("placement", "") + "|" + num(*r, "joints") + "|" +
-                            num(*r, "seed", 12) + "|" + num(*r, "instances", 12) + "|" + num(*r, "after_s") + "|" +
-                            num(*r, "terrain_seed", 12) + "|" + num(*r, "stall_window_s") + "|" + num(*r, "stall_speed");
-    auto it = std::find_if(groups.begin(), groups.end(), [&](const SeedGroup& g) { return g.key == key; });
-    if (it == groups.end()) it = groups.insert(groups.end(), SeedGroup{key, {}});
+    const std::string agent = agent_name(*r);
+    const std::string setup = (*r).value("placement", "") + "|" + num(*r, "joints") + "|" + num(*r, "seed", 12) + "|" +
+                              num(*r, "instances", 12) + "|" + num(*r, "after_s") + "|" + num(*r, "terrain_seed", 12) +
+                              "|" + num(*r, "stall_window_s") + "|" + num(*r, "stall_speed");
+    auto it = std::find_if(groups.begin(), groups.end(), [&](const SeedGroup& g) { return g.agent == agent && g.setup == setup; });
+    if (it == groups.end()) it = groups.insert(groups.end(), SeedGroup{agent, setup, {}});
     it->results.push_back(r);
   }
   return groups;
@@ -328,34 +329,45 @@ double finite_mean(const std::vector<double>& v) {
   return mean(f);
 }
 
-// The per-robot values of `key` in every result of a group, robots [begin, begin + count).
+// A robot that fell by its failure has no step after it: its velocity_after is null.
+bool up_at_failure(const json& robots, size_t i) { return robots.at("velocity_after").at(i).is_number(); }
+
+// Which robots a per-robot figure is taken over.
+enum class Robots { kAll, kUpAtFailure };
+
+// The per-robot values of `key` in every result of a group, robots [begin, begin + count);
+// NaN (left out of finite_mean) where there is none or the robot is not among `robots`.
 std::optional<std::vector<std::vector<double>>> robots_of(const SeedGroup& g, const std::string& key, size_t begin,
-                                                          size_t count) {
+                                                          size_t count, Robots robots = Robots::kAll) {
   std::vector<std::vector<double>> values;
   for (const json* r : g.results) {
     const json& all = r->at("terrains").at("all");
     if (!all.contains("per_robot") || !all.at("per_robot").contains(key) || all.at("per_robot").at(key).size() < begin + count)
       return std::nullopt;
+    const json& per_robot = all.at("per_robot");
     std::vector<double> v;
     for (size_t i = begin; i < begin + count; ++i) {
-      const json& x = all.at("per_robot").at(key).at(i);
-      v.push_back(x.is_number() ? x.get<double>() : NAN);  // null: no alive step after the failure
+      const json& x = per_robot.at(key).at(i);
+      const bool among = robots == Robots::kAll || up_at_failure(per_robot, i);
+      v.push_back(x.is_number() && among ? x.get<double>() : NAN);  // null: no alive step after the failure
     }
     values.push_back(v);
   }
   return values;
 }
 
+constexpr int kReplicates = 1000;
+constexpr uint64_t kBootstrapSeed = 20261215;  // fixed: the same inputs give the same report
+
+std::string interval(const Estimate& e) { return fmt(e.mean) + " [" + fmt(e.lo) + ", " + fmt(e.hi) + "]"; }
+
 // "mean [lo, hi]" over the group's seeds for one terrain row (robots [begin, begin + count)
 // of "all"); the mean of the row's figure alone where a file has no per-robot values.
 std::string estimate(const SeedGroup& g, const std::string& terrain, const std::string& robot_key, const char* row_key,
-                     const Statistic& statistic, size_t begin, size_t count) {
-  constexpr int kReplicates = 1000;
-  constexpr uint64_t kBootstrapSeed = 20261215;  // fixed: the same inputs give the same report
-  if (const auto values = robots_of(g, robot_key, begin, count); values && count > 0) {
-    const Estimate e = paired_bootstrap(*values, statistic, kReplicates, kBootstrapSeed);
-    return fmt(e.mean) + " [" + fmt(e.lo) + ", " + fmt(e.hi) + "]";
-  }
+                     const Statistic& statistic, size_t begin, size_t count, Robots robots = Robots::kAll) {
+  if (const auto values = robots_of(g, robot_key, begin, count, robots); values && count > 0)
+    return interval(paired_bootstrap(*values, statistic, kReplicates, kBootstrapSeed));
+  if (robots != Robots::kAll) return "–";  // a row's figure is over all robots
   std::vector<double> v;
   for (const json* r : g.results)
     if (r->at("terrains").contains(terrain) && r->at("terrains").at(terrain).contains(row_key))
@@ -371,44 +383,59 @@ std::string group_mean(const SeedGroup& g, const std::function<const json&(const
   return v.empty() ? "–" : fmt(mean(v), digits);
 }
 
+// A row of Table II: a terrain, or "all", and its robots [begin, begin + count) of "all"'s
+// per-robot lists (terrains in terrain_types order, `instances` robots each).
+struct TerrainRows {
+  std::string terrain;
+  size_t begin, count;
+};
+
+std::vector<TerrainRows> terrain_rows(const json& result) {
+  std::vector<std::string> terrains = result.value("terrain_types", std::vector<std::string>{});
+  if (terrains.empty())  // an older file: its rows without per-robot figures
+    for (const auto& [name, row] : result.at("terrains").items())
+      if (name != "all") terrains.push_back(name);
+  const size_t n = static_cast<size_t>(result.value("instances", 0));
+  std::vector<TerrainRows> rows;
+  for (size_t c = 0; c < terrains.size(); ++c)
+    if (result.at("terrains").contains(terrains[c])) rows.push_back({terrains[c], c * n, n});
+  if (result.at("terrains").contains("all")) rows.push_back({"all", 0, terrains.size() * n});
+  return rows;
+}
+
+const Statistic kP25 = [](const std::vector<double>& v) { return percentile(v, 25); };
+const Statistic kP50 = [](const std::vector<double>& v) { return percentile(v, 50); };
+
 Table table2(const ReportInputs& in) {
   Table t{"table2", "Table II: one joint locked at a random time",
           "Walking survival (the headline): the clock runs from the failure until a fall or a stall (forward velocity "
-          "over a trailing window below a threshold; both in the result files), as % of the window S. Survival: the "
-          "clock stops at a fall only. Velocities in m/s, distance after in m. Mean over the training seeds given "
+          "over a trailing window below a threshold; both in the result files), as % of the window S; a robot that "
+          "fell by its failure counts 0 (Fell before failure: how many, of Instances); up at failure: the mean over "
+          "the robots with a step after their failure alone. Survival: the clock stops at a fall only. Velocities in "
+          "m/s, distance after in m. Mean over the training seeds given "
           "(Seeds) with a 95 % confidence interval in square brackets (paired bootstrap over seeds and instances, "
           "1000 replicates, fixed seed). In round brackets: the paper's figure for an agent of the same training env.",
-          {"Agent", "Seeds", "Terrain", "Instances", "Velocity before", "Velocity after", "Walking avg %", "Walking P25 %",
-           "Walking P50 %", "Distance after", "Still walking", "Survival avg %", "P25 %", "P50 %", "Fell before failure"},
+          {"Agent", "Seeds", "Terrain", "Instances", "Velocity before", "Velocity after", "Walking avg %",
+           "Walking avg %, up at failure", "Walking P25 %", "Walking P50 %", "Distance after", "Still walking",
+           "Survival avg %", "P25 %", "P50 %", "Fell before failure"},
           {}};
-  const Statistic p25 = [](const std::vector<double>& v) { return percentile(v, 25); };
-  const Statistic p50 = [](const std::vector<double>& v) { return percentile(v, 50); };
   for (const SeedGroup& g : seed_groups(in, Protocol::kSurvival)) {
     const json& first = *g.results.front();
-    std::vector<std::string> terrains = first.value("terrain_types", std::vector<std::string>{});
-    if (terrains.empty())  // an older file: its rows without per-robot figures
-      for (const auto& [name, row] : first.at("terrains").items())
-        if (name != "all") terrains.push_back(name);
-    const size_t n = static_cast<size_t>(first.value("instances", 0));
-    terrains.push_back("all");
-    for (size_t c = 0; c < terrains.size(); ++c) {
-      const std::string& terrain = terrains[c];
-      if (!first.at("terrains").contains(terrain)) continue;
-      const bool all = terrain == "all";
-      const size_t begin = all ? 0 : c * n, count = all ? (terrains.size() - 1) * n : n;
+    for (const auto& [terrain, begin, count] : terrain_rows(first)) {
       // The paper's figures beside trained agents only, not beside the standing controller.
       const auto paper = agent_of(first).method == "standing"
                              ? std::nullopt
                              : paper_table2(agent_of(first).trained_env, terrain);
       auto row = [&](const json& r) -> const json& { return r.at("terrains").at(terrain); };
-      std::vector<std::string> cells = {agent_name(first), std::to_string(g.results.size()), terrain,
+      std::vector<std::string> cells = {g.agent, std::to_string(g.results.size()), terrain,
                                         group_mean(g, row, "instances", 6)};
       cells.push_back(paper ? with_paper(group_mean(g, row, "velocity_before"), (*paper)[0]) : group_mean(g, row, "velocity_before"));
       const std::string after = estimate(g, terrain, "velocity_after", "velocity_after", finite_mean, begin, count);
       cells.push_back(paper ? with_paper(after, (*paper)[1]) : after);
       cells.push_back(estimate(g, terrain, "walking", "walking_avg", finite_mean, begin, count));
-      cells.push_back(estimate(g, terrain, "walking", "walking_p25", p25, begin, count));
-      cells.push_back(estimate(g, terrain, "walking", "walking_p50", p50, begin, count));
+      cells.push_back(estimate(g, terrain, "walking", "walking_avg", finite_mean, begin, count, Robots::kUpAtFailure));
+      cells.push_back(estimate(g, terrain, "walking", "walking_p25", kP25, begin, count));
+      cells.push_back(estimate(g, terrain, "walking", "walking_p50", kP50, begin, count));
       cells.push_back(estimate(g, terrain, "distance_after_m", "distance_after_m", finite_mean, begin, count));
       cells.push_back(group_mean(g, row, "still_walking_fraction"));
       const char* keys[] = {"survival_avg", "survival_p25", "survival_p50"};
@@ -421,11 +448,53 @@ Table table2(const ReportInputs& in) {
   return t;
 }
 
+// The paper's claim behind Table II, tested directly: the FailureEnv agent against the
+// BaseEnv agent of the same method, met with the same episodes.
+Table table2_difference(const ReportInputs& in) {
+  Table t{"table2_difference", "Table II: FailureEnv's agent against BaseEnv's",
+          "The same method trained in each env, evaluated on the same episodes: FailureEnv's figure minus BaseEnv's, "
+          "each the mean over its training seeds, with a 95 % confidence interval (paired bootstrap: the same "
+          "instances drawn for both agents, each agent's seeds drawn with replacement; 1000 replicates, fixed seed). "
+          "Above 0: FailureEnv's agent is ahead, as the paper claims; an interval that holds 0 does not tell them apart.",
+          {"Agent", "Seeds (FailureEnv, BaseEnv)", "Terrain", "Velocity after", "Walking avg %",
+           "Walking avg %, up at failure", "Distance after", "Survival avg %"},
+          {}};
+  const auto groups = seed_groups(in, Protocol::kSurvival);
+  for (const SeedGroup& f : groups) {
+    if (agent_of(*f.results.front()).trained_env != "failure") continue;
+    const std::string label = f.results.front()->at("label");
+    for (const SeedGroup& b : groups) {
+      if (b.setup != f.setup || agent_of(*b.results.front()).trained_env != "base" ||
+          b.results.front()->at("label") != label)
+        continue;
+      for (const auto& [terrain, begin, count] : terrain_rows(*f.results.front())) {
+        std::vector<std::string> cells = {label, std::to_string(f.results.size()) + ", " + std::to_string(b.results.size()),
+                                          terrain};
+        const std::pair<const char*, Robots> figures[] = {{"velocity_after", Robots::kAll},
+                                                          {"walking", Robots::kAll},
+                                                          {"walking", Robots::kUpAtFailure},
+                                                          {"distance_after_m", Robots::kAll},
+                                                          {"survival", Robots::kAll}};
+        for (const auto& [key, robots] : figures) {
+          const auto fv = robots_of(f, key, begin, count, robots), bv = robots_of(b, key, begin, count, robots);
+          cells.push_back(fv && bv && count > 0
+                              ? interval(paired_difference(*fv, *bv, finite_mean, kReplicates, kBootstrapSeed))
+                              : "–");
+        }
+        t.rows.push_back(cells);
+      }
+    }
+  }
+  return t;
+}
+
 // Robots by the terrain level they were on at their failure (all terrains together).
 Table level_table(const ReportInputs& in) {
   Table t{"levels", "Table II by terrain level",
           "Each robot is judged on the tile it stands on at its failure (its level here); a robot that walks off it "
-          "standing counts as walking to S. Ended elsewhere: the share whose last step was on another level.",
+          "standing counts as walking to S. Fell by the failure: no step after it, so no level and walking and "
+          "survival 0; off the tiles: up at the failure, but beyond the terrain's tiles. Ended elsewhere: the share whose last step was on "
+          "another level.",
           {"Agent", "Level at failure", "Instances", "Walking avg %", "Survival avg %", "Distance after", "Ended elsewhere"},
           {}};
   for (const SeedGroup& g : seed_groups(in, Protocol::kSurvival))
@@ -433,8 +502,10 @@ Table level_table(const ReportInputs& in) {
       const json& all = r->at("terrains").at("all");
       if (!all.contains("per_robot")) continue;
       const json& robots = all.at("per_robot");
+      constexpr int kFellByFailure = -2;  // below the env's -1, off the tiles
       std::map<int, std::vector<size_t>> by_level;
-      for (size_t i = 0; i < robots.at("level_at_failure").size(); ++i) by_level[robots.at("level_at_failure").at(i).get<int>()].push_back(i);
+      for (size_t i = 0; i < robots.at("level_at_failure").size(); ++i)
+        by_level[up_at_failure(robots, i) ? robots.at("level_at_failure").at(i).get<int>() : kFellByFailure].push_back(i);
       for (const auto& [level, members] : by_level) {
         std::vector<double> walking, survival, distance;
         int elsewhere = 0;
@@ -445,9 +516,9 @@ Table level_table(const ReportInputs& in) {
           elsewhere += robots.at("level_at_end").at(i).get<int>() != level;
         }
         const std::string name = agent_name(*r) + (g.results.size() > 1 ? ", train seed " + std::to_string(agent_of(*r).train_seed) : "");
-        t.rows.push_back({name, level < 0 ? "off the tiles" : std::to_string(level), std::to_string(members.size()),
+        t.rows.push_back({name, level == kFellByFailure ? "fell by the failure" : level < 0 ? "off the tiles" : std::to_string(level), std::to_string(members.size()),
                           fmt(mean(walking)), fmt(mean(survival)), fmt(mean(distance)),
-                          fmt(elsewhere / static_cast<double>(members.size()), 2)});
+                          level == kFellByFailure ? "–" : fmt(elsewhere / static_cast<double>(members.size()), 2)});
       }
     }
   return t;
@@ -622,7 +693,7 @@ ReportInputs read_report_inputs(const std::vector<std::string>& paths) {
 namespace {
 
 Report report_of(const ReportInputs& in, const std::string& title, const std::string& preface) {
-  const std::vector<Table> tables = {table1(in), returns_table(in), table2(in), level_table(in), multi_table(in), lock_table(in)};
+  const std::vector<Table> tables = {table1(in), returns_table(in), table2(in), table2_difference(in), level_table(in), multi_table(in), lock_table(in)};
   Report r;
   r.markdown = "# " + title + "\n\n" + (preface.empty() ? "" : preface + "\n\n");
   r.html = "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" + xml_escape(title) +

@@ -31,4 +31,10 @@ using Statistic = std::function<double(const std::vector<double>&)>;
 Estimate paired_bootstrap(const std::vector<std::vector<double>>& values, const Statistic& statistic, int replicates,
                           uint64_t seed);
 
+// The same for the difference of two agents met with the same instances (a[s][i] and b[s][i]
+// instance i alike): mean over a's seeds minus mean over b's, each replicate drawing one set
+// of instances for both and each agent's seeds with replacement.
+Estimate paired_difference(const std::vector<std::vector<double>>& a, const std::vector<std::vector<double>>& b,
+                           const Statistic& statistic, int replicates, uint64_t seed);
+
 }  // namespace ftquad::eval
