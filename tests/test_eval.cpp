@@ -456,6 +456,11 @@ TEST(Report, TableIDividesByTheIndependentTeacherAndShowsTheStandingFloor) {
   for (const char* cell : {"| 1 = 10 / 10 (1) |", "| 0.8 = 8 / 10 (0.85) |", "| 0.9 = 9 / 10 (0.97) |",
                            "| 0.5 = 4 / 8 (0.2) |", "| 0.75 = 7.5 / 10 (0.81) |", "| 0.2 = 2 / 10 |"})
     EXPECT_NE(md.find(cell), std::string::npos) << cell << "\n" << md;
+
+  // Two more training seeds of the [JT] student: their mean return over [T] B, and the range.
+  for (const double ret : {6.0, 12.0}) in.results.push_back(return_result("jt", "cnn", "4M", ret));
+  const std::string seeds = eval::make_report(in, "t", "").markdown;
+  EXPECT_NE(seeds.find("| 0.9 = 9 / 10; 3 seeds, 0.6 to 1.2 (0.97) |"), std::string::npos) << seeds;
 }
 
 // The survival result of the standing controller: 4 robots on each terrain, a 0.2 s window.

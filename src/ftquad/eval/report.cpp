@@ -225,7 +225,8 @@ Table table1(const ReportInputs& in) {
   t.note = "Mean episode return on paired episodes (every terrain given), over the return of the independent teacher of "
            "the same env named in the column's title ([T] B; [T] B/2 for the [SS] student distilled from it), as "
            "ratio: return / teacher's return. [JT] B: alpha ramps from 0 to 1 between the JT criterion and B / 2 (train.jt.ramp: budget); fixed ramp: over 40 iterations after the criterion (train.jt.ramp: iterations). Standing: the standing controller (zero actions, the default pose), the "
-           "return a robot earns for not moving. In brackets: the paper's figure (B = 600M frames there, [T] 600M = 1).";
+           "return a robot earns for not moving. An agent trained with several seeds: the mean of their returns, and "
+           "the lowest and highest seed's ratio. In brackets: the paper's figure (B = 600M frames there, [T] 600M = 1).";
   for (const auto& c : paper_table1())
     t.header.push_back(c.key == c.denominator ? c.title : c.title + " / " + column_keyed(c.denominator).title);
   // B is the largest teacher budget of either env: an env whose [T] B is not there yet
@@ -236,12 +237,12 @@ Table table1(const ReportInputs& in) {
     if (a.method == rl::method_name(rl::Method::kTeacher)) teacher_budget = std::max(teacher_budget, a.frames);
   }
   for (const std::string env : {"base", "failure"}) {
-    std::map<std::string, const json*> cells;
+    std::map<std::string, std::vector<const json*>> cells;  // a cell's results, one per training seed
     for (const json* r : of_protocol(in, Protocol::kReturn)) {
       const AgentInfo a = agent_of(*r);
       if (r->at("env") != env) continue;
       if (a.method == "standing") {
-        cells["standing"] = r;
+        cells["standing"].push_back(r);
         continue;
       }
       if (a.trained_env != env) continue;
@@ -251,19 +252,28 @@ Table table1(const ReportInputs& in) {
       if (method != "T") key += " " + a.adaptor;
       if (method != "JT") key += half ? " half" : " full";
       if (method == "JT" && a.jt_ramp == "iterations") key += " iterations";
-      cells[key] = r;
+      cells[key].push_back(r);
     }
     if (cells.empty()) continue;
-    auto ret = [&](const std::string& key) { return cells[key]->at("terrains").at("all").at("mean_return").get<double>(); };
+    auto returns = [&](const std::string& key) {
+      std::vector<double> v;
+      for (const json* r : cells.at(key)) v.push_back(r->at("terrains").at("all").at("mean_return").get<double>());
+      return v;
+    };
     std::vector<std::string> row = {env_name(env)};
     for (const auto& c : paper_table1()) {
       const double paper = env == "base" ? c.base : c.failure;
       std::string cell = "–";
       if (cells.count(c.key) && cells.count(c.denominator)) {
-        const double num = ret(c.key), den = ret(c.denominator);
+        const auto nums = returns(c.key);
+        const double num = mean(nums), den = mean(returns(c.denominator));
         cell = (den != 0 ? fmt(num / den, 3) : "–") + " = " + fmt(num) + " / " + fmt(den);
+        if (nums.size() > 1 && den != 0) {
+          const auto [lo, hi] = std::minmax_element(nums.begin(), nums.end());
+          cell += "; " + std::to_string(nums.size()) + " seeds, " + fmt(*lo / den, 3) + " to " + fmt(*hi / den, 3);
+        }
       } else if (cells.count(c.key)) {
-        cell = "– (" + fmt(ret(c.key)) + ", no " + column_keyed(c.denominator).title + ")";
+        cell = "– (" + fmt(mean(returns(c.key))) + ", no " + column_keyed(c.denominator).title + ")";
       }
       row.push_back(std::isnan(paper) ? cell : cell + " (" + fmt(paper, 2) + ")");
     }
@@ -275,10 +285,11 @@ Table table1(const ReportInputs& in) {
 Table returns_table(const ReportInputs& in) {
   Table t{"returns", "Returns", "All terrains together. Teacher's return: the mu + pi stored in the agent's own checkpoint "
           "(not Table I's denominator: for a [JT] student it is pi fed a latent it no longer trains on).",
-          {"Agent", "Evaluated in", "Instances", "Return", "Teacher's return", "Normalised"}, {}};
+          {"Agent", "Train seed", "Evaluated in", "Instances", "Return", "Teacher's return", "Normalised"}, {}};
   for (const json* r : of_protocol(in, Protocol::kReturn)) {
     const json& all = r->at("terrains").at("all");
-    t.rows.push_back({agent_name(*r), env_name(r->at("env")), num(all, "instances", 6), num(all, "mean_return"),
+    t.rows.push_back({agent_name(*r), std::to_string(agent_of(*r).train_seed), env_name(r->at("env")),
+                      num(all, "instances", 6), num(all, "mean_return"),
                       num(all, "teacher_return"), num(all, "normalized_return", 3)});
   }
   return t;

@@ -221,7 +221,8 @@ class Reproduction {
                      [cfg] { return std::pair{rl::standing_policy(cfg), std::string()}; });
   }
 
-  // One more training seed of a Table II agent, evaluated for Table II alone.
+  // One more training seed of a Table II agent, evaluated for Table II and for the spread
+  // over seeds of its Table I cell.
   void add_seed(const std::string& env, unsigned long seed) {
     const std::string agent = env + "_jt_cnn_seed" + std::to_string(seed);
     Config cfg = config(env + "_jt_cnn");
@@ -229,6 +230,7 @@ class Reproduction {
     cfg.set("train.frames", YAML::Node(static_cast<long>(scale_.budget)));
     add_train(agent, cfg, scale_.budget);
     add_protocol(agent, Protocol::kSurvival, [](ProtocolOptions&) {});
+    add_protocol(agent, Protocol::kReturn, [env](ProtocolOptions& p) { p.env = env; });
   }
 
   // `ramp`: train.jt.ramp when not the preset's (agent <name>_ramp_<ramp>, return only).
