@@ -432,7 +432,9 @@ Table table2(const ReportInputs& in) {
           {}};
   for (const SeedGroup& g : seed_groups(in, Protocol::kSurvival)) {
     const json& first = *g.results.front();
-    for (const auto& [terrain, begin, count] : terrain_rows(first)) {
+    for (const TerrainRows& rows : terrain_rows(first)) {
+      const std::string& terrain = rows.terrain;  // a plain name: a lambda below captures it
+      const size_t begin = rows.begin, count = rows.count;
       // The paper's figures beside trained agents only, not beside the standing controller.
       const auto paper = agent_of(first).method == "standing"
                              ? std::nullopt
