@@ -154,6 +154,17 @@ std::vector<int> announced_stages(const std::string& log) {
   return k;
 }
 
+// The lines of `log` that start with `prefix`, up to their " (" or end.
+std::vector<std::string> announced(const std::string& log, const std::string& prefix) {
+  std::vector<std::string> lines;
+  std::stringstream in(log);
+  for (std::string line; std::getline(in, line);) {
+    const auto at = line.find("] " + prefix);
+    if (at != std::string::npos) lines.push_back(line.substr(at + 2, line.find(" (", at) - at - 2));
+  }
+  return lines;
+}
+
 // The tiny reproduction, killed up to 8 times, then run to its end, run again, and carried
 // to a fresh folder: the whole of `reproduce`'s bookkeeping in one run of its stages.
 TEST(CrashConsistency, ReproduceKilledBetweenAndInsideStagesGoesOnEndsWholeAndSkipsWhatIsDone) {
@@ -247,15 +258,35 @@ TEST(CrashConsistency, ReproduceKilledBetweenAndInsideStagesGoesOnEndsWholeAndSk
   // trained or evaluated again, and the report still has its curves and both ramps.
   const fs::path moved = dir.path / "moved";
   fs::create_directories(moved);
-  for (const char* d : {"results", "gait", "curves", "teachers"}) fs::copy(out / d, moved / d, fs::copy_options::recursive);
+  for (const char* d : {"results", "gait", "curves", "teachers", "students"}) fs::copy(out / d, moved / d, fs::copy_options::recursive);
   // Stopped inside [T] B: it trains on from [T] B/2's kept checkpoint, to the same curves.
   for (const char* kept : {"curves/failure_teacher.jsonl", "teachers/failure_teacher.pt"}) fs::remove(moved / kept);
+  // Stopped after a student's training, before its evaluations: they load its kept
+  // checkpoint, and score what they scored from the run folder.
+  for (const char* pending : {"results/base_jt_cnn_seed2.return.json", "gait/failure_jt_cnn_RL_calf.svg"}) fs::remove(moved / pending);
   const test::CliRun third = run_to_end(moved);
   ASSERT_EQ(third.code, 0) << third.output;
   EXPECT_NE(third.output.find("train failure_teacher "), std::string::npos) << third.output;
   EXPECT_EQ(third.output.find("train failure_teacher_half"), std::string::npos) << third.output;
-  EXPECT_EQ(third.output.find("evaluate "), std::string::npos) << third.output;
+  EXPECT_EQ(third.output.find("train base_jt_cnn_seed2"), std::string::npos) << third.output;
+  EXPECT_EQ(announced(third.output, "evaluate "), std::vector<std::string>{"evaluate base_jt_cnn_seed2.return"}) << third.output;
   EXPECT_EQ(read(moved / "curves" / "failure_teacher.jsonl"), read(out / "curves" / "failure_teacher.jsonl"));
+  EXPECT_EQ(read(moved / "gait" / "failure_jt_cnn_RL_calf.svg"), read(out / "gait" / "failure_jt_cnn_RL_calf.svg"));
+  auto scores = [](const fs::path& file) {  // the JSON but the checkpoint's path
+    auto j = nlohmann::json::parse(read(file));
+    j["agent"].erase("checkpoint");
+    return j;
+  };
+  const fs::path seed2 = fs::path("results") / "base_jt_cnn_seed2.return.json";
+  EXPECT_EQ(scores(moved / seed2), scores(out / seed2));
+  EXPECT_EQ(nlohmann::json::parse(read(moved / seed2))["agent"]["checkpoint"], (moved / "students" / "base_jt_cnn_seed2.pt").string());
+  // With neither the run folder nor the kept checkpoint: one message naming what to delete.
+  fs::remove(moved / seed2);
+  fs::remove(moved / "students" / "base_jt_cnn_seed2.pt");
+  const test::CliRun lost = run_to_end(moved);
+  EXPECT_EQ(lost.code, 2) << lost.output;
+  EXPECT_NE(lost.output.find("delete " + (moved / "curves" / "base_jt_cnn_seed2.jsonl").string()), std::string::npos) << lost.output;
+  EXPECT_FALSE(fs::exists(moved / seed2));
   EXPECT_NE(read(moved / "report.html").find("id=\"curves\""), std::string::npos);
   // Table I's fixed-ramp [JT] column has a figure in both rows.
   std::stringstream table(read(moved / "report.md"));

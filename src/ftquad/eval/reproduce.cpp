@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <functional>
 #include <iostream>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -97,7 +98,7 @@ class Reproduction {
   Reproduction(const ReproduceOptions& o, const std::atomic<bool>& stop)
       : o_(o), scale_(scale_named(o.scale)), out_(o.out), stop_(stop), threads_(resolve_threads(o.threads)) {
     if (o.out.empty()) throw InputError("--out is required: the folder of the reproduction");
-    for (const char* d : {"runs", "results", "gait", "curves", "teachers"}) fs::create_directories(out_ / d);
+    for (const char* d : {"runs", "results", "gait", "curves", "teachers", "students"}) fs::create_directories(out_ / d);
     // Cheapest and most telling first, so a stopped reproduction has the main tables:
     // Table I's [JT] and [SS] CNN before the extra seeds of Table II's intervals.
     const std::vector<std::string> envs = {"failure", "base"};
@@ -161,23 +162,27 @@ class Reproduction {
   }
 
   // `prepare` runs when the stage starts, on a copy of `cfg` (for what exists only then).
-  // A finished run leaves its curves (curves/<agent>.jsonl) and, for a teacher, its final
-  // checkpoint (teachers/<agent>.pt, what [SS] distils): with results/ and gait/ they are
-  // all the report and the later stages read, so the run folders may go once they are there.
+  // A finished run leaves its curves (curves/<agent>.jsonl) and its final checkpoint
+  // (teachers/<agent>.pt, what [SS] distils, or students/<agent>.pt, what a pending evaluation
+  // loads): with results/ and gait/ they are all the report and the later stages read, so
+  // the run folders may go once they are there. A student's checkpoint is not one of the
+  // stage's outputs: folders from before it was kept need not train again.
   void add_train(const std::string& agent, const Config& cfg, double frames, std::function<void(Config&)> prepare = {}) {
     const double cost = frames * frame_cost(rl::method_of(cfg), rl::parse_adaptor(cfg.str("networks.adaptor.kind")));
     const double total = static_cast<double>(rl::TrainSpec::from_config(cfg).total_frames());
     const bool teacher = rl::method_of(cfg) == rl::Method::kTeacher;
     std::vector<std::string> outputs = {curves(agent)};
-    if (teacher) outputs.push_back(teacher_checkpoint(agent));
+    if (teacher) {
+      outputs.push_back(teacher_checkpoint(agent));
+      teachers_.insert(agent);
+    }
     stages_.push_back({"train " + agent + " (to " + fmt(total / 1e6) + "M frames)", outputs, cost,
                        [this, agent, cfg, prepare, teacher] {
                          Config c = cfg;
                          if (prepare) prepare(c);
                          if (!train(c, run_dir(agent))) return false;
-                         if (teacher)
-                           fs::copy_file(rl::Trainer::newest_checkpoint(run_dir(agent).string()),
-                                         out_ / teacher_checkpoint(agent), fs::copy_options::overwrite_existing);
+                         fs::copy_file(rl::Trainer::newest_checkpoint(run_dir(agent).string()),
+                                       out_ / kept_checkpoint(agent, teacher), fs::copy_options::overwrite_existing);
                          write_file_atomic((out_ / curves(agent)).string(),
                                            curve_lines(read_file((run_dir(agent) / "metrics.jsonl").string())));
                          return true;
@@ -185,6 +190,20 @@ class Reproduction {
   }
   static std::string curves(const std::string& agent) { return "curves/" + agent + ".jsonl"; }
   static std::string teacher_checkpoint(const std::string& agent) { return "teachers/" + agent + ".pt"; }
+  static std::string kept_checkpoint(const std::string& agent, bool teacher) {
+    return teacher ? teacher_checkpoint(agent) : "students/" + agent + ".pt";
+  }
+  // What an agent's evaluations load: its run folder's newest checkpoint, or the kept one
+  // when the run folder is gone.
+  std::string final_checkpoint(const std::string& agent) const {
+    if (fs::exists(run_dir(agent))) return rl::Trainer::newest_checkpoint(run_dir(agent).string());
+    const fs::path kept = out_ / kept_checkpoint(agent, teachers_.count(agent) > 0);
+    if (!fs::exists(kept))
+      throw InputError(agent + " is trained (" + curves(agent) + ") but neither its run folder " + run_dir(agent).string() +
+                       " nor its kept checkpoint " + kept.string() + " is there: delete " + (out_ / curves(agent)).string() +
+                       " to train it again");
+    return kept.string();
+  }
 
   void add_teacher(const std::string& env) {
     const std::string half = env + "_teacher_half", full = env + "_teacher";
@@ -271,7 +290,7 @@ class Reproduction {
   void add_protocol(const std::string& agent, Protocol protocol, std::function<void(ProtocolOptions&)> tune,
                     const std::string& suffix = "") {
     add_protocol_run(agent + "." + protocol_name(protocol) + suffix, protocol, tune, [this, agent] {
-      const std::string checkpoint = rl::Trainer::newest_checkpoint(run_dir(agent).string());
+      const std::string checkpoint = final_checkpoint(agent);
       return std::pair{rl::load_policy(checkpoint), checkpoint};
     });
   }
@@ -302,8 +321,7 @@ class Reproduction {
     const std::string name = agent + "_" + joint;
     stages_.push_back({"gait of " + agent + " with " + joint + " locked", {"gait/" + name + ".svg"}, 1000,
                        [this, agent, joint, name] {
-                         const std::string checkpoint = rl::Trainer::newest_checkpoint(run_dir(agent).string());
-                         const rl::LoadedPolicy policy = rl::load_policy(checkpoint);
+                         const rl::LoadedPolicy policy = rl::load_policy(final_checkpoint(agent));
                          const EnvSpec spec = EnvSpec::from_config(policy.config);
                          const FailureEvent lock = parse_failure_event("gait", joint + "@3:0.05", FailureKind::kLock, spec.robot);
                          const GaitTrace trace = record_gait(policy, policy.config, lock, 7, o_.seed, "flat");
@@ -331,6 +349,7 @@ class Reproduction {
   const std::atomic<bool>& stop_;
   int threads_;
   std::vector<Stage> stages_;
+  std::set<std::string> teachers_;  // the [T] agents: their kept checkpoints are in teachers/
 };
 
 }  // namespace
