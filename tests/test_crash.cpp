@@ -178,10 +178,6 @@ TEST(CrashConsistency, ReproduceKilledBetweenAndInsideStagesGoesOnEndsWholeAndSk
     for (const auto& a : reproduce(folder)) s += "'" + a + "' ";
     return test::ftquad(s);
   };
-  // What a kill while [T] B's run folder was being built would leave: it is not resumed.
-  const fs::path torn = out / "runs" / "failure_teacher.tmp" / "checkpoints";
-  fs::create_directories(torn);
-  std::ofstream(torn / "iter_000009.pt") << "torn";
   std::mt19937 rng(20261217);
   int kills = 0, last_stage = 0;
   std::string logs;  // every run's output, for the stages announced
@@ -213,7 +209,6 @@ TEST(CrashConsistency, ReproduceKilledBetweenAndInsideStagesGoesOnEndsWholeAndSk
   const test::CliRun rest = run_to_end(out);
   ASSERT_EQ(rest.code, 0) << rest.output;
   logs += rest.output;
-  EXPECT_FALSE(fs::exists(torn.parent_path()));
   for (const char* stage : {"train failure_teacher_half", "train base_ss_tcn ", "evaluate failure_jt_cnn.survival", "train failure_jt_cnn_seed2",
                             "evaluate standing_base.return", "gait of base_jt_cnn", "write report"})
     EXPECT_NE(logs.find(stage), std::string::npos) << stage;
@@ -243,6 +238,19 @@ TEST(CrashConsistency, ReproduceKilledBetweenAndInsideStagesGoesOnEndsWholeAndSk
     }
   }
   EXPECT_GT(results, 10);
+  // Each teacher grows its penalty curriculum over its own budget: [T] B as [JT] B does.
+  auto penalty_weights = [&](const std::string& agent) {
+    std::vector<double> w;
+    std::ifstream in(out / "runs" / agent / "metrics.jsonl");
+    for (std::string line; std::getline(in, line);) w.push_back(nlohmann::json::parse(line)["penalty_weight"].get<double>());
+    return w;
+  };
+  const std::vector<double> jt = penalty_weights("failure_jt_cnn"), half = penalty_weights("failure_teacher_half");
+  EXPECT_EQ(penalty_weights("failure_teacher"), jt);
+  ASSERT_EQ(half.size() * 2, jt.size());
+  // Past B/4 [T] B/2's penalties are whole, [JT] B's not yet.
+  EXPECT_EQ(half[half.size() / 2], 1.0);
+  EXPECT_LT(jt[half.size() / 2], 1.0);
   // SS phase 1 is the teacher's run: the half-budget SS run logs phase 2 only.
   std::ifstream ss(out / "runs" / "failure_ss_cnn_half" / "metrics.jsonl");
   int lines = 0;
@@ -259,7 +267,7 @@ TEST(CrashConsistency, ReproduceKilledBetweenAndInsideStagesGoesOnEndsWholeAndSk
   const fs::path moved = dir.path / "moved";
   fs::create_directories(moved);
   for (const char* d : {"results", "gait", "curves", "teachers", "students"}) fs::copy(out / d, moved / d, fs::copy_options::recursive);
-  // Stopped inside [T] B: it trains on from [T] B/2's kept checkpoint, to the same curves.
+  // Stopped inside [T] B: it trains again, to the same curves.
   for (const char* kept : {"curves/failure_teacher.jsonl", "teachers/failure_teacher.pt"}) fs::remove(moved / kept);
   // Stopped after a student's training, before its evaluations: they load its kept
   // checkpoint, and score what they scored from the run folder.

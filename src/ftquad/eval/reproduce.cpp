@@ -205,32 +205,18 @@ class Reproduction {
     return kept.string();
   }
 
+  // [T] B/2 and [T] B are separate runs: each grows its penalty curriculum over its own
+  // budget, as the [JT] and [SS] runs it is compared with do. ([T] B trained on from [T] B/2
+  // would get its penalties whole at B/4, where a [JT] B run gets them at B/2.)
   void add_teacher(const std::string& env) {
-    const std::string half = env + "_teacher_half", full = env + "_teacher";
-    Config cfg = config(env + "_teacher");
-    cfg.set("train.frames", YAML::Node(static_cast<long>(scale_.budget / 2)));
-    add_train(half, cfg, scale_.budget / 2);
-    add_evals(half, false);
-    // [T] B continues [T] B/2: the same run, trained on to B.
-    cfg.set("train.frames", YAML::Node(static_cast<long>(scale_.budget)));
-    add_train(full, cfg, scale_.budget / 2, [this, half, full](Config&) {
-      if (fs::exists(run_dir(full))) return;
-      // Built under a temporary name and renamed: a kill while it is built leaves no partial
-      // run folder for the next sitting to resume from.
-      const fs::path tmp = run_dir(full).string() + ".tmp";
-      fs::remove_all(tmp);
-      if (fs::exists(run_dir(half))) {
-        fs::copy(run_dir(half), tmp, fs::copy_options::recursive);
-      } else {
-        // A sitting without the run folders: [T] B/2's final checkpoint and curves carry it on
-        // (the same checkpoint the copied folder would resume from).
-        fs::create_directories(tmp / "checkpoints");
-        fs::copy_file(out_ / teacher_checkpoint(half), tmp / "checkpoints" / "iter_000000.pt");
-        fs::copy_file(out_ / curves(half), tmp / "metrics.jsonl");
-      }
-      fs::rename(tmp, run_dir(full));
-    });
-    add_evals(full, false);
+    for (const bool half : {true, false}) {
+      const std::string agent = env + (half ? "_teacher_half" : "_teacher");
+      const long b = static_cast<long>(half ? scale_.budget / 2 : scale_.budget);
+      Config cfg = config(env + "_teacher");
+      cfg.set("train.frames", YAML::Node(b));
+      add_train(agent, cfg, b);
+      add_evals(agent, false);
+    }
   }
 
   // The standing controller in the env's teacher preset: Table I's floor.
