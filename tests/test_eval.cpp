@@ -461,6 +461,15 @@ TEST(Report, TableIDividesByTheIndependentTeacherAndShowsTheStandingFloor) {
   for (const double ret : {6.0, 12.0}) in.results.push_back(return_result("jt", "cnn", "4M", ret));
   const std::string seeds = eval::make_report(in, "t", "").markdown;
   EXPECT_NE(seeds.find("| 0.9 = 9 / 10; 3 seeds, 0.6 to 1.2 (0.97) |"), std::string::npos) << seeds;
+
+  // The same student under the fixed ramp: a column of its own, and a row of the returns
+  // table named apart from the budget ramp's.
+  nlohmann::json fixed = return_result("jt", "cnn", "4M", 5);
+  fixed["agent"]["jt_ramp"] = "iterations";
+  in.results.push_back(fixed);
+  const std::string ramps = eval::make_report(in, "t", "").markdown;
+  EXPECT_NE(ramps.find("| 0.9 = 9 / 10; 3 seeds, 0.6 to 1.2 (0.97) | – (0.85) | 0.5 = 5 / 10 |"), std::string::npos) << ramps;
+  EXPECT_NE(ramps.find("| jt cnn 4M, fixed ramp (FailureEnv) |"), std::string::npos) << ramps;
 }
 
 // The survival result of the standing controller: 4 robots on each terrain, a 0.2 s window.

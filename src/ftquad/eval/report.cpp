@@ -12,6 +12,7 @@
 #include "ftquad/eval/protocol_kind.h"
 #include "ftquad/eval/result.h"
 #include "ftquad/rl/method.h"
+#include "ftquad/rl/schedule.h"
 #include "ftquad/eval/stats.h"
 #include "ftquad/eval/svg.h"
 
@@ -183,7 +184,13 @@ std::string env_name(const std::string& env) { return env == "failure" ? "Failur
 
 AgentInfo agent_of(const json& r) { return AgentInfo::from_json(r.at("agent"), result_version(r)); }
 
-std::string agent_name(const json& r) { return r.at("label").get<std::string>() + " (" + env_name(agent_of(r).trained_env) + ")"; }
+// A [JT] agent whose alpha ramps over a fixed number of iterations (train.jt.ramp), not the budget.
+bool fixed_ramp(const AgentInfo& a) { return !a.jt_ramp.empty() && rl::parse_ramp_kind(a.jt_ramp) == rl::RampKind::kIterations; }
+
+std::string agent_name(const json& r) {
+  const AgentInfo a = agent_of(r);
+  return r.at("label").get<std::string>() + (fixed_ramp(a) ? ", fixed ramp" : "") + " (" + env_name(a.trained_env) + ")";
+}
 
 std::vector<const json*> of_protocol(const ReportInputs& in, Protocol protocol) {
   std::vector<const json*> out;
@@ -251,7 +258,7 @@ Table table1(const ReportInputs& in) {
       std::string key = method;
       if (method != "T") key += " " + a.adaptor;
       if (method != "JT") key += half ? " half" : " full";
-      if (method == "JT" && a.jt_ramp == "iterations") key += " iterations";
+      if (fixed_ramp(a)) key += " iterations";
       cells[key].push_back(r);
     }
     if (cells.empty()) continue;
