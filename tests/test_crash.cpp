@@ -9,6 +9,7 @@
 
 #include <chrono>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -210,11 +211,18 @@ TEST(CrashConsistency, ReproduceKilledBetweenAndInsideStagesGoesOnEndsWholeAndSk
   ASSERT_EQ(rest.code, 0) << rest.output;
   logs += rest.output;
   for (const char* stage : {"train failure_teacher_half", "train base_ss_tcn ", "evaluate failure_jt_cnn.survival", "train failure_jt_cnn_seed2",
+                            "evaluate base_teacher_seed2.return",
                             "evaluate standing_base.return", "gait of base_jt_cnn", "write report"})
     EXPECT_NE(logs.find(stage), std::string::npos) << stage;
   const std::string report = read(out / "report.md");
   for (const char* row : {"| BaseEnv |", "| FailureEnv |", "[JT] CNN", "Softlock hip", "| 2 | all |"})
     EXPECT_NE(report.find(row), std::string::npos) << row;  // Table II: two seeds of each [JT] CNN
+  for (const char* env : {"| BaseEnv | 1 = ", "| FailureEnv | 1 = "}) {  // Table I's [T] B: two seeds
+    const size_t row = report.find(env);
+    ASSERT_NE(row, std::string::npos) << env << "\n" << report;
+    const std::string cell = report.substr(row, report.find(" |", row + std::strlen(env)) - row);
+    EXPECT_NE(cell.find("; 2 seeds, "), std::string::npos) << cell;
+  }
   EXPECT_TRUE(fs::exists(out / "results" / "standing_failure.return.json"));
   EXPECT_TRUE(fs::exists(out / "report.html"));
   int results = 0;
@@ -278,7 +286,17 @@ TEST(CrashConsistency, ReproduceKilledBetweenAndInsideStagesGoesOnEndsWholeAndSk
   EXPECT_EQ(third.output.find("train failure_teacher_half"), std::string::npos) << third.output;
   EXPECT_EQ(third.output.find("train base_jt_cnn_seed2"), std::string::npos) << third.output;
   EXPECT_EQ(announced(third.output, "evaluate "), std::vector<std::string>{"evaluate base_jt_cnn_seed2.return"}) << third.output;
-  EXPECT_EQ(read(moved / "curves" / "failure_teacher.jsonl"), read(out / "curves" / "failure_teacher.jsonl"));
+  // Curves of the whole budget; their values may differ after the first checkpoint, where
+  // the first folder's run may have been resumed (a resume restarts the episodes).
+  auto lines_of = [](const fs::path& file) {
+    std::vector<std::string> v;
+    std::ifstream in(file);
+    for (std::string line; std::getline(in, line);) v.push_back(line);
+    return v;
+  };
+  const auto retrained = lines_of(moved / "curves" / "failure_teacher.jsonl"), first = lines_of(out / "curves" / "failure_teacher.jsonl");
+  ASSERT_EQ(retrained.size(), first.size());
+  EXPECT_EQ(retrained.front(), first.front());
   EXPECT_EQ(read(moved / "gait" / "failure_jt_cnn_RL_calf.svg"), read(out / "gait" / "failure_jt_cnn_RL_calf.svg"));
   auto scores = [](const fs::path& file) {  // the JSON but the checkpoint's path
     auto j = nlohmann::json::parse(read(file));

@@ -110,6 +110,10 @@ class Reproduction {
     for (const auto& env : envs)
       for (unsigned long seed : o.seeds)
         if (seed != o.seed) add_seed(env, seed);
+    // And of [T] B, Table I's denominator: one seed's teacher is known to no better than 15 %.
+    for (const auto& env : envs)
+      for (unsigned long seed : o.seeds)
+        if (seed != o.seed) add_teacher_seed(env, seed);
     // Table I's [JT] under the fixed ramp too (issue: the budget ramp may flatter [JT]).
     for (const auto& env : envs) add_student(env, rl::Method::kJointTraining, rl::AdaptorKind::kCnn, false, "iterations");
     for (const auto& env : envs) add_student(env, rl::Method::kJointTraining, rl::AdaptorKind::kTcn, false);
@@ -163,20 +167,17 @@ class Reproduction {
 
   // `prepare` runs when the stage starts, on a copy of `cfg` (for what exists only then).
   // A finished run leaves its curves (curves/<agent>.jsonl) and its final checkpoint
-  // (teachers/<agent>.pt, what [SS] distils, or students/<agent>.pt, what a pending evaluation
-  // loads): with results/ and gait/ they are all the report and the later stages read, so
-  // the run folders may go once they are there. A student's checkpoint is not one of the
-  // stage's outputs: folders from before it was kept need not train again.
+  // (teachers/<agent>.pt or students/<agent>.pt, what a pending evaluation loads): with
+  // results/ and gait/ they are all the report and the later stages read, so the run folders
+  // may go once they are there. The checkpoint is one of the stage's outputs only for the
+  // teachers [SS] distils (add_teacher): folders from before the others were kept need not
+  // train again.
   void add_train(const std::string& agent, const Config& cfg, double frames, std::function<void(Config&)> prepare = {}) {
     const double cost = frames * frame_cost(rl::method_of(cfg), rl::parse_adaptor(cfg.str("networks.adaptor.kind")));
     const double total = static_cast<double>(rl::TrainSpec::from_config(cfg).total_frames());
     const bool teacher = rl::method_of(cfg) == rl::Method::kTeacher;
-    std::vector<std::string> outputs = {curves(agent)};
-    if (teacher) {
-      outputs.push_back(teacher_checkpoint(agent));
-      teachers_.insert(agent);
-    }
-    stages_.push_back({"train " + agent + " (to " + fmt(total / 1e6) + "M frames)", outputs, cost,
+    if (teacher) teachers_.insert(agent);
+    stages_.push_back({"train " + agent + " (to " + fmt(total / 1e6) + "M frames)", {curves(agent)}, cost,
                        [this, agent, cfg, prepare, teacher] {
                          Config c = cfg;
                          if (prepare) prepare(c);
@@ -215,8 +216,19 @@ class Reproduction {
       Config cfg = config(env + "_teacher");
       cfg.set("train.frames", YAML::Node(b));
       add_train(agent, cfg, b);
+      stages_.back().outputs.push_back(teacher_checkpoint(agent));  // what [SS] distils
       add_evals(agent, false);
     }
+  }
+
+  // One more training seed of [T] B, evaluated for Table I's denominator (the mean over seeds).
+  void add_teacher_seed(const std::string& env, unsigned long seed) {
+    const std::string agent = env + "_teacher_seed" + std::to_string(seed);
+    Config cfg = config(env + "_teacher");
+    cfg.set("train.seed", YAML::Node(static_cast<long>(seed)));
+    cfg.set("train.frames", YAML::Node(static_cast<long>(scale_.budget)));
+    add_train(agent, cfg, scale_.budget);
+    add_protocol(agent, Protocol::kReturn, [env](ProtocolOptions& p) { p.env = env; });
   }
 
   // The standing controller in the env's teacher preset: Table I's floor.
