@@ -107,13 +107,12 @@ class Reproduction {
     for (const auto& env : envs) add_student(env, rl::Method::kJointTraining, rl::AdaptorKind::kCnn, false);
     for (const auto& env : envs)
       for (bool half : {true, false}) add_student(env, rl::Method::kSeparateSupervised, rl::AdaptorKind::kCnn, half);
-    for (const auto& env : envs)
-      for (unsigned long seed : o.seeds)
-        if (seed != o.seed) add_seed(env, seed);
-    // And of [T] B, Table I's denominator: one seed's teacher is known to no better than 15 %.
-    for (const auto& env : envs)
-      for (unsigned long seed : o.seeds)
-        if (seed != o.seed) add_teacher_seed(env, seed);
+    // More training seeds: the Table II agents' ([JT] CNN), then [T] B's, Table I's
+    // denominator (one seed's teacher is known to no better than 15 %).
+    for (const rl::Method m : {rl::Method::kJointTraining, rl::Method::kTeacher})
+      for (const auto& env : envs)
+        for (unsigned long seed : o.seeds)
+          if (seed != o.seed) add_seed(env, m, seed);
     // Table I's [JT] under the fixed ramp too (issue: the budget ramp may flatter [JT]).
     for (const auto& env : envs) add_student(env, rl::Method::kJointTraining, rl::AdaptorKind::kCnn, false, "iterations");
     for (const auto& env : envs) add_student(env, rl::Method::kJointTraining, rl::AdaptorKind::kTcn, false);
@@ -221,16 +220,6 @@ class Reproduction {
     }
   }
 
-  // One more training seed of [T] B, evaluated for Table I's denominator (the mean over seeds).
-  void add_teacher_seed(const std::string& env, unsigned long seed) {
-    const std::string agent = env + "_teacher_seed" + std::to_string(seed);
-    Config cfg = config(env + "_teacher");
-    cfg.set("train.seed", YAML::Node(static_cast<long>(seed)));
-    cfg.set("train.frames", YAML::Node(static_cast<long>(scale_.budget)));
-    add_train(agent, cfg, scale_.budget);
-    add_protocol(agent, Protocol::kReturn, [env](ProtocolOptions& p) { p.env = env; });
-  }
-
   // The standing controller in the env's teacher preset: Table I's floor.
   void add_standing(const std::string& env) {
     const Config cfg = config(env + "_teacher");
@@ -238,15 +227,17 @@ class Reproduction {
                      [cfg] { return std::pair{rl::standing_policy(cfg), std::string()}; });
   }
 
-  // One more training seed of a Table II agent, evaluated for Table II and for the spread
-  // over seeds of its Table I cell.
-  void add_seed(const std::string& env, unsigned long seed) {
-    const std::string agent = env + "_jt_cnn_seed" + std::to_string(seed);
-    Config cfg = config(env + "_jt_cnn");
+  // One more training seed of [T] B (Table I's denominator) or of a Table II agent ([JT]
+  // CNN), evaluated for the mean over seeds of its Table I cell, and [JT] CNN for Table II.
+  void add_seed(const std::string& env, rl::Method m, unsigned long seed) {
+    const bool teacher = m == rl::Method::kTeacher;
+    const std::string preset = env + (teacher ? "_teacher" : "_jt_cnn");
+    const std::string agent = preset + "_seed" + std::to_string(seed);
+    Config cfg = config(preset);
     cfg.set("train.seed", YAML::Node(static_cast<long>(seed)));
     cfg.set("train.frames", YAML::Node(static_cast<long>(scale_.budget)));
     add_train(agent, cfg, scale_.budget);
-    add_protocol(agent, Protocol::kSurvival, [](ProtocolOptions&) {});
+    if (!teacher) add_protocol(agent, Protocol::kSurvival, [](ProtocolOptions&) {});
     add_protocol(agent, Protocol::kReturn, [env](ProtocolOptions& p) { p.env = env; });
   }
 
