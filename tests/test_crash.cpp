@@ -275,7 +275,7 @@ TEST(CrashConsistency, ReproduceKilledBetweenAndInsideStagesGoesOnEndsWholeAndSk
   const fs::path moved = dir.path / "moved";
   fs::create_directories(moved);
   for (const char* d : {"results", "gait", "curves", "teachers", "students"}) fs::copy(out / d, moved / d, fs::copy_options::recursive);
-  // Stopped inside [T] B: it trains again, to the same curves.
+  // Stopped inside [T] B: it trains again, its whole budget (checked below).
   for (const char* kept : {"curves/failure_teacher.jsonl", "teachers/failure_teacher.pt"}) fs::remove(moved / kept);
   // Stopped after a student's training, before its evaluations: they load its kept
   // checkpoint, and score what they scored from the run folder.
