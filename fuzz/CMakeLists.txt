@@ -37,7 +37,8 @@ add_library(parsers STATIC
   ${ROOT}/src/ftquad/deploy/protocol.cpp ${ROOT}/src/ftquad/deploy/packet_auth.cpp
   ${ROOT}/src/ftquad/deploy/history.cpp
   ${ROOT}/src/ftquad/eval/report.cpp ${ROOT}/src/ftquad/eval/stats.cpp ${ROOT}/src/ftquad/eval/svg.cpp
-  ${ROOT}/src/ftquad/eval/protocol_kind.cpp ${ROOT}/src/ftquad/eval/result.cpp ${ROOT}/src/ftquad/rl/method.cpp)
+  ${ROOT}/src/ftquad/eval/protocol_kind.cpp ${ROOT}/src/ftquad/eval/result.cpp ${ROOT}/src/ftquad/rl/method.cpp
+  ${ROOT}/src/ftquad/rl/schedule.cpp)
 target_include_directories(parsers PUBLIC ${ROOT}/src ${MUJOCO_INCLUDE_DIR})
 target_compile_definitions(parsers PRIVATE FTQUAD_CONFIG_DIR="${ROOT}/configs")
 target_link_libraries(parsers PUBLIC ${MUJOCO_LIBRARY} yaml-cpp nlohmann_json::nlohmann_json Threads::Threads

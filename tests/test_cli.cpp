@@ -91,10 +91,12 @@ TEST(Cli, BadInputEndsWithExitCode2AndNoOutputFile) {
   const std::string typo = dir.write("typo.yaml", "env:\n  episode_lenght_s: 3\n");
   const std::string malformed = dir.write("bad.yaml", "env: {unclosed\n");
   const std::string bad_dim = dir.write("dim.yaml", "robot:\n  default_pose: [0, 0, 0]\n");
+  const std::string mapping_key = dir.write("key.yaml", "? enabled: true\n");
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"--config " + typo, "env.episode_lenght_s"},
       {"--config " + malformed, "malformed YAML"},
       {"--config " + bad_dim, "robot.default_pose"},
+      {"--config " + mapping_key, "is a mapping, not a name"},
       {"--config " + (dir.path / "none.yaml").string(), "does not exist"},
       {"--set env.decimation=two", "env.decimation"},
       {"--lock FR_knee@1", "FR_knee"},

@@ -96,5 +96,21 @@ TEST(Config, BadFilesAndValuesAreErrors) {
   EXPECT_NE(input_error([&] { cfg.range("randomization.friction"); }).find("low end"), std::string::npos);
 }
 
+// YAML allows a list or mapping as a key ("? ..."); as a config key it is an InputError
+// naming the source, never yaml-cpp's conversion error (found by fuzz_config).
+TEST(Config, KeysThatAreNotNamesAreErrors) {
+  EXPECT_NE(input_error([&] { Config::parse("? enabled: true\n", "the text"); }).find("a config key in the text is a mapping"),
+            std::string::npos);
+  EXPECT_NE(input_error([&] { Config::parse("env:\n  ? [a, b]\n  : 1\n", "the text"); }).find("under 'env'"), std::string::npos);
+  ScratchDir dir;
+  const std::string file = dir.write("keys.yaml", "? [a]\n: 1\n");
+  EXPECT_NE(input_error([&] { Config::load(file); }).find("keys.yaml"), std::string::npos);
+  const std::string includes = dir.write("includes.yaml", "include: [{a: 1}]\n");
+  EXPECT_NE(input_error([&] { Config::load(includes); }).find("lists a mapping, not a path"), std::string::npos);
+  Config cfg;
+  cfg.set("failure.schedule=[{joint: FR_calf, time: 1, [x]: 2}]");
+  EXPECT_NE(input_error([&] { EnvSpec::from_config(cfg); }).find("an entry's key must be a name"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace ftquad

@@ -60,12 +60,21 @@ YAML::Node parse_file(const std::string& path) {
   }
 }
 
+std::string describe(const YAML::Node& node) {
+  if (!node || node.IsNull()) return "nothing";
+  if (node.IsScalar()) return "'" + node.Scalar() + "'";
+  return node.IsSequence() ? "a list" : "a mapping";
+}
+
 // Copies `overlay` onto `base`. With `strict`, a key `base` lacks is an error (the defaults are
 // the schema); maps merge key by key, anything else (scalars, lists) replaces.
 void merge(YAML::Node base, const YAML::Node& overlay, bool strict, const std::string& prefix,
            const std::string& source) {
   for (const auto& kv : overlay) {
-    const std::string name = kv.first.as<std::string>();
+    if (!kv.first.IsScalar())  // YAML allows a list or mapping as a key ("? ..."); no config key is one
+      throw InputError("a config key " + (prefix.empty() ? "" : "under '" + prefix + "' ") + "in " + source + " is " +
+                       describe(kv.first) + ", not a name");
+    const std::string name = kv.first.Scalar();
     const std::string key = prefix.empty() ? name : prefix + "." + name;
     if (strict && !base[name])
       throw InputError("unknown config key '" + key + "' in " + source);
@@ -95,19 +104,17 @@ YAML::Node load_with_includes(const std::string& path, int depth) {
   if (YAML::Node inc = own["include"]) {
     std::vector<std::string> files;
     if (inc.IsScalar()) files.push_back(inc.as<std::string>());
-    else if (inc.IsSequence()) for (const auto& f : inc) files.push_back(f.as<std::string>());
-    else throw InputError("'include' in '" + path + "' must be a path or a list of paths");
+    else if (inc.IsSequence()) {
+      for (const auto& f : inc) {
+        if (!f.IsScalar()) throw InputError("'include' in '" + path + "' lists " + describe(f) + ", not a path");
+        files.push_back(f.Scalar());
+      }
+    } else throw InputError("'include' in '" + path + "' must be a path or a list of paths");
     for (const auto& f : files) merge(result, load_with_includes((dir / f).string(), depth + 1), false, "", f);
     own.remove("include");
   }
   merge(result, own, false, "", path);
   return result;
-}
-
-std::string describe(const YAML::Node& node) {
-  if (!node || node.IsNull()) return "nothing";
-  if (node.IsScalar()) return "'" + node.Scalar() + "'";
-  return node.IsSequence() ? "a list" : "a mapping";
 }
 
 }  // namespace

@@ -96,7 +96,8 @@ FailureSpec FailureSpec::from_config(const Config& cfg, const RobotSpec& robot) 
     if (!entry.IsMap()) throw InputError("config key 'failure.schedule': each entry must be a mapping");
     FailureEvent e;
     for (const auto& kv : entry) {
-      const std::string key = kv.first.as<std::string>();
+      if (!kv.first.IsScalar()) throw InputError("config key 'failure.schedule': an entry's key must be a name");
+      const std::string key = kv.first.Scalar();
       try {
         if (key == "joint") e.joint = joint_index(robot, kv.second.as<std::string>());
         else if (key == "time") e.time = kv.second.as<double>();
