@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "ftquad/env/vec_env.h"
 
 namespace ftquad::test {
@@ -55,6 +57,14 @@ inline CliRun ftquad_command(const std::string& command) {
 
 // Runs the real `ftquad` binary with `args`.
 inline CliRun ftquad(const std::string& args) { return ftquad_command(std::string(FTQUAD_BINARY) + " " + args); }
+
+// The lines of a JSON-lines file (a run's metrics.jsonl, a reproduction's curves), parsed.
+inline std::vector<nlohmann::json> json_lines(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  std::vector<nlohmann::json> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(nlohmann::json::parse(line));
+  return lines;
+}
 
 // Joint angles of env `i`, in the robot's joint order.
 inline std::array<double, kNumJoints> joint_angles(const VecEnv& env, int i) {

@@ -128,10 +128,9 @@ TEST(Cli, TrainWritesARunFolderAndEvalReadsItsPolicy) {
   for (const auto& f : std::filesystem::directory_iterator(run))
     events |= f.path().filename().string().rfind("events.out.tfevents.", 0) == 0;
   EXPECT_TRUE(events);
-  std::ifstream in(run + "/metrics.jsonl");
-  int lines = 0;
-  for (std::string line; std::getline(in, line); ++lines) {
-    const auto j = nlohmann::json::parse(line);
+  const auto metrics = test::json_lines(run + "/metrics.jsonl");
+  for (size_t lines = 0; lines < metrics.size(); ++lines) {
+    const auto& j = metrics[lines];
     for (const char* key : {"iteration", "frames", "wall_s", "fps", "collect_s", "update_s", "mean_reward", "mean_episode_length",
                             "forward_velocity", "reward_terms", "value_loss", "surrogate_loss", "entropy", "kl", "lr", "alpha",
                             "beta", "adaptation_loss"})
@@ -139,7 +138,7 @@ TEST(Cli, TrainWritesARunFolderAndEvalReadsItsPolicy) {
     EXPECT_EQ(j["frames"], 128 * (lines + 1));
     EXPECT_EQ(j.contains("check"), lines == 1);  // the check every 2 iterations
   }
-  EXPECT_EQ(lines, 3);
+  EXPECT_EQ(metrics.size(), 3u);
 
   const std::string out = (dir.path / "eval.json").string();
   const CliRun e = ftquad("eval --checkpoint " + run + "/policy.pt --episodes 4 --seconds 1 --failures on --json " + out);
@@ -162,16 +161,13 @@ TEST(Cli, TrainStopsOnSigintWithACheckpointAndResumes) {
   EXPECT_EQ(WEXITSTATUS(status), 130);
   const std::string checkpoint = run + "/checkpoints";
   ASSERT_TRUE(std::filesystem::exists(checkpoint));
-  std::ifstream in(run + "/metrics.jsonl");
-  int lines = 0;
-  for (std::string line; std::getline(in, line);) ++lines;
-  EXPECT_GT(lines, 0);
+  const size_t lines = test::json_lines(run + "/metrics.jsonl").size();
+  EXPECT_GT(lines, 0u);
   const CliRun r = ftquad("train --run-dir " + run + " --resume --frames " + std::to_string(128 * (lines + 1)));
   EXPECT_EQ(r.code, 0) << r.output;
-  std::ifstream again(run + "/metrics.jsonl");
-  int resumed = 0;
-  for (std::string line; std::getline(again, line); ++resumed) EXPECT_EQ(nlohmann::json::parse(line)["iteration"], resumed + 1);
-  EXPECT_EQ(resumed, lines + 1);
+  const auto resumed = test::json_lines(run + "/metrics.jsonl");
+  for (size_t k = 0; k < resumed.size(); ++k) EXPECT_EQ(resumed[k]["iteration"], k + 1);
+  EXPECT_EQ(resumed.size(), lines + 1);
 }
 
 TEST(Cli, TheShippedPolicyWalks) {

@@ -249,8 +249,7 @@ TEST(CrashConsistency, ReproduceKilledBetweenAndInsideStagesGoesOnEndsWholeAndSk
   // Each teacher grows its penalty curriculum over its own budget: [T] B as [JT] B does.
   auto penalty_weights = [&](const std::string& agent) {
     std::vector<double> w;
-    std::ifstream in(out / "runs" / agent / "metrics.jsonl");
-    for (std::string line; std::getline(in, line);) w.push_back(nlohmann::json::parse(line)["penalty_weight"].get<double>());
+    for (const auto& j : test::json_lines(out / "runs" / agent / "metrics.jsonl")) w.push_back(j["penalty_weight"].get<double>());
     return w;
   };
   const std::vector<double> jt = penalty_weights("failure_jt_cnn"), half = penalty_weights("failure_teacher_half");
@@ -260,10 +259,9 @@ TEST(CrashConsistency, ReproduceKilledBetweenAndInsideStagesGoesOnEndsWholeAndSk
   EXPECT_EQ(half[half.size() / 2], 1.0);
   EXPECT_LT(jt[half.size() / 2], 1.0);
   // SS phase 1 is the teacher's run: the half-budget SS run logs phase 2 only.
-  std::ifstream ss(out / "runs" / "failure_ss_cnn_half" / "metrics.jsonl");
-  int lines = 0;
-  for (std::string line; std::getline(ss, line); ++lines) EXPECT_EQ(nlohmann::json::parse(line)["phase"], "adaptation");
-  EXPECT_GT(lines, 0);
+  const auto ss = test::json_lines(out / "runs" / "failure_ss_cnn_half" / "metrics.jsonl");
+  for (const auto& j : ss) EXPECT_EQ(j["phase"], "adaptation");
+  EXPECT_FALSE(ss.empty());
 
   const test::CliRun second = run_to_end(out);
   ASSERT_EQ(second.code, 0) << second.output;
@@ -288,13 +286,8 @@ TEST(CrashConsistency, ReproduceKilledBetweenAndInsideStagesGoesOnEndsWholeAndSk
   EXPECT_EQ(announced(third.output, "evaluate "), std::vector<std::string>{"evaluate base_jt_cnn_seed2.return"}) << third.output;
   // Curves of the whole budget; their values may differ after the first checkpoint, where
   // the first folder's run may have been resumed (a resume restarts the episodes).
-  auto lines_of = [](const fs::path& file) {
-    std::vector<std::string> v;
-    std::ifstream in(file);
-    for (std::string line; std::getline(in, line);) v.push_back(line);
-    return v;
-  };
-  const auto retrained = lines_of(moved / "curves" / "failure_teacher.jsonl"), first = lines_of(out / "curves" / "failure_teacher.jsonl");
+  const auto retrained = test::json_lines(moved / "curves" / "failure_teacher.jsonl"),
+             first = test::json_lines(out / "curves" / "failure_teacher.jsonl");
   ASSERT_EQ(retrained.size(), first.size());
   EXPECT_EQ(retrained.front(), first.front());
   EXPECT_EQ(read(moved / "gait" / "failure_jt_cnn_RL_calf.svg"), read(out / "gait" / "failure_jt_cnn_RL_calf.svg"));
@@ -348,9 +341,7 @@ TEST(Load, TrainAndEvalGiveTheSameNumbersOnALoadedMachine) {
     const auto evaluated = test::ftquad("eval --checkpoint " + run + "/policy.pt --failures on --episodes 8 --seconds 4 --threads 2 --json " + eval);
     EXPECT_EQ(evaluated.code, 0) << evaluated.output;
     std::string lines;  // every figure but the times
-    std::ifstream metrics(run + "/metrics.jsonl");
-    for (std::string line; std::getline(metrics, line);) {
-      auto j = nlohmann::json::parse(line);
+    for (auto j : test::json_lines(run + "/metrics.jsonl")) {
       for (const char* timing : {"act_s", "collect_s", "env_s", "fps", "update_s", "wall_s"}) j.erase(timing);
       lines += j.dump() + "\n";
     }

@@ -186,12 +186,7 @@ const char* kTinyRanks =
     "train --envs 4 --threads 1 --set ppo.steps_per_env=8 --set ppo.minibatches=2 --set train.progress=off"
     " --set train.eval.every=0 --set train.checkpoint_every=1";
 
-std::vector<nlohmann::json> metrics(const std::string& run) {
-  std::ifstream in(run + "/metrics.jsonl");
-  std::vector<nlohmann::json> out;
-  for (std::string line; std::getline(in, line);) out.push_back(nlohmann::json::parse(line));
-  return out;
-}
+std::vector<nlohmann::json> metrics(const std::string& run) { return test::json_lines(run + "/metrics.jsonl"); }
 
 TEST(DataParallel, TrainWithTwoRanksCountsBothAndResumesTheirCounters) {
   test::ScratchDir dir;

@@ -5,7 +5,6 @@
 #include <atomic>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <algorithm>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -457,8 +456,7 @@ TEST(Trainer, CheckpointsAndPolicyReproduceTheNetworksExactly) {
 
 std::vector<int64_t> logged_iterations(const std::string& run) {
   std::vector<int64_t> its;
-  std::ifstream in(run + "/metrics.jsonl");
-  for (std::string line; std::getline(in, line);) its.push_back(nlohmann::json::parse(line)["iteration"].get<int64_t>());
+  for (const auto& j : test::json_lines(run + "/metrics.jsonl")) its.push_back(j["iteration"].get<int64_t>());
   return its;
 }
 

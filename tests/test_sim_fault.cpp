@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
 
@@ -79,17 +78,15 @@ TEST(SimFault, UnstablePhysicsEndsEpisodesAndTrainingGoesOnCountingItInItsMetric
                           "--set ppo.steps_per_env=16 --set train.eval.every=0 --set train.progress=off " + kUnstablePhysics +
                           " --run-dir " + run);
   ASSERT_EQ(r.code, 0) << r.output;
-  std::ifstream in(run + "/metrics.jsonl");
+  const auto lines = test::json_lines(run + "/metrics.jsonl");
   int64_t faults = 0;
-  int lines = 0;
-  for (std::string line; std::getline(in, line); ++lines) {
-    const auto metrics = nlohmann::json::parse(line);
+  for (const auto& metrics : lines) {
     EXPECT_LT(metrics.at("mean_episode_length").get<double>(), 2.0);  // episodes end at once
     const auto counts = metrics.at("sim_faults");
     ASSERT_EQ(counts.size(), static_cast<size_t>(kNumSimFaults));
     for (int k = 0; k < kNumSimFaults; ++k) faults += counts.at(sim_fault_name(static_cast<SimFault>(k))).get<int64_t>();
   }
-  EXPECT_EQ(lines, 4);  // every iteration ran
+  EXPECT_EQ(lines.size(), 4u);  // every iteration ran
   EXPECT_GT(faults, 0);
 }
 

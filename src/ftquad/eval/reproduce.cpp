@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <functional>
 #include <iostream>
-#include <set>
+#include <map>
 #include <sstream>
 #include <thread>
 
@@ -175,14 +175,15 @@ class Reproduction {
     const double cost = frames * frame_cost(rl::method_of(cfg), rl::parse_adaptor(cfg.str("networks.adaptor.kind")));
     const double total = static_cast<double>(rl::TrainSpec::from_config(cfg).total_frames());
     const bool teacher = rl::method_of(cfg) == rl::Method::kTeacher;
-    if (teacher) teachers_.insert(agent);
+    const fs::path kept = out_ / (teacher ? teacher_checkpoint(agent) : "students/" + agent + ".pt");
+    kept_[agent] = kept;
     stages_.push_back({"train " + agent + " (to " + fmt(total / 1e6) + "M frames)", {curves(agent)}, cost,
-                       [this, agent, cfg, prepare, teacher] {
+                       [this, agent, cfg, prepare, kept] {
                          Config c = cfg;
                          if (prepare) prepare(c);
                          if (!train(c, run_dir(agent))) return false;
-                         fs::copy_file(rl::Trainer::newest_checkpoint(run_dir(agent).string()),
-                                       out_ / kept_checkpoint(agent, teacher), fs::copy_options::overwrite_existing);
+                         fs::copy_file(rl::Trainer::newest_checkpoint(run_dir(agent).string()), kept,
+                                       fs::copy_options::overwrite_existing);
                          write_file_atomic((out_ / curves(agent)).string(),
                                            curve_lines(read_file((run_dir(agent) / "metrics.jsonl").string())));
                          return true;
@@ -190,14 +191,11 @@ class Reproduction {
   }
   static std::string curves(const std::string& agent) { return "curves/" + agent + ".jsonl"; }
   static std::string teacher_checkpoint(const std::string& agent) { return "teachers/" + agent + ".pt"; }
-  static std::string kept_checkpoint(const std::string& agent, bool teacher) {
-    return teacher ? teacher_checkpoint(agent) : "students/" + agent + ".pt";
-  }
   // What an agent's evaluations load: its run folder's newest checkpoint, or the kept one
   // when the run folder is gone.
   std::string final_checkpoint(const std::string& agent) const {
     if (fs::exists(run_dir(agent))) return rl::Trainer::newest_checkpoint(run_dir(agent).string());
-    const fs::path kept = out_ / kept_checkpoint(agent, teachers_.count(agent) > 0);
+    const fs::path& kept = kept_.at(agent);
     if (!fs::exists(kept))
       throw InputError(agent + " is trained (" + curves(agent) + ") but neither its run folder " + run_dir(agent).string() +
                        " nor its kept checkpoint " + kept.string() + " is there: delete " + (out_ / curves(agent)).string() +
@@ -338,7 +336,7 @@ class Reproduction {
   const std::atomic<bool>& stop_;
   int threads_;
   std::vector<Stage> stages_;
-  std::set<std::string> teachers_;  // the [T] agents: their kept checkpoints are in teachers/
+  std::map<std::string, fs::path> kept_;  // each trained agent's kept final checkpoint
 };
 
 }  // namespace
