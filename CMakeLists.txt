@@ -131,6 +131,8 @@ add_library(ftquad_deploy
   src/ftquad/deploy/robot_interface.cpp
   src/ftquad/deploy/sim_robot.cpp
   src/ftquad/deploy/sim_server.cpp
+  src/ftquad/deploy/unitree_a1.cpp
+  src/ftquad/deploy/a1_robot.cpp
   src/ftquad/deploy/realtime.cpp
   src/ftquad/deploy/safety.cpp
   src/ftquad/deploy/history.cpp
@@ -177,6 +179,7 @@ add_executable(ftquad_tests
   tests/test_cli.cpp
   tests/test_eval.cpp
   tests/test_deploy.cpp
+  tests/test_unitree_a1.cpp
   tests/test_crash.cpp
   tests/test_data_parallel.cpp
   tests/test_sim_fault.cpp)

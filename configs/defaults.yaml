@@ -162,3 +162,13 @@ train:
     learning_rate: 1.0e-3
     epochs: 5
     minibatches: 4
+
+# The Unitree A1's low-level interface: `ftquad deploy --robot unitree-a1://HOST[:PORT]` and
+# `ftquad simrobot --protocol unitree-a1` (docs/deploy.md, "On a real A1").
+unitree_a1:
+  rate_hz: 500                  # send loop: one command and one state per 2 ms, as the SDK's examples
+  foot_force_threshold: 20      # footForce reading over which a foot is in contact (calibrate: docs/deploy.md)
+  power_factor: 10              # power protection's limit: 1000 W x factor / 10 (the SDK's factor, 1-10)
+  damping_kd: 3.0               # N m s / rad of the damping command (Kp 0, zero velocity target)
+  local_port: 8080              # the computer's port (the SDK's); 0: any free port
+  start_on_remote: false        # true: after the ramp, hold the default pose until the remote's L2 + A

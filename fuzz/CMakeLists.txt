@@ -34,7 +34,7 @@ add_library(parsers STATIC
   ${ROOT}/src/ftquad/robot/robot.cpp ${ROOT}/src/ftquad/robot/actuators.cpp
   ${ROOT}/src/ftquad/terrain/terrain.cpp ${ROOT}/src/ftquad/terrain/tiles.cpp
   ${ENV_SOURCES}
-  ${ROOT}/src/ftquad/deploy/protocol.cpp ${ROOT}/src/ftquad/deploy/packet_auth.cpp
+  ${ROOT}/src/ftquad/deploy/protocol.cpp ${ROOT}/src/ftquad/deploy/packet_auth.cpp ${ROOT}/src/ftquad/deploy/unitree_a1.cpp
   ${ROOT}/src/ftquad/deploy/history.cpp
   ${ROOT}/src/ftquad/eval/report.cpp ${ROOT}/src/ftquad/eval/stats.cpp ${ROOT}/src/ftquad/eval/svg.cpp
   ${ROOT}/src/ftquad/eval/protocol_kind.cpp ${ROOT}/src/ftquad/eval/result.cpp ${ROOT}/src/ftquad/rl/method.cpp
@@ -49,7 +49,7 @@ add_library(checkpoint_reader STATIC ${ROOT}/src/ftquad/rl/networks.cpp ${ROOT}/
             ${ROOT}/src/ftquad/rl/archive_check.cpp)
 target_link_libraries(checkpoint_reader PUBLIC parsers ${TORCH_LIBRARIES})
 
-foreach(target config packets history lock report checkpoint)
+foreach(target config packets a1_state history lock report checkpoint)
   add_executable(fuzz_${target} fuzz_${target}.cpp)
   target_link_libraries(fuzz_${target} PRIVATE parsers)
   target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)

@@ -42,6 +42,6 @@ add_library(deploy STATIC ${ROOT}/src/ftquad/rl/method.cpp ${ROOT}/src/ftquad/rl
             ${ROOT}/src/ftquad/rl/archive_check.cpp ${DEPLOY_SOURCES})
 target_link_libraries(deploy PUBLIC core ${TORCH_LIBRARIES} PRIVATE PkgConfig::SODIUM ZLIB::ZLIB)
 target_compile_definitions(deploy PRIVATE FTQUAD_PYTHON="/usr/bin/python3" FTQUAD_SCRIPT_DIR="${ROOT}/scripts")
-add_executable(deploy_tests ${ROOT}/tests/test_deploy.cpp)
+add_executable(deploy_tests ${ROOT}/tests/test_deploy.cpp ${ROOT}/tests/test_unitree_a1.cpp)
 target_link_libraries(deploy_tests PRIVATE deploy GTest::gtest GTest::gtest_main)
 ftquad_test_paths(deploy_tests ${ROOT})

@@ -9,7 +9,7 @@
 # from the same corpus tries the same inputs in the same order, as far as its time allows.
 set -uo pipefail
 cd "$(dirname "$0")/.."
-BUILD=$1 SECONDS_EACH=$2 TARGETS=${3:-config packets history lock report checkpoint}
+BUILD=$1 SECONDS_EACH=$2 TARGETS=${3:-config packets a1_state history lock report checkpoint}
 status=0
 summary=""
 for target in $TARGETS; do

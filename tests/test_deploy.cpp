@@ -21,6 +21,7 @@
 #include "ftquad/deploy/realtime.h"
 #include "ftquad/deploy/sim_server.h"
 #include "ftquad/env/observation.h"
+#include "deploy_helpers.h"
 #include "helpers.h"
 
 namespace ftquad {
@@ -29,14 +30,6 @@ namespace {
 using deploy::MotorCommand;
 using deploy::RobotMode;
 using deploy::RobotState;
-
-const std::string kShippedPolicy = "results/failure_jt_cnn/policy.pt";
-
-std::string exported_shipped_policy(const test::ScratchDir& dir) {
-  const std::string out = (dir.path / "policy.ts").string();
-  deploy::export_policy(test::source_path(kShippedPolicy), out);
-  return out;
-}
 
 // The exported module against the training networks on the same histories.
 void expect_export_parity(const std::string& checkpoint) {
@@ -65,10 +58,10 @@ void expect_export_parity(const std::string& checkpoint) {
 TEST(Export, DamagedPoliciesAndExportsAreInputErrors) {
   test::ScratchDir dir;
   const std::string ts = (dir.path / "p.ts").string();
-  deploy::export_policy(test::source_path(kShippedPolicy), ts);
+  deploy::export_policy(test::source_path(test::kShippedPolicy), ts);
   std::mt19937 rng(11);
   int refused = 0;
-  for (const std::string& original : {test::source_path(kShippedPolicy), ts}) {
+  for (const std::string& original : {test::source_path(test::kShippedPolicy), ts}) {
     std::ifstream in(original, std::ios::binary);
     const std::string bytes(std::istreambuf_iterator<char>(in), {});
     for (int k = 0; k < 40; ++k) {
@@ -132,7 +125,7 @@ TEST(Export, NonFiniteWeightsAreInputErrorsNamingThePart) {
   }
 }
 
-TEST(Export, ShippedCnnStudentMatchesTheTrainingNetworks) { expect_export_parity(test::source_path(kShippedPolicy)); }
+TEST(Export, ShippedCnnStudentMatchesTheTrainingNetworks) { expect_export_parity(test::source_path(test::kShippedPolicy)); }
 
 TEST(Export, TcnStudentWithNormaliserMatchesTheTrainingNetworks) {
   test::ScratchDir dir;
@@ -151,7 +144,7 @@ TEST(Export, TcnStudentWithNormaliserMatchesTheTrainingNetworks) {
 
 TEST(Export, StoresWhatDeploymentNeeds) {
   test::ScratchDir dir;
-  const deploy::ExportedPolicy p(exported_shipped_policy(dir));
+  const deploy::ExportedPolicy p(test::exported_shipped_policy(dir));
   const deploy::DeployInfo& d = p.info();
   const RobotSpec robot = test::spec_with({}).robot;
   EXPECT_EQ(d.joints, robot.joints);
@@ -173,7 +166,7 @@ TEST(Export, RefusesTeachersAndFilesThatAreNotExports) {
   rl::save_policy(teacher, agent, false, cfg.dump());
   EXPECT_THROW(deploy::export_policy(teacher, (dir.path / "t.ts").string()), InputError);
   EXPECT_FALSE(std::filesystem::exists(dir.path / "t.ts"));
-  EXPECT_THROW(deploy::ExportedPolicy(test::source_path(kShippedPolicy)), InputError) << "policy.pt is not policy.ts";
+  EXPECT_THROW(deploy::ExportedPolicy(test::source_path(test::kShippedPolicy)), InputError) << "policy.pt is not policy.ts";
   EXPECT_THROW(deploy::ExportedPolicy(dir.write("x.ts", "not a module")), InputError);
   EXPECT_THROW(deploy::ExportedPolicy((dir.path / "missing.ts").string()), InputError);
 }
@@ -239,7 +232,7 @@ TEST(Controller, ObservationsAndHistoryMatchTheEnvForTheSameStates) {
 
 TEST(Controller, SoftlockClampsTheCommandedTargetFromItsTimeOn) {
   test::ScratchDir dir;
-  deploy::ExportedPolicy exported(exported_shipped_policy(dir));
+  deploy::ExportedPolicy exported(test::exported_shipped_policy(dir));
   const deploy::DeployInfo& info = exported.info();
   float push = 0;  // the policy asks FR_thigh to go far up or down
   auto policy = [&](const float*, float* a) {
@@ -282,7 +275,7 @@ class Safety : public ::testing::TestWithParam<SafetyCase> {};
 TEST_P(Safety, TriggerLeadsToDamping) {
   const SafetyCase& c = GetParam();
   test::ScratchDir dir;
-  deploy::ExportedPolicy exported(exported_shipped_policy(dir));
+  deploy::ExportedPolicy exported(test::exported_shipped_policy(dir));
   bool poison = false;
   auto policy = [&](const float* h, float* a) {
     exported.act(h, a);
@@ -460,37 +453,6 @@ TEST(Protocol, AKeyFileThatIsMissingOrShortIsAnInputError) {
   EXPECT_TRUE(deploy::PacketAuth::from_file(dir.write("good.key", std::string(32, 'k'))).keyed());
 }
 
-// The simulated robot behind UDP, served on a thread for the test.
-class ServedRobot {
- public:
-  explicit ServedRobot(double seconds = 0, deploy::PacketAuth auth = {}) : robot_(test::spec_with({}), {}) {
-    deploy::SimServerOptions o;
-    o.seconds = seconds;
-    o.auth = std::move(auth);
-    std::promise<int> port;
-    auto ready = port.get_future();
-    thread_ = std::thread([this, o, p = std::move(port)]() mutable {
-      stats_ = deploy::serve(robot_, o, stop_, [&p](int bound) { p.set_value(bound); });
-    });
-    port_ = ready.get();
-  }
-  ~ServedRobot() { finish(); }
-  deploy::SimServerStats finish() {
-    stop_ = true;
-    if (thread_.joinable()) thread_.join();
-    return stats_;
-  }
-  int port() const { return port_; }
-  std::string url() const { return "udp://127.0.0.1:" + std::to_string(port_); }
-
- private:
-  deploy::SimRobot robot_;
-  std::atomic<bool> stop_{false};
-  deploy::SimServerStats stats_;
-  std::thread thread_;
-  int port_ = 0;
-};
-
 // Reads the robot's state packets until one satisfies `done` (returned) or `wait` seconds pass
 // (the newest one then, if any). Waiting for the expected state, not a fixed time, keeps the
 // test right on a busy machine.
@@ -511,7 +473,7 @@ std::optional<deploy::StatePacket> wait_for_state(const deploy::UdpSocket& socke
 }
 
 TEST(SimRobotServer, RejectsAndCountsBadCommandsAndGoesLimpWithoutCommands) {
-  ServedRobot served;
+  test::ServedRobot served;
   deploy::UdpSocket client("127.0.0.1", 0);
   const deploy::Endpoint robot = deploy::resolve("127.0.0.1", served.port());
   deploy::CommandPacket good;
@@ -570,7 +532,7 @@ deploy::CommandPacket standing_command(uint32_t seq) {
 }
 
 TEST(SimRobotServer, BindsToItsFirstClientAndRefusesEveryOtherSender) {
-  ServedRobot served;
+  test::ServedRobot served;
   deploy::UdpSocket first("127.0.0.1", 0), second("127.0.0.1", 0);
   const deploy::Endpoint robot = deploy::resolve("127.0.0.1", served.port());
   first.send_to(robot, deploy::encode(standing_command(1)));
@@ -587,7 +549,7 @@ TEST(SimRobotServer, BindsToItsFirstClientAndRefusesEveryOtherSender) {
 
 TEST(SimRobotServer, WithAKeyOnlyTaggedCommandsCountAndStatesCarryTheTag) {
   const deploy::PacketAuth key(std::vector<uint8_t>(32, 3)), forged(std::vector<uint8_t>(32, 4));
-  ServedRobot served(0, key);
+  test::ServedRobot served(0, key);
   deploy::UdpSocket attacker("127.0.0.1", 0), client("127.0.0.1", 0);
   const deploy::Endpoint robot = deploy::resolve("127.0.0.1", served.port());
   attacker.send_to(robot, deploy::encode(standing_command(1), forged));
@@ -649,8 +611,8 @@ TEST_P(Flood, HostilePacketsAreRefusedCountedAndNeverExecuted) {
   const bool keyed = GetParam();
   const deploy::PacketAuth key = keyed ? deploy::PacketAuth(std::vector<uint8_t>(32, 5)) : deploy::PacketAuth();
   test::ScratchDir dir;
-  deploy::ExportedPolicy exported(exported_shipped_policy(dir));
-  ServedRobot served(0, key);
+  deploy::ExportedPolicy exported(test::exported_shipped_policy(dir));
+  test::ServedRobot served(0, key);
   std::optional<deploy::UdpRobot> robot;
   if (!keyed) robot.emplace(served.url(), 2.0);
   std::atomic<bool> flooding{true};
@@ -764,7 +726,7 @@ TEST(UdpRobot, BadAddressesAndBusyPortsAreInputErrors) {
 
 TEST(Controller, ShippedPolicyWalksTheInProcessRobotThroughASoftlock) {
   test::ScratchDir dir;
-  deploy::ExportedPolicy exported(exported_shipped_policy(dir));
+  deploy::ExportedPolicy exported(test::exported_shipped_policy(dir));
   deploy::SimRobot sim(test::spec_with({}), {});
   deploy::InProcessRobot robot(sim, exported.info().control_dt);
   deploy::DeployOptions options;
@@ -785,66 +747,22 @@ TEST(Controller, ShippedPolicyWalksTheInProcessRobotThroughASoftlock) {
 }
 
 // A free UDP port on 127.0.0.1 (bound and released; nobody else is expected to take it at once).
-int free_port() { return deploy::UdpSocket("127.0.0.1", 0).port(); }
-
-// `ftquad simrobot` as a child process (of the A1, or of `config`'s robot), stopped
-// (SIGTERM) at the end of the test.
-class SimRobotProcess {
- public:
-  SimRobotProcess(const test::ScratchDir& dir, int port, const std::string& config = "")
-      : log_((dir.path / "simrobot.log").string()) {
-    pid_ = fork();
-    if (pid_ == 0) {
-      if (!std::freopen(log_.c_str(), "w", stdout)) _exit(127);
-      const std::string p = std::to_string(port);
-      if (config.empty()) execl(FTQUAD_BINARY, FTQUAD_BINARY, "simrobot", "--port", p.c_str(), nullptr);
-      else execl(FTQUAD_BINARY, FTQUAD_BINARY, "simrobot", "--port", p.c_str(), "--config", config.c_str(), nullptr);
-      _exit(127);
-    }
-  }
-  ~SimRobotProcess() { stop(); }
-  // Waits (up to 20 s) for the "listening" line.
-  bool ready() const {
-    for (int k = 0; k < 400; ++k) {
-      std::ifstream in(log_);
-      if (std::string(std::istreambuf_iterator<char>(in), {}).find("listening") != std::string::npos) return true;
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    }
-    return false;
-  }
-  // Stops it and returns its summary line (JSON).
-  nlohmann::json stop() {
-    if (pid_ <= 0) return {};
-    kill(pid_, SIGTERM);
-    waitpid(pid_, nullptr, 0);
-    pid_ = -1;
-    std::ifstream in(log_);
-    std::string line, last;
-    while (std::getline(in, line)) last = line;
-    return nlohmann::json::parse(last, nullptr, false);
-  }
-
- private:
-  std::string log_;
-  pid_t pid_ = -1;
-};
-
 TEST(DeployCli, LoopbackRunWithASoftlockStaysUpAndWalksForward) {
   test::ScratchDir dir;
   const std::string ts = (dir.path / "policy.ts").string(), log = (dir.path / "deploy.json").string();
-  const auto exported = test::ftquad("export --checkpoint " + test::source_path(kShippedPolicy) + " --out " + ts);
+  const auto exported = test::ftquad("export --checkpoint " + test::source_path(test::kShippedPolicy) + " --out " + ts);
   ASSERT_EQ(exported.code, 0) << exported.output;
   nlohmann::json j, robot;
   // Two real-time processes on a shared 2-core machine: a run the supervisor stopped for
   // timing (state starved, deadlines missed) says nothing about the stack and is run again,
   // at most twice; any other outcome is judged as it is.
   for (int attempt = 0; attempt < 3; ++attempt) {
-    const int port = free_port();
-    SimRobotProcess sim(dir, port);
+    const int port = test::free_port();
+    test::SimRobotProcess sim(dir, port);
     ASSERT_TRUE(sim.ready());
     const auto r = test::ftquad("deploy --policy " + ts + " --robot udp://127.0.0.1:" + std::to_string(port) +
                                 " --seconds 10 --softlock FR_thigh@3 --log " + log);
-    ASSERT_EQ(r.code, 0) << r.output;
+    ASSERT_TRUE(r.code == 0 || r.code == kExitSafetyStop) << r.output;  // 4: stopped in damping, judged below
     robot = sim.stop();
     j = nlohmann::json::parse(std::ifstream(log));
     const auto reason = j["summary"]["safety_reason"];
@@ -886,11 +804,12 @@ TEST(Go1, RunsThroughRolloutTrainingExportAndALoopbackDeployByConfigAlone) {
   EXPECT_DOUBLE_EQ(info.torque_limits[2], 35.55) << "the Go1's calf motor";
   EXPECT_DOUBLE_EQ(info.joint_lower[2], -2.818) << "the Go1's calf range";
 
-  const int port = free_port();
-  SimRobotProcess sim(dir, port, config);
+  const int port = test::free_port();
+  test::SimRobotProcess sim(dir, port, {"--config", config});
   ASSERT_TRUE(sim.ready());
   const auto deployed = test::ftquad("deploy --policy " + ts + " --robot udp://127.0.0.1:" + std::to_string(port) + " --seconds 3");
-  ASSERT_EQ(deployed.code, 0) << deployed.output;
+  // A policy of 1024 frames may fall and end in damping (exit 4); the plumbing is what is checked.
+  ASSERT_TRUE(deployed.code == 0 || deployed.code == kExitSafetyStop) << deployed.output;
   const auto robot = sim.stop();
   EXPECT_GT(robot["accepted_commands"].get<int>(), 0) << robot.dump();
   EXPECT_EQ(robot["rejected_commands"], 0) << robot.dump();
@@ -899,13 +818,13 @@ TEST(Go1, RunsThroughRolloutTrainingExportAndALoopbackDeployByConfigAlone) {
 TEST(DeployCli, BadInputIsOneMessageAndExitCode2) {
   test::ScratchDir dir;
   const std::string ts = (dir.path / "policy.ts").string();
-  const std::string pt = test::source_path(kShippedPolicy);
+  const std::string pt = test::source_path(test::kShippedPolicy);
   auto missing = test::ftquad("export --checkpoint " + (dir.path / "none.pt").string() + " --out " + ts);
   EXPECT_EQ(missing.code, 2) << missing.output;
   EXPECT_FALSE(std::filesystem::exists(ts));
   deploy::export_policy(pt, ts);
 
-  const int port = free_port();
+  const int port = test::free_port();
   const auto silent = test::ftquad("deploy --policy " + ts + " --robot udp://127.0.0.1:" + std::to_string(port));
   EXPECT_EQ(silent.code, 2);
   EXPECT_NE(silent.output.find("no valid state from the robot at udp://127.0.0.1:" + std::to_string(port)), std::string::npos) << silent.output;
@@ -957,7 +876,7 @@ TEST(ExportOnnx, AnOnnxRuntimeGivesTheActionsOfInfer) {
     histories.push_back(h);
   }
   const std::string all = dir.write("histories.json", histories.dump());
-  for (const std::string& checkpoint : {test::source_path(kShippedPolicy), run + "/policy.pt"}) {
+  for (const std::string& checkpoint : {test::source_path(test::kShippedPolicy), run + "/policy.pt"}) {
     const std::string ts = (dir.path / "p.ts").string(), onnx = (dir.path / "p.onnx").string();
     ASSERT_EQ(test::ftquad("export --checkpoint " + checkpoint + " --out " + ts).code, 0);
     const auto exported = test::ftquad("export --format onnx --checkpoint " + checkpoint + " --out " + onnx);
@@ -980,7 +899,7 @@ TEST(ExportOnnx, AnOnnxRuntimeGivesTheActionsOfInfer) {
 
 TEST(DeployCli, InferPrintsTheExportsActions) {
   test::ScratchDir dir;
-  const std::string ts = exported_shipped_policy(dir);
+  const std::string ts = test::exported_shipped_policy(dir);
   nlohmann::json history = nlohmann::json::array();
   torch::manual_seed(11);
   const auto h = torch::randn({50, kObsDim});
@@ -1003,7 +922,7 @@ TEST(PlayCli, RecordsAnMp4WithNoDisplayUnderXvfb) {
     GTEST_SKIP() << "xvfb-run or ffprobe missing (scripts/setup.sh installs them)";
   test::ScratchDir dir;
   const std::string video = (dir.path / "walk.mp4").string();
-  const std::string play = "play --checkpoint " + test::source_path(kShippedPolicy) + " --seconds 1 --lock FR_thigh@0.5 --size 320 --headless";
+  const std::string play = "play --checkpoint " + test::source_path(test::kShippedPolicy) + " --seconds 1 --lock FR_thigh@0.5 --size 320 --headless";
   EXPECT_EQ(test::ftquad(play).code, 2) << "--headless without --video";
   const int status = std::system(("xvfb-run -a " + std::string(FTQUAD_BINARY) + " " + play + " --video " + video + " > /dev/null 2>&1").c_str());
   ASSERT_EQ(WEXITSTATUS(status), 0);

@@ -1,5 +1,6 @@
 // `ftquad simrobot`: a simulated A1 behind the UDP robot protocol on 127.0.0.1, for running
 // `ftquad deploy` sim-to-sim exactly as against a robot.
+#include <cmath>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -17,7 +18,7 @@ struct SimRobotCliOptions {
   int port = 0;
   std::string terrain;
   std::vector<std::string> locks;
-  std::string key_file;
+  std::string key_file, protocol = "ftquad";
   deploy::SimRobotOptions robot;
   deploy::SimServerOptions server;
 };
@@ -26,7 +27,7 @@ struct SimRobotCliOptions {
 
 void add_simrobot(CLI::App& app) {
   auto o = std::make_shared<SimRobotCliOptions>();
-  CLI::App* cmd = app.add_subcommand("simrobot", "a simulated robot speaking the UDP robot protocol on 127.0.0.1");
+  CLI::App* cmd = app.add_subcommand("simrobot", "a simulated robot speaking ftquad's or the A1's UDP protocol on 127.0.0.1");
   o->config.add_to(cmd, "configs/defaults.yaml (the A1)");
   cmd->add_option("--port", o->port, "UDP port on 127.0.0.1")->required()->check(CLI::Range(1, 65535));
   cmd->add_option("--terrain", o->terrain, "terrain type (flat, smooth_slope, rough_slope, discrete, stairs)");
@@ -35,6 +36,8 @@ void add_simrobot(CLI::App& app) {
   cmd->add_option("--command-timeout", o->server.command_timeout_s, "seconds without an accepted command before going limp (default 0.1)");
   cmd->add_option("--seconds", o->server.seconds, "simulated seconds to run after the first command (default: until stopped)");
   cmd->add_option("--key-file", o->key_file, "shared key (at least 16 bytes): every packet carries its HMAC-SHA-256 tag");
+  cmd->add_option("--protocol", o->protocol,
+                  "ftquad (a state per physics step) or unitree-a1 (the A1's low-level bytes, a state answering each command)");
   cmd->callback([o] {
     const EnvSpec spec = deploy::sim_robot_spec(o->config.load(), o->terrain);
     deploy::SimRobotOptions robot = o->robot;
@@ -43,7 +46,11 @@ void add_simrobot(CLI::App& app) {
     deploy::SimRobot sim(spec, robot);
     deploy::SimServerOptions server = o->server;
     server.port = o->port;
+    server.protocol = deploy::parse_wire_protocol(o->protocol);
+    if (!o->key_file.empty() && server.protocol == deploy::WireProtocol::kUnitreeA1)
+      throw InputError("--key-file: the A1's protocol has no key (docs/deploy.md: its port has no authentication)");
     if (!o->key_file.empty()) server.auth = deploy::PacketAuth::from_file(o->key_file);
+    const deploy::RobotState spawn = sim.state();
     StopOnSignal stop;
     if (!deploy::use_realtime_scheduling(80)) std::cerr << "simrobot: no real-time scheduling (SCHED_FIFO refused): expect timing jitter\n";
     const deploy::SimServerStats s = deploy::serve(sim, server, stop.flag(), [](int port) {
@@ -54,7 +61,10 @@ void add_simrobot(CLI::App& app) {
                                  {"accepted_commands", s.accepted},
                                  {"rejected_commands", s.rejected},
                                  {"rejected_by_reason", s.rejected_by_reason},
-                                 {"limp_events", s.limp_events}})
+                                 {"limp_events", s.limp_events},
+                                 {"travelled_m", std::hypot(sim.state().position[0] - spawn.position[0],
+                                                            sim.state().position[1] - spawn.position[1])},
+                                 {"path_m", sim.path_m()}})
                      .dump()
               << std::endl;
   });

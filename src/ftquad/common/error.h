@@ -14,5 +14,7 @@ class InputError : public std::runtime_error {
 constexpr int kExitInputError = 2;
 // A rank of a data-parallel job that ends because another rank died, hung or failed.
 constexpr int kExitPeerLost = 3;
+// `ftquad deploy`: the safety supervisor (or the robot's power protection) stopped the run in damping.
+constexpr int kExitSafetyStop = 4;
 
 }  // namespace ftquad

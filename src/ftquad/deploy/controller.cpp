@@ -76,8 +76,10 @@ MotorCommand Controller::tick(const std::optional<RobotState>& fresh, bool misse
   inference_us_ = 0;
   MotorCommand command = MotorCommand::damping();
   bool acted = false;
-  if (state_ && phase_ != Phase::kDamping) {
-    if (phase_ == Phase::kStartup && t >= options_.startup_s) {
+  const auto held = [this](uint16_t chord) { return state_ && state_->remote && state_->remote->held(chord); };
+  operator_stop_ = operator_stop_ || held(kStopChord);
+  if (state_ && phase_ != Phase::kDamping && !operator_stop_) {
+    if (phase_ == Phase::kStartup && t >= options_.startup_s && (!options_.start_on_remote || held(kStartChord))) {
       phase_ = Phase::kPolicy;
       last_action_.fill(0);
       observe();
@@ -94,13 +96,14 @@ MotorCommand Controller::tick(const std::optional<RobotState>& fresh, bool misse
     acted = phase_ == Phase::kPolicy;
     command = acted ? policy_command(t) : startup_command(t);
   }
+  const auto fault = robot_.fault();
   const auto event = safety_.check({fresh.has_value(), state_ ? &*state_ : nullptr, state_ ? obs_.data() : nullptr,
-                                    acted ? action_.data() : nullptr, missed_deadline});
+                                    acted ? action_.data() : nullptr, missed_deadline, fault ? &*fault : nullptr});
   if (event) {
     events_.push_back(*event);
     event_times_.push_back(t);
   }
-  if (safety_.tripped()) {
+  if (safety_.tripped() || operator_stop_) {
     phase_ = Phase::kDamping;
     command = MotorCommand::damping();
   }
@@ -126,7 +129,7 @@ nlohmann::json Controller::run() {
   bool missed = false;
   const double start = monotonic_s();
   long k = 0;
-  for (; k < total && !(options_.stop && *options_.stop); ++k) {
+  for (; k < total && !(options_.stop && *options_.stop) && !operator_stop_; ++k) {
     const double deadline = start + k * dt;
     if (options_.realtime) sleep_until(deadline);
     const double woke = monotonic_s();
@@ -171,7 +174,9 @@ nlohmann::json Controller::run() {
                (state_->position[1] - start_position_[1]) * std::sin(start_yaw_);
     velocity = distance / policy_time;
   }
+  const char* stopped_by = operator_stop_ ? "remote" : options_.stop && *options_.stop ? "signal" : nullptr;
   const nlohmann::json summary = {{"survived", events_.empty()},
+                                  {"stopped_by", stopped_by ? nlohmann::json(stopped_by) : nlohmann::json()},
                                   {"safety_reason", events_.empty() ? nlohmann::json() : nlohmann::json(events_[0].reason)},
                                   {"seconds", k * dt},
                                   {"policy_seconds", std::max(0.0, policy_time)},

@@ -29,7 +29,13 @@ struct DeployOptions {
   SafetyLimits limits;
   bool realtime = true;  // false: no sleeping (an in-process robot that steps with each command)
   const std::atomic<bool>* stop = nullptr;  // set (by a signal) to end the run early
+  // With a robot that has the A1's remote: after the start-up, hold the default pose until
+  // the operator's start chord. The stop chord ends the run in damping whatever this says.
+  bool start_on_remote = false;
 };
+
+// The A1 remote's chords: L2 + A starts the policy (start_on_remote), L2 + B stops the run.
+constexpr uint16_t kStartChord = a1::kL2 | a1::kA, kStopChord = a1::kL2 | a1::kB;
 
 enum class Phase { kStartup, kPolicy, kDamping };
 const char* phase_name(Phase p);
@@ -42,10 +48,11 @@ class Controller {
   nlohmann::json run();
 
   // One tick (the loop's body, public for tests): `fresh` is the state that arrived since
-  // the last tick, if any. Returns the command to send.
+  // the last tick, if any. Returns the command to send (damping from the remote's stop on).
   MotorCommand tick(const std::optional<RobotState>& fresh, bool missed_deadline);
 
   Phase phase() const { return phase_; }
+  bool operator_stopped() const { return operator_stop_; }
   const float* observation() const { return obs_.data(); }
   const ObservationHistory& history() const { return history_; }
   const std::vector<SafetyEvent>& events() const { return events_; }
@@ -77,6 +84,7 @@ class Controller {
   std::array<double, 3> start_position_{};
   double start_yaw_ = 0, start_time_ = -1;
   bool have_startup_pose_ = false;
+  bool operator_stop_ = false;  // the remote's stop chord came
 };
 
 }  // namespace ftquad::deploy

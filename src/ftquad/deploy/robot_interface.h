@@ -9,7 +9,9 @@
 #include <string>
 
 #include "ftquad/deploy/protocol.h"
+#include "ftquad/deploy/safety_event.h"
 #include "ftquad/deploy/udp.h"
+#include "ftquad/deploy/unitree_a1.h"
 
 namespace ftquad::deploy {
 
@@ -17,12 +19,14 @@ struct RobotState {
   uint64_t tick = 0;
   RobotMode mode = RobotMode::kWaiting;
   std::array<double, kNumJoints> q{}, qdot{};
+  std::array<double, kNumJoints> tau_est{};         // N m, the motors' own estimate (not in ftquad's protocol)
   std::array<double, 4> quat{1, 0, 0, 0};           // body to world (w, x, y, z)
   std::array<double, 3> gyro{}, accel{};            // body frame
   std::array<double, kNumFeet> foot_force{};        // N
   std::array<bool, kNumFeet> contacts{};
   std::array<double, 3> position{}, velocity{};     // world frame odometry
   uint32_t command_seq = 0, rejected_commands = 0;  // the robot's count of commands it refused
+  std::optional<a1::Remote> remote;                 // the A1's handheld remote, where the robot has one
 };
 
 // tau = kp (q - q_meas) + kd (qdot - qdot_meas) + tau, per joint; kDamping: the robot's own
@@ -46,6 +50,9 @@ class RobotInterface {
   virtual void send(const MotorCommand& command) = 0;
   // State packets this side refused (malformed or out of order).
   virtual uint64_t rejected_packets() const { return 0; }
+  // A fault the robot's link found on its own (the A1's power protection); from then on the
+  // link sends only damping, and the controller's supervisor trips with it.
+  virtual std::optional<SafetyEvent> fault() const { return std::nullopt; }
 };
 
 // A robot at udp://HOST:PORT. Connecting sends damping commands (which also tell the robot

@@ -26,6 +26,7 @@ std::optional<SafetyEvent> SafetySupervisor::check(const SafetyInputs& in) {
 }
 
 std::optional<SafetyEvent> SafetySupervisor::find(const SafetyInputs& in) const {
+  if (in.robot_fault) return *in.robot_fault;
   if (stale_ > limits_.max_stale_ticks)
     return SafetyEvent{"stale_state", std::to_string(stale_) + " ticks without a fresh state packet"};
   if (missed_ >= limits_.max_missed_deadlines)

@@ -18,11 +18,6 @@ struct SafetyLimits {
   int max_missed_deadlines = 5;   // in a row
 };
 
-struct SafetyEvent {
-  std::string reason;  // nan_observation, nan_action, joint_limit, tilt, stale_state, missed_deadlines
-  std::string detail;
-};
-
 // One tick's inputs; `obs` and `action` may be null (no action in the start-up phase).
 struct SafetyInputs {
   bool fresh = false;         // a new state packet arrived this tick
@@ -30,6 +25,7 @@ struct SafetyInputs {
   const float* obs = nullptr;         // kObsDim
   const float* action = nullptr;      // kNumJoints
   bool missed_deadline = false;       // the previous tick finished late
+  const SafetyEvent* robot_fault = nullptr;  // what the robot's link tripped on, if anything
 };
 
 class SafetySupervisor {

@@ -55,9 +55,13 @@ void SimRobot::step(const MotorCommand& c) {
     const double qj = q[j], vj = data_->qvel[r.dof[j]];
     const double tau = c.mode == RobotMode::kPd ? c.kp[j] * (c.q[j] - qj) + c.kd[j] * (c.qdot[j] - vj) + c.tau[j]
                                                 : -options_.damping_kd * vj;
-    r.set_torque(data_.get(), j, std::clamp(tau, -spec_.robot.torque_limits[j], spec_.robot.torque_limits[j]));
+    torque_[j] = std::clamp(tau, -spec_.robot.torque_limits[j], spec_.robot.torque_limits[j]);
+    r.set_torque(data_.get(), j, torque_[j]);
   }
+  const mjtNum* root = data_->qpos + r.root_qpos;
+  const double x = root[0], y = root[1];
   mj_step(model_.get(), data_.get());
+  path_m_ += std::hypot(root[0] - x, root[1] - y);
   ++tick_;
 }
 
@@ -67,6 +71,7 @@ RobotState SimRobot::state() const {
   const mjData* d = data_.get();
   RobotState s;
   s.tick = tick_;
+  s.tau_est = torque_;
   for (int j = 0; j < kNumJoints; ++j) {
     s.q[j] = d->qpos[r.qpos[j]];
     s.qdot[j] = d->qvel[r.dof[j]];

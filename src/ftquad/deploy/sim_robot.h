@@ -36,6 +36,7 @@ class SimRobot {
   std::string refuse(const MotorCommand& command) const;
 
   double time() const { return data_->time; }
+  double path_m() const { return path_m_; }  // horizontal distance the trunk has covered
   double dt() const { return model_->opt.timestep; }
 
   static constexpr double kMaxKp = 200, kMaxKd = 20, kMaxQdot = 50;
@@ -50,7 +51,9 @@ class SimRobot {
   ModelPtr model_;
   DataPtr data_;
   FailureState locks_;
+  std::array<double, kNumJoints> torque_{};  // applied in the last step: the motors' tauEst
   uint64_t tick_ = 0;
+  double path_m_ = 0;
 };
 
 // The simulated robot in-process: each command runs one control period of physics.

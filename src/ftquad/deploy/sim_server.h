@@ -16,7 +16,13 @@
 
 namespace ftquad::deploy {
 
+// ftquad's protocol (protocol.h: a state per physics step, sequence numbers, an optional
+// key) or the Unitree A1's (unitree_a1.h: one state answering each command, as the robot).
+enum class WireProtocol { kFtquad, kUnitreeA1 };
+WireProtocol parse_wire_protocol(const std::string& name);  // "ftquad" | "unitree-a1"
+
 struct SimServerOptions {
+  WireProtocol protocol = WireProtocol::kFtquad;
   int port = 0;
   double command_timeout_s = 0.1;
   double seconds = 0;  // simulated seconds after the first command; 0: until stopped

@@ -1,0 +1,347 @@
+#include "ftquad/deploy/a1_robot.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "ftquad/common/error.h"
+#include "ftquad/common/percentile.h"
+#include "ftquad/deploy/realtime.h"
+
+namespace ftquad::deploy {
+namespace {
+
+constexpr int kLegs = kNumJoints;
+constexpr int kFinalDampingExchanges = 10;  // on the way out: 20 ms of damping at 500 Hz
+constexpr size_t kTimingSamples = 1 << 19;   // about 17 min at 500 Hz; later exchanges are counted only
+
+// The A1 library's markers of "no target": far beyond any real angle or speed.
+bool no_position_target(float q) { return std::abs(q) >= 1e9f; }
+bool no_velocity_target(float dq) { return std::abs(dq) >= 1e4f; }
+
+std::string hex(const uint8_t* data, size_t size) {
+  static const char* digits = "0123456789abcdef";
+  std::string s;
+  for (size_t i = 0; i < size; ++i) s += {digits[data[i] >> 4], digits[data[i] & 15]};
+  return s;
+}
+
+nlohmann::json legs_of(const std::array<uint8_t, a1::kCommandSize>& bytes) {
+  a1::LowCmd c;
+  if (a1::decode(bytes.data(), bytes.size(), c) != a1::WireError::kNone) return nullptr;
+  nlohmann::json legs = nlohmann::json::array();
+  for (int j = 0; j < kLegs; ++j)
+    legs.push_back({{"mode", c.motor[j].mode}, {"q", c.motor[j].q}, {"kp", c.motor[j].kp}, {"kd", c.motor[j].kd}});
+  return {{"legs", legs}, {"hex", hex(bytes.data(), bytes.size())}};
+}
+
+nlohmann::json spread(const std::vector<float>& samples) {
+  if (samples.empty()) return nullptr;
+  const std::vector<double> v(samples.begin(), samples.end());
+  return {{"p50", percentile(v, 50)}, {"p99", percentile(v, 99)}, {"max", *std::max_element(v.begin(), v.end())}};
+}
+
+}  // namespace
+
+A1Options A1Options::from_config(const Config& config) {
+  A1Options o;
+  o.rate_hz = config.num("unitree_a1.rate_hz");
+  o.foot_force_threshold = config.num("unitree_a1.foot_force_threshold");
+  o.power_factor = config.integer("unitree_a1.power_factor");
+  o.damping_kd = config.num("unitree_a1.damping_kd");
+  o.local_port = config.integer("unitree_a1.local_port");
+  if (!(o.rate_hz >= 50 && o.rate_hz <= 2000)) throw InputError("unitree_a1.rate_hz must be within 50..2000 Hz, got " + std::to_string(o.rate_hz));
+  if (!(o.foot_force_threshold >= 0)) throw InputError("unitree_a1.foot_force_threshold must not be negative, got " + std::to_string(o.foot_force_threshold));
+  if (o.power_factor < 1 || o.power_factor > 10) throw InputError("unitree_a1.power_factor must be within 1..10, got " + std::to_string(o.power_factor));
+  if (!(o.damping_kd >= 0 && o.damping_kd <= SimRobot::kMaxKd)) throw InputError("unitree_a1.damping_kd must be within 0..20, got " + std::to_string(o.damping_kd));
+  if (o.local_port < 0 || o.local_port > 65535) throw InputError("unitree_a1.local_port must be within 0..65535, got " + std::to_string(o.local_port));
+  return o;
+}
+
+std::pair<std::string, int> parse_a1_url(const std::string& url) {
+  const std::string scheme = "unitree-a1://";
+  if (url.rfind(scheme, 0) != 0) throw InputError("an A1's address is unitree-a1://HOST[:PORT], got '" + url + "'");
+  const std::string rest = url.substr(scheme.size());
+  const size_t colon = rest.rfind(':');
+  const std::string host = rest.substr(0, colon);
+  if (host.empty()) throw InputError("'" + url + "' names no host: give the robot's address (docs/deploy.md)");
+  if (colon == std::string::npos) return {host, a1::kDefaultPort};
+  const std::string port = rest.substr(colon + 1);
+  char* end = nullptr;
+  const long p = std::strtol(port.c_str(), &end, 10);
+  if (port.empty() || *end != '\0' || p < 1 || p > 65535) throw InputError("port of '" + url + "' must be within 1..65535, got '" + port + "'");
+  return {host, static_cast<int>(p)};
+}
+
+RobotState to_robot_state(const a1::LowState& s, double foot_force_threshold) {
+  RobotState r;
+  r.tick = s.tick;
+  r.mode = RobotMode::kPd;
+  for (int j = 0; j < kLegs; ++j) {
+    r.q[j] = s.motor[j].q;
+    r.qdot[j] = s.motor[j].dq;
+    r.tau_est[j] = s.motor[j].tau_est;
+  }
+  for (int k = 0; k < 4; ++k) r.quat[k] = s.imu.quaternion[k];
+  for (int k = 0; k < 3; ++k) {
+    r.gyro[k] = s.imu.gyroscope[k];
+    r.accel[k] = s.imu.accelerometer[k];
+  }
+  for (int f = 0; f < kNumFeet; ++f) {
+    r.foot_force[f] = s.foot_force[f];
+    r.contacts[f] = s.foot_force[f] > foot_force_threshold;
+  }
+  r.remote = a1::parse_remote(s.wireless_remote);
+  return r;
+}
+
+a1::LowCmd to_low_cmd(const MotorCommand& c, double damping_kd) {
+  a1::LowCmd low;  // motors 12-19 stay neutral
+  for (int j = 0; j < kLegs; ++j) {
+    a1::MotorCmd& m = low.motor[j];
+    if (c.mode == RobotMode::kPd) {
+      m.q = std::clamp(static_cast<float>(c.q[j]), a1::kLowerLimit[j % 3], a1::kUpperLimit[j % 3]);
+      m.dq = static_cast<float>(c.qdot[j]);
+      m.kp = static_cast<float>(c.kp[j]);
+      m.kd = static_cast<float>(c.kd[j]);
+      m.tau = static_cast<float>(c.tau[j]);
+    } else {
+      m.dq = 0;
+      m.kd = static_cast<float>(damping_kd);
+    }
+  }
+  return low;
+}
+
+MotorCommand from_low_cmd(const a1::LowCmd& low) {
+  MotorCommand c;
+  for (int j = 0; j < kLegs; ++j) {
+    const a1::MotorCmd& m = low.motor[j];
+    if (m.mode != a1::kModeServo) return MotorCommand::damping();  // a leg switched off: the robot goes limp
+    c.q[j] = no_position_target(m.q) ? 0 : m.q;
+    c.kp[j] = no_position_target(m.q) ? 0 : m.kp;
+    c.qdot[j] = no_velocity_target(m.dq) ? 0 : m.dq;
+    c.kd[j] = no_velocity_target(m.dq) ? 0 : m.kd;
+    c.tau[j] = m.tau;
+  }
+  return c;
+}
+
+a1::LowState to_low_state(const RobotState& r, double time_s) {
+  a1::LowState s;
+  for (int j = 0; j < kLegs; ++j) {
+    a1::MotorState& m = s.motor[j];
+    m.mode = a1::kModeServo;
+    m.q = m.q_raw = static_cast<float>(r.q[j]);
+    m.dq = m.dq_raw = static_cast<float>(r.qdot[j]);
+    m.tau_est = static_cast<float>(r.tau_est[j]);
+  }
+  for (int k = 0; k < 4; ++k) s.imu.quaternion[k] = static_cast<float>(r.quat[k]);
+  for (int k = 0; k < 3; ++k) {
+    s.imu.gyroscope[k] = static_cast<float>(r.gyro[k]);
+    s.imu.accelerometer[k] = static_cast<float>(r.accel[k]);
+  }
+  const double w = r.quat[0], x = r.quat[1], y = r.quat[2], z = r.quat[3];
+  s.imu.rpy = {static_cast<float>(std::atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))),
+               static_cast<float>(std::asin(std::clamp(2 * (w * y - z * x), -1.0, 1.0))),
+               static_cast<float>(std::atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z)))};
+  for (int f = 0; f < kNumFeet; ++f)  // the simulation's newtons as the sensor's reading
+    s.foot_force[f] = s.foot_force_est[f] = static_cast<int16_t>(std::clamp(std::lround(r.foot_force[f]), 0L, 32767L));
+  s.tick = static_cast<uint32_t>(std::llround(time_s * 1e6) & 0xffffffffULL);
+  return s;
+}
+
+PowerProtection::PowerProtection(int factor) : limit_w_(1000.0 * factor / 10) {}
+
+std::optional<SafetyEvent> PowerProtection::check(const a1::LowState& s) {
+  double power = 0;
+  for (int j = 0; j < kLegs; ++j) power += std::abs(static_cast<double>(s.motor[j].tau_est) * s.motor[j].dq);
+  peak_w_ = std::max(peak_w_, power);
+  counter_ = power > limit_w_ ? counter_ + 1 : std::max(0, counter_ - 1);
+  if (tripped_ || counter_ <= 5) return std::nullopt;
+  tripped_ = true;
+  std::ostringstream detail;
+  detail << "motor power " << power << " W over the limit of " << limit_w_ << " W for " << counter_ << " states";
+  return SafetyEvent{"power_protection", detail.str()};
+}
+
+std::array<uint8_t, a1::kCommandSize> A1Link::next_command() const {
+  return a1::encode(to_low_cmd(target_, options_.damping_kd));
+}
+
+void A1Link::receive(const uint8_t* data, size_t size) {
+  a1::LowState s;
+  const a1::WireError e = a1::decode(data, size, s);
+  if (e != a1::WireError::kNone) {
+    ++rejected_;
+    ++rejected_by_reason_[a1::wire_error_name(e)];
+    return;
+  }
+  ++accepted_;
+  if (auto event = power_.check(s); event && !fault_) {
+    fault_ = event;
+    damp();
+  }
+  newest_ = to_robot_state(s, options_.foot_force_threshold);
+  newest_->tick = accepted_;  // the robot's clock is us and wraps; the controller counts states
+}
+
+std::optional<RobotState> A1Link::take_state() {
+  auto s = newest_;
+  newest_.reset();
+  return s;
+}
+
+UdpA1Transport::UdpA1Transport(const std::string& host, int port, int local_port)
+    : socket_("0.0.0.0", local_port), robot_(resolve(host, port)), address_("unitree-a1://" + host + ":" + std::to_string(port)) {}
+
+void UdpA1Transport::send(const std::array<uint8_t, a1::kCommandSize>& bytes) {
+  socket_.send_to(robot_, std::vector<uint8_t>(bytes.begin(), bytes.end()));
+}
+
+long UdpA1Transport::receive(uint8_t* buffer, size_t capacity, double timeout_s) {
+  for (const double until = monotonic_s() + timeout_s;;) {
+    Endpoint from;
+    const long n = socket_.receive(buffer, capacity, std::max(0.0, until - monotonic_s()), &from);
+    if (n < 0 || from == robot_) return n;
+    ++foreign_;  // a datagram from anyone else is not the robot's
+  }
+}
+
+DryRunA1Transport::DryRunA1Transport(SimRobot& sim, double rate_hz, std::string address)
+    : sim_(sim), steps_per_command_(std::max(1, static_cast<int>(std::lround(1.0 / (rate_hz * sim.dt()))))), address_(std::move(address)) {}
+
+void DryRunA1Transport::send(const std::array<uint8_t, a1::kCommandSize>& bytes) {
+  if (not_sent_++ == 0) first_ = bytes;
+  last_ = bytes;
+  a1::LowCmd low;
+  const MotorCommand c = a1::decode(bytes.data(), bytes.size(), low) == a1::WireError::kNone ? from_low_cmd(low) : MotorCommand::damping();
+  for (int k = 0; k < steps_per_command_; ++k) sim_.step(sim_.refuse(c).empty() ? c : MotorCommand::damping());
+  reply_ = a1::encode(to_low_state(sim_.state(), sim_.time()));
+}
+
+long DryRunA1Transport::receive(uint8_t* buffer, size_t capacity, double) {
+  if (!reply_) return -1;
+  std::copy_n(reply_->begin(), std::min(capacity, reply_->size()), buffer);
+  reply_.reset();
+  return static_cast<long>(a1::kStateSize);
+}
+
+nlohmann::json DryRunA1Transport::log() const {
+  return {{"dry_run", {{"commands_not_sent", not_sent_}, {"first_command", legs_of(first_)}, {"last_command", legs_of(last_)}}}};
+}
+
+A1Robot::A1Robot(std::unique_ptr<A1Transport> transport, const A1Options& options)
+    : transport_(std::move(transport)), options_(options), link_(options) {
+  late_us_.reserve(kTimingSamples);
+  latency_us_.reserve(kTimingSamples);
+  thread_ = std::thread([this] { loop(); });
+  std::unique_lock<std::mutex> lock(mutex_);
+  if (!first_state_.wait_for(lock, std::chrono::duration<double>(options.connect_timeout_s), [this] { return link_.accepted() > 0; })) {
+    lock.unlock();
+    stop();
+    throw InputError("no valid state from the A1 at " + transport_->describe() + " within " +
+                     std::to_string(options.connect_timeout_s).substr(0, 3) + " s (is the robot on, in low-level mode, and this computer on its network?)");
+  }
+}
+
+A1Robot::~A1Robot() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    link_.damp();
+    damped_exchanges_ = 0;
+  }
+  // Never leave the robot on its last target: a few exchanges of damping go out first.
+  for (const double until = monotonic_s() + 0.5; monotonic_s() < until;) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (damped_exchanges_ >= kFinalDampingExchanges) break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  stop();
+}
+
+void A1Robot::stop() {
+  stopping_ = true;
+  if (thread_.joinable()) thread_.join();
+}
+
+void A1Robot::loop() {
+  use_realtime_scheduling(75);  // above the controller's 70: the robot's exchanges come first
+  const double period = 1.0 / options_.rate_hz;
+  double start = monotonic_s();
+  uint8_t buffer[2 * a1::kStateSize];
+  for (long k = 0; !stopping_; ++k) {
+    const double deadline = start + k * period;
+    sleep_until(deadline);
+    const double woke = monotonic_s();
+    std::array<uint8_t, a1::kCommandSize> bytes;
+    bool damping;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      bytes = link_.next_command();
+      damping = link_.damped();
+    }
+    transport_->send(bytes);
+    const double sent = monotonic_s();
+    // The robot answers each command with one state; wait for it until the next exchange.
+    const long n = transport_->receive(buffer, sizeof(buffer), std::max(0.0, deadline + 0.9 * period - sent));
+    const double answered = monotonic_s();
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++exchanges_;
+    damped_exchanges_ += damping;
+    if (n >= 0) link_.receive(buffer, static_cast<size_t>(n));
+    else ++missed_replies_;
+    if (late_us_.size() < kTimingSamples) {
+      late_us_.push_back(static_cast<float>((woke - deadline) * 1e6));
+      if (n >= 0) latency_us_.push_back(static_cast<float>((answered - sent) * 1e6));
+    }
+    if (answered > deadline + period) {  // overran its slot: start the schedule afresh, no burst
+      ++overruns_;
+      start = answered - (k + 1) * period;
+    }
+    if (n >= 0) first_state_.notify_all();
+  }
+}
+
+std::optional<RobotState> A1Robot::poll() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return link_.take_state();
+}
+
+void A1Robot::send(const MotorCommand& command) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  link_.set_target(command);
+}
+
+uint64_t A1Robot::rejected_packets() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return link_.rejected();
+}
+
+std::optional<SafetyEvent> A1Robot::fault() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return link_.fault();
+}
+
+nlohmann::json A1Robot::log() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  nlohmann::json log = {{"address", transport_->describe()},
+          {"rate_hz", options_.rate_hz},
+          {"exchanges", exchanges_},
+          {"states_accepted", link_.accepted()},
+          {"states_rejected", link_.rejected()},
+          {"rejected_by_reason", link_.rejected_by_reason()},
+          {"missed_replies", missed_replies_},
+          {"overruns", overruns_},
+          {"send_jitter_us", spread(late_us_)},
+          {"reply_latency_us", spread(latency_us_)},
+          {"power_limit_w", link_.power_limit_w()},
+          {"peak_power_w", link_.peak_power_w()}};
+  log.update(transport_->log());
+  return log;
+}
+
+}  // namespace ftquad::deploy

@@ -1,0 +1,171 @@
+#pragma once
+// The Unitree A1 as a controller's robot (`--robot unitree-a1://HOST[:PORT]`). Two loops: the
+// controller's 50 Hz policy, and this backend's send loop at the robot's rate (500 Hz by
+// default) that sends the newest PD target and reads the state each command answers. The
+// SDK's safety is part of it: commanded q clamped to the A1's limits, and the power
+// protection, which latches damping and reports a fault. States that fail the CRC, have the
+// wrong size or level flag, or hold non-finite values are refused, counted by reason, and
+// never reach the controller.
+#include <atomic>
+#include <condition_variable>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "ftquad/common/config.h"
+#include "ftquad/deploy/robot_interface.h"
+#include "ftquad/deploy/sim_robot.h"
+#include "ftquad/deploy/unitree_a1.h"
+
+namespace ftquad::deploy {
+
+// configs/defaults.yaml's unitree_a1 keys (docs/deploy.md).
+struct A1Options {
+  double rate_hz = 500;               // the send loop
+  double foot_force_threshold = 20;   // footForce reading over which a foot counts as in contact
+  int power_factor = 10;              // power limit 1000 W x factor / 10, as the SDK's factor 1-10
+  double damping_kd = 3;              // N m s / rad of the damping command
+  int local_port = 8080;              // the SDK's; 0: any free port
+  double connect_timeout_s = 1.5;
+  static A1Options from_config(const Config& config);
+};
+
+// "unitree-a1://HOST[:PORT]" (port 8007 when left out) -> host and port; InputError naming
+// what is wrong. There is no default host: the robot's address is used only when given.
+std::pair<std::string, int> parse_a1_url(const std::string& url);
+
+// Controller side: what the state says, and the command for a MotorCommand (legs 0-11 with
+// q clamped to the A1's limits, damping as Kp 0 with damping_kd toward zero velocity; motors
+// 12-19 neutral).
+RobotState to_robot_state(const a1::LowState& s, double foot_force_threshold);
+a1::LowCmd to_low_cmd(const MotorCommand& c, double damping_kd);
+// Robot side (simrobot and --dry-run): the command's PD, and a state from the simulation.
+MotorCommand from_low_cmd(const a1::LowCmd& c);
+a1::LowState to_low_state(const RobotState& s, double time_s);
+
+// The SDK's power protection: power = sum over the legs of |tauEst x dq|; a counter rises
+// each state over the limit and falls each state under; past 5 it trips, and stays tripped.
+class PowerProtection {
+ public:
+  explicit PowerProtection(int factor);
+  std::optional<SafetyEvent> check(const a1::LowState& s);  // the event when this state trips it
+  double limit_w() const { return limit_w_; }
+  double peak_w() const { return peak_w_; }
+
+ private:
+  double limit_w_, peak_w_ = 0;
+  int counter_ = 0;
+  bool tripped_ = false;
+};
+
+// The send loop's logic, one exchange at a time, with no socket or clock (tests drive it).
+class A1Link {
+ public:
+  explicit A1Link(const A1Options& options) : options_(options), power_(options.power_factor) {}
+  void set_target(const MotorCommand& c) {
+    if (!damped_) target_ = c;
+  }
+  // From now on only damping goes out, whatever target comes (the controller's end, a fault).
+  void damp() {
+    target_ = MotorCommand::damping();
+    damped_ = true;
+  }
+  bool damped() const { return damped_; }
+  std::array<uint8_t, a1::kCommandSize> next_command() const;
+  // A datagram from the robot: checked, counted, power-protected, kept as the newest state.
+  void receive(const uint8_t* data, size_t size);
+  std::optional<RobotState> take_state();
+  const std::optional<SafetyEvent>& fault() const { return fault_; }
+  uint64_t accepted() const { return accepted_; }
+  uint64_t rejected() const { return rejected_; }
+  const std::map<std::string, uint64_t>& rejected_by_reason() const { return rejected_by_reason_; }
+  double peak_power_w() const { return power_.peak_w(); }
+  double power_limit_w() const { return power_.limit_w(); }
+
+ private:
+  A1Options options_;
+  PowerProtection power_;
+  MotorCommand target_ = MotorCommand::damping();
+  bool damped_ = false;
+  std::optional<RobotState> newest_;
+  std::optional<SafetyEvent> fault_;
+  uint64_t accepted_ = 0, rejected_ = 0;
+  std::map<std::string, uint64_t> rejected_by_reason_;
+};
+
+// Where the bytes go: the robot over UDP, or (--dry-run) a simulated A1 in-process that
+// answers like the robot and puts nothing on the network.
+class A1Transport {
+ public:
+  virtual ~A1Transport() = default;
+  virtual void send(const std::array<uint8_t, a1::kCommandSize>& bytes) = 0;
+  // Waits up to timeout_s for one datagram; its size, or -1 when none came.
+  virtual long receive(uint8_t* buffer, size_t capacity, double timeout_s) = 0;
+  virtual std::string describe() const = 0;
+  virtual nlohmann::json log() const = 0;  // an object merged into A1Robot::log
+};
+
+class UdpA1Transport : public A1Transport {
+ public:
+  UdpA1Transport(const std::string& host, int port, int local_port);
+  void send(const std::array<uint8_t, a1::kCommandSize>& bytes) override;
+  long receive(uint8_t* buffer, size_t capacity, double timeout_s) override;
+  std::string describe() const override { return address_; }
+  nlohmann::json log() const override { return {{"foreign_datagrams", foreign_}, {"local_port", socket_.port()}}; }
+
+ private:
+  UdpSocket socket_;
+  Endpoint robot_;
+  std::string address_;
+  uint64_t foreign_ = 0;  // datagrams from any address but the robot's, dropped
+};
+
+class DryRunA1Transport : public A1Transport {
+ public:
+  DryRunA1Transport(SimRobot& sim, double rate_hz, std::string address);
+  void send(const std::array<uint8_t, a1::kCommandSize>& bytes) override;
+  long receive(uint8_t* buffer, size_t capacity, double timeout_s) override;
+  std::string describe() const override { return address_ + " (dry run)"; }
+  nlohmann::json log() const override;  // dry_run: what would have been sent
+
+ private:
+  SimRobot& sim_;
+  int steps_per_command_;
+  std::string address_;
+  std::optional<std::array<uint8_t, a1::kStateSize>> reply_;
+  std::array<uint8_t, a1::kCommandSize> first_{}, last_{};
+  uint64_t not_sent_ = 0;
+};
+
+class A1Robot : public RobotInterface {
+ public:
+  // Starts the send loop (damping until the first target) and waits for the first valid
+  // state; none within connect_timeout_s is an InputError naming the address.
+  A1Robot(std::unique_ptr<A1Transport> transport, const A1Options& options);
+  ~A1Robot() override;  // sends damping for a few exchanges, then stops the loop
+  std::optional<RobotState> poll() override;
+  void send(const MotorCommand& command) override;
+  uint64_t rejected_packets() const override;
+  std::optional<SafetyEvent> fault() const override;
+  // The send loop's figures: jitter, reply latency, misses, refused states by reason, power.
+  nlohmann::json log() const;
+
+ private:
+  void loop();
+  void stop();
+  std::unique_ptr<A1Transport> transport_;
+  A1Options options_;
+  mutable std::mutex mutex_;
+  std::condition_variable first_state_;
+  A1Link link_;
+  std::atomic<bool> stopping_{false};
+  uint64_t exchanges_ = 0, damped_exchanges_ = 0, missed_replies_ = 0, overruns_ = 0;
+  std::vector<float> late_us_, latency_us_;
+  std::thread thread_;
+};
+
+}  // namespace ftquad::deploy

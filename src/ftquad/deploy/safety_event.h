@@ -1,0 +1,14 @@
+#pragma once
+// Why the controller switched to damping: the supervisor's reason (nan_observation,
+// nan_action, joint_limit, tilt, stale_state, missed_deadlines) or the robot link's
+// (power_protection), with a detail for the log.
+#include <string>
+
+namespace ftquad::deploy {
+
+struct SafetyEvent {
+  std::string reason;
+  std::string detail;
+};
+
+}  // namespace ftquad::deploy

@@ -1,0 +1,111 @@
+#pragma once
+// What the deploy stack's tests share: the shipped policy and its export, a free loopback
+// port, the simulated robot served on a thread, and `ftquad simrobot` as a child process.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <future>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "ftquad/deploy/policy_export.h"
+#include "ftquad/deploy/sim_server.h"
+#include "ftquad/deploy/udp.h"
+#include "helpers.h"
+
+namespace ftquad::test {
+
+inline const std::string kShippedPolicy = "results/failure_jt_cnn/policy.pt";
+
+inline std::string exported_shipped_policy(const ScratchDir& dir) {
+  const std::string out = (dir.path / "policy.ts").string();
+  deploy::export_policy(source_path(kShippedPolicy), out);
+  return out;
+}
+
+inline int free_port() { return deploy::UdpSocket("127.0.0.1", 0).port(); }
+
+// `ftquad simrobot --port PORT [ARGS...]` as a child process (of the A1, or of the robot a
+// `--config` in ARGS names), stopped (SIGTERM) at the end of the test.
+class SimRobotProcess {
+ public:
+  SimRobotProcess(const ScratchDir& dir, int port, std::vector<std::string> args = {})
+      : log_((dir.path / "simrobot.log").string()) {
+    args.insert(args.begin(), {FTQUAD_BINARY, "simrobot", "--port", std::to_string(port)});
+    pid_ = fork();
+    if (pid_ == 0) {
+      if (!std::freopen(log_.c_str(), "w", stdout)) _exit(127);
+      std::vector<char*> argv;
+      for (auto& a : args) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      execv(FTQUAD_BINARY, argv.data());
+      _exit(127);
+    }
+  }
+  ~SimRobotProcess() { stop(); }
+  // Waits (up to 20 s) for the "listening" line.
+  bool ready() const {
+    for (int k = 0; k < 400; ++k) {
+      std::ifstream in(log_);
+      if (std::string(std::istreambuf_iterator<char>(in), {}).find("listening") != std::string::npos) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    return false;
+  }
+  // Stops it and returns its summary line (JSON).
+  nlohmann::json stop() {
+    if (pid_ <= 0) return {};
+    kill(pid_, SIGTERM);
+    waitpid(pid_, nullptr, 0);
+    pid_ = -1;
+    std::ifstream in(log_);
+    std::string line, last;
+    while (std::getline(in, line)) last = line;
+    return nlohmann::json::parse(last, nullptr, false);
+  }
+
+ private:
+  std::string log_;
+  pid_t pid_ = -1;
+};
+
+// The simulated robot behind UDP, served on a thread for the test.
+class ServedRobot {
+ public:
+  explicit ServedRobot(double seconds = 0, deploy::PacketAuth auth = {}, deploy::WireProtocol protocol = deploy::WireProtocol::kFtquad)
+      : robot_(spec_with({}), {}) {
+    deploy::SimServerOptions o;
+    o.protocol = protocol;
+    o.seconds = seconds;
+    o.auth = std::move(auth);
+    std::promise<int> port;
+    auto ready = port.get_future();
+    thread_ = std::thread([this, o, p = std::move(port)]() mutable {
+      stats_ = deploy::serve(robot_, o, stop_, [&p](int bound) { p.set_value(bound); });
+    });
+    port_ = ready.get();
+  }
+  ~ServedRobot() { finish(); }
+  deploy::SimServerStats finish() {
+    stop_ = true;
+    if (thread_.joinable()) thread_.join();
+    return stats_;
+  }
+  int port() const { return port_; }
+  std::string url() const { return "udp://127.0.0.1:" + std::to_string(port_); }
+
+ private:
+  deploy::SimRobot robot_;
+  std::atomic<bool> stop_{false};
+  deploy::SimServerStats stats_;
+  std::thread thread_;
+  int port_ = 0;
+};
+
+}  // namespace ftquad::test
