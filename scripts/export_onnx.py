@@ -47,19 +47,16 @@ def build(graph):
             nodes += [helper.make_node("MatMul", [x, w + "_t"], [product]), helper.make_node("Add", [product, b], [out])]
         elif kind == "elu":
             nodes.append(helper.make_node("Elu", [x], [out], alpha=1.0))
-        elif kind == "windows":
-            taps = []
-            for k in range(op["kernel"]):
-                begin = k * op["dilation"]
-                end = begin + (op["length"] - 1) * op["stride"] + 1
-                tap, expanded = fresh("tap"), fresh("tap_expanded")
-                nodes += [helper.make_node("Slice", [x, const(fresh("begin"), [begin]), const(fresh("end"), [end]),
-                                                     const(fresh("axis"), [1]), const(fresh("step"), [op["stride"]])], [tap]),
-                          helper.make_node("Unsqueeze", [tap, const(fresh("last"), [-1])], [expanded])]
-                taps.append(expanded)
-            stacked = fresh("stacked")  # [B, length, C, kernel], flattened as torch's flatten(2)
-            nodes += [helper.make_node("Concat", taps, [stacked], axis=-1),
-                      helper.make_node("Reshape", [stacked, const(fresh("shape"), [0, 0, -1])], [out])]
+        elif kind == "conv":  # ONNX's Conv is channels first: [B, T, C] -> [B, C, T] and back
+            w, b = op["param"] + "_weight", op["param"] + "_bias"
+            weight = params[w]
+            inits.append(numpy_helper.from_array(np.ascontiguousarray(weight.reshape(weight.shape[0], -1, op["kernel"])), w + "_kernel"))
+            inits.append(numpy_helper.from_array(params[b], b))
+            channels_first, convolved = fresh("channels_first"), fresh("convolved")
+            nodes += [helper.make_node("Transpose", [x], [channels_first], perm=[0, 2, 1]),
+                      helper.make_node("Conv", [channels_first, w + "_kernel", b], [convolved], kernel_shape=[op["kernel"]],
+                                       strides=[op["stride"]], dilations=[op["dilation"]]),
+                      helper.make_node("Transpose", [convolved], [out], perm=[0, 2, 1])]
         elif kind == "causal_pad":
             nodes.append(helper.make_node("Pad", [x, const(fresh("pads"), [0, op["pad"], 0, 0, 0, 0])], [out], mode="constant"))
         elif kind == "add":

@@ -28,15 +28,14 @@ void add_tensors(torch::jit::Module& m, const std::string& prefix, const torch::
   }
 }
 
-// TemporalConv's window stack as TorchScript: tap k of output step t reads input step
-// t * stride + k * dilation of a [B, T, C] tensor.
-std::string windows(const Op& op) {
-  std::string s = "torch.stack([";
-  for (int64_t k = 0; k < op.kernel; ++k) {
-    const int64_t begin = k * op.dilation, end = begin + (op.length - 1) * op.stride + 1;
-    s += (k ? ", " : "") + op.in[0] + "[:, " + std::to_string(begin) + ":" + std::to_string(end) + ":" + std::to_string(op.stride) + "]";
-  }
-  return s + "], -1).flatten(2)";
+// A kConv in TorchScript: unfold's windows [B, L, C, span] (every dilation-th tap kept)
+// flattened to [B, L, C * kernel] and one linear. For these small layers it runs in about
+// half the time of LibTorch 1.13's conv1d, whose per-call set-up dominates (docs/performance.md).
+std::string conv(const Op& op) {
+  const int64_t span = (op.kernel - 1) * op.dilation + 1;
+  std::string taps = op.in[0] + ".unfold(1, " + std::to_string(span) + ", " + std::to_string(op.stride) + ")";
+  if (op.dilation > 1) taps += "[:, :, :, ::" + std::to_string(op.dilation) + "]";
+  return "torch.linear(" + taps + ".flatten(2), self." + op.param + "_weight, self." + op.param + "_bias)";
 }
 
 // One TorchScript line per operation of the student's graph.
@@ -49,10 +48,10 @@ std::string forward_source(const rl::NetSpec& s) {
     const std::string& x = op.in[0];
     o << "        " << op.out << " = ";
     switch (op.kind) {
-      case OpKind::kNormalize: o << "(" << x << " - self.obs_mean) / (torch.sqrt(self.obs_var) + 0.01)"; break;
+      case OpKind::kNormalize: o << "(" << x << " - self.obs_mean) / self.obs_scale"; break;
       case OpKind::kLinear: o << "torch.linear(" << x << ", self." << op.param << "_weight, self." << op.param << "_bias)"; break;
       case OpKind::kElu: o << "torch.elu(" << x << ")"; break;
-      case OpKind::kWindows: o << windows(op); break;
+      case OpKind::kConv: o << conv(op); break;
       case OpKind::kCausalPad: o << "torch.constant_pad_nd(" << x << ", [0, 0, " << op.pad << ", 0])"; break;
       case OpKind::kAdd: o << x << " + " << op.in[1]; break;
       case OpKind::kFlatten: o << x << ".flatten(1)"; break;
@@ -171,6 +170,7 @@ torch::jit::Module build_module(const rl::LoadedPolicy& policy) {
   if (s.normalize) {
     m.register_buffer("obs_mean", agent.obs_norm->mean.detach().clone());
     m.register_buffer("obs_var", agent.obs_norm->var.detach().clone());
+    m.register_buffer("obs_scale", (agent.obs_norm->var.detach().sqrt() + 0.01).clone());  // once, not per forward
   }
   add_tensors(m, "phi", *agent.phi);
   add_tensors(m, "pi", *agent.pi);

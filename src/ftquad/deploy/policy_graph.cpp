@@ -7,7 +7,7 @@ const char* op_name(OpKind kind) {
     case OpKind::kNormalize: return "normalize";
     case OpKind::kLinear: return "linear";
     case OpKind::kElu: return "elu";
-    case OpKind::kWindows: return "windows";
+    case OpKind::kConv: return "conv";
     case OpKind::kCausalPad: return "causal_pad";
     case OpKind::kAdd: return "add";
     case OpKind::kFlatten: return "flatten";
@@ -32,9 +32,8 @@ std::vector<Op> student_graph(const rl::NetSpec& s) {
     int64_t length = s.history;
     for (size_t k = 0; k < s.kernels.size(); ++k) {
       length = (length - s.kernels[k]) / s.strides[k] + 1;
-      Op& w = op(OpKind::kWindows, "h", {"h"});
-      w.kernel = s.kernels[k], w.stride = s.strides[k], w.length = length;
-      op(OpKind::kLinear, "h", {"h"}, "phi_conv" + std::to_string(k) + "_linear");
+      Op& c = op(OpKind::kConv, "h", {"h"}, "phi_conv" + std::to_string(k) + "_linear");
+      c.kernel = s.kernels[k], c.stride = s.strides[k], c.length = length;
       op(OpKind::kElu, "h", {"h"});
     }
     op(OpKind::kFlatten, "h", {"h"});
@@ -47,9 +46,8 @@ std::vector<Op> student_graph(const rl::NetSpec& s) {
       std::string y = "h";
       for (int k = 0; k < 2; ++k) {
         op(OpKind::kCausalPad, "y", {y}).pad = span - 1;
-        Op& w = op(OpKind::kWindows, "y", {"y"});
-        w.kernel = s.tcn_kernel, w.dilation = s.dilations[b], w.length = s.history;
-        op(OpKind::kLinear, "y", {"y"}, "phi_conv" + std::to_string(b) + "_" + std::to_string(k) + "_linear");
+        Op& c = op(OpKind::kConv, "y", {"y"}, "phi_conv" + std::to_string(b) + "_" + std::to_string(k) + "_linear");
+        c.kernel = s.tcn_kernel, c.dilation = s.dilations[b], c.length = s.history;
         if (k == 0) op(OpKind::kElu, "y", {"y"});
         y = "y";
       }

@@ -16,7 +16,8 @@ enum class OpKind {
   kNormalize,  // (in - obs_mean) / (sqrt(obs_var) + 0.01)
   kLinear,     // in @ <param>_weight^T + <param>_bias, over the last axis
   kElu,
-  kWindows,    // [B, T, C] -> [B, length, C * kernel]: tap k of step t reads step t * stride + k * dilation
+  kConv,       // [B, T, C] -> [B, length, out]: a 1-D convolution whose tap k of step t reads step
+               // t * stride + k * dilation; <param>_weight [out, C * kernel] (index c * kernel + k), <param>_bias
   kCausalPad,  // `pad` zero steps before the oldest of [B, T, C]
   kAdd,        // in[0] + in[1]
   kFlatten,    // [B, ...] -> [B, -1]
@@ -29,7 +30,7 @@ struct Op {
   OpKind kind;
   std::string out;
   std::vector<std::string> in;
-  std::string param;  // kLinear
+  std::string param;  // kLinear, kConv
   int64_t kernel = 0, stride = 1, dilation = 1, length = 0, pad = 0;
 };
 
