@@ -7,7 +7,9 @@
 
 #include <atomic>
 #include <chrono>
+#include <functional>
 #include <future>
+#include <random>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -30,6 +32,36 @@ inline std::string exported_shipped_policy(const ScratchDir& dir) {
 }
 
 inline int free_port() { return deploy::UdpSocket("127.0.0.1", 0).port(); }
+
+// A host that floods `port` on loopback from its own address until `on` is cleared:
+// random bytes, truncated and corrupted copies of `valid` (a byte among the first
+// `corruptible`, or any when 0), and with `replay` well-formed packets of a stale or a
+// future sequence number; about 16k packets a second.
+struct Flood {
+  int port;
+  std::vector<uint8_t> valid;
+  size_t corruptible = 0;
+  std::function<std::vector<uint8_t>(uint64_t)> replay;
+
+  void run(const std::atomic<bool>& on, std::atomic<uint64_t>& count, unsigned seed) const {
+    deploy::UdpSocket attacker("127.0.0.1", 0);
+    const deploy::Endpoint target = deploy::resolve("127.0.0.1", port);
+    const size_t span = corruptible ? corruptible : valid.size();
+    std::mt19937 rng(seed);
+    for (uint64_t k = 0; on; ++k) {
+      std::vector<uint8_t> p;
+      switch (k % (replay ? 4 : 3)) {
+        case 0: p.resize(rng() % (2 * valid.size())); for (auto& b : p) b = static_cast<uint8_t>(rng()); break;  // noise
+        case 1: p.assign(valid.begin(), valid.begin() + static_cast<long>(rng() % valid.size())); break;  // truncated
+        case 2: p = valid; p[rng() % span] ^= static_cast<uint8_t>(1 + rng() % 255); break;  // corrupted
+        case 3: p = replay(rng() % 2 ? 1u : 1u << 30); break;  // replayed / future
+      }
+      attacker.send_to(target, p);
+      ++count;
+      if (k % 20 == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+  }
+};
 
 // `ftquad simrobot --port PORT [ARGS...]` as a child process (of the A1, or of the robot a
 // `--config` in ARGS names), stopped (SIGTERM) at the end of the test.

@@ -617,32 +617,14 @@ TEST_P(Flood, HostilePacketsAreRefusedCountedAndNeverExecuted) {
   if (!keyed) robot.emplace(served.url(), 2.0);
   std::atomic<bool> flooding{true};
   std::atomic<uint64_t> sent{0}, sent_to_controller{0};
-  // Noise, truncated, corrupted and replayed or future copies of `valid`, to `port`.
-  auto flood_port = [&](std::function<int()> port, std::vector<uint8_t> valid, std::function<std::vector<uint8_t>(uint64_t)> with_tick,
-                        std::atomic<uint64_t>& count, unsigned seed) {
-    deploy::UdpSocket attacker("127.0.0.1", 0);
-    const deploy::Endpoint target = deploy::resolve("127.0.0.1", port());
-    std::mt19937 rng(seed);
-    for (uint64_t k = 0; flooding; ++k) {
-      std::vector<uint8_t> p;
-      switch (k % 4) {
-        case 0: p.resize(rng() % 300); for (auto& b : p) b = static_cast<uint8_t>(rng()); break;  // noise
-        case 1: p.assign(valid.begin(), valid.begin() + static_cast<long>(rng() % valid.size())); break;  // truncated
-        case 2: p = valid; p[rng() % p.size()] ^= static_cast<uint8_t>(1 + rng() % 255); break;  // corrupted
-        case 3: p = with_tick(rng() % 2 ? 1u : 1u << 30); break;  // replayed / future
-      }
-      attacker.send_to(target, p);
-      ++count;
-      if (k % 20 == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    }
-  };
   auto state_with_tick = [](uint64_t tick) {
     deploy::StatePacket s;
     s.tick = tick;
     return deploy::encode(s);
   };
-  std::thread flood(flood_port, [&] { return served.port(); }, deploy::encode(standing_command(1)),
-                    [](uint64_t seq) { return deploy::encode(standing_command(static_cast<uint32_t>(seq))); }, std::ref(sent), 99u);
+  test::Flood to_robot{served.port(), deploy::encode(standing_command(1)), 0,
+                       [](uint64_t seq) { return deploy::encode(standing_command(static_cast<uint32_t>(seq))); }};
+  std::thread flood([&] { to_robot.run(flooding, sent, 99u); });
   if (keyed) {
     while (sent < 2000) std::this_thread::sleep_for(std::chrono::milliseconds(1));  // the flood is on
     robot.emplace(served.url(), 2.0, key);
@@ -651,8 +633,8 @@ TEST_P(Flood, HostilePacketsAreRefusedCountedAndNeverExecuted) {
   options.seconds = std::getenv("FTQUAD_FLOOD_SECONDS") ? std::atof(std::getenv("FTQUAD_FLOOD_SECONDS")) : 4;
   deploy::Controller controller(exported.info(), [&](const float* h, float* a) { exported.act(h, a); }, *robot, options);
   // The controller's own port is flooded too: false states from a host that is not the robot.
-  std::thread flood_controller(flood_port, [&] { return robot->local_port(); }, state_with_tick(1), state_with_tick,
-                               std::ref(sent_to_controller), 7u);
+  test::Flood to_controller{robot->local_port(), state_with_tick(1), 0, state_with_tick};
+  std::thread flood_controller([&] { to_controller.run(flooding, sent_to_controller, 7u); });
   const nlohmann::json log = controller.run();
   flooding = false;
   flood.join();

@@ -357,25 +357,11 @@ TEST(A1Flood, HostilePacketsAreRefusedCountedAndNeverExecuted) {
   test::ServedRobot served(0, {}, deploy::WireProtocol::kUnitreeA1);
   std::atomic<bool> flooding{true};
   std::atomic<uint64_t> sent{0}, sent_to_controller{0};
-  auto flood_port = [&](int port, std::vector<uint8_t> valid, std::atomic<uint64_t>& count, unsigned seed) {
-    deploy::UdpSocket attacker("127.0.0.1", 0);
-    const deploy::Endpoint target = deploy::resolve("127.0.0.1", port);
-    std::mt19937 rng(seed);
-    for (uint64_t k = 0; flooding; ++k) {
-      std::vector<uint8_t> p;
-      switch (k % 3) {
-        case 0: p.resize(rng() % 900); for (auto& b : p) b = static_cast<uint8_t>(rng()); break;  // noise
-        case 1: p.assign(valid.begin(), valid.begin() + static_cast<long>(rng() % valid.size())); break;  // truncated
-        case 2: p = valid; p[rng() % (valid.size() / 4 * 4 - 4)] ^= static_cast<uint8_t>(1 + rng() % 255); break;  // corrupted
-      }
-      attacker.send_to(target, p);
-      ++count;
-      if (k % 20 == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    }
-  };
   const auto command = a1::encode(a1::LowCmd());
   const auto state = a1::encode(a1::LowState());
-  std::thread flood(flood_port, served.port(), std::vector<uint8_t>(command.begin(), command.end()), std::ref(sent), 99u);
+  // Corrupted bytes only where the CRC looks: the words before the last.
+  test::Flood to_robot{served.port(), std::vector<uint8_t>(command.begin(), command.end()), command.size() / 4 * 4 - 4, {}};
+  std::thread flood([&] { to_robot.run(flooding, sent, 99u); });
   while (sent < 2000) std::this_thread::sleep_for(std::chrono::milliseconds(1));  // the flood is on
   deploy::A1Options o;
   o.local_port = 0;
@@ -385,8 +371,8 @@ TEST(A1Flood, HostilePacketsAreRefusedCountedAndNeverExecuted) {
   options.seconds = 4;
   deploy::Controller controller(exported.info(), [&](const float* h, float* a) { exported.act(h, a); }, robot, options);
   const nlohmann::json before = robot.log();
-  std::thread flood_controller(flood_port, before["local_port"].get<int>(), std::vector<uint8_t>(state.begin(), state.end()),
-                               std::ref(sent_to_controller), 7u);
+  test::Flood to_controller{before["local_port"].get<int>(), std::vector<uint8_t>(state.begin(), state.end()), 0, {}};
+  std::thread flood_controller([&] { to_controller.run(flooding, sent_to_controller, 7u); });
   const nlohmann::json log = controller.run();
   flooding = false;
   flood.join();

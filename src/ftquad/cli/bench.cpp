@@ -24,7 +24,16 @@ void run(const BenchEnvOptions& o) {
   if (!(o.seconds > 0)) throw InputError("--seconds must be positive");
   VecEnv env(EnvSpec::from_config(cfg), o.envs, o.threads, 1);
   const EnvBenchResult r = bench_env(env, o.threads, o.seconds, 1);
+  nlohmann::json breakdown = nlohmann::json::object();
+  for (const auto& b : r.breakdown)
+    breakdown[b.terrain] = {{"physics_steps", b.steps},
+                            {"us_per_step", b.us_per_step},
+                            {"contacts_per_step", b.contacts},
+                            {"contacts_per_step_by_pair", b.contacts_by_pair},
+                            {"constraints_per_step", b.constraints},
+                            {"solver_iterations_per_step", b.solver_iterations}};
   const nlohmann::json j = {{"env_steps_per_s", r.env_steps_per_s},
+                            {"physics_breakdown", breakdown},
                             {"raw_physics_steps_per_s", r.raw_physics_steps_per_s},
                             {"decimation", r.decimation},
                             {"ratio", r.ratio()},
