@@ -20,8 +20,19 @@ endif()
 
 # Debian's mujoco CMake package names a qhull include folder it does not install: find
 # the header and library directly instead.
-find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
-find_library(MUJOCO_LIBRARY mujoco REQUIRED)
+# FTQUAD_MUJOCO_DIR: another MuJoCo, a folder with include/mujoco/ and libmujoco.so.* (the
+# wheel's MuJoCo 4 that `make build MUJOCO=4` installs: docs/performance.md). Empty: Debian's.
+set(FTQUAD_MUJOCO_DIR "" CACHE PATH "a MuJoCo other than Debian's (include/ and libmujoco.so.*)")
+if(FTQUAD_MUJOCO_DIR)
+  file(GLOB MUJOCO_LIBRARY LIST_DIRECTORIES false "${FTQUAD_MUJOCO_DIR}/libmujoco.so.*")
+  if(NOT MUJOCO_LIBRARY OR NOT EXISTS "${FTQUAD_MUJOCO_DIR}/include/mujoco/mujoco.h")
+    message(FATAL_ERROR "FTQUAD_MUJOCO_DIR=${FTQUAD_MUJOCO_DIR} holds no include/mujoco/mujoco.h and libmujoco.so.*")
+  endif()
+  set(MUJOCO_INCLUDE_DIR "${FTQUAD_MUJOCO_DIR}/include")
+else()
+  find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
+  find_library(MUJOCO_LIBRARY mujoco REQUIRED)
+endif()
 add_library(mujoco_lib INTERFACE)
 target_include_directories(mujoco_lib INTERFACE ${MUJOCO_INCLUDE_DIR})
 target_link_libraries(mujoco_lib INTERFACE ${MUJOCO_LIBRARY})

@@ -4,11 +4,16 @@ JOBS ?= $(shell nproc)
 
 .PHONY: setup build run test bench fuzz build-fuzz check-sanitized test-asan test-tsan clean
 
+# MUJOCO=4: build against MuJoCo 4 (PyPI's wheel, into $(BUILD)/venv) instead of Debian's
+# 2.2.2, in its own build folder: `make test BUILD=build-mj4 MUJOCO=4` (docs/performance.md).
+MUJOCO ?= 2
+MUJOCO_FLAGS = $(if $(filter 4,$(MUJOCO)),-DFTQUAD_MUJOCO_DIR=$(CURDIR)/$(BUILD)/mujoco4,-DFTQUAD_MUJOCO_DIR=)
+
 setup:
-	./scripts/setup.sh $(BUILD)
+	FTQUAD_MUJOCO=$(MUJOCO) ./scripts/setup.sh $(BUILD)
 
 build: setup
-	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release $(MUJOCO_FLAGS)
 	cmake --build $(BUILD) -j $(JOBS)
 
 # The main job: trains the default FailureEnv JT policy (CNN student) at the small scale

@@ -19,6 +19,8 @@ packages=(
   stress-ng                           # the test that loads every core
   protobuf-compiler                   # protoc --decode_raw: the TensorBoard test's independent decoder
 )
+# `make build MUJOCO=4` only: a virtual environment for the MuJoCo 4 wheel.
+[ "${FTQUAD_MUJOCO:-2}" = 4 ] && packages+=(python3-venv)
 # `make fuzz` only: clang and its libFuzzer runtime.
 [ "${FTQUAD_FUZZ:-0}" = 1 ] && packages+=(clang libclang-rt-14-dev)
 missing=()
@@ -43,4 +45,15 @@ if [ ! -d "$build/npm/node_modules/onnxruntime-node" ]; then
   mkdir -p "$build/npm"
   npm install --ignore-scripts --silent --prefix "$build/npm" onnxruntime-node ||
     echo "setup: npm could not install onnxruntime-node; the ONNX runtime test will be skipped"
+fi
+# MuJoCo 4 (`make build MUJOCO=4`): the library and headers of PyPI's mujoco-core wheel, in a
+# virtual environment of Debian's python3 in the build folder, linked at BUILD/mujoco4.
+MUJOCO4_VERSION=4.1.0
+if [ "${FTQUAD_MUJOCO:-2}" = 4 ] && [ ! -e "$build/mujoco4/include/mujoco/mujoco.h" ]; then
+  echo "setup: pip install mujoco-core==$MUJOCO4_VERSION into $build/venv"
+  mkdir -p "$build"
+  [ -x "$build/venv/bin/pip" ] || /usr/bin/python3 -m venv "$build/venv"
+  "$build/venv/bin/pip" install --quiet --no-deps "mujoco-core==$MUJOCO4_VERSION" ||
+    { echo "setup: could not install mujoco-core==$MUJOCO4_VERSION from PyPI" >&2; exit 2; }
+  ln -sfn "$("$build/venv/bin/python" -c 'import os, sysconfig; print(os.path.join(sysconfig.get_paths()["platlib"], "mujoco"))')" "$build/mujoco4"
 fi

@@ -36,7 +36,13 @@ TEST(SimFault, AMujocoErrorIsCaughtAndTheDataWorksAgainAfterAReset) {
   test::ScratchDir dir;
   ModelPtr tiny = box_model(dir);
   ASSERT_TRUE(tiny);
-  tiny->nstack = 10;  // scratch memory too small for one step: MuJoCo's "Stack overflow"
+  // Scratch memory too small for one step: MuJoCo's "Stack overflow" (MuJoCo 3 and 4 size
+  // it in bytes, as the arena).
+#if mjVERSION_HEADER >= 300
+  tiny->narena = 10 * sizeof(mjtNum);
+#else
+  tiny->nstack = 10;
+#endif
   DataPtr d(mj_makeData(tiny.get()));
   ASSERT_TRUE(d);
   EXPECT_FALSE(guarded(mj_step, tiny.get(), d.get()));

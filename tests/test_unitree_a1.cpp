@@ -484,8 +484,10 @@ TEST(A1Deploy, APowerSpikeEndsInDampingWithItsReasonAndExitCode) {
   EXPECT_EQ(r.code, kExitSafetyStop) << r.output;
   ASSERT_GE(spike_from, 0) << "the run ended before the spike";
   ASSERT_GE(damped_at, 0) << "no damping came";
-  EXPECT_LE(damped_at - spike_from, 6);
   const auto j = nlohmann::json::parse(std::ifstream(log));
+  // Damping follows the sixth state over the limit; each answer that came too late for its
+  // exchange (none on a quiet machine) lets one more command out before its state is judged.
+  EXPECT_LE(damped_at - spike_from, 6 + j["unitree_a1"]["missed_replies"].get<long>()) << j["unitree_a1"].dump();
   ASSERT_FALSE(j["events"].empty());
   EXPECT_EQ(j["events"][0]["reason"], "power_protection") << j["events"].dump();
   EXPECT_NE(r.output.find("power_protection"), std::string::npos) << r.output;

@@ -10,8 +10,8 @@
 #   WORK           where binaries, scenes and results go (/tmp/mujoco_side_by_side)
 #   VENV           virtual environment for the wheel (/tmp/venv-mj); made if missing
 #   MUJOCO_WHEEL   pip requirement for the wheel (mujoco==4.1.0)
-#   REPEATS        interleaved rounds per terrain (3)
-#   SECONDS_RUN    minimum wall seconds of one timed run (3)
+#   REPEATS        interleaved rounds per terrain (7)
+#   SECONDS_RUN    minimum wall seconds of one timed run (1: one pass over the segments)
 #   TERRAINS       (flat smooth_slope rough_slope discrete)
 set -euo pipefail
 
@@ -21,8 +21,8 @@ build=${FTQUAD_BUILD:-$root/build}
 work=${WORK:-/tmp/mujoco_side_by_side}
 venv=${VENV:-/tmp/venv-mj}
 wheel=${MUJOCO_WHEEL:-mujoco==4.1.0}
-repeats=${REPEATS:-3}
-seconds=${SECONDS_RUN:-3}
+repeats=${REPEATS:-7}
+seconds=${SECONDS_RUN:-1}
 terrains=(${TERRAINS:-flat smooth_slope rough_slope discrete})
 mkdir -p "$work/lib"
 

@@ -294,6 +294,10 @@ void A1Robot::loop() {
     damped_exchanges_ += damping;
     if (n >= 0) link_.receive(buffer, static_cast<size_t>(n));
     else ++missed_replies_;
+    // A late answer must not queue up behind the next ones: every state waiting now is
+    // judged (power protection counts each), and the newest is the one kept.
+    for (long more; n >= 0 && (more = transport_->receive(buffer, sizeof(buffer), 0)) >= 0;)
+      link_.receive(buffer, static_cast<size_t>(more));
     if (late_us_.size() < kTimingSamples) {
       late_us_.push_back(static_cast<float>((woke - deadline) * 1e6));
       if (n >= 0) latency_us_.push_back(static_cast<float>((answered - sent) * 1e6));

@@ -1,5 +1,6 @@
 #include "ftquad/env/physics_bench.h"
 
+#include <algorithm>
 #include <chrono>
 
 namespace ftquad {
@@ -19,9 +20,24 @@ const std::vector<std::pair<mjtTimer, const char*>> kStages = {
     {mjTIMER_POS_PROJECT, "project_constraints"},
     {mjTIMER_VELOCITY, "velocity"},
     {mjTIMER_ACTUATION, "actuation"},
+#if mjVERSION_HEADER >= 300  // MuJoCo 3 and 4 time the integrator instead of the acceleration
+    {mjTIMER_ADVANCE, "advance"},
+#else
     {mjTIMER_ACCELERATION, "acceleration"},
+#endif
     {mjTIMER_CONSTRAINT, "constraint_solver"},
 };
+
+// The constraint solver's iterations in the last step (MuJoCo 3 and 4 count them per island).
+int solver_iterations(const mjData* d) {
+#if mjVERSION_HEADER >= 300
+  int n = 0;
+  for (int i = 0; i < std::max(1, d->nisland); ++i) n += d->solver_niter[i];
+  return n;
+#else
+  return d->solver_iter;
+#endif
+}
 
 // What a robot geom touching the ground is for: feet (contacts), thighs and calves (the
 // collision term), the trunk (termination), the rest (hips).
@@ -55,7 +71,7 @@ std::vector<PhysicsBreakdown> breakdown(const VecEnv& env, const std::vector<Dat
         mj_step(m, d.get());
         b.contacts += d->ncon;
         b.constraints += d->nefc;
-        b.solver_iterations += d->solver_iter;
+        b.solver_iterations += solver_iterations(d.get());
         for (int c = 0; c < d->ncon; ++c) {
           const int g1 = d->contact[c].geom1, g2 = d->contact[c].geom2;
           const bool ground1 = robot.geom_role[g1] & kRoleGround;
