@@ -187,6 +187,33 @@ TEST(Networks, TcnAdaptorEqualsTheFullSequenceDilatedConvolutions) {
   EXPECT_THROW(net_spec({"networks.adaptor.kind=tcn", "networks.adaptor.tcn.dilations=[1, 2, 3]"}), InputError);
 }
 
+// phi step by step, as a rollout calls it: the TCN adds the newest step of each env per call
+// and recomputes the envs whose history was refilled; it equals the window's forward
+// throughout (as does the CNN, which runs the window each time).
+TEST(Networks, PhiStepByStepEqualsTheWindowForwardThroughResets) {
+  for (const std::string kind : {"tcn", "cnn"}) {
+    Agent agent(net_spec({"networks.adaptor.kind=" + kind}));
+    torch::NoGradGuard no_grad;
+    torch::manual_seed(5);
+    const int64_t n = 6, h = agent->spec().history;
+    auto history = torch::randn({n, h, kObsDim});
+    std::vector<uint8_t> fresh(n, 0);
+    float worst = 0;
+    for (int t = 0; t < 40; ++t) {
+      std::fill(fresh.begin(), fresh.end(), 0);
+      if (t > 0) history = torch::cat({history.slice(1, 1), torch::randn({n, 1, kObsDim})}, 1);
+      if (t % 7 == 3) {  // a reset: env t % n's history refilled
+        fresh[t % n] = 1;
+        history[t % n] = torch::randn({h, kObsDim});
+      }
+      const auto step = agent->phi->forward_step(history, t == 0 ? nullptr : fresh.data());
+      worst = std::max(worst, (step - agent->z_hat(history)).abs().max().item<float>());
+    }
+    EXPECT_LT(worst, 1e-5) << kind;
+    EXPECT_GT(agent->z_hat(history).abs().max().item<float>(), 1e-2) << kind;
+  }
+}
+
 TEST(Ppo, TheRlLossReachesPhiOnlyWhenAlphaIsAboveZero) {
   const auto spec = net_spec({});
   for (double alpha : {0.0, 0.5}) {

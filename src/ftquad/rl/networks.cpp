@@ -38,6 +38,12 @@ class TemporalConvImpl : public torch::nn::Module {
   // The same convolution at every step of one sequence [L, in] whose steps lie `dilation`
   // apart: output p reads inputs p, p + dilation, ..., p + (kernel - 1) dilation.
   torch::Tensor forward_dilated(const torch::Tensor& x, int64_t dilation) { return taps(x, 0, dilation, 1); }
+  // At every step of [B, T, in], taps `dilation` apart, zeros before the oldest step: [B, T, out].
+  torch::Tensor forward_causal(const torch::Tensor& x, int64_t dilation) {
+    return taps(torch::constant_pad_nd(x, {0, 0, (kernel_ - 1) * dilation, 0}), 1, dilation, 1);
+  }
+  // At the newest step alone of [B, (kernel - 1) dilation + 1, in]: [B, out].
+  torch::Tensor forward_newest(const torch::Tensor& window, int64_t dilation) { return taps(window, 1, dilation, 1).select(1, 0); }
 
  private:
   // Output step t's tap k reads input step t * stride + k * dilation along `dim`.
@@ -126,6 +132,33 @@ class TcnAdaptor : public Adaptor {
     }
     return out_->forward(x.select(1, -1));
   }
+  // Per env, each block keeps its input's and its first convolution's newest
+  // (kernel - 1) d_b + 1 steps, which is all its newest output reads; a step then computes
+  // one step per layer. Exact while the receptive field fits in the window (what the newest
+  // output reads was computed, when it was newest, from all it depends on); otherwise, and
+  // for fresh envs, the dense window.
+  torch::Tensor forward_step(const torch::Tensor& history, const uint8_t* fresh) override {
+    if (receptive_field_ > history_) return forward(history);
+    const int64_t n = history.size(0);
+    if (!fresh || inputs_.empty() || inputs_[0].size(0) != n) return dense(history, torch::arange(n, torch::kLong), true);
+    auto x = embed(history.select(1, -1));  // [N, C], the newest step
+    for (size_t b = 0; b < dilations_.size(); ++b) {
+      const int64_t d = dilations_[b];
+      inputs_[b] = torch::cat({inputs_[b].slice(1, 1), x.unsqueeze(1)}, 1);
+      const auto y = torch::elu(convs_[2 * b]->forward_newest(inputs_[b], d));
+      firsts_[b] = torch::cat({firsts_[b].slice(1, 1), y.unsqueeze(1)}, 1);
+      x = torch::elu(x + convs_[2 * b + 1]->forward_newest(firsts_[b], d));
+    }
+    auto z = out_->forward(x);
+    std::vector<int64_t> refill;
+    for (int64_t i = 0; i < n; ++i)
+      if (fresh[i]) refill.push_back(i);
+    if (!refill.empty()) {
+      const auto rows = torch::tensor(refill, torch::kLong);
+      z.index_copy_(0, rows, dense(history.index_select(0, rows), rows, false));
+    }
+    return z;
+  }
   // With the receptive field inside the window, no newest step reads the causal padding, so
   // each block's dilated convolutions run once over the rows (valid, no padding; output p
   // belongs to the row of its last tap) and each window reads z_hat at its newest row.
@@ -152,6 +185,24 @@ class TcnAdaptor : public Adaptor {
   static torch::Tensor newest_every(const torch::Tensor& x, int64_t step) {  // every step-th, ending at the newest
     return x.slice(1, (x.size(1) - 1) % step, x.size(1), step);
   }
+  // The whole window of `history` [M, H, obs] step by step, for envs `rows` of forward_step's
+  // kept steps (all of them anew when `all`): z_hat [M, latent].
+  torch::Tensor dense(const torch::Tensor& history, const torch::Tensor& rows, bool all) {
+    auto x = embed(history);  // [M, H, C]
+    if (all) inputs_.assign(dilations_.size(), {}), firsts_.assign(dilations_.size(), {});
+    for (size_t b = 0; b < dilations_.size(); ++b) {
+      const int64_t d = dilations_[b], kept = (convs_[2 * b]->kernel() - 1) * d + 1;
+      const auto y = torch::elu(convs_[2 * b]->forward_causal(x, d));
+      keep(inputs_[b], x.slice(1, history_ - kept), rows, all);
+      keep(firsts_[b], y.slice(1, history_ - kept), rows, all);
+      x = torch::elu(x + convs_[2 * b + 1]->forward_causal(y, d));
+    }
+    return out_->forward(x.select(1, -1));
+  }
+  static void keep(torch::Tensor& kept, const torch::Tensor& steps, const torch::Tensor& rows, bool all) {
+    if (all) kept = steps.contiguous();
+    else kept.index_copy_(0, rows, steps);
+  }
 
   int64_t first_dilation_;
   std::vector<int64_t> dilations_;
@@ -159,6 +210,9 @@ class TcnAdaptor : public Adaptor {
   std::vector<int64_t> strides_;  // block b's second convolution, in its grid's steps
   torch::nn::Linear out_{nullptr};
   std::vector<TemporalConv> convs_;
+  // forward_step's newest steps per env and block: the block's input, its first convolution's
+  // output, each [N, (kernel - 1) d_b + 1, C].
+  std::vector<torch::Tensor> inputs_, firsts_;
 };
 
 }  // namespace

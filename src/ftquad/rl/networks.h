@@ -64,6 +64,14 @@ class Adaptor : public torch::nn::Module {
   // starts [B] int64): equal to forward() on the windows. The CNN runs its layers once per
   // row instead of once per window slot; the TCN builds the windows and runs forward().
   virtual torch::Tensor forward_windows(const torch::Tensor& rows, const torch::Tensor& starts);
+  // phi at one step of a rollout, equal to forward(history): `fresh` [B] marks the envs whose
+  // history is not the last call's moved on by one step (a reset), nullptr all of them (the
+  // first step since the weights or the normaliser changed). The base runs forward(); the
+  // TCN keeps its layers' newest outputs per env and computes only the newest step.
+  virtual torch::Tensor forward_step(const torch::Tensor& history, const uint8_t* fresh) {
+    (void)fresh;
+    return forward(history);
+  }
   torch::Tensor embed(const torch::Tensor& x) { return torch::elu(embed_->forward(x)); }  // [..., obs] -> [..., width]
   // The layers after the embedding: [B, H, width] -> z_hat [B, latent].
   virtual torch::Tensor from_embedded(const torch::Tensor& embedded) = 0;

@@ -87,7 +87,9 @@ torch::Tensor Ppo::act(const StepInputs& in) {
   if (r.history) {
     const auto hn = agent_->obs_norm(in.history);
     r.history->record(t, hn, in.restarted);
-    if (weights_.alpha > 0) z_hat = agent_->z_hat(hn);
+    // Weights and normaliser are those of the whole rollout: from its first step on, phi
+    // need only add each step (the TCN does).
+    if (weights_.alpha > 0) z_hat = agent_->phi->forward_step(hn, t == 0 ? nullptr : in.restarted);
   }
   const auto mean = agent_->action_mean(on, AgentImpl::blend(agent_->z(pn), z_hat, weights_.alpha));
   const auto action = (mean + r.std * torch::randn_like(mean)).contiguous();
