@@ -59,20 +59,7 @@ A1Options A1Options::from_config(const Config& config) {
   return o;
 }
 
-std::pair<std::string, int> parse_a1_url(const std::string& url) {
-  const std::string scheme = "unitree-a1://";
-  if (url.rfind(scheme, 0) != 0) throw InputError("an A1's address is unitree-a1://HOST[:PORT], got '" + url + "'");
-  const std::string rest = url.substr(scheme.size());
-  const size_t colon = rest.rfind(':');
-  const std::string host = rest.substr(0, colon);
-  if (host.empty()) throw InputError("'" + url + "' names no host: give the robot's address (docs/deploy.md)");
-  if (colon == std::string::npos) return {host, a1::kDefaultPort};
-  const std::string port = rest.substr(colon + 1);
-  char* end = nullptr;
-  const long p = std::strtol(port.c_str(), &end, 10);
-  if (port.empty() || *end != '\0' || p < 1 || p > 65535) throw InputError("port of '" + url + "' must be within 1..65535, got '" + port + "'");
-  return {host, static_cast<int>(p)};
-}
+std::pair<std::string, int> parse_a1_url(const std::string& url) { return parse_host_port(url, "unitree-a1://", a1::kDefaultPort); }
 
 RobotState to_robot_state(const a1::LowState& s, double foot_force_threshold) {
   RobotState r;

@@ -29,17 +29,26 @@ Endpoint resolve(const std::string& host, int port) {
   return e;
 }
 
-Endpoint parse_udp_url(const std::string& url) {
-  const std::string scheme = "udp://";
-  const auto colon = url.rfind(':');
-  if (url.rfind(scheme, 0) != 0 || colon == std::string::npos || colon < scheme.size() + 1)
-    throw InputError("robot address '" + url + "' is not udp://HOST:PORT");
-  const std::string host = url.substr(scheme.size(), colon - scheme.size()), port = url.substr(colon + 1);
+std::pair<std::string, int> parse_host_port(const std::string& url, const std::string& scheme, int default_port) {
+  const std::string form = scheme + (default_port ? "HOST[:PORT]" : "HOST:PORT");
+  if (url.rfind(scheme, 0) != 0) throw InputError("robot address '" + url + "' is not " + form);
+  const std::string rest = url.substr(scheme.size());
+  const auto colon = rest.rfind(':');
+  if (colon == std::string::npos && !default_port) throw InputError("robot address '" + url + "' is not " + form);
+  const std::string host = rest.substr(0, colon);
+  if (host.empty()) throw InputError("robot address '" + url + "' names no host: " + form);
+  if (colon == std::string::npos) return {host, default_port};
+  const std::string port = rest.substr(colon + 1);
   if (port.empty() || port.find_first_not_of("0123456789") != std::string::npos || port.size() > 5)
     throw InputError("robot address '" + url + "': the port must be a number");
   const int p = std::stoi(port);
   if (p < 1 || p > 65535) throw InputError("robot address '" + url + "': port outside 1..65535");
-  return resolve(host, p);
+  return {host, p};
+}
+
+Endpoint parse_udp_url(const std::string& url) {
+  const auto [host, port] = parse_host_port(url, "udp://");
+  return resolve(host, port);
 }
 
 UdpSocket::UdpSocket(const std::string& host, int port) {

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace ftquad::deploy {
@@ -18,6 +19,9 @@ struct Endpoint {
 
 // HOST (name or dotted quad) and PORT -> endpoint; InputError when it does not resolve.
 Endpoint resolve(const std::string& host, int port);
+// "SCHEME://HOST:PORT" -> host and port, `default_port` where the port is left out (0: the
+// port is required); InputError naming what is wrong. `scheme` includes "://".
+std::pair<std::string, int> parse_host_port(const std::string& url, const std::string& scheme, int default_port = 0);
 // "udp://HOST:PORT" -> endpoint; InputError naming what is wrong.
 Endpoint parse_udp_url(const std::string& url);
 
