@@ -22,13 +22,17 @@ obs:
 
 reward:
   target_velocity: 0.5     # m/s forward
+  # The forward term min(vx, v*) - overspeed_slope * max(vx - v*, 0) peaks at the target:
+  # speed above it costs from the first iteration, untouched by the penalty curriculum
+  # (docs/learning.md). 0: RMA's min(vx, v*), which pays nothing for speed above the target.
+  overspeed_slope: 1.0
   air_time_target: 0.5     # s
   # Clipping the total at 0 keeps a falling, flailing robot from learning that ending the
   # episode early saves penalties; a standstill earns 0 either way (docs/learning.md).
   clip_negative: true
   # Standing still earns ~0: no term pays for staying up except `alive` (off).
   scales:
-    forward_velocity: 2.0       # min(vx, 0.5): walking at the target earns 1 per second
+    forward_velocity: 2.0       # walking at the target earns 1 per second
     lateral_velocity: -4.0      # vy^2 (the old kernel's curvature at the target)
     yaw_rate: -2.0              # wz^2 (the old yaw kernel's curvature at wz = 0)
     vertical_velocity: -2.0
@@ -69,6 +73,9 @@ terrain:
   resolution: 0.1               # m
   border: 10.0                  # m of flat ground around the tiles
   platform: 2.0                 # m, flat square at the centre of each tile
+  # 0: legged_gym's grid, levels along +x. N: each (level, type) a lane of N tiles along +x,
+  # robots spawning on its first; the evaluation protocols set it (docs/evaluation.md).
+  lane_tiles: 0
   seed: 1
   slope_max_deg: 20.0           # slopes at the top level (0 at level 0); every other slope tile is a pit
   rough_noise: 0.05             # m, half-range of the rough slope's bumps (legged_gym's +-5 cm)

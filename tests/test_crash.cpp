@@ -210,8 +210,9 @@ TEST(CrashConsistency, ReproduceKilledBetweenAndInsideStagesGoesOnEndsWholeAndSk
   const test::CliRun rest = run_to_end(out);
   ASSERT_EQ(rest.code, 0) << rest.output;
   logs += rest.output;
-  for (const char* stage : {"train failure_teacher_half", "train base_ss_tcn ", "evaluate failure_jt_cnn.survival", "train failure_jt_cnn_seed2",
-                            "evaluate base_teacher_seed2.return",
+  for (const char* stage : {"train failure_teacher_half", "train base_ss_tcn ", "evaluate failure_jt_cnn_ramp_budget.survival",
+                            "train failure_jt_cnn_ramp_budget_seed2", "train base_jt_cnn_ramp_iterations_seed2",
+                            "evaluate base_teacher_seed2.return", "evaluate failure_jt_cnn_ramp_budget_seed2.survival",
                             "evaluate standing_base.return", "gait of base_jt_cnn", "write report"})
     EXPECT_NE(logs.find(stage), std::string::npos) << stage;
   const std::string report = read(out / "report.md");
@@ -224,6 +225,21 @@ TEST(CrashConsistency, ReproduceKilledBetweenAndInsideStagesGoesOnEndsWholeAndSk
     EXPECT_NE(cell.find("; 2 seeds, "), std::string::npos) << cell;
   }
   EXPECT_TRUE(fs::exists(out / "results" / "standing_failure.return.json"));
+  // The series against B: each seed's [T] and [JT] at B/2, B and 2B on the way to 4B, kept
+  // checkpoints of the same run, their results kept out of Table I.
+  int on_the_way = 0;
+  for (const auto& f : fs::directory_iterator(out / "results")) {
+    const auto j = nlohmann::json::parse(read(f.path()));
+    if (j.value("study", "") != "budget") continue;
+    const auto& agent = j["agent"];
+    EXPECT_EQ(agent["trained_env"], "failure") << f.path();
+    if (agent["trained_frames"].get<int64_t>() < agent["frames"].get<int64_t>()) ++on_the_way;
+  }
+  EXPECT_EQ(on_the_way, 3 * 2 * 2);  // 3 points, [T] and [JT], 2 seeds
+  int kept = 0;
+  for (const auto& f : fs::directory_iterator(out / "budget")) kept += f.path().extension() == ".pt";
+  EXPECT_EQ(kept, 3 * 2 * 2);  // the checkpoints the evaluations on the way read
+  EXPECT_NE(report.find("[JT] against [T] as the budget grows"), std::string::npos);
   EXPECT_TRUE(fs::exists(out / "report.html"));
   int results = 0;
   for (const auto& f : fs::recursive_directory_iterator(out)) {
@@ -252,7 +268,7 @@ TEST(CrashConsistency, ReproduceKilledBetweenAndInsideStagesGoesOnEndsWholeAndSk
     for (const auto& j : test::json_lines(out / "runs" / agent / "metrics.jsonl")) w.push_back(j["penalty_weight"].get<double>());
     return w;
   };
-  const std::vector<double> jt = penalty_weights("failure_jt_cnn"), half = penalty_weights("failure_teacher_half");
+  const std::vector<double> jt = penalty_weights("failure_jt_cnn_ramp_budget"), half = penalty_weights("failure_teacher_half");
   EXPECT_EQ(penalty_weights("failure_teacher"), jt);
   ASSERT_EQ(half.size() * 2, jt.size());
   // Past B/4 [T] B/2's penalties are whole, [JT] B's not yet.

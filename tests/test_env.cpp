@@ -211,6 +211,30 @@ TEST(Reward, TotalWeightsOnlyThePenalties) {
   EXPECT_EQ(reward_total(spec.reward, terms.data(), 0.03), 0.0f);
 }
 
+// The forward term peaks at the target: faster than asked earns less than tracking, and
+// standing nothing; with the slope at 0 it is RMA's min(vx, v*), flat above the target.
+TEST(Reward, ForwardTermPeaksAtTheTarget) {
+  EnvSpec spec = test::spec_with({});
+  const float action[kNumJoints] = {};
+  auto forward = [&](double vx) {
+    RewardInputs in;
+    in.lin_vel = {vx, 0, 0};
+    in.action = in.prev_action = action;
+    std::array<float, kNumRewardTerms> terms{};
+    compute_reward(spec.reward, in, 0.02, terms.data());
+    return terms[reward_term("forward_velocity")];
+  };
+  const double v = spec.reward.target_velocity;
+  EXPECT_EQ(forward(0), 0.0f);
+  EXPECT_GT(forward(v), forward(0.8 * v));
+  EXPECT_GT(forward(v), forward(1.3 * v));
+  EXPECT_GT(forward(1.3 * v), forward(2 * v));
+  EXPECT_NEAR(forward(2 * v), 0.0f, 1e-7);  // twice the target pays what standing does
+  EXPECT_LT(forward(3.5 * v), 0.0f);        // the first, fast gait costs
+  spec.reward.overspeed_slope = 0;
+  EXPECT_EQ(forward(3.5 * v), forward(v));
+}
+
 TEST(VecEnv, NonFiniteActionsEndTheEpisodeWithFiniteObservations) {
   VecEnv env(test::spec_with({}), 1, 1, 1);
   float bad[kNumJoints] = {};

@@ -320,6 +320,28 @@ TEST(Stats, ThePairedBootstrapSpansTheSeedsAndRepeatsItself) {
   EXPECT_THROW(eval::paired_bootstrap({{1, 2}, {1}}, avg, 10, 1), InputError);  // not paired
 }
 
+// Student's t quantiles against the printed tables (two-sided 95 %), and the intervals with
+// the seed as the unit built on them.
+TEST(Stats, SeedIntervalsUseStudentsTAndWelchsDegreesOfFreedom) {
+  const std::pair<double, double> table[] = {{1, 12.706}, {2, 4.303}, {4, 2.776}, {10, 2.228}, {30, 2.042}};
+  for (const auto& [df, t] : table) EXPECT_NEAR(eval::t_quantile_975(df), t, 1e-3) << df;
+  EXPECT_GT(eval::t_quantile_975(2.5), 2.776);  // between whole degrees of freedom
+  EXPECT_LT(eval::t_quantile_975(2.5), 4.303);
+  // Three seeds 1, 2, 3: mean 2, standard error 1/sqrt(3), t(2).
+  const auto three = eval::seed_interval({1, 2, 3});
+  EXPECT_DOUBLE_EQ(three.mean, 2);
+  EXPECT_NEAR(three.hi - three.mean, 4.303 / std::sqrt(3.0), 1e-3);
+  EXPECT_NEAR(three.mean - three.lo, three.hi - three.mean, 1e-12);
+  // Welch: variances 1/3 and 4/3 of the means, df = (5/3)^2 / ((1/3)^2 / 2 + (4/3)^2 / 2) = 50/17.
+  const auto d = eval::welch_difference({2, 4, 6}, {1, 2, 3});
+  EXPECT_DOUBLE_EQ(d.mean, 2);
+  EXPECT_NEAR(d.hi - d.mean, eval::t_quantile_975(50.0 / 17) * std::sqrt(5.0 / 3), 1e-9);
+  EXPECT_LT(d.lo, 0);  // three seeds a side do not tell these apart
+  EXPECT_GT(eval::welch_difference({10, 10.5, 11}, {1, 1.5, 2}).lo, 0);  // these they do
+  EXPECT_THROW(eval::seed_interval({1}), InputError);
+  EXPECT_THROW(eval::welch_difference({1, 2}, {3}), InputError);
+}
+
 TEST(Stats, ThePairedDifferenceDrawsTheSameInstancesForBothAgents) {
   const auto avg = [](const std::vector<double>& v) { return eval::mean(v); };
   // Instances that differ widely, the same for both agents, one agent 1 ahead on each: the

@@ -2,6 +2,8 @@
 
 #include "ftquad/env/reward_total.h"
 
+#include "ftquad/common/error.h"
+
 #include <algorithm>
 #include <cmath>
 #include <iterator>
@@ -23,8 +25,13 @@ struct Term {
 };
 
 const Term kTerms[] = {
-    // min(vx, v_target), body frame (RMA's forward term)
-    {"forward_velocity", [](const RewardSpec& s, const RewardInputs& in, double) { return std::min(in.lin_vel[0], s.target_velocity); }},
+    // min(vx, v*) - overspeed_slope * max(vx - v*, 0), body frame: RMA's forward term, which
+    // pays nothing for speed above the target, with a slope down past it (docs/learning.md)
+    {"forward_velocity",
+     [](const RewardSpec& s, const RewardInputs& in, double) {
+       const double vx = in.lin_vel[0], v = s.target_velocity;
+       return std::min(vx, v) - s.overspeed_slope * std::max(vx - v, 0.0);
+     }},
     {"lateral_velocity", [](const RewardSpec&, const RewardInputs& in, double) { return in.lin_vel[1] * in.lin_vel[1]; }},
     {"yaw_rate", [](const RewardSpec&, const RewardInputs& in, double) { return in.ang_vel[2] * in.ang_vel[2]; }},
     {"vertical_velocity", [](const RewardSpec&, const RewardInputs& in, double) { return in.lin_vel[2] * in.lin_vel[2]; }},
@@ -77,6 +84,8 @@ RewardSpec RewardSpec::from_config(const Config& cfg) {
   RewardSpec s;
   for (int k = 0; k < kNumRewardTerms; ++k) s.scales[k] = cfg.num("reward.scales." + reward_term_names()[k]);
   s.target_velocity = cfg.num("reward.target_velocity");
+  s.overspeed_slope = cfg.num("reward.overspeed_slope");
+  if (s.overspeed_slope < 0) throw InputError("'reward.overspeed_slope' must not be negative");
   s.air_time_target = cfg.num("reward.air_time_target");
   s.clip_negative = cfg.boolean("reward.clip_negative");
   return s;

@@ -23,6 +23,7 @@ int reward_term(const std::string& name);  // a term's index; std::logic_error f
 struct RewardSpec {
   std::array<double, kNumRewardTerms> scales{};
   double target_velocity = 0.5;  // m/s forward
+  double overspeed_slope = 1;    // forward term's fall per m/s above the target (0: RMA's min)
   double air_time_target = 0.5;  // s
   bool clip_negative = true;
 

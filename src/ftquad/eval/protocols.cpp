@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <cstdio>
 
 #include "ftquad/common/error.h"
@@ -112,6 +113,7 @@ AgentInfo describe_agent(const rl::LoadedPolicy& policy, const std::string& chec
   if (s.method == rl::Method::kJointTraining) a.jt_ramp = c.str("train.jt.ramp");
   a.frames = s.method == rl::Method::kSeparateSupervised ? s.ss_phase1 : s.frames;
   if (s.method == rl::Method::kSeparateSupervised) a.phase2_frames = s.ss_phase2;
+  a.trained_frames = policy.trained_frames;
   return a;
 }
 
@@ -134,6 +136,14 @@ nlohmann::json run_protocol(const rl::LoadedPolicy& policy, const std::string& c
     throw InputError("the agent was trained on terrain.seed " + std::to_string(trained_terrain_seed) +
                      ", the evaluation's default; pass --terrain-seed with another");
   cfg.set("terrain.seed", YAML::Node(terrain_seed));
+  int lane_tiles = o.lane_tiles;
+  if (lane_tiles < 0) {
+    const double last = o.protocol == Protocol::kReturn ? env_cfg.num("env.episode_length_s")
+                                                        : env_cfg.range("failure.time").second + o.survival.after;
+    const double tile = env_cfg.num("terrain.tile_size");
+    lane_tiles = static_cast<int>(std::ceil((kLaneSpeed * last + 0.5 * tile + env_cfg.num("env.init.xy_jitter")) / tile));
+  }
+  cfg.set("terrain.lane_tiles", YAML::Node(lane_tiles));
   cfg.set("failure.enabled", YAML::Node(false));
   cfg.set("failure.schedule", YAML::Load("[]"));
   const EnvSpec spec = EnvSpec::from_config(cfg);
@@ -161,7 +171,9 @@ nlohmann::json run_protocol(const rl::LoadedPolicy& policy, const std::string& c
   header.terrain_seed = terrain_seed;
   header.trained_terrain_seed = trained_terrain_seed;
   header.instances = o.instances;
+  header.study = o.study;
   nlohmann::json j = header.to_json();
+  j["lane_tiles"] = lane_tiles;
   if (o.protocol != Protocol::kReturn) {
     j["after_s"] = o.survival.after;
     j["stall_window_s"] = o.survival.stall_window;

@@ -10,7 +10,8 @@
 //              range) and hardlock (the joint's range, as in training) per joint type.
 // Everything random (spawn tiles, failures through the env's sampler, randomised dynamics)
 // follows from the seed alone, and the terrain from the evaluation's terrain seed, so every
-// agent meets the same episodes.
+// agent meets the same episodes. The tiles are laid out as lanes (terrain/terrain.h): a
+// robot that walks on leaves its level only by turning off its lane.
 #include <nlohmann/json.hpp>
 
 #include <string>
@@ -37,7 +38,13 @@ struct ProtocolOptions {
   int joints = 2;                     // multi: K
   std::string placement = "across_legs";  // multi: same_leg | across_legs
   std::string label;                  // the agent's name in reports ("": from its config)
+  // Evaluation lanes of this many tiles (terrain.lane_tiles); -1: long enough that a robot
+  // walking kLaneSpeed from its spawn to the episode's last moment stays on its level.
+  int lane_tiles = -1;
+  std::string study;  // "": the paper's tables; "budget": the report's series against B
 };
+
+constexpr double kLaneSpeed = 1.0;  // m/s, twice the target velocity
 
 // The default evaluation terrain seed: no preset trains on it (they use terrain.seed 1).
 constexpr long kHeldOutTerrainSeed = 1001;

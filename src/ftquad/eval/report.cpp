@@ -192,10 +192,12 @@ std::string agent_name(const json& r) {
   return r.at("label").get<std::string>() + (fixed_ramp(a) ? ", fixed ramp" : "") + " (" + env_name(a.trained_env) + ")";
 }
 
-std::vector<const json*> of_protocol(const ReportInputs& in, Protocol protocol) {
+// The results of a protocol in a study: "" for the paper's tables, "budget" for the series
+// against B (which Table I must not take for its [T] B).
+std::vector<const json*> of_protocol(const ReportInputs& in, Protocol protocol, const std::string& study = "") {
   std::vector<const json*> out;
   for (const auto& r : in.results)
-    if (r.at("protocol") == protocol_name(protocol)) out.push_back(&r);
+    if (r.at("protocol") == protocol_name(protocol) && r.value("study", "") == study) out.push_back(&r);
   return out;
 }
 
@@ -300,6 +302,66 @@ Table returns_table(const ReportInputs& in) {
                       num(all, "teacher_return"), num(all, "normalized_return", 3)});
   }
   return t;
+}
+
+// [JT] against [T] as B grows: the "budget" study's returns (eval/reproduce.h), by the
+// frames each checkpoint had trained ([SS]: both phases), each over the [T] of the same B.
+struct BudgetPoint {
+  std::map<std::string, std::vector<double>> returns;  // "T", "JT", "SS": one per seed
+};
+std::map<double, BudgetPoint> budget_points(const ReportInputs& in) {
+  std::map<double, BudgetPoint> points;  // M frames, to 0.1M
+  for (const json* r : of_protocol(in, Protocol::kReturn, "budget")) {
+    const AgentInfo a = agent_of(*r);
+    if (r->at("env") != a.trained_env) continue;
+    const double trained = a.trained_frames > 0 && a.trained_frames < a.frames ? a.trained_frames : a.frames + a.phase2_frames;
+    points[std::round(trained / 1e5) / 10].returns[rl::method_label(rl::parse_method(a.method))].push_back(
+        r->at("terrains").at("all").at("mean_return").get<double>());
+  }
+  return points;
+}
+
+Table budget_table(const ReportInputs& in) {
+  Table t{"budget", "[JT] against [T] as the budget grows",
+          "FailureEnv runs of 4B frames (all terrains together), evaluated at checkpoints on the way (B/2, B, 2B) "
+          "and at their end: the return of [JT] CNN over the return of [T] at the same frames, each the mean over "
+          "its training seeds, with the lowest and highest [JT] seed's ratio; [SS] CNN 2B+2B over [T] 4B. "
+          "A checkpoint on the way is not a run of that budget: its penalty curriculum and its alpha ramp run "
+          "over 4B.",
+          {"Frames (M)", "[T] return (seeds)", "[JT] CNN return (seeds)", "[JT] / [T]", "[SS] CNN / [T]"},
+          {}};
+  for (const auto& [frames, p] : budget_points(in)) {
+    auto of = [&](const std::string& m) { return p.returns.count(m) ? p.returns.at(m) : std::vector<double>{}; };
+    const auto teacher = of("T"), jt = of("JT"), ss = of("SS");
+    auto cell = [](const std::vector<double>& v) {
+      return v.empty() ? std::string("–") : fmt(mean(v)) + " (" + std::to_string(v.size()) + ")";
+    };
+    const double den = teacher.empty() ? 0 : mean(teacher);
+    std::string ratio = "–", ss_ratio = "–";
+    if (!jt.empty() && den != 0) {
+      const auto [lo, hi] = std::minmax_element(jt.begin(), jt.end());
+      ratio = fmt(mean(jt) / den, 3) + (jt.size() > 1 ? "; " + fmt(*lo / den, 3) + " to " + fmt(*hi / den, 3) : "");
+    }
+    if (!ss.empty() && den != 0) ss_ratio = fmt(mean(ss) / den, 3);
+    t.rows.push_back({fmt(frames, 3), cell(teacher), cell(jt), ratio, ss_ratio});
+  }
+  return t;
+}
+
+std::string budget_figure(const ReportInputs& in) {
+  Series jt{"[JT] CNN / [T]", {}}, ss{"[SS] CNN B/2+B/2 / [T]", {}};
+  for (const auto& [frames, p] : budget_points(in)) {
+    if (!p.returns.count("T") || mean(p.returns.at("T")) == 0) continue;
+    const double den = mean(p.returns.at("T"));
+    if (p.returns.count("JT")) jt.points.emplace_back(frames, mean(p.returns.at("JT")) / den);
+    if (p.returns.count("SS")) ss.points.emplace_back(frames, mean(p.returns.at("SS")) / den);
+  }
+  if (jt.points.empty() && ss.points.empty()) return "";
+  std::vector<Series> series;
+  for (const Series* sr : {&jt, &ss})
+    if (!sr->points.empty()) series.push_back(*sr);
+  return "<h2 id=\"budget\">[JT] against [T] as the budget grows</h2>\n<div class=\"charts\">\n" +
+         line_chart("return over [T]'s at the same frames (FailureEnv)", "frames (M)", "ratio", series) + "</div>\n";
 }
 
 // The paper's Table II: (before, after, avg, p25, p50) per agent env and terrain; p25/p50 of
@@ -424,6 +486,21 @@ std::vector<TerrainRows> terrain_rows(const json& result) {
 const Statistic kP25 = [](const std::vector<double>& v) { return percentile(v, 25); };
 const Statistic kP50 = [](const std::vector<double>& v) { return percentile(v, 50); };
 
+// Each seed's mean of a per-robot figure over robots [begin, begin + count).
+std::optional<std::vector<double>> seed_means(const SeedGroup& g, const std::string& key, size_t begin, size_t count) {
+  const auto values = robots_of(g, key, begin, count);
+  if (!values) return std::nullopt;
+  std::vector<double> means;
+  for (const auto& v : *values) means.push_back(finite_mean(v));
+  return means;
+}
+
+// "mean [lo, hi]" with the seed as the unit; "–" with fewer than two seeds.
+std::string over_seeds(const SeedGroup& g, const std::string& key, size_t begin, size_t count) {
+  const auto means = seed_means(g, key, begin, count);
+  return means && means->size() > 1 ? interval(seed_interval(*means)) : "–";
+}
+
 Table table2(const ReportInputs& in) {
   Table t{"table2", "Table II: one joint locked at a random time",
           "Walking survival (the headline): the clock runs from the failure until a fall or a stall (forward velocity "
@@ -432,10 +509,14 @@ Table table2(const ReportInputs& in) {
           "the robots with a step after their failure alone. Survival: the clock stops at a fall only. Velocities in "
           "m/s, distance after in m. Mean over the training seeds given "
           "(Seeds) with a 95 % confidence interval in square brackets (paired bootstrap over seeds and instances, "
-          "1000 replicates, fixed seed). In round brackets: the paper's figure for an agent of the same training env.",
+          "1000 replicates, fixed seed); seed as unit: each seed's mean over its instances, with Student's t interval "
+          "over the seeds (the wider, as the seeds differ more than the instances' draws). Left the lane: robots up "
+          "when their window ended off the lane they failed on (mean over seeds). In round brackets: the paper's "
+          "figure for an agent of the same training env.",
           {"Agent", "Seeds", "Terrain", "Instances", "Velocity before", "Velocity after", "Walking avg %",
            "Walking avg %, up at failure", "Walking P25 %", "Walking P50 %", "Distance after", "Still walking",
-           "Survival avg %", "P25 %", "P50 %", "Fell before failure"},
+           "Survival avg %", "P25 %", "P50 %", "Fell before failure", "Walking avg %, seed as unit",
+           "Distance after, seed as unit", "Left the lane"},
           {}};
   for (const SeedGroup& g : seed_groups(in, Protocol::kSurvival)) {
     const json& first = *g.results.front();
@@ -462,6 +543,8 @@ Table table2(const ReportInputs& in) {
       for (int k = 0; k < 3; ++k)
         cells.push_back(paper ? with_paper(group_mean(g, row, keys[k]), (*paper)[2 + k]) : group_mean(g, row, keys[k]));
       cells.push_back(group_mean(g, row, "fell_before_failure", 6));
+      for (const char* key : {"walking", "distance_after_m"}) cells.push_back(over_seeds(g, key, begin, count));
+      cells.push_back(group_mean(g, row, "left_tile", 6));
       t.rows.push_back(cells);
     }
   }
@@ -475,9 +558,11 @@ Table table2_difference(const ReportInputs& in) {
           "The same method trained in each env, evaluated on the same episodes: FailureEnv's figure minus BaseEnv's, "
           "each the mean over its training seeds, with a 95 % confidence interval (paired bootstrap: the same "
           "instances drawn for both agents, each agent's seeds drawn with replacement; 1000 replicates, fixed seed). "
+          "Welch over seeds: the seed as the unit (each seed's mean over the instances), Welch's t interval. "
           "Above 0: FailureEnv's agent is ahead, as the paper claims; an interval that holds 0 does not tell them apart.",
           {"Agent", "Seeds (FailureEnv, BaseEnv)", "Terrain", "Velocity after", "Walking avg %",
-           "Walking avg %, up at failure", "Distance after", "Survival avg %"},
+           "Walking avg %, up at failure", "Distance after", "Survival avg %", "Walking avg %, Welch over seeds",
+           "Distance after, Welch over seeds"},
           {}};
   const auto groups = seed_groups(in, Protocol::kSurvival);
   for (const SeedGroup& f : groups) {
@@ -500,6 +585,10 @@ Table table2_difference(const ReportInputs& in) {
           cells.push_back(fv && bv && count > 0
                               ? interval(paired_difference(*fv, *bv, finite_mean, kReplicates, kBootstrapSeed))
                               : "–");
+        }
+        for (const char* key : {"walking", "distance_after_m"}) {
+          const auto fm = seed_means(f, key, begin, count), bm = seed_means(b, key, begin, count);
+          cells.push_back(fm && bm && fm->size() > 1 && bm->size() > 1 ? interval(welch_difference(*fm, *bm)) : "–");
         }
         t.rows.push_back(cells);
       }
@@ -713,7 +802,8 @@ ReportInputs read_report_inputs(const std::vector<std::string>& paths) {
 namespace {
 
 Report report_of(const ReportInputs& in, const std::string& title, const std::string& preface) {
-  const std::vector<Table> tables = {table1(in), returns_table(in), table2(in), table2_difference(in), level_table(in), multi_table(in), lock_table(in)};
+  std::vector<Table> tables = {table1(in), returns_table(in), table2(in), table2_difference(in), level_table(in), multi_table(in), lock_table(in)};
+  if (!of_protocol(in, Protocol::kReturn, "budget").empty()) tables.insert(tables.begin() + 1, budget_table(in));
   Report r;
   r.markdown = "# " + title + "\n\n" + (preface.empty() ? "" : preface + "\n\n");
   r.html = "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" + xml_escape(title) +
@@ -726,7 +816,7 @@ Report report_of(const ReportInputs& in, const std::string& title, const std::st
     r.markdown += markdown_table(t);
     r.html += html_table(t);
   }
-  r.html += survival_figures(in) + curves(in) + gaits(in) + "</body></html>\n";
+  r.html += budget_figure(in) + survival_figures(in) + curves(in) + gaits(in) + "</body></html>\n";
   if (!in.gaits.empty() || !in.runs.empty() || !of_protocol(in, Protocol::kSurvival).empty())
     r.markdown += "Figures (training curves, survival CDFs, velocities, gait diagrams): see the HTML report beside this file.\n";
   return r;

@@ -98,26 +98,27 @@ class Reproduction {
   Reproduction(const ReproduceOptions& o, const std::atomic<bool>& stop)
       : o_(o), scale_(scale_named(o.scale)), out_(o.out), stop_(stop), threads_(resolve_threads(o.threads)) {
     if (o.out.empty()) throw InputError("--out is required: the folder of the reproduction");
-    for (const char* d : {"runs", "results", "gait", "curves", "teachers", "students"}) fs::create_directories(out_ / d);
-    // Cheapest and most telling first, so a stopped reproduction has the main tables:
-    // Table I's [JT] and [SS] CNN before the extra seeds of Table II's intervals.
+    for (const char* d : {"runs", "results", "gait", "curves", "teachers", "students", "budget"}) fs::create_directories(out_ / d);
+    // Most telling first, so that a stopped reproduction has the main answers: Table I's
+    // denominator ([T] B, every seed), then [JT] CNN under both ramps with every seed, one
+    // env after the other; Table II's evaluations; the series against B; the rest of Table I.
     const std::vector<std::string> envs = {"failure", "base"};
-    for (const auto& env : envs) add_teacher(env);
     for (const auto& env : envs) add_standing(env);
-    for (const auto& env : envs) add_student(env, rl::Method::kJointTraining, rl::AdaptorKind::kCnn, false);
+    for (const auto& env : envs) {
+      for (unsigned long seed : seeds()) add_run(env, rl::Method::kTeacher, rl::AdaptorKind::kCnn, seed);
+      for (const std::string ramp : {"budget", "iterations"})
+        for (unsigned long seed : seeds()) add_run(env, rl::Method::kJointTraining, rl::AdaptorKind::kCnn, seed, ramp);
+    }
+    // Table II's agents: [JT] CNN under the preset's ramp, every seed.
     for (const auto& env : envs)
-      for (bool half : {true, false}) add_student(env, rl::Method::kSeparateSupervised, rl::AdaptorKind::kCnn, half);
-    // More training seeds: the Table II agents' ([JT] CNN), then [T] B's, Table I's
-    // denominator (one seed's teacher is known to no better than 15 %).
-    for (const rl::Method m : {rl::Method::kJointTraining, rl::Method::kTeacher})
-      for (const auto& env : envs)
-        for (unsigned long seed : o.seeds)
-          if (seed != o.seed) add_seed(env, m, seed);
-    // Table I's [JT] under the fixed ramp too (issue: the budget ramp may flatter [JT]).
-    for (const auto& env : envs) add_student(env, rl::Method::kJointTraining, rl::AdaptorKind::kCnn, false, "iterations");
-    for (const auto& env : envs) add_student(env, rl::Method::kJointTraining, rl::AdaptorKind::kTcn, false);
-    for (const auto& env : envs)
-      for (bool half : {true, false}) add_student(env, rl::Method::kSeparateSupervised, rl::AdaptorKind::kTcn, half);
+      for (unsigned long seed : seeds()) add_table2_evals(jt_cnn(env, seed), seed == o.seed);
+    add_budget_series("failure");
+    for (const auto& env : envs) {
+      add_run(env, rl::Method::kTeacher, rl::AdaptorKind::kCnn, o.seed, "", true);
+      for (bool half : {true, false}) add_ss(env, rl::AdaptorKind::kCnn, half);
+      add_run(env, rl::Method::kJointTraining, rl::AdaptorKind::kTcn, o.seed, config(env + "_jt_tcn").str("train.jt.ramp"));
+      for (bool half : {true, false}) add_ss(env, rl::AdaptorKind::kTcn, half);
+    }
     stages_.push_back({"write report.html and report.md", {}, 0, [this] { return write_report(); }});
   }
 
@@ -158,10 +159,17 @@ class Reproduction {
     return cfg;
   }
 
-  bool train(const Config& cfg, const fs::path& dir) {
+  // Trains (or resumes) the run in `dir` to its budget, or to `until` frames when given:
+  // true when it got there.
+  bool train(const Config& cfg, const fs::path& dir, int64_t until = -1) {
     rl::Trainer trainer(cfg, dir.string(), !rl::Trainer::newest_checkpoint(dir.string()).empty());
-    trainer.run(stop_);
-    return trainer.finished();
+    if (until < 0) {
+      trainer.run(stop_);
+      return trainer.finished();
+    }
+    const int64_t step = trainer.rollout_frames();
+    trainer.run(stop_, std::max<int64_t>(0, (until - trainer.frames() + step - 1) / step));
+    return trainer.frames() >= until;
   }
 
   // `prepare` runs when the stage starts, on a copy of `cfg` (for what exists only then).
@@ -169,10 +177,13 @@ class Reproduction {
   // (teachers/<agent>.pt or students/<agent>.pt, what a pending evaluation loads): with
   // results/ and gait/ they are all the report and the later stages read, so the run folders
   // may go once they are there. The checkpoint is one of the stage's outputs only for the
-  // teachers [SS] distils (add_teacher): folders from before the others were kept need not
+  // teachers [SS] distils (add_run): folders from before the others were kept need not
   // train again.
-  void add_train(const std::string& agent, const Config& cfg, double frames, std::function<void(Config&)> prepare = {}) {
-    const double cost = frames * frame_cost(rl::method_of(cfg), rl::parse_adaptor(cfg.str("networks.adaptor.kind")));
+  // `frames_left`: what is left to train when the stage starts (-1: `frames`), for the ETA.
+  void add_train(const std::string& agent, const Config& cfg, double frames, std::function<void(Config&)> prepare = {},
+                 double frames_left = -1) {
+    const double cost = (frames_left < 0 ? frames : frames_left) *
+                        frame_cost(rl::method_of(cfg), rl::parse_adaptor(cfg.str("networks.adaptor.kind")));
     const double total = static_cast<double>(rl::TrainSpec::from_config(cfg).total_frames());
     const bool teacher = rl::method_of(cfg) == rl::Method::kTeacher;
     const fs::path kept = out_ / (teacher ? teacher_checkpoint(agent) : "students/" + agent + ".pt");
@@ -203,21 +214,6 @@ class Reproduction {
     return kept.string();
   }
 
-  // [T] B/2 and [T] B are separate runs: each grows its penalty curriculum over its own
-  // budget, as the [JT] and [SS] runs it is compared with do. ([T] B trained on from [T] B/2
-  // would get its penalties whole at B/4, where a [JT] B run gets them at B/2.)
-  void add_teacher(const std::string& env) {
-    for (const bool half : {true, false}) {
-      const std::string agent = env + (half ? "_teacher_half" : "_teacher");
-      const long b = static_cast<long>(half ? scale_.budget / 2 : scale_.budget);
-      Config cfg = config(env + "_teacher");
-      cfg.set("train.frames", YAML::Node(b));
-      add_train(agent, cfg, b);
-      stages_.back().outputs.push_back(teacher_checkpoint(agent));  // what [SS] distils
-      add_evals(agent, false);
-    }
-  }
-
   // The standing controller in the env's teacher preset: Table I's floor.
   void add_standing(const std::string& env) {
     const Config cfg = config(env + "_teacher");
@@ -225,46 +221,111 @@ class Reproduction {
                      [cfg] { return std::pair{rl::standing_policy(cfg), std::string()}; });
   }
 
-  // One more training seed of [T] B (Table I's denominator) or of a Table II agent ([JT]
-  // CNN), evaluated for the mean over seeds of its Table I cell, and [JT] CNN for Table II.
-  void add_seed(const std::string& env, rl::Method m, unsigned long seed) {
+  // Training seeds: `seed` first, then the others of `seeds`.
+  std::vector<unsigned long> seeds() const {
+    std::vector<unsigned long> all = {o_.seed};
+    for (unsigned long s : o_.seeds)
+      if (s != o_.seed) all.push_back(s);
+    return all;
+  }
+  std::string seed_suffix(unsigned long seed) const { return seed == o_.seed ? "" : "_seed" + std::to_string(seed); }
+
+  // The preset's [JT] CNN (the default ramp) with `seed`: Table II's agent.
+  std::string jt_cnn(const std::string& env, unsigned long seed) const {
+    return env + "_jt_cnn_ramp_" + config(env + "_jt_cnn").str("train.jt.ramp") + seed_suffix(seed);
+  }
+
+  // A [T] or [JT] run of B (B/2 with `half`) and its return protocol. Every [T] run is its
+  // own, with its penalty curriculum over its own budget, as the [JT] and [SS] runs it is
+  // compared with (a [T] B trained on from [T] B/2 would get its penalties whole at B/4).
+  // [JT] names its ramp (train.jt.ramp), so that the preset's default can change without
+  // renaming a finished run. Agent: <env>_teacher[_half] or <env>_jt_<adaptor>_ramp_<ramp>,
+  // then _seed<k> for a seed other than `seed`.
+  void add_run(const std::string& env, rl::Method m, rl::AdaptorKind kind, unsigned long seed,
+               const std::string& ramp = "", bool half = false) {
     const bool teacher = m == rl::Method::kTeacher;
-    const std::string preset = env + (teacher ? "_teacher" : "_jt_cnn");
-    const std::string agent = preset + "_seed" + std::to_string(seed);
+    const std::string preset = env + (teacher ? std::string("_teacher") : std::string("_jt_") + rl::adaptor_name(kind));
+    const std::string agent = (teacher ? preset + (half ? "_half" : "") : preset + "_ramp_" + ramp) + seed_suffix(seed);
+    const long b = static_cast<long>(half ? scale_.budget / 2 : scale_.budget);
     Config cfg = config(preset);
     cfg.set("train.seed", YAML::Node(static_cast<long>(seed)));
-    cfg.set("train.frames", YAML::Node(static_cast<long>(scale_.budget)));
-    add_train(agent, cfg, scale_.budget);
-    if (!teacher) add_protocol(agent, Protocol::kSurvival, [](ProtocolOptions&) {});
+    cfg.set("train.frames", YAML::Node(b));
+    if (!teacher) cfg.set("train.jt.ramp", YAML::Node(ramp));
+    add_train(agent, cfg, b);
+    if (teacher) stages_.back().outputs.push_back(teacher_checkpoint(agent));  // what [SS] distils
     add_protocol(agent, Protocol::kReturn, [env](ProtocolOptions& p) { p.env = env; });
   }
 
-  // `ramp`: train.jt.ramp when not the preset's (agent <name>_ramp_<ramp>, return only).
-  void add_student(const std::string& env, rl::Method m, rl::AdaptorKind kind, bool half, const std::string& ramp = "") {
-    const std::string method = rl::method_name(m), adaptor = rl::adaptor_name(kind);
-    const std::string agent = env + "_" + method + "_" + adaptor + (half ? "_half" : "") + (ramp.empty() ? "" : "_ramp_" + ramp);
-    Config cfg = config(env + "_" + method + "_" + adaptor);
-    if (!ramp.empty()) cfg.set("train.jt.ramp", YAML::Node(ramp));
+  // [SS] B/2+B/2 or B+B: phase 1 is the [T] run of the same budget (seed `seed`), phase 2 phi.
+  void add_ss(const std::string& env, rl::AdaptorKind kind, bool half) {
+    const std::string agent = env + "_ss_" + rl::adaptor_name(kind) + (half ? "_half" : "");
     const long b = static_cast<long>(half ? scale_.budget / 2 : scale_.budget);
-    if (m == rl::Method::kJointTraining) {
-      cfg.set("train.frames", YAML::Node(b));
-      add_train(agent, cfg, b);
-    } else {  // phase 1 is the [T] run of the same budget
-      cfg.set("train.ss.phase1_frames", YAML::Node(b));
-      cfg.set("train.ss.phase2_frames", YAML::Node(b));
-      const fs::path teacher = out_ / teacher_checkpoint(env + (half ? "_teacher_half" : "_teacher"));
-      add_train(agent, cfg, b, [teacher](Config& c) { c.set("train.ss.teacher", YAML::Node(teacher.string())); });
-    }
-    add_evals(agent, m == rl::Method::kJointTraining && kind == rl::AdaptorKind::kCnn && !half && ramp.empty());
+    const fs::path teacher = out_ / teacher_checkpoint(env + (half ? "_teacher_half" : "_teacher"));
+    add_distilled(agent, env + "_ss_" + rl::adaptor_name(kind), b, teacher);
+    add_protocol(agent, Protocol::kReturn, [env](ProtocolOptions& p) { p.env = env; });
+  }
+  void add_distilled(const std::string& agent, const std::string& preset, long phase_frames, const fs::path& teacher) {
+    Config cfg = config(preset);
+    cfg.set("train.ss.phase1_frames", YAML::Node(phase_frames));
+    cfg.set("train.ss.phase2_frames", YAML::Node(phase_frames));
+    add_train(agent, cfg, phase_frames, [teacher](Config& c) { c.set("train.ss.teacher", YAML::Node(teacher.string())); });
   }
 
-  // Return protocol for every agent; the full set of protocols and gait diagrams for the
-  // paper's deployed students ([JT] CNN).
-  void add_evals(const std::string& agent, bool all) {
-    const std::string env = agent.rfind("failure", 0) == 0 ? "failure" : "base";
-    add_protocol(agent, Protocol::kReturn, [env](ProtocolOptions& p) { p.env = env; });
-    if (!all) return;
+  // [JT] against [T] as B grows: [T] and the preset's [JT] CNN at 4B with every seed, their
+  // returns at B/2, B and 2B on the way (checkpoints of the same runs, kept in budget/), and
+  // at 4B; [SS] CNN 2B+2B (seed `seed`) from a [T] 2B. Results carry study "budget", which
+  // keeps them out of Table I; agents <env>_teacher_<4B>M..., <env>_jt_cnn_ramp_<ramp>_<4B>M...
+  void add_budget_series(const std::string& env) {
+    const double series = 4 * scale_.budget;
+    const std::string tag = "_" + fmt(series / 1e6, 6) + "M";
+    auto budget_study = [env](ProtocolOptions& p) {
+      p.env = env;
+      p.study = "budget";
+    };
+    for (const bool teacher : {true, false})
+      for (unsigned long seed : seeds()) {
+        const std::string preset = env + (teacher ? "_teacher" : "_jt_cnn");
+        const std::string agent = (teacher ? preset : jt_cnn(env, o_.seed)) + tag + seed_suffix(seed);
+        Config cfg = config(preset);
+        cfg.set("train.seed", YAML::Node(static_cast<long>(seed)));
+        cfg.set("train.frames", YAML::Node(static_cast<long>(series)));
+        const double cost = frame_cost(rl::method_of(cfg), rl::AdaptorKind::kCnn);
+        double done = 0;
+        for (const double point : {scale_.budget / 2, scale_.budget, 2 * scale_.budget}) {
+          const std::string name = agent + "_at_" + fmt(point / 1e6, 6) + "M";
+          const std::string kept = "budget/" + name + ".pt";
+          // Done once its evaluation is: budget/ need not travel with the other folders.
+          stages_.push_back({"train " + agent + " to " + fmt(point / 1e6) + "M of its " + fmt(series / 1e6) + "M frames",
+                             {"results/" + name + ".return.json"}, (point - done) * cost, [this, agent, cfg, point, kept] {
+                               if (!train(cfg, run_dir(agent), static_cast<int64_t>(point))) return false;
+                               fs::copy_file(rl::Trainer::newest_checkpoint(run_dir(agent).string()), out_ / kept,
+                                             fs::copy_options::overwrite_existing);
+                               return true;
+                             }});
+          add_protocol_run(name + ".return", Protocol::kReturn, budget_study, [this, kept] {
+            const std::string checkpoint = (out_ / kept).string();
+            return std::pair{rl::load_policy(checkpoint), checkpoint};
+          });
+          done = point;
+        }
+        add_train(agent, cfg, series, {}, series - done);
+        add_protocol(agent, Protocol::kReturn, budget_study);
+      }
+    const std::string teacher = env + "_teacher_" + fmt(2 * scale_.budget / 1e6, 6) + "M";
+    Config cfg = config(env + "_teacher");
+    cfg.set("train.frames", YAML::Node(static_cast<long>(2 * scale_.budget)));
+    add_train(teacher, cfg, 2 * scale_.budget);
+    stages_.back().outputs.push_back(teacher_checkpoint(teacher));
+    const std::string ss = env + "_ss_cnn" + tag + "_half";
+    add_distilled(ss, env + "_ss_cnn", static_cast<long>(2 * scale_.budget), out_ / teacher_checkpoint(teacher));
+    add_protocol(ss, Protocol::kReturn, budget_study);
+  }
+
+  // Table II's protocols for a [JT] CNN agent: survival with every seed; with `all`, the
+  // lock modes, several joints and the gait diagrams too.
+  void add_table2_evals(const std::string& agent, bool all) {
     add_protocol(agent, Protocol::kSurvival, [](ProtocolOptions&) {});
+    if (!all) return;
     add_protocol(agent, Protocol::kLockModes, [](ProtocolOptions&) {});
     for (const auto& [k, placement] : {std::pair{2, "across_legs"}, std::pair{3, "same_leg"}, std::pair{3, "across_legs"}})
       add_protocol(agent, Protocol::kMulti, [k = k, placement = std::string(placement)](ProtocolOptions& p) {

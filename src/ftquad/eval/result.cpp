@@ -54,7 +54,7 @@ json AgentInfo::to_json() const {
   return {{"checkpoint", checkpoint}, {"policy", policy},         {"method", method},
           {"adaptor", adaptor},       {"trained_env", trained_env}, {"trained_terrains", trained_terrains},
           {"train_seed", train_seed}, {"jt_ramp", jt_ramp},       {"frames", frames},
-          {"phase2_frames", phase2_frames}};
+          {"phase2_frames", phase2_frames}, {"trained_frames", trained_frames}};
 }
 
 AgentInfo AgentInfo::from_json(const json& j, int version) {
@@ -71,6 +71,7 @@ AgentInfo AgentInfo::from_json(const json& j, int version) {
   if (version >= 2) {
     read(j, "frames", a.frames);
     read(j, "phase2_frames", a.phase2_frames);
+    read(j, "trained_frames", a.trained_frames);
   } else if (j.contains("frames")) {
     std::string text;
     read(j, "frames", text);
@@ -82,9 +83,11 @@ AgentInfo AgentInfo::from_json(const json& j, int version) {
 }
 
 json ResultHeader::to_json() const {
-  return {{"version", version},           {"protocol", protocol_name(protocol)}, {"label", label},
-          {"agent", agent.to_json()},     {"seed", seed},                        {"terrain_seed", terrain_seed},
-          {"trained_terrain_seed", trained_terrain_seed}, {"instances", instances}};
+  json j = {{"version", version},           {"protocol", protocol_name(protocol)}, {"label", label},
+            {"agent", agent.to_json()},     {"seed", seed},                        {"terrain_seed", terrain_seed},
+            {"trained_terrain_seed", trained_terrain_seed}, {"instances", instances}};
+  if (!study.empty()) j["study"] = study;
+  return j;
 }
 
 ResultHeader ResultHeader::from_json(const json& j) {
@@ -100,6 +103,7 @@ ResultHeader ResultHeader::from_json(const json& j) {
   read(j, "terrain_seed", h.terrain_seed);
   read(j, "trained_terrain_seed", h.trained_terrain_seed);
   read(j, "instances", h.instances);
+  read(j, "study", h.study);
   return h;
 }
 

@@ -30,6 +30,9 @@ struct AgentInfo {
   std::string jt_ramp;          // [JT]'s train.jt.ramp ("" else)
   int64_t frames = 0;           // the budget: train.frames, or [SS]'s phase 1
   int64_t phase2_frames = 0;    // [SS]'s phase 2 (0 else)
+  // Frames the evaluated checkpoint had trained (0: unknown, a policy.pt): below the budget
+  // for a checkpoint taken on the way (the report's series against B).
+  int64_t trained_frames = 0;
 
   std::string budget_text() const;  // "4M", "2M+2M" ([SS]), "0" (standing)
   nlohmann::json to_json() const;
@@ -46,6 +49,7 @@ struct ResultHeader {
   unsigned long seed = 0;
   long terrain_seed = 0, trained_terrain_seed = 0;
   int instances = 0;
+  std::string study;  // "" (not written): the paper's tables; "budget": the series against B
 
   nlohmann::json to_json() const;
   static ResultHeader from_json(const nlohmann::json& j);

@@ -79,4 +79,60 @@ Estimate paired_difference(const std::vector<std::vector<double>>& a, const std:
   return weighted_bootstrap({&a, &b}, {1.0, -1.0}, statistic, replicates, seed);
 }
 
+namespace {
+
+double sample_variance(const std::vector<double>& v) {
+  const double m = mean(v);
+  double ss = 0;
+  for (double x : v) ss += (x - m) * (x - m);
+  return ss / static_cast<double>(v.size() - 1);
+}
+
+void need_two(const std::vector<double>& v, const char* what) {
+  if (v.size() < 2) throw InputError(std::string("an interval over seeds needs two seeds or more ") + what);
+}
+
+// P(0 < T < x) for Student's t with df degrees of freedom: Simpson's rule on the density.
+double t_half_mass(double x, double df) {
+  const double c = std::exp(std::lgamma((df + 1) / 2) - std::lgamma(df / 2)) / std::sqrt(df * M_PI);
+  auto density = [&](double t) { return c * std::pow(1 + t * t / df, -(df + 1) / 2); };
+  const int n = 4000;  // even
+  const double h = x / n;
+  double sum = density(0) + density(x);
+  for (int k = 1; k < n; ++k) sum += (k % 2 ? 4 : 2) * density(k * h);
+  return sum * h / 3;
+}
+
+}  // namespace
+
+double t_quantile_975(double df) {
+  if (!(df > 0)) throw InputError("Student's t needs positive degrees of freedom");
+  double lo = 0, hi = 1;
+  while (t_half_mass(hi, df) < 0.475) hi *= 2;
+  for (int k = 0; k < 60; ++k) {
+    const double mid = (lo + hi) / 2;
+    (t_half_mass(mid, df) < 0.475 ? lo : hi) = mid;
+  }
+  return (lo + hi) / 2;
+}
+
+Estimate seed_interval(const std::vector<double>& seeds) {
+  need_two(seeds, "");
+  const double m = mean(seeds), n = static_cast<double>(seeds.size());
+  const double half = t_quantile_975(n - 1) * std::sqrt(sample_variance(seeds) / n);
+  return {m, m - half, m + half};
+}
+
+Estimate welch_difference(const std::vector<double>& a, const std::vector<double>& b) {
+  need_two(a, "on each side");
+  need_two(b, "on each side");
+  const double va = sample_variance(a) / static_cast<double>(a.size()), vb = sample_variance(b) / static_cast<double>(b.size());
+  const double d = mean(a) - mean(b), se = std::sqrt(va + vb);
+  if (se == 0) return {d, d, d};
+  const double df = (va + vb) * (va + vb) /
+                    (va * va / static_cast<double>(a.size() - 1) + vb * vb / static_cast<double>(b.size() - 1));
+  const double half = t_quantile_975(df) * se;
+  return {d, d - half, d + half};
+}
+
 }  // namespace ftquad::eval

@@ -37,4 +37,13 @@ Estimate paired_bootstrap(const std::vector<std::vector<double>>& values, const 
 Estimate paired_difference(const std::vector<std::vector<double>>& a, const std::vector<std::vector<double>>& b,
                            const Statistic& statistic, int replicates, uint64_t seed);
 
+// The seed as the unit: each value one seed's figure. seed_interval is the mean with its
+// 95 % Student t interval (n - 1 degrees of freedom); welch_difference the difference of
+// two means with Welch's interval (Welch-Satterthwaite degrees of freedom). Both need two
+// values a side, else InputError.
+Estimate seed_interval(const std::vector<double>& seeds);
+Estimate welch_difference(const std::vector<double>& a, const std::vector<double>& b);
+// The 97.5 % quantile of Student's t with `df` > 0 degrees of freedom (not only whole ones).
+double t_quantile_975(double df);
+
 }  // namespace ftquad::eval

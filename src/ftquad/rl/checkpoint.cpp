@@ -187,6 +187,7 @@ LoadedPolicy load_policy(const std::string& path) {
   if (format == kCheckpointFormat) {
     p.student = trains_student(method_of(p.config));
     p.has_teacher = true;
+    p.trained_frames = read_int(a, "state/frames");
     p.agent->load_parts(a, AgentImpl::all_parts());
   } else if (format == kPolicyFormat) {
     p.student = read_string(a, "deploy", path) == "student";

@@ -41,6 +41,7 @@ struct LoadedPolicy {
   bool student = true;       // acts on z_hat (else on the teacher's z)
   bool has_teacher = false;  // mu is loaded (training checkpoints and teachers' policies)
   bool standing = false;     // the standing controller (standing_policy), nothing trained
+  int64_t trained_frames = 0;  // a training checkpoint's frames so far (0: a policy.pt)
   Config config;        // the training config (the standing controller's: its env)
 };
 LoadedPolicy load_policy(const std::string& path);

@@ -16,14 +16,10 @@ double heading(const VecEnv& env, int i) {
   return yaw_of(env.data(i)->qpos + env.scene().robot().root_qpos + 3);  // w, x, y, z
 }
 
-// The (level, column) of the tile under env i's base; -1 each off the tiles.
+// The (level, column) of the tile (or lane) under env i's base; -1 each off the tiles.
 std::array<int, 2> tile_under(const VecEnv& env, int i) {
   const mjtNum* p = env.data(i)->qpos + env.scene().robot().root_qpos;
-  const Terrain& t = env.terrain();
-  const int level = static_cast<int>(std::floor(p[0] / t.spec().tile_size));
-  const int column = static_cast<int>(std::floor(p[1] / t.spec().tile_size));
-  if (level < 0 || level >= t.levels() || column < 0 || column >= t.num_types()) return {-1, -1};
-  return {level, column};
+  return env.terrain().tile_at(p[0], p[1]);
 }
 
 double wrapped_degrees(double radians) { return std::abs(std::remainder(radians, 2 * M_PI)) * 180.0 / M_PI; }

@@ -34,6 +34,7 @@ TerrainSpec TerrainSpec::from_config(const Config& cfg) {
   s.resolution = cfg.num("terrain.resolution");
   s.border = cfg.num("terrain.border");
   s.platform = cfg.num("terrain.platform");
+  s.lane_tiles = cfg.integer("terrain.lane_tiles");
   s.seed = static_cast<unsigned long>(cfg.integer("terrain.seed"));
   s.slope_max_deg = cfg.num("terrain.slope_max_deg");
   s.rough_noise = cfg.num("terrain.rough_noise");
@@ -51,6 +52,7 @@ TerrainSpec TerrainSpec::from_config(const Config& cfg) {
   if (!(s.resolution > 0) || !(s.tile_size >= 4 * s.resolution))
     throw InputError("config keys 'terrain.resolution' and 'terrain.tile_size' must be positive, a tile at least 4 samples wide");
   if (!(s.border >= 0)) throw InputError("config key 'terrain.border' must not be negative");
+  if (s.lane_tiles < 0) throw InputError("config key 'terrain.lane_tiles' must not be negative");
   if (!(s.discrete_min_height >= 0 && s.discrete_max_height >= s.discrete_min_height) ||
       !(s.stairs_min_step_height >= 0 && s.stairs_max_step_height >= s.stairs_min_step_height))
     throw InputError("config keys 'terrain.discrete.*_height' and 'terrain.stairs.*_step_height' need 0 <= min <= max");
@@ -62,24 +64,29 @@ TerrainSpec TerrainSpec::from_config(const Config& cfg) {
 Terrain::Terrain(TerrainSpec spec) : spec_(std::move(spec)) {
   const int tile_n = static_cast<int>(std::lround(spec_.tile_size / spec_.resolution));
   const int border_n = static_cast<int>(std::lround(spec_.border / spec_.resolution));
-  nx_ = spec_.levels * tile_n + 2 * border_n + 1;
-  ny_ = num_types() * tile_n + 2 * border_n + 1;
+  const bool lanes = spec_.lane_tiles > 0;
+  nx_ = (lanes ? spec_.lane_tiles : spec_.levels) * tile_n + 2 * border_n + 1;
+  ny_ = (lanes ? spec_.levels : 1) * num_types() * tile_n + 2 * border_n + 1;
   constexpr double kMaxSamples = 1e8;  // 400 MB of floats, far beyond any sensible terrain
   if (static_cast<double>(nx_) * ny_ > kMaxSamples)
     throw InputError("terrain of " + std::to_string(nx_) + " x " + std::to_string(ny_) +
                      " samples is too large: reduce terrain.levels, tile_size, border or types, or raise resolution");
   heights_.assign(static_cast<size_t>(nx_) * ny_, 0.0f);
+  // Tile k of (level, col): at grid cell (level, col), or k along lane level * types + col.
   for (int level = 0; level < spec_.levels; ++level)
-    for (int col = 0; col < num_types(); ++col) {
-      const unsigned long tile_seed = spec_.seed * 1000003ul + static_cast<unsigned long>(level * 1009 + col);
-      float* corner = heights_.data() + static_cast<size_t>(border_n + col * tile_n) * nx_ + border_n + level * tile_n;
-      fill_tile(spec_.types[col], difficulty(level), is_pit(level, col), spec_, tile_seed, tile_n, corner, nx_);
-    }
+    for (int col = 0; col < num_types(); ++col)
+      for (int k = 0; k < std::max(spec_.lane_tiles, 1); ++k) {
+        const unsigned long tile_seed =
+            spec_.seed * 1000003ul + static_cast<unsigned long>(level * 1009 + col) + 100003ul * static_cast<unsigned long>(k);
+        const int gx = lanes ? k : level, gy = lanes ? level * num_types() + col : col;
+        float* corner = heights_.data() + static_cast<size_t>(border_n + gy * tile_n) * nx_ + border_n + gx * tile_n;
+        fill_tile(spec_.types[col], difficulty(level), is_pit(level, col, k), spec_, tile_seed, tile_n, corner, nx_);
+      }
 }
 
-bool Terrain::is_pit(int level, int column) const {
+bool Terrain::is_pit(int level, int column, int k) const {
   const TileType t = spec_.types[column];
-  return (t == TileType::kSmoothSlope || t == TileType::kRoughSlope) && (level + column) % 2 == 1;
+  return (t == TileType::kSmoothSlope || t == TileType::kRoughSlope) && (level + column + k) % 2 == 1;
 }
 
 bool Terrain::is_flat() const {
@@ -87,7 +94,19 @@ bool Terrain::is_flat() const {
 }
 
 std::array<double, 2> Terrain::tile_center(int level, int column) const {
+  if (spec_.lane_tiles > 0) return {0.5 * spec_.tile_size, (level * num_types() + column + 0.5) * spec_.tile_size};
   return {(level + 0.5) * spec_.tile_size, (column + 0.5) * spec_.tile_size};
+}
+
+std::array<int, 2> Terrain::tile_at(double x, double y) const {
+  const double gx = std::floor(x / spec_.tile_size), gy = std::floor(y / spec_.tile_size);
+  if (spec_.lane_tiles > 0) {
+    if (gx < 0 || gx >= spec_.lane_tiles || gy < 0 || gy >= spec_.levels * num_types()) return {-1, -1};
+    const int lane = static_cast<int>(gy);
+    return {lane / num_types(), lane % num_types()};
+  }
+  if (gx < 0 || gx >= spec_.levels || gy < 0 || gy >= num_types()) return {-1, -1};
+  return {static_cast<int>(gx), static_cast<int>(gy)};
 }
 
 double Terrain::height(double x, double y) const {
