@@ -155,6 +155,9 @@ train:
     criterion:                  # all must hold for `hold` iterations in a row
       episode_length_s: 8.0     # mean length of the episodes that ended
       forward_velocity: 0.3     # m/s, mean over the iteration's steps
+      # mean return of the episodes that ended, as a share of an episode walking at the
+      # target with no penalty (forward scale x target velocity x episode length); 0: off
+      return_share: 0.0
       hold: 5
     ramp: budget                # budget: alpha 0 -> 1 from the criterion to ramp_end_fraction x B | iterations
     ramp_end_fraction: 0.5      # budget ramp: alpha reaches 1 at this fraction of the frame budget B

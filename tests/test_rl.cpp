@@ -88,10 +88,23 @@ void meet_criterion(rl::JointSchedule& sch) {
   const double length[] = {10, 10, 10, 10, 4, 10, 10, 10};
   const double velocity[] = {0.5, 0.5, 0.1, 0.5, 0.5, 0.5, 0.5, 0.5};  // 3rd: slow; 5th: too short
   for (int k = 0; k < 8; ++k) {
-    sch.observe(length[k], velocity[k], 30 + 10 * k);
+    sch.observe(length[k], velocity[k], 0, 30 + 10 * k);
     EXPECT_EQ(sch.alpha(), 0.0) << k;
     EXPECT_DOUBLE_EQ(sch.beta(), 1.0);
   }
+}
+
+// The return criterion: alpha waits for the walk's return as well as for length and speed.
+TEST(JointSchedule, TheReturnCriterionWaitsForTheWalksReturn) {
+  rl::ScheduleSpec spec = schedule_spec(rl::RampKind::kIterations);
+  spec.return_share = 0.25;
+  spec.walk_return = 20;  // so the criterion asks for a return of 5
+  rl::JointSchedule sch(spec);
+  for (int k = 0; k < 6; ++k) sch.observe(10, 0.5, 4.9, 10 * k);  // long, fast, but not yet the walk
+  EXPECT_EQ(sch.alpha(), 0.0);
+  for (int k = 0; k < 3; ++k) sch.observe(10, 0.5, 5.0, 100 + 10 * k);
+  sch.observe(10, 0.5, 5.0, 130);
+  EXPECT_DOUBLE_EQ(sch.alpha(), 0.25);  // held 3 times, then one ramp iteration
 }
 
 TEST(JointSchedule, TheIterationsRampRisesOverItsIterationsOnceTheCriterionHeld) {
@@ -99,7 +112,7 @@ TEST(JointSchedule, TheIterationsRampRisesOverItsIterationsOnceTheCriterionHeld)
   meet_criterion(sch);
   const double expected[] = {0.25, 0.5, 0.75, 1.0, 1.0, 1.0};
   for (double a : expected) {
-    sch.observe(0, 0, 0);  // once ramping, statistics no longer matter
+    sch.observe(0, 0, 0, 0);  // once ramping, statistics no longer matter
     EXPECT_DOUBLE_EQ(sch.alpha(), a);
     EXPECT_DOUBLE_EQ(sch.beta(), 1.0 + (0.2 - 1.0) * a);
   }
@@ -110,7 +123,7 @@ TEST(JointSchedule, TheBudgetRampEndsAtItsFractionOfTheBudget) {
   meet_criterion(sch);  // the ramp starts at 100 frames and must reach 1 at 500
   const std::pair<int64_t, double> expected[] = {{200, 0.25}, {300, 0.5}, {480, 0.95}, {500, 1.0}, {700, 1.0}};
   for (const auto& [frames, a] : expected) {
-    sch.observe(0, 0, frames);
+    sch.observe(0, 0, 0, frames);
     EXPECT_DOUBLE_EQ(sch.alpha(), a) << frames;
     EXPECT_DOUBLE_EQ(sch.beta(), 1.0 + (0.2 - 1.0) * a);
   }
@@ -120,9 +133,9 @@ TEST(JointSchedule, TheBudgetRampEndsAtItsFractionOfTheBudget) {
   EXPECT_DOUBLE_EQ(resumed.alpha(), 0.5);
   // Met only after half the budget, the ramp runs to the end of it.
   rl::JointSchedule late(schedule_spec(rl::RampKind::kBudget));
-  for (int64_t frames : {600, 700, 800}) late.observe(10, 0.5, frames);
+  for (int64_t frames : {600, 700, 800}) late.observe(10, 0.5, 0, frames);
   EXPECT_EQ(late.alpha(), 0.0);
-  late.observe(0, 0, 900);
+  late.observe(0, 0, 0, 900);
   EXPECT_DOUBLE_EQ(late.alpha(), 0.5);
 }
 

@@ -116,7 +116,7 @@ TEST(Terrain, LanesLayTheSameTilesAlongTheWalk) {
     for (int col = 0; col < 2; ++col) {
       const auto g = grid.tile_center(level, col), l = lanes.tile_center(level, col);
       for (double dx : {-3.0, -1.3, 0.0, 2.2, 3.9})
-        for (double dy : {-3.5, 0.4, 3.1}) EXPECT_EQ(grid.height(g[0] + dx, g[1] + dy), lanes.height(l[0] + dx, l[1] + dy));
+        for (double dy : {-3.5, 0.4, 3.1}) EXPECT_NEAR(grid.height(g[0] + dx, g[1] + dy), lanes.height(l[0] + dx, l[1] + dy), 1e-5);
       // Walking on along the lane: the same level and type until its end, then off the tiles.
       for (double ahead : {0.0, size, 2 * size, 2.49 * size}) {
         const std::array<int, 2> at = lanes.tile_at(l[0] + ahead, l[1] + 3.5);

@@ -16,6 +16,9 @@ ScheduleSpec ScheduleSpec::from_config(const Config& cfg) {
   ScheduleSpec s;
   s.episode_length_s = cfg.num("train.jt.criterion.episode_length_s");
   s.forward_velocity = cfg.num("train.jt.criterion.forward_velocity");
+  s.return_share = cfg.num("train.jt.criterion.return_share");
+  s.walk_return = cfg.num("reward.scales.forward_velocity") * cfg.num("reward.target_velocity") * cfg.num("env.episode_length_s");
+  if (s.return_share < 0 || s.return_share > 1) throw InputError("'train.jt.criterion.return_share' must lie in [0, 1]");
   s.hold = cfg.integer("train.jt.criterion.hold");
   s.ramp = parse_ramp_kind(cfg.str("train.jt.ramp"));
   s.ramp_end_fraction = cfg.num("train.jt.ramp_end_fraction");
@@ -30,13 +33,14 @@ ScheduleSpec ScheduleSpec::from_config(const Config& cfg) {
   return s;
 }
 
-void JointSchedule::observe(double episode_length_s, double forward_velocity, int64_t frames) {
+void JointSchedule::observe(double episode_length_s, double forward_velocity, double mean_return, int64_t frames) {
   frames_ = frames;
   if (ramp_ >= 0) {
     ++ramp_;
     return;
   }
-  const bool met = episode_length_s >= spec_.episode_length_s && forward_velocity >= spec_.forward_velocity;
+  const bool met = episode_length_s >= spec_.episode_length_s && forward_velocity >= spec_.forward_velocity &&
+                   mean_return >= spec_.return_share * spec_.walk_return;
   held_ = met ? held_ + 1 : 0;
   if (held_ >= spec_.hold) ramp_ = 0, ramp_start_ = frames;
 }

@@ -1,7 +1,9 @@
 #pragma once
 // The joint-training schedule of alpha and beta. alpha stays 0 (the policy acts on the
 // teacher's z) until the policy controls well: every criterion holds for `hold` iterations in
-// a row. Then alpha rises linearly to 1 while beta goes from beta_start to beta_end with it;
+// a row. The return criterion (off by default) waits for the walk itself: the mean return of
+// the episodes that ended is at least `return_share` of what an episode earns walking at
+// the target with no penalty (the forward term's scale x v* x the episode length). Then alpha rises linearly to 1 while beta goes from beta_start to beta_end with it;
 // from then on only z_hat drives the policy. The paper's alpha "gradually increases with the
 // progression of training", so by default (kBudget) the ramp ends at a fraction of the frame
 // budget B; kIterations ramps over a fixed number of iterations instead (docs/learning.md).
@@ -17,6 +19,8 @@ RampKind parse_ramp_kind(const std::string& name);  // budget | iterations
 
 struct ScheduleSpec {
   double episode_length_s = 8, forward_velocity = 0.3;
+  double return_share = 0;  // 0: no return criterion
+  double walk_return = 0;   // the forward term's scale x v* x env.episode_length_s
   int hold = 5;
   RampKind ramp = RampKind::kBudget;
   double ramp_end_fraction = 0.5;  // kBudget: alpha reaches 1 at this fraction of B
@@ -29,9 +33,9 @@ struct ScheduleSpec {
 class JointSchedule {
  public:
   explicit JointSchedule(const ScheduleSpec& spec) : spec_(spec) {}
-  // One call per training iteration, with that iteration's statistics and the run's frame
-  // count after it.
-  void observe(double episode_length_s, double forward_velocity, int64_t frames);
+  // One call per training iteration, with that iteration's statistics (mean return of the
+  // episodes that ended, full penalties) and the run's frame count after it.
+  void observe(double episode_length_s, double forward_velocity, double mean_return, int64_t frames);
   double alpha() const;
   double beta() const { return spec_.beta_start + (spec_.beta_end - spec_.beta_start) * alpha(); }
 

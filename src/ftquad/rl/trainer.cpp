@@ -271,7 +271,8 @@ void Trainer::iterate(bool with_check) {
   state_.iteration += 1;
   state_.frames += rollout_frames();
   if (spec_.method == Method::kJointTraining)
-    schedule_.observe(last_.mean_episode_length * env_->spec().task.control_dt(), last_.forward_velocity, state_.frames);
+    schedule_.observe(last_.mean_episode_length * env_->spec().task.control_dt(), last_.forward_velocity, last_.mean_reward,
+                      state_.frames);
   const double iteration_s = since(start);
   state_.wall_s += iteration_s;
   last_fps_ = rollout_frames() / iteration_s;
