@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # The small-scale rerun in the background (docs/results/README.md), over several sittings:
 #   scripts/rerun.sh start [OUT]    start or resume `ftquad reproduce` in OUT (default
-#                                   runs/rerun) with nohup, from OUT/ftquad, a copy of
-#                                   build/ftquad made at the first start (so the rerun's
-#                                   stages all come from one binary), and persist every
-#                                   5 minutes while it runs;
+#                                   runs/rerun) with nohup, from OUT/ftquad and OUT/configs,
+#                                   copies of build/ftquad and configs/ made at the first
+#                                   start (so the rerun's stages all come from one binary
+#                                   and one set of presets), and persist every 5 minutes
+#                                   while it runs;
 #   scripts/rerun.sh persist [OUT]  copy OUT's finished stages (results, curves, teachers,
 #                                   gait diagrams) into docs/results/rerun/data and write
 #                                   docs/results/rerun/report.{md,html} from them.
@@ -34,7 +35,9 @@ case "$what" in
   start)
     mkdir -p "$out"
     [ -x "$out/ftquad" ] || cp build/ftquad "$out/ftquad"
-    nohup "$out/ftquad" "${args[@]}" >> "$out/log" 2>&1 &
+    [ -d "$out/configs" ] || cp -r configs "$out/configs"
+    [ -e "$out/assets" ] || ln -s "$PWD/assets" "$out/assets"  # the presets' ${FTQUAD_ROOT}/assets
+    FTQUAD_CONFIG_DIR="$out/configs" nohup "$out/ftquad" "${args[@]}" >> "$out/log" 2>&1 &
     pid=$!
     echo "rerun: pid $pid, log $out/log, binary $out/ftquad"
     nohup bash -c "while kill -0 $pid 2> /dev/null; do sleep 300; '$0' persist '$out'; done; '$0' persist '$out'" \
