@@ -293,34 +293,34 @@ TEST(CrashConsistency, ReproduceKilledBetweenAndInsideStagesGoesOnEndsWholeAndSk
   for (const char* kept : {"curves/failure_teacher.jsonl", "teachers/failure_teacher.pt"}) fs::remove(moved / kept);
   // Stopped after a student's training, before its evaluations: they load its kept
   // checkpoint, and score what they scored from the run folder.
-  for (const char* pending : {"results/base_jt_cnn_seed2.return.json", "gait/failure_jt_cnn_RL_calf.svg"}) fs::remove(moved / pending);
+  for (const char* pending : {"results/base_jt_cnn_ramp_budget_seed2.return.json", "gait/failure_jt_cnn_ramp_budget_RL_calf.svg"}) fs::remove(moved / pending);
   const test::CliRun third = run_to_end(moved);
   ASSERT_EQ(third.code, 0) << third.output;
   EXPECT_NE(third.output.find("train failure_teacher "), std::string::npos) << third.output;
   EXPECT_EQ(third.output.find("train failure_teacher_half"), std::string::npos) << third.output;
-  EXPECT_EQ(third.output.find("train base_jt_cnn_seed2"), std::string::npos) << third.output;
-  EXPECT_EQ(announced(third.output, "evaluate "), std::vector<std::string>{"evaluate base_jt_cnn_seed2.return"}) << third.output;
+  EXPECT_EQ(third.output.find("train base_jt_cnn_ramp_budget_seed2"), std::string::npos) << third.output;
+  EXPECT_EQ(announced(third.output, "evaluate "), std::vector<std::string>{"evaluate base_jt_cnn_ramp_budget_seed2.return"}) << third.output;
   // Curves of the whole budget; their values may differ after the first checkpoint, where
   // the first folder's run may have been resumed (a resume restarts the episodes).
   const auto retrained = test::json_lines(moved / "curves" / "failure_teacher.jsonl"),
              first = test::json_lines(out / "curves" / "failure_teacher.jsonl");
   ASSERT_EQ(retrained.size(), first.size());
   EXPECT_EQ(retrained.front(), first.front());
-  EXPECT_EQ(read(moved / "gait" / "failure_jt_cnn_RL_calf.svg"), read(out / "gait" / "failure_jt_cnn_RL_calf.svg"));
+  EXPECT_EQ(read(moved / "gait" / "failure_jt_cnn_ramp_budget_RL_calf.svg"), read(out / "gait" / "failure_jt_cnn_ramp_budget_RL_calf.svg"));
   auto scores = [](const fs::path& file) {  // the JSON but the checkpoint's path
     auto j = nlohmann::json::parse(read(file));
     j["agent"].erase("checkpoint");
     return j;
   };
-  const fs::path seed2 = fs::path("results") / "base_jt_cnn_seed2.return.json";
+  const fs::path seed2 = fs::path("results") / "base_jt_cnn_ramp_budget_seed2.return.json";
   EXPECT_EQ(scores(moved / seed2), scores(out / seed2));
-  EXPECT_EQ(nlohmann::json::parse(read(moved / seed2))["agent"]["checkpoint"], (moved / "students" / "base_jt_cnn_seed2.pt").string());
+  EXPECT_EQ(nlohmann::json::parse(read(moved / seed2))["agent"]["checkpoint"], (moved / "students" / "base_jt_cnn_ramp_budget_seed2.pt").string());
   // With neither the run folder nor the kept checkpoint: one message naming what to delete.
   fs::remove(moved / seed2);
-  fs::remove(moved / "students" / "base_jt_cnn_seed2.pt");
+  fs::remove(moved / "students" / "base_jt_cnn_ramp_budget_seed2.pt");
   const test::CliRun lost = run_to_end(moved);
   EXPECT_EQ(lost.code, 2) << lost.output;
-  EXPECT_NE(lost.output.find("delete " + (moved / "curves" / "base_jt_cnn_seed2.jsonl").string()), std::string::npos) << lost.output;
+  EXPECT_NE(lost.output.find("delete " + (moved / "curves" / "base_jt_cnn_ramp_budget_seed2.jsonl").string()), std::string::npos) << lost.output;
   EXPECT_FALSE(fs::exists(moved / seed2));
   EXPECT_NE(read(moved / "report.html").find("id=\"curves\""), std::string::npos);
   // Table I's fixed-ramp [JT] column has a figure in both rows.
