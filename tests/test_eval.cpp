@@ -494,6 +494,28 @@ TEST(Report, TableIDividesByTheIndependentTeacherAndShowsTheStandingFloor) {
   EXPECT_NE(ramps.find("| jt cnn 4M, fixed ramp (FailureEnv) |"), std::string::npos) << ramps;
 }
 
+// The series against B: each point's [JT] over the [T] of the same frames, [SS] 8M+8M at
+// 16M, and none of it in Table I.
+TEST(Report, TheBudgetSeriesDividesEachPointByTheTeacherOfTheSameFrames) {
+  auto point = [](const std::string& method, int64_t trained, double ret) {
+    nlohmann::json r = return_result(method, method == "teacher" ? "" : "cnn", "", ret);
+    r["version"] = 2;
+    r["study"] = "budget";
+    r["agent"]["frames"] = method == "ss" ? 8000000 : 16000000;
+    r["agent"]["phase2_frames"] = method == "ss" ? 8000000 : 0;
+    r["agent"]["trained_frames"] = trained;
+    return r;
+  };
+  eval::ReportInputs in;
+  in.results = {point("teacher", 2002944, 2), point("teacher", 2002944, 4), point("jt", 2002944, 1.5),
+                point("jt", 2002944, 2),      point("teacher", 16001024, 10), point("jt", 16001024, 9),
+                point("ss", 16003072, 5),     return_result("teacher", "", "4M", 7)};
+  const std::string md = eval::make_report(in, "t", "").markdown;
+  for (const char* row : {"| 2 | 3 (2) | 1.75 (2) | 0.583; 0.5 to 0.667 | – |", "| 16 | 10 (1) | 9 (1) | 0.9 | 0.5 |",
+                          "| FailureEnv | 1 = 7 / 7 (1) | – (0.85) | – (0.97) |"})
+    EXPECT_NE(md.find(row), std::string::npos) << row << "\n" << md;
+}
+
 // The survival result of the standing controller: 4 robots on each terrain, a 0.2 s window.
 nlohmann::json standing_survival() {
   const auto policy = constant_policy(0);
