@@ -105,6 +105,10 @@ TEST(JointSchedule, TheReturnCriterionWaitsForTheWalksReturn) {
   for (int k = 0; k < 3; ++k) sch.observe(10, 0.5, 5.0, 100 + 10 * k);
   sch.observe(10, 0.5, 5.0, 130);
   EXPECT_DOUBLE_EQ(sch.alpha(), 0.25);  // held 3 times, then one ramp iteration
+  // Off (share 0): any return will do, a negative one too (an unclipped reward's).
+  rl::JointSchedule off(schedule_spec(rl::RampKind::kIterations));
+  for (int k = 0; k < 4; ++k) off.observe(10, 0.5, -3.0, 10 * k);
+  EXPECT_DOUBLE_EQ(off.alpha(), 0.25);
 }
 
 TEST(JointSchedule, TheIterationsRampRisesOverItsIterationsOnceTheCriterionHeld) {

@@ -110,7 +110,10 @@ AgentInfo describe_agent(const rl::LoadedPolicy& policy, const std::string& chec
   a.train_seed = c.integer("train.seed");
   if (policy.standing) return a;
   const rl::TrainSpec s = rl::TrainSpec::from_config(c);
-  if (s.method == rl::Method::kJointTraining) a.jt_ramp = c.str("train.jt.ramp");
+  if (s.method == rl::Method::kJointTraining) {
+    a.jt_ramp = c.str("train.jt.ramp");
+    a.jt_return_share = c.num("train.jt.criterion.return_share");
+  }
   a.frames = s.method == rl::Method::kSeparateSupervised ? s.ss_phase1 : s.frames;
   if (s.method == rl::Method::kSeparateSupervised) a.phase2_frames = s.ss_phase2;
   a.trained_frames = policy.trained_frames;

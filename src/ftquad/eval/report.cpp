@@ -189,7 +189,8 @@ bool fixed_ramp(const AgentInfo& a) { return !a.jt_ramp.empty() && rl::parse_ram
 
 std::string agent_name(const json& r) {
   const AgentInfo a = agent_of(r);
-  return r.at("label").get<std::string>() + (fixed_ramp(a) ? ", fixed ramp" : "") + " (" + env_name(a.trained_env) + ")";
+  return r.at("label").get<std::string>() + (fixed_ramp(a) ? ", fixed ramp" : "") +
+         (a.jt_return_share > 0 ? ", return criterion" : "") + " (" + env_name(a.trained_env) + ")";
 }
 
 // The results of a protocol in a study: "" for the paper's tables, "budget" for the series
@@ -215,6 +216,7 @@ const std::vector<PaperColumn>& paper_table1() {
       {"JT cnn", "[JT] CNN B", "T full", 0.89, 0.97},
       {"JT tcn", "[JT] TCN B", "T full", 0.92, 0.85},
       {"JT cnn iterations", "[JT] CNN B, fixed ramp", "T full", NAN, NAN},
+      {"JT cnn return", "[JT] CNN B, return criterion", "T full", NAN, NAN},
       {"SS cnn half", "[SS] CNN B/2+B/2", "T half", 0.15, 0.20},
       {"SS tcn half", "[SS] TCN B/2+B/2", "T half", 0.77, 0.73},
       {"SS cnn full", "[SS] CNN B+B", "T full", 0.85, 0.81},
@@ -233,7 +235,7 @@ Table table1(const ReportInputs& in) {
   Table t{"table1", "Table I: normalised return", "", {"Environment"}, {}};
   t.note = "Mean episode return on paired episodes (every terrain given), over the return of the independent teacher of "
            "the same env named in the column's title ([T] B; [T] B/2 for the [SS] student distilled from it), as "
-           "ratio: return / teacher's return. [JT] B: alpha ramps from 0 to 1 between the JT criterion and B / 2 (train.jt.ramp: budget); fixed ramp: over 40 iterations after the criterion (train.jt.ramp: iterations). Standing: the standing controller (zero actions, the default pose), the "
+           "ratio: return / teacher's return. [JT] B: alpha ramps from 0 to 1 between the JT criterion and B / 2 (train.jt.ramp: budget); fixed ramp: over 40 iterations after the criterion (train.jt.ramp: iterations); return criterion: the preset's ramp, its criterion also waiting for the walk's return (train.jt.criterion.return_share). Standing: the standing controller (zero actions, the default pose), the "
            "return a robot earns for not moving. An agent trained with several seeds: the mean of their returns, and "
            "the lowest and highest seed's ratio. In brackets: the paper's figure (B = 600M frames there, [T] 600M = 1).";
   for (const auto& c : paper_table1())
@@ -261,6 +263,7 @@ Table table1(const ReportInputs& in) {
       if (method != "T") key += " " + a.adaptor;
       if (method != "JT") key += half ? " half" : " full";
       if (fixed_ramp(a)) key += " iterations";
+      if (a.jt_return_share > 0) key = method + " " + a.adaptor + " return";  // whichever ramp
       cells[key].push_back(r);
     }
     if (cells.empty()) continue;

@@ -59,6 +59,11 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// The return criterion's share of the walk's return (2 of 20 over a 20 s episode): about
+// where the first FailureEnv [T] B of the 2026-12-17 rerun had found its walk (the
+// 10-iteration mean of its training return first above 2 at 2.0M of 4M frames).
+constexpr double kReturnShare = 0.1;
+
 struct Stage {
   std::string what;
   std::vector<std::string> outputs;  // under --out; all there: the stage is done
@@ -113,6 +118,9 @@ class Reproduction {
     for (const auto& env : envs)
       for (unsigned long seed : seeds()) add_table2_evals(jt_cnn(env, seed), seed == o.seed);
     add_budget_series("failure");
+    // Table I's third [JT] CNN column: the preset's ramp, its criterion waiting for the walk.
+    for (const auto& env : envs)
+      for (unsigned long seed : seeds()) add_run(env, rl::Method::kJointTraining, rl::AdaptorKind::kCnn, seed, jt_ramp(env), false, kReturnShare);
     for (const auto& env : envs) {
       add_run(env, rl::Method::kTeacher, rl::AdaptorKind::kCnn, o.seed, "", true);
       for (bool half : {true, false}) add_ss(env, rl::AdaptorKind::kCnn, half);
@@ -231,26 +239,29 @@ class Reproduction {
   std::string seed_suffix(unsigned long seed) const { return seed == o_.seed ? "" : "_seed" + std::to_string(seed); }
 
   // The preset's [JT] CNN (the default ramp) with `seed`: Table II's agent.
-  std::string jt_cnn(const std::string& env, unsigned long seed) const {
-    return env + "_jt_cnn_ramp_" + config(env + "_jt_cnn").str("train.jt.ramp") + seed_suffix(seed);
-  }
+  std::string jt_ramp(const std::string& env) const { return config(env + "_jt_cnn").str("train.jt.ramp"); }
+  std::string jt_cnn(const std::string& env, unsigned long seed) const { return env + "_jt_cnn_ramp_" + jt_ramp(env) + seed_suffix(seed); }
 
   // A [T] or [JT] run of B (B/2 with `half`) and its return protocol. Every [T] run is its
   // own, with its penalty curriculum over its own budget, as the [JT] and [SS] runs it is
   // compared with (a [T] B trained on from [T] B/2 would get its penalties whole at B/4).
   // [JT] names its ramp (train.jt.ramp), so that the preset's default can change without
-  // renaming a finished run. Agent: <env>_teacher[_half] or <env>_jt_<adaptor>_ramp_<ramp>,
-  // then _seed<k> for a seed other than `seed`.
+  // renaming a finished run. Agent: <env>_teacher[_half] or <env>_jt_<adaptor>_ramp_<ramp>
+  // (then _return<share> with `return_share`, train.jt.criterion.return_share), then
+  // _seed<k> for a seed other than `seed`.
   void add_run(const std::string& env, rl::Method m, rl::AdaptorKind kind, unsigned long seed,
-               const std::string& ramp = "", bool half = false) {
+               const std::string& ramp = "", bool half = false, double return_share = 0) {
     const bool teacher = m == rl::Method::kTeacher;
     const std::string preset = env + (teacher ? std::string("_teacher") : std::string("_jt_") + rl::adaptor_name(kind));
-    const std::string agent = (teacher ? preset + (half ? "_half" : "") : preset + "_ramp_" + ramp) + seed_suffix(seed);
+    const std::string criterion = return_share > 0 ? "_return" + fmt(return_share) : "";
+    const std::string agent =
+        (teacher ? preset + (half ? "_half" : "") : preset + "_ramp_" + ramp + criterion) + seed_suffix(seed);
     const long b = static_cast<long>(half ? scale_.budget / 2 : scale_.budget);
     Config cfg = config(preset);
     cfg.set("train.seed", YAML::Node(static_cast<long>(seed)));
     cfg.set("train.frames", YAML::Node(b));
     if (!teacher) cfg.set("train.jt.ramp", YAML::Node(ramp));
+    if (return_share > 0) cfg.set("train.jt.criterion.return_share", YAML::Node(return_share));
     add_train(agent, cfg, b);
     if (teacher) stages_.back().outputs.push_back(teacher_checkpoint(agent));  // what [SS] distils
     add_protocol(agent, Protocol::kReturn, [env](ProtocolOptions& p) { p.env = env; });

@@ -54,7 +54,7 @@ json AgentInfo::to_json() const {
   return {{"checkpoint", checkpoint}, {"policy", policy},         {"method", method},
           {"adaptor", adaptor},       {"trained_env", trained_env}, {"trained_terrains", trained_terrains},
           {"train_seed", train_seed}, {"jt_ramp", jt_ramp},       {"frames", frames},
-          {"phase2_frames", phase2_frames}, {"trained_frames", trained_frames}};
+          {"phase2_frames", phase2_frames}, {"trained_frames", trained_frames}, {"jt_return_share", jt_return_share}};
 }
 
 AgentInfo AgentInfo::from_json(const json& j, int version) {
@@ -68,6 +68,7 @@ AgentInfo AgentInfo::from_json(const json& j, int version) {
   read(j, "trained_terrains", a.trained_terrains);
   read(j, "train_seed", a.train_seed);
   read(j, "jt_ramp", a.jt_ramp);
+  read(j, "jt_return_share", a.jt_return_share);
   if (version >= 2) {
     read(j, "frames", a.frames);
     read(j, "phase2_frames", a.phase2_frames);

@@ -28,6 +28,7 @@ struct AgentInfo {
   std::vector<std::string> trained_terrains;
   long train_seed = 0;
   std::string jt_ramp;          // [JT]'s train.jt.ramp ("" else)
+  double jt_return_share = 0;   // [JT]'s train.jt.criterion.return_share (0: none)
   int64_t frames = 0;           // the budget: train.frames, or [SS]'s phase 1
   int64_t phase2_frames = 0;    // [SS]'s phase 2 (0 else)
   // Frames the evaluated checkpoint had trained (0: unknown, a policy.pt): below the budget

@@ -40,7 +40,7 @@ void JointSchedule::observe(double episode_length_s, double forward_velocity, do
     return;
   }
   const bool met = episode_length_s >= spec_.episode_length_s && forward_velocity >= spec_.forward_velocity &&
-                   mean_return >= spec_.return_share * spec_.walk_return;
+                   (spec_.return_share == 0 || mean_return >= spec_.return_share * spec_.walk_return);
   held_ = met ? held_ + 1 : 0;
   if (held_ >= spec_.hold) ramp_ = 0, ramp_start_ = frames;
 }
