@@ -205,7 +205,13 @@ gtest_discover_tests(ftquad_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "PlayCli.*"
                      PROPERTIES ENVIRONMENT "$<$<BOOL:${FTQUAD_ASAN}>:ASAN_OPTIONS=detect_leaks=0>")
 # The test that loads every core runs alone, so that it slows no timing-sensitive test.
 gtest_discover_tests(ftquad_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "Load.*" PROPERTIES RUN_SERIAL TRUE)
-add_test(NAME Python.Suite COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_SOURCE_DIR}/tests/python)
+# The Python tests run in the build folder's venv (scripts/setup.sh: requirements-python.txt)
+# where there is one; without it (build-asan) the tests that need its packages skip.
+set(test_python ${Python_EXECUTABLE})
+if(EXISTS ${CMAKE_BINARY_DIR}/venv/bin/python)
+  set(test_python ${CMAKE_BINARY_DIR}/venv/bin/python)
+endif()
+add_test(NAME Python.Suite COMMAND ${test_python} -m pytest -q -p no:cacheprovider ${CMAKE_SOURCE_DIR}/tests/python)
 set(python_env "PYTHONPATH=${CMAKE_BINARY_DIR}/python;FTQUAD_BINARY=$<TARGET_FILE:ftquad>;FTQUAD_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
 if(FTQUAD_ASAN)
   # python3 is not sanitized: the module's runtime must be loaded first, with libstdc++ (whose

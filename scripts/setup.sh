@@ -10,6 +10,8 @@ packages=(
   libtorch-dev libopenblas0-pthread   # without OpenBLAS LibTorch's matrix work is ~14x slower
   libgloo-dev                         # c10d's Gloo headers: data-parallel training
   python3-torch                       # torchrun (launching ranks), examples/python
+  python3-torchvision python3-git     # what rsl-rl-lib declares, Debian's beside its torch
+  python3-venv                        # build/venv: the Python packages of requirements-python.txt
   libsodium-dev                       # HMAC tags of the robot protocol (--key-file)
   zlib1g-dev                          # the robot protocol's CRC-32
   libtinyxml2-dev                     # reading robot models' classes (feet given as BODY/CLASS)
@@ -19,8 +21,6 @@ packages=(
   stress-ng                           # the test that loads every core
   protobuf-compiler                   # protoc --decode_raw: the TensorBoard test's independent decoder
 )
-# `make build MUJOCO=4` only: a virtual environment for the MuJoCo 4 wheel.
-[ "${FTQUAD_MUJOCO:-2}" = 4 ] && packages+=(python3-venv)
 # `make fuzz` only: clang and its libFuzzer runtime.
 [ "${FTQUAD_FUZZ:-0}" = 1 ] && packages+=(clang libclang-rt-14-dev)
 missing=()
@@ -46,13 +46,32 @@ if [ ! -d "$build/npm/node_modules/onnxruntime-node" ]; then
   npm install --ignore-scripts --silent --prefix "$build/npm" onnxruntime-node ||
     echo "setup: npm could not install onnxruntime-node; the ONNX runtime test will be skipped"
 fi
+# The Python side's packages (requirements-python.txt, exact versions) from PyPI into a
+# virtual environment of Debian's python3 that sees its system packages (numpy, torch: the
+# module is built for them), never into the system's Python. Reinstalled when the file changes.
+venv="$build/venv"
+requirements="$(dirname "$0")/../requirements-python.txt"
+if ! cmp -s "$requirements" "$venv/requirements-python.txt"; then
+  echo "setup: pip install -r requirements-python.txt into $venv"
+  mkdir -p "$build"
+  /usr/bin/python3 -m venv --system-site-packages "$venv"
+  if ! log=$("$venv/bin/pip" install --quiet --disable-pip-version-check -r "$requirements" 2>&1); then
+    missing_pkg=$(sed -n 's/.*No matching distribution found for \([^ ]*\).*/\1/p' <<< "$log" | head -1)
+    if [ -n "$missing_pkg" ]; then
+      echo "setup: PyPI has no $missing_pkg (requirements-python.txt)" >&2
+    else
+      echo "setup: pip could not install requirements-python.txt: $(tail -1 <<< "$log")" >&2
+    fi
+    exit 2
+  fi
+  cp "$requirements" "$venv/requirements-python.txt"
+fi
 # MuJoCo 4 (`make build MUJOCO=4`): the library and headers of PyPI's mujoco-core wheel, in a
 # virtual environment of Debian's python3 in the build folder, linked at BUILD/mujoco4.
 MUJOCO4_VERSION=4.1.0
 if [ "${FTQUAD_MUJOCO:-2}" = 4 ] && [ ! -e "$build/mujoco4/include/mujoco/mujoco.h" ]; then
   echo "setup: pip install mujoco-core==$MUJOCO4_VERSION into $build/venv"
   mkdir -p "$build"
-  [ -x "$build/venv/bin/pip" ] || /usr/bin/python3 -m venv "$build/venv"
   "$build/venv/bin/pip" install --quiet --no-deps "mujoco-core==$MUJOCO4_VERSION" ||
     { echo "setup: could not install mujoco-core==$MUJOCO4_VERSION from PyPI" >&2; exit 2; }
   ln -sfn "$("$build/venv/bin/python" -c 'import os, sysconfig; print(os.path.join(sysconfig.get_paths()["platlib"], "mujoco"))')" "$build/mujoco4"
