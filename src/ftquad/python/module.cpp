@@ -162,8 +162,21 @@ class PyVecEnv {
     return env().episode_time(i);
   }
 
-  // The layout `ftquad info` prints.
-  py::dict spec() const { return py::module_::import("json").attr("loads")(describe_env(spec_).dump()); }
+  // The layout `ftquad info` prints, and what a learner's own reward and time limit need.
+  py::dict spec() const {
+    py::dict d = py::module_::import("json").attr("loads")(describe_env(spec_).dump());
+    d["episode_length_s"] = spec_.task.episode_length_s;
+    d["action_clip"] = spec_.task.action_clip;
+    d["reward_scales"] = spec_.reward.scales;
+    d["reward_clip_negative"] = spec_.reward.clip_negative;
+    return d;
+  }
+
+  // Random first time limits (`ftquad train`'s train.stagger_episodes), so time-outs spread out.
+  void stagger_episodes() {
+    std::lock_guard<std::mutex> lock(core_->stepping);
+    core_->env.stagger_episodes();
+  }
 
  private:
   void build(unsigned long seed) {
@@ -194,6 +207,7 @@ PYBIND11_MODULE(_ftquad, m) {
       PyErr_SetString(PyExc_ValueError, e.what());  // the CLI's message, word for word
     }
   });
+  m.def("config_dir", &ftquad::Config::config_dir, "the folder of defaults.yaml and the presets (env/, train/, robots/)");
   py::class_<PyVecEnv>(m, "VecEnv")
       .def(py::init<const std::string&, const py::object&, int, int, unsigned long>(), py::arg("config") = "",
            py::arg("overrides") = py::none(), py::arg("num_envs") = 1, py::arg("threads") = 1, py::arg("seed") = 1,
@@ -209,7 +223,9 @@ PYBIND11_MODULE(_ftquad, m) {
            "pin env's spawn tile from its next reset on (-1: back to the draw)")
       .def("failures", &PyVecEnv::failures, py::arg("env"), "env's failures in its current episode")
       .def("episode_time", &PyVecEnv::episode_time, py::arg("env"), "seconds into env's current episode")
-      .def("spec", &PyVecEnv::spec, "dimensions, names and the privileged layout, as `ftquad info`")
+      .def("spec", &PyVecEnv::spec,
+           "dimensions, names and the privileged layout, as `ftquad info`; episode length, action clip, reward scales")
+      .def("stagger_episodes", &PyVecEnv::stagger_episodes, "random first time limits for the current episodes")
       .def("close", [](PyVecEnv&) {})
       .def_property_readonly("num_envs", &PyVecEnv::num_envs)
       .def_property_readonly("observations", &PyVecEnv::obs, "[N, 42], the env's buffer");
