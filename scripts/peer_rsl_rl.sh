@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# The peer comparison of docs/python.md: `ftquad train` (our PPO) and rsl_rl's own
+# OnPolicyRunner (examples/python/train_rsl_rl.py) on the flat FailureEnv teacher task, the
+# same 128 envs, frame budget, reward and deterministic check (every 10 iterations), one
+# thread each; the two sides of a seed run side by side, so both share the machine alike.
+#   scripts/peer_rsl_rl.sh [SEED ...]      (default 1 2 3; BUILD=build, OUT=runs/peer)
+# Then `scripts/peer_table.py OUT` prints the table.
+set -euo pipefail
+build="${BUILD:-build}"
+out="${OUT:-runs/peer}"
+frames=1536000   # 500 iterations of 24 x 128 frames, so the last check falls on the last iteration
+[ $# -gt 0 ] || set -- 1 2 3
+mkdir -p "$out"
+for seed in "$@"; do
+  [ -e "$out/ftquad_$seed/policy.pt" ] ||
+    nice -n 10 "$build/ftquad" train --config configs/train/failure_teacher.yaml --threads 1 --frames "$frames" \
+      --run-dir "$out/ftquad_$seed" --set train.seed="$seed" --set train.eval.every=10 --set train.progress=off \
+      > "$out/ftquad_$seed.log" 2>&1 &
+  [ -e "$out/rsl_rl_$seed/summary.json" ] ||
+    { PYTHONPATH="$build/python" nice -n 10 "$build/venv/bin/python" examples/python/train_rsl_rl.py --threads 1 \
+        --frames "$frames" --seed "$seed" --check-every 10 --run-dir "$out/rsl_rl_$seed" > "$out/rsl_rl_$seed.log" 2>&1 || true;
+      tail -1 "$out/rsl_rl_$seed.log" > "$out/rsl_rl_$seed/summary.json"; } &
+  wait
+done
