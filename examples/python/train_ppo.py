@@ -1,18 +1,20 @@
-#!/usr/bin/python3
-"""A flat-ground teacher trained from Python: a short PPO in python3-torch on ftquad.VecEnv.
+#!/usr/bin/env python3
+"""A flat-ground teacher trained from Python: a short PPO in torch on ftquad.gym's vector env.
 
 It shows that the Python module is enough for research code of one's own: the env steps in
-C++ (GIL released, arrays that view its buffers), everything else is plain PyTorch. The
+C++ (GIL released; ftquad.gym.FtquadVectorEnv with copy=False, arrays that view its
+buffers), everything else is plain PyTorch. The
 teacher acts on the observation o_t and the privileged input (info["privileged"]), as
 [T] does, with rsl_rl's PPO (clipped surrogate and value loss, entropy bonus, GAE with
 time-outs bootstrapped, adaptive learning rate on a KL target, running normalisation) and
 RMA's penalty curriculum on the reward terms (info["reward_terms"]).
 
-    PYTHONPATH=build/python /usr/bin/python3 examples/python/train_ppo.py --frames 600000
+    PYTHONPATH=build/python build/venv/bin/python examples/python/train_ppo.py --frames 800000
 
-prints one line per iteration and, at the end, a deterministic check (forward velocity and
-survival over fresh episodes). It is not ftquad's learner (`ftquad train` is): it is the
-proof that the binding carries everything a learner needs.
+prints one line per iteration and, at the end, `ftquad train`'s deterministic check
+(ftquad.teacher.check: 16 fresh episodes of 20 s, failures off). It is not ftquad's
+learner (`ftquad train` is): it is the proof that the binding carries everything a
+learner needs.
 """
 import argparse
 import time
@@ -21,7 +23,10 @@ import numpy as np
 import torch
 from torch import nn
 
-import ftquad
+import ftquad.gym
+from ftquad import teacher
+
+FLAT = {"terrain.types": ["flat"]}
 
 
 class Normalizer:
@@ -60,18 +65,6 @@ class Teacher(nn.Module):
         return self.pi(x), self.critic(x).squeeze(-1)
 
 
-# The terms of positive scale in configs/defaults.yaml; the others are penalties.
-REWARDS = ("forward_velocity", "feet_air_time", "alive")
-
-
-def learner_reward(info, names, k):
-    """RMA's penalty curriculum, as ftquad train runs it: PPO sees the penalties times k
-    (0.03 growing to 1), and the total clipped at 0 (reward.clip_negative)."""
-    terms = np.array(info["reward_terms"])
-    paid = np.array([n in REWARDS for n in names])
-    return np.maximum(terms[:, paid].sum(-1) + k * terms[:, ~paid].sum(-1), 0.0).astype(np.float32)
-
-
 def inputs(obs, info, norm_obs, norm_priv):
     return torch.cat([norm_obs(obs), norm_priv(info_priv(info))], -1)
 
@@ -81,20 +74,13 @@ def info_priv(info):
 
 
 def evaluate(model, norm_obs, norm_priv, args):
-    """Deterministic actions in fresh envs: mean forward velocity and the fraction of envs
-    that did not fall in one episode."""
-    env = ftquad.VecEnv(config=args.config, overrides={"terrain.types": ["flat"]}, num_envs=16, threads=args.threads,
-                        seed=args.seed + 1000)
-    obs, info = env.reset()
-    steps = int(round(args.eval_seconds / 0.02))
-    fell, velocity = np.zeros(16, bool), 0.0
-    with torch.no_grad():
-        for _ in range(steps):
-            mean, _ = model(inputs(torch.from_numpy(np.array(obs)), info, norm_obs, norm_priv))
-            obs, _, terminated, _, info = env.step(mean.numpy())
-            velocity += float(np.mean(info["forward_velocity"]))
-            fell |= terminated
-    return velocity / steps, 1.0 - fell.mean()
+    """`ftquad train`'s deterministic check on flat ground: the policy's mean actions."""
+    def act(obs, info):
+        with torch.no_grad():
+            return model(inputs(torch.from_numpy(np.array(obs)), info, norm_obs, norm_priv))[0].numpy()
+
+    r = teacher.check(act, args.config, seed=args.seed + 1000, threads=args.threads, overrides=FLAT)
+    return r["forward_velocity"], r["survival"]
 
 
 def main():
@@ -105,15 +91,14 @@ def main():
     p.add_argument("--steps", type=int, default=24, help="steps per env per iteration")
     p.add_argument("--threads", type=int, default=2)
     p.add_argument("--seed", type=int, default=1)
-    p.add_argument("--eval-seconds", type=float, default=10.0)
     p.add_argument("--save", default="", help="write the trained model's state_dict here")
     args = p.parse_args()
     torch.manual_seed(args.seed)
     torch.set_num_threads(args.threads)
 
-    env = ftquad.VecEnv(config=args.config, overrides={"terrain.types": ["flat"]}, num_envs=args.envs,
-                        threads=args.threads, seed=args.seed)
-    spec = env.spec()
+    env = ftquad.gym.FtquadVectorEnv(config=args.config, overrides=FLAT, num_envs=args.envs, threads=args.threads,
+                                     seed=args.seed, copy=False)
+    spec = env.env.spec()
     obs_dim, priv_dim, act_dim = spec["obs_dim"], spec["privileged_dim"], spec["action_dim"]
     model = Teacher(obs_dim, priv_dim, act_dim)
     opt = torch.optim.Adam(model.parameters(), lr=1e-3)
@@ -123,12 +108,11 @@ def main():
 
     obs, info = env.reset()
     frames, iteration, start = 0, 0, time.time()
-    names = spec["reward_terms"]
     returns_now, lengths_now = np.zeros(N), np.zeros(N)
     finished = []
     while frames < args.frames:
         raw_obs, raw_priv, x_buf, a_buf, logp_buf, v_buf, r_buf, d_buf = [], [], [], [], [], [], [], []
-        k = 0.03 ** max(0.0, 1.0 - frames / (0.5 * args.frames))  # k reaches 1 at half the budget
+        k = teacher.penalty_weight(frames, args.frames)  # RMA's curriculum: 1 at half the budget
         with torch.no_grad():
             for _ in range(T):
                 o, pr = torch.from_numpy(np.array(obs)), info_priv(info)
@@ -141,7 +125,7 @@ def main():
                 logp = torch.distributions.Normal(mean, std).log_prob(action).sum(-1)
                 obs, reward, terminated, truncated, info = env.step(action.numpy())
                 returns_now += reward  # the env's own reward, for the log
-                reward = torch.from_numpy(learner_reward(info, names, k))
+                reward = torch.from_numpy(teacher.learner_reward(info, spec, k))
                 # A time-out is not a fall: its value is the bootstrap of what would follow.
                 reward = reward + gamma * value * torch.from_numpy(np.array(truncated)).float()
                 done = torch.from_numpy(np.array(terminated) | np.array(truncated)).float()
