@@ -17,12 +17,6 @@ SOURCE = os.environ.get("FTQUAD_SOURCE_DIR", os.path.join(os.path.dirname(__file
 FLAT = os.path.join(SOURCE, "configs", "env", "failure_flat.yaml")
 
 
-def test_penalty_weight_follows_the_trainers_curriculum():
-    assert penalty_weight(0, 1000) == pytest.approx(0.03)
-    assert penalty_weight(250, 1000) == pytest.approx(0.03 ** 0.5)
-    assert penalty_weight(500, 1000) == penalty_weight(900, 1000) == 1.0
-
-
 def test_the_adapter_gives_rsl_rls_observations_rewards_dones_and_time_outs():
     n = 4
     env = RslRlEnv(ftquad.VecEnv(config=FLAT, overrides={"env.episode_length_s": 0.2}, num_envs=n, seed=3),

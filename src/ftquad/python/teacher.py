@@ -32,18 +32,18 @@ def learner_reward(info, spec, k):
     return (np.maximum(total, 0.0) if spec["reward_clip_negative"] else total).astype(np.float32)
 
 
-def check(act, config, seed, threads=1, overrides=None):
-    """`ftquad train`'s deterministic check (Trainer::check, rl/evaluate.cpp): `act` maps
-    (obs, info) of CHECK_EPISODES fresh envs, failures off, to actions; each env runs one
-    episode of CHECK_SECONDS. -> {forward_velocity (mean over the steps alive), survival
-    (fraction that did not fall), mean_return (the env's reward), passed}."""
-    env = VecEnv(config=config, overrides={**(overrides or {}), "failure.enabled": False}, num_envs=CHECK_EPISODES,
+def check(act, config, seed, threads=1, overrides=None, episodes=CHECK_EPISODES, seconds=CHECK_SECONDS):
+    """`ftquad train`'s deterministic check (Trainer::check, rl/evaluate.cpp; `ftquad eval`
+    with the same seed): `act` maps (obs, info) of `episodes` fresh envs, failures off, to
+    actions; each env runs one episode of `seconds`. -> {forward_velocity (mean over the
+    steps alive), survival (fraction that did not fall), mean_return (the env's reward), passed}."""
+    env = VecEnv(config=config, overrides={**(overrides or {}), "failure.enabled": False}, num_envs=episodes,
                  threads=threads, seed=seed)
     obs, info = env.reset()
-    steps = int(round(CHECK_SECONDS / env.spec()["control_dt"]))
-    alive = np.ones(CHECK_EPISODES, bool)
-    fell = np.zeros(CHECK_EPISODES, bool)
-    returns = np.zeros(CHECK_EPISODES)
+    steps = int(round(seconds / env.spec()["control_dt"]))
+    alive = np.ones(episodes, bool)
+    fell = np.zeros(episodes, bool)
+    returns = np.zeros(episodes)
     velocity, alive_steps = 0.0, 0
     for _ in range(steps):
         obs, reward, terminated, truncated, info = env.step(act(obs, info))
