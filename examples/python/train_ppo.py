@@ -171,7 +171,7 @@ def main():
                     lr = max(1e-5, lr / 1.5) if kl > 2 * desired_kl else min(1e-2, lr * 1.5) if kl < desired_kl / 2 else lr
                     for g in opt.param_groups:
                         g["lr"] = lr
-                loss = surrogate + value_loss - 0.01 * entropy
+                loss = surrogate + value_loss - 0.0025 * entropy  # ftquad's ppo.entropy_coef: at 0.01 the check fails
                 opt.zero_grad()
                 loss.backward()
                 nn.utils.clip_grad_norm_(model.parameters(), 1.0)
