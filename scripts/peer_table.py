@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """The peer table of docs/python.md from scripts/peer_rsl_rl.sh's runs: per run, the frames
 and training seconds (checks not counted) until the deterministic check first passed
-(>= 0.4 m/s, >= 90 % standing, failures off) and the last check's return, velocity and
-survival.   scripts/peer_table.py [OUT]   (default runs/peer)"""
+(>= 0.4 m/s, >= 90 % standing, failures off) and the last check's frames, training seconds,
+return, velocity and survival.   scripts/peer_table.py [OUT]   (default runs/peer)"""
 import glob
 import json
 import os
@@ -22,9 +22,9 @@ def checks(path):
 def row(side, seed, points):
     first = next(((f, w) for f, w, c in points
                   if c["forward_velocity"] >= PASS_VELOCITY and c["survival"] >= PASS_SURVIVAL), None)
-    frames, _, last = points[-1]
+    frames, seconds, last = points[-1]
     return {"side": side, "seed": seed, "first_frames": first and first[0], "first_s": first and first[1],
-            "final_frames": frames, "return": last["mean_return"], "velocity": last["forward_velocity"],
+            "final_frames": frames, "final_s": seconds, "return": last["mean_return"], "velocity": last["forward_velocity"],
             "survival": last["survival"]}
 
 
@@ -36,11 +36,11 @@ def main():
             points = checks(path)
             if points:
                 rows.append(row(side, os.path.basename(os.path.dirname(path)).split("_")[-1], points))
-    print("| learner | seed | frames to first pass | training s to first pass | frames | return | m/s | standing |")
-    print("|---|---|---|---|---|---|---|---|")
+    print("| learner | seed | frames to first pass | training s to first pass | frames | training s | return | m/s | standing |")
+    print("|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         first = (f"{r['first_frames']:,}", f"{r['first_s']:.0f}") if r["first_frames"] else ("not passed", "-")
-        print(f"| {r['side']} | {r['seed']} | {first[0]} | {first[1]} | {r['final_frames']:,} | {r['return']:.2f} | "
+        print(f"| {r['side']} | {r['seed']} | {first[0]} | {first[1]} | {r['final_frames']:,} | {r['final_s']:.0f} | {r['return']:.2f} | "
               f"{r['velocity']:.2f} | {r['survival']:.2f} |")
     for side in sorted({r["side"] for r in rows}):
         mine = [r for r in rows if r["side"] == side]
