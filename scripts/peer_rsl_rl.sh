@@ -4,7 +4,8 @@
 # same 128 envs, frame budget, reward and deterministic check (every 10 iterations), one
 # thread each; the two sides of a seed run side by side, so both share the machine alike.
 #   scripts/peer_rsl_rl.sh [SEED ...]      (default 1 2 3; BUILD=build, OUT=runs/peer)
-# Then `scripts/peer_table.py OUT` prints the table.
+# A finished side is skipped (OUT/*.done); an unfinished `ftquad train` resumes, an
+# unfinished rsl_rl run starts again. Then `scripts/peer_table.py OUT` prints the table.
 set -euo pipefail
 build="${BUILD:-build}"
 out="${OUT:-runs/peer}"
@@ -12,13 +13,19 @@ frames=1536000   # 500 iterations of 24 x 128 frames, so the last check falls on
 [ $# -gt 0 ] || set -- 1 2 3
 mkdir -p "$out"
 for seed in "$@"; do
-  [ -e "$out/ftquad_$seed/policy.pt" ] ||
-    nice -n 10 "$build/ftquad" train --config configs/train/failure_teacher.yaml --threads 1 --frames "$frames" \
-      --run-dir "$out/ftquad_$seed" --set train.seed="$seed" --set train.eval.every=10 --set train.progress=off \
-      > "$out/ftquad_$seed.log" 2>&1 &
-  [ -e "$out/rsl_rl_$seed/summary.json" ] ||
+  ours="$out/ftquad_$seed" theirs="$out/rsl_rl_$seed"
+  if [ ! -e "$ours.done" ]; then
+    resume=()
+    [ -d "$ours/checkpoints" ] && resume=(--resume)
+    { nice -n 10 "$build/ftquad" train --config configs/train/failure_teacher.yaml --threads 1 --frames "$frames" \
+        --run-dir "$ours" --set train.seed="$seed" --set train.eval.every=10 --set train.progress=off "${resume[@]}" \
+        >> "$ours.log" 2>&1 && touch "$ours.done"; } &
+  fi
+  if [ ! -e "$theirs.done" ]; then
+    rm -rf "$theirs"
     { PYTHONPATH="$build/python" nice -n 10 "$build/venv/bin/python" examples/python/train_rsl_rl.py --threads 1 \
-        --frames "$frames" --seed "$seed" --check-every 10 --run-dir "$out/rsl_rl_$seed" > "$out/rsl_rl_$seed.log" 2>&1 || true;
-      tail -1 "$out/rsl_rl_$seed.log" > "$out/rsl_rl_$seed/summary.json"; } &
+        --frames "$frames" --seed "$seed" --check-every 10 --run-dir "$theirs" > "$theirs.log" 2>&1;
+      tail -1 "$theirs.log" > "$theirs.summary.json"; touch "$theirs.done"; } &
+  fi
   wait
 done
