@@ -24,7 +24,7 @@ for seed in "$@"; do
   if [ ! -e "$theirs.done" ]; then
     rm -rf "$theirs"
     { PYTHONPATH="$build/python" nice -n 10 "$build/venv/bin/python" examples/python/train_rsl_rl.py --threads 1 \
-        --frames "$frames" --seed "$seed" --check-every 10 --run-dir "$theirs" > "$theirs.log" 2>&1;
+        --frames "$frames" --seed "$seed" --check-every 10 --run-dir "$theirs" > "$theirs.log" 2>&1 || true;
       tail -1 "$theirs.log" > "$theirs.summary.json"; touch "$theirs.done"; } &
   fi
   wait
