@@ -76,6 +76,7 @@ terrain:
   # 0: legged_gym's grid, levels along +x. N: each (level, type) a lane of N tiles along +x,
   # robots spawning on its first; the evaluation protocols set it (docs/evaluation.md).
   lane_tiles: 0
+  lane_width: 1                 # lanes: tiles across (odd); the evaluation protocols set it
   seed: 1
   slope_max_deg: 20.0           # slopes at the top level (0 at level 0); every other slope tile is a pit
   rough_noise: 0.05             # m, half-range of the rough slope's bumps (legged_gym's +-5 cm)

@@ -103,13 +103,15 @@ TEST(Terrain, HeightMapIsRelativeToTheBaseAndFollowsYaw) {
   EXPECT_NE(facing_x, facing_y);
 }
 
-// Evaluation lanes: each (level, type) a row of tiles along +x, the first the grid's own
-// tile, the next ones new tiles of the same kind; a robot walking +x stays on its level.
+// Evaluation lanes: each (level, type) a block of tiles along +x and across, its middle
+// row's first the grid's own tile, the others new tiles of the same kind; a robot walking
+// +x, or drifting a tile aside, stays on its level.
 TEST(Terrain, LanesLayTheSameTilesAlongTheWalk) {
   const std::vector<std::string> sets = {"terrain.types=[smooth_slope, discrete]", "terrain.levels=4"};
   const Terrain grid(terrain_spec(sets));
   auto lane_sets = sets;
   lane_sets.push_back("terrain.lane_tiles=3");
+  lane_sets.push_back("terrain.lane_width=3");
   const Terrain lanes(terrain_spec(lane_sets));
   const double size = grid.spec().tile_size;
   for (int level = 0; level < 4; ++level)
@@ -117,13 +119,16 @@ TEST(Terrain, LanesLayTheSameTilesAlongTheWalk) {
       const auto g = grid.tile_center(level, col), l = lanes.tile_center(level, col);
       for (double dx : {-3.0, -1.3, 0.0, 2.2, 3.9})
         for (double dy : {-3.5, 0.4, 3.1}) EXPECT_NEAR(grid.height(g[0] + dx, g[1] + dy), lanes.height(l[0] + dx, l[1] + dy), 1e-5);
-      // Walking on along the lane: the same level and type until its end, then off the tiles.
-      for (double ahead : {0.0, size, 2 * size, 2.49 * size}) {
-        const std::array<int, 2> at = lanes.tile_at(l[0] + ahead, l[1] + 3.5);
-        EXPECT_EQ(at[0], level);
-        EXPECT_EQ(at[1], col);
-      }
+      // Walking on along the lane, or drifting a tile to either side: the same level and
+      // type until its end, then off the tiles.
+      for (double ahead : {0.0, size, 2 * size, 2.49 * size})
+        for (double aside : {-1.49 * size, 0.0, 1.49 * size}) {
+          const std::array<int, 2> at = lanes.tile_at(l[0] + ahead, l[1] + aside);
+          EXPECT_EQ(at[0], level);
+          EXPECT_EQ(at[1], col);
+        }
       EXPECT_EQ(lanes.tile_at(l[0] + 2.51 * size, l[1])[0], -1);
+      if (level + col > 0) EXPECT_NE(lanes.tile_at(l[0], l[1] - 1.51 * size), (std::array<int, 2>{level, col}));
       EXPECT_EQ(grid.tile_at(g[0], g[1]), (std::array<int, 2>{level, col}));
     }
   // The lane's next tiles are tiles of their own: another obstacle field, the slope turned.
@@ -134,6 +139,7 @@ TEST(Terrain, LanesLayTheSameTilesAlongTheWalk) {
   EXPECT_GT(differ, 1.0);
   EXPECT_NE(lanes.is_pit(1, 0, 0), lanes.is_pit(1, 0, 1));
   EXPECT_THROW(terrain_spec({"terrain.lane_tiles=-1"}), InputError);
+  EXPECT_THROW(terrain_spec({"terrain.lane_width=2"}), InputError);  // no middle row to spawn on
 }
 
 TEST(Terrain, OversizedGridIsAnInputError) {

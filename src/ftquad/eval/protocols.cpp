@@ -139,14 +139,17 @@ nlohmann::json run_protocol(const rl::LoadedPolicy& policy, const std::string& c
     throw InputError("the agent was trained on terrain.seed " + std::to_string(trained_terrain_seed) +
                      ", the evaluation's default; pass --terrain-seed with another");
   cfg.set("terrain.seed", YAML::Node(terrain_seed));
-  int lane_tiles = o.lane_tiles;
+  int lane_tiles = o.lane_tiles, lane_width = 1;
   if (lane_tiles < 0) {
     const double last = o.protocol == Protocol::kReturn ? env_cfg.num("env.episode_length_s")
                                                         : env_cfg.range("failure.time").second + o.survival.after;
-    const double tile = env_cfg.num("terrain.tile_size");
-    lane_tiles = static_cast<int>(std::ceil((kLaneSpeed * last + 0.5 * tile + env_cfg.num("env.init.xy_jitter")) / tile));
+    const double tile = env_cfg.num("terrain.tile_size"), jitter = env_cfg.num("env.init.xy_jitter");
+    const double ahead = kLaneSpeed * last, aside = ahead * std::sin(kLaneDriftDeg * M_PI / 180);
+    lane_tiles = static_cast<int>(std::ceil((ahead + 0.5 * tile + jitter) / tile));
+    lane_width = 2 * static_cast<int>(std::ceil(std::max(0.0, aside + jitter - 0.5 * tile) / tile)) + 1;
   }
   cfg.set("terrain.lane_tiles", YAML::Node(lane_tiles));
+  cfg.set("terrain.lane_width", YAML::Node(lane_width));
   cfg.set("failure.enabled", YAML::Node(false));
   cfg.set("failure.schedule", YAML::Load("[]"));
   const EnvSpec spec = EnvSpec::from_config(cfg);
@@ -177,6 +180,7 @@ nlohmann::json run_protocol(const rl::LoadedPolicy& policy, const std::string& c
   header.study = o.study;
   nlohmann::json j = header.to_json();
   j["lane_tiles"] = lane_tiles;
+  j["lane_width"] = lane_width;
   if (o.protocol != Protocol::kReturn) {
     j["after_s"] = o.survival.after;
     j["stall_window_s"] = o.survival.stall_window;

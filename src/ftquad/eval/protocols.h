@@ -39,12 +39,14 @@ struct ProtocolOptions {
   std::string placement = "across_legs";  // multi: same_leg | across_legs
   std::string label;                  // the agent's name in reports ("": from its config)
   // Evaluation lanes of this many tiles (terrain.lane_tiles); -1: long enough that a robot
-  // walking kLaneSpeed from its spawn to the episode's last moment stays on its level.
+  // walking kLaneSpeed from its spawn to the episode's last moment stays on its level, and
+  // wide enough (terrain.lane_width) for it to drift kLaneDriftDeg off its heading.
   int lane_tiles = -1;
   std::string study;  // "": the paper's tables; "budget": the report's series against B
 };
 
-constexpr double kLaneSpeed = 1.0;  // m/s, twice the target velocity
+constexpr double kLaneSpeed = 1.0;      // m/s, twice the target velocity
+constexpr double kLaneDriftDeg = 30.0;  // the agents' heading drifts 24-60 degrees in 20 s
 
 // The default evaluation terrain seed: no preset trains on it (they use terrain.seed 1).
 constexpr long kHeldOutTerrainSeed = 1001;

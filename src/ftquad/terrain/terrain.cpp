@@ -35,6 +35,7 @@ TerrainSpec TerrainSpec::from_config(const Config& cfg) {
   s.border = cfg.num("terrain.border");
   s.platform = cfg.num("terrain.platform");
   s.lane_tiles = cfg.integer("terrain.lane_tiles");
+  s.lane_width = cfg.integer("terrain.lane_width");
   s.seed = static_cast<unsigned long>(cfg.integer("terrain.seed"));
   s.slope_max_deg = cfg.num("terrain.slope_max_deg");
   s.rough_noise = cfg.num("terrain.rough_noise");
@@ -53,6 +54,7 @@ TerrainSpec TerrainSpec::from_config(const Config& cfg) {
     throw InputError("config keys 'terrain.resolution' and 'terrain.tile_size' must be positive, a tile at least 4 samples wide");
   if (!(s.border >= 0)) throw InputError("config key 'terrain.border' must not be negative");
   if (s.lane_tiles < 0) throw InputError("config key 'terrain.lane_tiles' must not be negative");
+  if (s.lane_width < 1 || s.lane_width % 2 == 0) throw InputError("config key 'terrain.lane_width' must be odd and positive");
   if (!(s.discrete_min_height >= 0 && s.discrete_max_height >= s.discrete_min_height) ||
       !(s.stairs_min_step_height >= 0 && s.stairs_max_step_height >= s.stairs_min_step_height))
     throw InputError("config keys 'terrain.discrete.*_height' and 'terrain.stairs.*_step_height' need 0 <= min <= max");
@@ -66,22 +68,27 @@ Terrain::Terrain(TerrainSpec spec) : spec_(std::move(spec)) {
   const int border_n = static_cast<int>(std::lround(spec_.border / spec_.resolution));
   const bool lanes = spec_.lane_tiles > 0;
   nx_ = (lanes ? spec_.lane_tiles : spec_.levels) * tile_n + 2 * border_n + 1;
-  ny_ = (lanes ? spec_.levels : 1) * num_types() * tile_n + 2 * border_n + 1;
+  const int width = lanes ? spec_.lane_width : 1;
+  ny_ = (lanes ? spec_.levels * width : 1) * num_types() * tile_n + 2 * border_n + 1;
   constexpr double kMaxSamples = 1e8;  // 400 MB of floats, far beyond any sensible terrain
   if (static_cast<double>(nx_) * ny_ > kMaxSamples)
     throw InputError("terrain of " + std::to_string(nx_) + " x " + std::to_string(ny_) +
                      " samples is too large: reduce terrain.levels, tile_size, border or types, or raise resolution");
   heights_.assign(static_cast<size_t>(nx_) * ny_, 0.0f);
-  // Tile k of (level, col): at grid cell (level, col), or k along lane level * types + col.
+  // Tile (k, w) of (level, col): at grid cell (level, col), or k along and w across lane
+  // level * types + col; the middle row's first tile has the grid tile's seed.
   for (int level = 0; level < spec_.levels; ++level)
     for (int col = 0; col < num_types(); ++col)
-      for (int k = 0; k < std::max(spec_.lane_tiles, 1); ++k) {
-        const unsigned long tile_seed =
-            spec_.seed * 1000003ul + static_cast<unsigned long>(level * 1009 + col) + 100003ul * static_cast<unsigned long>(k);
-        const int gx = lanes ? k : level, gy = lanes ? level * num_types() + col : col;
-        float* corner = heights_.data() + static_cast<size_t>(border_n + gy * tile_n) * nx_ + border_n + gx * tile_n;
-        fill_tile(spec_.types[col], difficulty(level), is_pit(level, col, k), spec_, tile_seed, tile_n, corner, nx_);
-      }
+      for (int k = 0; k < std::max(spec_.lane_tiles, 1); ++k)
+        for (int w = 0; w < width; ++w) {
+          const int across = w - width / 2;
+          const unsigned long tile_seed = spec_.seed * 1000003ul + static_cast<unsigned long>(level * 1009 + col) +
+                                          100003ul * static_cast<unsigned long>(k) +
+                                          (across == 0 ? 0 : 7919ul * static_cast<unsigned long>(w + 1));
+          const int gx = lanes ? k : level, gy = lanes ? (level * num_types() + col) * width + w : col;
+          float* corner = heights_.data() + static_cast<size_t>(border_n + gy * tile_n) * nx_ + border_n + gx * tile_n;
+          fill_tile(spec_.types[col], difficulty(level), is_pit(level, col, k + std::abs(across)), spec_, tile_seed, tile_n, corner, nx_);
+        }
 }
 
 bool Terrain::is_pit(int level, int column, int k) const {
@@ -94,15 +101,16 @@ bool Terrain::is_flat() const {
 }
 
 std::array<double, 2> Terrain::tile_center(int level, int column) const {
-  if (spec_.lane_tiles > 0) return {0.5 * spec_.tile_size, (level * num_types() + column + 0.5) * spec_.tile_size};
+  if (spec_.lane_tiles > 0)
+    return {0.5 * spec_.tile_size, ((level * num_types() + column) * spec_.lane_width + spec_.lane_width / 2 + 0.5) * spec_.tile_size};
   return {(level + 0.5) * spec_.tile_size, (column + 0.5) * spec_.tile_size};
 }
 
 std::array<int, 2> Terrain::tile_at(double x, double y) const {
   const double gx = std::floor(x / spec_.tile_size), gy = std::floor(y / spec_.tile_size);
   if (spec_.lane_tiles > 0) {
-    if (gx < 0 || gx >= spec_.lane_tiles || gy < 0 || gy >= spec_.levels * num_types()) return {-1, -1};
-    const int lane = static_cast<int>(gy);
+    if (gx < 0 || gx >= spec_.lane_tiles || gy < 0 || gy >= spec_.levels * num_types() * spec_.lane_width) return {-1, -1};
+    const int lane = static_cast<int>(gy) / spec_.lane_width;
     return {lane / num_types(), lane % num_types()};
   }
   if (gx < 0 || gx >= spec_.levels || gy < 0 || gy >= num_types()) return {-1, -1};

@@ -1,9 +1,11 @@
 #pragma once
 // Terrain: a height grid of square tiles, rows of increasing difficulty (levels, along +x)
 // by columns of tile types (along +y), with a flat border around. Deterministic from a seed.
-// For evaluation the same tiles can be laid out as lanes instead: each (level, type) a row
-// of `lane_tiles` tiles along +x, side by side along +y, so that a robot walking forward
-// stays on its level for lane_tiles - 1/2 tiles (docs/evaluation.md).
+// For evaluation the same tiles can be laid out as lanes instead: each (level, type) a block
+// of `lane_tiles` tiles along +x by `lane_width` across, blocks side by side along +y,
+// robots spawning on the middle row's first tile, so that a robot walking forward stays on
+// its level for lane_tiles - 1/2 tiles, and drifting sideways for lane_width / 2
+// (docs/evaluation.md).
 // MuJoCo gets it as one heightfield; the env samples it for the privileged height map.
 // As in legged_gym's rough terrain, half of the slope tiles are pits (docs/env.md).
 #include <array>
@@ -29,6 +31,7 @@ struct TerrainSpec {
   double border = 10.0;     // m of flat ground around the tiles
   double platform = 2.0;    // m, flat square at each tile centre where robots spawn
   int lane_tiles = 0;       // 0: the grid (levels along +x); N: lanes of N tiles (above)
+  int lane_width = 1;       // lanes: tiles across (odd, so the spawn row is the middle one)
   unsigned long seed = 1;
   double slope_max_deg = 20.0;       // smooth and rough slopes at the top level
   double rough_noise = 0.05;         // m, half-range of the rough slope's uniform bumps
@@ -56,10 +59,11 @@ class Terrain {
   // Difficulty in [0, 1] of a level: 0 at level 0, 1 at the top (1 when there is one level).
   double difficulty(int level) const { return spec_.levels == 1 ? 1.0 : static_cast<double>(level) / (spec_.levels - 1); }
   // Slope tiles (smooth and rough) of every other level go down to their platform, in turn
-  // with the neighbouring column (and, in a lane, with the neighbouring tile k), so half of
-  // them are pits.
+  // with the neighbouring column (and, in a lane, with the neighbouring tile k along or
+  // across), so half of them are pits.
   bool is_pit(int level, int column, int k = 0) const;
-  // Where a robot of (level, column) spawns: its tile's centre, or its lane's first tile's.
+  // Where a robot of (level, column) spawns: its tile's centre, or the centre of its lane's
+  // first tile in the middle row.
   std::array<double, 2> tile_center(int level, int column) const;
   // The (level, column) of the tile or lane under a world point; -1 each off the tiles.
   std::array<int, 2> tile_at(double x, double y) const;
