@@ -555,6 +555,22 @@ TEST(Trainer, AResumedRunContinuesFromItsTerrainLevels) {
   for (int i = 0; i < 8; ++i) EXPECT_EQ(resumed.env().tile(i)[0], levels[i]) << "env " << i << " spawned on its level";
 }
 
+// A file written before a config key existed is read with the value it trained under: the
+// shipped policy learned RMA's min(vx, v*), before reward.overspeed_slope; a file written
+// now keeps the slope it trained with.
+TEST(Checkpoint, AnOlderFilesConfigReadsKeysAddedSinceAsItTrained) {
+  const std::string shipped = test::source_path("results/failure_jt_cnn/policy.pt");
+  EXPECT_EQ(read_file(shipped).find("overspeed_slope"), std::string::npos) << "the shipped policy is no longer older";
+  EXPECT_EQ(rl::stored_config(shipped).num("reward.overspeed_slope"), 0.0);
+  EXPECT_EQ(rl::load_policy(shipped).config.num("reward.overspeed_slope"), 0.0);
+  test::ScratchDir dir;
+  const std::string run = (dir.path / "run").string();
+  std::atomic<bool> stop{false};
+  rl::Trainer trainer(small_train_config({"reward.overspeed_slope=0.7"}), run, false);
+  trainer.run(stop, 1);
+  EXPECT_EQ(rl::stored_config(rl::Trainer::newest_checkpoint(run)).num("reward.overspeed_slope"), 0.7);
+}
+
 TEST(Trainer, BadCheckpointsAndResumesFailWithAClearMessage) {
   test::ScratchDir dir;
   const std::string run = (dir.path / "run").string();

@@ -28,6 +28,7 @@ obs:
   scales: {q: 1.0, qdot: 0.05, gravity: 1.0, action: 1.0}
   noise: {q: 0.01, qdot: 1.5, gravity: 0.05}
 reward:
+  overspeed_slope: 0  # not a key when this policy trained: RMA's min(vx, v*), as policy.pt reads it
   target_velocity: 0.5
   air_time_target: 0.5
   clip_negative: true

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <sstream>
 
 #include "ftquad/common/error.h"
 #include "ftquad/env/env_config.h"
@@ -40,9 +41,37 @@ void open(torch::serialize::InputArchive& a, const std::string& path) {
   }
 }
 
+// Keys added since files first stored their config, each with the value under which a
+// config without it was trained: such a file is read with that value, so an older policy
+// is measured on the reward it learned (reward.overspeed_slope's default, 1, came later).
+const std::pair<const char*, const char*> kAddedKeys[] = {{"reward.overspeed_slope", "0"}};
+
+bool has_key(const YAML::Node& root, const std::string& dotted) {
+  YAML::Node node;
+  node.reset(root);  // a handle to walk with (Node's operator= would write through)
+  std::stringstream parts(dotted);
+  for (std::string part; std::getline(parts, part, '.');) {
+    if (!node.IsMap()) return false;
+    const YAML::Node child = static_cast<const YAML::Node&>(node)[part];  // const: looks, never adds
+    if (!child) return false;
+    node.reset(child);
+  }
+  return true;
+}
+
+// The file's training config.
+Config read_config(torch::serialize::InputArchive& a, const std::string& path) {
+  const std::string text = read_string(a, "config", path);
+  Config cfg = Config::parse(text, "the config stored in '" + path + "'");
+  const YAML::Node stored = YAML::Load(text);  // parsed above: it loads
+  for (const auto& [key, before] : kAddedKeys)
+    if (!has_key(stored, key)) cfg.set(std::string(key) + "=" + before);
+  return cfg;
+}
+
 // The architecture the file's config builds, checked against the line stored beside the weights.
 NetSpec spec_of(torch::serialize::InputArchive& a, const std::string& path, Config& cfg) {
-  cfg = Config::parse(read_string(a, "config", path), "the config stored in '" + path + "'");
+  cfg = read_config(a, path);
   const NetSpec spec = NetSpec::from_config(cfg, EnvSpec::from_config(cfg));
   const std::string stored = read_string(a, "arch", path);
   if (stored != spec.describe())
@@ -148,7 +177,7 @@ TrainState load_teacher(const std::string& path, Agent& agent) {
   torch::serialize::InputArchive a;
   open(a, path);
   if (read_string(a, "format", path) != kCheckpointFormat) throw InputError("'" + path + "' is not a training checkpoint");
-  const Config cfg = Config::parse(read_string(a, "config", path), "the config stored in '" + path + "'");
+  const Config cfg = read_config(a, path);
   if (method_of(cfg) != Method::kTeacher) throw InputError("'" + path + "' is not a teacher's ([T]) checkpoint");
   TrainState s;
   try {
@@ -175,7 +204,7 @@ void save_policy(const std::string& path, Agent agent, bool student, const std::
 Config stored_config(const std::string& path) {
   torch::serialize::InputArchive a;
   open(a, path);
-  return Config::parse(read_string(a, "config", path), "the config stored in '" + path + "'");
+  return read_config(a, path);
 }
 
 LoadedPolicy load_policy(const std::string& path) {
