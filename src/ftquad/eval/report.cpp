@@ -333,7 +333,9 @@ Table budget_table(const ReportInputs& in) {
           "over 4B.",
           {"Frames (M)", "[T] return (seeds)", "[JT] CNN return (seeds)", "[JT] / [T]", "[SS] CNN / [T]"},
           {}};
-  for (const auto& [frames, p] : budget_points(in)) {
+  for (const auto& point : budget_points(in)) {
+    const double frames = point.first;
+    const BudgetPoint& p = point.second;  // a name the lambda can capture (clang 14: no bindings)
     auto of = [&](const std::string& m) { return p.returns.count(m) ? p.returns.at(m) : std::vector<double>{}; };
     const auto teacher = of("T"), jt = of("JT"), ss = of("SS");
     auto cell = [](const std::vector<double>& v) {
