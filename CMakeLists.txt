@@ -1,4 +1,4 @@
-cmake_minimum_required(VERSION 3.16)
+cmake_minimum_required(VERSION 3.17)
 project(ftquad CXX)
 
 set(CMAKE_CXX_STANDARD 17)
@@ -111,11 +111,16 @@ add_library(ftquad_eval
   src/ftquad/eval/result.cpp
   src/ftquad/eval/svg.cpp
   src/ftquad/eval/gait.cpp
-  src/ftquad/eval/report.cpp
+  src/ftquad/eval/report_inputs.cpp
+  src/ftquad/eval/report_tables.cpp
+  src/ftquad/eval/report_page.cpp
   src/ftquad/eval/reproduce.cpp)
 target_link_libraries(ftquad_eval PUBLIC ftquad_rl)
+include(cmake/embed.cmake)
+ftquad_embed_report_data(ftquad_eval ${CMAKE_SOURCE_DIR})
 
 add_library(ftquad_cli_lib
+  src/ftquad/cli/config_options.cpp
   src/ftquad/cli/info.cpp
   src/ftquad/cli/rollout.cpp
   src/ftquad/cli/bench.cpp

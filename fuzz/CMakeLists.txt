@@ -3,7 +3,7 @@
 # They compile the parsers' own sources; only the checkpoint reader's target links LibTorch.
 # The simulation core's unit tests (core_tests) are built here too, under the same
 # sanitizers, so that CI compiles the sanitized core once for both (`make check-sanitized`).
-cmake_minimum_required(VERSION 3.16)
+cmake_minimum_required(VERSION 3.17)
 project(ftquad_fuzz CXX)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -36,11 +36,14 @@ add_library(parsers STATIC
   ${ENV_SOURCES}
   ${ROOT}/src/ftquad/deploy/protocol.cpp ${ROOT}/src/ftquad/deploy/packet_auth.cpp ${ROOT}/src/ftquad/deploy/unitree_a1.cpp
   ${ROOT}/src/ftquad/deploy/history.cpp
-  ${ROOT}/src/ftquad/eval/report.cpp ${ROOT}/src/ftquad/eval/stats.cpp ${ROOT}/src/ftquad/eval/svg.cpp
+  ${ROOT}/src/ftquad/eval/report_inputs.cpp ${ROOT}/src/ftquad/eval/report_tables.cpp
+  ${ROOT}/src/ftquad/eval/report_page.cpp ${ROOT}/src/ftquad/eval/stats.cpp ${ROOT}/src/ftquad/eval/svg.cpp
   ${ROOT}/src/ftquad/eval/protocol_kind.cpp ${ROOT}/src/ftquad/eval/result.cpp ${ROOT}/src/ftquad/rl/method.cpp
   ${ROOT}/src/ftquad/rl/schedule.cpp)
 target_include_directories(parsers PUBLIC ${ROOT}/src ${MUJOCO_INCLUDE_DIR})
 target_compile_definitions(parsers PRIVATE FTQUAD_CONFIG_DIR="${ROOT}/configs")
+include(${ROOT}/cmake/embed.cmake)
+ftquad_embed_report_data(parsers ${ROOT})
 target_link_libraries(parsers PUBLIC ${MUJOCO_LIBRARY} yaml-cpp nlohmann_json::nlohmann_json Threads::Threads
                       PkgConfig::SODIUM PkgConfig::TINYXML2 ZLIB::ZLIB)
 

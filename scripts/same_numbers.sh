@@ -4,10 +4,12 @@
 # their metrics, policy.pt files and result JSON (timings aside). Prints ALL EQUAL or DIFFERENT.
 set -e
 cd "$(dirname "$0")/.."
+# Its own folder, so that two comparisons (two worktrees) can run at once.
+export SAME_DIR=$(mktemp -d /tmp/same_numbers.XXXXXX)
 P=results/failure_jt_cnn/policy.pt
 for tag in old new; do
   B=$1; [ $tag = new ] && B=$2
-  D=/tmp/same_$tag; rm -rf $D; mkdir -p $D
+  D=$SAME_DIR/$tag; rm -rf $D; mkdir -p $D
   T="--envs 16 --threads 2 --set ppo.steps_per_env=16 --set train.progress=off --set train.eval.every=2 --set train.eval.episodes=2 --set train.eval.seconds=1"
   $B train $T --frames 1024 --run-dir $D/jt > /dev/null
   $B train $T --frames 768 --set train.method=teacher --run-dir $D/t > /dev/null
@@ -19,7 +21,8 @@ for tag in old new; do
   $B eval --checkpoint $P --protocol lock_modes --instances 2 --threads 2 --json $D/lock_modes.json > /dev/null
 done
 /usr/bin/python3 - <<'PY'
-import json, filecmp
+import json, filecmp, os
+S=os.environ["SAME_DIR"]
 def metrics(p):
     out=[]
     for l in open(p):
@@ -41,11 +44,11 @@ def result(p):
     return j
 ok=True
 for run in ["jt","t","ss"]:
-    same = metrics(f"/tmp/same_old/{run}/metrics.jsonl")==metrics(f"/tmp/same_new/{run}/metrics.jsonl")
-    pol = filecmp.cmp(f"/tmp/same_old/{run}/policy.pt", f"/tmp/same_new/{run}/policy.pt", shallow=False)
+    same = metrics(f"{S}/old/{run}/metrics.jsonl")==metrics(f"{S}/new/{run}/metrics.jsonl")
+    pol = filecmp.cmp(f"{S}/old/{run}/policy.pt", f"{S}/new/{run}/policy.pt", shallow=False)
     print(f"train {run}: metrics equal {same}, policy.pt identical {pol}"); ok &= same and pol
 for r in ["eval","survival","return","multi","lock_modes"]:
-    same = result(f"/tmp/same_old/{r}.json")==result(f"/tmp/same_new/{r}.json")
+    same = result(f"{S}/old/{r}.json")==result(f"{S}/new/{r}.json")
     print(f"{r}: JSON equal {same}"); ok &= same
 print("ALL EQUAL" if ok else "DIFFERENT")
 raise SystemExit(0 if ok else 1)

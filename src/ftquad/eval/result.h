@@ -1,8 +1,8 @@
 #pragma once
 // The schema of the protocol result files (`ftquad eval --protocol ... --json`): the fields
-// every result opens with, written by eval/protocols.cpp and read by eval/report.cpp
-// through these structs. The figures under them are survival_summary's (eval/survival.h)
-// and the return rows of run_protocol.
+// every result opens with, written by eval/protocols.cpp and read by the report
+// (eval/report_*.cpp) through these structs. The figures under them are survival_summary's
+// (eval/survival.h) and the return rows of run_protocol.
 //
 // Version 2 (this one) writes "version" and the agent's budget as frame counts. A file
 // without "version" is version 1, whose agent's "frames" was text ("4M", "2M+2M").

@@ -1,180 +1,24 @@
-#include "ftquad/eval/report.h"
-
+// The report's tables: the paper's Tables I-III beside ours, the returns, the budget series,
+// the difference between the envs' agents and the per-level and multi-joint tables.
 #include <algorithm>
-#include <filesystem>
-#include <fstream>
-#include <map>
+#include <cmath>
+#include <functional>
 #include <optional>
-#include <sstream>
 
+#include "embedded/paper_figures_json.h"
 #include "ftquad/common/error.h"
-#include "ftquad/common/io.h"
-#include "ftquad/eval/protocol_kind.h"
+#include "ftquad/eval/report_parts.h"
 #include "ftquad/eval/result.h"
-#include "ftquad/rl/method.h"
-#include "ftquad/rl/schedule.h"
 #include "ftquad/eval/stats.h"
 #include "ftquad/eval/svg.h"
+#include "ftquad/rl/method.h"
+#include "ftquad/rl/schedule.h"
 
 namespace ftquad::eval {
 
-namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
-
-// ---- inputs ----
-
-// per_robot (where there is one): lists of one length, of numbers (velocity_after may be null).
-bool per_robot_ok(const json& summary) {
-  if (!summary.contains("per_robot")) return true;
-  const json& robots = summary.at("per_robot");
-  if (!robots.is_object() || !robots.contains("level_at_failure") || !robots["level_at_failure"].is_array()) return false;
-  const size_t n = robots.at("level_at_failure").size();
-  for (const char* key : {"survival", "walking", "velocity_after", "distance_after_m", "level_at_failure", "level_at_end"}) {
-    if (!robots.contains(key) || !robots[key].is_array() || robots[key].size() != n) return false;
-    for (const auto& v : robots[key])
-      if (!v.is_number() && !(v.is_null() && std::string(key) == "velocity_after")) return false;
-  }
-  return true;
-}
-
-Report report_of(const ReportInputs& in, const std::string& title, const std::string& preface);  // below
-
-json read_result(const fs::path& path) {
-  json j;
-  try {
-    j = json::parse(read_file(path.string()));
-  } catch (const json::exception& e) {
-    throw InputError("'" + path.string() + "' is not valid JSON: " + e.what());
-  }
-  const std::string protocol = j.is_object() && j.contains("protocol") && j["protocol"].is_string() ? j["protocol"].get<std::string>() : "";
-  Protocol kind;
-  try {
-    kind = parse_protocol(protocol);
-  } catch (const InputError&) {
-    throw InputError("'" + path.string() + "' is not a protocol result (protocol '" + protocol +
-                     "'); the report takes results of `ftquad eval --protocol survival|return|multi|lock_modes`");
-  }
-  try {
-    ResultHeader::from_json(j);  // the version and the agent's fields
-  } catch (const InputError& e) {
-    throw InputError("'" + path.string() + "': " + e.what());
-  }
-  // Everything the tables read, so that a damaged file is an input error, not a crash.
-  const bool modes = kind == Protocol::kLockModes;
-  bool ok = j.contains("label") && j["label"].is_string() && j.contains("agent") && j["agent"].is_object();
-  if (ok && modes) {
-    for (const char* mode : {"softlock", "hardlock"})
-      for (const char* type : {"hip", "thigh", "calf"})
-        ok = ok && j.contains("modes") && j["modes"].contains(mode) && j["modes"][mode].contains(type) &&
-             j.at("modes")[mode][type].is_object();
-  } else if (ok) {
-    ok = j.contains("terrains") && j["terrains"].is_object() && j["terrains"].contains("all");
-    if (ok)
-      for (const auto& [name, row] : j.at("terrains").items()) ok = ok && row.is_object();
-    if (ok && kind == Protocol::kSurvival) ok = j["terrains"]["all"].contains("survival_quantiles");
-  }
-  if (!ok) throw InputError("'" + path.string() + "' is a " + protocol + " result without its label, agent or figures");
-  if (!modes && !per_robot_ok(j.at("terrains").at("all")))
-    throw InputError("'" + path.string() + "' has per_robot figures that are not lists of numbers of one length");
-  // The tables read many more fields: the result alone through all of them, so that one of
-  // the wrong type is an input error naming this file (fuzz/fuzz_report.cpp found such).
-  try {
-    report_of(ReportInputs{{j}, {}, {}}, "", "");
-  } catch (const json::exception& e) {
-    throw InputError("'" + path.string() + "' has a field the report cannot read: " + e.what());
-  }
-  return j;
-}
-
-std::vector<json> parse_lines(const std::string& text, const std::string& path) {
-  std::vector<json> out;
-  std::istringstream lines(text);
-  int n = 0;
-  for (std::string line; std::getline(lines, line);) {
-    ++n;
-    if (line.empty()) continue;
-    try {
-      out.push_back(json::parse(line));
-    } catch (const json::exception&) {
-      throw InputError("'" + path + "' line " + std::to_string(n) + " is not JSON");
-    }
-  }
-  return out;
-}
-
-RunCurves read_run(const std::string& name, const fs::path& metrics) {
-  return {name, parse_lines(read_file(metrics.string()), metrics.string())};
-}
-
-void read_path(const fs::path& p, ReportInputs& in, bool top) {
-  if (fs::is_directory(p)) {
-    if (fs::exists(p / "metrics.jsonl")) {
-      in.runs.push_back(read_run(p.filename().string(), p / "metrics.jsonl"));
-      return;
-    }
-    std::vector<fs::path> entries;
-    for (const auto& e : fs::directory_iterator(p)) entries.push_back(e.path());
-    std::sort(entries.begin(), entries.end());
-    for (const auto& e : entries)
-      if (fs::is_directory(e) || e.extension() == ".json" || e.extension() == ".svg" || e.extension() == ".jsonl")
-        read_path(e, in, false);
-    return;
-  }
-  if (!fs::exists(p)) throw InputError("report input '" + p.string() + "' does not exist");
-  if (p.extension() == ".svg") {
-    const std::string svg = read_file(p.string());
-    if (svg.rfind("<svg", 0) != 0) throw InputError("'" + p.string() + "' is not an SVG drawing");
-    in.gaits.emplace_back(p.stem().string(), svg);
-  } else if (p.extension() == ".json") {
-    in.results.push_back(read_result(p));
-  } else if (p.extension() == ".jsonl") {
-    in.runs.push_back(read_run(p.stem().string(), p));
-  } else if (top) {
-    throw InputError("report input '" + p.string() + "' is neither a result (.json), a gait diagram (.svg), a run's curves (.jsonl) nor a run folder");
-  }
-}
-
-// ---- tables ----
-
-struct Table {
-  std::string id, title, note;
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-};
-
-std::string html_table(const Table& t) {
-  std::string s = "<h2 id=\"" + t.id + "\">" + xml_escape(t.title) + "</h2>\n";
-  if (!t.note.empty()) s += "<p>" + xml_escape(t.note) + "</p>\n";
-  s += "<table><tr>";
-  for (const auto& h : t.header) s += "<th>" + xml_escape(h) + "</th>";
-  s += "</tr>\n";
-  for (const auto& r : t.rows) {
-    s += "<tr>";
-    for (const auto& c : r) s += "<td>" + xml_escape(c) + "</td>";
-    s += "</tr>\n";
-  }
-  if (t.rows.empty()) s += "<tr><td colspan=\"" + std::to_string(t.header.size()) + "\">no results given</td></tr>\n";
-  return s + "</table>\n";
-}
-
-std::string markdown_table(const Table& t) {
-  std::string s = "## " + t.title + "\n\n";
-  if (!t.note.empty()) s += t.note + "\n\n";
-  if (t.rows.empty()) return s + "(no results given)\n\n";
-  s += "|";
-  for (const auto& h : t.header) s += " " + h + " |";
-  s += "\n|";
-  for (size_t i = 0; i < t.header.size(); ++i) s += " --- |";
-  s += "\n";
-  for (const auto& r : t.rows) {
-    s += "|";
-    for (const auto& c : r) s += " " + c + " |";
-    s += "\n";
-  }
-  return s + "\n";
-}
 
 std::string num(const json& row, const char* key, int digits = 3) {
   return row.contains(key) && row[key].is_number() ? fmt(row[key].get<double>(), digits) : "–";
@@ -187,46 +31,76 @@ AgentInfo agent_of(const json& r) { return AgentInfo::from_json(r.at("agent"), r
 // A [JT] agent whose alpha ramps over a fixed number of iterations (train.jt.ramp), not the budget.
 bool fixed_ramp(const AgentInfo& a) { return !a.jt_ramp.empty() && rl::parse_ramp_kind(a.jt_ramp) == rl::RampKind::kIterations; }
 
+}  // namespace
+
 std::string agent_name(const json& r) {
   const AgentInfo a = agent_of(r);
   return r.at("label").get<std::string>() + (fixed_ramp(a) ? ", fixed ramp" : "") +
          (a.jt_return_share > 0 ? ", return criterion" : "") + " (" + env_name(a.trained_env) + ")";
 }
 
-// The results of a protocol in a study: "" for the paper's tables, "budget" for the series
-// against B (which Table I must not take for its [T] B).
-std::vector<const json*> of_protocol(const ReportInputs& in, Protocol protocol, const std::string& study = "") {
+std::vector<const json*> of_protocol(const ReportInputs& in, Protocol protocol, const std::string& study) {
   std::vector<const json*> out;
   for (const auto& r : in.results)
     if (r.at("protocol") == protocol_name(protocol) && r.value("study", "") == study) out.push_back(&r);
   return out;
 }
 
-// The paper's columns of Table I, the column each is divided by (the independent teacher
-// of the same env: [T] B, or [T] B/2 for the [SS] student distilled from it), and the
-// paper's figures (BaseEnv, FailureEnv).
-struct PaperColumn {
+namespace {
+
+// The paper's figures (paper_figures.json, its one citation there): Table I's ratio, Table
+// II's (before, after, avg, p25, p50) and Table III's success rates; NaN where it has none.
+const json& paper_figures() {
+  static const json figures = json::parse(kPaperFigures);
+  return figures;
+}
+
+std::vector<double> paper_row(const json& row) {
+  std::vector<double> v;
+  for (const json& x : row) v.push_back(x.is_null() ? NAN : x.get<double>());
+  return v;
+}
+
+double paper_table1(const std::string& column, const std::string& env) {
+  const json& t = paper_figures().at("table1");
+  return t.contains(column) ? t.at(column).at(env).get<double>() : NAN;
+}
+
+std::optional<std::vector<double>> paper_table2(const std::string& env, const std::string& terrain) {
+  const json& t = paper_figures().at("table2");
+  const std::string key = env + "/" + terrain;
+  if (!t.contains(key)) return std::nullopt;
+  return paper_row(t.at(key));
+}
+
+std::optional<std::vector<double>> paper_table3(const std::string& env) {
+  const json& t = paper_figures().at("table3");
+  if (!t.contains(env)) return std::nullopt;
+  return paper_row(t.at(env));
+}
+
+// Table I's columns and the column each is divided by (the independent teacher of the same
+// env: [T] B, or [T] B/2 for the [SS] student distilled from it).
+struct Column {
   std::string key, title, denominator;
-  double base, failure;
 };
-const std::vector<PaperColumn>& paper_table1() {
-  static const std::vector<PaperColumn> c = {
-      {"T full", "[T] B", "T full", 1, 1},
-      {"T half", "[T] B/2", "T full", 0.92, 0.85},
-      {"JT cnn", "[JT] CNN B", "T full", 0.89, 0.97},
-      {"JT tcn", "[JT] TCN B", "T full", 0.92, 0.85},
-      {"JT cnn iterations", "[JT] CNN B, fixed ramp", "T full", NAN, NAN},
-      {"JT cnn return", "[JT] CNN B, return criterion", "T full", NAN, NAN},
-      {"SS cnn half", "[SS] CNN B/2+B/2", "T half", 0.15, 0.20},
-      {"SS tcn half", "[SS] TCN B/2+B/2", "T half", 0.77, 0.73},
-      {"SS cnn full", "[SS] CNN B+B", "T full", 0.85, 0.81},
-      {"SS tcn full", "[SS] TCN B+B", "T full", 0.93, 0.84},
-      {"standing", "Standing (floor)", "T full", NAN, NAN}};
+const std::vector<Column>& table1_columns() {
+  static const std::vector<Column> c = {{"T full", "[T] B", "T full"},
+                                        {"T half", "[T] B/2", "T full"},
+                                        {"JT cnn", "[JT] CNN B", "T full"},
+                                        {"JT tcn", "[JT] TCN B", "T full"},
+                                        {"JT cnn iterations", "[JT] CNN B, fixed ramp", "T full"},
+                                        {"JT cnn return", "[JT] CNN B, return criterion", "T full"},
+                                        {"SS cnn half", "[SS] CNN B/2+B/2", "T half"},
+                                        {"SS tcn half", "[SS] TCN B/2+B/2", "T half"},
+                                        {"SS cnn full", "[SS] CNN B+B", "T full"},
+                                        {"SS tcn full", "[SS] TCN B+B", "T full"},
+                                        {"standing", "Standing (floor)", "T full"}};
   return c;
 }
 
-const PaperColumn& column_keyed(const std::string& key) {
-  for (const auto& c : paper_table1())
+const Column& column_keyed(const std::string& key) {
+  for (const auto& c : table1_columns())
     if (c.key == key) return c;
   throw InputError("no Table I column '" + key + "'");
 }
@@ -238,7 +112,7 @@ Table table1(const ReportInputs& in) {
            "ratio: return / teacher's return. [JT] B: alpha ramps from 0 to 1 between the JT criterion and B / 2 (train.jt.ramp: budget); fixed ramp: over 40 iterations after the criterion (train.jt.ramp: iterations); return criterion: the preset's ramp, its criterion also waiting for the walk's return (train.jt.criterion.return_share). Standing: the standing controller (zero actions, the default pose), the "
            "return a robot earns for not moving. An agent trained with several seeds: the mean of their returns, and "
            "the lowest and highest seed's ratio. In brackets: the paper's figure (B = 600M frames there, [T] 600M = 1).";
-  for (const auto& c : paper_table1())
+  for (const auto& c : table1_columns())
     t.header.push_back(c.key == c.denominator ? c.title : c.title + " / " + column_keyed(c.denominator).title);
   // B is the largest teacher budget of either env: an env whose [T] B is not there yet
   // must not show its [T] B/2 as B.
@@ -273,8 +147,8 @@ Table table1(const ReportInputs& in) {
       return v;
     };
     std::vector<std::string> row = {env_name(env)};
-    for (const auto& c : paper_table1()) {
-      const double paper = env == "base" ? c.base : c.failure;
+    for (const auto& c : table1_columns()) {
+      const double paper = paper_table1(c.key, env);
       std::string cell = "–";
       if (cells.count(c.key) && cells.count(c.denominator)) {
         const auto nums = returns(c.key);
@@ -307,11 +181,8 @@ Table returns_table(const ReportInputs& in) {
   return t;
 }
 
-// [JT] against [T] as B grows: the "budget" study's returns (eval/reproduce.h), by the
-// frames each checkpoint had trained ([SS]: both phases), each over the [T] of the same B.
-struct BudgetPoint {
-  std::map<std::string, std::vector<double>> returns;  // "T", "JT", "SS": one per seed
-};
+}  // namespace
+
 std::map<double, BudgetPoint> budget_points(const ReportInputs& in) {
   std::map<double, BudgetPoint> points;  // M frames, to 0.1M
   for (const json* r : of_protocol(in, Protocol::kReturn, "budget")) {
@@ -323,6 +194,8 @@ std::map<double, BudgetPoint> budget_points(const ReportInputs& in) {
   }
   return points;
 }
+
+namespace {
 
 Table budget_table(const ReportInputs& in) {
   Table t{"budget", "[JT] against [T] as the budget grows",
@@ -351,35 +224,6 @@ Table budget_table(const ReportInputs& in) {
     t.rows.push_back({fmt(frames, 3), cell(teacher), cell(jt), ratio, ss_ratio});
   }
   return t;
-}
-
-std::string budget_figure(const ReportInputs& in) {
-  Series jt{"[JT] CNN / [T]", {}}, ss{"[SS] CNN B/2+B/2 / [T]", {}};
-  for (const auto& [frames, p] : budget_points(in)) {
-    if (!p.returns.count("T") || mean(p.returns.at("T")) == 0) continue;
-    const double den = mean(p.returns.at("T"));
-    if (p.returns.count("JT")) jt.points.emplace_back(frames, mean(p.returns.at("JT")) / den);
-    if (p.returns.count("SS")) ss.points.emplace_back(frames, mean(p.returns.at("SS")) / den);
-  }
-  if (jt.points.empty() && ss.points.empty()) return "";
-  std::vector<Series> series;
-  for (const Series* sr : {&jt, &ss})
-    if (!sr->points.empty()) series.push_back(*sr);
-  return "<h2 id=\"budget\">[JT] against [T] as the budget grows</h2>\n<div class=\"charts\">\n" +
-         line_chart("return over [T]'s at the same frames (FailureEnv)", "frames (M)", "ratio", series) + "</div>\n";
-}
-
-// The paper's Table II: (before, after, avg, p25, p50) per agent env and terrain; p25/p50 of
-// BaseEnv on smooth slopes are not legible in the paper.
-std::optional<std::vector<double>> paper_table2(const std::string& env, const std::string& terrain) {
-  static const std::map<std::string, std::vector<double>> v = {
-      {"base/smooth_slope", {0.56, 0.45, 51.4, NAN, NAN}}, {"base/rough_slope", {0.55, 0.41, 44.4, 4.7, 20.7}},
-      {"base/discrete", {0.54, 0.41, 40.8, 4.4, 17.5}},    {"base/all", {0.55, 0.42, 44.7, 5.0, 21.4}},
-      {"failure/smooth_slope", {0.59, 0.52, 69.3, 20.1, 100.0}}, {"failure/rough_slope", {0.57, 0.47, 59.1, 11.7, 81.0}},
-      {"failure/discrete", {0.55, 0.44, 45.8, 6.6, 31.0}},       {"failure/all", {0.57, 0.47, 56.5, 10.8, 59.0}}};
-  const auto it = v.find(env + "/" + terrain);
-  if (it == v.end()) return std::nullopt;
-  return it->second;
 }
 
 std::string with_paper(const std::string& ours, double paper) {
@@ -666,175 +510,27 @@ Table lock_table(const ReportInputs& in) {
           "(hardlock: calf only).",
           {"Agent", "Softlock hip", "Softlock thigh", "Softlock calf", "Hardlock hip", "Hardlock thigh", "Hardlock calf"},
           {}};
-  static const std::map<std::string, std::vector<double>> paper = {{"failure", {100, 100, 100, NAN, NAN, 100}},
-                                                                  {"base", {100, 20, 5, NAN, NAN, 35}}};
   for (const json* r : of_protocol(in, Protocol::kLockModes)) {
-    const auto it = paper.find(agent_of(*r).trained_env);
+    const auto paper = paper_table3(agent_of(*r).trained_env);
     std::vector<std::string> cells = {agent_name(*r)};
     int k = 0;
     for (const char* mode : {"softlock", "hardlock"})
       for (const char* type : {"hip", "thigh", "calf"}) {
         const json& row = r->at("modes").at(mode).at(type);
         const std::string ours = num(row, "walking_avg") + " / " + num(row, "survival_avg");
-        cells.push_back(it != paper.end() ? with_paper(ours, it->second[k]) : ours);
+        cells.push_back(paper ? with_paper(ours, (*paper)[k]) : ours);
         ++k;
       }
     t.rows.push_back(cells);
   }
   return t;
 }
-
-// ---- figures ----
-
-struct Curve {
-  std::string key, title, y_label;
-  size_t window;  // trailing mean over this many iterations (1: as logged)
-};
-// The metrics drawn per run, against "frames"; and the deterministic check's velocity.
-const std::vector<Curve>& curve_metrics() {
-  static const std::vector<Curve> metrics = {
-      {"mean_reward", "mean return of the episodes that ended (10-iteration mean)", "return", 10},
-      {"forward_velocity", "forward velocity (10-iteration mean)", "m/s", 10},
-      {"alpha", "alpha", "alpha", 1},
-      {"beta", "beta", "beta", 1}};
-  return metrics;
-}
-
-std::string curves(const ReportInputs& in) {
-  if (in.runs.empty()) return "";
-  std::string s = "<h2 id=\"curves\">Training curves</h2>\n<div class=\"charts\">\n";
-  for (const auto& [key, title, y_label, window] : curve_metrics()) {
-    std::vector<Series> series;
-    for (const auto& run : in.runs) {
-      std::vector<double> frames, values;
-      for (const auto& l : run.lines)
-        if (l.contains(key) && l[key].is_number() && l.contains("frames")) {
-          frames.push_back(l.at("frames").get<double>() / 1e6);
-          values.push_back(l[key].get<double>());
-        }
-      values = trailing_mean(values, window);  // one iteration's figures are noisy
-      Series sr{run.name, {}};
-      for (size_t k = 0; k < frames.size(); ++k) sr.points.emplace_back(frames[k], values[k]);
-      series.push_back(sr);
-    }
-    s += line_chart(title, "frames (M)", y_label, series);
-  }
-  std::vector<Series> checks;
-  for (const auto& run : in.runs) {
-    Series sr{run.name, {}};
-    for (const auto& l : run.lines)
-      if (l.contains("check")) sr.points.emplace_back(l.at("frames").get<double>() / 1e6, l.at("check").at("forward_velocity").get<double>());
-    if (!sr.points.empty()) checks.push_back(sr);
-  }
-  if (!checks.empty()) s += line_chart("deterministic check: forward velocity (m/s)", "frames (M)", "m/s", checks);
-  return s + "</div>\n";
-}
-
-std::string survival_figures(const ReportInputs& in) {
-  const auto results = of_protocol(in, Protocol::kSurvival);
-  if (results.empty()) return "";
-  std::vector<Series> cdf;
-  std::vector<std::string> groups;
-  std::vector<std::vector<double>> velocities;
-  for (const json* r : results) {
-    const json& all = r->at("terrains").at("all");
-    for (const auto& [key, clock] : {std::pair{"walking_quantiles", "walking"}, std::pair{"survival_quantiles", "survival"}}) {
-      if (!all.contains(key)) continue;
-      Series s{agent_name(*r) + ", " + clock, {}};
-      const auto& q = all[key];
-      for (size_t p = 0; p < q.size(); ++p) s.points.emplace_back(q[p].get<double>(), static_cast<double>(p));
-      cdf.push_back(s);
-    }
-    groups.push_back(agent_name(*r));
-    velocities.push_back({all.at("velocity_before").get<double>(), all.at("velocity_after").get<double>()});
-  }
-  return "<h2 id=\"survival\">Survival and velocity</h2>\n<div class=\"charts\">\n" +
-         line_chart("walking survival and survival after the failure (CDF)", "time (% of S)", "% of instances at or below", cdf) +
-         bar_chart("forward velocity before and after the failure", "m/s", groups, {"before", "after"}, velocities, 760) +
-         "</div>\n";
-}
-
-std::string gaits(const ReportInputs& in) {
-  if (in.gaits.empty()) return "";
-  std::string s = "<h2 id=\"gait\">Gait patterns</h2>\n";
-  for (const auto& [name, svg] : in.gaits) s += "<figure>" + svg + "<figcaption>" + xml_escape(name) + "</figcaption></figure>\n";
-  return s;
-}
-
-// Markdown paragraphs -> HTML paragraphs (text only; backticks become code).
-std::string paragraphs(const std::string& md) {
-  std::string out, para;
-  std::istringstream in(md + "\n\n");
-  for (std::string line; std::getline(in, line);) {
-    if (!line.empty()) {
-      para += (para.empty() ? "" : " ") + line;
-      continue;
-    }
-    if (para.empty()) continue;
-    std::string p = xml_escape(para), html;
-    bool code = false;
-    for (char c : p) html += c == '`' ? ((code = !code) ? "<code>" : "</code>") : std::string(1, c);
-    out += "<p>" + html + "</p>\n";
-    para.clear();
-  }
-  return out;
-}
-
 }  // namespace
 
-std::string curve_lines(const std::string& metrics_jsonl) {
-  std::string out;
-  for (const json& line : parse_lines(metrics_jsonl, "metrics.jsonl")) {
-    json kept;
-    for (const auto& c : curve_metrics())
-      if (line.contains(c.key)) kept[c.key] = line[c.key];
-    if (line.contains("check") && line.at("check").contains("forward_velocity"))
-      kept["check"]["forward_velocity"] = line["check"]["forward_velocity"];
-    if (kept.empty() || !line.contains("frames")) continue;
-    kept["frames"] = line["frames"];
-    out += kept.dump() + "\n";
-  }
-  return out;
-}
-
-ReportInputs read_report_inputs(const std::vector<std::string>& paths) {
-  if (paths.empty()) throw InputError("the report needs results, run folders or gait diagrams to show");
-  ReportInputs in;
-  for (const auto& p : paths) read_path(p, in, true);
-  return in;
-}
-
-namespace {
-
-Report report_of(const ReportInputs& in, const std::string& title, const std::string& preface) {
+std::vector<Table> report_tables(const ReportInputs& in) {
   std::vector<Table> tables = {table1(in), returns_table(in), table2(in), table2_difference(in), level_table(in), multi_table(in), lock_table(in)};
   if (!of_protocol(in, Protocol::kReturn, "budget").empty()) tables.insert(tables.begin() + 1, budget_table(in));
-  Report r;
-  r.markdown = "# " + title + "\n\n" + (preface.empty() ? "" : preface + "\n\n");
-  r.html = "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" + xml_escape(title) +
-           "</title>\n<style>body{font-family:sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222}"
-           "table{border-collapse:collapse;margin:0.5em 0 1.5em}td,th{border:1px solid #bbb;padding:3px 8px;"
-           "text-align:right}td:first-child,th:first-child{text-align:left}th{background:#f0f0f0}"
-           ".charts svg{margin:0.5em 1em 0.5em 0}figure{margin:1em 0}</style></head><body>\n<h1>" +
-           xml_escape(title) + "</h1>\n" + paragraphs(preface);
-  for (const auto& t : tables) {
-    r.markdown += markdown_table(t);
-    r.html += html_table(t);
-  }
-  r.html += budget_figure(in) + survival_figures(in) + curves(in) + gaits(in) + "</body></html>\n";
-  if (!in.gaits.empty() || !in.runs.empty() || !of_protocol(in, Protocol::kSurvival).empty())
-    r.markdown += "Figures (training curves, survival CDFs, velocities, gait diagrams): see the HTML report beside this file.\n";
-  return r;
-}
-
-}  // namespace
-
-Report make_report(const ReportInputs& in, const std::string& title, const std::string& preface) {
-  try {
-    return report_of(in, title, preface);
-  } catch (const json::exception& e) {  // each result passed alone (read_result): together they did not, or a run's curves
-    throw InputError(std::string("the report cannot read these inputs together: ") + e.what());
-  }
+  return tables;
 }
 
 }  // namespace ftquad::eval
