@@ -73,37 +73,46 @@ add_library(ftquad_env
   src/ftquad/env/vec_env.cpp
   src/ftquad/env/layout.cpp
   src/ftquad/env/physics_bench.cpp
-  src/ftquad/env/sim_fault.cpp)
+  src/ftquad/env/sim_fault.cpp
+  src/ftquad/env/episodes.cpp)
 target_link_libraries(ftquad_env PUBLIC ftquad_robot ftquad_terrain nlohmann_json::nlohmann_json PRIVATE PkgConfig::TINYXML2)
 # The env and what it stands on also go into the Python module, a shared library.
 set_target_properties(ftquad_common ftquad_robot ftquad_terrain ftquad_env PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-# LibTorch starts here: env, terrain and robot stay free of it (and quick to compile).
-# The schedule, curricula, metrics and progress files include no LibTorch headers.
-add_library(ftquad_rl
+# rl's parts without LibTorch: the methods, schedules, curricula, metrics, progress and the
+# run's spec (rl/train_run.h), for eval's statistics and the report.
+add_library(ftquad_rl_spec
   src/ftquad/rl/method.cpp
+  src/ftquad/rl/schedule.cpp
+  src/ftquad/rl/curriculum.cpp
+  src/ftquad/rl/penalty_curriculum.cpp
+  src/ftquad/rl/metrics.cpp
+  src/ftquad/rl/progress.cpp
+  src/ftquad/rl/train_run.cpp)
+target_link_libraries(ftquad_rl_spec PUBLIC ftquad_env nlohmann_json::nlohmann_json)
+
+# LibTorch starts here: env, terrain and robot stay free of it (and quick to compile).
+add_library(ftquad_rl
   src/ftquad/rl/networks.cpp
   src/ftquad/rl/rollout.cpp
   src/ftquad/rl/ppo.cpp
   src/ftquad/rl/adaptor_regression.cpp
   src/ftquad/rl/checkpoint.cpp
   src/ftquad/rl/archive_check.cpp
-  src/ftquad/rl/schedule.cpp
-  src/ftquad/rl/curriculum.cpp
-  src/ftquad/rl/penalty_curriculum.cpp
-  src/ftquad/rl/metrics.cpp
-  src/ftquad/rl/progress.cpp
-  src/ftquad/rl/episodes.cpp
+  src/ftquad/rl/policy_actor.cpp
   src/ftquad/rl/evaluate.cpp
   src/ftquad/rl/data_parallel.cpp
   src/ftquad/rl/trainer.cpp)
 # c10d's Gloo process group is declared only with this set (the headers come from libgloo-dev).
 set_source_files_properties(src/ftquad/rl/data_parallel.cpp PROPERTIES COMPILE_DEFINITIONS USE_C10D_GLOO)
 find_package(ZLIB REQUIRED)  # CRC-32: archives' entries (rl), the robot protocol's packets (deploy)
-target_link_libraries(ftquad_rl PUBLIC ftquad_env ${TORCH_LIBRARIES} nlohmann_json::nlohmann_json PRIVATE ZLIB::ZLIB)
+target_link_libraries(ftquad_rl PUBLIC ftquad_rl_spec ${TORCH_LIBRARIES} nlohmann_json::nlohmann_json PRIVATE ZLIB::ZLIB)
 
-# The paper's experiments, the report and the reproduction on top of training.
-add_library(ftquad_eval
+# The paper's experiments on actors (env/episodes.h), their statistics, the result files and
+# the report: no LibTorch.
+add_library(ftquad_eval_stats
+  src/ftquad/eval/episode_record.cpp
+  src/ftquad/eval/agent.cpp
   src/ftquad/eval/stats.cpp
   src/ftquad/eval/survival.cpp
   src/ftquad/eval/protocol_kind.cpp
@@ -113,11 +122,15 @@ add_library(ftquad_eval
   src/ftquad/eval/gait.cpp
   src/ftquad/eval/report_inputs.cpp
   src/ftquad/eval/report_tables.cpp
-  src/ftquad/eval/report_page.cpp
-  src/ftquad/eval/reproduce.cpp)
-target_link_libraries(ftquad_eval PUBLIC ftquad_rl)
+  src/ftquad/eval/report_page.cpp)
+target_link_libraries(ftquad_eval_stats PUBLIC ftquad_rl_spec)
 include(cmake/embed.cmake)
-ftquad_embed_report_data(ftquad_eval ${CMAKE_SOURCE_DIR})
+ftquad_embed_report_data(ftquad_eval_stats ${CMAKE_SOURCE_DIR})
+
+# Trained policies as eval's agents (agent_loader.cpp, the one eval file with LibTorch) and
+# the reproduction, which trains.
+add_library(ftquad_eval src/ftquad/eval/agent_loader.cpp src/ftquad/eval/reproduce.cpp)
+target_link_libraries(ftquad_eval PUBLIC ftquad_eval_stats ftquad_rl)
 
 add_library(ftquad_cli_lib
   src/ftquad/cli/config_options.cpp
@@ -232,6 +245,7 @@ set_tests_properties(Python.Suite PROPERTIES ENVIRONMENT "${python_env}")
 # One precompiled <torch/torch.h> for the files that use LibTorch (cmake/torch_pch.cmake).
 include(cmake/torch_pch.cmake)
 ftquad_precompile_torch(ftquad_rl ftquad_eval ftquad_deploy ftquad_cli_lib ftquad_tests)
+ftquad_check_no_torch(ftquad_common ftquad_robot ftquad_terrain ftquad_env ftquad_rl_spec ftquad_eval_stats)
 
 find_package(benchmark REQUIRED)
 add_executable(ftquad_bench bench/bench_env.cpp)

@@ -52,3 +52,18 @@ function(ftquad_precompile_torch)
     endif()
   endforeach()
 endfunction()
+
+# The layers below LibTorch stay below it: configuring fails when a file of these targets
+# includes a LibTorch header (itself or through ftquad's headers).
+function(ftquad_check_no_torch)
+  foreach(target IN LISTS ARGN)
+    get_target_property(sources ${target} SOURCES)
+    foreach(source IN LISTS sources)
+      get_filename_component(path "${source}" ABSOLUTE BASE_DIR "${PROJECT_SOURCE_DIR}")
+      ftquad_uses_torch("${path}" uses)
+      if(uses)
+        message(FATAL_ERROR "${source} (target ${target}) includes LibTorch, which ${target} must not use")
+      endif()
+    endforeach()
+  endforeach()
+endfunction()

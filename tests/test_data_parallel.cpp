@@ -224,7 +224,7 @@ pid_t start_job(const std::string& run, const std::string& log, const std::strin
   }
   // The first iteration's line (every rank has joined) and its checkpoint (written after
   // the line: a kill in between would leave nothing to resume).
-  while (metrics(run).empty() || rl::Trainer::newest_checkpoint(run).empty()) {
+  while (metrics(run).empty() || rl::newest_checkpoint(run).empty()) {
     int status;
     if (::waitpid(pid, &status, WNOHANG) == pid) ADD_FAILURE() << "the job ended before training";
     ::usleep(100000);

@@ -9,11 +9,12 @@
 
 #include "ftquad/common/error.h"
 #include "ftquad/common/io.h"
+#include "ftquad/eval/agent.h"
+#include "ftquad/eval/episode_record.h"
 #include "ftquad/eval/gait.h"
 #include "ftquad/eval/protocols.h"
 #include "ftquad/eval/report.h"
 #include "ftquad/eval/stats.h"
-#include "ftquad/rl/episodes.h"
 #include "helpers.h"
 
 namespace ftquad {
@@ -21,24 +22,15 @@ namespace {
 
 using eval::percentile;
 
-// A freshly built (untrained) policy of the small preset.
-rl::LoadedPolicy built_policy(int seed) {
-  torch::manual_seed(seed);
-  rl::LoadedPolicy p;
-  p.config = test::config_with({}, "configs/train/failure_jt_cnn.yaml");
-  p.agent = rl::Agent(rl::NetSpec::from_config(p.config, EnvSpec::from_config(p.config)));
-  p.agent->eval();
-  p.has_teacher = true;
-  return p;
-}
-
-// A policy whose every action is `action` (pi's weights zero, its last bias `action`).
-rl::LoadedPolicy constant_policy(float action) {
-  rl::LoadedPolicy p = built_policy(1);
-  torch::NoGradGuard no_grad;
-  for (auto& t : p.agent->pi->parameters()) t.zero_();
-  p.agent->pi->parameters().back().fill_(action);
-  return p;
+// An agent of the small preset whose every action is `action`: a student with itself as its
+// teacher.
+eval::EvaluatedAgent constant_agent(float action) {
+  eval::EvaluatedAgent a;
+  a.config = test::config_with({}, "configs/train/failure_jt_cnn.yaml");
+  a.act = [action](const VecEnv& env, float* actions) { std::fill_n(actions, env.num_envs() * env.action_dim(), action); };
+  a.teacher = a.act;
+  a.student = true;
+  return a;
 }
 
 // A window of `after` seconds with a stall window that fits it.
@@ -51,8 +43,8 @@ eval::SurvivalRule short_window(double after) {
 
 EnvSpec flat_spec() { return test::spec_with({}, "configs/env/failure_flat.yaml"); }
 
-rl::EpisodeSetup lock_at(double time, double end) {
-  rl::EpisodeSetup s;
+EpisodeSetup lock_at(double time, double end) {
+  EpisodeSetup s;
   s.failures = {FailureEvent{joint_index(flat_spec().robot, "FR_calf"), FailureKind::kLock, time, 0.0}};
   s.end_time = end;
   return s;
@@ -102,7 +94,7 @@ TEST(Stats, ARobotStallsWhereItsTrailingMeanSpeedFallsBelowTheThreshold) {
 
 TEST(Stats, BothClocksStopAtAFallAndWalkingAlsoAtAStall) {
   const eval::SurvivalRule rule;  // S = 20 s
-  rl::EpisodeRecord r;
+  eval::EpisodeRecord r;
   r.failure_time = 5;
   r.velocity_trace.assign(1000, 0.5f);
   auto clocks = [&] { return eval::survival_clocks(r, 0.02, rule); };
@@ -134,17 +126,17 @@ TEST(Protocols, AStandingRobotSurvivesButDoesNotWalkAndAWalkingOneDoesBoth) {
   o.instances = 6;
   o.survival.after = 4;
   o.seed = 3;
-  auto all = [&](const rl::LoadedPolicy& p) {
+  auto all = [&](const eval::EvaluatedAgent& p) {
     Config cfg = p.config;
     cfg.set("failure.time=[0.5, 1.0]");
     return eval::run_protocol(p, "", cfg, o)["terrains"]["all"];
   };
-  const auto standing = all(constant_policy(0));
+  const auto standing = all(constant_agent(0));
   EXPECT_DOUBLE_EQ(standing["survival_avg"].get<double>(), 100);
   EXPECT_LT(standing["walking_avg"].get<double>(), 5);
   EXPECT_DOUBLE_EQ(standing["still_walking_fraction"].get<double>(), 0);
   EXPECT_LT(standing["distance_after_m"].get<double>(), 0.2);
-  const auto walking = all(rl::load_policy(test::source_path("results/failure_jt_cnn/policy.pt")));
+  const auto walking = all(eval::load_agent(test::source_path("results/failure_jt_cnn/policy.pt")));
   EXPECT_GT(walking["survival_avg"].get<double>(), 90);
   EXPECT_GT(walking["walking_avg"].get<double>(), 90);
   EXPECT_GT(walking["still_walking_fraction"].get<double>(), 0.8);
@@ -154,7 +146,7 @@ TEST(Protocols, AStandingRobotSurvivesButDoesNotWalkAndAWalkingOneDoesBoth) {
 }
 
 TEST(Episodes, ARobotThatStandsIsCountedFromTheFailureToTheEndOfItsWindow) {
-  const auto records = rl::run_episodes(constant_policy(0), flat_spec(), {lock_at(1.0, 1.5), lock_at(0.4, 0.6)}, 1, 3);
+  const auto records = eval::record_episodes(constant_agent(0).act, flat_spec(), {lock_at(1.0, 1.5), lock_at(0.4, 0.6)}, 1, 3);
   ASSERT_EQ(records.size(), 2u);
   EXPECT_DOUBLE_EQ(records[0].failure_time, 1.0);
   EXPECT_LT(records[0].fall_time, 0);
@@ -169,7 +161,7 @@ TEST(Episodes, ARobotThatStandsIsCountedFromTheFailureToTheEndOfItsWindow) {
 
 TEST(Episodes, AFallStopsTheClock) {
   // Every joint driven far from the default pose: the robot collapses within a second.
-  const auto records = rl::run_episodes(constant_policy(-6), flat_spec(), {lock_at(0.1, 5.0)}, 1, 3);
+  const auto records = eval::record_episodes(constant_agent(-6).act, flat_spec(), {lock_at(0.1, 5.0)}, 1, 3);
   const auto& r = records[0];
   ASSERT_GT(r.fall_time, 0.1);
   ASSERT_LT(r.fall_time, 5.0);
@@ -179,7 +171,7 @@ TEST(Episodes, AFallStopsTheClock) {
 }
 
 // What each env meets at its first step: spawn tile, failures, randomised dynamics.
-std::vector<std::string> first_steps(const rl::LoadedPolicy& policy, const eval::ProtocolOptions& o) {
+std::vector<std::string> first_steps(const eval::EvaluatedAgent& policy, const eval::ProtocolOptions& o) {
   std::vector<std::string> seen;
   eval::run_protocol(policy, "", policy.config, o, nullptr, [&](const VecEnv& env, double t) {
     if (t > 0.03) return;
@@ -204,17 +196,17 @@ TEST(Protocols, PairedSeedsGiveEveryAgentTheSameEpisodes) {
   o.seed = 11;
   for (const std::string protocol : {"survival", "multi", "lock_modes"}) {
     o.protocol = eval::parse_protocol(protocol);
-    const auto a = first_steps(constant_policy(0), o), b = first_steps(built_policy(5), o);
+    const auto a = first_steps(constant_agent(0), o), b = first_steps(constant_agent(0.3f), o);
     ASSERT_EQ(a.size(), protocol == "lock_modes" ? 30u : 15u) << protocol;
     EXPECT_EQ(a, b) << protocol;
     o.seed = 12;
-    EXPECT_NE(a, first_steps(constant_policy(0), o)) << protocol;
+    EXPECT_NE(a, first_steps(constant_agent(0), o)) << protocol;
     o.seed = 11;
   }
 }
 
 TEST(Protocols, ResultsHoldEveryFigureOfTheirTable) {
-  const auto policy = constant_policy(0);
+  const auto policy = constant_agent(0);
   eval::ProtocolOptions o;
   o.instances = 2;
   o.survival = short_window(0.2);
@@ -234,12 +226,10 @@ TEST(Protocols, ResultsHoldEveryFigureOfTheirTable) {
 
   o.protocol = eval::Protocol::kReturn;
   o.env = "base";
-  rl::LoadedPolicy student = policy;
-  student.student = true;
-  const auto ret = eval::run_protocol(student, "x.pt", policy.config, o);
+  const auto ret = eval::run_protocol(policy, "x.pt", policy.config, o);
   const auto& all = ret["terrains"]["all"];
-  // pi ignores its latent here, so student and teacher act alike: on paired episodes (the
-  // teacher's the same as the student's) their returns are equal, and the ratio exactly 1.
+  // Student and teacher act alike here: on paired episodes (the teacher's the same as the
+  // student's) their returns are equal, and the ratio exactly 1.
   EXPECT_NE(all["mean_return"].get<double>(), 0.0);
   EXPECT_EQ(all["teacher_return"].get<double>(), all["mean_return"].get<double>());
   EXPECT_EQ(all["normalized_return"].get<double>(), 1.0);
@@ -258,7 +248,7 @@ TEST(Protocols, FailuresComeFromTheEnvsSamplerFreeSwingsIncluded) {
   o.instances = 3;
   o.survival = short_window(0.1);
   for (const double p : {0.0, 1.0}) {
-    rl::LoadedPolicy policy = constant_policy(0);
+    eval::EvaluatedAgent policy = constant_agent(0);
     policy.config.set("failure.free_swing_probability=" + std::to_string(p));
     const std::string expected = p > 0 ? "/free_swing" : "/lock";
     for (const eval::Protocol protocol : {eval::Protocol::kSurvival, eval::Protocol::kMulti}) {
@@ -271,12 +261,12 @@ TEST(Protocols, FailuresComeFromTheEnvsSamplerFreeSwingsIncluded) {
 }
 
 TEST(Protocols, TheTerrainIsHeldOutFromTrainingAndRecorded) {
-  const auto policy = constant_policy(0);
+  const auto policy = constant_agent(0);
   eval::ProtocolOptions o;
   o.instances = 1;
   o.survival = short_window(0.1);
   std::vector<unsigned long> seen;
-  auto terrain_seed = [&](const rl::LoadedPolicy& p) {
+  auto terrain_seed = [&](const eval::EvaluatedAgent& p) {
     seen.clear();
     const auto j = eval::run_protocol(p, "", p.config, o, nullptr, [&](const VecEnv& env, double) { seen.push_back(env.spec().terrain.seed); });
     EXPECT_EQ(seen.front(), j["terrain_seed"].get<unsigned long>());
@@ -288,7 +278,7 @@ TEST(Protocols, TheTerrainIsHeldOutFromTrainingAndRecorded) {
   EXPECT_NE(held_out["terrain_seed"], held_out["trained_terrain_seed"]);
   o.terrain_seed = 7;
   EXPECT_EQ(terrain_seed(policy)["terrain_seed"], 7);
-  rl::LoadedPolicy trained_on_it = policy;
+  eval::EvaluatedAgent trained_on_it = policy;
   trained_on_it.config.set("terrain.seed=" + std::to_string(eval::kHeldOutTerrainSeed));
   o.terrain_seed = -1;
   EXPECT_THROW(eval::run_protocol(trained_on_it, "", trained_on_it.config, o), InputError);
@@ -409,7 +399,7 @@ TEST(Failures, ASoftlockClampsTheTargetButLeavesTheJointsRange) {
 }
 
 TEST(Gait, AStandingRobotKeepsEveryFootDown) {
-  const auto policy = constant_policy(0);
+  const auto policy = constant_agent(0);
   const FailureEvent lock = parse_failure_event("--lock", "FR_calf@0.5:0.05", FailureKind::kLock, flat_spec().robot);
   const auto trace = eval::record_gait(policy, policy.config, lock, 2.0, 1, "flat");
   EXPECT_EQ(trace.feet, (std::vector<std::string>{"FL", "FR", "RL", "RR"}));
@@ -425,7 +415,7 @@ TEST(Gait, AStandingRobotKeepsEveryFootDown) {
 
 TEST(Report, HoldsEveryTableAndOpensInHeadlessChromium) {
   test::ScratchDir dir;
-  const auto policy = constant_policy(0);
+  const auto policy = constant_agent(0);
   eval::ProtocolOptions o;
   o.instances = 1;
   o.survival = short_window(0.2);
@@ -518,7 +508,7 @@ TEST(Report, TheBudgetSeriesDividesEachPointByTheTeacherOfTheSameFrames) {
 
 // The survival result of the standing controller: 4 robots on each terrain, a 0.2 s window.
 nlohmann::json standing_survival() {
-  const auto policy = constant_policy(0);
+  const auto policy = constant_agent(0);
   eval::ProtocolOptions o;
   o.instances = 4;
   o.survival = short_window(0.2);
@@ -589,7 +579,7 @@ TEST(Report, TableIIComparesFailureEnvsAgentWithBaseEnvsOnTheSameEpisodes) {
 }
 
 TEST(Report, AResultReadsBackAsWrittenAndVersionOneBudgetsReadAsFrames) {
-  const auto policy = constant_policy(0);
+  const auto policy = constant_agent(0);
   eval::ProtocolOptions o;
   o.instances = 2;
   o.survival = short_window(0.2);

@@ -491,7 +491,7 @@ TEST(Trainer, CheckpointsAndPolicyReproduceTheNetworksExactly) {
   const auto priv = torch::randn({5, s.privileged_dim});
   torch::NoGradGuard no_grad;
   const auto expected = agent->act(obs, hist, priv, true);
-  for (const std::string& file : {run + "/policy.pt", rl::Trainer::newest_checkpoint(run)}) {
+  for (const std::string& file : {run + "/policy.pt", rl::newest_checkpoint(run)}) {
     rl::LoadedPolicy p = rl::load_policy(file);
     EXPECT_TRUE(p.student) << file;
     EXPECT_TRUE(torch::equal(p.agent->act(obs, hist, priv, true), expected)) << file;
@@ -541,7 +541,7 @@ TEST(Trainer, AResumedRunContinuesFromItsTerrainLevels) {
     EXPECT_EQ(trainer.curriculum().levels(), std::vector<int>(8, 0));
   }
   // An untrained policy walks backwards and stays at level 0: give the checkpoint levels.
-  const std::string checkpoint = rl::Trainer::newest_checkpoint(run);
+  const std::string checkpoint = rl::newest_checkpoint(run);
   Agent agent(rl::NetSpec::from_config(cfg, EnvSpec::from_config(cfg)));
   torch::optim::Adam optimizer(agent->parameters()), adaptor_optimizer(agent->adaptor_parameters());
   rl::TrainState state = rl::load_checkpoint(checkpoint, agent, optimizer, adaptor_optimizer);
@@ -568,7 +568,7 @@ TEST(Checkpoint, AnOlderFilesConfigReadsKeysAddedSinceAsItTrained) {
   std::atomic<bool> stop{false};
   rl::Trainer trainer(small_train_config({"reward.overspeed_slope=0.7"}), run, false);
   trainer.run(stop, 1);
-  EXPECT_EQ(rl::stored_config(rl::Trainer::newest_checkpoint(run)).num("reward.overspeed_slope"), 0.7);
+  EXPECT_EQ(rl::stored_config(rl::newest_checkpoint(run)).num("reward.overspeed_slope"), 0.7);
 }
 
 TEST(Trainer, BadCheckpointsAndResumesFailWithAClearMessage) {
@@ -588,7 +588,7 @@ TEST(Trainer, BadCheckpointsAndResumesFailWithAClearMessage) {
     EXPECT_NE(std::string(e.what()).find("policy=32"), std::string::npos) << e.what();
   }
   // A truncated file.
-  const std::string checkpoint = rl::Trainer::newest_checkpoint(run);
+  const std::string checkpoint = rl::newest_checkpoint(run);
   const auto size = std::filesystem::file_size(checkpoint);
   std::filesystem::resize_file(checkpoint, size / 2);
   EXPECT_THROW(rl::load_policy(checkpoint), InputError);

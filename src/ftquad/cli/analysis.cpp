@@ -21,7 +21,7 @@ struct GaitOptions {
 };
 
 void gait(const GaitOptions& o) {
-  const rl::LoadedPolicy policy = rl::load_policy(o.checkpoint);
+  const eval::EvaluatedAgent policy = eval::load_agent(o.checkpoint);
   const EnvSpec spec = EnvSpec::from_config(policy.config);
   const FailureEvent lock = parse_failure_event("--lock", o.lock, FailureKind::kLock, spec.robot);
   const double seconds = o.seconds > 0 ? o.seconds : lock.time + 4;

@@ -8,6 +8,7 @@
 #include "ftquad/common/error.h"
 #include "ftquad/common/io.h"
 #include "ftquad/common/thread_pool.h"
+#include "ftquad/eval/agent_loader.h"
 #include "ftquad/eval/protocols.h"
 #include "ftquad/rl/evaluate.h"
 #include "ftquad/terrain/terrain.h"
@@ -44,14 +45,14 @@ nlohmann::json basic(const rl::LoadedPolicy& policy, Config cfg, const EvalCliOp
           {"episode_length_s", r.episode_length_s}};
 }
 
-nlohmann::json protocol(const rl::LoadedPolicy& policy, const Config& cfg, const EvalCliOptions& o, int threads) {
+nlohmann::json protocol(const eval::EvaluatedAgent& agent, const Config& cfg, const EvalCliOptions& o, int threads) {
   eval::ProtocolOptions p = o.protocol_options;
   p.protocol = eval::parse_protocol(o.protocol);
   p.terrains = o.terrains;
   p.seed = o.eval.seed;
   p.threads = threads;
-  rl::EpisodeRunStats stats;
-  nlohmann::json j = eval::run_protocol(policy, o.checkpoint, cfg, p, &stats);
+  EpisodeRunStats stats;
+  nlohmann::json j = eval::run_protocol(agent, o.checkpoint, cfg, p, &stats);
   // Timing goes to the terminal only: the result file depends on the inputs alone.
   std::cerr << stats.env_steps << " env steps in " << stats.seconds << " s (" << stats.env_steps / stats.seconds
             << " steps/s, " << threads << " threads; acting " << stats.act_seconds << " s, env steps " << stats.env_seconds
@@ -80,26 +81,30 @@ void print_summary(const nlohmann::json& j) {
       for (const auto& [type, row] : types.items()) line(mode + " " + type, row);
 }
 
-// The policy to run and the env to run it in: the one it was trained in unless another
-// config is given; the standing controller's is always --config's.
-std::pair<rl::LoadedPolicy, Config> policy_and_env(const EvalCliOptions& o) {
-  if (o.standing) {
-    rl::LoadedPolicy policy = rl::standing_policy(o.config.load());
-    return {policy, policy.config};
-  }
+// The policy to run (its teacher with --teacher).
+rl::LoadedPolicy load(const EvalCliOptions& o) {
   rl::LoadedPolicy policy = rl::load_policy(o.checkpoint);
   if (o.teacher) {
     if (!policy.has_teacher) throw InputError("'" + o.checkpoint + "' holds no teacher (a student's policy.pt); pass a training checkpoint");
     policy.student = false;
   }
-  return {policy, o.config.load_over(policy.config)};
+  return policy;
 }
 
+// The env to run in: the one the policy was trained in unless another config is given; the
+// standing controller's is always --config's.
 void run(const EvalCliOptions& o) {
-  const auto [policy, cfg] = policy_and_env(o);
   const int threads = resolve_threads(o.threads);
   torch::set_num_threads(threads);
-  const nlohmann::json j = o.protocol.empty() ? basic(policy, cfg, o, threads) : protocol(policy, cfg, o, threads);
+  nlohmann::json j;
+  if (o.standing) {
+    const eval::EvaluatedAgent standing = eval::standing_agent(o.config.load());
+    j = protocol(standing, standing.config, o, threads);
+  } else {
+    const rl::LoadedPolicy policy = load(o);
+    const Config cfg = o.config.load_over(policy.config);
+    j = o.protocol.empty() ? basic(policy, cfg, o, threads) : protocol(eval::agent_of(policy), cfg, o, threads);
+  }
   write_file_atomic(o.out, j.dump(2) + "\n");
   print_summary(j);
 }

@@ -41,7 +41,7 @@ Config resolve_config(const TrainOptions& o, const std::string& run_dir, const r
   Config cfg;
   if (o.resume && o.config.file.empty()) {
     if (dp.leader()) {
-      const std::string checkpoint = rl::Trainer::newest_checkpoint(run_dir);
+      const std::string checkpoint = rl::newest_checkpoint(run_dir);
       if (checkpoint.empty()) throw InputError("--resume: no checkpoint in '" + run_dir + "/checkpoints'");
       cfg = rl::stored_config(checkpoint);
     }

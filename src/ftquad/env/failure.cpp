@@ -125,6 +125,13 @@ void FailureState::update(double t, const double* q) {
   }
 }
 
+double FailureState::first_time() const {
+  double t = -1;
+  for (int k = 0; k < count; ++k)
+    if (t < 0 || events[k].time < t) t = events[k].time;
+  return t;
+}
+
 bool FailureState::free_swinging(int joint) const {
   for (int k = 0; k < count; ++k)
     if (active[k] && events[k].joint == joint && events[k].kind == FailureKind::kFreeSwing) return true;

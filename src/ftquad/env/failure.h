@@ -58,6 +58,8 @@ struct FailureState {
   // Fires the events whose time has come; `q` holds the current joint angles.
   void update(double t, const double* q);
   bool free_swinging(int joint) const;
+  // When the first of the events fires or fired (s; -1: there are none).
+  double first_time() const;
   // The PD target of `joint` after any active softlock clamped it into its failure range.
   double softlock_target(int joint, double target) const;
 };

@@ -4,7 +4,7 @@
 #include <sstream>
 
 #include "ftquad/eval/svg.h"
-#include "ftquad/rl/episodes.h"
+#include "ftquad/eval/episode_record.h"
 
 namespace ftquad::eval {
 
@@ -25,7 +25,7 @@ std::vector<int> drawing_order(const std::vector<std::string>& feet) {
 
 }  // namespace
 
-GaitTrace record_gait(const rl::LoadedPolicy& policy, Config env_cfg, const FailureEvent& failure, double seconds,
+GaitTrace record_gait(const EvaluatedAgent& agent, Config env_cfg, const FailureEvent& failure, double seconds,
                       unsigned long seed, const std::string& terrain) {
   env_cfg.set("terrain.types", YAML::Node(std::vector<std::string>{terrain}));
   env_cfg.set("failure.enabled", YAML::Node(false));
@@ -37,12 +37,12 @@ GaitTrace record_gait(const rl::LoadedPolicy& policy, Config env_cfg, const Fail
   trace.failure_time = failure.time;
   trace.failure = spec.robot.joints[failure.joint] + " " + failure_kind_name(failure.kind) +
                   (failure.kind == FailureKind::kFreeSwing ? "" : " (tol " + fmt(std::abs(failure.tolerance)) + " rad)");
-  rl::EpisodeSetup setup;
+  EpisodeSetup setup;
   setup.level = 0;
   setup.column = 0;
   setup.failures = {failure};
   setup.end_time = seconds;
-  const auto records = rl::run_episodes(policy, spec, {setup}, 1, seed, nullptr, [&](const VecEnv& env, double) {
+  const auto records = record_episodes(agent.act, spec, {setup}, 1, seed, nullptr, [&](const VecEnv& env, double) {
     std::array<bool, 4> c{};
     for (size_t k = 0; k < order.size() && k < 4; ++k) c[k] = env.contacts(0)[order[k]];
     trace.contacts.push_back(c);

@@ -6,7 +6,7 @@
 
 #include "ftquad/common/config.h"
 #include "ftquad/env/failure.h"
-#include "ftquad/rl/checkpoint.h"
+#include "ftquad/eval/agent.h"
 
 namespace ftquad::eval {
 
@@ -19,7 +19,7 @@ struct GaitTrace {
 };
 
 // One robot on `terrain` (spawned at its easiest level) for `seconds` with `failure`.
-GaitTrace record_gait(const rl::LoadedPolicy& policy, Config env_cfg, const FailureEvent& failure, double seconds,
+GaitTrace record_gait(const EvaluatedAgent& agent, Config env_cfg, const FailureEvent& failure, double seconds,
                       unsigned long seed, const std::string& terrain);
 std::string gait_svg(const GaitTrace& trace, const std::string& title);
 

@@ -1,22 +1,18 @@
 #include "ftquad/eval/protocols.h"
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <cstdio>
 
 #include "ftquad/common/error.h"
 #include "ftquad/common/rng.h"
 #include "ftquad/eval/stats.h"
-#include "ftquad/rl/trainer.h"
 #include "ftquad/terrain/terrain.h"
 
 namespace ftquad::eval {
 
 namespace {
 
-using rl::EpisodeRecord;
-using rl::EpisodeSetup;
 using Records = std::vector<EpisodeRecord>;
 
 const char* const kJointTypes[] = {"hip", "thigh", "calf"};
@@ -83,45 +79,8 @@ std::vector<std::string> default_terrains(Protocol protocol) {
   return {"smooth_slope", "rough_slope", "discrete"};
 }
 
-std::string default_label(const rl::LoadedPolicy& policy) {
-  if (policy.standing) return "standing";
-  const Config& c = policy.config;
-  const rl::Method method = rl::method_of(c);
-  std::string kind = std::string("[") + rl::method_label(method) + "]";
-  if (policy.student) {
-    std::string adaptor = c.str("networks.adaptor.kind");
-    std::transform(adaptor.begin(), adaptor.end(), adaptor.begin(), ::toupper);
-    kind += " " + adaptor;
-  } else if (rl::trains_student(method)) {
-    kind += " teacher";
-  }
-  return kind + " " + describe_agent(policy, "").budget_text();
-}
-
-AgentInfo describe_agent(const rl::LoadedPolicy& policy, const std::string& checkpoint) {
-  const Config& c = policy.config;
-  AgentInfo a;
-  a.checkpoint = checkpoint;
-  a.policy = policy.standing ? "standing" : policy.student ? "student" : "teacher";
-  a.method = policy.standing ? a.policy : c.str("train.method");
-  a.adaptor = policy.student ? c.str("networks.adaptor.kind") : "";
-  a.trained_env = c.boolean("failure.enabled") ? "failure" : "base";
-  a.trained_terrains = c.strs("terrain.types");
-  a.train_seed = c.integer("train.seed");
-  if (policy.standing) return a;
-  const rl::TrainSpec s = rl::TrainSpec::from_config(c);
-  if (s.method == rl::Method::kJointTraining) {
-    a.jt_ramp = c.str("train.jt.ramp");
-    a.jt_return_share = c.num("train.jt.criterion.return_share");
-  }
-  a.frames = s.method == rl::Method::kSeparateSupervised ? s.ss_phase1 : s.frames;
-  if (s.method == rl::Method::kSeparateSupervised) a.phase2_frames = s.ss_phase2;
-  a.trained_frames = policy.trained_frames;
-  return a;
-}
-
-nlohmann::json run_protocol(const rl::LoadedPolicy& policy, const std::string& checkpoint, const Config& env_cfg,
-                            const ProtocolOptions& o, rl::EpisodeRunStats* stats, const rl::StepObserver& observe) {
+nlohmann::json run_protocol(const EvaluatedAgent& agent, const std::string& checkpoint, const Config& env_cfg,
+                            const ProtocolOptions& o, EpisodeRunStats* stats, const StepObserver& observe) {
   if (o.instances < 1) throw InputError("--instances must be at least 1");
   o.survival.check();
   if (o.protocol == Protocol::kReturn && o.env != "base" && o.env != "failure")
@@ -163,16 +122,16 @@ nlohmann::json run_protocol(const rl::LoadedPolicy& policy, const std::string& c
   const int columns = static_cast<int>(terrains.size()), levels = spec.terrain.levels;
   Rng rng(o.seed);
   auto one_failure = [&] { return sample_events(one, rng); };
-  auto run = [&](const std::vector<EpisodeSetup>& setups, const rl::LoadedPolicy& p) {
-    return rl::run_episodes(p, spec, setups, o.threads, o.seed, stats, observe);
+  auto run = [&](const std::vector<EpisodeSetup>& setups, const Actor& act) {
+    return record_episodes(act, spec, setups, o.threads, o.seed, stats, observe);
   };
   auto summary = [&](const Records& r, bool robots) { return survival_summary(r, spec.task.control_dt(), o.survival, robots); };
   auto window = [&](const std::vector<FailureEvent>& f) { return f.front().time + o.survival.after; };
 
   ResultHeader header;
   header.protocol = o.protocol;
-  header.label = o.label.empty() ? default_label(policy) : o.label;
-  header.agent = describe_agent(policy, checkpoint);
+  header.label = o.label.empty() ? default_label(agent) : o.label;
+  header.agent = describe_agent(agent, checkpoint);
   header.seed = o.seed;
   header.terrain_seed = terrain_seed;
   header.trained_terrain_seed = trained_terrain_seed;
@@ -189,7 +148,7 @@ nlohmann::json run_protocol(const rl::LoadedPolicy& policy, const std::string& c
   }
   switch (o.protocol) {
   case Protocol::kSurvival:
-    j["terrains"] = per_terrain(run(spread(columns, levels, o.instances, one_failure, window), policy), terrains,
+    j["terrains"] = per_terrain(run(spread(columns, levels, o.instances, one_failure, window), agent.act), terrains,
                                 o.instances, summary);
     break;
   case Protocol::kMulti: {
@@ -204,7 +163,7 @@ nlohmann::json run_protocol(const rl::LoadedPolicy& policy, const std::string& c
     auto failures = [&] { return sample_events(several, rng); };
     j["joints"] = o.joints;
     j["placement"] = o.placement;
-    j["terrains"] = per_terrain(run(spread(columns, levels, o.instances, failures, window), policy), terrains,
+    j["terrains"] = per_terrain(run(spread(columns, levels, o.instances, failures, window), agent.act), terrains,
                                 o.instances, summary);
     break;
   }
@@ -218,7 +177,7 @@ nlohmann::json run_protocol(const rl::LoadedPolicy& policy, const std::string& c
           e.front().kind = kind;
           return e;
         };
-        j["modes"][mode][type] = summary(run(spread(columns, levels, o.instances, lock, window), policy), true);
+        j["modes"][mode][type] = summary(run(spread(columns, levels, o.instances, lock, window), agent.act), true);
       }
     break;
   case Protocol::kReturn: {
@@ -227,14 +186,9 @@ nlohmann::json run_protocol(const rl::LoadedPolicy& policy, const std::string& c
     const double length = spec.task.episode_length_s;
     // Full episodes, failure or not.
     const auto setups = spread(columns, levels, o.instances, events, [&](const std::vector<FailureEvent>&) { return length; });
-    const Records student = run(setups, policy);
-    const bool normalise = policy.student && policy.has_teacher;
-    Records teacher;
-    if (normalise) {
-      rl::LoadedPolicy t = policy;
-      t.student = false;
-      teacher = run(setups, t);
-    }
+    const Records student = run(setups, agent.act);
+    const bool normalise = static_cast<bool>(agent.teacher);
+    const Records teacher = normalise ? run(setups, agent.teacher) : Records{};
     j["env"] = o.env;
     j["episode_length_s"] = length;
     for (size_t c = 0; c <= terrains.size(); ++c) {

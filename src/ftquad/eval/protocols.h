@@ -18,11 +18,10 @@
 #include <vector>
 
 #include "ftquad/common/config.h"
+#include "ftquad/eval/agent.h"
 #include "ftquad/eval/protocol_kind.h"
 #include "ftquad/eval/result.h"
 #include "ftquad/eval/survival.h"
-#include "ftquad/rl/checkpoint.h"
-#include "ftquad/rl/episodes.h"
 
 namespace ftquad::eval {
 
@@ -53,16 +52,11 @@ constexpr long kHeldOutTerrainSeed = 1001;
 
 std::vector<std::string> default_terrains(Protocol protocol);
 
-// The agent's description in every result file: method, student kind, training env, budget.
-AgentInfo describe_agent(const rl::LoadedPolicy& policy, const std::string& checkpoint);
-std::string default_label(const rl::LoadedPolicy& policy);
-
-// Runs the protocol for `policy` in the env of `env_cfg` (its failure settings give the
+// Runs the protocol for `agent` in the env of `env_cfg` (its failure settings give the
 // failure distributions; terrain types come from the options). Throws InputError on bad
 // options. `stats` (optional) receives the env steps and time taken; `observe` sees every
 // control step of every batch.
-nlohmann::json run_protocol(const rl::LoadedPolicy& policy, const std::string& checkpoint, const Config& env_cfg,
-                            const ProtocolOptions& o, rl::EpisodeRunStats* stats = nullptr,
-                            const rl::StepObserver& observe = {});
+nlohmann::json run_protocol(const EvaluatedAgent& agent, const std::string& checkpoint, const Config& env_cfg,
+                            const ProtocolOptions& o, EpisodeRunStats* stats = nullptr, const StepObserver& observe = {});
 
 }  // namespace ftquad::eval

@@ -18,7 +18,7 @@
 #include "ftquad/eval/protocols.h"
 #include "ftquad/eval/report.h"
 #include "ftquad/eval/svg.h"
-#include "ftquad/rl/trainer.h"
+#include "ftquad/rl/train_run.h"
 
 namespace ftquad::eval {
 
@@ -170,14 +170,7 @@ class Reproduction {
   // Trains (or resumes) the run in `dir` to its budget, or to `until` frames when given:
   // true when it got there.
   bool train(const Config& cfg, const fs::path& dir, int64_t until = -1) {
-    rl::Trainer trainer(cfg, dir.string(), !rl::Trainer::newest_checkpoint(dir.string()).empty());
-    if (until < 0) {
-      trainer.run(stop_);
-      return trainer.finished();
-    }
-    const int64_t step = trainer.rollout_frames();
-    trainer.run(stop_, std::max<int64_t>(0, (until - trainer.frames() + step - 1) / step));
-    return trainer.frames() >= until;
+    return rl::train_run(cfg, dir.string(), stop_, until);
   }
 
   // `prepare` runs when the stage starts, on a copy of `cfg` (for what exists only then).
@@ -201,7 +194,7 @@ class Reproduction {
                          Config c = cfg;
                          if (prepare) prepare(c);
                          if (!train(c, run_dir(agent))) return false;
-                         fs::copy_file(rl::Trainer::newest_checkpoint(run_dir(agent).string()), kept,
+                         fs::copy_file(rl::newest_checkpoint(run_dir(agent).string()), kept,
                                        fs::copy_options::overwrite_existing);
                          write_file_atomic((out_ / curves(agent)).string(),
                                            curve_lines(read_file((run_dir(agent) / "metrics.jsonl").string())));
@@ -213,7 +206,7 @@ class Reproduction {
   // What an agent's evaluations load: its run folder's newest checkpoint, or the kept one
   // when the run folder is gone.
   std::string final_checkpoint(const std::string& agent) const {
-    if (fs::exists(run_dir(agent))) return rl::Trainer::newest_checkpoint(run_dir(agent).string());
+    if (fs::exists(run_dir(agent))) return rl::newest_checkpoint(run_dir(agent).string());
     const fs::path& kept = kept_.at(agent);
     if (!fs::exists(kept))
       throw InputError(agent + " is trained (" + curves(agent) + ") but neither its run folder " + run_dir(agent).string() +
@@ -226,7 +219,7 @@ class Reproduction {
   void add_standing(const std::string& env) {
     const Config cfg = config(env + "_teacher");
     add_protocol_run("standing_" + env + ".return", Protocol::kReturn, [env](ProtocolOptions& p) { p.env = env; },
-                     [cfg] { return std::pair{rl::standing_policy(cfg), std::string()}; });
+                     [cfg] { return std::pair{standing_agent(cfg), std::string()}; });
   }
 
   // Training seeds: `seed` first, then the others of `seeds`.
@@ -309,13 +302,13 @@ class Reproduction {
           stages_.push_back({"train " + agent + " to " + fmt(point / 1e6) + "M of its " + fmt(series / 1e6) + "M frames",
                              {"results/" + name + ".return.json"}, (point - done) * cost, [this, agent, cfg, point, kept] {
                                if (!train(cfg, run_dir(agent), static_cast<int64_t>(point))) return false;
-                               fs::copy_file(rl::Trainer::newest_checkpoint(run_dir(agent).string()), out_ / kept,
+                               fs::copy_file(rl::newest_checkpoint(run_dir(agent).string()), out_ / kept,
                                              fs::copy_options::overwrite_existing);
                                return true;
                              }});
           add_protocol_run(name + ".return", Protocol::kReturn, budget_study, [this, kept] {
             const std::string checkpoint = (out_ / kept).string();
-            return std::pair{rl::load_policy(checkpoint), checkpoint};
+            return std::pair{load_agent(checkpoint, threads_), checkpoint};
           });
           done = point;
         }
@@ -350,13 +343,13 @@ class Reproduction {
                     const std::string& suffix = "") {
     add_protocol_run(agent + "." + protocol_name(protocol) + suffix, protocol, tune, [this, agent] {
       const std::string checkpoint = final_checkpoint(agent);
-      return std::pair{rl::load_policy(checkpoint), checkpoint};
+      return std::pair{load_agent(checkpoint, threads_), checkpoint};
     });
   }
 
-  // `load` gives the policy and its checkpoint's path when the stage runs.
+  // `load` gives the agent and its checkpoint's path when the stage runs.
   void add_protocol_run(const std::string& name, Protocol protocol, std::function<void(ProtocolOptions&)> tune,
-                        std::function<std::pair<rl::LoadedPolicy, std::string>()> load) {
+                        std::function<std::pair<EvaluatedAgent, std::string>()> load) {
     // Robot-steps of the protocol (three terrains, ~1000 steps a robot; return runs the
     // teacher too, lock_modes six rows on one terrain), an env step costing ~half a frame.
     const double cost = scale_.instances * 3.0 * (protocol == Protocol::kLockModes || protocol == Protocol::kReturn ? 2 : 1) * 1000 * 0.5;
@@ -368,9 +361,8 @@ class Reproduction {
                          p.seed = o_.seed;
                          p.threads = threads_;
                          tune(p);
-                         const auto [policy, checkpoint] = load();
-                         torch::set_num_threads(threads_);
-                         const auto j = run_protocol(policy, checkpoint, policy.config, p);
+                         const auto [agent, checkpoint] = load();
+                         const auto j = run_protocol(agent, checkpoint, agent.config, p);
                          write_file_atomic((out_ / "results" / (name + ".json")).string(), j.dump(2) + "\n");
                          return true;
                        }});
@@ -380,12 +372,12 @@ class Reproduction {
     const std::string name = agent + "_" + joint;
     stages_.push_back({"gait of " + agent + " with " + joint + " locked", {"gait/" + name + ".svg"}, 1000,
                        [this, agent, joint, name] {
-                         const rl::LoadedPolicy policy = rl::load_policy(final_checkpoint(agent));
-                         const EnvSpec spec = EnvSpec::from_config(policy.config);
+                         const EvaluatedAgent trained = load_agent(final_checkpoint(agent));
+                         const EnvSpec spec = EnvSpec::from_config(trained.config);
                          const FailureEvent lock = parse_failure_event("gait", joint + "@3:0.05", FailureKind::kLock, spec.robot);
-                         const GaitTrace trace = record_gait(policy, policy.config, lock, 7, o_.seed, "flat");
+                         const GaitTrace trace = record_gait(trained, trained.config, lock, 7, o_.seed, "flat");
                          write_file_atomic((out_ / "gait" / (name + ".svg")).string(),
-                                           gait_svg(trace, default_label(policy) + ", flat ground"));
+                                           gait_svg(trace, default_label(trained) + ", flat ground"));
                          return true;
                        }});
   }

@@ -27,7 +27,7 @@ double stall_start(const std::vector<float>& velocity, double dt, double judged_
   return -1;
 }
 
-Clocks survival_clocks(const rl::EpisodeRecord& e, double dt, const SurvivalRule& rule) {
+Clocks survival_clocks(const EpisodeRecord& e, double dt, const SurvivalRule& rule) {
   const double S = rule.after, t_f = e.failure_time;
   // A fall after the robot left its tile happened on another level: not judged.
   const bool cut = e.left_tile_time >= 0;
@@ -41,7 +41,7 @@ Clocks survival_clocks(const rl::EpisodeRecord& e, double dt, const SurvivalRule
   return c;
 }
 
-nlohmann::json survival_summary(const std::vector<rl::EpisodeRecord>& records, double dt, const SurvivalRule& rule,
+nlohmann::json survival_summary(const std::vector<EpisodeRecord>& records, double dt, const SurvivalRule& rule,
                                 bool per_robot) {
   std::vector<double> survival, walking, before, after, drift, distance;
   int fell_before = 0, left_tile = 0, still_walking = 0;

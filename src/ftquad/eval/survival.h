@@ -12,7 +12,7 @@
 
 #include <vector>
 
-#include "ftquad/rl/episodes.h"
+#include "ftquad/eval/episode_record.h"
 
 namespace ftquad::eval {
 
@@ -33,7 +33,7 @@ struct Clocks {
   double survival = 0, walking = 0;  // % of S
   bool still_walking = false;        // neither fallen nor stalled at S (or when it left its tile)
 };
-Clocks survival_clocks(const rl::EpisodeRecord& e, double dt, const SurvivalRule& rule);
+Clocks survival_clocks(const EpisodeRecord& e, double dt, const SurvivalRule& rule);
 
 // The survival figures of a set of episodes: instances, velocity_before, velocity_after,
 // survival_avg/p25/p50, walking_avg/p25/p50, distance_after_m (mean forward distance from
@@ -41,7 +41,7 @@ Clocks survival_clocks(const rl::EpisodeRecord& e, double dt, const SurvivalRule
 // heading_drift_deg, survival_quantiles and walking_quantiles (percentiles 0..100), and
 // with `per_robot` each robot's figures and levels (for confidence intervals and the
 // per-level table).
-nlohmann::json survival_summary(const std::vector<rl::EpisodeRecord>& records, double dt, const SurvivalRule& rule,
+nlohmann::json survival_summary(const std::vector<EpisodeRecord>& records, double dt, const SurvivalRule& rule,
                                 bool per_robot = false);
 
 }  // namespace ftquad::eval

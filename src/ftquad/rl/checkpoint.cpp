@@ -229,16 +229,4 @@ LoadedPolicy load_policy(const std::string& path) {
   return p;
 }
 
-LoadedPolicy standing_policy(const Config& env_cfg) {
-  LoadedPolicy p;
-  p.config = env_cfg;
-  p.standing = true;
-  p.student = false;
-  p.agent = Agent(NetSpec::from_config(env_cfg, EnvSpec::from_config(env_cfg)));
-  torch::NoGradGuard no_grad;
-  for (auto& t : p.agent->pi->parameters()) t.zero_();
-  p.agent->eval();
-  return p;
-}
-
 }  // namespace ftquad::rl

@@ -40,15 +40,10 @@ struct LoadedPolicy {
   Agent agent{nullptr};
   bool student = true;       // acts on z_hat (else on the teacher's z)
   bool has_teacher = false;  // mu is loaded (training checkpoints and teachers' policies)
-  bool standing = false;     // the standing controller (standing_policy), nothing trained
   int64_t trained_frames = 0;  // a training checkpoint's frames so far (0: a policy.pt)
-  Config config;        // the training config (the standing controller's: its env)
+  Config config;        // the training config
 };
 LoadedPolicy load_policy(const std::string& path);
-// The standing controller as a policy: pi's weights and biases are zero, so every action is
-// 0 and the PD targets hold the default pose. The floor of Table I's returns.
-LoadedPolicy standing_policy(const Config& env_cfg);
-
 // The file's training config (checkpoint or policy.pt).
 Config stored_config(const std::string& path);
 

@@ -249,14 +249,6 @@ NetSpec NetSpec::from_config(const Config& cfg, const EnvSpec& env) {
   return s;
 }
 
-AdaptorKind parse_adaptor(const std::string& text) {
-  if (text == "cnn") return AdaptorKind::kCnn;
-  if (text == "tcn") return AdaptorKind::kTcn;
-  throw InputError("'networks.adaptor.kind' must be cnn or tcn, got '" + text + "'");
-}
-
-const char* adaptor_name(AdaptorKind kind) { return kind == AdaptorKind::kCnn ? "cnn" : "tcn"; }
-
 int64_t NetSpec::tcn_receptive_field() const {
   int64_t field = 1;
   for (int64_t d : dilations) field += 2 * (tcn_kernel - 1) * d;

@@ -12,13 +12,11 @@
 
 #include "ftquad/common/config.h"
 #include "ftquad/env/env_config.h"
+#include "ftquad/rl/method.h"
 
 namespace ftquad::rl {
 
 // phi's two kinds; networks.adaptor.kind's text (cnn, tcn) is read and written here alone.
-enum class AdaptorKind { kCnn, kTcn };
-AdaptorKind parse_adaptor(const std::string& text);  // InputError naming the key
-const char* adaptor_name(AdaptorKind kind);          // cnn, tcn
 
 struct NetSpec {
   // The input and output sizes are the env's (from_config); set by hand only for toy tasks.

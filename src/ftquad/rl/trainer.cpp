@@ -22,12 +22,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-int64_t frames_key(const Config& cfg, const std::string& key) {
-  const double v = cfg.num(key);
-  if (v < 0) throw InputError("'" + key + "' must not be negative");
-  return static_cast<int64_t>(v);
-}
-
 const int kCheckpointsKept = 3;
 
 // Rank r > 0 draws its own episodes and action noise: seeds offset by r (rank 0 keeps the
@@ -75,48 +69,6 @@ void remove_partial_writes(const fs::path& run_dir) {
 }
 
 }  // namespace
-
-TrainSpec TrainSpec::from_config(const Config& cfg) {
-  TrainSpec s;
-  s.method = method_of(cfg);
-  s.envs = cfg.integer("train.envs");
-  if (s.envs < 1) throw InputError("'train.envs' must be at least 1");
-  s.threads = cfg.integer("train.threads");
-  if (s.threads < 0) throw InputError("'train.threads' must not be negative");
-  s.threads = resolve_threads(s.threads);
-  s.seed = static_cast<unsigned long>(cfg.integer("train.seed"));
-  s.frames = frames_key(cfg, "train.frames");
-  s.ss_phase1 = frames_key(cfg, "train.ss.phase1_frames");
-  s.ss_phase2 = frames_key(cfg, "train.ss.phase2_frames");
-  s.ss_teacher = cfg.str("train.ss.teacher");
-  s.stagger = cfg.boolean("train.stagger_episodes");
-  s.checkpoint_every = cfg.integer("train.checkpoint_every");
-  if (s.checkpoint_every < 1) throw InputError("'train.checkpoint_every' must be at least 1");
-  s.progress = cfg.str("train.progress");
-  s.adaptation_moves_mu = cfg.boolean("train.jt.adaptation_moves_mu");
-  s.eval_every = cfg.integer("train.eval.every");
-  s.eval_episodes = cfg.integer("train.eval.episodes");
-  s.eval_seconds = cfg.num("train.eval.seconds");
-  s.eval_failures = cfg.boolean("train.eval.failures");
-  if (s.eval_every < 0 || s.eval_episodes < 1 || !(s.eval_seconds > 0))
-    throw InputError("'train.eval' needs every >= 0, episodes >= 1 and seconds > 0");
-  s.ss_learning_rate = cfg.num("train.ss.learning_rate");
-  s.ss_epochs = cfg.integer("train.ss.epochs");
-  s.ss_minibatches = cfg.integer("train.ss.minibatches");
-  if (s.ss_epochs < 1 || s.ss_minibatches < 1) throw InputError("'train.ss.epochs' and '.minibatches' must be at least 1");
-  return s;
-}
-
-std::string Trainer::newest_checkpoint(const std::string& run_dir) {
-  const fs::path dir = fs::path(run_dir) / "checkpoints";
-  std::string best;
-  if (!fs::is_directory(dir)) return best;
-  for (const auto& f : fs::directory_iterator(dir)) {
-    const std::string name = f.path().filename().string();
-    if (name.rfind("iter_", 0) == 0 && f.path().extension() == ".pt" && f.path().string() > best) best = f.path().string();
-  }
-  return best;
-}
 
 Trainer::Trainer(const Config& cfg, const std::string& run_dir, bool resume, const DataParallel& dp)
     : dp_(dp),
@@ -379,6 +331,17 @@ void Trainer::run(const std::atomic<bool>& stop, int64_t max_iterations) {
   }
   progress_.finish();
   save();
+}
+
+bool train_run(const Config& cfg, const std::string& run_dir, const std::atomic<bool>& stop, int64_t until) {
+  Trainer trainer(cfg, run_dir, !newest_checkpoint(run_dir).empty());
+  if (until < 0) {
+    trainer.run(stop);
+    return trainer.finished();
+  }
+  const int64_t step = trainer.rollout_frames();
+  trainer.run(stop, std::max<int64_t>(0, (until - trainer.frames() + step - 1) / step));
+  return trainer.frames() >= until;
 }
 
 }  // namespace ftquad::rl

@@ -27,30 +27,9 @@
 #include "ftquad/rl/ppo.h"
 #include "ftquad/rl/progress.h"
 #include "ftquad/rl/schedule.h"
+#include "ftquad/rl/train_run.h"
 
 namespace ftquad::rl {
-
-struct TrainSpec {
-  Method method = Method::kJointTraining;
-  int envs = 256, threads = 1;
-  unsigned long seed = 1;
-  int64_t frames = 0;  // teacher and jt budget
-  int64_t ss_phase1 = 0, ss_phase2 = 0;
-  std::string ss_teacher;  // checkpoint of a [T] run that stands for phase 1 ("": none)
-  bool stagger = true;
-  int checkpoint_every = 25;
-  std::string progress = "auto";
-  bool adaptation_moves_mu = false;
-  int eval_every = 25, eval_episodes = 16;
-  double eval_seconds = 20;
-  bool eval_failures = false;
-  double ss_learning_rate = 1e-3;
-  int ss_epochs = 5, ss_minibatches = 4;
-
-  int64_t total_frames() const { return method == Method::kSeparateSupervised ? ss_phase1 + ss_phase2 : frames; }
-  bool student() const { return trains_student(method); }
-  static TrainSpec from_config(const Config& cfg);
-};
 
 // What one iteration measured; also one line of metrics.jsonl.
 struct IterationStats {
@@ -93,9 +72,6 @@ class Trainer {
   Agent agent() const { return agent_; }
   VecEnv& env() { return *env_; }
   const TerrainCurriculum& curriculum() const { return *curriculum_; }
-
-  // The newest checkpoint in run_dir ("" when there is none).
-  static std::string newest_checkpoint(const std::string& run_dir);
 
  private:
   bool adapt_phase() const { return spec_.method == Method::kSeparateSupervised && state_.frames >= spec_.ss_phase1; }

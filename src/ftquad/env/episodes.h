@@ -1,0 +1,60 @@
+#pragma once
+// The batched episode runner under every evaluation: one episode per env, each with its
+// own spawn tile, failures and end time, run together in one VecEnv (batches of at most
+// kMaxBatch envs) with an actor's actions. Falls end an episode; reaching its end time does
+// not count as a fall. What is measured of the episodes is the watcher's (eval/episode_record.h,
+// rl/evaluate.cpp); the actions are the actor's (rl/policy_actor.h: a trained policy).
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "ftquad/env/vec_env.h"
+
+namespace ftquad {
+
+struct EpisodeSetup {
+  int level = -1, column = -1;           // spawn tile (-1: the env's own draw)
+  std::vector<FailureEvent> failures;   // pinned failures (empty: the env's schedule or draw)
+  double end_time = 20;                  // s, the last moment of the episode
+};
+
+// Writes the actions of every env of `env` (num_envs x action_dim, row-major) for its
+// current observations. Throws InputError when it cannot act in this env.
+using Actor = std::function<void(const VecEnv& env, float* actions)>;
+
+// Called after every control step with the env and the time reached (for recording).
+using StepObserver = std::function<void(const VecEnv& env, double t)>;
+
+// What a measurement sees of each episode: `episode` is its index in the setups, `i` its
+// env in `env`.
+class EpisodeWatcher {
+ public:
+  virtual ~EpisodeWatcher() = default;
+  // After the batch's reset, before its first step.
+  virtual void start(const VecEnv& env, int i, size_t episode) = 0;
+  // After each control step of a running episode, reaching time t. fell: it fell in this
+  // step (its env has already reset); ends: this is its last step (a fall or its end time).
+  virtual void step(const VecEnv& env, int i, size_t episode, double t, bool fell, bool ends) = 0;
+};
+
+// Whether the control step that ended at t (of length dt) counts as after a failure due at
+// failure_time (-1: none): it began at the failure or later.
+inline bool step_after_failure(double t, double dt, double failure_time) {
+  return failure_time >= 0 && t - dt >= failure_time - 1e-9;
+}
+
+struct EpisodeRunStats {
+  int64_t env_steps = 0;  // control steps of all envs, as `ftquad bench env` counts them
+  double seconds = 0;     // the stepping loop: acting, env steps, bookkeeping
+  double act_seconds = 0, env_seconds = 0;
+};
+
+constexpr int kMaxBatch = 4608;
+
+// `spec`'s episode length is replaced so that only end times end an episode; batch b of
+// the setups uses seed + b. Throws InputError when there are no setups or the actor cannot act.
+void run_episodes(const Actor& act, EnvSpec spec, const std::vector<EpisodeSetup>& setups, int threads,
+                  unsigned long seed, EpisodeWatcher& watcher, EpisodeRunStats* stats = nullptr,
+                  const StepObserver& observe = {});
+
+}  // namespace ftquad

@@ -1,0 +1,28 @@
+#include "ftquad/eval/agent_loader.h"
+
+#include <torch/torch.h>
+
+#include "ftquad/rl/policy_actor.h"
+
+namespace ftquad::eval {
+
+EvaluatedAgent agent_of(const rl::LoadedPolicy& policy) {
+  EvaluatedAgent a;
+  a.act = rl::policy_actor(policy);
+  if (policy.student && policy.has_teacher) {
+    rl::LoadedPolicy teacher = policy;
+    teacher.student = false;
+    a.teacher = rl::policy_actor(teacher);
+  }
+  a.student = policy.student;
+  a.trained_frames = policy.trained_frames;
+  a.config = policy.config;
+  return a;
+}
+
+EvaluatedAgent load_agent(const std::string& path, int threads) {
+  if (threads > 0) torch::set_num_threads(threads);
+  return agent_of(rl::load_policy(path));
+}
+
+}  // namespace ftquad::eval

@@ -1,0 +1,83 @@
+#include "ftquad/eval/episode_record.h"
+
+#include <array>
+#include <cmath>
+
+#include "ftquad/env/observation.h"
+
+namespace ftquad::eval {
+
+namespace {
+
+double heading(const VecEnv& env, int i) {
+  return yaw_of(env.data(i)->qpos + env.scene().robot().root_qpos + 3);  // w, x, y, z
+}
+
+// The (level, column) of the tile (or lane) under env i's base; -1 each off the tiles.
+std::array<int, 2> tile_under(const VecEnv& env, int i) {
+  const mjtNum* p = env.data(i)->qpos + env.scene().robot().root_qpos;
+  return env.terrain().tile_at(p[0], p[1]);
+}
+
+double wrapped_degrees(double radians) { return std::abs(std::remainder(radians, 2 * M_PI)) * 180.0 / M_PI; }
+
+class Recorder : public EpisodeWatcher {
+ public:
+  explicit Recorder(size_t episodes) : records_(episodes), seen_(episodes) {}
+
+  void start(const VecEnv& env, int i, size_t e) override {
+    records_[e].failure_time = env.failures(i).first_time();
+    seen_[e].yaw_last = heading(env, i);
+  }
+
+  void step(const VecEnv& env, int i, size_t e, double t, bool fell, bool ends) override {
+    EpisodeRecord& r = records_[e];
+    Seen& s = seen_[e];
+    const bool after = step_after_failure(t, env.spec().task.control_dt(), r.failure_time);
+    r.ret += env.reward()[i];
+    (after ? s.v_after : s.v_before) += env.forward_velocity()[i];
+    ++(after ? r.steps_after : r.steps_before);
+    if (after) r.velocity_trace.push_back(env.forward_velocity()[i]);
+    if (!fell) {  // after a fall the env has already reset
+      s.yaw_last = heading(env, i);
+      const auto tile = tile_under(env, i);
+      r.level_at_end = tile[0];
+      if (s.failed && r.left_tile_time < 0 && tile != s.tile_at_failure) r.left_tile_time = t;
+    }
+    if (r.failure_time >= 0 && !s.failed && t >= r.failure_time - 1e-9) {
+      s.failed = true;
+      s.yaw_at_failure = s.yaw_last;
+      s.tile_at_failure = fell ? std::array<int, 2>{-1, -1} : tile_under(env, i);
+      r.level_at_failure = s.tile_at_failure[0];
+    }
+    if (fell) r.fall_time = t;
+    if (!ends) return;
+    if (s.failed) r.heading_drift_deg = wrapped_degrees(s.yaw_last - s.yaw_at_failure);
+    r.velocity_before = r.steps_before ? s.v_before / r.steps_before : 0;
+    r.velocity_after = r.steps_after ? s.v_after / r.steps_after : 0;
+  }
+
+  std::vector<EpisodeRecord>& records() { return records_; }
+
+ private:
+  // What a record is made from while its episode runs.
+  struct Seen {
+    bool failed = false;  // its first failure has fired
+    double yaw_last = 0, yaw_at_failure = 0, v_before = 0, v_after = 0;
+    std::array<int, 2> tile_at_failure{-1, -1};
+  };
+  std::vector<EpisodeRecord> records_;
+  std::vector<Seen> seen_;
+};
+
+}  // namespace
+
+std::vector<EpisodeRecord> record_episodes(const Actor& act, const EnvSpec& spec, const std::vector<EpisodeSetup>& setups,
+                                           int threads, unsigned long seed, EpisodeRunStats* stats,
+                                           const StepObserver& observe) {
+  Recorder recorder(setups.size());
+  run_episodes(act, spec, setups, threads, seed, recorder, stats, observe);
+  return std::move(recorder.records());
+}
+
+}  // namespace ftquad::eval

@@ -1,0 +1,31 @@
+#pragma once
+// What the paper's protocols measure of each episode around its failure: the failure and
+// fall times, the return, the velocity before and after, the heading drift and the tile and
+// level the robot was on. Recorded while env/episodes.h runs the episodes.
+#include <vector>
+
+#include "ftquad/env/episodes.h"
+
+namespace ftquad::eval {
+
+struct EpisodeRecord {
+  double failure_time = -1;  // s, when the first failure fired or was due (-1: none)
+  double fall_time = -1;     // s, -1 while still up at end_time
+  double ret = 0;            // return of the episode's steps
+  int steps_before = 0, steps_after = 0;           // alive control steps before / from the failure
+  double velocity_before = 0, velocity_after = 0;  // m/s, mean forward velocity over those steps
+  double heading_drift_deg = 0;  // |heading change| from the failure to the fall or the end
+  // Forward velocity (m/s) of every alive step from the failure on, for the stall clock.
+  std::vector<float> velocity_trace;
+  // Terrain level of the tile under the base (-1: off the tiles) at the failure and at the
+  // last alive step; when the base first left the tile it was on at the failure (-1: never).
+  int level_at_failure = -1, level_at_end = -1;
+  double left_tile_time = -1;
+};
+
+// run_episodes with `act`, recording every episode.
+std::vector<EpisodeRecord> record_episodes(const Actor& act, const EnvSpec& spec, const std::vector<EpisodeSetup>& setups,
+                                           int threads, unsigned long seed, EpisodeRunStats* stats = nullptr,
+                                           const StepObserver& observe = {});
+
+}  // namespace ftquad::eval
