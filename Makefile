@@ -2,7 +2,7 @@
 BUILD ?= build
 JOBS ?= $(shell nproc)
 
-.PHONY: setup build run test bench fuzz build-fuzz check-sanitized test-asan test-tsan clean
+.PHONY: setup setup-test configure build build-all run test bench fuzz build-fuzz check-sanitized test-asan test-tsan clean
 
 # MUJOCO=4: build against MuJoCo 4 (PyPI's wheel, into $(BUILD)/venv) instead of Debian's
 # 2.2.2, in its own build folder: `make test BUILD=build-mj4 MUJOCO=4` (docs/performance.md).
@@ -12,8 +12,19 @@ MUJOCO_FLAGS = $(if $(filter 4,$(MUJOCO)),-DFTQUAD_MUJOCO_DIR=$(CURDIR)/$(BUILD)
 setup:
 	FTQUAD_MUJOCO=$(MUJOCO) ./scripts/setup.sh $(BUILD)
 
-build: setup
+# What only the tests need besides (scripts/setup.sh: FTQUAD_TEST=1).
+setup-test:
+	FTQUAD_TEST=1 FTQUAD_MUJOCO=$(MUJOCO) ./scripts/setup.sh $(BUILD)
+
+configure: setup
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release $(MUJOCO_FLAGS)
+
+# `ftquad` alone: what the main job runs, so a first training starts without the tests built.
+build: configure
+	cmake --build $(BUILD) -j $(JOBS) --target ftquad
+
+# Everything: the tests, the benchmarks and the Python module too.
+build-all: setup-test configure
 	cmake --build $(BUILD) -j $(JOBS)
 
 # The main job: trains the default FailureEnv JT policy (CNN student) at the small scale
@@ -27,10 +38,10 @@ run: build
 	@echo "policy: $(RUN_DIR)/policy.pt; curves: $(RUN_DIR)/metrics.jsonl (tensorboard --logdir $(RUN_DIR));" \
 	  "evaluations: $(RUN_DIR)/eval_failures_off.json, $(RUN_DIR)/eval_failures_on.json"
 
-test: build
+test: build-all
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
-bench: build
+bench: build-all
 	$(BUILD)/ftquad bench env --threads 2 --terrain flat --json
 	$(BUILD)/ftquad bench env --threads 2 --terrain rough_slope --json
 	$(BUILD)/ftquad bench learn --json
@@ -62,7 +73,7 @@ check-sanitized: build-fuzz
 # ThreadSanitizer (build-tsan, from sanitize/; LibTorch on one thread): docs/reliability.md.
 ASAN_ENV = ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS=suppressions=$(CURDIR)/sanitize/lsan.supp \
   UBSAN_OPTIONS=print_stacktrace=1
-test-asan: setup
+test-asan: setup-test
 	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFTQUAD_ASAN=ON
 	cmake --build build-asan -j $(JOBS)
 	cd build-asan && $(ASAN_ENV) ctest --output-on-failure -j $(JOBS)

@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
-# Installs the Debian packages ftquad needs (only those missing; run as root or with sudo),
-# and the npm package its ONNX test runs. Argument: the build folder (default build).
+# Installs the Debian packages ftquad needs to build (only those missing; run as root or with
+# sudo). With FTQUAD_TEST=1 (`make test`) also what only the tests run: a headless browser,
+# a display, a load generator, protoc, the ONNX runtime from npm and the Python peers'
+# packages. Argument: the build folder (default build).
 set -euo pipefail
 packages=(
   build-essential cmake pkg-config
   libmujoco-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
-  libglfw3-dev ffmpeg xvfb xauth      # `ftquad play`: window, mp4, rendering with no display
+  libglfw3-dev ffmpeg                 # `ftquad play`: window, mp4
   libgtest-dev libgmock-dev libbenchmark-dev
   libtorch-dev libopenblas0-pthread   # without OpenBLAS LibTorch's matrix work is ~14x slower
   libgloo-dev                         # c10d's Gloo headers: data-parallel training
@@ -17,6 +19,11 @@ packages=(
   libtinyxml2-dev                     # reading robot models' classes (feet given as BODY/CLASS)
   pybind11-dev python3-dev python3-numpy python3-pytest   # the Python module and its tests
   python3-onnx                        # ftquad export --format onnx
+)
+test=0
+[ "${FTQUAD_TEST:-0}" = 1 ] && test=1
+[ $test = 1 ] && packages+=(
+  xvfb xauth                          # `ftquad play --headless` with no display (xvfb-run)
   chromium                            # the report test opens the HTML report headless
   stress-ng                           # the test that loads every core
   protobuf-compiler                   # protoc --decode_raw: the TensorBoard test's independent decoder
@@ -27,8 +34,10 @@ missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
-command -v node > /dev/null || missing+=(nodejs)   # the ONNX test's runtime (a machine may
-command -v npm > /dev/null || missing+=(npm)       # have Node from elsewhere: then keep it)
+if [ $test = 1 ]; then
+  command -v node > /dev/null || missing+=(nodejs)   # the ONNX test's runtime (a machine may
+  command -v npm > /dev/null || missing+=(npm)       # have Node from elsewhere: then keep it)
+fi
 if [ ${#missing[@]} -gt 0 ]; then
   echo "setup: installing ${missing[*]}"
   sudo=""
@@ -40,7 +49,7 @@ fi
 # install script would fetch optional GPU libraries from elsewhere; the CPU runtime is in
 # the package itself.
 build="${1:-build}"
-if [ ! -d "$build/npm/node_modules/onnxruntime-node" ]; then
+if [ $test = 1 ] && [ ! -d "$build/npm/node_modules/onnxruntime-node" ]; then
   echo "setup: npm install onnxruntime-node into $build/npm"
   mkdir -p "$build/npm"
   npm install --ignore-scripts --silent --prefix "$build/npm" onnxruntime-node ||
@@ -51,7 +60,7 @@ fi
 # module is built for them), never into the system's Python. Reinstalled when the file changes.
 venv="$build/venv"
 requirements="$(dirname "$0")/../requirements-python.txt"
-if ! cmp -s "$requirements" "$venv/requirements-python.txt"; then
+if [ $test = 1 ] && ! cmp -s "$requirements" "$venv/requirements-python.txt"; then
   echo "setup: pip install -r requirements-python.txt into $venv"
   mkdir -p "$build"
   /usr/bin/python3 -m venv --system-site-packages "$venv"
@@ -72,7 +81,8 @@ MUJOCO4_VERSION=4.1.0
 if [ "${FTQUAD_MUJOCO:-2}" = 4 ] && [ ! -e "$build/mujoco4/include/mujoco/mujoco.h" ]; then
   echo "setup: pip install mujoco-core==$MUJOCO4_VERSION into $build/venv"
   mkdir -p "$build"
-  "$build/venv/bin/pip" install --quiet --no-deps "mujoco-core==$MUJOCO4_VERSION" ||
+  [ -x "$venv/bin/pip" ] || /usr/bin/python3 -m venv --system-site-packages "$venv"
+  "$venv/bin/pip" install --quiet --no-deps "mujoco-core==$MUJOCO4_VERSION" ||
     { echo "setup: could not install mujoco-core==$MUJOCO4_VERSION from PyPI" >&2; exit 2; }
-  ln -sfn "$("$build/venv/bin/python" -c 'import os, sysconfig; print(os.path.join(sysconfig.get_paths()["platlib"], "mujoco"))')" "$build/mujoco4"
+  ln -sfn "$("$venv/bin/python" -c 'import os, sysconfig; print(os.path.join(sysconfig.get_paths()["platlib"], "mujoco"))')" "$build/mujoco4"
 fi
