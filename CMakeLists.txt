@@ -52,7 +52,8 @@ add_library(ftquad_common
   src/ftquad/common/config.cpp
   src/ftquad/common/io.cpp
   src/ftquad/common/percentile.cpp
-  src/ftquad/common/thread_pool.cpp)
+  src/ftquad/common/thread_pool.cpp
+  src/ftquad/common/local_port.cpp)
 target_include_directories(ftquad_common PUBLIC src)
 target_compile_definitions(ftquad_common PRIVATE FTQUAD_CONFIG_DIR="${FTQUAD_CONFIG_DIR}")
 target_link_libraries(ftquad_common PUBLIC yaml-cpp Threads::Threads)
@@ -198,33 +199,32 @@ foreach(file __init__.py gym.py rsl_rl_env.py teacher.py)
   configure_file(src/ftquad/python/${file} ${CMAKE_BINARY_DIR}/python/ftquad/${file} COPYONLY)
 endforeach()
 
+# One test program per layer, its tests labelled with the layer: `ctest -L core` runs the
+# core's alone, and `make test-core` builds only what they need (no LibTorch).
 enable_testing()
 find_package(GTest REQUIRED)
-add_executable(ftquad_tests
-  tests/test_config.cpp
-  tests/test_robot.cpp
-  tests/test_terrain.cpp
-  tests/test_failure.cpp
-  tests/test_env.cpp
-  tests/test_rl.cpp
-  tests/test_cli.cpp
-  tests/test_eval.cpp
-  tests/test_deploy.cpp
-  tests/test_unitree_a1.cpp
-  tests/test_crash.cpp
-  tests/test_data_parallel.cpp
-  tests/test_sim_fault.cpp)
-target_link_libraries(ftquad_tests PRIVATE ftquad_cli_lib GTest::gtest_main)
-target_compile_definitions(ftquad_tests PRIVATE
-  FTQUAD_BINARY="$<TARGET_FILE:ftquad>" FTQUAD_SOURCE_DIR="${CMAKE_SOURCE_DIR}" FTQUAD_BUILD_DIR="${CMAKE_BINARY_DIR}")
 include(GoogleTest)
-gtest_discover_tests(ftquad_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-Load.*:PlayCli.*")
-# Under ASan, Mesa's GL driver leaks 112 bytes from a module it has unloaded by exit, which
-# LeakSanitizer cannot name to suppress.
-gtest_discover_tests(ftquad_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "PlayCli.*"
-                     PROPERTIES ENVIRONMENT "$<$<BOOL:${FTQUAD_ASAN}>:ASAN_OPTIONS=detect_leaks=0>")
-# The test that loads every core runs alone, so that it slows no timing-sensitive test.
-gtest_discover_tests(ftquad_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "Load.*" PROPERTIES RUN_SERIAL TRUE)
+include(cmake/core_tests.cmake)
+function(ftquad_layer_tests layer library)
+  add_executable(ftquad_tests_${layer} ${ARGN})
+  target_link_libraries(ftquad_tests_${layer} PRIVATE ${library} GTest::gtest_main)
+  target_compile_definitions(ftquad_tests_${layer} PRIVATE
+    FTQUAD_BINARY="$<TARGET_FILE:ftquad>" FTQUAD_SOURCE_DIR="${CMAKE_SOURCE_DIR}" FTQUAD_BUILD_DIR="${CMAKE_BINARY_DIR}")
+  gtest_discover_tests(ftquad_tests_${layer} DISCOVERY_TIMEOUT 60 TEST_FILTER "-Load.*:PlayCli.*" PROPERTIES LABELS ${layer})
+  # Under ASan, Mesa's GL driver leaks 112 bytes from a module it has unloaded by exit, which
+  # LeakSanitizer cannot name to suppress.
+  gtest_discover_tests(ftquad_tests_${layer} DISCOVERY_TIMEOUT 60 TEST_FILTER "PlayCli.*"
+                       PROPERTIES LABELS ${layer} ENVIRONMENT "$<$<BOOL:${FTQUAD_ASAN}>:ASAN_OPTIONS=detect_leaks=0>")
+  # The test that loads every core runs alone, so that it slows no timing-sensitive test.
+  gtest_discover_tests(ftquad_tests_${layer} DISCOVERY_TIMEOUT 60 TEST_FILTER "Load.*"
+                       PROPERTIES LABELS ${layer} RUN_SERIAL TRUE)
+endfunction()
+ftquad_core_test_sources(${CMAKE_SOURCE_DIR} core_test_sources)
+ftquad_layer_tests(core ftquad_env ${core_test_sources})
+ftquad_layer_tests(rl ftquad_rl tests/test_rl.cpp tests/test_data_parallel.cpp)
+ftquad_layer_tests(eval ftquad_eval tests/test_eval.cpp)
+ftquad_layer_tests(deploy ftquad_cli_lib tests/test_deploy.cpp tests/test_unitree_a1.cpp)
+ftquad_layer_tests(cli ftquad_cli_lib tests/test_cli.cpp tests/test_crash.cpp)
 # The Python tests run in the build folder's venv (scripts/setup.sh: requirements-python.txt)
 # where there is one; without it (build-asan) the tests that need its packages skip.
 set(test_python ${Python_EXECUTABLE})
@@ -240,12 +240,14 @@ if(FTQUAD_ASAN)
   execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so OUTPUT_VARIABLE cxx_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
   list(APPEND python_env "LD_PRELOAD=${asan_runtime} ${cxx_runtime}" "ASAN_OPTIONS=detect_leaks=0")
 endif()
-set_tests_properties(Python.Suite PROPERTIES ENVIRONMENT "${python_env}")
+set_tests_properties(Python.Suite PROPERTIES ENVIRONMENT "${python_env}" LABELS python)
 
 # One precompiled <torch/torch.h> for the files that use LibTorch (cmake/torch_pch.cmake).
 include(cmake/torch_pch.cmake)
-ftquad_precompile_torch(ftquad_rl ftquad_eval ftquad_deploy ftquad_cli_lib ftquad_tests)
-ftquad_check_no_torch(ftquad_common ftquad_robot ftquad_terrain ftquad_env ftquad_rl_spec ftquad_eval_stats)
+ftquad_precompile_torch(ftquad_rl ftquad_eval ftquad_deploy ftquad_cli_lib ftquad_tests_rl ftquad_tests_eval
+                        ftquad_tests_deploy ftquad_tests_cli)
+ftquad_check_no_torch(ftquad_common ftquad_robot ftquad_terrain ftquad_env ftquad_rl_spec ftquad_eval_stats
+                      ftquad_tests_core)
 
 find_package(benchmark REQUIRED)
 add_executable(ftquad_bench bench/bench_env.cpp)

@@ -2,7 +2,7 @@
 BUILD ?= build
 JOBS ?= $(shell nproc)
 
-.PHONY: setup setup-test configure build build-all run test bench fuzz build-fuzz check-sanitized test-asan test-tsan clean
+.PHONY: setup setup-test configure build build-all run test $(addprefix test-,core rl eval deploy cli) bench fuzz build-fuzz check-sanitized test-asan test-tsan clean
 
 # MUJOCO=4: build against MuJoCo 4 (PyPI's wheel, into $(BUILD)/venv) instead of Debian's
 # 2.2.2, in its own build folder: `make test BUILD=build-mj4 MUJOCO=4` (docs/performance.md).
@@ -40,6 +40,13 @@ run: build
 
 test: build-all
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+# One layer's tests (CTest label = layer): `make test-core` builds the core's test program
+# alone, no LibTorch; the others also build the CLI their cases run.
+LAYERS = core rl eval deploy cli
+$(addprefix test-,$(LAYERS)): test-%: setup-test configure
+	cmake --build $(BUILD) -j $(JOBS) --target ftquad_tests_$* $(if $(filter core,$*),,ftquad)
+	cd $(BUILD) && ctest -L '^$*$$' --output-on-failure -j $(JOBS)
 
 bench: build-all
 	$(BUILD)/ftquad bench env --threads 2 --terrain flat --json

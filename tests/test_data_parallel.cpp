@@ -12,7 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
-#include "ftquad/cli/launcher.h"
+#include "ftquad/common/local_port.h"
 #include "ftquad/common/error.h"
 #include "ftquad/rl/data_parallel.h"
 #include "ftquad/rl/ppo.h"
@@ -31,7 +31,7 @@ using Agent = rl::Agent;
 void on_ranks(int world, const std::function<void(const rl::DataParallel&)>& fn) {
   rl::WorldSpec w;
   w.world_size = world;
-  w.master_port = cli::free_local_port();
+  w.master_port = free_local_port();
   w.timeout = std::chrono::seconds(60);
   std::vector<std::exception_ptr> errors(world);
   std::vector<std::thread> threads;
@@ -288,7 +288,7 @@ TEST(DataParallel, AHungRankEndsTheJobAfterTheTimeout) {
 
 TEST(DataParallel, ARankThatCannotReachTheStoreSaysWhere) {
   test::ScratchDir dir;
-  const int port = cli::free_local_port();
+  const int port = free_local_port();
   const CliRun r = ftquad_command("RANK=1 WORLD_SIZE=2 MASTER_ADDR=127.0.0.1 MASTER_PORT=" + std::to_string(port) + " " +
                                   FTQUAD_BINARY + " " + kTinyRanks + " --timeout 2 --run-dir " + (dir.path / "r").string());
   EXPECT_EQ(r.code, kExitPeerLost);
@@ -299,7 +299,7 @@ TEST(DataParallel, ARankThatCannotReachTheStoreSaysWhere) {
 
 TEST(DataParallel, RanksWithDifferentConfigsAreRefused) {
   test::ScratchDir dir;
-  const std::string vars = "WORLD_SIZE=2 MASTER_ADDR=127.0.0.1 MASTER_PORT=" + std::to_string(cli::free_local_port());
+  const std::string vars = "WORLD_SIZE=2 MASTER_ADDR=127.0.0.1 MASTER_PORT=" + std::to_string(free_local_port());
   auto rank = [&](int r, const std::string& seed) {
     return "RANK=" + std::to_string(r) + " " + vars + " " + FTQUAD_BINARY + " " + kTinyRanks + " --timeout 30 --seed " + seed +
            " --run-dir " + (dir.path / "r").string() + " > " + (dir.path / ("log" + std::to_string(r))).string() + " 2>&1";
@@ -316,7 +316,7 @@ TEST(DataParallel, ARankThatFailsByItselfIsNamedByTheOthers) {
   const std::string run = (dir.path / "run").string();
   ASSERT_EQ(ftquad(std::string(kTinyRanks) + " --frames 32 --run-dir " + run).code, 0);
   // A resume whose rank 1 cannot place rank 0's checkpoint: its run folder cannot be made.
-  const std::string vars = "WORLD_SIZE=2 MASTER_ADDR=127.0.0.1 MASTER_PORT=" + std::to_string(cli::free_local_port());
+  const std::string vars = "WORLD_SIZE=2 MASTER_ADDR=127.0.0.1 MASTER_PORT=" + std::to_string(free_local_port());
   auto rank = [&](int r, const std::string& run_dir) {
     return "RANK=" + std::to_string(r) + " " + vars + " " + FTQUAD_BINARY + " train --resume --frames 64 --timeout 60 --run-dir " +
            run_dir + " > " + (dir.path / ("log" + std::to_string(r))).string() + " 2>&1";
@@ -335,7 +335,7 @@ TEST(DataParallel, TorchrunStartsTheRanks) {
   // Debian's torchrun (1.13 on Python 3.11) fails on its own default stream settings ("0"):
   // --redirects 1 --tee 1 keeps every rank's output on the console.
   const CliRun r = ftquad_command("torchrun --no_python --nnodes 1 --nproc_per_node 2 --redirects 1 --tee 1 --log_dir " +
-                                  (dir.path / "logs").string() + " --master_port " + std::to_string(cli::free_local_port()) +
+                                  (dir.path / "logs").string() + " --master_port " + std::to_string(free_local_port()) +
                                   " " + FTQUAD_BINARY + " " + kTinyRanks + " --frames 128 --run-dir " + run);
   ASSERT_EQ(r.code, 0) << r.output;
   const auto lines = metrics(run);

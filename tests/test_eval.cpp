@@ -120,6 +120,25 @@ TEST(Stats, BothClocksStopAtAFallAndWalkingAlsoAtAStall) {
   EXPECT_DOUBLE_EQ(clocks().walking, 0);
 }
 
+// A robot that falls in the control step its failure fires in has no step after the
+// failure: it fell by the failure, on the per-robot figures (no velocity after, so no
+// level) as in the count, although its fall came a few ms after the failure time.
+TEST(Stats, AFallInTheFailuresOwnStepCountsAsFallenByTheFailure) {
+  const eval::SurvivalRule rule;
+  eval::EpisodeRecord within, later;
+  within.failure_time = later.failure_time = 5.01;
+  within.fall_time = 5.02;
+  within.steps_before = 251;
+  later.fall_time = 5.04;
+  later.steps_before = 251;
+  later.steps_after = 1;
+  later.velocity_trace = {0.4f};
+  const auto summary = eval::survival_summary({within, later}, 0.02, rule, true);
+  EXPECT_EQ(summary["fell_before_failure"].get<int>(), 1);
+  EXPECT_TRUE(summary["per_robot"]["velocity_after"][0].is_null());
+  EXPECT_TRUE(summary["per_robot"]["velocity_after"][1].is_number());
+}
+
 TEST(Protocols, AStandingRobotSurvivesButDoesNotWalkAndAWalkingOneDoesBoth) {
   eval::ProtocolOptions o;
   o.terrains = {"flat"};

@@ -11,6 +11,7 @@
 
 #include "ftquad/common/error.h"
 #include "ftquad/common/io.h"
+#include "ftquad/env/sim_fault.h"
 #include "ftquad/rl/checkpoint.h"
 #include "ftquad/rl/curriculum.h"
 #include "ftquad/rl/env_tensors.h"
@@ -451,6 +452,27 @@ TEST(Ppo, LearnsAPointMassTaskInSeconds) {
   // Doing nothing scores about -13 (x stays where it started); reaching 0 in ~1 s scores > -3.
   EXPECT_LT(before, -8.0);
   EXPECT_GT(after, -3.0) << "before " << before;
+}
+
+TEST(Trainer, UnstablePhysicsEndsEpisodesAndTrainingGoesOnCountingItInItsMetrics) {
+  test::ScratchDir dir;
+  const std::string run = (dir.path / "run").string();
+  // Stiff gains on a 50 ms physics step: the integration blows up within a step or two.
+  const Config cfg = test::config_with({"train.envs=4", "train.threads=1", "train.frames=256", "ppo.steps_per_env=16",
+                                        "train.eval.every=0", "train.progress=off", "robot.kp=1000", "env.physics_dt=0.05"},
+                                       "configs/train/failure_teacher.yaml");
+  const std::atomic<bool> stop{false};
+  ASSERT_TRUE(rl::train_run(cfg, run, stop));
+  const auto lines = test::json_lines(run + "/metrics.jsonl");
+  int64_t faults = 0;
+  for (const auto& metrics : lines) {
+    EXPECT_LT(metrics.at("mean_episode_length").get<double>(), 2.0);  // episodes end at once
+    const auto counts = metrics.at("sim_faults");
+    ASSERT_EQ(counts.size(), static_cast<size_t>(kNumSimFaults));
+    for (int k = 0; k < kNumSimFaults; ++k) faults += counts.at(sim_fault_name(static_cast<SimFault>(k))).get<int64_t>();
+  }
+  EXPECT_EQ(lines.size(), 4u);  // every iteration ran
+  EXPECT_GT(faults, 0);
 }
 
 TEST(Trainer, SeparateSupervisedPhase2TrainsPhiAloneAndItsLossFalls) {

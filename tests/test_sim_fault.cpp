@@ -74,27 +74,5 @@ TEST(SimFault, ANaNWrittenIntoTheStateEndsTheEpisodeAndIsCountedAsMujocosReset) 
   EXPECT_EQ(total(env), 1);
 }
 
-// Stiff gains on a 50 ms physics step: the integration blows up within a step or two.
-const char* kUnstablePhysics = "--set robot.kp=1000 --set env.physics_dt=0.05";
-
-TEST(SimFault, UnstablePhysicsEndsEpisodesAndTrainingGoesOnCountingItInItsMetrics) {
-  test::ScratchDir dir;
-  const std::string run = (dir.path / "run").string();
-  const test::CliRun r = test::ftquad("train --config " + test::source_path("configs/train/failure_teacher.yaml") + " --envs 4 --threads 1 --frames 256 " +
-                          "--set ppo.steps_per_env=16 --set train.eval.every=0 --set train.progress=off " + kUnstablePhysics +
-                          " --run-dir " + run);
-  ASSERT_EQ(r.code, 0) << r.output;
-  const auto lines = test::json_lines(run + "/metrics.jsonl");
-  int64_t faults = 0;
-  for (const auto& metrics : lines) {
-    EXPECT_LT(metrics.at("mean_episode_length").get<double>(), 2.0);  // episodes end at once
-    const auto counts = metrics.at("sim_faults");
-    ASSERT_EQ(counts.size(), static_cast<size_t>(kNumSimFaults));
-    for (int k = 0; k < kNumSimFaults; ++k) faults += counts.at(sim_fault_name(static_cast<SimFault>(k))).get<int64_t>();
-  }
-  EXPECT_EQ(lines.size(), 4u);  // every iteration ran
-  EXPECT_GT(faults, 0);
-}
-
 }  // namespace
 }  // namespace ftquad

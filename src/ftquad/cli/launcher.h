@@ -8,9 +8,6 @@
 
 namespace ftquad::cli {
 
-// A port of 127.0.0.1 that no one listens on now (a store binds it moments later).
-int free_local_port();
-
 // main's argv, kept for the launcher.
 void set_command_line(int argc, char** argv);
 

@@ -167,6 +167,14 @@ class Reproduction {
     return cfg;
   }
 
+  // A preset's run with `seed` and a budget of `frames`.
+  Config run_config(const std::string& preset, unsigned long seed, long frames) const {
+    Config cfg = config(preset);
+    cfg.set("train.seed", YAML::Node(static_cast<long>(seed)));
+    cfg.set("train.frames", YAML::Node(frames));
+    return cfg;
+  }
+
   // Trains (or resumes) the run in `dir` to its budget, or to `until` frames when given:
   // true when it got there.
   bool train(const Config& cfg, const fs::path& dir, int64_t until = -1) {
@@ -250,9 +258,7 @@ class Reproduction {
     const std::string agent =
         (teacher ? preset + (half ? "_half" : "") : preset + "_ramp_" + ramp + criterion) + seed_suffix(seed);
     const long b = static_cast<long>(half ? scale_.budget / 2 : scale_.budget);
-    Config cfg = config(preset);
-    cfg.set("train.seed", YAML::Node(static_cast<long>(seed)));
-    cfg.set("train.frames", YAML::Node(b));
+    Config cfg = run_config(preset, seed, b);
     if (!teacher) cfg.set("train.jt.ramp", YAML::Node(ramp));
     if (return_share > 0) cfg.set("train.jt.criterion.return_share", YAML::Node(return_share));
     add_train(agent, cfg, b);
@@ -290,9 +296,7 @@ class Reproduction {
       for (unsigned long seed : seeds()) {
         const std::string preset = env + (teacher ? "_teacher" : "_jt_cnn");
         const std::string agent = (teacher ? preset : jt_cnn(env, o_.seed)) + tag + seed_suffix(seed);
-        Config cfg = config(preset);
-        cfg.set("train.seed", YAML::Node(static_cast<long>(seed)));
-        cfg.set("train.frames", YAML::Node(static_cast<long>(series)));
+        const Config cfg = run_config(preset, seed, static_cast<long>(series));
         const double cost = frame_cost(rl::method_of(cfg), rl::AdaptorKind::kCnn);
         double done = 0;
         for (const double point : {scale_.budget / 2, scale_.budget, 2 * scale_.budget}) {
@@ -316,9 +320,7 @@ class Reproduction {
         add_protocol(agent, Protocol::kReturn, budget_study);
       }
     const std::string teacher = env + "_teacher_" + fmt(2 * scale_.budget / 1e6, 6) + "M";
-    Config cfg = config(env + "_teacher");
-    cfg.set("train.frames", YAML::Node(static_cast<long>(2 * scale_.budget)));
-    add_train(teacher, cfg, 2 * scale_.budget);
+    add_train(teacher, run_config(env + "_teacher", o_.seed, static_cast<long>(2 * scale_.budget)), 2 * scale_.budget);
     stages_.back().outputs.push_back(teacher_checkpoint(teacher));
     const std::string ss = env + "_ss_cnn" + tag + "_half";
     add_distilled(ss, env + "_ss_cnn", static_cast<long>(2 * scale_.budget), out_ / teacher_checkpoint(teacher));

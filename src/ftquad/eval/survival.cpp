@@ -56,7 +56,9 @@ nlohmann::json survival_summary(const std::vector<EpisodeRecord>& records, doubl
     double covered = 0;
     for (float v : e.velocity_trace) covered += v * dt;
     distance.push_back(covered);
-    if (e.fall_time >= 0 && e.fall_time <= e.failure_time) ++fell_before;
+    // Fell by the failure: no control step began after it (a fall before it, or in its own
+    // step), the robots whose velocity_after is null below.
+    if (e.fall_time >= 0 && e.steps_after == 0) ++fell_before;
     left_tile += e.left_tile_time >= 0;
     if (e.steps_before) before.push_back(e.velocity_before);
     if (e.steps_after) {
