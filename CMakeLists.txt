@@ -48,103 +48,51 @@ pkg_check_modules(TINYXML2 REQUIRED IMPORTED_TARGET tinyxml2)  # reading robot m
 # Where `ftquad` finds configs/ when no path is given (FTQUAD_CONFIG_DIR overrides it).
 set(FTQUAD_CONFIG_DIR "${CMAKE_SOURCE_DIR}/configs")
 
-add_library(ftquad_common
-  src/ftquad/common/config.cpp
-  src/ftquad/common/io.cpp
-  src/ftquad/common/percentile.cpp
-  src/ftquad/common/thread_pool.cpp
-  src/ftquad/common/local_port.cpp)
+include(cmake/sources.cmake)
+ftquad_sources(${CMAKE_SOURCE_DIR})
+
+add_library(ftquad_common ${FTQUAD_COMMON_SOURCES})
 target_include_directories(ftquad_common PUBLIC src)
 target_compile_definitions(ftquad_common PRIVATE FTQUAD_CONFIG_DIR="${FTQUAD_CONFIG_DIR}")
 target_link_libraries(ftquad_common PUBLIC yaml-cpp Threads::Threads)
 
-add_library(ftquad_robot src/ftquad/robot/robot.cpp src/ftquad/robot/actuators.cpp)
+add_library(ftquad_robot ${FTQUAD_ROBOT_SOURCES})
 target_link_libraries(ftquad_robot PUBLIC ftquad_common mujoco_lib)
 
-add_library(ftquad_terrain src/ftquad/terrain/terrain.cpp src/ftquad/terrain/tiles.cpp)
+add_library(ftquad_terrain ${FTQUAD_TERRAIN_SOURCES})
 target_link_libraries(ftquad_terrain PUBLIC ftquad_common)
 
-add_library(ftquad_env
-  src/ftquad/env/scene.cpp
-  src/ftquad/env/env_config.cpp
-  src/ftquad/env/randomization.cpp
-  src/ftquad/env/failure.cpp
-  src/ftquad/env/observation.cpp
-  src/ftquad/env/reward.cpp
-  src/ftquad/env/vec_env.cpp
-  src/ftquad/env/layout.cpp
-  src/ftquad/env/physics_bench.cpp
-  src/ftquad/env/sim_fault.cpp
-  src/ftquad/env/episodes.cpp)
+add_library(ftquad_env ${FTQUAD_ENV_SOURCES})
 target_link_libraries(ftquad_env PUBLIC ftquad_robot ftquad_terrain nlohmann_json::nlohmann_json PRIVATE PkgConfig::TINYXML2)
 # The env and what it stands on also go into the Python module, a shared library.
 set_target_properties(ftquad_common ftquad_robot ftquad_terrain ftquad_env PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # rl's parts without LibTorch: the methods, schedules, curricula, metrics, progress and the
-# run's spec (rl/train_run.h), for eval's statistics and the report.
-add_library(ftquad_rl_spec
-  src/ftquad/rl/method.cpp
-  src/ftquad/rl/schedule.cpp
-  src/ftquad/rl/curriculum.cpp
-  src/ftquad/rl/penalty_curriculum.cpp
-  src/ftquad/rl/metrics.cpp
-  src/ftquad/rl/progress.cpp
-  src/ftquad/rl/train_run.cpp)
+# run's spec (rl/runner/train_run.h), for eval's statistics and the report.
+add_library(ftquad_rl_spec ${FTQUAD_RL_SPEC_SOURCES})
 target_link_libraries(ftquad_rl_spec PUBLIC ftquad_env nlohmann_json::nlohmann_json)
 
-# LibTorch starts here: env, terrain and robot stay free of it (and quick to compile).
-add_library(ftquad_rl
-  src/ftquad/rl/networks.cpp
-  src/ftquad/rl/rollout.cpp
-  src/ftquad/rl/ppo.cpp
-  src/ftquad/rl/adaptor_regression.cpp
-  src/ftquad/rl/checkpoint.cpp
-  src/ftquad/rl/archive_check.cpp
-  src/ftquad/rl/policy_actor.cpp
-  src/ftquad/rl/evaluate.cpp
-  src/ftquad/rl/data_parallel.cpp
-  src/ftquad/rl/trainer.cpp)
+# LibTorch starts here: env, terrain and robot stay free of it (and quick to compile). rl's
+# parts (docs/extending.md): parallel/, algorithm/, checkpoint/, runner/.
+add_library(ftquad_rl ${FTQUAD_RL_CHECKPOINT_SOURCES} ${FTQUAD_RL_SOURCES})
 # c10d's Gloo process group is declared only with this set (the headers come from libgloo-dev).
-set_source_files_properties(src/ftquad/rl/data_parallel.cpp PROPERTIES COMPILE_DEFINITIONS USE_C10D_GLOO)
+set_source_files_properties(${CMAKE_SOURCE_DIR}/src/ftquad/rl/parallel/data_parallel.cpp PROPERTIES COMPILE_DEFINITIONS USE_C10D_GLOO)
 find_package(ZLIB REQUIRED)  # CRC-32: archives' entries (rl), the robot protocol's packets (deploy)
 target_link_libraries(ftquad_rl PUBLIC ftquad_rl_spec ${TORCH_LIBRARIES} nlohmann_json::nlohmann_json PRIVATE ZLIB::ZLIB)
 
 # The paper's experiments on actors (env/episodes.h), their statistics, the result files and
 # the report: no LibTorch.
-add_library(ftquad_eval_stats
-  src/ftquad/eval/episode_record.cpp
-  src/ftquad/eval/agent.cpp
-  src/ftquad/eval/stats.cpp
-  src/ftquad/eval/survival.cpp
-  src/ftquad/eval/protocol_kind.cpp
-  src/ftquad/eval/protocols.cpp
-  src/ftquad/eval/result.cpp
-  src/ftquad/eval/svg.cpp
-  src/ftquad/eval/gait.cpp
-  src/ftquad/eval/report_inputs.cpp
-  src/ftquad/eval/report_tables.cpp
-  src/ftquad/eval/report_page.cpp)
+add_library(ftquad_eval_stats ${FTQUAD_EVAL_STATS_SOURCES})
 target_link_libraries(ftquad_eval_stats PUBLIC ftquad_rl_spec)
 include(cmake/embed.cmake)
 ftquad_embed_report_data(ftquad_eval_stats ${CMAKE_SOURCE_DIR})
 
 # Trained policies as eval's agents (agent_loader.cpp, the one eval file with LibTorch) and
 # the reproduction, which trains.
-add_library(ftquad_eval src/ftquad/eval/agent_loader.cpp src/ftquad/eval/reproduce.cpp)
+add_library(ftquad_eval ${FTQUAD_EVAL_SOURCES})
 target_link_libraries(ftquad_eval PUBLIC ftquad_eval_stats ftquad_rl)
 
-add_library(ftquad_cli_lib
-  src/ftquad/cli/config_options.cpp
-  src/ftquad/cli/info.cpp
-  src/ftquad/cli/rollout.cpp
-  src/ftquad/cli/bench.cpp
-  src/ftquad/cli/bench_learn.cpp
-  src/ftquad/cli/op_profile.cpp
-  src/ftquad/cli/train.cpp
-  src/ftquad/cli/launcher.cpp
-  src/ftquad/cli/eval.cpp
-  src/ftquad/cli/analysis.cpp
-  src/ftquad/cli/signals.cpp)
+add_library(ftquad_cli_lib ${FTQUAD_CLI_SOURCES})
 target_link_libraries(ftquad_cli_lib PUBLIC ftquad_eval CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 add_executable(ftquad src/ftquad/cli/main.cpp)
@@ -152,35 +100,14 @@ target_link_libraries(ftquad PRIVATE ftquad_cli_lib)
 
 # Deployment: export and the real-time controller, robot protocol and simulated robot. Only
 # policy_export.cpp includes LibTorch.
-add_library(ftquad_deploy
-  src/ftquad/deploy/policy_export.cpp
-  src/ftquad/deploy/policy_graph.cpp
-  src/ftquad/deploy/protocol.cpp
-  src/ftquad/deploy/packet_auth.cpp
-  src/ftquad/deploy/udp.cpp
-  src/ftquad/deploy/robot_interface.cpp
-  src/ftquad/deploy/sim_robot.cpp
-  src/ftquad/deploy/sim_server.cpp
-  src/ftquad/deploy/unitree_a1.cpp
-  src/ftquad/deploy/a1_robot.cpp
-  src/ftquad/deploy/realtime.cpp
-  src/ftquad/deploy/safety.cpp
-  src/ftquad/deploy/history.cpp
-  src/ftquad/deploy/controller.cpp)
+add_library(ftquad_deploy ${FTQUAD_DEPLOY_WIRE_SOURCES} ${FTQUAD_DEPLOY_SOURCES})
 target_link_libraries(ftquad_deploy PUBLIC ftquad_rl nlohmann_json::nlohmann_json PRIVATE PkgConfig::SODIUM ZLIB::ZLIB)
 
 # The viewer: MuJoCo's renderer in a GLFW window, and mp4 through ffmpeg.
 find_package(glfw3 REQUIRED)
-add_library(ftquad_viewer src/ftquad/viewer/renderer.cpp src/ftquad/viewer/video.cpp)
+add_library(ftquad_viewer ${FTQUAD_VIEWER_SOURCES})
 target_link_libraries(ftquad_viewer PUBLIC ftquad_env glfw)
 
-target_sources(ftquad_cli_lib PRIVATE
-  src/ftquad/cli/export.cpp
-  src/ftquad/cli/infer.cpp
-  src/ftquad/cli/bench_infer.cpp
-  src/ftquad/cli/simrobot.cpp
-  src/ftquad/cli/deploy.cpp
-  src/ftquad/cli/play.cpp)
 target_link_libraries(ftquad_cli_lib PUBLIC ftquad_deploy ftquad_viewer)
 
 # The Python module `ftquad` (the env alone, no LibTorch) in build/python, for Debian's
@@ -204,9 +131,9 @@ endforeach()
 enable_testing()
 find_package(GTest REQUIRED)
 include(GoogleTest)
-include(cmake/core_tests.cmake)
 function(ftquad_layer_tests layer library)
   add_executable(ftquad_tests_${layer} ${ARGN})
+  target_include_directories(ftquad_tests_${layer} PRIVATE tests)
   target_link_libraries(ftquad_tests_${layer} PRIVATE ${library} GTest::gtest_main)
   target_compile_definitions(ftquad_tests_${layer} PRIVATE
     FTQUAD_BINARY="$<TARGET_FILE:ftquad>" FTQUAD_SOURCE_DIR="${CMAKE_SOURCE_DIR}" FTQUAD_BUILD_DIR="${CMAKE_BINARY_DIR}")
@@ -219,12 +146,11 @@ function(ftquad_layer_tests layer library)
   gtest_discover_tests(ftquad_tests_${layer} DISCOVERY_TIMEOUT 60 TEST_FILTER "Load.*"
                        PROPERTIES LABELS ${layer} RUN_SERIAL TRUE)
 endfunction()
-ftquad_core_test_sources(${CMAKE_SOURCE_DIR} core_test_sources)
-ftquad_layer_tests(core ftquad_env ${core_test_sources})
-ftquad_layer_tests(rl ftquad_rl tests/test_rl.cpp tests/test_data_parallel.cpp)
-ftquad_layer_tests(eval ftquad_eval tests/test_eval.cpp)
-ftquad_layer_tests(deploy ftquad_cli_lib tests/test_deploy.cpp tests/test_unitree_a1.cpp)
-ftquad_layer_tests(cli ftquad_cli_lib tests/test_cli.cpp tests/test_crash.cpp)
+ftquad_layer_tests(core ftquad_env ${FTQUAD_CORE_TESTS})
+ftquad_layer_tests(rl ftquad_rl ${FTQUAD_RL_TESTS})
+ftquad_layer_tests(eval ftquad_eval ${FTQUAD_EVAL_TESTS})
+ftquad_layer_tests(deploy ftquad_cli_lib ${FTQUAD_DEPLOY_TESTS})
+ftquad_layer_tests(cli ftquad_cli_lib ${FTQUAD_CLI_TESTS})
 # The Python tests run in the build folder's venv (scripts/setup.sh: requirements-python.txt)
 # where there is one; without it (build-asan) the tests that need its packages skip.
 set(test_python ${Python_EXECUTABLE})

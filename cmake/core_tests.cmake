@@ -1,16 +1,10 @@
-# The simulation core's unit tests (common, robot, terrain, env): the main build's
-# ftquad_tests_core and, for the sanitized projects fuzz/ (ASan + UBSan) and sanitize/
-# (TSan), `core_tests` linked with CORE, that project's sanitized build of the core.
-function(ftquad_core_test_sources root out)
-  set(tests test_config test_robot test_terrain test_env test_failure test_sim_fault)
-  list(TRANSFORM tests PREPEND ${root}/tests/)
-  list(TRANSFORM tests APPEND .cpp)
-  set(${out} ${tests} PARENT_SCOPE)
-endfunction()
-
+# The simulation core's unit tests (common, robot, terrain, env; cmake/sources.cmake's
+# FTQUAD_CORE_TESTS, which the main build's ftquad_tests_core runs too) as `core_tests` for
+# the sanitized projects fuzz/ (ASan + UBSan) and sanitize/ (TSan), linked with CORE: that
+# project's sanitized build of the core.
 function(ftquad_add_core_tests root core)
-  ftquad_core_test_sources(${root} tests)
-  add_executable(core_tests ${tests})
+  add_executable(core_tests ${FTQUAD_CORE_TESTS})
+  target_include_directories(core_tests PRIVATE ${root}/tests)
   target_link_libraries(core_tests PRIVATE ${core} GTest::gtest GTest::gtest_main)
   ftquad_test_paths(core_tests ${root})
 endfunction()

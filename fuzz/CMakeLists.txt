@@ -27,19 +27,10 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
 pkg_check_modules(TINYXML2 REQUIRED IMPORTED_TARGET tinyxml2)
 
-file(GLOB ENV_SOURCES ${ROOT}/src/ftquad/env/*.cpp)
-add_library(parsers STATIC
-  ${ROOT}/src/ftquad/common/config.cpp ${ROOT}/src/ftquad/common/io.cpp
-  ${ROOT}/src/ftquad/common/percentile.cpp ${ROOT}/src/ftquad/common/thread_pool.cpp
-  ${ROOT}/src/ftquad/robot/robot.cpp ${ROOT}/src/ftquad/robot/actuators.cpp
-  ${ROOT}/src/ftquad/terrain/terrain.cpp ${ROOT}/src/ftquad/terrain/tiles.cpp
-  ${ENV_SOURCES}
-  ${ROOT}/src/ftquad/deploy/protocol.cpp ${ROOT}/src/ftquad/deploy/packet_auth.cpp ${ROOT}/src/ftquad/deploy/unitree_a1.cpp
-  ${ROOT}/src/ftquad/deploy/history.cpp
-  ${ROOT}/src/ftquad/eval/report_inputs.cpp ${ROOT}/src/ftquad/eval/report_tables.cpp
-  ${ROOT}/src/ftquad/eval/report_page.cpp ${ROOT}/src/ftquad/eval/stats.cpp ${ROOT}/src/ftquad/eval/svg.cpp
-  ${ROOT}/src/ftquad/eval/protocol_kind.cpp ${ROOT}/src/ftquad/eval/result.cpp ${ROOT}/src/ftquad/rl/method.cpp
-  ${ROOT}/src/ftquad/rl/schedule.cpp)
+include(${ROOT}/cmake/sources.cmake)
+ftquad_sources(${ROOT})
+add_library(parsers STATIC ${FTQUAD_COMMON_SOURCES} ${FTQUAD_ROBOT_SOURCES} ${FTQUAD_TERRAIN_SOURCES} ${FTQUAD_ENV_SOURCES}
+            ${FTQUAD_RL_SPEC_SOURCES} ${FTQUAD_EVAL_STATS_SOURCES} ${FTQUAD_DEPLOY_WIRE_SOURCES})
 target_include_directories(parsers PUBLIC ${ROOT}/src ${MUJOCO_INCLUDE_DIR})
 target_compile_definitions(parsers PRIVATE FTQUAD_CONFIG_DIR="${ROOT}/configs")
 include(${ROOT}/cmake/embed.cmake)
@@ -48,8 +39,7 @@ target_link_libraries(parsers PUBLIC ${MUJOCO_LIBRARY} yaml-cpp nlohmann_json::n
                       PkgConfig::SODIUM PkgConfig::TINYXML2 ZLIB::ZLIB)
 
 # Checkpoints and policy.pt: the networks and their loader, on Debian's (unsanitized) LibTorch.
-add_library(checkpoint_reader STATIC ${ROOT}/src/ftquad/rl/networks.cpp ${ROOT}/src/ftquad/rl/checkpoint.cpp
-            ${ROOT}/src/ftquad/rl/archive_check.cpp)
+add_library(checkpoint_reader STATIC ${FTQUAD_RL_CHECKPOINT_SOURCES})
 target_link_libraries(checkpoint_reader PUBLIC parsers ${TORCH_LIBRARIES})
 
 foreach(target config packets a1_state history lock report checkpoint)

@@ -12,7 +12,7 @@
 #include <string>
 
 #include "ftquad/common/error.h"
-#include "ftquad/rl/checkpoint.h"
+#include "ftquad/rl/checkpoint/checkpoint.h"
 
 namespace {
 

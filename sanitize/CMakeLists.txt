@@ -6,7 +6,7 @@
 # LibTorch call on the instrumented thread that makes it.
 # ASan + UBSan runs of the whole suite come from the top build (`make test-asan`), and of
 # the core in CI from fuzz/ (`make check-sanitized`): see docs/reliability.md.
-cmake_minimum_required(VERSION 3.16)
+cmake_minimum_required(VERSION 3.17)
 project(ftquad_tsan CXX)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -26,9 +26,9 @@ pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
 find_package(ZLIB REQUIRED)
 find_package(Torch REQUIRED)
 
-file(GLOB CORE_SOURCES ${ROOT}/src/ftquad/common/*.cpp ${ROOT}/src/ftquad/robot/*.cpp ${ROOT}/src/ftquad/terrain/*.cpp
-     ${ROOT}/src/ftquad/env/*.cpp)
-add_library(core STATIC ${CORE_SOURCES})
+include(${ROOT}/cmake/sources.cmake)
+ftquad_sources(${ROOT})
+add_library(core STATIC ${FTQUAD_COMMON_SOURCES} ${FTQUAD_ROBOT_SOURCES} ${FTQUAD_TERRAIN_SOURCES} ${FTQUAD_ENV_SOURCES})
 target_include_directories(core PUBLIC ${ROOT}/src ${MUJOCO_INCLUDE_DIR})
 target_compile_definitions(core PRIVATE FTQUAD_CONFIG_DIR="${ROOT}/configs")
 target_link_libraries(core PUBLIC ${MUJOCO_LIBRARY} yaml-cpp nlohmann_json::nlohmann_json Threads::Threads PkgConfig::TINYXML2)
@@ -37,11 +37,11 @@ include(${ROOT}/cmake/core_tests.cmake)
 ftquad_add_core_tests(${ROOT} core)
 
 # The deploy stack: the networks and their loader, then export, protocol, robots, controller.
-file(GLOB DEPLOY_SOURCES ${ROOT}/src/ftquad/deploy/*.cpp)
-add_library(deploy STATIC ${ROOT}/src/ftquad/rl/method.cpp ${ROOT}/src/ftquad/rl/networks.cpp ${ROOT}/src/ftquad/rl/checkpoint.cpp
-            ${ROOT}/src/ftquad/rl/archive_check.cpp ${DEPLOY_SOURCES})
+add_library(deploy STATIC ${FTQUAD_RL_SPEC_SOURCES} ${FTQUAD_RL_CHECKPOINT_SOURCES} ${FTQUAD_DEPLOY_WIRE_SOURCES}
+            ${FTQUAD_DEPLOY_SOURCES})
 target_link_libraries(deploy PUBLIC core ${TORCH_LIBRARIES} PRIVATE PkgConfig::SODIUM ZLIB::ZLIB)
 target_compile_definitions(deploy PRIVATE FTQUAD_PYTHON="/usr/bin/python3" FTQUAD_SCRIPT_DIR="${ROOT}/scripts")
-add_executable(deploy_tests ${ROOT}/tests/test_deploy.cpp ${ROOT}/tests/test_unitree_a1.cpp)
+add_executable(deploy_tests ${FTQUAD_DEPLOY_TESTS})
+target_include_directories(deploy_tests PRIVATE ${ROOT}/tests)
 target_link_libraries(deploy_tests PRIVATE deploy GTest::gtest GTest::gtest_main)
 ftquad_test_paths(deploy_tests ${ROOT})

@@ -18,7 +18,7 @@
 #include "ftquad/cli/op_profile.h"
 #include "ftquad/common/error.h"
 #include "ftquad/common/io.h"
-#include "ftquad/rl/trainer.h"
+#include "ftquad/rl/runner/trainer.h"
 
 namespace ftquad::cli {
 namespace {

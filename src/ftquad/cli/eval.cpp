@@ -10,7 +10,7 @@
 #include "ftquad/common/thread_pool.h"
 #include "ftquad/eval/agent_loader.h"
 #include "ftquad/eval/protocols.h"
-#include "ftquad/rl/evaluate.h"
+#include "ftquad/rl/runner/evaluate.h"
 #include "ftquad/terrain/terrain.h"
 
 namespace ftquad::cli {

@@ -11,8 +11,8 @@
 #include "ftquad/cli/commands.h"
 #include "ftquad/common/error.h"
 #include "ftquad/deploy/realtime.h"
-#include "ftquad/rl/checkpoint.h"
-#include "ftquad/rl/env_tensors.h"
+#include "ftquad/rl/checkpoint/checkpoint.h"
+#include "ftquad/rl/algorithm/env_tensors.h"
 #include "ftquad/viewer/renderer.h"
 #include "ftquad/viewer/video.h"
 

@@ -8,8 +8,8 @@
 #include "ftquad/cli/commands.h"
 #include "ftquad/cli/launcher.h"
 #include "ftquad/common/error.h"
-#include "ftquad/rl/data_parallel.h"
-#include "ftquad/rl/trainer.h"
+#include "ftquad/rl/parallel/data_parallel.h"
+#include "ftquad/rl/runner/trainer.h"
 
 namespace ftquad::cli {
 namespace {

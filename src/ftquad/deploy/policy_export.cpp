@@ -9,7 +9,7 @@
 #include "ftquad/common/io.h"
 #include "ftquad/deploy/policy_graph.h"
 #include "ftquad/env/scene.h"
-#include "ftquad/rl/archive_check.h"
+#include "ftquad/rl/checkpoint/archive_check.h"
 
 namespace ftquad::deploy {
 namespace {

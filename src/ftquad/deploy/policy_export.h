@@ -10,7 +10,7 @@
 #include <string>
 
 #include "ftquad/deploy/deploy_info.h"
-#include "ftquad/rl/checkpoint.h"
+#include "ftquad/rl/checkpoint/checkpoint.h"
 
 namespace ftquad::deploy {
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "ftquad/rl/networks.h"
+#include "ftquad/rl/algorithm/networks.h"
 
 namespace ftquad::deploy {
 

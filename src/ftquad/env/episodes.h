@@ -3,7 +3,7 @@
 // own spawn tile, failures and end time, run together in one VecEnv (batches of at most
 // kMaxBatch envs) with an actor's actions. Falls end an episode; reaching its end time does
 // not count as a fall. What is measured of the episodes is the watcher's (eval/episode_record.h,
-// rl/evaluate.cpp); the actions are the actor's (rl/policy_actor.h: a trained policy).
+// rl/runner/evaluate.cpp); the actions are the actor's (rl/runner/policy_actor.h: a trained policy).
 #include <cstdint>
 #include <functional>
 #include <vector>

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cctype>
 
-#include "ftquad/rl/train_run.h"
+#include "ftquad/rl/runner/train_run.h"
 
 namespace ftquad::eval {
 

@@ -2,7 +2,7 @@
 
 #include <torch/torch.h>
 
-#include "ftquad/rl/policy_actor.h"
+#include "ftquad/rl/runner/policy_actor.h"
 
 namespace ftquad::eval {
 

@@ -2,7 +2,7 @@
 // The adaptor between rl's policies and eval's agents: the one part of eval that sees
 // LibTorch (load_agent in eval/agent.h is defined here too).
 #include "ftquad/eval/agent.h"
-#include "ftquad/rl/checkpoint.h"
+#include "ftquad/rl/checkpoint/checkpoint.h"
 
 namespace ftquad::eval {
 

@@ -11,8 +11,8 @@
 #include "ftquad/eval/result.h"
 #include "ftquad/eval/stats.h"
 #include "ftquad/eval/svg.h"
-#include "ftquad/rl/method.h"
-#include "ftquad/rl/schedule.h"
+#include "ftquad/rl/algorithm/method.h"
+#include "ftquad/rl/runner/schedule.h"
 
 namespace ftquad::eval {
 

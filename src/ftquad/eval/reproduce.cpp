@@ -18,7 +18,7 @@
 #include "ftquad/eval/protocols.h"
 #include "ftquad/eval/report.h"
 #include "ftquad/eval/svg.h"
-#include "ftquad/rl/train_run.h"
+#include "ftquad/rl/runner/train_run.h"
 
 namespace ftquad::eval {
 

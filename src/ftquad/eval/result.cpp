@@ -5,7 +5,7 @@
 #include <type_traits>
 
 #include "ftquad/common/error.h"
-#include "ftquad/rl/method.h"
+#include "ftquad/rl/algorithm/method.h"
 
 namespace ftquad::eval {
 

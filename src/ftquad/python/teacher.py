@@ -17,7 +17,7 @@ def teacher_input(obs, info):
 
 
 def penalty_weight(frames, budget_frames, initial=0.03, end_fraction=0.5):
-    """k of RMA's penalty curriculum (rl/penalty_curriculum.cpp): `initial` at frame 0,
+    """k of RMA's penalty curriculum (rl/runner/penalty_curriculum.cpp): `initial` at frame 0,
     growing geometrically to 1 at end_fraction of the budget."""
     end = end_fraction * budget_frames
     return 1.0 if frames >= end else initial ** (1.0 - frames / end)
@@ -33,7 +33,7 @@ def learner_reward(info, spec, k):
 
 
 def check(act, config, seed, threads=1, overrides=None, episodes=CHECK_EPISODES, seconds=CHECK_SECONDS):
-    """`ftquad train`'s deterministic check (Trainer::check, rl/evaluate.cpp; `ftquad eval`
+    """`ftquad train`'s deterministic check (Trainer::check, rl/runner/evaluate.cpp; `ftquad eval`
     with the same seed): `act` maps (obs, info) of `episodes` fresh envs, failures off, to
     actions; each env runs one episode of `seconds`. -> {forward_velocity (mean over the
     steps alive), survival (fraction that did not fall), mean_return (the env's reward), passed}."""

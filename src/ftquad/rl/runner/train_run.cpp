@@ -1,0 +1,64 @@
+#include "ftquad/rl/runner/train_run.h"
+
+#include <filesystem>
+
+#include "ftquad/common/error.h"
+#include "ftquad/common/thread_pool.h"
+
+namespace ftquad::rl {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+int64_t frames_key(const Config& cfg, const std::string& key) {
+  const double v = cfg.num(key);
+  if (v < 0) throw InputError("'" + key + "' must not be negative");
+  return static_cast<int64_t>(v);
+}
+
+}  // namespace
+
+TrainSpec TrainSpec::from_config(const Config& cfg) {
+  TrainSpec s;
+  s.method = method_of(cfg);
+  s.envs = cfg.integer("train.envs");
+  if (s.envs < 1) throw InputError("'train.envs' must be at least 1");
+  s.threads = cfg.integer("train.threads");
+  if (s.threads < 0) throw InputError("'train.threads' must not be negative");
+  s.threads = resolve_threads(s.threads);
+  s.seed = static_cast<unsigned long>(cfg.integer("train.seed"));
+  s.frames = frames_key(cfg, "train.frames");
+  s.ss_phase1 = frames_key(cfg, "train.ss.phase1_frames");
+  s.ss_phase2 = frames_key(cfg, "train.ss.phase2_frames");
+  s.ss_teacher = cfg.str("train.ss.teacher");
+  s.stagger = cfg.boolean("train.stagger_episodes");
+  s.checkpoint_every = cfg.integer("train.checkpoint_every");
+  if (s.checkpoint_every < 1) throw InputError("'train.checkpoint_every' must be at least 1");
+  s.progress = cfg.str("train.progress");
+  s.adaptation_moves_mu = cfg.boolean("train.jt.adaptation_moves_mu");
+  s.eval_every = cfg.integer("train.eval.every");
+  s.eval_episodes = cfg.integer("train.eval.episodes");
+  s.eval_seconds = cfg.num("train.eval.seconds");
+  s.eval_failures = cfg.boolean("train.eval.failures");
+  if (s.eval_every < 0 || s.eval_episodes < 1 || !(s.eval_seconds > 0))
+    throw InputError("'train.eval' needs every >= 0, episodes >= 1 and seconds > 0");
+  s.ss_learning_rate = cfg.num("train.ss.learning_rate");
+  s.ss_epochs = cfg.integer("train.ss.epochs");
+  s.ss_minibatches = cfg.integer("train.ss.minibatches");
+  if (s.ss_epochs < 1 || s.ss_minibatches < 1) throw InputError("'train.ss.epochs' and '.minibatches' must be at least 1");
+  return s;
+}
+
+std::string newest_checkpoint(const std::string& run_dir) {
+  const fs::path dir = fs::path(run_dir) / "checkpoints";
+  std::string best;
+  if (!fs::is_directory(dir)) return best;
+  for (const auto& f : fs::directory_iterator(dir)) {
+    const std::string name = f.path().filename().string();
+    if (name.rfind("iter_", 0) == 0 && f.path().extension() == ".pt" && f.path().string() > best) best = f.path().string();
+  }
+  return best;
+}
+
+}  // namespace ftquad::rl

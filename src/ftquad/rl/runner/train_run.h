@@ -1,0 +1,44 @@
+#pragma once
+// A training run without LibTorch in sight, for the layers above the runner (eval's
+// reproduction, the CLI): its spec, its run folder's newest checkpoint, and a call that
+// trains it (rl/runner/trainer.h has the runner itself).
+#include <atomic>
+#include <cstdint>
+#include <string>
+
+#include "ftquad/common/config.h"
+#include "ftquad/rl/algorithm/method.h"
+
+namespace ftquad::rl {
+
+struct TrainSpec {
+  Method method = Method::kJointTraining;
+  int envs = 256, threads = 1;
+  unsigned long seed = 1;
+  int64_t frames = 0;  // teacher and jt budget
+  int64_t ss_phase1 = 0, ss_phase2 = 0;
+  std::string ss_teacher;  // checkpoint of a [T] run that stands for phase 1 ("": none)
+  bool stagger = true;
+  int checkpoint_every = 25;
+  std::string progress = "auto";
+  bool adaptation_moves_mu = false;
+  int eval_every = 25, eval_episodes = 16;
+  double eval_seconds = 20;
+  bool eval_failures = false;
+  double ss_learning_rate = 1e-3;
+  int ss_epochs = 5, ss_minibatches = 4;
+
+  int64_t total_frames() const { return method == Method::kSeparateSupervised ? ss_phase1 + ss_phase2 : frames; }
+  bool student() const { return trains_student(method); }
+  static TrainSpec from_config(const Config& cfg);
+};
+
+// The newest checkpoint in run_dir ("" when there is none).
+std::string newest_checkpoint(const std::string& run_dir);
+
+// Trains the run of `cfg` in run_dir (resuming from its newest checkpoint when it has one)
+// until its budget is spent, `stop` turns true or it has `until` frames (-1: the budget);
+// then writes a checkpoint and policy.pt. True when it got to the budget or `until`.
+bool train_run(const Config& cfg, const std::string& run_dir, const std::atomic<bool>& stop, int64_t until = -1);
+
+}  // namespace ftquad::rl

@@ -1,0 +1,220 @@
+// Deployment: the exported policy against the training networks (LibTorch and an ONNX
+// runtime), and exports that are damaged or not exports.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <future>
+#include <iostream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <thread>
+
+#include "ftquad/common/error.h"
+#include "ftquad/deploy/controller.h"
+#include "ftquad/deploy/history.h"
+#include "ftquad/deploy/policy_export.h"
+#include "ftquad/deploy/realtime.h"
+#include "ftquad/deploy/sim_server.h"
+#include "ftquad/env/observation.h"
+#include "deploy_helpers.h"
+#include "helpers.h"
+
+namespace ftquad {
+namespace {
+
+using deploy::MotorCommand;
+using deploy::RobotMode;
+using deploy::RobotState;
+
+// The exported module against the training networks on the same histories.
+void expect_export_parity(const std::string& checkpoint) {
+  test::ScratchDir dir;
+  const std::string out = (dir.path / "policy.ts").string();
+  deploy::export_policy(checkpoint, out);
+  rl::LoadedPolicy trained = rl::load_policy(checkpoint);
+  deploy::ExportedPolicy exported(out);
+  torch::NoGradGuard no_grad;
+  torch::manual_seed(3);
+  const auto history = torch::randn({16, 50, kObsDim}) * 2;
+  const auto expected = trained.agent->act(history.select(1, -1), history, {}, true);
+  const auto actual = exported.forward(history);
+  ASSERT_EQ(actual.sizes(), expected.sizes());
+  EXPECT_LT((actual - expected).abs().max().item<float>(), 1e-5);
+  EXPECT_GT(expected.abs().max().item<float>(), 1e-2) << "the actions are not trivially zero";
+  // The single-history call the controller uses gives the same as row 0 of the batch.
+  std::vector<float> one(kNumJoints);
+  const auto first = history[0].contiguous();
+  exported.act(first.data_ptr<float>(), one.data());
+  for (int j = 0; j < kNumJoints; ++j) EXPECT_NEAR(one[j], expected[0][j].item<float>(), 1e-5);
+}
+
+// A damaged policy.pt or export (bytes flipped, or cut short) loads or is an InputError,
+// never another exception or a crash: 40 damaged copies of each, from a fixed seed.
+TEST(Export, DamagedPoliciesAndExportsAreInputErrors) {
+  test::ScratchDir dir;
+  const std::string ts = (dir.path / "p.ts").string();
+  deploy::export_policy(test::source_path(test::kShippedPolicy), ts);
+  std::mt19937 rng(11);
+  int refused = 0;
+  for (const std::string& original : {test::source_path(test::kShippedPolicy), ts}) {
+    std::ifstream in(original, std::ios::binary);
+    const std::string bytes(std::istreambuf_iterator<char>(in), {});
+    for (int k = 0; k < 40; ++k) {
+      std::string damaged = bytes;
+      if (k % 4 == 0) {
+        damaged.resize(rng() % bytes.size());
+      } else {
+        for (int flips = 1 + static_cast<int>(rng() % 8); flips > 0; --flips) damaged[rng() % bytes.size()] ^= static_cast<char>(1 + rng() % 255);
+      }
+      const std::string path = dir.write("damaged.pt", damaged);
+      try {
+        if (original == ts) {
+          deploy::ExportedPolicy p(path);
+        } else {
+          rl::load_policy(path);
+        }
+      } catch (const InputError&) {
+        ++refused;
+      } catch (const std::exception& e) {
+        ADD_FAILURE() << "copy " << k << " of " << original << ": " << e.what();
+      }
+    }
+  }
+  EXPECT_GT(refused, 20);  // most damage is seen (flips inside tensor data may load)
+}
+
+// fuzz_checkpoint's finding: LibTorch's TorchScript parser crashed (SIGSEGV) on this damaged
+// checkpoint. Its damaged entry fails the zip's CRC-32, checked before LibTorch parses it.
+TEST(Export, ACheckpointThatCrashedLibTorchsParserIsAnInputErrorNamingItsEntry) {
+  try {
+    rl::load_policy(test::source_path("fuzz/corpus/checkpoint/regression_libtorch_script_parser_segv"));
+    ADD_FAILURE() << "the damaged checkpoint was loaded";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("the zip entry 'iter_000001.pt/code/__torch__/___torch_mangle_17.py.debug_pkl' fails its CRC-32"),
+              std::string::npos) << e.what();
+  }
+}
+
+// A NaN in a weight or a normaliser loads as a valid tensor; it must not reach the robot.
+TEST(Export, NonFiniteWeightsAreInputErrorsNamingThePart) {
+  test::ScratchDir dir;
+  const Config cfg = test::config_with({});
+  for (const char* part : {"pi", "obs_norm"}) {
+    rl::Agent agent(rl::NetSpec::from_config(cfg, EnvSpec::from_config(cfg)));
+    {
+      torch::NoGradGuard no_grad;
+      if (std::string(part) == "pi") {
+        agent->pi->parameters()[0].view(-1)[3] = std::nan("");
+      } else {
+        agent->obs_norm->mean[2] = std::numeric_limits<float>::infinity();
+      }
+    }
+    const std::string path = (dir.path / (std::string(part) + ".pt")).string();
+    rl::save_policy(path, agent, true, cfg.dump());
+    try {
+      rl::load_policy(path);
+      ADD_FAILURE() << part << ": a non-finite value was loaded";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("'" + std::string(part) + "' holds non-finite values"), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(Export, ShippedCnnStudentMatchesTheTrainingNetworks) { expect_export_parity(test::source_path(test::kShippedPolicy)); }
+
+TEST(Export, TcnStudentWithNormaliserMatchesTheTrainingNetworks) {
+  test::ScratchDir dir;
+  const Config cfg = test::config_with({"networks.adaptor.kind=tcn"});
+  rl::Agent agent(rl::NetSpec::from_config(cfg, EnvSpec::from_config(cfg)));
+  {
+    torch::NoGradGuard no_grad;
+    torch::manual_seed(5);
+    agent->obs_norm->mean.uniform_(-1, 1);
+    agent->obs_norm->var.uniform_(0.2, 3);
+  }
+  const std::string path = (dir.path / "tcn.pt").string();
+  rl::save_policy(path, agent, true, cfg.dump());
+  expect_export_parity(path);
+}
+
+TEST(Export, StoresWhatDeploymentNeeds) {
+  test::ScratchDir dir;
+  const deploy::ExportedPolicy p(test::exported_shipped_policy(dir));
+  const deploy::DeployInfo& d = p.info();
+  const RobotSpec robot = test::spec_with({}).robot;
+  EXPECT_EQ(d.joints, robot.joints);
+  EXPECT_EQ(d.default_pose, robot.default_pose);
+  EXPECT_EQ(d.kp[4], robot.kp);
+  EXPECT_EQ(d.kd[4], robot.kd);
+  EXPECT_EQ(d.action_scale, robot.action_scale);
+  EXPECT_DOUBLE_EQ(d.control_dt, 0.02);
+  EXPECT_EQ(d.history, 50);
+  EXPECT_DOUBLE_EQ(d.obs.scale_qdot, 0.05);
+  for (int j = 0; j < kNumJoints; ++j) EXPECT_LT(d.joint_lower[j], d.joint_upper[j]);
+}
+
+TEST(Export, RefusesTeachersAndFilesThatAreNotExports) {
+  test::ScratchDir dir;
+  const Config cfg = test::config_with({});
+  rl::Agent agent(rl::NetSpec::from_config(cfg, EnvSpec::from_config(cfg)));
+  const std::string teacher = (dir.path / "teacher.pt").string();
+  rl::save_policy(teacher, agent, false, cfg.dump());
+  EXPECT_THROW(deploy::export_policy(teacher, (dir.path / "t.ts").string()), InputError);
+  EXPECT_FALSE(std::filesystem::exists(dir.path / "t.ts"));
+  EXPECT_THROW(deploy::ExportedPolicy(test::source_path(test::kShippedPolicy)), InputError) << "policy.pt is not policy.ts";
+  EXPECT_THROW(deploy::ExportedPolicy(dir.write("x.ts", "not a module")), InputError);
+  EXPECT_THROW(deploy::ExportedPolicy((dir.path / "missing.ts").string()), InputError);
+}
+
+// A robot whose states the test sets; it records the commands.
+
+TEST(ExportOnnx, AnOnnxRuntimeGivesTheActionsOfInfer) {
+  const std::string modules = std::string(FTQUAD_BUILD_DIR) + "/npm/node_modules";
+  if (!std::filesystem::exists(modules + "/onnxruntime-node") || std::system("node --version > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "node or onnxruntime-node missing (scripts/setup.sh installs them)";
+  test::ScratchDir dir;
+  const std::string run = (dir.path / "tcn").string();
+  const auto trained = test::ftquad("train --config " + test::source_path("configs/train/failure_jt_tcn.yaml") + " --run-dir " + run +
+                                    " --frames 512 --envs 16 --threads 1 --set ppo.steps_per_env=8 --set train.eval.every=0 --set train.progress=off");
+  ASSERT_EQ(trained.code, 0) << trained.output;
+  std::mt19937 rng(5);
+  std::normal_distribution<float> normal(0, 1);
+  nlohmann::json histories = nlohmann::json::array();
+  for (int k = 0; k < 3; ++k) {
+    nlohmann::json h = nlohmann::json::array();
+    for (int t = 0; t < 50; ++t) {
+      std::vector<float> o(kObsDim);
+      for (auto& v : o) v = normal(rng);
+      h.push_back(o);
+    }
+    histories.push_back(h);
+  }
+  const std::string all = dir.write("histories.json", histories.dump());
+  for (const std::string& checkpoint : {test::source_path(test::kShippedPolicy), run + "/policy.pt"}) {
+    const std::string ts = (dir.path / "p.ts").string(), onnx = (dir.path / "p.onnx").string();
+    ASSERT_EQ(test::ftquad("export --checkpoint " + checkpoint + " --out " + ts).code, 0);
+    const auto exported = test::ftquad("export --format onnx --checkpoint " + checkpoint + " --out " + onnx);
+    ASSERT_EQ(exported.code, 0) << exported.output;
+    const auto ran = test::ftquad_command("{ NODE_PATH=" + modules + " node " + test::source_path("tests/onnx_run.js") + " " + onnx + " " +
+                                          all + " 2> /dev/null; }");
+    ASSERT_EQ(ran.code, 0) << ran.output;
+    const auto actions = nlohmann::json::parse(ran.output);
+    for (size_t k = 0; k < histories.size(); ++k) {
+      const std::string one = dir.write("h.json", nlohmann::json({{"history", histories[k]}}).dump());
+      const auto inferred = test::ftquad("infer --policy " + ts + " --history " + one + " --json");
+      ASSERT_EQ(inferred.code, 0) << inferred.output;
+      const auto expected = nlohmann::json::parse(inferred.output)["actions"];
+      ASSERT_EQ(actions[k].size(), expected.size());
+      for (size_t j = 0; j < expected.size(); ++j)
+        EXPECT_NEAR(actions[k][j].get<double>(), expected[j].get<double>(), 1e-5) << checkpoint << " history " << k << " action " << j;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace ftquad
