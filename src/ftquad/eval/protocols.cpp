@@ -168,8 +168,9 @@ nlohmann::json run_protocol(const EvaluatedAgent& agent, const std::string& chec
     break;
   }
   case Protocol::kLockModes:
-    for (const auto& [mode, kind] : {std::pair{"softlock", FailureKind::kSoftLock}, std::pair{"hardlock", FailureKind::kLock}})
+    for (const auto& [mode, mode_kind] : {std::pair{"softlock", FailureKind::kSoftLock}, std::pair{"hardlock", FailureKind::kLock}})
       for (const char* type : kJointTypes) {
+        const FailureKind kind = mode_kind;  // a plain name the lambda can capture (clang 14: no bindings)
         const auto pool = joints_of_type(spec.robot, type);
         auto lock = [&] {  // the sampler's time and tolerance on a joint of this type, in this mode
           std::vector<FailureEvent> e = sample_events(one, rng);
