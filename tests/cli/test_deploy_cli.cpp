@@ -135,10 +135,6 @@ TEST(DeployCli, BadInputIsOneMessageAndExitCode2) {
   EXPECT_NE(bad_history.output.find("must hold"), std::string::npos) << bad_history.output;
 }
 
-// ONNX beside TorchScript: onnxruntime-node (from the npm registry; scripts/setup.sh
-// installs it into the build folder) gives `ftquad infer`'s actions on random histories,
-// for the shipped CNN student and a TCN student.
-
 TEST(DeployCli, InferPrintsTheExportsActions) {
   test::ScratchDir dir;
   const std::string ts = test::exported_shipped_policy(dir);

@@ -31,6 +31,7 @@ using deploy::MotorCommand;
 using deploy::RobotMode;
 using deploy::RobotState;
 
+// A robot whose states the test sets; it records the commands.
 class ScriptedRobot : public deploy::RobotInterface {
  public:
   std::optional<RobotState> next;
@@ -197,8 +198,6 @@ TEST(Controller, ShippedPolicyWalksTheInProcessRobotThroughASoftlock) {
   // for 4 N m, where a free thigh swings through most of its range.
   EXPECT_LT(std::abs(sim.state().q[1] - center), 0.2) << "the softlocked joint stays near its angle at 3 s";
 }
-
-// A free UDP port on 127.0.0.1 (bound and released; nobody else is expected to take it at once).
 
 }  // namespace
 }  // namespace ftquad

@@ -171,8 +171,9 @@ TEST(Export, RefusesTeachersAndFilesThatAreNotExports) {
   EXPECT_THROW(deploy::ExportedPolicy((dir.path / "missing.ts").string()), InputError);
 }
 
-// A robot whose states the test sets; it records the commands.
-
+// ONNX beside TorchScript: onnxruntime-node (from the npm registry; scripts/setup.sh
+// installs it into the build folder) gives `ftquad infer`'s actions on random histories,
+// for the shipped CNN student and a TCN student.
 TEST(ExportOnnx, AnOnnxRuntimeGivesTheActionsOfInfer) {
   const std::string modules = std::string(FTQUAD_BUILD_DIR) + "/npm/node_modules";
   if (!std::filesystem::exists(modules + "/onnxruntime-node") || std::system("node --version > /dev/null 2>&1") != 0)

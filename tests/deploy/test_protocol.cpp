@@ -166,7 +166,6 @@ TEST(Protocol, AKeyFileThatIsMissingOrShortIsAnInputError) {
   EXPECT_TRUE(deploy::PacketAuth::from_file(dir.write("good.key", std::string(32, 'k'))).keyed());
 }
 
-
 TEST(History, JsonHistoriesAreReadOldestFirstAndOnlyAsFiniteFloats) {
   using deploy::parse_history;
   EXPECT_EQ(parse_history("{\"history\": [[1, 2], [3, -4.5]]}", "h", 2, 2), (std::vector<float>{1, 2, 3, -4.5f}));
