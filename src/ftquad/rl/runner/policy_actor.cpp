@@ -15,6 +15,15 @@ namespace {
 // measured with `ftquad eval --protocol survival` at 129 and 1200 robots), the cache's doing.
 constexpr int64_t kActChunk = 256;
 
+// InputError when the policy's inputs do not match what `env` gives.
+void check_policy_fits(const LoadedPolicy& policy, const VecEnv& env) {
+  const auto& net = policy.agent->spec();
+  if (env.obs_dim() != net.obs_dim || env.spec().task.history != net.history ||
+      (!policy.student && env.privileged_dim() != net.privileged_dim))
+    throw InputError("the policy expects " + net.describe() + ", but the env gives obs=" + std::to_string(env.obs_dim()) +
+                     " privileged=" + std::to_string(env.privileged_dim()) + " history=" + std::to_string(env.spec().task.history));
+}
+
 }  // namespace
 
 Actor policy_actor(const LoadedPolicy& policy) {
@@ -30,14 +39,6 @@ Actor policy_actor(const LoadedPolicy& policy) {
       std::memcpy(actions + b * env.action_dim(), a.data_ptr<float>(), sizeof(float) * a.numel());
     }
   };
-}
-
-void check_policy_fits(const LoadedPolicy& policy, const VecEnv& env) {
-  const auto& net = policy.agent->spec();
-  if (env.obs_dim() != net.obs_dim || env.spec().task.history != net.history ||
-      (!policy.student && env.privileged_dim() != net.privileged_dim))
-    throw InputError("the policy expects " + net.describe() + ", but the env gives obs=" + std::to_string(env.obs_dim()) +
-                     " privileged=" + std::to_string(env.privileged_dim()) + " history=" + std::to_string(env.spec().task.history));
 }
 
 }  // namespace ftquad::rl

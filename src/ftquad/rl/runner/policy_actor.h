@@ -7,9 +7,7 @@
 namespace ftquad::rl {
 
 // Acts as `policy.student` says: on z_hat (the student's adaptor) or on the teacher's z.
+// Throws InputError when the policy's inputs do not match what the env gives.
 Actor policy_actor(const LoadedPolicy& policy);
-
-// Throws InputError when the policy's inputs do not match what `env` gives.
-void check_policy_fits(const LoadedPolicy& policy, const VecEnv& env);
 
 }  // namespace ftquad::rl
