@@ -57,6 +57,24 @@ void run_batch(const Actor& act, EnvSpec spec, const EpisodeSetup* setups, size_
 
 }  // namespace
 
+void SumsWatcher::start(const VecEnv& env, int i, size_t episode) {
+  sums_[episode].failure_time = env.failures(i).first_time();
+}
+
+void SumsWatcher::step(const VecEnv& env, int i, size_t episode, double t, bool fell, bool) {
+  add(env, i, episode, t, fell);
+}
+
+bool SumsWatcher::add(const VecEnv& env, int i, size_t episode, double t, bool fell) {
+  EpisodeSums& s = sums_[episode];
+  const bool after = step_after_failure(t, env.spec().task.control_dt(), s.failure_time);
+  s.ret += env.reward()[i];
+  (after ? s.v_after : s.v_before) += env.forward_velocity()[i];
+  ++(after ? s.steps_after : s.steps_before);
+  s.fell = s.fell || fell;
+  return after;
+}
+
 void run_episodes(const Actor& act, EnvSpec spec, const std::vector<EpisodeSetup>& setups, int threads,
                   unsigned long seed, EpisodeWatcher& watcher, EpisodeRunStats* stats, const StepObserver& observe) {
   if (setups.empty()) throw InputError("no episodes to run");

@@ -2,8 +2,8 @@
 // The batched episode runner under every evaluation: one episode per env, each with its
 // own spawn tile, failures and end time, run together in one VecEnv (batches of at most
 // kMaxBatch envs) with an actor's actions. Falls end an episode; reaching its end time does
-// not count as a fall. What is measured of the episodes is the watcher's (eval/episode_record.h,
-// rl/runner/evaluate.cpp); the actions are the actor's (rl/runner/policy_actor.h: a trained policy).
+// not count as a fall. What is measured of the episodes is the watcher's (SumsWatcher below,
+// eval/episode_record.h); the actions are the actor's (rl/runner/policy_actor.h: a trained policy).
 #include <cstdint>
 #include <functional>
 #include <vector>
@@ -42,6 +42,32 @@ class EpisodeWatcher {
 inline bool step_after_failure(double t, double dt, double failure_time) {
   return failure_time >= 0 && t - dt >= failure_time - 1e-9;
 }
+
+// What every measurement of episodes starts from: each episode's return, forward velocity
+// and alive steps before and from its first failure, and whether it fell.
+struct EpisodeSums {
+  double failure_time = -1;  // s, when the first failure fired or was due (-1: none)
+  double ret = 0;
+  double v_before = 0, v_after = 0;  // m/s, summed over the steps counted below
+  int steps_before = 0, steps_after = 0;
+  bool fell = false;
+  double velocity_before() const { return steps_before ? v_before / steps_before : 0; }
+  double velocity_after() const { return steps_after ? v_after / steps_after : 0; }
+};
+
+// Keeps the sums of every episode; a measurement that records more builds on it.
+class SumsWatcher : public EpisodeWatcher {
+ public:
+  explicit SumsWatcher(size_t episodes) : sums_(episodes) {}
+  void start(const VecEnv& env, int i, size_t episode) override;
+  void step(const VecEnv& env, int i, size_t episode, double t, bool fell, bool ends) override;
+  const std::vector<EpisodeSums>& sums() const { return sums_; }
+
+ protected:
+  // Adds the step to the episode's sums; whether it counts as after the failure.
+  bool add(const VecEnv& env, int i, size_t episode, double t, bool fell);
+  std::vector<EpisodeSums> sums_;
+};
 
 struct EpisodeRunStats {
   int64_t env_steps = 0;  // control steps of all envs, as `ftquad bench env` counts them

@@ -21,22 +21,20 @@ std::array<int, 2> tile_under(const VecEnv& env, int i) {
 
 double wrapped_degrees(double radians) { return std::abs(std::remainder(radians, 2 * M_PI)) * 180.0 / M_PI; }
 
-class Recorder : public EpisodeWatcher {
+class Recorder : public SumsWatcher {
  public:
-  explicit Recorder(size_t episodes) : records_(episodes), seen_(episodes) {}
+  explicit Recorder(size_t episodes) : SumsWatcher(episodes), records_(episodes), seen_(episodes) {}
 
   void start(const VecEnv& env, int i, size_t e) override {
-    records_[e].failure_time = env.failures(i).first_time();
+    SumsWatcher::start(env, i, e);
     seen_[e].yaw_last = heading(env, i);
   }
 
   void step(const VecEnv& env, int i, size_t e, double t, bool fell, bool ends) override {
+    const bool after = add(env, i, e, t, fell);
+    const EpisodeSums& sums = sums_[e];
     EpisodeRecord& r = records_[e];
     Seen& s = seen_[e];
-    const bool after = step_after_failure(t, env.spec().task.control_dt(), r.failure_time);
-    r.ret += env.reward()[i];
-    (after ? s.v_after : s.v_before) += env.forward_velocity()[i];
-    ++(after ? r.steps_after : r.steps_before);
     if (after) r.velocity_trace.push_back(env.forward_velocity()[i]);
     if (!fell) {  // after a fall the env has already reset
       s.yaw_last = heading(env, i);
@@ -44,7 +42,7 @@ class Recorder : public EpisodeWatcher {
       r.level_at_end = tile[0];
       if (s.failed && r.left_tile_time < 0 && tile != s.tile_at_failure) r.left_tile_time = t;
     }
-    if (r.failure_time >= 0 && !s.failed && t >= r.failure_time - 1e-9) {
+    if (sums.failure_time >= 0 && !s.failed && t >= sums.failure_time - 1e-9) {
       s.failed = true;
       s.yaw_at_failure = s.yaw_last;
       s.tile_at_failure = fell ? std::array<int, 2>{-1, -1} : tile_under(env, i);
@@ -53,8 +51,12 @@ class Recorder : public EpisodeWatcher {
     if (fell) r.fall_time = t;
     if (!ends) return;
     if (s.failed) r.heading_drift_deg = wrapped_degrees(s.yaw_last - s.yaw_at_failure);
-    r.velocity_before = r.steps_before ? s.v_before / r.steps_before : 0;
-    r.velocity_after = r.steps_after ? s.v_after / r.steps_after : 0;
+    r.failure_time = sums.failure_time;
+    r.ret = sums.ret;
+    r.steps_before = sums.steps_before;
+    r.steps_after = sums.steps_after;
+    r.velocity_before = sums.velocity_before();
+    r.velocity_after = sums.velocity_after();
   }
 
   std::vector<EpisodeRecord>& records() { return records_; }
@@ -63,7 +65,7 @@ class Recorder : public EpisodeWatcher {
   // What a record is made from while its episode runs.
   struct Seen {
     bool failed = false;  // its first failure has fired
-    double yaw_last = 0, yaw_at_failure = 0, v_before = 0, v_after = 0;
+    double yaw_last = 0, yaw_at_failure = 0;
     std::array<int, 2> tile_at_failure{-1, -1};
   };
   std::vector<EpisodeRecord> records_;
