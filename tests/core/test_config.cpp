@@ -43,6 +43,38 @@ TEST(Config, SetOverridesTypedValues) {
   EXPECT_EQ(cfg.strs("terrain.types"), (std::vector<std::string>{"stairs", "flat"}));
 }
 
+// Config::read fills each field as its type reads: lists, ranges and flags alike, and a
+// value of the wrong kind names its full key.
+TEST(Config, ReadFillsEachFieldAsItsTypeReads) {
+  Config cfg;
+  cfg.set("terrain.levels=3");
+  cfg.set("terrain.tile_size=6.5");
+  cfg.set("terrain.types=[stairs, flat]");
+  cfg.set("terrain.height_points.x=[0.1, 0.2]");
+  cfg.set("failure.enabled=true");
+  cfg.set("failure.time=[1, 4]");
+  cfg.set("failure.placement=same_leg");
+  int levels = 0;
+  double tile_size = 0;
+  std::vector<std::string> types;
+  std::vector<double> x;
+  bool enabled = false;
+  std::pair<double, double> time;
+  std::string placement;
+  cfg.read("terrain", {{"levels", levels}, {"tile_size", tile_size}, {"types", types}, {"height_points.x", x}});
+  cfg.read("failure", {{"enabled", enabled}, {"time", time}, {"placement", placement}});
+  EXPECT_EQ(levels, 3);
+  EXPECT_EQ(tile_size, 6.5);
+  EXPECT_EQ(types, (std::vector<std::string>{"stairs", "flat"}));
+  EXPECT_EQ(x, (std::vector<double>{0.1, 0.2}));
+  EXPECT_TRUE(enabled);
+  EXPECT_EQ(time, std::make_pair(1.0, 4.0));
+  EXPECT_EQ(placement, "same_leg");
+  cfg.set("terrain.levels=1.5");
+  EXPECT_NE(input_error([&] { cfg.read("terrain", {{"levels", levels}}); }).find("terrain.levels"), std::string::npos);
+  EXPECT_NE(input_error([&] { cfg.read("terrain", {{"level", levels}}); }).find("terrain.level"), std::string::npos);
+}
+
 TEST(Config, DumpReloadsToTheSameValues) {
   Config cfg = test::config_with({"env.episode_length_s=3", "terrain.types=[stairs]"}, "configs/env/failure.yaml");
   ScratchDir dir;

@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <sstream>
+#include <type_traits>
 
 #include "ftquad/common/error.h"
 
@@ -252,6 +253,24 @@ std::string Config::dump() const {
   YAML::Emitter out;
   out << copy;
   return std::string(out.c_str()) + "\n";
+}
+
+void Config::read(const std::string& section, std::initializer_list<ConfigField> fields) const {
+  for (const ConfigField& f : fields) {
+    const std::string key = section + "." + f.key;
+    std::visit(
+        [&](auto* field) {
+          using T = std::remove_pointer_t<decltype(field)>;
+          if constexpr (std::is_same_v<T, double>) *field = num(key);
+          else if constexpr (std::is_same_v<T, int>) *field = integer(key);
+          else if constexpr (std::is_same_v<T, bool>) *field = boolean(key);
+          else if constexpr (std::is_same_v<T, std::string>) *field = str(key);
+          else if constexpr (std::is_same_v<T, std::vector<double>>) *field = nums(key);
+          else if constexpr (std::is_same_v<T, std::vector<std::string>>) *field = strs(key);
+          else *field = range(key);
+        },
+        f.field);
+  }
 }
 
 }  // namespace ftquad

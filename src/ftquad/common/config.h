@@ -5,9 +5,21 @@
 #include <yaml-cpp/yaml.h>
 
 #include <string>
+#include <utility>
+#include <variant>
 #include <vector>
 
 namespace ftquad {
+
+// A spec's field and the key below the section that fills it (Config::read).
+struct ConfigField {
+  using Target = std::variant<double*, int*, bool*, std::string*, std::vector<double>*, std::vector<std::string>*,
+                              std::pair<double, double>*>;
+  template <class T>
+  ConfigField(std::string key, T& field) : key(std::move(key)), field(&field) {}
+  std::string key;
+  Target field;
+};
 
 class Config {
  public:
@@ -42,6 +54,9 @@ class Config {
   // A [lo, hi] pair with lo <= hi.
   std::pair<double, double> range(const std::string& key) const;
   YAML::Node node(const std::string& key) const;
+  // Fills each field from section.key, read as its type reads (num, integer, boolean, str,
+  // nums, strs, range). A spec's defaults are defaults.yaml's alone: its fields hold none.
+  void read(const std::string& section, std::initializer_list<ConfigField> fields) const;
 
   std::string dump() const;  // project paths as ${FTQUAD_ROOT}/..., which load and parse read back
 
