@@ -262,7 +262,7 @@ void Config::read(const std::string& section, std::initializer_list<ConfigField>
         [&](auto* field) {
           using T = std::remove_pointer_t<decltype(field)>;
           if constexpr (std::is_same_v<T, double>) *field = num(key);
-          else if constexpr (std::is_same_v<T, int>) *field = integer(key);
+          else if constexpr (std::is_same_v<T, int> || std::is_same_v<T, int64_t>) *field = integer(key);
           else if constexpr (std::is_same_v<T, bool>) *field = boolean(key);
           else if constexpr (std::is_same_v<T, std::string>) *field = str(key);
           else if constexpr (std::is_same_v<T, std::vector<double>>) *field = nums(key);

@@ -4,6 +4,7 @@
 // not have is an error naming the file and key, so a typo never silently does nothing.
 #include <yaml-cpp/yaml.h>
 
+#include <cstdint>
 #include <string>
 #include <utility>
 #include <variant>
@@ -13,8 +14,8 @@ namespace ftquad {
 
 // A spec's field and the key below the section that fills it (Config::read).
 struct ConfigField {
-  using Target = std::variant<double*, int*, bool*, std::string*, std::vector<double>*, std::vector<std::string>*,
-                              std::pair<double, double>*>;
+  using Target = std::variant<double*, int*, int64_t*, bool*, std::string*, std::vector<double>*,
+                              std::vector<std::string>*, std::pair<double, double>*>;
   template <class T>
   ConfigField(std::string key, T& field) : key(std::move(key)), field(&field) {}
   std::string key;
