@@ -66,6 +66,7 @@ target_link_libraries(ftquad_terrain PUBLIC ftquad_common)
 add_library(ftquad_env
   src/ftquad/env/scene.cpp
   src/ftquad/env/env_config.cpp
+  src/ftquad/env/command.cpp
   src/ftquad/env/randomization.cpp
   src/ftquad/env/failure.cpp
   src/ftquad/env/observation.cpp

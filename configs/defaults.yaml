@@ -16,6 +16,24 @@ env:
     xy_jitter: 0.5         # m, uniform offset from the tile centre
     yaw: 0.0               # rad, uniform half-range of the initial heading
 
+# Velocity commands (docs/env.md, "Commands"). Off: the paper's task, forward at
+# reward.target_velocity with o_t of 42. On: each env is asked (vx, vy) m/s in the body frame
+# and a yaw rate, appended to o_t (45) and to the privileged input; reward.scales.command_tracking
+# pays for following it.
+task:
+  commands:
+    enabled: false
+    vx: [-0.5, 1.0]             # m/s, uniform per draw
+    vy: [-0.3, 0.3]             # m/s
+    yaw_rate: [-1.0, 1.0]       # rad/s; in heading mode the clamp of the heading controller
+    resample_s: 10.0            # s between draws (and one at every reset)
+    # Heading mode (legged_gym's): draw a heading in heading_range (rad, from the heading at
+    # the draw) and ask the yaw rate heading_gain x (heading error), clamped to yaw_rate.
+    heading: false
+    heading_range: [-3.14, 3.14]
+    heading_gain: 0.5           # rad/s per rad
+    zero_share: 0.1             # share of draws that ask the robot to stand still
+
 obs:
   scales: {q: 1.0, qdot: 0.05, gravity: 1.0, action: 1.0}
   noise: {q: 0.01, qdot: 1.5, gravity: 0.05}   # half-range of uniform noise, before scaling
@@ -27,6 +45,9 @@ reward:
   # (docs/learning.md). 0: RMA's min(vx, v*), which pays nothing for speed above the target.
   overspeed_slope: 1.0
   air_time_target: 0.5     # s
+  # command_tracking is 1 - |relative error|, each error over max(|command|, floor): standing
+  # when asked at least the floor pays nothing (docs/learning.md, "Tracking a command").
+  command_floor: {linear: 0.3, yaw_rate: 0.5}   # m/s, rad/s
   # Clipping the total at 0 keeps a falling, flailing robot from learning that ending the
   # episode early saves penalties; a standstill earns 0 either way (docs/learning.md).
   clip_negative: true
@@ -43,6 +64,7 @@ reward:
     action_rate: -0.01
     collision: -1.0
     feet_air_time: 0.0          # gait shaping, which the paper does without
+    command_tracking: 0.0       # task.commands on: 1 per second when tracking (the command presets)
     alive: 0.0                  # an explicit bonus per second alive; 0: the paper's reward has none
 
 randomization:

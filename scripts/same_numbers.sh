@@ -26,6 +26,8 @@ def metrics(p):
         j=json.loads(l)
         for k in ["wall_s","fps","collect_s","env_s","act_s","update_s","sim_faults"]: j.pop(k,None)  # sim_faults: a key older binaries lack
         if "check" in j: j["check"].pop("seconds",None)
+        # A term an older binary lacks is no number while it is off (0) in both runs.
+        if "reward_terms" in j: j["reward_terms"]={k:v for k,v in j["reward_terms"].items() if v!=0}
         out.append(j)
     return out
 def result(p):

@@ -31,6 +31,59 @@ TEST(Cli, InfoPrintsTheDimensions) {
   EXPECT_EQ(j["terrain_types"], nlohmann::json({"flat", "smooth_slope", "rough_slope", "discrete", "stairs"}));
 }
 
+// With commands on, `info` gives o_t 45 with the command at [42, 3] and in the privileged
+// input after the failure flag; a command range with min > max is one message, exit 2.
+TEST(Cli, InfoShowsWhereTheCommandSitsAndBadCommandRangesAreExitCode2) {
+  const std::string preset = test::source_path("configs/train/failure_jt_cnn_commands.yaml");
+  const CliRun r = ftquad("info --json --config " + preset);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output);
+  EXPECT_EQ(j["obs_dim"], 45);
+  EXPECT_EQ(j["commands"], true);
+  EXPECT_EQ(j["obs_layout"]["command"], nlohmann::json({42, 3}));
+  EXPECT_EQ(j["privileged_dim"], 166);
+  EXPECT_EQ(j["privileged_layout"]["command"], nlohmann::json({163, 3}));
+  const auto off = nlohmann::json::parse(ftquad("info --json").output);
+  EXPECT_FALSE(off["obs_layout"].contains("command"));
+  EXPECT_EQ(off["commands"], false);
+
+  test::ScratchDir dir;
+  for (const std::string& set : {"task.commands.vx=[1.0,-0.5]", "task.commands.zero_share=1.5", "task.commands.resample_s=0"}) {
+    const CliRun bad = ftquad("train --config " + preset + " --set '" + set + "' --run-dir " + (dir.path / "run").string());
+    EXPECT_EQ(bad.code, 2) << set << ": " << bad.output;
+    EXPECT_EQ(std::count(bad.output.begin(), bad.output.end(), '\n'), 1) << bad.output;
+    EXPECT_NE(bad.output.find("task.commands."), std::string::npos) << bad.output;
+    EXPECT_FALSE(std::filesystem::exists(dir.path / "run")) << set;
+  }
+}
+
+// The tracking protocol against a controller whose answer is known: a robot holding its
+// default pose does not move, so its error in each component is the mean |command| of the
+// grid (vx -0.5, 0, 0.5, 1: 0.5; vy -0.3, 0, 0.3: 0.2; yaw rate -1 .. 1 in 5: 0.6). Without
+// commands the protocol is refused.
+TEST(Cli, TrackingProtocolMeasuresTheErrorAgainstTheCommandGrid) {
+  const std::string preset = test::source_path("configs/train/failure_jt_cnn_commands.yaml");
+  test::ScratchDir dir;
+  const std::string out = (dir.path / "tracking.json").string();
+  const CliRun r = ftquad("eval --standing --protocol tracking --env base --after 2 --instances 60 --threads 1 --config " + preset +
+                          " --set randomization.enabled=false --out " + out);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto j = read_json(out);
+  EXPECT_EQ(j["protocol"], "tracking");
+  EXPECT_EQ(j["grid"].size(), 60u);
+  const auto& all = j["terrains"]["all"];
+  EXPECT_EQ(all["fell"], 0);
+  EXPECT_NEAR(all["before"]["vx_abs_error"].get<double>(), 0.5, 0.05);
+  EXPECT_NEAR(all["before"]["vy_abs_error"].get<double>(), 0.2, 0.05);
+  EXPECT_NEAR(all["before"]["yaw_rate_abs_error"].get<double>(), 0.6, 0.05);
+  EXPECT_TRUE(j["terrains"].contains("flat"));
+  EXPECT_EQ(j["per_command"].size(), 60u);
+  const CliRun off = ftquad("eval --standing --protocol tracking --env base --instances 2 --out " + (dir.path / "off.json").string());
+  EXPECT_EQ(off.code, 2) << off.output;
+  EXPECT_NE(off.output.find("task.commands"), std::string::npos) << off.output;
+  EXPECT_FALSE(std::filesystem::exists(dir.path / "off.json"));
+}
+
 TEST(Cli, RolloutWritesEveryControlStepAndTheFailures) {
   test::ScratchDir dir;
   const std::string out = (dir.path / "r.json").string();

@@ -40,7 +40,7 @@ void expect_export_parity(const std::string& checkpoint) {
   deploy::ExportedPolicy exported(out);
   torch::NoGradGuard no_grad;
   torch::manual_seed(3);
-  const auto history = torch::randn({16, 50, kObsDim}) * 2;
+  const auto history = torch::randn({16, 50, trained.agent->spec().obs_dim}) * 2;
   const auto expected = trained.agent->act(history.select(1, -1), history, {}, true);
   const auto actual = exported.forward(history);
   ASSERT_EQ(actual.sizes(), expected.sizes());
@@ -156,6 +156,31 @@ TEST(Export, StoresWhatDeploymentNeeds) {
   EXPECT_EQ(d.history, 50);
   EXPECT_DOUBLE_EQ(d.obs.scale_qdot, 0.05);
   for (int j = 0; j < kNumJoints; ++j) EXPECT_LT(d.joint_lower[j], d.joint_upper[j]);
+}
+
+// A command policy's export says it takes a command and where (o_t[42:45]), runs on
+// 45-wide histories as its networks do, and a controller refuses it without a command
+// source, as it refuses a source for a policy that takes none.
+TEST(Export, RecordsWhetherThePolicyTakesACommandAndDeployRefusesAMismatch) {
+  test::ScratchDir dir;
+  const Config cfg = test::config_with({}, "configs/train/failure_jt_cnn_commands.yaml");
+  rl::Agent agent(rl::NetSpec::from_config(cfg, EnvSpec::from_config(cfg)));
+  const std::string path = (dir.path / "commands.pt").string(), out = (dir.path / "commands.ts").string();
+  rl::save_policy(path, agent, true, cfg.dump());
+  expect_export_parity(path);
+  deploy::export_policy(path, out);
+  const torch::jit::Module m = torch::jit::load(out);
+  EXPECT_EQ(m.attr("takes_command").toInt(), 1);
+  EXPECT_EQ(m.attr("command_offset").toInt(), 42);
+  EXPECT_EQ(m.attr("obs_dim").toInt(), 45);
+  EXPECT_EQ(m.attr("obs_layout").toListRef().back().toStringRef(), "command");
+  const deploy::ExportedPolicy with(out), without(test::exported_shipped_policy(dir));
+  EXPECT_TRUE(with.info().commands);
+  EXPECT_FALSE(without.info().commands);
+  EXPECT_THROW(deploy::require_command_match(with.info(), false), InputError);
+  EXPECT_THROW(deploy::require_command_match(without.info(), true), InputError);
+  EXPECT_NO_THROW(deploy::require_command_match(with.info(), true));
+  EXPECT_NO_THROW(deploy::require_command_match(without.info(), false));
 }
 
 TEST(Export, RefusesTeachersAndFilesThatAreNotExports) {
@@ -916,6 +941,60 @@ TEST(PlayCli, RecordsAnMp4WithNoDisplayUnderXvfb) {
   EXPECT_NE(probe.find("width=320"), std::string::npos) << probe;
   EXPECT_NE(probe.find("nb_read_frames=50"), std::string::npos) << probe;
   EXPECT_FALSE(std::filesystem::exists(video + ".tmp.mp4"));
+}
+
+const std::string kCommandPolicy = "results/failure_jt_cnn_commands/policy.pt";
+
+// `play --keys` steers the shipped command policy: "w:2,q:2,space:1" asks 0.25 m/s, then
+// adds a yaw rate of 0.5 rad/s, then stops; the logged states show the commands, the yaw
+// turning the asked way while Q's command holds, and in a video. Bad keys and a gamepad
+// that is not there are one message, exit 2.
+TEST(PlayCli, ScriptedKeysTurnTheCommandPolicyAsTheLogShows) {
+  if (std::system("command -v xvfb-run > /dev/null") != 0) GTEST_SKIP() << "xvfb-run missing (scripts/setup.sh installs it)";
+  if (!std::filesystem::exists(test::source_path(kCommandPolicy))) GTEST_SKIP() << kCommandPolicy << " is not shipped";
+  test::ScratchDir dir;
+  const std::string log = (dir.path / "play.json").string(), video = (dir.path / "turn.mp4").string();
+  const std::string play = "xvfb-run -a " + std::string(FTQUAD_BINARY) + " play --checkpoint " + test::source_path(kCommandPolicy) +
+                           " --set failure.enabled=false --size 320 --headless --video " + video;
+  const auto r = test::ftquad_command(play + " --keys w:2,q:2,space:1 --log " + log);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto steps = nlohmann::json::parse(std::ifstream(log))["steps"];
+  ASSERT_EQ(steps.size(), 250u);  // the script's 5 s
+  auto at = [&](double t) { return steps[static_cast<size_t>(std::lround(t / 0.02)) - 1]; };
+  EXPECT_EQ(at(1.0)["command"], nlohmann::json({0.25, 0.0, 0.0}));
+  EXPECT_EQ(at(3.0)["command"], nlohmann::json({0.25, 0.0, 0.5}));
+  EXPECT_EQ(at(4.5)["command"], nlohmann::json({0.0, 0.0, 0.0}));
+  EXPECT_EQ(steps.back()["fell"], 0);
+  const double turned = std::remainder(at(4.0)["yaw"].get<double>() - at(2.2)["yaw"].get<double>(), 2 * M_PI);
+  EXPECT_GT(turned, 0.25 * 0.5 * 1.8) << "asked 0.5 rad/s for 1.8 s";  // at least a quarter of what was asked
+  EXPECT_TRUE(std::filesystem::exists(video));
+  const auto bad_key = test::ftquad_command(play + " --keys w:1,x:1");
+  EXPECT_EQ(bad_key.code, 2);
+  EXPECT_NE(bad_key.output.find("unknown key 'x'"), std::string::npos) << bad_key.output;
+  const auto no_pad = test::ftquad_command(play + " --gamepad 7 --seconds 1");
+  EXPECT_EQ(no_pad.code, 2);
+  EXPECT_NE(no_pad.output.find("--gamepad 7"), std::string::npos) << no_pad.output;
+  EXPECT_FALSE(std::filesystem::exists(log + ".tmp"));
+}
+
+// A zero command holds the shipped command policy within 0.3 m of where it started over 10 s.
+TEST(PlayCli, AZeroCommandKeepsTheCommandPolicyInPlace) {
+  if (std::system("command -v xvfb-run > /dev/null") != 0) GTEST_SKIP() << "xvfb-run missing (scripts/setup.sh installs it)";
+  if (!std::filesystem::exists(test::source_path(kCommandPolicy))) GTEST_SKIP() << kCommandPolicy << " is not shipped";
+  test::ScratchDir dir;
+  const std::string log = (dir.path / "stand.json").string();
+  const auto r = test::ftquad_command("xvfb-run -a " + std::string(FTQUAD_BINARY) + " play --checkpoint " + test::source_path(kCommandPolicy) +
+                                      " --set failure.enabled=false --size 320 --headless --video " + (dir.path / "s.mp4").string() +
+                                      " --keys space:10 --log " + log);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto steps = nlohmann::json::parse(std::ifstream(log))["steps"];
+  ASSERT_EQ(steps.size(), 500u);
+  const auto& first = steps.front();
+  double farthest = 0;
+  for (const auto& s : steps)
+    farthest = std::max(farthest, std::hypot(s["x"].get<double>() - first["x"].get<double>(), s["y"].get<double>() - first["y"].get<double>()));
+  EXPECT_LE(farthest, 0.3);
+  EXPECT_EQ(steps.back()["fell"], 0);
 }
 
 TEST(History, JsonHistoriesAreReadOldestFirstAndOnlyAsFiniteFloats) {

@@ -5,6 +5,7 @@
 #include <set>
 
 #include "ftquad/env/layout.h"
+#include "ftquad/env/observation.h"
 #include "ftquad/env/reward_total.h"
 #include "helpers.h"
 
@@ -38,7 +39,7 @@ TEST(VecEnv, A1StandsForFiveSecondsOnFlatGround) {
   }
   EXPECT_GT(lowest, 0.2);
   for (bool c : env.contacts(0)) EXPECT_TRUE(c);
-  for (const Slice& s : privileged_layout(env.spec().terrain.num_points())) {
+  for (const Slice& s : privileged_layout(env.spec().terrain.num_points(), env.spec().task.commands)) {
     if (s.name == "base_linear_velocity") {
       EXPECT_LT(std::abs(env.privileged()[s.offset]), 0.05);  // standing still: vx ~ 0
     }
@@ -233,6 +234,120 @@ TEST(Reward, ForwardTermPeaksAtTheTarget) {
   EXPECT_LT(forward(3.5 * v), 0.0f);        // the first, fast gait costs
   spec.reward.overspeed_slope = 0;
   EXPECT_EQ(forward(3.5 * v), forward(v));
+}
+
+// Commands on: o_t is 45 with the command last, where `info`'s layout (describe_env) puts it
+// in o_t and in the privileged input, and every env's command lies in the configured ranges.
+TEST(Commands, SitWhereTheLayoutSaysInTheObservationAndThePrivilegedInput) {
+  const EnvSpec spec = test::spec_with({}, "configs/train/failure_jt_cnn_commands.yaml");
+  VecEnv env(spec, 8, 1, 5);
+  ASSERT_EQ(env.obs_dim(), 45);
+  EXPECT_EQ(env.history().dim, 45);
+  const nlohmann::json layout = describe_env(spec);
+  EXPECT_EQ(layout["obs_dim"], 45);
+  EXPECT_EQ(layout["privileged_dim"], env.privileged_dim());
+  const int at = layout["obs_layout"]["command"][0], p_at = layout["privileged_layout"]["command"][0];
+  EXPECT_EQ(layout["obs_layout"]["command"][1], 3);
+  const CommandSpec& c = spec.task.commands;
+  const float stand[8 * kNumJoints] = {};
+  bool any_moving = false;
+  for (int s = 0; s < 3; ++s) {
+    for (int i = 0; i < env.num_envs(); ++i) {
+      const Command& want = env.command(i);
+      for (int k = 0; k < kCommandDim; ++k) {
+        EXPECT_EQ(env.obs()[i * 45 + at + k], static_cast<float>(want[k])) << "env " << i << " value " << k;
+        EXPECT_EQ(env.privileged()[i * env.privileged_dim() + p_at + k], static_cast<float>(want[k]));
+      }
+      EXPECT_TRUE(want[0] >= c.vx.first && want[0] <= c.vx.second);
+      EXPECT_TRUE(want[1] >= c.vy.first && want[1] <= c.vy.second);
+      EXPECT_TRUE(want[2] >= c.yaw_rate.first && want[2] <= c.yaw_rate.second);
+      any_moving |= want[0] != 0;
+    }
+    env.step(stand);
+  }
+  EXPECT_TRUE(any_moving);
+}
+
+// A command lasts resample_s and is drawn afresh at each multiple of it (and at each reset).
+TEST(Commands, AreResampledAtTheConfiguredInterval) {
+  VecEnv env(test::spec_with({"task.commands.resample_s=0.2", "task.commands.zero_share=0", "randomization.enabled=false",
+                              "failure.enabled=false"},
+                             "configs/train/failure_jt_cnn_commands.yaml"),
+             1, 1, 2);
+  const float stand[kNumJoints] = {};
+  const int interval = 10;  // 0.2 s of 0.02 s steps
+  std::vector<int> changes;
+  Command last = env.command(0);
+  for (int s = 1; s <= 45; ++s) {
+    env.step(stand);
+    ASSERT_FALSE(env.done()[0]);
+    if (env.command(0) != last) changes.push_back(s);
+    last = env.command(0);
+  }
+  EXPECT_EQ(changes, (std::vector<int>{interval, 2 * interval, 3 * interval, 4 * interval}));
+}
+
+// Heading mode: the yaw-rate command is the gain times the heading error, clamped.
+TEST(Commands, HeadingModeTurnsTowardTheHeading) {
+  CommandSpec c;
+  c.yaw_rate = {-1, 1};
+  c.heading_gain = 0.5;
+  EXPECT_NEAR(heading_yaw_rate(c, 0.4, 0.0), 0.2, 1e-12);
+  EXPECT_NEAR(heading_yaw_rate(c, -0.4, 0.0), -0.2, 1e-12);
+  EXPECT_EQ(heading_yaw_rate(c, 3.0, 0.0), 1.0);                    // clamped
+  EXPECT_NEAR(heading_yaw_rate(c, 3.0, -3.0), -0.5 * (2 * M_PI - 6.0), 1e-12);  // the short way round
+}
+
+// A pinned heading-hold command: the yaw rate the robot sees is the gain times its heading
+// error to the heading at the reset plus the pinned offset, and the pin outlasts resampling.
+TEST(Commands, APinnedHeadingHoldAsksTheYawRateOfTheHeadingError) {
+  const EnvSpec spec = test::spec_with({"task.commands.resample_s=0.1", "randomization.enabled=false", "failure.enabled=false"},
+                                       "configs/train/failure_jt_cnn_commands.yaml");
+  VecEnv env(spec, 1, 1, 4);
+  CommandState hold;
+  hold.command = {0.5, 0, 0};
+  hold.heading = 0.8;  // rad from the spawn heading (0)
+  hold.hold_heading = true;
+  env.set_command(0, hold);
+  env.reset();
+  const float stand[kNumJoints] = {};
+  for (int s = 0; s < 20; ++s) {
+    const double yaw = yaw_of(env.data(0)->qpos + env.scene().robot().root_qpos + 3);
+    EXPECT_NEAR(env.command(0)[2], heading_yaw_rate(spec.task.commands, 0.8, yaw), 1e-9) << "step " << s;
+    EXPECT_EQ(env.command(0)[0], 0.5);
+    env.step(stand);
+  }
+  EXPECT_NEAR(env.command(0)[2], 0.4, 0.05);  // standing: the error stays 0.8 rad
+}
+
+// The tracking rule: standing when asked to walk at 0.3 m/s or more earns at most 5 % of
+// tracking (here nothing), walking faster or slower than asked, or turning otherwise, earns
+// less than tracking, and a zero command pays for standing still.
+TEST(Reward, CommandTrackingPaysForTheCommandOnly) {
+  const EnvSpec spec = test::spec_with({}, "configs/train/failure_jt_cnn_commands.yaml");
+  const float action[kNumJoints] = {};
+  auto tracking = [&](const Command& c, std::array<double, 3> v, double wz) {
+    RewardInputs in;
+    in.lin_vel = v;
+    in.ang_vel = {0, 0, wz};
+    in.command = c;
+    in.action = in.prev_action = action;
+    std::array<float, kNumRewardTerms> terms{};
+    return compute_reward(spec.reward, in, 0.02, terms.data());
+  };
+  for (const Command& c : std::vector<Command>{{0.3, 0, 0}, {-0.5, 0, 0}, {1.0, 0, 0.5}, {0, 0.3, 0}, {0.25, 0.2, -1}}) {
+    const float track = tracking(c, {c[0], c[1], 0}, c[2]);
+    EXPECT_GT(track, 0.0f);
+    EXPECT_LE(tracking(c, {0, 0, 0}, 0), 0.05f * track) << c[0] << " " << c[1];
+    for (double f : {1.2, 1.5, 2.0}) EXPECT_LT(tracking(c, {f * c[0], f * c[1], 0}, f * c[2]), track) << f;
+    EXPECT_LT(tracking(c, {0.8 * c[0], 0.8 * c[1], 0}, 0.8 * c[2]), track);
+    EXPECT_LT(tracking(c, {c[0], c[1], 0}, c[2] + 0.3), track);
+  }
+  const float still = tracking({0, 0, 0}, {0, 0, 0}, 0);
+  EXPECT_GT(still, 0.0f);
+  EXPECT_LT(tracking({0, 0, 0}, {0.2, 0, 0}, 0), still);
+  EXPECT_LT(tracking({0, 0, 0}, {0, 0, 0}, 0.3), still);
+  EXPECT_LE(tracking({0, 0, 1.0}, {0, 0, 0}, 0), 0.0f);  // asked to turn in place, standing
 }
 
 TEST(VecEnv, NonFiniteActionsEndTheEpisodeWithFiniteObservations) {

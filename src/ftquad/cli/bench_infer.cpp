@@ -25,7 +25,7 @@ void add_bench_infer(CLI::App* bench) {
     torch::set_num_threads(1);
     deploy::ExportedPolicy p(*policy);
     torch::manual_seed(0);
-    const torch::Tensor history = torch::randn({p.info().history, kObsDim});
+    const torch::Tensor history = torch::randn({p.info().history, p.info().obs_dim()});
     std::vector<float> action(kNumJoints);
     for (int k = 0; k < 200; ++k) p.act(history.data_ptr<float>(), action.data());
     std::vector<double> us(*iterations);

@@ -36,6 +36,7 @@ void run(const DeployCliOptions& o) {
   torch::set_num_threads(1);
   deploy::ExportedPolicy policy(o.policy);
   const deploy::DeployInfo& info = policy.info();
+  deploy::require_command_match(info, false);  // before any robot is reached
   deploy::DeployOptions options = o.deploy;
   for (const auto& s : o.softlocks)
     options.softlocks.push_back(parse_failure_event("--softlock", s, FailureKind::kSoftLock, joint_names_of(info)));

@@ -124,7 +124,7 @@ void add_eval(CLI::App& app) {
   cmd->add_option("--failures", o->failures, "joint failures on or off (default: as trained)")->check(CLI::IsMember({"on", "off"}));
   // The protocols.
   auto& p = o->protocol_options;
-  cmd->add_option("--protocol", o->protocol, "survival | return | multi | lock_modes");
+  cmd->add_option("--protocol", o->protocol, "survival | return | multi | lock_modes | tracking");
   cmd->add_option("--terrains", o->terrains, "terrain types the robots spawn on, evenly over types and levels")
       ->delimiter(',');
   cmd->add_option("--instances", p.instances, "episodes per terrain (lock_modes: per terrain and row)");
@@ -135,7 +135,7 @@ void add_eval(CLI::App& app) {
                   "s: the trailing window of the stall rule (walking survival; at most --after)");
   cmd->add_option("--stall-speed", p.survival.stall_speed,
                   "m/s: a robot whose forward velocity over the window is below this has stalled");
-  cmd->add_option("--env", p.env, "return protocol: base (no failures) or failure");
+  cmd->add_option("--env", p.env, "return and tracking: base (no failures) or failure");
   cmd->add_option("--joints", p.joints, "multi: joints locked at once (K)");
   cmd->add_option("--placement", p.placement, "multi: same_leg or across_legs");
   cmd->add_option("--label", p.label, "the agent's name in reports (default: method, student and budget)");

@@ -10,6 +10,13 @@
 
 namespace ftquad::deploy {
 
+void require_command_match(const DeployInfo& info, bool command_source) {
+  if (info.commands && !command_source)
+    throw InputError("this policy takes a velocity command (o_t[" + std::to_string(kObsDim) + ":" + std::to_string(info.obs_dim()) +
+                     "]) and the controller has no command source: deploy a policy trained with task.commands off");
+  if (!info.commands && command_source) throw InputError("this policy takes no velocity command: drop the command source");
+}
+
 const char* phase_name(Phase p) {
   return p == Phase::kStartup ? "startup" : p == Phase::kPolicy ? "policy" : "damping";
 }
@@ -20,8 +27,9 @@ Controller::Controller(const DeployInfo& info, PolicyFn policy, RobotInterface& 
       robot_(robot),
       options_(options),
       safety_(options.limits, info),
-      history_(info.history, kObsDim),
-      obs_(kObsDim, 0.0f) {
+      history_(info.history, info.obs_dim()),
+      obs_(info.obs_dim(), 0.0f) {
+  require_command_match(info, false);
   if (!(options.seconds > 0)) throw InputError("--seconds must be positive");
   if (!(options.startup_s >= 0)) throw InputError("--startup must not be negative");
   if (options.softlocks.size() > static_cast<size_t>(FailureState::kMax)) throw InputError("at most 12 softlocks");

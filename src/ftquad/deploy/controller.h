@@ -19,7 +19,7 @@
 
 namespace ftquad::deploy {
 
-// history (H x 42, oldest first) -> 12 raw actions.
+// history (H x obs_dim, oldest first) -> 12 raw actions.
 using PolicyFn = std::function<void(const float* history, float* action)>;
 
 struct DeployOptions {
@@ -36,6 +36,10 @@ struct DeployOptions {
 
 // The A1 remote's chords: L2 + A starts the policy (start_on_remote), L2 + B stops the run.
 constexpr uint16_t kStartChord = a1::kL2 | a1::kA, kStopChord = a1::kL2 | a1::kB;
+
+// A policy that takes a command needs a source of one, and one that takes none refuses a
+// source (its commands would go nowhere): InputError otherwise.
+void require_command_match(const DeployInfo& info, bool command_source);
 
 enum class Phase { kStartup, kPolicy, kDamping };
 const char* phase_name(Phase p);

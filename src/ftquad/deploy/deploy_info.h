@@ -18,6 +18,9 @@ struct DeployInfo {
   int history = 0;                           // H, observations per forward
   double max_tilt_deg = 0;                   // the training termination tilt
   ObsSpec obs;                               // scales (deployment adds no noise)
+  bool commands = false;                     // o_t ends with a velocity command (task.commands)
+
+  int obs_dim() const { return kObsDim + (commands ? kCommandDim : 0); }
 };
 
 }  // namespace ftquad::deploy

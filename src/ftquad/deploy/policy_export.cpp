@@ -8,6 +8,7 @@
 #include "ftquad/common/error.h"
 #include "ftquad/common/io.h"
 #include "ftquad/deploy/policy_graph.h"
+#include "ftquad/env/layout.h"
 #include "ftquad/env/scene.h"
 #include "ftquad/rl/archive_check.h"
 
@@ -15,10 +16,6 @@ namespace ftquad::deploy {
 namespace {
 
 const char* kFormat = "ftquad-policy-ts-1";
-
-// The observation layout, stored with the module: group names and sizes (env_config.h).
-const std::vector<std::string> kObsGroups = {"q_minus_default", "qdot", "gravity_xy", "foot_contacts", "previous_action"};
-const std::vector<int64_t> kObsSizes = {kNumJoints, kNumJoints, 2, kNumFeet, kNumJoints};
 
 void add_tensors(torch::jit::Module& m, const std::string& prefix, const torch::nn::Module& net) {
   for (const auto& p : net.named_parameters()) {
@@ -74,8 +71,17 @@ std::array<double, kNumJoints> joint_doubles(const torch::jit::Module& m, const 
 
 // What a controller needs, by the attribute names of policy.ts (and the metadata keys of
 // policy.onnx).
+// The observation layout goes with it: group names and sizes (layout.h), and whether o_t
+// ends with a command (takes_command 1, at command_offset) or not (0, -1).
 nlohmann::json metadata(const DeployInfo& d) {
   auto list = [](const std::array<double, kNumJoints>& v) { return std::vector<double>(v.begin(), v.end()); };
+  CommandSpec commands;
+  commands.enabled = d.commands;
+  std::vector<std::string> groups;
+  std::vector<int64_t> sizes;
+  for (const Slice& s : obs_layout(commands)) groups.push_back(s.name), sizes.push_back(s.size);
+  std::vector<double> scales{d.obs.scale_q, d.obs.scale_qdot, d.obs.scale_gravity, 1.0, d.obs.scale_action};
+  if (d.commands) scales.push_back(1.0);
   return {{"format", kFormat},
           {"joint_names", d.joints},
           {"default_pose", list(d.default_pose)},
@@ -88,12 +94,14 @@ nlohmann::json metadata(const DeployInfo& d) {
           {"action_clip", d.action_clip},
           {"control_dt", d.control_dt},
           {"history", static_cast<int64_t>(d.history)},
-          {"obs_dim", static_cast<int64_t>(kObsDim)},
+          {"obs_dim", static_cast<int64_t>(d.obs_dim())},
+          {"takes_command", static_cast<int64_t>(d.commands)},
+          {"command_offset", static_cast<int64_t>(d.commands ? kObsDim : -1)},
           {"action_dim", static_cast<int64_t>(kNumJoints)},
           {"max_tilt_deg", d.max_tilt_deg},
-          {"obs_layout", kObsGroups},
-          {"obs_sizes", kObsSizes},
-          {"obs_scales", std::vector<double>{d.obs.scale_q, d.obs.scale_qdot, d.obs.scale_gravity, 1.0, d.obs.scale_action}}};
+          {"obs_layout", groups},
+          {"obs_sizes", sizes},
+          {"obs_scales", scales}};
 }
 
 void add_info(torch::jit::Module& m, const DeployInfo& d) {
@@ -124,9 +132,12 @@ DeployInfo read_info(const torch::jit::Module& m) {
   d.control_dt = m.attr("control_dt").toDouble();
   d.history = static_cast<int>(m.attr("history").toInt());
   d.max_tilt_deg = m.attr("max_tilt_deg").toDouble();
+  // Exports from before commands have no takes_command: they take none.
+  d.commands = m.hasattr("takes_command") && m.attr("takes_command").toInt() == 1;
   const auto scales = m.attr("obs_scales").toDoubleList();
-  if (scales.size() != kObsGroups.size() || m.attr("obs_dim").toInt() != kObsDim || m.attr("action_dim").toInt() != kNumJoints)
-    throw InputError("observation or action sizes differ from this build's (" + std::to_string(kObsDim) + ", " +
+  const size_t groups = d.commands ? 6 : 5;
+  if (scales.size() != groups || m.attr("obs_dim").toInt() != d.obs_dim() || m.attr("action_dim").toInt() != kNumJoints)
+    throw InputError("observation or action sizes differ from this build's (" + std::to_string(d.obs_dim()) + ", " +
                      std::to_string(kNumJoints) + ")");
   d.obs.scale_q = scales.get(0);
   d.obs.scale_qdot = scales.get(1);
@@ -157,6 +168,7 @@ DeployInfo deploy_info(const Config& config) {
   d.history = spec.task.history;
   d.max_tilt_deg = spec.task.max_tilt_deg;
   d.obs = spec.obs;
+  d.commands = spec.task.commands.enabled;
   return d;
 }
 
@@ -242,7 +254,7 @@ ExportedPolicy::ExportedPolicy(const std::string& path) {
   module_.eval();
   // The JIT profiles and optimises the graph on its first calls (tens of ms): pay for that
   // here rather than in the first control ticks.
-  std::vector<float> history(static_cast<size_t>(info_.history) * kObsDim), action(kNumJoints);
+  std::vector<float> history(static_cast<size_t>(info_.history) * info_.obs_dim()), action(kNumJoints);
   try {
     for (int k = 0; k < 5; ++k) act(history.data(), action.data());
   } catch (const c10::Error& e) {
@@ -256,7 +268,7 @@ torch::Tensor ExportedPolicy::forward(const torch::Tensor& history) {
 
 void ExportedPolicy::act(const float* history, float* action) {
   torch::InferenceMode guard;
-  const auto in = torch::from_blob(const_cast<float*>(history), {1, info_.history, kObsDim}, torch::kFloat32);
+  const auto in = torch::from_blob(const_cast<float*>(history), {1, info_.history, info_.obs_dim()}, torch::kFloat32);
   const auto out = forward(in).contiguous();
   std::copy(out.data_ptr<float>(), out.data_ptr<float>() + kNumJoints, action);
 }

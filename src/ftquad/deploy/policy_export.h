@@ -1,6 +1,6 @@
 #pragma once
 // The deployable policy as one TorchScript module (policy.ts): its `forward` maps the raw
-// observation history [batch, H, 42] (oldest first) to the 12 raw actions, normaliser,
+// observation history [batch, H, obs_dim] (42, or 45 with a command; oldest first) to the 12 raw actions, normaliser,
 // student phi and pi inside, and its attributes carry everything a controller needs
 // (DeployInfo). LibTorch's C++ API cannot script C++ modules, so the module is assembled
 // here: the trained tensors become its parameters and `forward` is TorchScript source
@@ -35,9 +35,9 @@ class ExportedPolicy {
   // Throws InputError for a missing file or one that is not an ftquad export.
   explicit ExportedPolicy(const std::string& path);
   const DeployInfo& info() const { return info_; }
-  // history: [H, 42] floats, oldest first -> 12 raw actions.
+  // history: [H, obs_dim] floats, oldest first -> 12 raw actions.
   void act(const float* history, float* action);
-  torch::Tensor forward(const torch::Tensor& history);  // [B, H, 42] -> [B, 12]
+  torch::Tensor forward(const torch::Tensor& history);  // [B, H, obs_dim] -> [B, 12]
 
  private:
   torch::jit::Module module_;

@@ -33,6 +33,7 @@ TaskSpec TaskSpec::from_config(const Config& cfg) {
   s.init_joint_noise = cfg.num("env.init.joint_noise");
   s.init_xy_jitter = cfg.num("env.init.xy_jitter");
   s.init_yaw = cfg.num("env.init.yaw");
+  s.commands = CommandSpec::from_config(cfg);
   if (!(s.physics_dt > 0)) throw InputError("config key 'env.physics_dt' must be positive");
   if (s.decimation < 1) throw InputError("config key 'env.decimation' must be at least 1");
   if (s.history < 1) throw InputError("config key 'env.history' must be at least 1");

@@ -3,6 +3,7 @@
 #include <array>
 
 #include "ftquad/common/config.h"
+#include "ftquad/env/command.h"
 #include "ftquad/env/failure.h"
 #include "ftquad/env/randomization.h"
 #include "ftquad/env/reward.h"
@@ -12,12 +13,17 @@
 namespace ftquad {
 
 // o_t = [q - q_default (12), qdot (12), gravity in the body frame (x, y) (2),
-//        foot contacts (4), previous action (12)], each group times its scale.
-constexpr int kObsDim = 2 * kNumJoints + 2 + kNumFeet + kNumJoints;  // 42
+//        foot contacts (4), previous action (12)], each group times its scale, then with
+//        task.commands on the command (vx, vy, yaw rate) (3): 42 or 45.
+constexpr int kObsDim = 2 * kNumJoints + 2 + kNumFeet + kNumJoints;  // 42, without a command
+inline int obs_dim(const CommandSpec& c) { return kObsDim + c.dim(); }
 // Privileged = [d (16), s: base linear and angular velocity, body frame (6), m: height map,
-//               f: failure flag (1)]; 163 with the default 140-point height map.
+//               f: failure flag (1), the command where on (3)]; 163 with the default
+//               140-point height map and no command.
 constexpr int kStateDim = 6;
-inline int privileged_dim(int height_points) { return DomainParams::kDim + kStateDim + height_points + 1; }
+inline int privileged_dim(int height_points, const CommandSpec& c) {
+  return DomainParams::kDim + kStateDim + height_points + 1 + c.dim();
+}
 
 struct ObsSpec {
   double scale_q = 1, scale_qdot = 1, scale_gravity = 1, scale_action = 1;
@@ -33,6 +39,7 @@ struct TaskSpec {
   double action_clip = 100;
   double max_tilt_deg = 60, min_height = 0.15;  // terminations; height above the terrain
   double init_joint_noise = 0, init_xy_jitter = 0, init_yaw = 0;
+  CommandSpec commands;  // task.commands
 
   double control_dt() const { return physics_dt * decimation; }
   int max_episode_steps() const;

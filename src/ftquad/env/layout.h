@@ -14,10 +14,12 @@ struct Slice {
   std::string name;
   int offset, size;
 };
-std::vector<Slice> privileged_layout(int height_points);
+std::vector<Slice> privileged_layout(int height_points, const CommandSpec& commands);
+// Where each group of o_t sits (env_config.h), the command last where it is on.
+std::vector<Slice> obs_layout(const CommandSpec& commands);
 
 // Dimensions, names (joints, feet, terrain types, reward terms), control dt and the
-// privileged layout (name: [offset, size]).
+// observation and privileged layouts (name: [offset, size]).
 nlohmann::json describe_env(const EnvSpec& spec);
 
 }  // namespace ftquad

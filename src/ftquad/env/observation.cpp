@@ -16,6 +16,8 @@ void build_observation(const ObsSpec& spec, const std::array<double, kNumJoints>
   for (int k = 0; k < 2; ++k) *o++ = static_cast<float>(spec.scale_gravity * (s.gravity[k] + noise(spec.noise_gravity)));
   for (int f = 0; f < kNumFeet; ++f) *o++ = s.contacts[f] ? 1.0f : 0.0f;
   for (int j = 0; j < kNumJoints; ++j) *o++ = static_cast<float>(spec.scale_action * s.last_action[j]);
+  if (s.command)
+    for (int k = 0; k < kCommandDim; ++k) *o++ = static_cast<float>(s.command[k]);
 }
 
 std::array<double, 3> body_gravity(const double* quat) {

@@ -16,9 +16,11 @@ struct MeasuredState {
   std::array<double, 3> gravity;            // unit gravity direction in the body frame
   const std::array<bool, kNumFeet>& contacts;
   const float* last_action;                 // kNumJoints raw policy outputs of the previous step
+  const double* command = nullptr;          // kCommandDim (vx, vy, yaw rate), or none
 };
 
-// Writes o_t (kObsDim floats, layout in env_config.h) to `out`. With `rng` it adds the
+// Writes o_t (kObsDim floats, then the command's kCommandDim where the state has one,
+// unscaled and never noised: layout in env_config.h) to `out`. With `rng` it adds the
 // uniform noise of `spec` (training); without it none (deployment).
 void build_observation(const ObsSpec& spec, const std::array<double, kNumJoints>& default_pose, const MeasuredState& s,
                        Rng* rng, float* out);

@@ -58,6 +58,16 @@ const Term kTerms[] = {
     {"collision", [](const RewardSpec&, const RewardInputs& in, double) { return static_cast<double>(in.collisions); }},
     // sum over feet touching down of (air time - target)
     {"feet_air_time", [](const RewardSpec&, const RewardInputs& in, double) { return in.air_time_reward; }},
+    // 1 - the command's relative error, the forward term's tent in every direction: 1 when
+    // tracking, at most 0 for standing when asked to move by at least the floor, less for
+    // any miss, faster or slower (docs/learning.md)
+    {"command_tracking",
+     [](const RewardSpec& s, const RewardInputs& in, double) {
+       const Command& c = in.command;
+       const double linear = std::hypot(in.lin_vel[0] - c[0], in.lin_vel[1] - c[1]) / std::max(std::hypot(c[0], c[1]), s.floor_linear);
+       const double yaw = std::abs(in.ang_vel[2] - c[2]) / std::max(std::abs(c[2]), s.floor_yaw_rate);
+       return 1 - std::hypot(linear, yaw);
+     }},
     // 1 while the episode runs: the one explicit bonus for staying up
     {"alive", [](const RewardSpec&, const RewardInputs&, double) { return 1.0; }},
 };
@@ -87,6 +97,9 @@ RewardSpec RewardSpec::from_config(const Config& cfg) {
   s.overspeed_slope = cfg.num("reward.overspeed_slope");
   if (s.overspeed_slope < 0) throw InputError("'reward.overspeed_slope' must not be negative");
   s.air_time_target = cfg.num("reward.air_time_target");
+  s.floor_linear = cfg.num("reward.command_floor.linear");
+  s.floor_yaw_rate = cfg.num("reward.command_floor.yaw_rate");
+  if (!(s.floor_linear > 0 && s.floor_yaw_rate > 0)) throw InputError("'reward.command_floor.*' must be positive");
   s.clip_negative = cfg.boolean("reward.clip_negative");
   return s;
 }

@@ -4,11 +4,12 @@
 // reward.scales (zero removes it) and reported on its own. As in legged_gym, a term's
 // contribution is scale * value * control dt, and the total may be clipped at zero.
 // Every term is zero for a robot that stands still, except `alive`, the one explicit
-// bonus for staying up (docs/learning.md).
+// bonus for staying up, and `command_tracking` under a zero command (docs/learning.md).
 #include <array>
 #include <string>
 
 #include "ftquad/common/config.h"
+#include "ftquad/env/command.h"
 #include "ftquad/robot/robot.h"
 
 namespace ftquad {
@@ -16,7 +17,7 @@ namespace ftquad {
 // The terms are one table in reward.cpp (name, value); adding one is an entry there and
 // its default scale in configs/defaults.yaml (docs/extending.md). The count sizes every
 // per-term array; a static_assert keeps it equal to the table's length.
-inline constexpr int kNumRewardTerms = 12;
+inline constexpr int kNumRewardTerms = 13;
 const std::array<std::string, kNumRewardTerms>& reward_term_names();  // in the table's order
 int reward_term(const std::string& name);  // a term's index; std::logic_error for no such term
 
@@ -25,6 +26,8 @@ struct RewardSpec {
   double target_velocity = 0.5;  // m/s forward
   double overspeed_slope = 1;    // forward term's fall per m/s above the target (0: RMA's min)
   double air_time_target = 0.5;  // s
+  // command_tracking's error scales: an error of max(|command|, floor) pays nothing
+  double floor_linear = 0.3, floor_yaw_rate = 0.5;  // m/s, rad/s
   bool clip_negative = true;
 
   static RewardSpec from_config(const Config& cfg);
@@ -39,6 +42,7 @@ struct RewardInputs {
   double power = 0, torque_sq = 0;
   int collisions = 0;
   double air_time_reward = 0;
+  Command command{};  // what the robot is asked (zero with task.commands off)
 };
 
 // Writes each term's weighted contribution to `terms` and returns the total.

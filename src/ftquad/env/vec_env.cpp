@@ -43,11 +43,13 @@ BaseState base_state(const mjData* d, const RobotIndex& r) {
 VecEnv::VecEnv(const EnvSpec& spec, int num_envs, int threads, unsigned long seed)
     : spec_(spec),
       num_envs_(num_envs),
-      privileged_dim_(::ftquad::privileged_dim(spec.terrain.num_points())),
+      privileged_dim_(::ftquad::privileged_dim(spec.terrain.num_points(), spec.task.commands)),
       terrain_(spec.terrain),
       scene_(spec.robot, terrain_, spec.task.physics_dt),
       baseline_(scene_.model(), scene_.robot()),
-      pool_(threads) {
+      pool_(threads),
+      obs_dim_(::ftquad::obs_dim(spec.task.commands)),
+      resample_steps_(std::max(1, static_cast<int>(std::lround(spec.task.commands.resample_s / spec.task.control_dt())))) {
   if (num_envs < 1) throw InputError("env count must be at least 1, got " + std::to_string(num_envs));
   for (int w = 0; w < threads; ++w) worker_models_.push_back(scene_.copy_model());
   envs_.resize(num_envs);
@@ -56,8 +58,8 @@ VecEnv::VecEnv(const EnvSpec& spec, int num_envs, int threads, unsigned long see
     envs_[i].rng = Rng(seed, static_cast<uint64_t>(i));
   }
   const size_t n = num_envs;
-  obs_.assign(n * kObsDim, 0);
-  history_.assign(n * 2 * spec_.task.history * kObsDim, 0);
+  obs_.assign(n * obs_dim_, 0);
+  history_.assign(n * 2 * spec_.task.history * obs_dim_, 0);
   privileged_.assign(n * privileged_dim_, 0);
   reward_.assign(n, 0);
   reward_terms_.assign(n * kNumRewardTerms, 0);
@@ -76,7 +78,7 @@ HistoryView VecEnv::history() const {
   const int h = spec_.task.history;
   // Each observation is written to ring slots p and p + H, so slots p+1 .. p+H always
   // hold the window oldest first, contiguous, with no copy of the window per step.
-  return {history_.data() + static_cast<size_t>(history_head_ + 1) * kObsDim, 2L * h * kObsDim, kObsDim, h, kObsDim};
+  return {history_.data() + static_cast<size_t>(history_head_ + 1) * obs_dim_, 2L * h * obs_dim_, obs_dim_, h, obs_dim_};
 }
 
 void VecEnv::set_tile(int env, int level, int column) {
@@ -167,6 +169,23 @@ void VecEnv::reset_env(int i, mjModel* m) {
   e.air_time.fill(0);
   e.episode_return = e.episode_velocity = 0;
   e.contact = ground_contacts(d, r).feet;
+  if (spec_.task.commands.enabled) draw_command(i, yaw);
+}
+
+void VecEnv::set_command(int env, const std::optional<CommandState>& c) {
+  if (c && !spec_.task.commands.enabled) throw InputError("this env takes no command (task.commands.enabled is false)");
+  envs_[env].pinned_command = c;
+  if (c) draw_command(env, yaw_of(envs_[env].data->qpos + scene_.robot().root_qpos + 3));
+}
+
+void VecEnv::draw_command(int i, double yaw) {
+  Env& e = envs_[i];
+  if (e.pinned_command) {
+    e.command = *e.pinned_command;
+    e.command.heading += yaw;
+  } else {
+    e.command = sample_command(spec_.task.commands, yaw, e.rng);
+  }
 }
 
 void VecEnv::step_env(int i, mjModel* m, const float* action) {
@@ -207,6 +226,7 @@ void VecEnv::step_env(int i, mjModel* m, const float* action) {
   in.power = effort.power;
   in.torque_sq = effort.torque_sq;
   in.collisions = contacts.collisions;
+  in.command = e.command.command;
   for (int f = 0; f < kNumFeet; ++f) {
     e.air_time[f] += task.control_dt();
     if (e.contact[f]) {
@@ -281,31 +301,35 @@ void VecEnv::finish_step(int i, mjModel* m, bool fell, bool timed_out) {
     episode_velocity_[i] = e.steps > 0 ? static_cast<float>(e.episode_velocity / e.steps) : 0.0f;
     episode_failures_[i] = e.failures;
     reset_env(i, m);
+  } else if (spec_.task.commands.enabled && !e.pinned_command && e.steps % resample_steps_ == 0) {
+    draw_command(i, yaw_of(e.data->qpos + scene_.robot().root_qpos + 3));
   }
   write_observation(i, done_[i]);
 }
 
 void VecEnv::write_observation(int i, bool fill_history) {
-  const Env& e = envs_[i];
+  Env& e = envs_[i];
   const mjData* d = e.data.get();
   const RobotIndex& r = scene_.robot();
   const ObsSpec& os = spec_.obs;
   const BaseState base = base_state(d, r);
+  if (e.command.hold_heading) e.command.command[2] = heading_yaw_rate(spec_.task.commands, e.command.heading, base.yaw);
+  const double* command = spec_.task.commands.enabled ? e.command.command.data() : nullptr;
   double q[kNumJoints], qdot[kNumJoints];
   for (int j = 0; j < kNumJoints; ++j) {
     q[j] = d->qpos[r.qpos[j]];
     qdot[j] = d->qvel[r.dof[j]];
   }
-  float* o = obs_.data() + static_cast<size_t>(i) * kObsDim;
-  build_observation(os, spec_.robot.default_pose, {q, qdot, base.gravity, e.contact, e.last_action.data()}, &envs_[i].rng, o);
+  float* o = obs_.data() + static_cast<size_t>(i) * obs_dim_;
+  build_observation(os, spec_.robot.default_pose, {q, qdot, base.gravity, e.contact, e.last_action.data(), command}, &e.rng, o);
 
   const int h = spec_.task.history;
-  float* ring = history_.data() + static_cast<size_t>(i) * 2 * h * kObsDim;
+  float* ring = history_.data() + static_cast<size_t>(i) * 2 * h * obs_dim_;
   if (fill_history) {
-    for (int s = 0; s < 2 * h; ++s) std::copy(o, o + kObsDim, ring + static_cast<size_t>(s) * kObsDim);
+    for (int s = 0; s < 2 * h; ++s) std::copy(o, o + obs_dim_, ring + static_cast<size_t>(s) * obs_dim_);
   } else {
-    std::copy(o, o + kObsDim, ring + static_cast<size_t>(history_head_) * kObsDim);
-    std::copy(o, o + kObsDim, ring + static_cast<size_t>(history_head_ + h) * kObsDim);
+    std::copy(o, o + obs_dim_, ring + static_cast<size_t>(history_head_) * obs_dim_);
+    std::copy(o, o + obs_dim_, ring + static_cast<size_t>(history_head_ + h) * obs_dim_);
   }
 
   float* p = privileged_.data() + static_cast<size_t>(i) * privileged_dim_;
@@ -315,7 +339,8 @@ void VecEnv::write_observation(int i, bool fill_history) {
   for (int k = 0; k < 3; ++k) *p++ = static_cast<float>(base.ang_vel[k]);
   terrain_.sample_heights(base.x, base.y, base.yaw, base.z, p);
   p += spec_.terrain.num_points();
-  *p = static_cast<float>(e.failures.flag);
+  *p++ = static_cast<float>(e.failures.flag);
+  if (command) std::copy(command, command + kCommandDim, p);
 }
 
 }  // namespace ftquad

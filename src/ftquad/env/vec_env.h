@@ -8,6 +8,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "ftquad/common/rng.h"
@@ -31,7 +32,7 @@ class VecEnv {
   VecEnv(const EnvSpec& spec, int num_envs, int threads, unsigned long seed);
 
   int num_envs() const { return num_envs_; }
-  int obs_dim() const { return kObsDim; }
+  int obs_dim() const { return obs_dim_; }  // 42, or 45 with task.commands on
   int privileged_dim() const { return privileged_dim_; }
   int action_dim() const { return kNumJoints; }
   const EnvSpec& spec() const { return spec_; }
@@ -44,8 +45,8 @@ class VecEnv {
   // spread over iterations instead of arriving together (later episodes run the full length).
   void stagger_episodes();
 
-  const float* obs() const { return obs_.data(); }                // [N, 42]
-  HistoryView history() const;                                     // [N, H, 42]
+  const float* obs() const { return obs_.data(); }                // [N, obs_dim]
+  HistoryView history() const;                                     // [N, H, obs_dim]
   const float* privileged() const { return privileged_.data(); }  // [N, privileged_dim]
   const float* reward() const { return reward_.data(); }          // [N]
   const uint8_t* done() const { return done_.data(); }            // [N] terminated or timed out
@@ -77,6 +78,12 @@ class VecEnv {
   void set_tile(int env, int level, int column);
   // Pins an env's failures for its next resets (empty: back to the spec's schedule or draw).
   void set_failures(int env, const std::vector<FailureEvent>& events) { envs_[env].pinned_failures = events; }
+  // The command env `env` is asked to follow now (zeros with task.commands off).
+  const Command& command(int env) const { return envs_[env].command.command; }
+  // Pins an env's command, from the next step on and at its resets (never resampled),
+  // `c.heading` taken as an offset from the heading now and at each reset; nullopt: back
+  // to the spec's draws. A command with task.commands off is an InputError.
+  void set_command(int env, const std::optional<CommandState>& c);
   // The model values env `env` steps with (for checks that nothing leaks between envs).
   void write_model(int env, mjModel* m) const;
 
@@ -89,6 +96,8 @@ class VecEnv {
     int steps = 0, time_limit = 0;
     int level = 0, column = 0, pinned_level = -1, pinned_column = -1;
     std::vector<FailureEvent> pinned_failures;
+    CommandState command;
+    std::optional<CommandState> pinned_command;
     std::array<float, kNumJoints> last_action{};
     std::array<double, kNumJoints> qdot_prev{};
     std::array<double, kNumFeet> air_time{};
@@ -110,6 +119,8 @@ class VecEnv {
   void finish_step(int i, mjModel* m, bool fell, bool timed_out);
   void reset_env(int i, mjModel* m);
   void write_observation(int i, bool fill_history);
+  // A fresh command for env i (its pin or the spec's draw), the robot now heading `yaw`.
+  void draw_command(int i, double yaw);
 
   EnvSpec spec_;
   int num_envs_;
@@ -118,6 +129,8 @@ class VecEnv {
   Scene scene_;
   ModelBaseline baseline_;
   ThreadPool pool_;
+  int obs_dim_;
+  int resample_steps_;  // control steps between command draws
   std::vector<ModelPtr> worker_models_;
   std::vector<Env> envs_;
   int history_head_ = 0;  // ring slot of the newest observation, shared by all envs

@@ -9,13 +9,14 @@ namespace ftquad::eval {
 
 namespace {
 constexpr std::pair<Protocol, const char*> kProtocolNames[] = {
-    {Protocol::kSurvival, "survival"}, {Protocol::kReturn, "return"}, {Protocol::kMulti, "multi"}, {Protocol::kLockModes, "lock_modes"}};
+    {Protocol::kSurvival, "survival"}, {Protocol::kReturn, "return"}, {Protocol::kMulti, "multi"},
+    {Protocol::kLockModes, "lock_modes"}, {Protocol::kTracking, "tracking"}};
 }  // namespace
 
 Protocol parse_protocol(const std::string& text) {
   for (const auto& [p, name] : kProtocolNames)
     if (text == name) return p;
-  throw InputError("unknown protocol '" + text + "' (survival, return, multi, lock_modes)");
+  throw InputError("unknown protocol '" + text + "' (survival, return, multi, lock_modes, tracking)");
 }
 
 const char* protocol_name(Protocol p) {

@@ -46,6 +46,34 @@ std::vector<EpisodeSetup> spread(int columns, int levels, int instances, DrawEve
   return setups;
 }
 
+// The tracking grid: every combination of 4 vx, 3 vy and 5 yaw rates evenly over the
+// configured ranges (60 commands; robot k of a terrain gets command k mod 60).
+std::vector<Command> command_grid(const CommandSpec& c) {
+  auto points = [](const std::pair<double, double>& r, int n) {
+    std::vector<double> v;
+    for (int k = 0; k < n; ++k) v.push_back(r.first + (r.second - r.first) * k / (n - 1));
+    return v;
+  };
+  std::vector<Command> grid;
+  for (double vx : points(c.vx, 4))
+    for (double vy : points(c.vy, 3))
+      for (double wz : points(c.yaw_rate, 5)) grid.push_back({vx, vy, wz});
+  return grid;
+}
+
+// Mean |error| per command component over the records, before or after the failure.
+nlohmann::json tracking_errors(const Records& r, bool after) {
+  static const char* const kNames[] = {"vx_abs_error", "vy_abs_error", "yaw_rate_abs_error"};
+  nlohmann::json j;
+  for (int k = 0; k < kCommandDim; ++k) {
+    std::vector<double> v;
+    for (const auto& e : r)
+      if (after ? e.steps_after > 0 : e.steps_before > 0) v.push_back(after ? e.error_after[k] : e.error_before[k]);
+    j[kNames[k]] = mean(v);
+  }
+  return j;
+}
+
 Records slice(const Records& r, size_t begin, size_t count) {
   return Records(r.begin() + static_cast<long>(begin), r.begin() + static_cast<long>(begin + count));
 }
@@ -80,6 +108,7 @@ std::vector<int> joints_of_type(const RobotSpec& robot, const std::string& type)
 
 std::vector<std::string> default_terrains(Protocol protocol) {
   if (protocol == Protocol::kLockModes) return {"flat"};  // the paper's physical tests: a flat floor
+  if (protocol == Protocol::kTracking) return {"flat"};   // where a command policy is first driven
   return {"smooth_slope", "rough_slope", "discrete"};
 }
 
@@ -121,7 +150,7 @@ nlohmann::json run_protocol(const rl::LoadedPolicy& policy, const std::string& c
                             const ProtocolOptions& o, rl::EpisodeRunStats* stats, const rl::StepObserver& observe) {
   if (o.instances < 1) throw InputError("--instances must be at least 1");
   o.survival.check();
-  if (o.protocol == Protocol::kReturn && o.env != "base" && o.env != "failure")
+  if ((o.protocol == Protocol::kReturn || o.protocol == Protocol::kTracking) && o.env != "base" && o.env != "failure")
     throw InputError("--env must be base or failure, got '" + o.env + "'");
   const std::vector<std::string> terrains = o.terrains.empty() ? default_terrains(o.protocol) : o.terrains;
   for (const auto& t : terrains) parse_tile_type(t);  // names the unknown one
@@ -157,7 +186,19 @@ nlohmann::json run_protocol(const rl::LoadedPolicy& policy, const std::string& c
   const int columns = static_cast<int>(terrains.size()), levels = spec.terrain.levels;
   Rng rng(o.seed);
   auto one_failure = [&] { return sample_events(one, rng); };
-  auto run = [&](const std::vector<EpisodeSetup>& setups, const rl::LoadedPolicy& p) {
+  if (o.protocol == Protocol::kTracking && !spec.task.commands.enabled)
+    throw InputError("the tracking protocol needs a policy trained with task.commands on");
+  // With commands on, every protocol but tracking asks for the paper's task: forward at the
+  // target velocity, holding the heading of the spawn, so drift is measured against a command.
+  std::optional<CommandState> hold;
+  if (spec.task.commands.enabled) {
+    hold = CommandState{};
+    hold->command = {spec.reward.target_velocity, 0, 0};
+    hold->hold_heading = true;
+  }
+  auto run = [&](std::vector<EpisodeSetup> setups, const rl::LoadedPolicy& p) {
+    for (EpisodeSetup& s : setups)
+      if (!s.command) s.command = hold;
     return rl::run_episodes(p, spec, setups, o.threads, o.seed, stats, observe);
   };
   auto summary = [&](const Records& r, bool robots) { return survival_summary(r, spec.task.control_dt(), o.survival, robots); };
@@ -214,6 +255,37 @@ nlohmann::json run_protocol(const rl::LoadedPolicy& policy, const std::string& c
         j["modes"][mode][type] = summary(run(spread(columns, levels, o.instances, lock, window), policy), true);
       }
     break;
+  case Protocol::kTracking: {
+    const bool failures = o.env == "failure";
+    const std::vector<Command> grid = command_grid(spec.task.commands);
+    auto events = [&] { return failures ? one_failure() : std::vector<FailureEvent>{}; };
+    auto end = [&](const std::vector<FailureEvent>& f) { return failures ? window(f) : o.survival.after; };
+    std::vector<EpisodeSetup> setups = spread(columns, levels, o.instances, events, end);
+    auto grid_index = [&](size_t k) { return (k % o.instances) % grid.size(); };
+    for (size_t k = 0; k < setups.size(); ++k) {
+      setups[k].command = CommandState{};
+      setups[k].command->command = grid[grid_index(k)];
+    }
+    const Records records = run(setups, policy);
+    j["env"] = o.env;
+    j["grid"] = grid;
+    j["terrains"] = per_terrain(records, terrains, o.instances, [&](const Records& r, bool) {
+      const auto fell = std::count_if(r.begin(), r.end(), [](const EpisodeRecord& e) { return e.fall_time >= 0; });
+      nlohmann::json row = {{"instances", r.size()}, {"fell", fell}, {"before", tracking_errors(r, false)}};
+      if (failures) row["after"] = tracking_errors(r, true);
+      return row;
+    });
+    // Each command's errors over every terrain, before the failure: where tracking fails.
+    for (size_t g = 0; g < std::min(grid.size(), static_cast<size_t>(o.instances)); ++g) {
+      Records of;
+      for (size_t k = 0; k < records.size(); ++k)
+        if (grid_index(k) == g) of.push_back(records[k]);
+      nlohmann::json row = tracking_errors(of, false);
+      row["command"] = grid[g];
+      j["per_command"].push_back(row);
+    }
+    break;
+  }
   case Protocol::kReturn: {
     const bool failures = o.env == "failure";
     auto events = [&] { return failures ? sample_events(f, rng) : std::vector<FailureEvent>{}; };

@@ -8,6 +8,11 @@
 //   multi:     K joints fail at once, on one leg or across legs; survival and heading drift.
 //   lock_modes (Table III in simulation): softlock (the PD target clamped into the failure
 //              range) and hardlock (the joint's range, as in training) per joint type.
+//   tracking:  a policy trained with task.commands: a grid of commands, one per robot, held
+//              for the episode; mean |error| of vx, vy and the yaw rate before and after
+//              one failure (--env failure) or over --after seconds without (--env base).
+// With task.commands on, survival, multi and lock_modes ask every robot to walk forward at
+// reward.target_velocity holding its initial heading (the yaw rate from the heading error).
 // Everything random (spawn tiles, failures through the env's sampler, randomised dynamics)
 // follows from the seed alone, and the terrain from the evaluation's terrain seed, so every
 // agent meets the same episodes. The tiles are laid out as lanes (terrain/terrain.h): a
@@ -34,7 +39,7 @@ struct ProtocolOptions {
   unsigned long seed = 1;
   long terrain_seed = -1;             // the evaluation terrain's seed (-1: kHeldOutTerrainSeed)
   int threads = 1;
-  std::string env = "failure";        // return: base | failure
+  std::string env = "failure";        // return and tracking: base | failure
   int joints = 2;                     // multi: K
   std::string placement = "across_legs";  // multi: same_leg | across_legs
   std::string label;                  // the agent's name in reports ("": from its config)

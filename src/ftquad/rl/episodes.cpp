@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "ftquad/common/error.h"
+#include "ftquad/env/layout.h"
 #include "ftquad/env/observation.h"
 #include "ftquad/rl/env_tensors.h"
 
@@ -56,6 +57,7 @@ void run_batch(const LoadedPolicy& policy, EnvSpec spec, const EpisodeSetup* set
   for (int i = 0; i < n; ++i) {
     env.set_tile(i, setups[i].level, setups[i].column);
     env.set_failures(i, setups[i].failures);
+    env.set_command(i, setups[i].command);
   }
   env.reset();
 
@@ -63,6 +65,16 @@ void run_batch(const LoadedPolicy& policy, EnvSpec spec, const EpisodeSetup* set
   std::vector<char> live(n, 1), seen_failure(n, 0);
   std::vector<double> yaw_last(n), yaw_failure(n), v_before(n, 0), v_after(n, 0);
   std::vector<std::array<int, 2>> tile_failure(n);
+  // Tracking: the command each env saw for the step, and the measured velocities it is held
+  // against (the privileged input's base velocities, body frame).
+  const bool commands = spec.task.commands.enabled;
+  std::vector<Command> asked(n);
+  int lin_at = 0, ang_at = 0;
+  for (const Slice& s : privileged_layout(spec.terrain.num_points(), spec.task.commands)) {
+    if (s.name == "base_linear_velocity") lin_at = s.offset;
+    if (s.name == "base_angular_velocity") ang_at = s.offset;
+  }
+  std::vector<int> tracked_before(n, 0), tracked_after(n, 0);
   for (int i = 0; i < n; ++i) {
     records[i] = EpisodeRecord();
     records[i].failure_time = first_failure_time(env.failures(i));
@@ -75,6 +87,7 @@ void run_batch(const LoadedPolicy& policy, EnvSpec spec, const EpisodeSetup* set
   Agent agent = policy.agent;  // a shared handle; act() is not const
   for (int k = 1; k <= steps && live_count > 0; ++k) {
     const auto t0 = std::chrono::steady_clock::now();
+    for (int i = 0; i < n && commands; ++i) asked[i] = env.command(i);
     const auto action = act(agent, env, policy.student);
     const auto t1 = std::chrono::steady_clock::now();
     env.step(action.data_ptr<float>());
@@ -96,6 +109,13 @@ void run_batch(const LoadedPolicy& policy, EnvSpec spec, const EpisodeSetup* set
       if (after) r.velocity_trace.push_back(env.forward_velocity()[i]);
       if (!fell) {  // after a fall the env has already reset
         yaw_last[i] = heading(env, i);
+        if (commands) {
+          const float* p = env.privileged() + static_cast<size_t>(i) * env.privileged_dim();
+          const Command measured = {p[lin_at], p[lin_at + 1], p[ang_at + 2]};
+          Command& error = after ? r.error_after : r.error_before;
+          for (int k = 0; k < kCommandDim; ++k) error[k] += std::abs(measured[k] - asked[i][k]);
+          ++(after ? tracked_after : tracked_before)[i];
+        }
         const auto tile = tile_under(env, i);
         r.level_at_end = tile[0];
         if (seen_failure[i] && r.left_tile_time < 0 && tile != tile_failure[i]) r.left_tile_time = t;
@@ -119,6 +139,10 @@ void run_batch(const LoadedPolicy& policy, EnvSpec spec, const EpisodeSetup* set
     EpisodeRecord& r = records[i];
     r.velocity_before = r.steps_before ? v_before[i] / r.steps_before : 0;
     r.velocity_after = r.steps_after ? v_after[i] / r.steps_after : 0;
+    for (int k = 0; k < kCommandDim; ++k) {
+      if (tracked_before[i]) r.error_before[k] /= tracked_before[i];
+      if (tracked_after[i]) r.error_after[k] /= tracked_after[i];
+    }
   }
 }
 

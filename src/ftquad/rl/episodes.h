@@ -4,6 +4,7 @@
 // kMaxBatch envs) with the policy's deterministic actions. Falls end an episode; reaching
 // its end time does not count as a fall.
 #include <functional>
+#include <optional>
 #include <vector>
 
 #include "ftquad/env/vec_env.h"
@@ -15,6 +16,7 @@ struct EpisodeSetup {
   int level = -1, column = -1;           // spawn tile (-1: the env's own draw)
   std::vector<FailureEvent> failures;   // pinned failures (empty: the env's schedule or draw)
   double end_time = 20;                  // s, the last moment of the episode
+  std::optional<CommandState> command;   // pinned command (task.commands on; none: the env's draw)
 };
 
 struct EpisodeRecord {
@@ -23,6 +25,9 @@ struct EpisodeRecord {
   double ret = 0;            // return of the episode's steps
   int steps_before = 0, steps_after = 0;           // alive control steps before / from the failure
   double velocity_before = 0, velocity_after = 0;  // m/s, mean forward velocity over those steps
+  // Mean |measured - commanded| of vx, vy (m/s, body frame) and the yaw rate (rad/s) over
+  // the alive steps before / from the failure (task.commands on; zeros otherwise).
+  Command error_before{}, error_after{};
   double heading_drift_deg = 0;  // |heading change| from the failure to the fall or the end
   // Forward velocity (m/s) of every alive step from the failure on, for the stall clock.
   std::vector<float> velocity_trace;

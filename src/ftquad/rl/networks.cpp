@@ -219,7 +219,8 @@ class TcnAdaptor : public Adaptor {
 
 NetSpec NetSpec::from_config(const Config& cfg, const EnvSpec& env) {
   NetSpec s;
-  s.privileged_dim = ::ftquad::privileged_dim(env.terrain.num_points());
+  s.obs_dim = ::ftquad::obs_dim(env.task.commands);
+  s.privileged_dim = ::ftquad::privileged_dim(env.terrain.num_points(), env.task.commands);
   s.history = env.task.history;
   s.latent = cfg.integer("networks.latent");
   if (s.latent < 1) throw InputError("'networks.latent' must be at least 1");

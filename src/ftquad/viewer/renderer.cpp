@@ -2,6 +2,8 @@
 
 #include <GLFW/glfw3.h>
 
+#include <algorithm>
+
 #include "ftquad/common/error.h"
 
 namespace ftquad::viewer {
@@ -71,6 +73,19 @@ void Renderer::update_scene(const mjData* data) {
     camera_.type = mjCAMERA_FREE;  // stays where the tracking left it
   }
   mjv_updateScene(model_.get(), data_.get(), &option_, nullptr, &camera_, mjCAT_ALL, &scene_);
+  for (int g = 0; g < scene_.ngeom; ++g) {
+    mjvGeom& v = scene_.geoms[g];
+    if (v.objtype != mjOBJ_GEOM || v.objid < 0) continue;
+    if (std::find(highlight_.begin(), highlight_.end(), model_->geom_bodyid[v.objid]) == highlight_.end()) continue;
+    const float red[4] = {0.9f, 0.1f, 0.08f, 1.0f};
+    std::copy(red, red + 4, v.rgba);
+    v.matid = -1;  // the colour, not the model's material
+  }
+}
+
+void Renderer::draw(const mjrRect& viewport, const std::string& overlay) {
+  mjr_render(viewport, &scene_, &context_);
+  if (!overlay.empty()) mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, viewport, overlay.c_str(), nullptr, &context_);
 }
 
 void Renderer::show(const mjData* data, const std::string& overlay) {
@@ -78,17 +93,16 @@ void Renderer::show(const mjData* data, const std::string& overlay) {
   mjr_setBuffer(mjFB_WINDOW, &context_);
   mjrRect viewport = {0, 0, 0, 0};
   glfwGetFramebufferSize(window_, &viewport.width, &viewport.height);
-  mjr_render(viewport, &scene_, &context_);
-  if (!overlay.empty()) mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, viewport, overlay.c_str(), nullptr, &context_);
+  draw(viewport, overlay);
   glfwSwapBuffers(window_);
   glfwPollEvents();
 }
 
-const std::vector<unsigned char>& Renderer::frame(const mjData* data) {
+const std::vector<unsigned char>& Renderer::frame(const mjData* data, const std::string& overlay) {
   update_scene(data);
   mjr_setBuffer(mjFB_OFFSCREEN, &context_);
   const mjrRect viewport = {0, 0, width_, height_};
-  mjr_render(viewport, &scene_, &context_);
+  draw(viewport, overlay);
   mjr_readPixels(rgb_.data(), nullptr, viewport, &context_);
   mjr_setBuffer(mjFB_WINDOW, &context_);
   return rgb_;

@@ -27,8 +27,11 @@ class Renderer {
 
   // Draws `data` (copied) into the window, with `overlay` text in the top-left corner.
   void show(const mjData* data, const std::string& overlay);
-  // Draws `data` offscreen and returns width x height x 3 bytes, bottom row first (OpenGL's order).
-  const std::vector<unsigned char>& frame(const mjData* data);
+  // Draws `data` offscreen, `overlay` as in the window, and returns width x height x 3
+  // bytes, bottom row first (OpenGL's order).
+  const std::vector<unsigned char>& frame(const mjData* data, const std::string& overlay);
+  // Bodies drawn in red from now on (a failed joint's link); empty: none.
+  void highlight(std::vector<int> bodies) { highlight_ = std::move(bodies); }
 
   void follow(int body) { follow_body_ = body; }  // -1: free camera
   bool closed() const;
@@ -41,6 +44,7 @@ class Renderer {
   void load(const mjModel* model);
   void release();
   void update_scene(const mjData* data);
+  void draw(const mjrRect& viewport, const std::string& overlay);
   static void on_key(GLFWwindow* window, int key, int scancode, int action, int mods);
 
   int width_, height_;
@@ -52,6 +56,7 @@ class Renderer {
   mjvOption option_;
   mjrContext context_;
   int follow_body_ = -1;
+  std::vector<int> highlight_;
   std::vector<unsigned char> rgb_;
   std::deque<int> keys_;
 };
