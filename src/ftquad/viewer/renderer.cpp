@@ -79,7 +79,7 @@ void Renderer::update_scene(const mjData* data) {
     if (std::find(highlight_.begin(), highlight_.end(), model_->geom_bodyid[v.objid]) == highlight_.end()) continue;
     const float red[4] = {0.9f, 0.1f, 0.08f, 1.0f};
     std::copy(red, red + 4, v.rgba);
-    v.matid = -1;  // the colour, not the model's material
+    v.texid = -1;  // the colour, not the model's texture
   }
 }
 
