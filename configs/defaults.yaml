@@ -98,6 +98,7 @@ terrain:
   # 0: legged_gym's grid, levels along +x. N: each (level, type) a lane of N tiles along +x,
   # robots spawning on its first; the evaluation protocols set it (docs/evaluation.md).
   lane_tiles: 0
+  lane_width: 1                 # lanes: tiles across (odd); the evaluation protocols set it
   seed: 1
   slope_max_deg: 20.0           # slopes at the top level (0 at level 0); every other slope tile is a pit
   rough_noise: 0.05             # m, half-range of the rough slope's bumps (legged_gym's +-5 cm)
@@ -177,6 +178,9 @@ train:
     criterion:                  # all must hold for `hold` iterations in a row
       episode_length_s: 8.0     # mean length of the episodes that ended
       forward_velocity: 0.3     # m/s, mean over the iteration's steps
+      # mean return of the episodes that ended, as a share of an episode walking at the
+      # target with no penalty (forward scale x target velocity x episode length); 0: off
+      return_share: 0.0
       hold: 5
     ramp: budget                # budget: alpha 0 -> 1 from the criterion to ramp_end_fraction x B | iterations
     ramp_end_fraction: 0.5      # budget ramp: alpha reaches 1 at this fraction of the frame budget B

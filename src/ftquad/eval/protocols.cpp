@@ -139,7 +139,10 @@ AgentInfo describe_agent(const rl::LoadedPolicy& policy, const std::string& chec
   a.train_seed = c.integer("train.seed");
   if (policy.standing) return a;
   const rl::TrainSpec s = rl::TrainSpec::from_config(c);
-  if (s.method == rl::Method::kJointTraining) a.jt_ramp = c.str("train.jt.ramp");
+  if (s.method == rl::Method::kJointTraining) {
+    a.jt_ramp = c.str("train.jt.ramp");
+    a.jt_return_share = c.num("train.jt.criterion.return_share");
+  }
   a.frames = s.method == rl::Method::kSeparateSupervised ? s.ss_phase1 : s.frames;
   if (s.method == rl::Method::kSeparateSupervised) a.phase2_frames = s.ss_phase2;
   a.trained_frames = policy.trained_frames;
@@ -165,14 +168,17 @@ nlohmann::json run_protocol(const rl::LoadedPolicy& policy, const std::string& c
     throw InputError("the agent was trained on terrain.seed " + std::to_string(trained_terrain_seed) +
                      ", the evaluation's default; pass --terrain-seed with another");
   cfg.set("terrain.seed", YAML::Node(terrain_seed));
-  int lane_tiles = o.lane_tiles;
+  int lane_tiles = o.lane_tiles, lane_width = 1;
   if (lane_tiles < 0) {
     const double last = o.protocol == Protocol::kReturn ? env_cfg.num("env.episode_length_s")
                                                         : env_cfg.range("failure.time").second + o.survival.after;
-    const double tile = env_cfg.num("terrain.tile_size");
-    lane_tiles = static_cast<int>(std::ceil((kLaneSpeed * last + 0.5 * tile + env_cfg.num("env.init.xy_jitter")) / tile));
+    const double tile = env_cfg.num("terrain.tile_size"), jitter = env_cfg.num("env.init.xy_jitter");
+    const double ahead = kLaneSpeed * last, aside = ahead * std::sin(kLaneDriftDeg * M_PI / 180);
+    lane_tiles = static_cast<int>(std::ceil((ahead + 0.5 * tile + jitter) / tile));
+    lane_width = 2 * static_cast<int>(std::ceil(std::max(0.0, aside + jitter - 0.5 * tile) / tile)) + 1;
   }
   cfg.set("terrain.lane_tiles", YAML::Node(lane_tiles));
+  cfg.set("terrain.lane_width", YAML::Node(lane_width));
   cfg.set("failure.enabled", YAML::Node(false));
   cfg.set("failure.schedule", YAML::Load("[]"));
   const EnvSpec spec = EnvSpec::from_config(cfg);
@@ -215,6 +221,7 @@ nlohmann::json run_protocol(const rl::LoadedPolicy& policy, const std::string& c
   header.study = o.study;
   nlohmann::json j = header.to_json();
   j["lane_tiles"] = lane_tiles;
+  j["lane_width"] = lane_width;
   if (o.protocol != Protocol::kReturn) {
     j["after_s"] = o.survival.after;
     j["stall_window_s"] = o.survival.stall_window;
