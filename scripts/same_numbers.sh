@@ -1,7 +1,8 @@
 #!/bin/bash
 # scripts/same_numbers.sh OLD NEW: a refactor changes no number. Runs the same short trainings
 # ([JT], [T], [SS]), an eval and the four protocols with both ftquad binaries and compares
-# their metrics, policy.pt files and result JSON (timings aside). Prints ALL EQUAL or DIFFERENT.
+# their metrics, policy.pt files (tensors byte for byte; the stored config's keys, those only
+# NEW has named apart) and result JSON (timings aside). Prints ALL EQUAL or DIFFERENT.
 set -e
 cd "$(dirname "$0")/.."
 P=results/failure_jt_cnn/policy.pt
@@ -19,7 +20,7 @@ for tag in old new; do
   $B eval --checkpoint $P --protocol lock_modes --instances 2 --threads 2 --json $D/lock_modes.json > /dev/null
 done
 /usr/bin/python3 - <<'PY'
-import json, filecmp
+import json, pickletools, yaml, zipfile
 def metrics(p):
     out=[]
     for l in open(p):
@@ -41,11 +42,42 @@ def result(p):
         p2=a.pop("phase2_frames",0)
         a["frames"]="0" if a.get("method")=="standing" else m(a["frames"])+("+"+m(p2) if a.get("method")=="ss" else "")
     return j
+# policy.pt: every entry of the archive byte for byte (the tensors among them), and in
+# data.pkl every pickle op; the stored config (a YAML string there) must hold the old one's
+# keys at the old one's values. Keys only the new binary has are set aside and named: a
+# config key added with its neutral default is text in the file, not a number.
+def archive(p):
+    z=zipfile.ZipFile(p); return {n.split("/",1)[1]: z.read(n) for n in z.namelist()}
+def pickle_parts(b):
+    ops, configs = [], []
+    for op, arg, _ in pickletools.genops(b):
+        if isinstance(arg, str) and "\n" in arg and ":" in arg: configs.append(yaml.safe_load(arg)); arg = "<config>"
+        ops.append((op.name, arg))
+    return ops, configs
+def without_added(old, new, path, added):
+    if not (isinstance(old, dict) and isinstance(new, dict)): return new
+    for k in new:
+        if k not in old: added.append(path + k)
+    return {k: without_added(old[k], v, path + k + ".", added) for k, v in new.items() if k in old}
+def same_policy(a, b, added):
+    A, B = archive(a), archive(b)
+    if A.keys() != B.keys(): return False
+    for n in A:
+        if not n.endswith("data.pkl"):
+            if A[n] != B[n]: return False
+            continue
+        (oa, ca), (ob, cb) = pickle_parts(A[n]), pickle_parts(B[n])
+        if oa != ob or len(ca) != len(cb): return False
+        for x, y in zip(ca, cb):
+            if x != without_added(x, y, "", added): return False
+    return True
 ok=True
 for run in ["jt","t","ss"]:
     same = metrics(f"/tmp/same_old/{run}/metrics.jsonl")==metrics(f"/tmp/same_new/{run}/metrics.jsonl")
-    pol = filecmp.cmp(f"/tmp/same_old/{run}/policy.pt", f"/tmp/same_new/{run}/policy.pt", shallow=False)
-    print(f"train {run}: metrics equal {same}, policy.pt identical {pol}"); ok &= same and pol
+    added = []
+    pol = same_policy(f"/tmp/same_old/{run}/policy.pt", f"/tmp/same_new/{run}/policy.pt", added)
+    note = f" (config keys only the new binary has: {', '.join(sorted(set(added)))})" if added else ""
+    print(f"train {run}: metrics equal {same}, policy.pt equal {pol}{note}"); ok &= same and pol
 for r in ["eval","survival","return","multi","lock_modes"]:
     same = result(f"/tmp/same_old/{r}.json")==result(f"/tmp/same_new/{r}.json")
     print(f"{r}: JSON equal {same}"); ok &= same
