@@ -67,6 +67,7 @@ add_library(ftquad_env
   src/ftquad/env/scene.cpp
   src/ftquad/env/env_config.cpp
   src/ftquad/env/command.cpp
+  src/ftquad/env/steering.cpp
   src/ftquad/env/randomization.cpp
   src/ftquad/env/failure.cpp
   src/ftquad/env/observation.cpp
@@ -147,13 +148,14 @@ add_library(ftquad_deploy
   src/ftquad/deploy/a1_robot.cpp
   src/ftquad/deploy/realtime.cpp
   src/ftquad/deploy/safety.cpp
+  src/ftquad/deploy/command_source.cpp
   src/ftquad/deploy/history.cpp
   src/ftquad/deploy/controller.cpp)
 target_link_libraries(ftquad_deploy PUBLIC ftquad_rl nlohmann_json::nlohmann_json PRIVATE PkgConfig::SODIUM ZLIB::ZLIB)
 
 # The viewer: MuJoCo's renderer in a GLFW window, and mp4 through ffmpeg.
 find_package(glfw3 REQUIRED)
-add_library(ftquad_viewer src/ftquad/viewer/renderer.cpp src/ftquad/viewer/video.cpp)
+add_library(ftquad_viewer src/ftquad/viewer/renderer.cpp src/ftquad/viewer/video.cpp src/ftquad/viewer/gamepad.cpp)
 target_link_libraries(ftquad_viewer PUBLIC ftquad_env glfw)
 
 target_sources(ftquad_cli_lib PRIVATE
@@ -193,6 +195,7 @@ add_executable(ftquad_tests
   tests/test_cli.cpp
   tests/test_eval.cpp
   tests/test_deploy.cpp
+  tests/test_command_source.cpp
   tests/test_unitree_a1.cpp
   tests/test_crash.cpp
   tests/test_data_parallel.cpp

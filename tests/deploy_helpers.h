@@ -31,7 +31,31 @@ inline std::string exported_shipped_policy(const ScratchDir& dir) {
   return out;
 }
 
+// A command policy (configs/train/failure_jt_cnn_commands.yaml) whose actions are all zero,
+// so that it holds the default pose whatever it is asked, exported.
+inline std::string exported_standing_command_policy(const ScratchDir& dir) {
+  const Config cfg = config_with({}, "configs/train/failure_jt_cnn_commands.yaml");
+  rl::Agent agent(rl::NetSpec::from_config(cfg, EnvSpec::from_config(cfg)));
+  {
+    torch::NoGradGuard no_grad;
+    for (auto& p : agent->pi->parameters()) p.zero_();
+  }
+  const std::string pt = (dir.path / "standing_commands.pt").string(), out = (dir.path / "standing_commands.ts").string();
+  rl::save_policy(pt, agent, true, cfg.dump());
+  deploy::export_policy(pt, out);
+  return out;
+}
+
 inline int free_port() { return deploy::UdpSocket("127.0.0.1", 0).port(); }
+
+// A robot whose states the test sets; it records the commands.
+class ScriptedRobot : public deploy::RobotInterface {
+ public:
+  std::optional<deploy::RobotState> next;
+  std::vector<deploy::MotorCommand> commands;
+  std::optional<deploy::RobotState> poll() override { return std::exchange(next, std::nullopt); }
+  void send(const deploy::MotorCommand& c) override { commands.push_back(c); }
+};
 
 // A host that floods `port` on loopback from its own address until `on` is cleared:
 // random bytes, truncated and corrupted copies of `valid` (a byte among the first

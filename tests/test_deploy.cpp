@@ -196,14 +196,7 @@ TEST(Export, RefusesTeachersAndFilesThatAreNotExports) {
   EXPECT_THROW(deploy::ExportedPolicy((dir.path / "missing.ts").string()), InputError);
 }
 
-// A robot whose states the test sets; it records the commands.
-class ScriptedRobot : public deploy::RobotInterface {
- public:
-  std::optional<RobotState> next;
-  std::vector<MotorCommand> commands;
-  std::optional<RobotState> poll() override { return std::exchange(next, std::nullopt); }
-  void send(const MotorCommand& c) override { commands.push_back(c); }
-};
+using test::ScriptedRobot;
 
 RobotState state_of(const VecEnv& env) {
   RobotState s;

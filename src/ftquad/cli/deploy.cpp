@@ -1,5 +1,8 @@
 // `ftquad deploy`: an exported policy in the real-time 50 Hz controller against a robot
-// (udp://HOST:PORT, unitree-a1://HOST[:PORT]) or the simulated robot in-process (sim).
+// (udp://HOST:PORT, unitree-a1://HOST[:PORT]) or the simulated robot in-process (sim); a
+// command policy steered by the terminal's keys, a gamepad, UDP command packets or the A1's
+// remote.
+#include <cmath>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -8,10 +11,13 @@
 #include "ftquad/common/error.h"
 #include "ftquad/common/io.h"
 #include "ftquad/deploy/a1_robot.h"
+#include "ftquad/deploy/command_source.h"
 #include "ftquad/deploy/controller.h"
 #include "ftquad/deploy/policy_export.h"
 #include "ftquad/deploy/realtime.h"
 #include "ftquad/deploy/sim_robot.h"
+#include "ftquad/deploy/udp.h"
+#include "ftquad/viewer/gamepad.h"
 
 namespace ftquad::cli {
 namespace {
@@ -23,7 +29,75 @@ struct DeployCliOptions {
   deploy::DeployOptions deploy;
   double physics_hz = 1000;
   bool dry_run = false;
+  // The command source (one, for a command policy) and what it may ask.
+  bool keyboard = false, remote = false, gamepad_given = false;
+  int gamepad = 0;
+  std::string command_udp, command_key_file, vx_range, vy_range, yaw_rate_range;
+  double command_timeout = 0.5;
 };
+
+// "MIN:MAX" (a range option's value) -> the pair; InputError naming the option.
+std::pair<double, double> parse_range(const std::string& option, const std::string& text) {
+  const size_t colon = text.find(':', 1);
+  try {
+    size_t a = 0, b = 0;
+    if (colon != std::string::npos) {
+      const double lo = std::stod(text.substr(0, colon), &a), hi = std::stod(text.substr(colon + 1), &b);
+      if (a == colon && b == text.size() - colon - 1 && std::isfinite(lo) && std::isfinite(hi)) return {lo, hi};
+    }
+  } catch (const std::exception&) {
+  }
+  throw InputError(option + " '" + text + "': give MIN:MAX (e.g. " + option + "=-0.3:0.5)");
+}
+
+// A GLFW gamepad as the controller's command source: its sticks every tick, stale when it
+// is unplugged.
+class GamepadCommands : public deploy::CommandSource {
+ public:
+  GamepadCommands(const CommandSpec& ranges, int index) : ranges_(ranges), pad_(index) {}
+  std::optional<Command> poll(double, const deploy::RobotState*) override {
+    const std::optional<viewer::Sticks> s = pad_.read();
+    if (!s) return std::nullopt;
+    return stick_command(ranges_, s->forward, s->left, s->turn_left);
+  }
+  std::string name() const override { return "gamepad " + std::to_string(pad_.index()); }
+
+ private:
+  CommandSpec ranges_;
+  viewer::Gamepad pad_;
+};
+
+// The one command source the options name (none: null), checked against the policy.
+std::unique_ptr<deploy::CommandSource> command_source(const DeployCliOptions& o, const deploy::DeployInfo& info, bool a1) {
+  const int given = o.keyboard + o.gamepad_given + !o.command_udp.empty() + o.remote;
+  if (given > 1) throw InputError("give one command source: --keyboard, --gamepad, --command-udp or --remote");
+  deploy::require_command_match(info, given == 1);  // before any robot is reached
+  if (given == 0) return nullptr;
+  CommandSpec ranges = info.command_ranges;
+  if (!o.vx_range.empty()) ranges.vx = parse_range("--vx-range", o.vx_range);
+  if (!o.vy_range.empty()) ranges.vy = parse_range("--vy-range", o.vy_range);
+  if (!o.yaw_rate_range.empty()) ranges.yaw_rate = parse_range("--yaw-rate-range", o.yaw_rate_range);
+  deploy::check_command_ranges(info.command_ranges, ranges);
+  if (!(o.command_timeout > 0)) throw InputError("--command-timeout must be positive");
+  if (!o.command_key_file.empty() && o.command_udp.empty()) throw InputError("--command-key-file authenticates --command-udp's packets");
+  if (o.keyboard) return std::make_unique<deploy::TerminalKeys>(ranges);
+  if (o.gamepad_given) return std::make_unique<GamepadCommands>(ranges, o.gamepad);
+  if (o.remote) {
+    if (!a1) throw InputError("--remote reads the A1's handheld remote: it needs --robot unitree-a1://HOST");
+    return std::make_unique<deploy::RemoteSticks>(ranges, o.command_timeout);
+  }
+  // PORT or HOST:PORT (all interfaces when the host is left out).
+  const bool host_given = o.command_udp.find(':') != std::string::npos;
+  std::pair<std::string, int> at;
+  try {
+    at = deploy::parse_host_port("udp://" + (host_given ? o.command_udp : "0.0.0.0:" + o.command_udp), "udp://");
+  } catch (const InputError&) {
+    throw InputError("--command-udp '" + o.command_udp + "': give PORT or HOST:PORT, the port within 1..65535");
+  }
+  const auto& [host, port] = at;
+  return std::make_unique<deploy::UdpCommands>(ranges, host, port, o.command_timeout,
+                                               o.command_key_file.empty() ? deploy::PacketAuth() : deploy::PacketAuth::from_file(o.command_key_file));
+}
 
 // The policy's joint names as a robot spec, for reading --softlock JOINT@TIME[:TOL].
 RobotSpec joint_names_of(const deploy::DeployInfo& info) {
@@ -36,14 +110,15 @@ void run(const DeployCliOptions& o) {
   torch::set_num_threads(1);
   deploy::ExportedPolicy policy(o.policy);
   const deploy::DeployInfo& info = policy.info();
-  deploy::require_command_match(info, false);  // before any robot is reached
+  const bool a1 = o.robot.rfind("unitree-a1://", 0) == 0;
+  const std::unique_ptr<deploy::CommandSource> command = command_source(o, info, a1);
   deploy::DeployOptions options = o.deploy;
+  options.command = command.get();
   for (const auto& s : o.softlocks)
     options.softlocks.push_back(parse_failure_event("--softlock", s, FailureKind::kSoftLock, joint_names_of(info)));
   options.limits.max_tilt_deg = info.max_tilt_deg;
 
   const Config config = o.config.load();
-  const bool a1 = o.robot.rfind("unitree-a1://", 0) == 0;
   if (o.dry_run && !a1) throw InputError("--dry-run is for --robot unitree-a1://HOST (other robots: --robot sim)");
   if (!o.key_file.empty() && (a1 || o.robot == "sim"))
     throw InputError("--key-file authenticates ftquad's protocol (udp://); " + o.robot + " has no key");
@@ -83,6 +158,9 @@ void run(const DeployCliOptions& o) {
   if (a1_robot) log["unitree_a1"] = a1_robot->log();
   if (!o.log.empty()) write_file_atomic(o.log, log.dump(1) + "\n");
   std::cout << log["summary"].dump(2) << "\n";
+  if (log.contains("command_events"))
+    for (const auto& e : log["command_events"])
+      std::cout << "safety: " << e["reason"].get<std::string>() << " at " << e["t"] << " s: " << e["detail"].get<std::string>() << "\n";
   for (const auto& e : log["events"]) std::cout << "safety: " << e["reason"].get<std::string>() << " at " << e["t"] << " s: "
                                                 << e["detail"].get<std::string>() << " -> damping\n";
   // The robot (its destructor sends damping) goes before the exit code does.
@@ -108,7 +186,19 @@ void add_deploy(CLI::App& app) {
   o->config.add_to(cmd, "configs/defaults.yaml (the simulated robot; unitree_a1.* for the A1)");
   cmd->add_option("--terrain", o->terrain, "terrain of --robot sim");
   cmd->add_option("--physics-hz", o->physics_hz, "physics rate of --robot sim (default 1000)");
-  cmd->callback([o] { run(*o); });
+  cmd->add_flag("--keyboard", o->keyboard, "steer a command policy from this terminal: W/S A/D (or arrows) Q/E, Space stop");
+  cmd->add_option("--gamepad", o->gamepad, "steer a command policy with GLFW gamepad INDEX (left stick vx/vy, right stick yaw)");
+  cmd->add_option("--command-udp", o->command_udp, "steer a command policy by UDP velocity packets on [HOST:]PORT (docs/deploy.md)");
+  cmd->add_option("--command-key-file", o->command_key_file, "shared key the --command-udp packets are tagged with");
+  cmd->add_flag("--remote", o->remote, "steer a command policy with the A1's handheld remote (unitree-a1:// only)");
+  cmd->add_option("--command-timeout", o->command_timeout, "seconds without a UDP packet or remote state before the command is zero (0.5)");
+  cmd->add_option("--vx-range", o->vx_range, "MIN:MAX m/s the source may ask, within the trained range (default: it)");
+  cmd->add_option("--vy-range", o->vy_range, "MIN:MAX m/s, as --vx-range");
+  cmd->add_option("--yaw-rate-range", o->yaw_rate_range, "MIN:MAX rad/s, as --vx-range");
+  cmd->callback([o, cmd] {
+    o->gamepad_given = cmd->count("--gamepad") > 0;
+    run(*o);
+  });
 }
 
 }  // namespace ftquad::cli

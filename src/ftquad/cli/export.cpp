@@ -17,13 +17,13 @@ void add_export(CLI::App& app) {
   cmd->callback([checkpoint, out, format] {
     if (*format == "onnx") {
       deploy::export_onnx(*checkpoint, *out);
-      std::cout << "wrote " << *out << ": ONNX (opset 13), history [batch, H, 42] -> actions [batch, 12], deployment data as metadata_props\n";
+      std::cout << "wrote " << *out << ": ONNX (opset 13), history [batch, H, obs_dim] -> actions [batch, 12], deployment data as metadata_props\n";
       return;
     }
     deploy::export_policy(*checkpoint, *out);
     const deploy::ExportedPolicy check(*out);  // what a controller will load
-    std::cout << "wrote " << *out << ": history [batch, " << check.info().history << ", 42] -> 12 actions, control dt "
-              << check.info().control_dt << " s\n";
+    std::cout << "wrote " << *out << ": history [batch, " << check.info().history << ", " << check.info().obs_dim() << "] -> 12 actions"
+              << (check.info().commands ? " (o_t ends with the velocity command)" : "") << ", control dt " << check.info().control_dt << " s\n";
   });
 }
 

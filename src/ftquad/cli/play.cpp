@@ -18,8 +18,10 @@
 #include "ftquad/deploy/realtime.h"
 #include "ftquad/env/layout.h"
 #include "ftquad/env/observation.h"
+#include "ftquad/env/steering.h"
 #include "ftquad/rl/checkpoint.h"
 #include "ftquad/rl/env_tensors.h"
+#include "ftquad/viewer/gamepad.h"
 #include "ftquad/viewer/renderer.h"
 #include "ftquad/viewer/video.h"
 
@@ -75,8 +77,19 @@ std::vector<ScriptedKey> parse_keys(const std::string& text, double* total) {
   return out;
 }
 
-// Steps of one key press, and the dead zone of a stick.
-constexpr double kVxStep = 0.25, kVyStep = 0.1, kYawStep = 0.5, kDeadZone = 0.1;
+// A steering key of the window (or the script), if `key` is one.
+std::optional<Steer> steer_of(int key) {
+  switch (key) {
+    case GLFW_KEY_W: case GLFW_KEY_UP: return Steer::kFaster;
+    case GLFW_KEY_S: case GLFW_KEY_DOWN: return Steer::kSlower;
+    case GLFW_KEY_A: case GLFW_KEY_LEFT: return Steer::kLeft;
+    case GLFW_KEY_D: case GLFW_KEY_RIGHT: return Steer::kRight;
+    case GLFW_KEY_Q: return Steer::kTurnLeft;
+    case GLFW_KEY_E: return Steer::kTurnRight;
+    case GLFW_KEY_SPACE: return Steer::kStop;
+    default: return std::nullopt;
+  }
+}
 
 const std::vector<std::string> kTerrains = {"flat", "smooth_slope", "rough_slope", "discrete", "stairs"};
 
@@ -94,8 +107,7 @@ class Player {
     if (o.gamepad >= 0 && !commands_) throw InputError("--gamepad steers a command policy; this one takes no command");
     renderer_ = std::make_unique<viewer::Renderer>(env_->scene().model(), o.width, o.height, !o.headless);
     renderer_->follow(env_->scene().robot().trunk_body);
-    if (o.gamepad >= 0 && (o.gamepad > GLFW_JOYSTICK_LAST || !glfwJoystickIsGamepad(o.gamepad)))
-      throw InputError("--gamepad " + std::to_string(o.gamepad) + ": no gamepad there (GLFW lists none at that index)");
+    if (o.gamepad >= 0) gamepad_.emplace(o.gamepad);
     if (commands_) set_command({0, 0, 0});
   }
 
@@ -113,7 +125,7 @@ class Player {
     long k = 0;
     for (long tick = 0; k < steps; ++tick) {
       for (; next_key < script_.size() && script_[next_key].at <= k * dt + 1e-9; ++next_key) press(script_[next_key].key);
-      if (o_.gamepad >= 0) read_gamepad();
+      if (gamepad_) read_gamepad();
       if (!o_.headless) {
         if (renderer_->closed() || !handle_keys()) break;
         renderer_->show(env_->data(0), overlay());
@@ -177,9 +189,7 @@ class Player {
   }
 
   void set_command(const Command& c) {
-    const CommandSpec& spec = env_->spec().task.commands;
-    command_ = {std::clamp(c[0], spec.vx.first, spec.vx.second), std::clamp(c[1], spec.vy.first, spec.vy.second),
-                std::clamp(c[2], spec.yaw_rate.first, spec.yaw_rate.second)};
+    command_ = clamp_command(env_->spec().task.commands, c);
     CommandState s;
     s.command = command_;
     env_->set_command(0, s);
@@ -187,16 +197,9 @@ class Player {
 
   // Left stick: vx (up) and vy (left); right stick: yaw rate (left), scaled to the ranges.
   void read_gamepad() {
-    GLFWgamepadstate pad;
-    if (!glfwGetGamepadState(o_.gamepad, &pad)) {
-      set_command({0, 0, 0});  // unplugged: stop
-      return;
-    }
-    auto axis = [&pad](int a) { return std::abs(pad.axes[a]) < kDeadZone ? 0.0 : -static_cast<double>(pad.axes[a]); };
-    auto scaled = [](double u, const std::pair<double, double>& r) { return u >= 0 ? u * r.second : -u * r.first; };
-    const CommandSpec& spec = env_->spec().task.commands;
-    set_command({scaled(axis(GLFW_GAMEPAD_AXIS_LEFT_Y), spec.vx), scaled(axis(GLFW_GAMEPAD_AXIS_LEFT_X), spec.vy),
-                 scaled(axis(GLFW_GAMEPAD_AXIS_RIGHT_X), spec.yaw_rate)});
+    const std::optional<viewer::Sticks> s = gamepad_->read();
+    if (!s) return set_command({0, 0, 0});  // unplugged: stop
+    set_command(stick_command(env_->spec().task.commands, s->forward, s->left, s->turn_left));
   }
 
   // False when the user quits.
@@ -208,19 +211,11 @@ class Player {
 
   // One key, from the window or the script; false: quit.
   bool press(int key) {
-    const Command& c = command_;
-    if (commands_) {
-      switch (key) {
-        case GLFW_KEY_W: case GLFW_KEY_UP: set_command({c[0] + kVxStep, c[1], c[2]}); return true;
-        case GLFW_KEY_S: case GLFW_KEY_DOWN: set_command({c[0] - kVxStep, c[1], c[2]}); return true;
-        case GLFW_KEY_A: case GLFW_KEY_LEFT: set_command({c[0], c[1] + kVyStep, c[2]}); return true;
-        case GLFW_KEY_D: case GLFW_KEY_RIGHT: set_command({c[0], c[1] - kVyStep, c[2]}); return true;
-        case GLFW_KEY_Q: set_command({c[0], c[1], c[2] + kYawStep}); return true;
-        case GLFW_KEY_E: set_command({c[0], c[1], c[2] - kYawStep}); return true;
-        case GLFW_KEY_SPACE: set_command({0, 0, 0}); return true;
-        default: break;
+    if (commands_)
+      if (const std::optional<Steer> s = steer_of(key)) {
+        set_command(steer(env_->spec().task.commands, command_, *s));
+        return true;
       }
-    }
     switch (key) {
       case GLFW_KEY_ESCAPE: return false;
       case GLFW_KEY_J: joint_ = (joint_ + 1) % kNumJoints; break;
@@ -251,7 +246,7 @@ class Player {
       << (fell_ ? "   fell " + std::to_string(fell_) + "x (reset)" : "   up") << "\n";
     if (commands_)
       s << "command vx " << command_[0] << " vy " << command_[1] << " m/s  yaw " << command_[2] << " rad/s"
-        << "   (W/S A/D Q/E, Space stop" << (o_.gamepad >= 0 ? ", gamepad" : "") << ")\n";
+        << "   (W/S A/D Q/E, Space stop" << (gamepad_ ? ", gamepad" : "") << ")\n";
     s << "measured vx " << v[0] << " vy " << v[1] << " m/s  yaw " << v[2] << " rad/s\n"
       << "joint " << env_->spec().robot.joints[joint_] << " (J/K)   L lock   U free all   R reset   T terrain   F follow   P pause   Esc quit\n";
     for (int e = 0; e < f.count; ++e)
@@ -264,6 +259,7 @@ class Player {
   Config cfg_;
   std::unique_ptr<VecEnv> env_;
   std::unique_ptr<viewer::Renderer> renderer_;
+  std::optional<viewer::Gamepad> gamepad_;
   int terrain_ = 0, joint_ = 0, fell_ = 0;
   bool follow_ = true, paused_ = false, commands_ = false;
   Command command_{};

@@ -13,7 +13,8 @@ namespace ftquad::deploy {
 void require_command_match(const DeployInfo& info, bool command_source) {
   if (info.commands && !command_source)
     throw InputError("this policy takes a velocity command (o_t[" + std::to_string(kObsDim) + ":" + std::to_string(info.obs_dim()) +
-                     "]) and the controller has no command source: deploy a policy trained with task.commands off");
+                     "]) and the controller has no command source: give one (--keyboard, --gamepad INDEX, --command-udp PORT or, "
+                     "with unitree-a1://, --remote)");
   if (!info.commands && command_source) throw InputError("this policy takes no velocity command: drop the command source");
 }
 
@@ -29,7 +30,7 @@ Controller::Controller(const DeployInfo& info, PolicyFn policy, RobotInterface& 
       safety_(options.limits, info),
       history_(info.history, info.obs_dim()),
       obs_(info.obs_dim(), 0.0f) {
-  require_command_match(info, false);
+  require_command_match(info, options.command != nullptr);
   if (!(options.seconds > 0)) throw InputError("--seconds must be positive");
   if (!(options.startup_s >= 0)) throw InputError("--startup must not be negative");
   if (options.softlocks.size() > static_cast<size_t>(FailureState::kMax)) throw InputError("at most 12 softlocks");
@@ -41,8 +42,27 @@ Controller::Controller(const DeployInfo& info, PolicyFn policy, RobotInterface& 
 
 void Controller::observe() {
   const RobotState& s = *state_;
-  build_observation(info_.obs, info_.default_pose, {s.q.data(), s.qdot.data(), body_gravity(s.quat.data()), s.contacts, last_action_.data()},
+  build_observation(info_.obs, info_.default_pose,
+                    {s.q.data(), s.qdot.data(), body_gravity(s.quat.data()), s.contacts, last_action_.data(),
+                     info_.commands ? command_.data() : nullptr},
                     nullptr, obs_.data());
+}
+
+// The source is read every tick (a UDP source drains its socket); stale: a zero command.
+void Controller::take_command(double t, const std::optional<RobotState>& fresh) {
+  if (!options_.command) return;
+  const std::optional<Command> c = options_.command->poll(t, fresh ? &*fresh : nullptr);
+  command_live_ = c.has_value();
+  command_ = c ? clamp_command(info_.command_ranges, *c) : Command{0, 0, 0};
+}
+
+// While the policy drives, the supervisor reports the source going stale and coming back.
+void Controller::supervise_command(double t) {
+  if (!options_.command || phase_ != Phase::kPolicy) return;
+  if (auto e = safety_.check_command(command_live_, options_.command->name())) {
+    command_events_.push_back(*e);
+    command_event_times_.push_back(t);
+  }
 }
 
 MotorCommand Controller::startup_command(double t) const {
@@ -81,6 +101,7 @@ MotorCommand Controller::tick(const std::optional<RobotState>& fresh, bool misse
   const double t = ticks_ * info_.control_dt;
   ++ticks_;
   if (fresh) state_ = fresh;
+  take_command(t, fresh);
   inference_us_ = 0;
   MotorCommand command = MotorCommand::damping();
   bool acted = false;
@@ -115,6 +136,7 @@ MotorCommand Controller::tick(const std::optional<RobotState>& fresh, bool misse
     phase_ = Phase::kDamping;
     command = MotorCommand::damping();
   }
+  supervise_command(t);
   return command;
 }
 
@@ -128,6 +150,7 @@ nlohmann::json Controller::run() {
     double late_us, cycle_us, inference_us;
     bool missed, has_position;
     std::array<double, 3> position;
+    Command command;
   };
   std::vector<TickRecord> records;
   std::vector<double> inference;
@@ -148,7 +171,7 @@ nlohmann::json Controller::run() {
     misses += missed;
     if (inference_us_ > 0) inference.push_back(inference_us_);
     records.push_back({phase_, options_.realtime ? (woke - deadline) * 1e6 : 0.0, (done - woke) * 1e6, inference_us_, missed,
-                       state_.has_value(), state_ ? state_->position : std::array<double, 3>{}});
+                       state_.has_value(), state_ ? state_->position : std::array<double, 3>{}, command_});
   }
   for (int n = 0; n < 3; ++n) robot_.send(MotorCommand::damping());  // never leave the robot on the last target
 
@@ -162,11 +185,15 @@ nlohmann::json Controller::run() {
                      {"inference_us", r.inference_us},
                      {"missed", r.missed},
                      {"position", r.has_position ? nlohmann::json(r.position) : nlohmann::json()}});
+    if (options_.command) ticks.back()["command"] = r.command;
   }
 
-  nlohmann::json events = nlohmann::json::array();
-  for (size_t e = 0; e < events_.size(); ++e)
-    events.push_back({{"t", event_times_[e]}, {"reason", events_[e].reason}, {"detail", events_[e].detail}});
+  auto event_list = [](const std::vector<SafetyEvent>& list, const std::vector<double>& times) {
+    nlohmann::json out = nlohmann::json::array();
+    for (size_t e = 0; e < list.size(); ++e) out.push_back({{"t", times[e]}, {"reason", list[e].reason}, {"detail", list[e].detail}});
+    return out;
+  };
+  const nlohmann::json events = event_list(events_, event_times_);
   nlohmann::json locks = nlohmann::json::array();
   const FailureState& ls = softlocks_;
   for (int e = 0; e < ls.count; ++e)
@@ -183,7 +210,7 @@ nlohmann::json Controller::run() {
     velocity = distance / policy_time;
   }
   const char* stopped_by = operator_stop_ ? "remote" : options_.stop && *options_.stop ? "signal" : nullptr;
-  const nlohmann::json summary = {{"survived", events_.empty()},
+  nlohmann::json summary = {{"survived", events_.empty()},
                                   {"stopped_by", stopped_by ? nlohmann::json(stopped_by) : nlohmann::json()},
                                   {"safety_reason", events_.empty() ? nlohmann::json() : nlohmann::json(events_[0].reason)},
                                   {"seconds", k * dt},
@@ -195,8 +222,19 @@ nlohmann::json Controller::run() {
                                   {"inference_us_p99", percentile(inference, 99)},
                                   {"rejected_packets", robot_.rejected_packets()},
                                   {"robot_rejected_commands", state_ ? state_->rejected_commands : 0}};
-  return {{"control_dt", dt}, {"startup_s", options_.startup_s}, {"softlocks", locks},
-          {"events", events}, {"summary", summary}, {"ticks", ticks}};
+  nlohmann::json log = {{"control_dt", dt}, {"startup_s", options_.startup_s}, {"softlocks", locks},
+                        {"events", events}, {"ticks", ticks}};
+  if (options_.command) {
+    const long stale = std::count_if(command_events_.begin(), command_events_.end(),
+                                     [](const SafetyEvent& e) { return e.reason == "stale_command"; });
+    summary["command_source"] = options_.command->name();
+    summary["stale_commands"] = stale;
+    log["command_events"] = event_list(command_events_, command_event_times_);
+    log["command_source"] = options_.command->log();
+    log["command_source"]["name"] = options_.command->name();
+  }
+  log["summary"] = summary;
+  return log;
 }
 
 }  // namespace ftquad::deploy

@@ -5,12 +5,14 @@
 // pose; then the policy takes over (its history starting afresh, as at an episode start).
 // Softlocks (the paper's physical test: the failed joint's target is clamped into its failure
 // range around its angle at the failure time) and the safety supervisor, which can switch to
-// damping.
+// damping. A command policy takes its velocity command from one CommandSource, polled every
+// tick; while the source is stale the command is zero and the supervisor says so.
 #include <atomic>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <vector>
 
+#include "ftquad/deploy/command_source.h"
 #include "ftquad/deploy/deploy_info.h"
 #include "ftquad/deploy/history.h"
 #include "ftquad/deploy/robot_interface.h"
@@ -32,6 +34,8 @@ struct DeployOptions {
   // With a robot that has the A1's remote: after the start-up, hold the default pose until
   // the operator's start chord. The stop chord ends the run in damping whatever this says.
   bool start_on_remote = false;
+  // Where a command policy's command comes from (required for one, refused for any other).
+  CommandSource* command = nullptr;
 };
 
 // The A1 remote's chords: L2 + A starts the policy (start_on_remote), L2 + B stops the run.
@@ -60,11 +64,15 @@ class Controller {
   const float* observation() const { return obs_.data(); }
   const ObservationHistory& history() const { return history_; }
   const std::vector<SafetyEvent>& events() const { return events_; }
+  const std::vector<SafetyEvent>& command_events() const { return command_events_; }
+  const Command& command() const { return command_; }  // what o_t carries (a command policy)
   const FailureState& softlocks() const { return softlocks_; }
   double last_inference_us() const { return inference_us_; }
 
  private:
   void observe();
+  void take_command(double t, const std::optional<RobotState>& fresh);
+  void supervise_command(double t);
   MotorCommand startup_command(double t) const;
   MotorCommand policy_command(double t);
 
@@ -81,6 +89,10 @@ class Controller {
   std::vector<float> obs_;
   std::vector<SafetyEvent> events_;
   std::vector<double> event_times_;
+  std::vector<SafetyEvent> command_events_;
+  std::vector<double> command_event_times_;
+  Command command_{};
+  bool command_live_ = false;
   Phase phase_ = Phase::kStartup;
   long ticks_ = 0;
   double inference_us_ = 0;

@@ -19,6 +19,7 @@ struct DeployInfo {
   double max_tilt_deg = 0;                   // the training termination tilt
   ObsSpec obs;                               // scales (deployment adds no noise)
   bool commands = false;                     // o_t ends with a velocity command (task.commands)
+  CommandSpec command_ranges;                // with commands: the trained vx, vy and yaw_rate ranges
 
   int obs_dim() const { return kObsDim + (commands ? kCommandDim : 0); }
 };

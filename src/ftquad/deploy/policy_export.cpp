@@ -97,6 +97,9 @@ nlohmann::json metadata(const DeployInfo& d) {
           {"obs_dim", static_cast<int64_t>(d.obs_dim())},
           {"takes_command", static_cast<int64_t>(d.commands)},
           {"command_offset", static_cast<int64_t>(d.commands ? kObsDim : -1)},
+          {"command_ranges", std::vector<double>{d.command_ranges.vx.first, d.command_ranges.vx.second, d.command_ranges.vy.first,
+                                                 d.command_ranges.vy.second, d.command_ranges.yaw_rate.first,
+                                                 d.command_ranges.yaw_rate.second}},
           {"action_dim", static_cast<int64_t>(kNumJoints)},
           {"max_tilt_deg", d.max_tilt_deg},
           {"obs_layout", groups},
@@ -134,6 +137,15 @@ DeployInfo read_info(const torch::jit::Module& m) {
   d.max_tilt_deg = m.attr("max_tilt_deg").toDouble();
   // Exports from before commands have no takes_command: they take none.
   d.commands = m.hasattr("takes_command") && m.attr("takes_command").toInt() == 1;
+  if (d.commands) {
+    if (!m.hasattr("command_ranges") || m.attr("command_ranges").toDoubleList().size() != 6)
+      throw InputError("this export takes a command but does not record its ranges (command_ranges): export it again");
+    const auto r = m.attr("command_ranges").toDoubleList();
+    d.command_ranges.enabled = true;
+    d.command_ranges.vx = {r.get(0), r.get(1)};
+    d.command_ranges.vy = {r.get(2), r.get(3)};
+    d.command_ranges.yaw_rate = {r.get(4), r.get(5)};
+  }
   const auto scales = m.attr("obs_scales").toDoubleList();
   const size_t groups = d.commands ? 6 : 5;
   if (scales.size() != groups || m.attr("obs_dim").toInt() != d.obs_dim() || m.attr("action_dim").toInt() != kNumJoints)
@@ -169,6 +181,7 @@ DeployInfo deploy_info(const Config& config) {
   d.max_tilt_deg = spec.task.max_tilt_deg;
   d.obs = spec.obs;
   d.commands = spec.task.commands.enabled;
+  if (d.commands) d.command_ranges = spec.task.commands;
   return d;
 }
 

@@ -103,6 +103,17 @@ struct Wire<CommandPacket> {
   }
 };
 
+template <>
+struct Wire<VelocityPacket> {
+  static constexpr size_t kSize = kVelocitySize;
+  static constexpr uint32_t kMagic = kVelocityMagic;
+  template <typename P, typename F>  // P: [const] VelocityPacket
+  static void body(P& p, F&& f) {
+    f(p.mode), f(p.vx), f(p.vy), f(p.yaw_rate);
+  }
+  static bool mode_known(uint8_t m) { return m <= static_cast<uint8_t>(VelocityMode::kWalk); }
+};
+
 template <typename T>  // a number or an array of numbers
 bool finite(const T& v) {
   if constexpr (std::is_floating_point_v<T>) {
@@ -162,10 +173,14 @@ PacketError decode_packet(const uint8_t* data, size_t size, Packet& out, const P
 
 std::vector<uint8_t> encode(const StatePacket& p, const PacketAuth& auth) { return encode_packet(p, auth); }
 std::vector<uint8_t> encode(const CommandPacket& p, const PacketAuth& auth) { return encode_packet(p, auth); }
+std::vector<uint8_t> encode(const VelocityPacket& p, const PacketAuth& auth) { return encode_packet(p, auth); }
 PacketError decode(const uint8_t* data, size_t size, StatePacket& out, const PacketAuth& auth) {
   return decode_packet(data, size, out, auth);
 }
 PacketError decode(const uint8_t* data, size_t size, CommandPacket& out, const PacketAuth& auth) {
+  return decode_packet(data, size, out, auth);
+}
+PacketError decode(const uint8_t* data, size_t size, VelocityPacket& out, const PacketAuth& auth) {
   return decode_packet(data, size, out, auth);
 }
 

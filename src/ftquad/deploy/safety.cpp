@@ -25,6 +25,13 @@ std::optional<SafetyEvent> SafetySupervisor::check(const SafetyInputs& in) {
   return event;
 }
 
+std::optional<SafetyEvent> SafetySupervisor::check_command(bool live, const std::string& source) {
+  if (live == command_live_) return std::nullopt;
+  command_live_ = live;
+  if (live) return SafetyEvent{"command_resumed", source + " gives commands again"};
+  return SafetyEvent{"stale_command", source + " gives no command: a zero command (stand still) until it does"};
+}
+
 std::optional<SafetyEvent> SafetySupervisor::find(const SafetyInputs& in) const {
   if (in.robot_fault) return *in.robot_fault;
   if (stale_ > limits_.max_stale_ticks)

@@ -2,7 +2,9 @@
 // The controller's safety supervisor: on a non-finite observation or action, a joint beyond
 // its range, excessive tilt, stale state (more than `max_stale_ticks` ticks in a row without
 // a fresh packet) or a run of missed deadlines it trips, says why, and stays tripped: from
-// then on the controller only sends damping.
+// then on the controller only sends damping. A command policy's command source that goes
+// stale (and comes back) it reports without tripping: the controller asks for a zero
+// command, standing still, meanwhile.
 #include <optional>
 #include <string>
 
@@ -34,6 +36,9 @@ class SafetySupervisor {
   // Returns the event when this tick trips the supervisor.
   std::optional<SafetyEvent> check(const SafetyInputs& in);
   bool tripped() const { return tripped_; }
+  // The command source's state this tick: an event ("stale_command" or "command_resumed")
+  // when it changed; the first call with a stale source reports it too.
+  std::optional<SafetyEvent> check_command(bool live, const std::string& source);
 
  private:
   std::optional<SafetyEvent> find(const SafetyInputs& in) const;
@@ -41,6 +46,7 @@ class SafetySupervisor {
   DeployInfo info_;
   int stale_ = 0, missed_ = 0;
   bool tripped_ = false;
+  bool command_live_ = true;
 };
 
 }  // namespace ftquad::deploy
