@@ -1,4 +1,4 @@
-cmake_minimum_required(VERSION 3.16)
+cmake_minimum_required(VERSION 3.17)
 project(ftquad CXX)
 
 set(CMAKE_CXX_STANDARD 17)
@@ -48,86 +48,51 @@ pkg_check_modules(TINYXML2 REQUIRED IMPORTED_TARGET tinyxml2)  # reading robot m
 # Where `ftquad` finds configs/ when no path is given (FTQUAD_CONFIG_DIR overrides it).
 set(FTQUAD_CONFIG_DIR "${CMAKE_SOURCE_DIR}/configs")
 
-add_library(ftquad_common
-  src/ftquad/common/config.cpp
-  src/ftquad/common/io.cpp
-  src/ftquad/common/percentile.cpp
-  src/ftquad/common/thread_pool.cpp)
+include(cmake/sources.cmake)
+ftquad_sources(${CMAKE_SOURCE_DIR})
+
+add_library(ftquad_common ${FTQUAD_COMMON_SOURCES})
 target_include_directories(ftquad_common PUBLIC src)
 target_compile_definitions(ftquad_common PRIVATE FTQUAD_CONFIG_DIR="${FTQUAD_CONFIG_DIR}")
 target_link_libraries(ftquad_common PUBLIC yaml-cpp Threads::Threads)
 
-add_library(ftquad_robot src/ftquad/robot/robot.cpp src/ftquad/robot/actuators.cpp)
+add_library(ftquad_robot ${FTQUAD_ROBOT_SOURCES})
 target_link_libraries(ftquad_robot PUBLIC ftquad_common mujoco_lib)
 
-add_library(ftquad_terrain src/ftquad/terrain/terrain.cpp src/ftquad/terrain/tiles.cpp)
+add_library(ftquad_terrain ${FTQUAD_TERRAIN_SOURCES})
 target_link_libraries(ftquad_terrain PUBLIC ftquad_common)
 
-add_library(ftquad_env
-  src/ftquad/env/scene.cpp
-  src/ftquad/env/env_config.cpp
-  src/ftquad/env/command.cpp
-  src/ftquad/env/steering.cpp
-  src/ftquad/env/randomization.cpp
-  src/ftquad/env/failure.cpp
-  src/ftquad/env/observation.cpp
-  src/ftquad/env/reward.cpp
-  src/ftquad/env/vec_env.cpp
-  src/ftquad/env/layout.cpp
-  src/ftquad/env/physics_bench.cpp
-  src/ftquad/env/sim_fault.cpp)
+add_library(ftquad_env ${FTQUAD_ENV_SOURCES})
 target_link_libraries(ftquad_env PUBLIC ftquad_robot ftquad_terrain nlohmann_json::nlohmann_json PRIVATE PkgConfig::TINYXML2)
 # The env and what it stands on also go into the Python module, a shared library.
 set_target_properties(ftquad_common ftquad_robot ftquad_terrain ftquad_env PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-# LibTorch starts here: env, terrain and robot stay free of it (and quick to compile).
-# The schedule, curricula, metrics and progress files include no LibTorch headers.
-add_library(ftquad_rl
-  src/ftquad/rl/method.cpp
-  src/ftquad/rl/networks.cpp
-  src/ftquad/rl/rollout.cpp
-  src/ftquad/rl/ppo.cpp
-  src/ftquad/rl/adaptor_regression.cpp
-  src/ftquad/rl/checkpoint.cpp
-  src/ftquad/rl/archive_check.cpp
-  src/ftquad/rl/schedule.cpp
-  src/ftquad/rl/curriculum.cpp
-  src/ftquad/rl/penalty_curriculum.cpp
-  src/ftquad/rl/metrics.cpp
-  src/ftquad/rl/progress.cpp
-  src/ftquad/rl/episodes.cpp
-  src/ftquad/rl/evaluate.cpp
-  src/ftquad/rl/data_parallel.cpp
-  src/ftquad/rl/trainer.cpp)
+# rl's parts without LibTorch: the methods, schedules, curricula, metrics, progress and the
+# run's spec (rl/runner/train_run.h), for eval's statistics and the report.
+add_library(ftquad_rl_spec ${FTQUAD_RL_SPEC_SOURCES})
+target_link_libraries(ftquad_rl_spec PUBLIC ftquad_env nlohmann_json::nlohmann_json)
+
+# LibTorch starts here: env, terrain and robot stay free of it (and quick to compile). rl's
+# parts (docs/extending.md): parallel/, algorithm/, checkpoint/, runner/.
+add_library(ftquad_rl ${FTQUAD_RL_CHECKPOINT_SOURCES} ${FTQUAD_RL_SOURCES})
 # c10d's Gloo process group is declared only with this set (the headers come from libgloo-dev).
-set_source_files_properties(src/ftquad/rl/data_parallel.cpp PROPERTIES COMPILE_DEFINITIONS USE_C10D_GLOO)
+set_source_files_properties(${CMAKE_SOURCE_DIR}/src/ftquad/rl/parallel/data_parallel.cpp PROPERTIES COMPILE_DEFINITIONS USE_C10D_GLOO)
 find_package(ZLIB REQUIRED)  # CRC-32: archives' entries (rl), the robot protocol's packets (deploy)
-target_link_libraries(ftquad_rl PUBLIC ftquad_env ${TORCH_LIBRARIES} nlohmann_json::nlohmann_json PRIVATE ZLIB::ZLIB)
+target_link_libraries(ftquad_rl PUBLIC ftquad_rl_spec ${TORCH_LIBRARIES} nlohmann_json::nlohmann_json PRIVATE ZLIB::ZLIB)
 
-# The paper's experiments, the report and the reproduction on top of training.
-add_library(ftquad_eval
-  src/ftquad/eval/stats.cpp
-  src/ftquad/eval/survival.cpp
-  src/ftquad/eval/protocol_kind.cpp
-  src/ftquad/eval/protocols.cpp
-  src/ftquad/eval/result.cpp
-  src/ftquad/eval/svg.cpp
-  src/ftquad/eval/gait.cpp
-  src/ftquad/eval/report.cpp
-  src/ftquad/eval/reproduce.cpp)
-target_link_libraries(ftquad_eval PUBLIC ftquad_rl)
+# The paper's experiments on actors (env/episodes.h), their statistics, the result files and
+# the report: no LibTorch.
+add_library(ftquad_eval_stats ${FTQUAD_EVAL_STATS_SOURCES})
+target_link_libraries(ftquad_eval_stats PUBLIC ftquad_rl_spec)
+include(cmake/embed.cmake)
+ftquad_embed_report_data(ftquad_eval_stats ${CMAKE_SOURCE_DIR})
 
-add_library(ftquad_cli_lib
-  src/ftquad/cli/info.cpp
-  src/ftquad/cli/rollout.cpp
-  src/ftquad/cli/bench.cpp
-  src/ftquad/cli/bench_learn.cpp
-  src/ftquad/cli/op_profile.cpp
-  src/ftquad/cli/train.cpp
-  src/ftquad/cli/launcher.cpp
-  src/ftquad/cli/eval.cpp
-  src/ftquad/cli/analysis.cpp
-  src/ftquad/cli/signals.cpp)
+# Trained policies as eval's agents (agent_loader.cpp, the one eval file with LibTorch) and
+# the reproduction, which trains.
+add_library(ftquad_eval ${FTQUAD_EVAL_SOURCES})
+target_link_libraries(ftquad_eval PUBLIC ftquad_eval_stats ftquad_rl)
+
+add_library(ftquad_cli_lib ${FTQUAD_CLI_SOURCES})
 target_link_libraries(ftquad_cli_lib PUBLIC ftquad_eval CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 add_executable(ftquad src/ftquad/cli/main.cpp)
@@ -135,36 +100,14 @@ target_link_libraries(ftquad PRIVATE ftquad_cli_lib)
 
 # Deployment: export and the real-time controller, robot protocol and simulated robot. Only
 # policy_export.cpp includes LibTorch.
-add_library(ftquad_deploy
-  src/ftquad/deploy/policy_export.cpp
-  src/ftquad/deploy/policy_graph.cpp
-  src/ftquad/deploy/protocol.cpp
-  src/ftquad/deploy/packet_auth.cpp
-  src/ftquad/deploy/udp.cpp
-  src/ftquad/deploy/robot_interface.cpp
-  src/ftquad/deploy/sim_robot.cpp
-  src/ftquad/deploy/sim_server.cpp
-  src/ftquad/deploy/unitree_a1.cpp
-  src/ftquad/deploy/a1_robot.cpp
-  src/ftquad/deploy/realtime.cpp
-  src/ftquad/deploy/safety.cpp
-  src/ftquad/deploy/command_source.cpp
-  src/ftquad/deploy/history.cpp
-  src/ftquad/deploy/controller.cpp)
+add_library(ftquad_deploy ${FTQUAD_DEPLOY_WIRE_SOURCES} ${FTQUAD_DEPLOY_SOURCES})
 target_link_libraries(ftquad_deploy PUBLIC ftquad_rl nlohmann_json::nlohmann_json PRIVATE PkgConfig::SODIUM ZLIB::ZLIB)
 
 # The viewer: MuJoCo's renderer in a GLFW window, and mp4 through ffmpeg.
 find_package(glfw3 REQUIRED)
-add_library(ftquad_viewer src/ftquad/viewer/renderer.cpp src/ftquad/viewer/video.cpp src/ftquad/viewer/gamepad.cpp)
+add_library(ftquad_viewer ${FTQUAD_VIEWER_SOURCES})
 target_link_libraries(ftquad_viewer PUBLIC ftquad_env glfw)
 
-target_sources(ftquad_cli_lib PRIVATE
-  src/ftquad/cli/export.cpp
-  src/ftquad/cli/infer.cpp
-  src/ftquad/cli/bench_infer.cpp
-  src/ftquad/cli/simrobot.cpp
-  src/ftquad/cli/deploy.cpp
-  src/ftquad/cli/play.cpp)
 target_link_libraries(ftquad_cli_lib PUBLIC ftquad_deploy ftquad_viewer)
 
 # The Python module `ftquad` (the env alone, no LibTorch) in build/python, for Debian's
@@ -183,34 +126,31 @@ foreach(file __init__.py gym.py rsl_rl_env.py teacher.py)
   configure_file(src/ftquad/python/${file} ${CMAKE_BINARY_DIR}/python/ftquad/${file} COPYONLY)
 endforeach()
 
+# One test program per layer, its tests labelled with the layer: `ctest -L core` runs the
+# core's alone, and `make test-core` builds only what they need (no LibTorch).
 enable_testing()
 find_package(GTest REQUIRED)
-add_executable(ftquad_tests
-  tests/test_config.cpp
-  tests/test_robot.cpp
-  tests/test_terrain.cpp
-  tests/test_failure.cpp
-  tests/test_env.cpp
-  tests/test_rl.cpp
-  tests/test_cli.cpp
-  tests/test_eval.cpp
-  tests/test_deploy.cpp
-  tests/test_command_source.cpp
-  tests/test_unitree_a1.cpp
-  tests/test_crash.cpp
-  tests/test_data_parallel.cpp
-  tests/test_sim_fault.cpp)
-target_link_libraries(ftquad_tests PRIVATE ftquad_cli_lib GTest::gtest_main)
-target_compile_definitions(ftquad_tests PRIVATE
-  FTQUAD_BINARY="$<TARGET_FILE:ftquad>" FTQUAD_SOURCE_DIR="${CMAKE_SOURCE_DIR}" FTQUAD_BUILD_DIR="${CMAKE_BINARY_DIR}")
 include(GoogleTest)
-gtest_discover_tests(ftquad_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-Load.*:PlayCli.*")
-# Under ASan, Mesa's GL driver leaks 112 bytes from a module it has unloaded by exit, which
-# LeakSanitizer cannot name to suppress.
-gtest_discover_tests(ftquad_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "PlayCli.*"
-                     PROPERTIES ENVIRONMENT "$<$<BOOL:${FTQUAD_ASAN}>:ASAN_OPTIONS=detect_leaks=0>")
-# The test that loads every core runs alone, so that it slows no timing-sensitive test.
-gtest_discover_tests(ftquad_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "Load.*" PROPERTIES RUN_SERIAL TRUE)
+function(ftquad_layer_tests layer library)
+  add_executable(ftquad_tests_${layer} ${ARGN})
+  target_include_directories(ftquad_tests_${layer} PRIVATE tests)
+  target_link_libraries(ftquad_tests_${layer} PRIVATE ${library} GTest::gtest_main)
+  target_compile_definitions(ftquad_tests_${layer} PRIVATE
+    FTQUAD_BINARY="$<TARGET_FILE:ftquad>" FTQUAD_SOURCE_DIR="${CMAKE_SOURCE_DIR}" FTQUAD_BUILD_DIR="${CMAKE_BINARY_DIR}")
+  gtest_discover_tests(ftquad_tests_${layer} DISCOVERY_TIMEOUT 60 TEST_FILTER "-Load.*:PlayCli.*" PROPERTIES LABELS ${layer})
+  # Under ASan, Mesa's GL driver leaks 112 bytes from a module it has unloaded by exit, which
+  # LeakSanitizer cannot name to suppress.
+  gtest_discover_tests(ftquad_tests_${layer} DISCOVERY_TIMEOUT 60 TEST_FILTER "PlayCli.*"
+                       PROPERTIES LABELS ${layer} ENVIRONMENT "$<$<BOOL:${FTQUAD_ASAN}>:ASAN_OPTIONS=detect_leaks=0>")
+  # The test that loads every core runs alone, so that it slows no timing-sensitive test.
+  gtest_discover_tests(ftquad_tests_${layer} DISCOVERY_TIMEOUT 60 TEST_FILTER "Load.*"
+                       PROPERTIES LABELS ${layer} RUN_SERIAL TRUE)
+endfunction()
+ftquad_layer_tests(core ftquad_env ${FTQUAD_CORE_TESTS})
+ftquad_layer_tests(rl ftquad_rl ${FTQUAD_RL_TESTS})
+ftquad_layer_tests(eval ftquad_eval ${FTQUAD_EVAL_TESTS})
+ftquad_layer_tests(deploy ftquad_cli_lib ${FTQUAD_DEPLOY_TESTS})
+ftquad_layer_tests(cli ftquad_cli_lib ${FTQUAD_CLI_TESTS})
 # The Python tests run in the build folder's venv (scripts/setup.sh: requirements-python.txt)
 # where there is one; without it (build-asan) the tests that need its packages skip.
 set(test_python ${Python_EXECUTABLE})
@@ -226,11 +166,14 @@ if(FTQUAD_ASAN)
   execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so OUTPUT_VARIABLE cxx_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
   list(APPEND python_env "LD_PRELOAD=${asan_runtime} ${cxx_runtime}" "ASAN_OPTIONS=detect_leaks=0")
 endif()
-set_tests_properties(Python.Suite PROPERTIES ENVIRONMENT "${python_env}")
+set_tests_properties(Python.Suite PROPERTIES ENVIRONMENT "${python_env}" LABELS python)
 
 # One precompiled <torch/torch.h> for the files that use LibTorch (cmake/torch_pch.cmake).
 include(cmake/torch_pch.cmake)
-ftquad_precompile_torch(ftquad_rl ftquad_eval ftquad_deploy ftquad_cli_lib ftquad_tests)
+ftquad_precompile_torch(ftquad_rl ftquad_eval ftquad_deploy ftquad_cli_lib ftquad_tests_rl ftquad_tests_eval
+                        ftquad_tests_deploy ftquad_tests_cli)
+ftquad_check_no_torch(ftquad_common ftquad_robot ftquad_terrain ftquad_env ftquad_rl_spec ftquad_eval_stats
+                      ftquad_tests_core)
 
 find_package(benchmark REQUIRED)
 add_executable(ftquad_bench bench/bench_env.cpp)

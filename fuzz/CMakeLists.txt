@@ -3,7 +3,7 @@
 # They compile the parsers' own sources; only the checkpoint reader's target links LibTorch.
 # The simulation core's unit tests (core_tests) are built here too, under the same
 # sanitizers, so that CI compiles the sanitized core once for both (`make check-sanitized`).
-cmake_minimum_required(VERSION 3.16)
+cmake_minimum_required(VERSION 3.17)
 project(ftquad_fuzz CXX)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -27,26 +27,19 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
 pkg_check_modules(TINYXML2 REQUIRED IMPORTED_TARGET tinyxml2)
 
-file(GLOB ENV_SOURCES ${ROOT}/src/ftquad/env/*.cpp)
-add_library(parsers STATIC
-  ${ROOT}/src/ftquad/common/config.cpp ${ROOT}/src/ftquad/common/io.cpp
-  ${ROOT}/src/ftquad/common/percentile.cpp ${ROOT}/src/ftquad/common/thread_pool.cpp
-  ${ROOT}/src/ftquad/robot/robot.cpp ${ROOT}/src/ftquad/robot/actuators.cpp
-  ${ROOT}/src/ftquad/terrain/terrain.cpp ${ROOT}/src/ftquad/terrain/tiles.cpp
-  ${ENV_SOURCES}
-  ${ROOT}/src/ftquad/deploy/protocol.cpp ${ROOT}/src/ftquad/deploy/packet_auth.cpp ${ROOT}/src/ftquad/deploy/unitree_a1.cpp
-  ${ROOT}/src/ftquad/deploy/history.cpp
-  ${ROOT}/src/ftquad/eval/report.cpp ${ROOT}/src/ftquad/eval/stats.cpp ${ROOT}/src/ftquad/eval/svg.cpp
-  ${ROOT}/src/ftquad/eval/protocol_kind.cpp ${ROOT}/src/ftquad/eval/result.cpp ${ROOT}/src/ftquad/rl/method.cpp
-  ${ROOT}/src/ftquad/rl/schedule.cpp)
+include(${ROOT}/cmake/sources.cmake)
+ftquad_sources(${ROOT})
+add_library(parsers STATIC ${FTQUAD_COMMON_SOURCES} ${FTQUAD_ROBOT_SOURCES} ${FTQUAD_TERRAIN_SOURCES} ${FTQUAD_ENV_SOURCES}
+            ${FTQUAD_RL_SPEC_SOURCES} ${FTQUAD_EVAL_STATS_SOURCES} ${FTQUAD_DEPLOY_WIRE_SOURCES})
 target_include_directories(parsers PUBLIC ${ROOT}/src ${MUJOCO_INCLUDE_DIR})
 target_compile_definitions(parsers PRIVATE FTQUAD_CONFIG_DIR="${ROOT}/configs")
+include(${ROOT}/cmake/embed.cmake)
+ftquad_embed_report_data(parsers ${ROOT})
 target_link_libraries(parsers PUBLIC ${MUJOCO_LIBRARY} yaml-cpp nlohmann_json::nlohmann_json Threads::Threads
                       PkgConfig::SODIUM PkgConfig::TINYXML2 ZLIB::ZLIB)
 
 # Checkpoints and policy.pt: the networks and their loader, on Debian's (unsanitized) LibTorch.
-add_library(checkpoint_reader STATIC ${ROOT}/src/ftquad/rl/networks.cpp ${ROOT}/src/ftquad/rl/checkpoint.cpp
-            ${ROOT}/src/ftquad/rl/archive_check.cpp)
+add_library(checkpoint_reader STATIC ${FTQUAD_RL_CHECKPOINT_SOURCES})
 target_link_libraries(checkpoint_reader PUBLIC parsers ${TORCH_LIBRARIES})
 
 foreach(target config packets a1_state history lock report checkpoint)

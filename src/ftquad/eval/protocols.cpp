@@ -1,22 +1,20 @@
 #include "ftquad/eval/protocols.h"
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
 #include "ftquad/common/error.h"
 #include "ftquad/common/rng.h"
+#include "ftquad/env/command.h"
 #include "ftquad/eval/stats.h"
-#include "ftquad/rl/trainer.h"
 #include "ftquad/terrain/terrain.h"
 
 namespace ftquad::eval {
 
 namespace {
 
-using rl::EpisodeRecord;
-using rl::EpisodeSetup;
 using Records = std::vector<EpisodeRecord>;
 
 const char* const kJointTypes[] = {"hip", "thigh", "calf"};
@@ -112,45 +110,8 @@ std::vector<std::string> default_terrains(Protocol protocol) {
   return {"smooth_slope", "rough_slope", "discrete"};
 }
 
-std::string default_label(const rl::LoadedPolicy& policy) {
-  if (policy.standing) return "standing";
-  const Config& c = policy.config;
-  const rl::Method method = rl::method_of(c);
-  std::string kind = std::string("[") + rl::method_label(method) + "]";
-  if (policy.student) {
-    std::string adaptor = c.str("networks.adaptor.kind");
-    std::transform(adaptor.begin(), adaptor.end(), adaptor.begin(), ::toupper);
-    kind += " " + adaptor;
-  } else if (rl::trains_student(method)) {
-    kind += " teacher";
-  }
-  return kind + " " + describe_agent(policy, "").budget_text();
-}
-
-AgentInfo describe_agent(const rl::LoadedPolicy& policy, const std::string& checkpoint) {
-  const Config& c = policy.config;
-  AgentInfo a;
-  a.checkpoint = checkpoint;
-  a.policy = policy.standing ? "standing" : policy.student ? "student" : "teacher";
-  a.method = policy.standing ? a.policy : c.str("train.method");
-  a.adaptor = policy.student ? c.str("networks.adaptor.kind") : "";
-  a.trained_env = c.boolean("failure.enabled") ? "failure" : "base";
-  a.trained_terrains = c.strs("terrain.types");
-  a.train_seed = c.integer("train.seed");
-  if (policy.standing) return a;
-  const rl::TrainSpec s = rl::TrainSpec::from_config(c);
-  if (s.method == rl::Method::kJointTraining) {
-    a.jt_ramp = c.str("train.jt.ramp");
-    a.jt_return_share = c.num("train.jt.criterion.return_share");
-  }
-  a.frames = s.method == rl::Method::kSeparateSupervised ? s.ss_phase1 : s.frames;
-  if (s.method == rl::Method::kSeparateSupervised) a.phase2_frames = s.ss_phase2;
-  a.trained_frames = policy.trained_frames;
-  return a;
-}
-
-nlohmann::json run_protocol(const rl::LoadedPolicy& policy, const std::string& checkpoint, const Config& env_cfg,
-                            const ProtocolOptions& o, rl::EpisodeRunStats* stats, const rl::StepObserver& observe) {
+nlohmann::json run_protocol(const EvaluatedAgent& agent, const std::string& checkpoint, const Config& env_cfg,
+                            const ProtocolOptions& o, EpisodeRunStats* stats, const StepObserver& observe) {
   if (o.instances < 1) throw InputError("--instances must be at least 1");
   o.survival.check();
   if ((o.protocol == Protocol::kReturn || o.protocol == Protocol::kTracking) && o.env != "base" && o.env != "failure")
@@ -202,18 +163,18 @@ nlohmann::json run_protocol(const rl::LoadedPolicy& policy, const std::string& c
     hold->command = {spec.reward.target_velocity, 0, 0};
     hold->hold_heading = true;
   }
-  auto run = [&](std::vector<EpisodeSetup> setups, const rl::LoadedPolicy& p) {
+  auto run = [&](std::vector<EpisodeSetup> setups, const Actor& act) {
     for (EpisodeSetup& s : setups)
       if (!s.command) s.command = hold;
-    return rl::run_episodes(p, spec, setups, o.threads, o.seed, stats, observe);
+    return record_episodes(act, spec, setups, o.threads, o.seed, stats, observe);
   };
   auto summary = [&](const Records& r, bool robots) { return survival_summary(r, spec.task.control_dt(), o.survival, robots); };
   auto window = [&](const std::vector<FailureEvent>& f) { return f.front().time + o.survival.after; };
 
   ResultHeader header;
   header.protocol = o.protocol;
-  header.label = o.label.empty() ? default_label(policy) : o.label;
-  header.agent = describe_agent(policy, checkpoint);
+  header.label = o.label.empty() ? default_label(agent) : o.label;
+  header.agent = describe_agent(agent, checkpoint);
   header.seed = o.seed;
   header.terrain_seed = terrain_seed;
   header.trained_terrain_seed = trained_terrain_seed;
@@ -230,7 +191,7 @@ nlohmann::json run_protocol(const rl::LoadedPolicy& policy, const std::string& c
   }
   switch (o.protocol) {
   case Protocol::kSurvival:
-    j["terrains"] = per_terrain(run(spread(columns, levels, o.instances, one_failure, window), policy), terrains,
+    j["terrains"] = per_terrain(run(spread(columns, levels, o.instances, one_failure, window), agent.act), terrains,
                                 o.instances, summary);
     break;
   case Protocol::kMulti: {
@@ -245,13 +206,14 @@ nlohmann::json run_protocol(const rl::LoadedPolicy& policy, const std::string& c
     auto failures = [&] { return sample_events(several, rng); };
     j["joints"] = o.joints;
     j["placement"] = o.placement;
-    j["terrains"] = per_terrain(run(spread(columns, levels, o.instances, failures, window), policy), terrains,
+    j["terrains"] = per_terrain(run(spread(columns, levels, o.instances, failures, window), agent.act), terrains,
                                 o.instances, summary);
     break;
   }
   case Protocol::kLockModes:
-    for (const auto& [mode, kind] : {std::pair{"softlock", FailureKind::kSoftLock}, std::pair{"hardlock", FailureKind::kLock}})
+    for (const auto& [mode, mode_kind] : {std::pair{"softlock", FailureKind::kSoftLock}, std::pair{"hardlock", FailureKind::kLock}})
       for (const char* type : kJointTypes) {
+        const FailureKind kind = mode_kind;  // a plain name the lambda can capture (clang 14: no bindings)
         const auto pool = joints_of_type(spec.robot, type);
         auto lock = [&] {  // the sampler's time and tolerance on a joint of this type, in this mode
           std::vector<FailureEvent> e = sample_events(one, rng);
@@ -259,7 +221,7 @@ nlohmann::json run_protocol(const rl::LoadedPolicy& policy, const std::string& c
           e.front().kind = kind;
           return e;
         };
-        j["modes"][mode][type] = summary(run(spread(columns, levels, o.instances, lock, window), policy), true);
+        j["modes"][mode][type] = summary(run(spread(columns, levels, o.instances, lock, window), agent.act), true);
       }
     break;
   case Protocol::kTracking: {
@@ -273,7 +235,7 @@ nlohmann::json run_protocol(const rl::LoadedPolicy& policy, const std::string& c
       setups[k].command = CommandState{};
       setups[k].command->command = grid[grid_index(k)];
     }
-    const Records records = run(setups, policy);
+    const Records records = run(setups, agent.act);
     j["env"] = o.env;
     j["grid"] = grid;
     j["terrains"] = per_terrain(records, terrains, o.instances, [&](const Records& r, bool) {
@@ -299,14 +261,9 @@ nlohmann::json run_protocol(const rl::LoadedPolicy& policy, const std::string& c
     const double length = spec.task.episode_length_s;
     // Full episodes, failure or not.
     const auto setups = spread(columns, levels, o.instances, events, [&](const std::vector<FailureEvent>&) { return length; });
-    const Records student = run(setups, policy);
-    const bool normalise = policy.student && policy.has_teacher;
-    Records teacher;
-    if (normalise) {
-      rl::LoadedPolicy t = policy;
-      t.student = false;
-      teacher = run(setups, t);
-    }
+    const Records student = run(setups, agent.act);
+    const bool normalise = static_cast<bool>(agent.teacher);
+    const Records teacher = normalise ? run(setups, agent.teacher) : Records{};
     j["env"] = o.env;
     j["episode_length_s"] = length;
     for (size_t c = 0; c <= terrains.size(); ++c) {

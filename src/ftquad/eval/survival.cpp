@@ -27,7 +27,7 @@ double stall_start(const std::vector<float>& velocity, double dt, double judged_
   return -1;
 }
 
-Clocks survival_clocks(const rl::EpisodeRecord& e, double dt, const SurvivalRule& rule) {
+Clocks survival_clocks(const EpisodeRecord& e, double dt, const SurvivalRule& rule) {
   const double S = rule.after, t_f = e.failure_time;
   // A fall after the robot left its tile happened on another level: not judged.
   const bool cut = e.left_tile_time >= 0;
@@ -41,7 +41,7 @@ Clocks survival_clocks(const rl::EpisodeRecord& e, double dt, const SurvivalRule
   return c;
 }
 
-nlohmann::json survival_summary(const std::vector<rl::EpisodeRecord>& records, double dt, const SurvivalRule& rule,
+nlohmann::json survival_summary(const std::vector<EpisodeRecord>& records, double dt, const SurvivalRule& rule,
                                 bool per_robot) {
   std::vector<double> survival, walking, before, after, drift, distance;
   int fell_before = 0, left_tile = 0, still_walking = 0;
@@ -56,7 +56,9 @@ nlohmann::json survival_summary(const std::vector<rl::EpisodeRecord>& records, d
     double covered = 0;
     for (float v : e.velocity_trace) covered += v * dt;
     distance.push_back(covered);
-    if (e.fall_time >= 0 && e.fall_time <= e.failure_time) ++fell_before;
+    // Fell by the failure: no control step began after it (a fall before it, or in its own
+    // step), the robots whose velocity_after is null below.
+    if (e.fall_time >= 0 && e.steps_after == 0) ++fell_before;
     left_tile += e.left_tile_time >= 0;
     if (e.steps_before) before.push_back(e.velocity_before);
     if (e.steps_after) {
