@@ -192,7 +192,5 @@ TEST(Controller, ShippedPolicyWalksTheInProcessRobotThroughASoftlock) {
   EXPECT_LT(std::abs(sim.state().q[1] - center), 0.2) << "the softlocked joint stays near its angle at 3 s";
 }
 
-// A free UDP port on 127.0.0.1 (bound and released; nobody else is expected to take it at once).
-
 }  // namespace
 }  // namespace ftquad
