@@ -85,6 +85,7 @@ terrain:
   border: 10.0
   platform: 2.0
   lane_tiles: 0
+  lane_width: 1
   seed: 1
   slope_max_deg: 20.0
   rough_noise: 0.05
@@ -127,7 +128,7 @@ train:
   envs: 128
   threads: 1
   seed: 1
-  frames: 550000
+  frames: 10000000
   stagger_episodes: true
   checkpoint_every: 25
   progress: plain
@@ -148,6 +149,7 @@ train:
     criterion:
       episode_length_s: 8.0
       forward_velocity: 0.15
+      return_share: 0.0
       hold: 5
     ramp: budget
     ramp_end_fraction: 0.5

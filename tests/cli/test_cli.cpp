@@ -48,7 +48,7 @@ TEST(Cli, InfoShowsWhereTheCommandSitsAndBadCommandRangesAreExitCode2) {
   EXPECT_EQ(off["commands"], false);
 
   test::ScratchDir dir;
-  for (const std::string& set : {"task.commands.vx=[1.0,-0.5]", "task.commands.zero_share=1.5", "task.commands.resample_s=0"}) {
+  for (const char* set : {"task.commands.vx=[1.0,-0.5]", "task.commands.zero_share=1.5", "task.commands.resample_s=0"}) {
     const CliRun bad = ftquad("train --config " + preset + " --set '" + set + "' --run-dir " + (dir.path / "run").string());
     EXPECT_EQ(bad.code, 2) << set << ": " << bad.output;
     EXPECT_EQ(std::count(bad.output.begin(), bad.output.end(), '\n'), 1) << bad.output;
@@ -78,6 +78,7 @@ TEST(Cli, TrackingProtocolMeasuresTheErrorAgainstTheCommandGrid) {
   EXPECT_NEAR(all["before"]["yaw_rate_abs_error"].get<double>(), 0.6, 0.05);
   EXPECT_TRUE(j["terrains"].contains("flat"));
   EXPECT_EQ(j["per_command"].size(), 60u);
+  EXPECT_NE(r.output.find("vx_abs_error_before"), std::string::npos) << "the summary shows the errors: " << r.output;
   const CliRun off = ftquad("eval --standing --protocol tracking --env base --instances 2 --out " + (dir.path / "off.json").string());
   EXPECT_EQ(off.code, 2) << off.output;
   EXPECT_NE(off.output.find("task.commands"), std::string::npos) << off.output;

@@ -1,6 +1,7 @@
 // The evaluation protocols, gait diagrams, report and reproduction.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -501,6 +502,25 @@ TEST(Report, TableIDividesByTheIndependentTeacherAndShowsTheStandingFloor) {
   const std::string ramps = eval::make_report(in, "t", "").markdown;
   EXPECT_NE(ramps.find("| 0.9 = 9 / 10; 3 seeds, 0.6 to 1.2 (0.97) | – (0.85) | 0.5 = 5 / 10 |"), std::string::npos) << ramps;
   EXPECT_NE(ramps.find("| jt cnn 4M, fixed ramp (FailureEnv) |"), std::string::npos) << ramps;
+}
+
+// A tracking result (the shipped command policy's) read as the report reads results: a
+// table of its own, one row per terrain with the file's errors; none without such a result.
+TEST(Report, TheTrackingTableShowsEachTerrainsErrorsAgainstTheCommand) {
+  const std::string path = test::source_path("results/failure_jt_cnn_commands/tracking_flat_failures_off.json");
+  const auto in = eval::read_report_inputs({path});
+  const std::string md = eval::make_report(in, "t", "").markdown;
+  const auto all = nlohmann::json::parse(std::ifstream(path))["terrains"]["all"];
+  char row[160];
+  std::snprintf(row, sizeof row, "| all | %d | %d | %.3g | %.3g | %.3g | – | – | – |", all["instances"].get<int>(),
+                all["fell"].get<int>(), all["before"]["vx_abs_error"].get<double>(),
+                all["before"]["vy_abs_error"].get<double>(), all["before"]["yaw_rate_abs_error"].get<double>());
+  EXPECT_NE(md.find("Velocity command tracking"), std::string::npos) << md;
+  EXPECT_NE(md.find(row), std::string::npos) << row << "\n" << md;
+  EXPECT_NE(md.find("| flat |"), std::string::npos) << md;
+  eval::ReportInputs returns_only;
+  returns_only.results = {return_result("teacher", "", "4M", 10)};
+  EXPECT_EQ(eval::make_report(returns_only, "t", "").markdown.find("Velocity command tracking"), std::string::npos);
 }
 
 // The series against B: each point's [JT] over the [T] of the same frames, [SS] 8M+8M at

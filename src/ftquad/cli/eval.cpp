@@ -72,6 +72,10 @@ void print_summary(const nlohmann::json& j) {
                             "walking_p25", "walking_p50", "survival_avg", "survival_p25", "survival_p50",
                             "distance_after_m", "still_walking_fraction", "heading_drift_deg"})
       if (row.contains(key)) std::cout << " " << key << " " << row[key].get<double>();
+    for (const char* part : {"before", "after"})  // the tracking protocol's errors
+      if (row.contains(part) && row[part].is_object())
+        for (const auto& [key, value] : row[part].items()) std::cout << " " << key << "_" << part << " " << value.get<double>();
+    if (row.contains("fell")) std::cout << " fell " << row["fell"].get<int>() << " of " << row["instances"].get<int>();
     std::cout << "\n";
   };
   if (j.contains("terrains"))

@@ -43,7 +43,7 @@ json read_result(const fs::path& path) {
     kind = parse_protocol(protocol);
   } catch (const InputError&) {
     throw InputError("'" + path.string() + "' is not a protocol result (protocol '" + protocol +
-                     "'); the report takes results of `ftquad eval --protocol survival|return|multi|lock_modes`");
+                     "'); the report takes results of `ftquad eval --protocol survival|return|multi|lock_modes|tracking`");
   }
   try {
     ResultHeader::from_json(j);  // the version and the agent's fields

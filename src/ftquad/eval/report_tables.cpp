@@ -525,11 +525,31 @@ Table lock_table(const ReportInputs& in) {
   }
   return t;
 }
+Table tracking_table(const ReportInputs& in) {
+  Table t{"tracking", "Velocity command tracking",
+          "Mean absolute error of the measured velocity against the command over the protocol's grid of commands "
+          "(vx and vy in m/s in the body frame, yaw rate in rad/s), before and from the failure (with the result's "
+          "env); robots that fell count until their fall.",
+          {"Agent", "Terrain", "Instances", "Fell", "vx error", "vy error", "Yaw-rate error", "vx error after",
+           "vy error after", "Yaw-rate error after"},
+          {}};
+  for (const json* r : of_protocol(in, Protocol::kTracking))
+    for (const auto& [terrain, row] : r->at("terrains").items()) {
+      std::vector<std::string> cells = {agent_name(*r), terrain, num(row, "instances", 6), num(row, "fell", 6)};
+      for (const char* part : {"before", "after"})
+        for (const char* key : {"vx_abs_error", "vy_abs_error", "yaw_rate_abs_error"})
+          cells.push_back(row.contains(part) ? num(row.at(part), key) : "–");
+      t.rows.push_back(cells);
+    }
+  return t;
+}
+
 }  // namespace
 
 std::vector<Table> report_tables(const ReportInputs& in) {
   std::vector<Table> tables = {table1(in), returns_table(in), table2(in), table2_difference(in), level_table(in), multi_table(in), lock_table(in)};
   if (!of_protocol(in, Protocol::kReturn, "budget").empty()) tables.insert(tables.begin() + 1, budget_table(in));
+  if (!of_protocol(in, Protocol::kTracking).empty()) tables.push_back(tracking_table(in));
   return tables;
 }
 
