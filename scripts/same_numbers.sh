@@ -1,7 +1,8 @@
 #!/bin/bash
 # scripts/same_numbers.sh OLD NEW: a refactor changes no number. Runs the same short trainings
 # ([JT], [T], [SS]), an eval and the four protocols with both ftquad binaries and compares
-# their metrics, policy.pt files and result JSON (timings aside). Prints ALL EQUAL or DIFFERENT.
+# their metrics, policy.pt files (tensors byte for byte; the stored config's keys, those only
+# NEW has named apart) and result JSON (timings aside). Prints ALL EQUAL or DIFFERENT.
 set -e
 cd "$(dirname "$0")/.."
 # Its own folder, so that two comparisons (two worktrees) can run at once.
@@ -21,7 +22,7 @@ for tag in old new; do
   $B eval --checkpoint $P --protocol lock_modes --instances 2 --threads 2 --json $D/lock_modes.json > /dev/null
 done
 /usr/bin/python3 - <<'PY'
-import json, filecmp, os
+import json, os, pickletools, yaml, zipfile
 S=os.environ["SAME_DIR"]
 def metrics(p):
     out=[]
@@ -29,6 +30,8 @@ def metrics(p):
         j=json.loads(l)
         for k in ["wall_s","fps","collect_s","env_s","act_s","update_s","sim_faults"]: j.pop(k,None)  # sim_faults: a key older binaries lack
         if "check" in j: j["check"].pop("seconds",None)
+        # A term an older binary lacks is no number while it is off (0) in both runs.
+        if "reward_terms" in j: j["reward_terms"]={k:v for k,v in j["reward_terms"].items() if v!=0}
         out.append(j)
     return out
 def result(p):
@@ -42,11 +45,42 @@ def result(p):
         p2=a.pop("phase2_frames",0)
         a["frames"]="0" if a.get("method")=="standing" else m(a["frames"])+("+"+m(p2) if a.get("method")=="ss" else "")
     return j
+# policy.pt: every entry of the archive byte for byte (the tensors among them), and in
+# data.pkl every pickle op; the stored config (a YAML string there) must hold the old one's
+# keys at the old one's values. Keys only the new binary has are set aside and named: a
+# config key added with its neutral default is text in the file, not a number.
+def archive(p):
+    z=zipfile.ZipFile(p); return {n.split("/",1)[1]: z.read(n) for n in z.namelist()}
+def pickle_parts(b):
+    ops, configs = [], []
+    for op, arg, _ in pickletools.genops(b):
+        if isinstance(arg, str) and "\n" in arg and ":" in arg: configs.append(yaml.safe_load(arg)); arg = "<config>"
+        ops.append((op.name, arg))
+    return ops, configs
+def without_added(old, new, path, added):
+    if not (isinstance(old, dict) and isinstance(new, dict)): return new
+    for k in new:
+        if k not in old: added.append(path + k)
+    return {k: without_added(old[k], v, path + k + ".", added) for k, v in new.items() if k in old}
+def same_policy(a, b, added):
+    A, B = archive(a), archive(b)
+    if A.keys() != B.keys(): return False
+    for n in A:
+        if not n.endswith("data.pkl"):
+            if A[n] != B[n]: return False
+            continue
+        (oa, ca), (ob, cb) = pickle_parts(A[n]), pickle_parts(B[n])
+        if oa != ob or len(ca) != len(cb): return False
+        for x, y in zip(ca, cb):
+            if x != without_added(x, y, "", added): return False
+    return True
 ok=True
 for run in ["jt","t","ss"]:
     same = metrics(f"{S}/old/{run}/metrics.jsonl")==metrics(f"{S}/new/{run}/metrics.jsonl")
-    pol = filecmp.cmp(f"{S}/old/{run}/policy.pt", f"{S}/new/{run}/policy.pt", shallow=False)
-    print(f"train {run}: metrics equal {same}, policy.pt identical {pol}"); ok &= same and pol
+    added = []
+    pol = same_policy(f"{S}/old/{run}/policy.pt", f"{S}/new/{run}/policy.pt", added)
+    note = f" (config keys only the new binary has: {', '.join(sorted(set(added)))})" if added else ""
+    print(f"train {run}: metrics equal {same}, policy.pt equal {pol}{note}"); ok &= same and pol
 for r in ["eval","survival","return","multi","lock_modes"]:
     same = result(f"{S}/old/{r}.json")==result(f"{S}/new/{r}.json")
     print(f"{r}: JSON equal {same}"); ok &= same

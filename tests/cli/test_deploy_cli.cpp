@@ -174,5 +174,59 @@ TEST(PlayCli, RecordsAnMp4WithNoDisplayUnderXvfb) {
   EXPECT_FALSE(std::filesystem::exists(video + ".tmp.mp4"));
 }
 
+const std::string kCommandPolicy = "results/failure_jt_cnn_commands/policy.pt";
+
+// `play --keys` steers the shipped command policy: "w:2,q:2,space:1" asks 0.25 m/s, then
+// adds a yaw rate of 0.5 rad/s, then stops; the logged states show the commands, the yaw
+// turning the asked way while Q's command holds, and in a video. Bad keys and a gamepad
+// that is not there are one message, exit 2.
+TEST(PlayCli, ScriptedKeysTurnTheCommandPolicyAsTheLogShows) {
+  if (std::system("command -v xvfb-run > /dev/null") != 0) GTEST_SKIP() << "xvfb-run missing (scripts/setup.sh installs it)";
+  if (!std::filesystem::exists(test::source_path(kCommandPolicy))) GTEST_SKIP() << kCommandPolicy << " is not shipped";
+  test::ScratchDir dir;
+  const std::string log = (dir.path / "play.json").string(), video = (dir.path / "turn.mp4").string();
+  const std::string play = "xvfb-run -a " + std::string(FTQUAD_BINARY) + " play --checkpoint " + test::source_path(kCommandPolicy) +
+                           " --set failure.enabled=false --size 320 --headless --video " + video;
+  const auto r = test::ftquad_command(play + " --keys w:2,q:2,space:1 --log " + log);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto steps = nlohmann::json::parse(std::ifstream(log))["steps"];
+  ASSERT_EQ(steps.size(), 250u);  // the script's 5 s
+  auto at = [&](double t) { return steps[static_cast<size_t>(std::lround(t / 0.02)) - 1]; };
+  EXPECT_EQ(at(1.0)["command"], nlohmann::json({0.25, 0.0, 0.0}));
+  EXPECT_EQ(at(3.0)["command"], nlohmann::json({0.25, 0.0, 0.5}));
+  EXPECT_EQ(at(4.5)["command"], nlohmann::json({0.0, 0.0, 0.0}));
+  EXPECT_EQ(steps.back()["fell"], 0);
+  const double turned = std::remainder(at(4.0)["yaw"].get<double>() - at(2.2)["yaw"].get<double>(), 2 * M_PI);
+  EXPECT_GT(turned, 0.25 * 0.5 * 1.8) << "asked 0.5 rad/s for 1.8 s";  // at least a quarter of what was asked
+  EXPECT_TRUE(std::filesystem::exists(video));
+  const auto bad_key = test::ftquad_command(play + " --keys w:1,x:1");
+  EXPECT_EQ(bad_key.code, 2);
+  EXPECT_NE(bad_key.output.find("unknown key 'x'"), std::string::npos) << bad_key.output;
+  const auto no_pad = test::ftquad_command(play + " --gamepad 7 --seconds 1");
+  EXPECT_EQ(no_pad.code, 2);
+  EXPECT_NE(no_pad.output.find("--gamepad 7"), std::string::npos) << no_pad.output;
+  EXPECT_FALSE(std::filesystem::exists(log + ".tmp"));
+}
+
+// A zero command holds the shipped command policy within 0.3 m of where it started over 10 s.
+TEST(PlayCli, AZeroCommandKeepsTheCommandPolicyInPlace) {
+  if (std::system("command -v xvfb-run > /dev/null") != 0) GTEST_SKIP() << "xvfb-run missing (scripts/setup.sh installs it)";
+  if (!std::filesystem::exists(test::source_path(kCommandPolicy))) GTEST_SKIP() << kCommandPolicy << " is not shipped";
+  test::ScratchDir dir;
+  const std::string log = (dir.path / "stand.json").string();
+  const auto r = test::ftquad_command("xvfb-run -a " + std::string(FTQUAD_BINARY) + " play --checkpoint " + test::source_path(kCommandPolicy) +
+                                      " --set failure.enabled=false --size 320 --headless --video " + (dir.path / "s.mp4").string() +
+                                      " --keys space:10 --log " + log);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto steps = nlohmann::json::parse(std::ifstream(log))["steps"];
+  ASSERT_EQ(steps.size(), 500u);
+  const auto& first = steps.front();
+  double farthest = 0;
+  for (const auto& s : steps)
+    farthest = std::max(farthest, std::hypot(s["x"].get<double>() - first["x"].get<double>(), s["y"].get<double>() - first["y"].get<double>()));
+  EXPECT_LE(farthest, 0.3);
+  EXPECT_EQ(steps.back()["fell"], 0);
+}
+
 }  // namespace
 }  // namespace ftquad

@@ -40,7 +40,7 @@ void expect_export_parity(const std::string& checkpoint) {
   deploy::ExportedPolicy exported(out);
   torch::NoGradGuard no_grad;
   torch::manual_seed(3);
-  const auto history = torch::randn({16, 50, kObsDim}) * 2;
+  const auto history = torch::randn({16, 50, trained.agent->spec().obs_dim}) * 2;
   const auto expected = trained.agent->act(history.select(1, -1), history, {}, true);
   const auto actual = exported.forward(history);
   ASSERT_EQ(actual.sizes(), expected.sizes());
@@ -156,6 +156,31 @@ TEST(Export, StoresWhatDeploymentNeeds) {
   EXPECT_EQ(d.history, 50);
   EXPECT_DOUBLE_EQ(d.obs.scale_qdot, 0.05);
   for (int j = 0; j < kNumJoints; ++j) EXPECT_LT(d.joint_lower[j], d.joint_upper[j]);
+}
+
+// A command policy's export says it takes a command and where (o_t[42:45]), runs on
+// 45-wide histories as its networks do, and a controller refuses it without a command
+// source, as it refuses a source for a policy that takes none.
+TEST(Export, RecordsWhetherThePolicyTakesACommandAndDeployRefusesAMismatch) {
+  test::ScratchDir dir;
+  const Config cfg = test::config_with({}, "configs/train/failure_jt_cnn_commands.yaml");
+  rl::Agent agent(rl::NetSpec::from_config(cfg, EnvSpec::from_config(cfg)));
+  const std::string path = (dir.path / "commands.pt").string(), out = (dir.path / "commands.ts").string();
+  rl::save_policy(path, agent, true, cfg.dump());
+  expect_export_parity(path);
+  deploy::export_policy(path, out);
+  const torch::jit::Module m = torch::jit::load(out);
+  EXPECT_EQ(m.attr("takes_command").toInt(), 1);
+  EXPECT_EQ(m.attr("command_offset").toInt(), 42);
+  EXPECT_EQ(m.attr("obs_dim").toInt(), 45);
+  EXPECT_EQ(m.attr("obs_layout").toListRef().back().toStringRef(), "command");
+  const deploy::ExportedPolicy with(out), without(test::exported_shipped_policy(dir));
+  EXPECT_TRUE(with.info().commands);
+  EXPECT_FALSE(without.info().commands);
+  EXPECT_THROW(deploy::require_command_match(with.info(), false), InputError);
+  EXPECT_THROW(deploy::require_command_match(without.info(), true), InputError);
+  EXPECT_NO_THROW(deploy::require_command_match(with.info(), true));
+  EXPECT_NO_THROW(deploy::require_command_match(without.info(), false));
 }
 
 TEST(Export, RefusesTeachersAndFilesThatAreNotExports) {

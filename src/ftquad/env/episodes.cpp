@@ -19,6 +19,7 @@ void run_batch(const Actor& act, EnvSpec spec, const EpisodeSetup* setups, size_
   for (int i = 0; i < n; ++i) {
     env.set_tile(i, setups[i].level, setups[i].column);
     env.set_failures(i, setups[i].failures);
+    env.set_command(i, setups[i].command);
   }
   env.reset();
   for (int i = 0; i < n; ++i) watcher.start(env, i, first + i);

@@ -3,6 +3,7 @@
 #include <array>
 #include <cmath>
 
+#include "ftquad/env/layout.h"
 #include "ftquad/env/observation.h"
 
 namespace ftquad::eval {
@@ -28,6 +29,13 @@ class Recorder : public SumsWatcher {
   void start(const VecEnv& env, int i, size_t e) override {
     SumsWatcher::start(env, i, e);
     seen_[e].yaw_last = heading(env, i);
+    if (!env.spec().task.commands.enabled) return;
+    // Tracking: measured against the privileged input's base velocities (body frame).
+    for (const Slice& s : privileged_layout(env.spec().terrain.num_points(), env.spec().task.commands)) {
+      if (s.name == "base_linear_velocity") linear_at_ = s.offset;
+      if (s.name == "base_angular_velocity") angular_at_ = s.offset;
+    }
+    seen_[e].asked = env.command(i);
   }
 
   void step(const VecEnv& env, int i, size_t e, double t, bool fell, bool ends) override {
@@ -38,6 +46,7 @@ class Recorder : public SumsWatcher {
     if (after) r.velocity_trace.push_back(env.forward_velocity()[i]);
     if (!fell) {  // after a fall the env has already reset
       s.yaw_last = heading(env, i);
+      if (env.spec().task.commands.enabled) track(env, i, r, s, after);
       const auto tile = tile_under(env, i);
       r.level_at_end = tile[0];
       if (s.failed && r.left_tile_time < 0 && tile != s.tile_at_failure) r.left_tile_time = t;
@@ -49,7 +58,10 @@ class Recorder : public SumsWatcher {
       r.level_at_failure = s.tile_at_failure[0];
     }
     if (fell) r.fall_time = t;
-    if (!ends) return;
+    if (!ends) {
+      if (env.spec().task.commands.enabled) s.asked = env.command(i);  // what the next step is asked
+      return;
+    }
     if (s.failed) r.heading_drift_deg = wrapped_degrees(s.yaw_last - s.yaw_at_failure);
     r.failure_time = sums.failure_time;
     r.ret = sums.ret;
@@ -57,17 +69,34 @@ class Recorder : public SumsWatcher {
     r.steps_after = sums.steps_after;
     r.velocity_before = sums.velocity_before();
     r.velocity_after = sums.velocity_after();
+    for (int k = 0; k < kCommandDim; ++k) {
+      if (s.tracked_before) r.error_before[k] /= s.tracked_before;
+      if (s.tracked_after) r.error_after[k] /= s.tracked_after;
+    }
   }
 
   std::vector<EpisodeRecord>& records() { return records_; }
 
  private:
+  struct Seen;
+  // Adds this step's |measured - asked| to the record's error before or after the failure
+  // (a sum until the episode ends).
+  void track(const VecEnv& env, int i, EpisodeRecord& r, Seen& s, bool after) const {
+    const float* p = env.privileged() + static_cast<size_t>(i) * env.privileged_dim();
+    const Command measured = {p[linear_at_], p[linear_at_ + 1], p[angular_at_ + 2]};
+    Command& error = after ? r.error_after : r.error_before;
+    for (int k = 0; k < kCommandDim; ++k) error[k] += std::abs(measured[k] - s.asked[k]);
+    ++(after ? s.tracked_after : s.tracked_before);
+  }
   // What a record is made from while its episode runs.
   struct Seen {
     bool failed = false;  // its first failure has fired
     double yaw_last = 0, yaw_at_failure = 0;
     std::array<int, 2> tile_at_failure{-1, -1};
+    Command asked{};  // the command of the step being run (task.commands on)
+    int tracked_before = 0, tracked_after = 0;
   };
+  int linear_at_ = 0, angular_at_ = 0;  // offsets of the base velocities in the privileged input
   std::vector<EpisodeRecord> records_;
   std::vector<Seen> seen_;
 };
