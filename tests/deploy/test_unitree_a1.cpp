@@ -148,7 +148,7 @@ TEST(A1Wire, AgreesWithAnIndependentEncoderOfThePublishedLayout) {
 // A state with a flipped CRC bit, one byte short, a level flag of 0x00 or a NaN joint angle
 // is refused and counted under its reason, and never becomes the controller's state.
 TEST(A1Link, RefusesAndCountsBadStatesUnderTheirReasons) {
-  deploy::A1Link link{deploy::A1Options()};
+  deploy::A1Link link{deploy::A1Options::from_config(Config())};
   Random r{std::mt19937(3)};
   a1::LowState s = random_state(r);
   s.header.level_flag = a1::kLowLevel;
@@ -211,7 +211,7 @@ TEST(A1Link, CommandsClampTheTargetAndKeepTheOtherMotorsNeutral) {
     c.kp[j] = 20;
     c.kd[j] = 0.5;
   }
-  deploy::A1Options options;
+  deploy::A1Options options = deploy::A1Options::from_config(Config());
   options.damping_kd = 4;
   deploy::A1Link link(options);
   link.set_target(c);
@@ -254,7 +254,7 @@ a1::LowState with_power(double watts_per_motor) {
 // Power protection as the SDK's: a counter up per state over 1000 W x factor / 10, down per
 // state under; past 5 the link sends only damping and reports the fault, with its reason.
 TEST(A1Link, APowerSpikeDampsWithinSixStates) {
-  deploy::A1Options options;
+  deploy::A1Options options = deploy::A1Options::from_config(Config());
   options.power_factor = 5;  // 500 W
   deploy::A1Link link(options);
   MotorCommand walk;
@@ -363,7 +363,7 @@ TEST(A1Flood, HostilePacketsAreRefusedCountedAndNeverExecuted) {
   test::Flood to_robot{served.port(), std::vector<uint8_t>(command.begin(), command.end()), command.size() / 4 * 4 - 4, {}};
   std::thread flood([&] { to_robot.run(flooding, sent, 99u); });
   while (sent < 2000) std::this_thread::sleep_for(std::chrono::milliseconds(1));  // the flood is on
-  deploy::A1Options o;
+  deploy::A1Options o = deploy::A1Options::from_config(Config());
   o.local_port = 0;
   o.connect_timeout_s = 5;
   deploy::A1Robot robot(std::make_unique<deploy::UdpA1Transport>("127.0.0.1", served.port(), 0), o);

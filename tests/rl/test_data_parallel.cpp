@@ -152,7 +152,7 @@ TEST(DataParallel, PpoUpdatesOnDifferentSamplesKeepEveryRanksParametersBitIdenti
   for (uint64_t r = 0; r < 2; ++r) rollouts.push_back(random_rollout(100 + r));
   double lr[2];
   on_ranks(2, [&](const rl::DataParallel& dp) {
-    rl::PpoSpec spec;
+    rl::PpoSpec spec = rl::PpoSpec::from_config(Config());
     spec.epochs = 2;
     spec.minibatches = 2;
     rl::Ppo ppo(agents[dp.rank()], spec, dp);

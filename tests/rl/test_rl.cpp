@@ -71,7 +71,7 @@ TEST(Gae, MatchesValuesWorkedByHandWithFallsAndTimeouts) {
 }
 
 rl::ScheduleSpec schedule_spec(rl::RampKind ramp) {
-  rl::ScheduleSpec s;
+  rl::ScheduleSpec s = rl::ScheduleSpec::from_config(Config());
   s.episode_length_s = 5;
   s.forward_velocity = 0.3;
   s.hold = 3;
@@ -237,7 +237,7 @@ TEST(Ppo, TheRlLossReachesPhiOnlyWhenAlphaIsAboveZero) {
   for (double alpha : {0.0, 0.5}) {
     torch::manual_seed(3);
     Agent agent(spec);
-    rl::PpoSpec ps;
+    rl::PpoSpec ps = rl::PpoSpec::from_config(Config());
     ps.epochs = 1;
     ps.minibatches = 1;
     rl::Ppo ppo(agent, ps);
@@ -257,7 +257,7 @@ TEST(Ppo, AdaptationLossMovesMuOnlyWhenSwitchedOn) {
     rl::Rollout r = random_rollout(spec);
     r.advantages.zero_();
     r.returns = r.values.clone();
-    rl::PpoSpec ps;
+    rl::PpoSpec ps = rl::PpoSpec::from_config(Config());
     ps.epochs = 1;
     ps.minibatches = 1;
     ps.entropy_coef = 0;
@@ -427,8 +427,9 @@ TEST(Ppo, LearnsAPointMassTaskInSeconds) {
   spec.kernels = {3};
   spec.strides = {1};
   spec.embed = spec.channels = 4;
+  spec.init_std = 1.0;
   Agent agent(spec);
-  rl::PpoSpec ps;
+  rl::PpoSpec ps = rl::PpoSpec::from_config(Config());
   ps.entropy_coef = 0;
   ps.steps_per_env = 40;
   rl::Ppo ppo(agent, ps);

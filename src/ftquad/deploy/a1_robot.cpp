@@ -46,11 +46,11 @@ nlohmann::json spread(const std::vector<float>& samples) {
 
 A1Options A1Options::from_config(const Config& config) {
   A1Options o;
-  o.rate_hz = config.num("unitree_a1.rate_hz");
-  o.foot_force_threshold = config.num("unitree_a1.foot_force_threshold");
-  o.power_factor = config.integer("unitree_a1.power_factor");
-  o.damping_kd = config.num("unitree_a1.damping_kd");
-  o.local_port = config.integer("unitree_a1.local_port");
+  config.read("unitree_a1", {{"rate_hz", o.rate_hz},
+                             {"foot_force_threshold", o.foot_force_threshold},
+                             {"power_factor", o.power_factor},
+                             {"damping_kd", o.damping_kd},
+                             {"local_port", o.local_port}});
   if (!(o.rate_hz >= 50 && o.rate_hz <= 2000)) throw InputError("unitree_a1.rate_hz must be within 50..2000 Hz, got " + std::to_string(o.rate_hz));
   if (!(o.foot_force_threshold >= 0)) throw InputError("unitree_a1.foot_force_threshold must not be negative, got " + std::to_string(o.foot_force_threshold));
   if (o.power_factor < 1 || o.power_factor > 10) throw InputError("unitree_a1.power_factor must be within 1..10, got " + std::to_string(o.power_factor));

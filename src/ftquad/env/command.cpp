@@ -9,15 +9,15 @@ namespace ftquad {
 
 CommandSpec CommandSpec::from_config(const Config& cfg) {
   CommandSpec s;
-  s.enabled = cfg.boolean("task.commands.enabled");
-  s.vx = cfg.range("task.commands.vx");
-  s.vy = cfg.range("task.commands.vy");
-  s.yaw_rate = cfg.range("task.commands.yaw_rate");
-  s.resample_s = cfg.num("task.commands.resample_s");
-  s.heading = cfg.boolean("task.commands.heading");
-  s.heading_range = cfg.range("task.commands.heading_range");
-  s.heading_gain = cfg.num("task.commands.heading_gain");
-  s.zero_share = cfg.num("task.commands.zero_share");
+  cfg.read("task.commands", {{"enabled", s.enabled},
+                             {"vx", s.vx},
+                             {"vy", s.vy},
+                             {"yaw_rate", s.yaw_rate},
+                             {"resample_s", s.resample_s},
+                             {"heading", s.heading},
+                             {"heading_range", s.heading_range},
+                             {"heading_gain", s.heading_gain},
+                             {"zero_share", s.zero_share}});
   if (!(s.resample_s > 0)) throw InputError("config key 'task.commands.resample_s' must be positive");
   if (s.heading_gain < 0) throw InputError("config key 'task.commands.heading_gain' must not be negative");
   if (!(s.zero_share >= 0 && s.zero_share <= 1)) throw InputError("config key 'task.commands.zero_share' must lie in [0, 1]");

@@ -14,13 +14,13 @@ inline constexpr int kCommandDim = 3;  // vx (m/s), vy (m/s), yaw rate (rad/s)
 using Command = std::array<double, kCommandDim>;
 
 struct CommandSpec {
-  bool enabled = false;
-  std::pair<double, double> vx{0, 0}, vy{0, 0}, yaw_rate{0, 0};
-  double resample_s = 10;      // s between draws
-  bool heading = false;        // true: the yaw rate follows a heading drawn from `heading_range`
-  std::pair<double, double> heading_range{0, 0};  // rad, relative to the heading at the draw
-  double heading_gain = 0.5;   // yaw rate per rad of heading error
-  double zero_share = 0;       // share of draws that ask the robot to stand still
+  bool enabled{};
+  std::pair<double, double> vx{}, vy{}, yaw_rate{};
+  double resample_s{};                   // s between draws
+  bool heading{};                        // true: the yaw rate follows a heading drawn from `heading_range`
+  std::pair<double, double> heading_range{};  // rad, relative to the heading at the draw
+  double heading_gain{};                 // yaw rate per rad of heading error
+  double zero_share{};                   // share of draws that ask the robot to stand still
 
   int dim() const { return enabled ? kCommandDim : 0; }  // floats the command adds to o_t and x_t
   static CommandSpec from_config(const Config& cfg);

@@ -8,13 +8,13 @@ namespace ftquad {
 
 ObsSpec ObsSpec::from_config(const Config& cfg) {
   ObsSpec s;
-  s.scale_q = cfg.num("obs.scales.q");
-  s.scale_qdot = cfg.num("obs.scales.qdot");
-  s.scale_gravity = cfg.num("obs.scales.gravity");
-  s.scale_action = cfg.num("obs.scales.action");
-  s.noise_q = cfg.num("obs.noise.q");
-  s.noise_qdot = cfg.num("obs.noise.qdot");
-  s.noise_gravity = cfg.num("obs.noise.gravity");
+  cfg.read("obs", {{"scales.q", s.scale_q},
+                   {"scales.qdot", s.scale_qdot},
+                   {"scales.gravity", s.scale_gravity},
+                   {"scales.action", s.scale_action},
+                   {"noise.q", s.noise_q},
+                   {"noise.qdot", s.noise_qdot},
+                   {"noise.gravity", s.noise_gravity}});
   if (s.noise_q < 0 || s.noise_qdot < 0 || s.noise_gravity < 0) throw InputError("config keys 'obs.noise.*' must not be negative");
   return s;
 }
@@ -23,16 +23,16 @@ int TaskSpec::max_episode_steps() const { return static_cast<int>(std::lround(ep
 
 TaskSpec TaskSpec::from_config(const Config& cfg) {
   TaskSpec s;
-  s.physics_dt = cfg.num("env.physics_dt");
-  s.decimation = cfg.integer("env.decimation");
-  s.episode_length_s = cfg.num("env.episode_length_s");
-  s.history = cfg.integer("env.history");
-  s.action_clip = cfg.num("env.action_clip");
-  s.max_tilt_deg = cfg.num("env.termination.max_tilt_deg");
-  s.min_height = cfg.num("env.termination.min_height");
-  s.init_joint_noise = cfg.num("env.init.joint_noise");
-  s.init_xy_jitter = cfg.num("env.init.xy_jitter");
-  s.init_yaw = cfg.num("env.init.yaw");
+  cfg.read("env", {{"physics_dt", s.physics_dt},
+                   {"decimation", s.decimation},
+                   {"episode_length_s", s.episode_length_s},
+                   {"history", s.history},
+                   {"action_clip", s.action_clip},
+                   {"termination.max_tilt_deg", s.max_tilt_deg},
+                   {"termination.min_height", s.min_height},
+                   {"init.joint_noise", s.init_joint_noise},
+                   {"init.xy_jitter", s.init_xy_jitter},
+                   {"init.yaw", s.init_yaw}});
   s.commands = CommandSpec::from_config(cfg);
   if (!(s.physics_dt > 0)) throw InputError("config key 'env.physics_dt' must be positive");
   if (s.decimation < 1) throw InputError("config key 'env.decimation' must be at least 1");

@@ -25,20 +25,21 @@ inline int privileged_dim(int height_points, const CommandSpec& c) {
   return DomainParams::kDim + kStateDim + height_points + 1 + c.dim();
 }
 
+// obs.* (a deployed policy's: its scales, no noise).
 struct ObsSpec {
-  double scale_q = 1, scale_qdot = 1, scale_gravity = 1, scale_action = 1;
-  double noise_q = 0, noise_qdot = 0, noise_gravity = 0;  // half-range of uniform noise, physical units
+  double scale_q{}, scale_qdot{}, scale_gravity{}, scale_action{};
+  double noise_q{}, noise_qdot{}, noise_gravity{};  // half-range of uniform noise, physical units
   static ObsSpec from_config(const Config& cfg);
 };
 
 struct TaskSpec {
-  double physics_dt = 0.005;
-  int decimation = 4;
-  double episode_length_s = 20;
-  int history = 50;  // H
-  double action_clip = 100;
-  double max_tilt_deg = 60, min_height = 0.15;  // terminations; height above the terrain
-  double init_joint_noise = 0, init_xy_jitter = 0, init_yaw = 0;
+  double physics_dt{};
+  int decimation{};
+  double episode_length_s{};
+  int history{};  // H
+  double action_clip{};
+  double max_tilt_deg{}, min_height{};  // terminations; height above the terrain
+  double init_joint_noise{}, init_xy_jitter{}, init_yaw{};
   CommandSpec commands;  // task.commands
 
   double control_dt() const { return physics_dt * decimation; }

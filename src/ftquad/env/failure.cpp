@@ -66,11 +66,16 @@ FailureEvent parse_failure_event(const std::string& flag, const std::string& tex
 
 FailureSpec FailureSpec::from_config(const Config& cfg, const RobotSpec& robot) {
   FailureSpec s;
-  s.enabled = cfg.boolean("failure.enabled");
-  std::tie(s.time_min, s.time_max) = cfg.range("failure.time");
-  s.theta_max = cfg.num("failure.theta_max");
-  s.count = cfg.integer("failure.count");
-  const std::string placement = cfg.str("failure.placement");
+  std::pair<double, double> time;
+  std::string placement;
+  cfg.read("failure", {{"enabled", s.enabled},
+                       {"time", time},
+                       {"theta_max", s.theta_max},
+                       {"count", s.count},
+                       {"placement", placement},
+                       {"free_swing_probability", s.free_swing_probability},
+                       {"softlock_probability", s.softlock_probability}});
+  std::tie(s.time_min, s.time_max) = time;
   try {
     s.placement = parse_placement(placement);
   } catch (const InputError& e) {
@@ -80,8 +85,6 @@ FailureSpec FailureSpec::from_config(const Config& cfg, const RobotSpec& robot) 
   if (s.count < 1 || s.count > max_count)
     throw InputError("config key 'failure.count': " + std::to_string(s.count) + " is outside 1.." +
                      std::to_string(max_count) + " for placement '" + placement + "'");
-  s.free_swing_probability = cfg.num("failure.free_swing_probability");
-  s.softlock_probability = cfg.num("failure.softlock_probability");
   for (const double p : {s.free_swing_probability, s.softlock_probability})
     if (!(p >= 0 && p <= 1)) throw InputError("config keys 'failure.free_swing_probability' and '.softlock_probability' must lie in [0, 1]");
   const auto solref = cfg.nums("failure.lock_solref", 2);

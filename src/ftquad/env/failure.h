@@ -31,13 +31,13 @@ struct FailureEvent {
 };
 
 struct FailureSpec {
-  bool enabled = false;  // FailureEnv (true) or BaseEnv (false): random failures each episode
-  double time_min = 0, time_max = 0;  // T_f range, s
-  double theta_max = 0;               // std of theta_tol, rad
-  int count = 1;                      // joints failing together
-  Placement placement = Placement::kAny;
-  double free_swing_probability = 0;  // chance that a sampled failure swings free instead of locking
-  double softlock_probability = 0;    // chance that a sampled lock is a softlock (0: the paper's hardlocks)
+  bool enabled{};                // FailureEnv (true) or BaseEnv (false): random failures each episode
+  double time_min{}, time_max{};  // T_f range, s
+  double theta_max{};             // std of theta_tol, rad
+  int count{};                    // joints failing together
+  Placement placement{};
+  double free_swing_probability{};  // chance that a sampled failure swings free instead of locking
+  double softlock_probability{};    // chance that a sampled lock is a softlock (0: the paper's hardlocks)
   std::array<double, 2> lock_solref{}; // stiffer limit for a locked joint (MuJoCo's default is soft)
   std::array<double, 5> lock_solimp{};
   std::vector<FailureEvent> schedule;  // when non-empty, used every episode instead of sampling

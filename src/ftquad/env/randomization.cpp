@@ -7,13 +7,13 @@ namespace ftquad {
 
 RandomizationSpec RandomizationSpec::from_config(const Config& cfg) {
   RandomizationSpec s;
-  s.enabled = cfg.boolean("randomization.enabled");
-  s.payload_mass = cfg.range("randomization.payload_mass");
-  s.payload_com = cfg.range("randomization.payload_com");
-  s.link_mass_scale = cfg.range("randomization.link_mass_scale");
-  s.motor_strength = cfg.range("randomization.motor_strength");
-  s.friction = cfg.range("randomization.friction");
-  s.nominal_friction = cfg.num("randomization.nominal_friction");
+  cfg.read("randomization", {{"enabled", s.enabled},
+                             {"payload_mass", s.payload_mass},
+                             {"payload_com", s.payload_com},
+                             {"link_mass_scale", s.link_mass_scale},
+                             {"motor_strength", s.motor_strength},
+                             {"friction", s.friction},
+                             {"nominal_friction", s.nominal_friction}});
   return s;
 }
 

@@ -19,9 +19,9 @@
 namespace ftquad {
 
 struct RandomizationSpec {
-  bool enabled = true;
+  bool enabled{};
   std::pair<double, double> payload_mass, payload_com, link_mass_scale, motor_strength, friction;
-  double nominal_friction = 1.0;  // used when randomisation is off
+  double nominal_friction{};  // used when randomisation is off
 
   static RandomizationSpec from_config(const Config& cfg);
 };

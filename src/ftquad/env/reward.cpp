@@ -93,14 +93,14 @@ int reward_term(const std::string& name) {
 RewardSpec RewardSpec::from_config(const Config& cfg) {
   RewardSpec s;
   for (int k = 0; k < kNumRewardTerms; ++k) s.scales[k] = cfg.num("reward.scales." + reward_term_names()[k]);
-  s.target_velocity = cfg.num("reward.target_velocity");
-  s.overspeed_slope = cfg.num("reward.overspeed_slope");
+  cfg.read("reward", {{"target_velocity", s.target_velocity},
+                      {"overspeed_slope", s.overspeed_slope},
+                      {"air_time_target", s.air_time_target},
+                      {"command_floor.linear", s.floor_linear},
+                      {"command_floor.yaw_rate", s.floor_yaw_rate},
+                      {"clip_negative", s.clip_negative}});
   if (s.overspeed_slope < 0) throw InputError("'reward.overspeed_slope' must not be negative");
-  s.air_time_target = cfg.num("reward.air_time_target");
-  s.floor_linear = cfg.num("reward.command_floor.linear");
-  s.floor_yaw_rate = cfg.num("reward.command_floor.yaw_rate");
   if (!(s.floor_linear > 0 && s.floor_yaw_rate > 0)) throw InputError("'reward.command_floor.*' must be positive");
-  s.clip_negative = cfg.boolean("reward.clip_negative");
   return s;
 }
 

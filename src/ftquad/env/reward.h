@@ -23,12 +23,12 @@ int reward_term(const std::string& name);  // a term's index; std::logic_error f
 
 struct RewardSpec {
   std::array<double, kNumRewardTerms> scales{};
-  double target_velocity = 0.5;  // m/s forward
-  double overspeed_slope = 1;    // forward term's fall per m/s above the target (0: RMA's min)
-  double air_time_target = 0.5;  // s
+  double target_velocity{};  // m/s forward
+  double overspeed_slope{};  // forward term's fall per m/s above the target (0: RMA's min)
+  double air_time_target{};  // s
   // command_tracking's error scales: an error of max(|command|, floor) pays nothing
-  double floor_linear = 0.3, floor_yaw_rate = 0.5;  // m/s, rad/s
-  bool clip_negative = true;
+  double floor_linear{}, floor_yaw_rate{};  // m/s, rad/s
+  bool clip_negative{};
 
   static RewardSpec from_config(const Config& cfg);
 };

@@ -52,19 +52,19 @@ std::array<double, kNumJoints> model_torque_limits(const RobotSpec& s) {
 
 RobotSpec RobotSpec::from_config(const Config& cfg) {
   RobotSpec s;
-  s.model = cfg.str("robot.model");
   s.joints = cfg.strs("robot.joints", kNumJoints);
   s.feet = cfg.strs("robot.feet", kNumFeet);
-  s.trunk = cfg.str("robot.trunk");
-  s.termination_bodies = cfg.strs("robot.termination_bodies");
-  s.collision_bodies = cfg.strs("robot.collision_bodies");
+  cfg.read("robot", {{"model", s.model},
+                     {"trunk", s.trunk},
+                     {"termination_bodies", s.termination_bodies},
+                     {"collision_bodies", s.collision_bodies},
+                     {"kp", s.kp},
+                     {"kd", s.kd},
+                     {"action_scale", s.action_scale},
+                     {"spawn_height", s.spawn_height}});
   s.default_pose = fixed<kNumJoints>(cfg, "robot.default_pose");
   const YAML::Node limits = cfg.node("robot.torque_limits");
   s.torque_limits = limits.IsScalar() && limits.Scalar() == "model" ? model_torque_limits(s) : fixed<kNumJoints>(cfg, "robot.torque_limits");
-  s.kp = cfg.num("robot.kp");
-  s.kd = cfg.num("robot.kd");
-  s.action_scale = cfg.num("robot.action_scale");
-  s.spawn_height = cfg.num("robot.spawn_height");
   for (double t : s.torque_limits)
     if (!(t > 0)) throw InputError("config key 'robot.torque_limits': every limit must be positive");
   if (s.kp < 0 || s.kd < 0) throw InputError("config keys 'robot.kp' and 'robot.kd' must not be negative");

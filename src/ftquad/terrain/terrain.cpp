@@ -29,26 +29,28 @@ TerrainSpec TerrainSpec::from_config(const Config& cfg) {
   TerrainSpec s;
   for (const auto& name : cfg.strs("terrain.types")) s.types.push_back(parse_tile_type(name));
   if (s.types.empty()) throw InputError("config key 'terrain.types' must name at least one type");
-  s.levels = cfg.integer("terrain.levels");
-  s.tile_size = cfg.num("terrain.tile_size");
-  s.resolution = cfg.num("terrain.resolution");
-  s.border = cfg.num("terrain.border");
-  s.platform = cfg.num("terrain.platform");
-  s.lane_tiles = cfg.integer("terrain.lane_tiles");
-  s.lane_width = cfg.integer("terrain.lane_width");
-  s.seed = static_cast<unsigned long>(cfg.integer("terrain.seed"));
-  s.slope_max_deg = cfg.num("terrain.slope_max_deg");
-  s.rough_noise = cfg.num("terrain.rough_noise");
-  s.discrete_min_height = cfg.num("terrain.discrete.min_height");
-  s.discrete_max_height = cfg.num("terrain.discrete.max_height");
-  s.discrete_count = cfg.integer("terrain.discrete.count");
-  s.discrete_min_size = cfg.num("terrain.discrete.min_size");
-  s.discrete_max_size = cfg.num("terrain.discrete.max_size");
-  s.stairs_step_width = cfg.num("terrain.stairs.step_width");
-  s.stairs_min_step_height = cfg.num("terrain.stairs.min_step_height");
-  s.stairs_max_step_height = cfg.num("terrain.stairs.max_step_height");
-  s.points_x = cfg.nums("terrain.height_points.x");
-  s.points_y = cfg.nums("terrain.height_points.y");
+  int seed = 0;
+  cfg.read("terrain", {{"levels", s.levels},
+                       {"tile_size", s.tile_size},
+                       {"resolution", s.resolution},
+                       {"border", s.border},
+                       {"platform", s.platform},
+                       {"lane_tiles", s.lane_tiles},
+                       {"lane_width", s.lane_width},
+                       {"seed", seed},
+                       {"slope_max_deg", s.slope_max_deg},
+                       {"rough_noise", s.rough_noise},
+                       {"discrete.min_height", s.discrete_min_height},
+                       {"discrete.max_height", s.discrete_max_height},
+                       {"discrete.count", s.discrete_count},
+                       {"discrete.min_size", s.discrete_min_size},
+                       {"discrete.max_size", s.discrete_max_size},
+                       {"stairs.step_width", s.stairs_step_width},
+                       {"stairs.min_step_height", s.stairs_min_step_height},
+                       {"stairs.max_step_height", s.stairs_max_step_height},
+                       {"height_points.x", s.points_x},
+                       {"height_points.y", s.points_y}});
+  s.seed = static_cast<unsigned long>(seed);
   if (s.levels < 1) throw InputError("config key 'terrain.levels' must be at least 1");
   if (!(s.resolution > 0) || !(s.tile_size >= 4 * s.resolution))
     throw InputError("config keys 'terrain.resolution' and 'terrain.tile_size' must be positive, a tile at least 4 samples wide");

@@ -23,25 +23,26 @@ const std::vector<std::string>& tile_type_names();
 TileType parse_tile_type(const std::string& name);  // throws InputError listing the names
 const std::string& tile_type_name(TileType type);
 
+// terrain.* (its defaults: configs/defaults.yaml, as for every spec read from the config).
 struct TerrainSpec {
   std::vector<TileType> types;  // one column per entry
-  int levels = 1;
-  double tile_size = 8.0;   // m, square tiles
-  double resolution = 0.1;  // m between height samples
-  double border = 10.0;     // m of flat ground around the tiles
-  double platform = 2.0;    // m, flat square at each tile centre where robots spawn
-  int lane_tiles = 0;       // 0: the grid (levels along +x); N: lanes of N tiles (above)
-  int lane_width = 1;       // lanes: tiles across (odd, so the spawn row is the middle one)
-  unsigned long seed = 1;
-  double slope_max_deg = 20.0;       // smooth and rough slopes at the top level
-  double rough_noise = 0.05;         // m, half-range of the rough slope's uniform bumps
-  double discrete_min_height = 0.05; // m, obstacle height at level 0
-  double discrete_max_height = 0.23; // m, obstacle height at the top level
-  int discrete_count = 20;
-  double discrete_min_size = 0.5, discrete_max_size = 2.0;  // m
-  double stairs_step_width = 0.31;        // m
-  double stairs_min_step_height = 0.05;   // m at level 0
-  double stairs_max_step_height = 0.21;   // m at the top level
+  int levels{};
+  double tile_size{};   // m, square tiles
+  double resolution{};  // m between height samples
+  double border{};      // m of flat ground around the tiles
+  double platform{};    // m, flat square at each tile centre where robots spawn
+  int lane_tiles{};     // 0: the grid (levels along +x); N: lanes of N tiles (above)
+  int lane_width{};     // lanes: tiles across (odd, so the spawn row is the middle one)
+  unsigned long seed{};
+  double slope_max_deg{};        // smooth and rough slopes at the top level
+  double rough_noise{};          // m, half-range of the rough slope's uniform bumps
+  double discrete_min_height{};  // m, obstacle height at level 0
+  double discrete_max_height{};  // m, obstacle height at the top level
+  int discrete_count{};
+  double discrete_min_size{}, discrete_max_size{};  // m
+  double stairs_step_width{};       // m
+  double stairs_min_step_height{};  // m at level 0
+  double stairs_max_step_height{};  // m at the top level
   std::vector<double> points_x, points_y;  // height-map pattern in the base's yaw frame
 
   static TerrainSpec from_config(const Config& cfg);

@@ -222,22 +222,24 @@ NetSpec NetSpec::from_config(const Config& cfg, const EnvSpec& env) {
   s.obs_dim = ::ftquad::obs_dim(env.task.commands);
   s.privileged_dim = ::ftquad::privileged_dim(env.terrain.num_points(), env.task.commands);
   s.history = env.task.history;
-  s.latent = cfg.integer("networks.latent");
+  std::string adaptor;
+  cfg.read("networks", {{"latent", s.latent},
+                        {"init_std", s.init_std},
+                        {"normalize", s.normalize},
+                        {"adaptor.kind", adaptor},
+                        {"adaptor.embed", s.embed},
+                        {"adaptor.channels", s.channels},
+                        {"adaptor.tcn.kernel", s.tcn_kernel}});
   if (s.latent < 1) throw InputError("'networks.latent' must be at least 1");
   s.encoder = sizes(cfg, "networks.encoder");
   s.policy = sizes(cfg, "networks.policy");
   s.critic = sizes(cfg, "networks.critic");
-  s.init_std = cfg.num("networks.init_std");
   if (s.init_std <= 0) throw InputError("'networks.init_std' must be positive");
-  s.normalize = cfg.boolean("networks.normalize");
-  s.adaptor = parse_adaptor(cfg.str("networks.adaptor.kind"));
-  s.embed = cfg.integer("networks.adaptor.embed");
-  s.channels = cfg.integer("networks.adaptor.channels");
+  s.adaptor = parse_adaptor(adaptor);
   s.kernels = sizes(cfg, "networks.adaptor.cnn.kernels");
   s.strides = sizes(cfg, "networks.adaptor.cnn.strides");
   if (s.kernels.size() != s.strides.size())
     throw InputError("'networks.adaptor.cnn.kernels' and '.strides' must have the same length");
-  s.tcn_kernel = cfg.integer("networks.adaptor.tcn.kernel");
   s.dilations = sizes(cfg, "networks.adaptor.tcn.dilations");
   if (s.embed < 1 || s.channels < 1 || s.tcn_kernel < 1)
     throw InputError("adaptor embed, channels and kernel must be at least 1");

@@ -20,14 +20,15 @@ namespace ftquad::rl {
 
 struct NetSpec {
   // The input and output sizes are the env's (from_config); set by hand only for toy tasks.
-  int64_t obs_dim = kObsDim, privileged_dim = 0, action_dim = kNumJoints, history = 0, latent = 8;
+  // networks.* (defaults: configs/defaults.yaml).
+  int64_t obs_dim = kObsDim, privileged_dim = 0, action_dim = kNumJoints, history = 0, latent{};
   std::vector<int64_t> encoder, policy, critic;
-  double init_std = 1.0;
-  bool normalize = true;
-  AdaptorKind adaptor = AdaptorKind::kCnn;
-  int64_t embed = 16, channels = 16;
+  double init_std{};
+  bool normalize{};
+  AdaptorKind adaptor{};
+  int64_t embed{}, channels{};
   std::vector<int64_t> kernels, strides;  // cnn: one conv per entry
-  int64_t tcn_kernel = 3;
+  int64_t tcn_kernel{};
   std::vector<int64_t> dilations;  // tcn: one residual block per entry
 
   // Sizes from `env` (its observation, privileged input, actions and history H), the

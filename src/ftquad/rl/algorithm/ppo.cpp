@@ -9,25 +9,28 @@ namespace ftquad::rl {
 
 PpoSpec PpoSpec::from_config(const Config& cfg) {
   PpoSpec s;
-  s.steps_per_env = cfg.integer("ppo.steps_per_env");
-  s.epochs = cfg.integer("ppo.epochs");
-  s.minibatches = cfg.integer("ppo.minibatches");
-  const std::string by = cfg.str("ppo.minibatch_by");
+  std::string by;
+  std::pair<double, double> lr_range;
+  cfg.read("ppo", {{"steps_per_env", s.steps_per_env},
+                   {"epochs", s.epochs},
+                   {"minibatches", s.minibatches},
+                   {"minibatch_by", by},
+                   {"learning_rate", s.learning_rate},
+                   {"adaptive_lr", s.adaptive_lr},
+                   {"desired_kl", s.desired_kl},
+                   {"lr_range", lr_range},
+                   {"clip", s.clip},
+                   {"clip_value", s.clip_value},
+                   {"value_coef", s.value_coef},
+                   {"entropy_coef", s.entropy_coef},
+                   {"gamma", s.gamma},
+                   {"lambda", s.lambda},
+                   {"max_grad_norm", s.max_grad_norm}});
+  std::tie(s.lr_min, s.lr_max) = lr_range;
   if (by != "env" && by != "sample") throw InputError("'ppo.minibatch_by' must be env or sample, got '" + by + "'");
   s.minibatch_by = by == "env" ? MinibatchBy::kEnv : MinibatchBy::kSample;
   if (s.steps_per_env < 1 || s.epochs < 1 || s.minibatches < 1)
     throw InputError("'ppo.steps_per_env', 'ppo.epochs' and 'ppo.minibatches' must be at least 1");
-  s.learning_rate = cfg.num("ppo.learning_rate");
-  s.adaptive_lr = cfg.boolean("ppo.adaptive_lr");
-  s.desired_kl = cfg.num("ppo.desired_kl");
-  std::tie(s.lr_min, s.lr_max) = cfg.range("ppo.lr_range");
-  s.clip = cfg.num("ppo.clip");
-  s.clip_value = cfg.boolean("ppo.clip_value");
-  s.value_coef = cfg.num("ppo.value_coef");
-  s.entropy_coef = cfg.num("ppo.entropy_coef");
-  s.gamma = cfg.num("ppo.gamma");
-  s.lambda = cfg.num("ppo.lambda");
-  s.max_grad_norm = cfg.num("ppo.max_grad_norm");
   if (s.learning_rate <= 0 || s.clip <= 0) throw InputError("'ppo.learning_rate' and 'ppo.clip' must be positive");
   return s;
 }

@@ -21,12 +21,13 @@ namespace ftquad::rl {
 // env's overlapping windows (Adaptor::forward_windows).
 enum class MinibatchBy { kSample, kEnv };
 
+// ppo.* (its defaults: configs/defaults.yaml).
 struct PpoSpec {
-  int steps_per_env = 24, epochs = 5, minibatches = 4;
-  MinibatchBy minibatch_by = MinibatchBy::kEnv;
-  double learning_rate = 1e-3, desired_kl = 0.01, lr_min = 1e-5, lr_max = 1e-2;
-  bool adaptive_lr = true, clip_value = true;
-  double clip = 0.2, value_coef = 1.0, entropy_coef = 0.01, gamma = 0.99, lambda = 0.95, max_grad_norm = 1.0;
+  int steps_per_env{}, epochs{}, minibatches{};
+  MinibatchBy minibatch_by{};
+  double learning_rate{}, desired_kl{}, lr_min{}, lr_max{};
+  bool adaptive_lr{}, clip_value{};
+  double clip{}, value_coef{}, entropy_coef{}, gamma{}, lambda{}, max_grad_norm{};
 
   static PpoSpec from_config(const Config& cfg);
 };

@@ -9,10 +9,10 @@ namespace ftquad::rl {
 
 CurriculumSpec CurriculumSpec::from_config(const Config& cfg) {
   CurriculumSpec s;
-  s.enabled = cfg.boolean("train.curriculum.enabled");
-  s.promote_distance = cfg.num("train.curriculum.promote_distance");
-  s.demote_fraction = cfg.num("train.curriculum.demote_fraction");
-  s.max_init_level = cfg.integer("train.curriculum.max_init_level");
+  cfg.read("train.curriculum", {{"enabled", s.enabled},
+                                {"promote_distance", s.promote_distance},
+                                {"demote_fraction", s.demote_fraction},
+                                {"max_init_level", s.max_init_level}});
   if (s.promote_distance <= 0 || s.demote_fraction < 0 || s.max_init_level < 0)
     throw InputError("'train.curriculum' needs promote_distance > 0, demote_fraction >= 0 and max_init_level >= 0");
   return s;

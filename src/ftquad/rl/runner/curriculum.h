@@ -15,10 +15,10 @@
 namespace ftquad::rl {
 
 struct CurriculumSpec {
-  bool enabled = false;
-  double promote_distance = 4.0;  // m
-  double demote_fraction = 0.5;
-  int max_init_level = 5;  // first levels are drawn from 0..this (clamped to the top level)
+  bool enabled{};
+  double promote_distance{};  // m
+  double demote_fraction{};
+  int max_init_level{};  // first levels are drawn from 0..this (clamped to the top level)
   static CurriculumSpec from_config(const Config& cfg);
 };
 

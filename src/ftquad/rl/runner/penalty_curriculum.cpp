@@ -8,8 +8,7 @@ namespace ftquad::rl {
 
 PenaltyCurriculumSpec PenaltyCurriculumSpec::from_config(const Config& cfg) {
   PenaltyCurriculumSpec s;
-  s.initial = cfg.num("train.penalty_curriculum.initial");
-  s.end_fraction = cfg.num("train.penalty_curriculum.end_fraction");
+  cfg.read("train.penalty_curriculum", {{"initial", s.initial}, {"end_fraction", s.end_fraction}});
   if (!(s.initial > 0 && s.initial <= 1) || !(s.end_fraction > 0 && s.end_fraction <= 1))
     throw InputError("'train.penalty_curriculum' needs initial in (0, 1] and end_fraction in (0, 1]");
   return s;

@@ -12,8 +12,8 @@
 namespace ftquad::rl {
 
 struct PenaltyCurriculumSpec {
-  double initial = 1;       // k at frame 0 (1: no curriculum)
-  double end_fraction = 0.5;  // k reaches 1 at this fraction of the budget
+  double initial{};       // k at frame 0 (1: no curriculum)
+  double end_fraction{};  // k reaches 1 at this fraction of the budget
   static PenaltyCurriculumSpec from_config(const Config& cfg);
 };
 

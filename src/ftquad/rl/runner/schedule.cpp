@@ -14,16 +14,18 @@ RampKind parse_ramp_kind(const std::string& name) {
 
 ScheduleSpec ScheduleSpec::from_config(const Config& cfg) {
   ScheduleSpec s;
-  s.episode_length_s = cfg.num("train.jt.criterion.episode_length_s");
-  s.forward_velocity = cfg.num("train.jt.criterion.forward_velocity");
-  s.return_share = cfg.num("train.jt.criterion.return_share");
+  std::string ramp;
+  cfg.read("train.jt", {{"criterion.episode_length_s", s.episode_length_s},
+                        {"criterion.forward_velocity", s.forward_velocity},
+                        {"criterion.return_share", s.return_share},
+                        {"criterion.hold", s.hold},
+                        {"ramp", ramp},
+                        {"ramp_end_fraction", s.ramp_end_fraction},
+                        {"ramp_iterations", s.ramp_iterations}});
   s.walk_return = cfg.num("reward.scales.forward_velocity") * cfg.num("reward.target_velocity") * cfg.num("env.episode_length_s");
   if (s.return_share < 0 || s.return_share > 1) throw InputError("'train.jt.criterion.return_share' must lie in [0, 1]");
-  s.hold = cfg.integer("train.jt.criterion.hold");
-  s.ramp = parse_ramp_kind(cfg.str("train.jt.ramp"));
-  s.ramp_end_fraction = cfg.num("train.jt.ramp_end_fraction");
+  s.ramp = parse_ramp_kind(ramp);
   s.budget_frames = static_cast<int64_t>(cfg.num("train.frames"));
-  s.ramp_iterations = cfg.integer("train.jt.ramp_iterations");
   const auto beta = cfg.nums("train.jt.beta", 2);
   s.beta_start = beta[0];
   s.beta_end = beta[1];

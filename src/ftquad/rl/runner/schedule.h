@@ -18,15 +18,15 @@ enum class RampKind { kBudget, kIterations };
 RampKind parse_ramp_kind(const std::string& name);  // budget | iterations
 
 struct ScheduleSpec {
-  double episode_length_s = 8, forward_velocity = 0.3;
-  double return_share = 0;  // 0: no return criterion
-  double walk_return = 0;   // the forward term's scale x v* x env.episode_length_s
-  int hold = 5;
-  RampKind ramp = RampKind::kBudget;
-  double ramp_end_fraction = 0.5;  // kBudget: alpha reaches 1 at this fraction of B
-  int64_t budget_frames = 0;       // B
-  int ramp_iterations = 40;        // kIterations
-  double beta_start = 1, beta_end = 0.1;
+  double episode_length_s{}, forward_velocity{};
+  double return_share{};  // 0: no return criterion
+  double walk_return{};   // the forward term's scale x v* x env.episode_length_s
+  int hold{};
+  RampKind ramp{};
+  double ramp_end_fraction{};  // kBudget: alpha reaches 1 at this fraction of B
+  int64_t budget_frames{};     // B
+  int ramp_iterations{};       // kIterations
+  double beta_start{}, beta_end{};
   static ScheduleSpec from_config(const Config& cfg);
 };
 

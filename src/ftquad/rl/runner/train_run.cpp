@@ -22,30 +22,32 @@ int64_t frames_key(const Config& cfg, const std::string& key) {
 TrainSpec TrainSpec::from_config(const Config& cfg) {
   TrainSpec s;
   s.method = method_of(cfg);
-  s.envs = cfg.integer("train.envs");
+  int seed = 0;
+  cfg.read("train", {{"envs", s.envs},
+                     {"threads", s.threads},
+                     {"seed", seed},
+                     {"ss.teacher", s.ss_teacher},
+                     {"stagger_episodes", s.stagger},
+                     {"checkpoint_every", s.checkpoint_every},
+                     {"progress", s.progress},
+                     {"jt.adaptation_moves_mu", s.adaptation_moves_mu},
+                     {"eval.every", s.eval_every},
+                     {"eval.episodes", s.eval_episodes},
+                     {"eval.seconds", s.eval_seconds},
+                     {"eval.failures", s.eval_failures},
+                     {"ss.learning_rate", s.ss_learning_rate},
+                     {"ss.epochs", s.ss_epochs},
+                     {"ss.minibatches", s.ss_minibatches}});
   if (s.envs < 1) throw InputError("'train.envs' must be at least 1");
-  s.threads = cfg.integer("train.threads");
   if (s.threads < 0) throw InputError("'train.threads' must not be negative");
   s.threads = resolve_threads(s.threads);
-  s.seed = static_cast<unsigned long>(cfg.integer("train.seed"));
+  s.seed = static_cast<unsigned long>(seed);
   s.frames = frames_key(cfg, "train.frames");
   s.ss_phase1 = frames_key(cfg, "train.ss.phase1_frames");
   s.ss_phase2 = frames_key(cfg, "train.ss.phase2_frames");
-  s.ss_teacher = cfg.str("train.ss.teacher");
-  s.stagger = cfg.boolean("train.stagger_episodes");
-  s.checkpoint_every = cfg.integer("train.checkpoint_every");
   if (s.checkpoint_every < 1) throw InputError("'train.checkpoint_every' must be at least 1");
-  s.progress = cfg.str("train.progress");
-  s.adaptation_moves_mu = cfg.boolean("train.jt.adaptation_moves_mu");
-  s.eval_every = cfg.integer("train.eval.every");
-  s.eval_episodes = cfg.integer("train.eval.episodes");
-  s.eval_seconds = cfg.num("train.eval.seconds");
-  s.eval_failures = cfg.boolean("train.eval.failures");
   if (s.eval_every < 0 || s.eval_episodes < 1 || !(s.eval_seconds > 0))
     throw InputError("'train.eval' needs every >= 0, episodes >= 1 and seconds > 0");
-  s.ss_learning_rate = cfg.num("train.ss.learning_rate");
-  s.ss_epochs = cfg.integer("train.ss.epochs");
-  s.ss_minibatches = cfg.integer("train.ss.minibatches");
   if (s.ss_epochs < 1 || s.ss_minibatches < 1) throw InputError("'train.ss.epochs' and '.minibatches' must be at least 1");
   return s;
 }

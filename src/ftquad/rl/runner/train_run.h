@@ -12,21 +12,22 @@
 namespace ftquad::rl {
 
 struct TrainSpec {
-  Method method = Method::kJointTraining;
-  int envs = 256, threads = 1;
-  unsigned long seed = 1;
-  int64_t frames = 0;  // teacher and jt budget
-  int64_t ss_phase1 = 0, ss_phase2 = 0;
+  // train.* (defaults: configs/defaults.yaml)
+  Method method{};
+  int envs{}, threads{};
+  unsigned long seed{};
+  int64_t frames{};  // teacher and jt budget
+  int64_t ss_phase1{}, ss_phase2{};
   std::string ss_teacher;  // checkpoint of a [T] run that stands for phase 1 ("": none)
-  bool stagger = true;
-  int checkpoint_every = 25;
-  std::string progress = "auto";
-  bool adaptation_moves_mu = false;
-  int eval_every = 25, eval_episodes = 16;
-  double eval_seconds = 20;
-  bool eval_failures = false;
-  double ss_learning_rate = 1e-3;
-  int ss_epochs = 5, ss_minibatches = 4;
+  bool stagger{};
+  int checkpoint_every{};
+  std::string progress;
+  bool adaptation_moves_mu{};
+  int eval_every{}, eval_episodes{};
+  double eval_seconds{};
+  bool eval_failures{};
+  double ss_learning_rate{};
+  int ss_epochs{}, ss_minibatches{};
 
   int64_t total_frames() const { return method == Method::kSeparateSupervised ? ss_phase1 + ss_phase2 : frames; }
   bool student() const { return trains_student(method); }
