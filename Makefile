@@ -2,7 +2,7 @@
 BUILD ?= build
 JOBS ?= $(shell nproc)
 
-.PHONY: setup setup-test configure build build-all run test $(addprefix test-,core rl eval deploy cli) bench fuzz build-fuzz check-sanitized test-asan test-tsan clean
+.PHONY: setup setup-test configure build build-all run test $(addprefix test-,core rl eval deploy cli) format format-check bench fuzz build-fuzz check-sanitized test-asan test-tsan clean
 
 # MUJOCO=4: build against MuJoCo 4 (PyPI's wheel, into $(BUILD)/venv) instead of Debian's
 # 2.2.2, in its own build folder: `make test BUILD=build-mj4 MUJOCO=4` (docs/performance.md).
@@ -47,6 +47,14 @@ LAYERS = core rl eval deploy cli
 $(addprefix test-,$(LAYERS)): test-%: setup-test configure
 	cmake --build $(BUILD) -j $(JOBS) --target ftquad_tests_$* $(if $(filter core,$*),,ftquad)
 	cd $(BUILD) && ctest -L '^$*$$' --output-on-failure -j $(JOBS)
+
+# The C++ sources in .clang-format's style (Google, 120 columns): `make format` rewrites
+# them, `make format-check` (CI) fails on the first file that differs.
+FORMAT_FILES = $(shell git ls-files '*.cpp' '*.h')
+format: setup-test
+	clang-format -i $(FORMAT_FILES)
+format-check: setup-test
+	@clang-format --dry-run --Werror $(FORMAT_FILES) && echo "format-check: $(words $(FORMAT_FILES)) files in .clang-format's style"
 
 bench: build-all
 	$(BUILD)/ftquad bench env --threads 2 --terrain flat --json

@@ -18,7 +18,9 @@ namespace {
 
 // The loaders read a path: each input is written to this file, removed when the run ends.
 struct InputFile {
-  const std::string path = (std::filesystem::temp_directory_path() / ("ftquad_fuzz_checkpoint_" + std::to_string(getpid()) + ".pt")).string();
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("ftquad_fuzz_checkpoint_" + std::to_string(getpid()) + ".pt"))
+          .string();
   ~InputFile() { std::filesystem::remove(path); }
 };
 

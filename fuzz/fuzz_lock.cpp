@@ -13,7 +13,8 @@
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   static const ftquad::RobotSpec robot = ftquad::RobotSpec::from_config(ftquad::Config());
   const std::string text(reinterpret_cast<const char*>(data), size);
-  for (const auto kind : {ftquad::FailureKind::kLock, ftquad::FailureKind::kFreeSwing, ftquad::FailureKind::kSoftLock}) {
+  for (const auto kind :
+       {ftquad::FailureKind::kLock, ftquad::FailureKind::kFreeSwing, ftquad::FailureKind::kSoftLock}) {
     try {
       const ftquad::FailureEvent e = ftquad::parse_failure_event("--lock", text, kind, robot);
       if (e.joint < 0 || e.joint >= ftquad::kNumJoints || !std::isfinite(e.time) || e.time < 0) std::abort();

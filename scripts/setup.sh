@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian packages ftquad needs to build (only those missing; run as root or with
 # sudo). With FTQUAD_TEST=1 (`make test`) also what only the tests run: a headless browser,
-# a display, a load generator, protoc, the ONNX runtime from npm and the Python peers'
-# packages. Argument: the build folder (default build).
+# a display, a load generator, protoc, clang-format, the ONNX runtime from npm and the
+# Python peers' packages. Argument: the build folder (default build).
 set -euo pipefail
 packages=(
   build-essential cmake pkg-config
@@ -27,6 +27,7 @@ test=0
   chromium                            # the report test opens the HTML report headless
   stress-ng                           # the test that loads every core
   protobuf-compiler                   # protoc --decode_raw: the TensorBoard test's independent decoder
+  clang-format                        # make format-check (CI): the sources in .clang-format's style
 )
 # `make fuzz` only: clang and its libFuzzer runtime.
 [ "${FTQUAD_FUZZ:-0}" = 1 ] && packages+=(clang libclang-rt-14-dev)

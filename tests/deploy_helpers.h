@@ -7,11 +7,11 @@
 
 #include <atomic>
 #include <chrono>
+#include <fstream>
 #include <functional>
 #include <future>
-#include <random>
-#include <fstream>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <string>
 #include <thread>
 #include <vector>
@@ -40,7 +40,8 @@ inline std::string exported_standing_command_policy(const ScratchDir& dir) {
     torch::NoGradGuard no_grad;
     for (auto& p : agent->pi->parameters()) p.zero_();
   }
-  const std::string pt = (dir.path / "standing_commands.pt").string(), out = (dir.path / "standing_commands.ts").string();
+  const std::string pt = (dir.path / "standing_commands.pt").string(),
+                    out = (dir.path / "standing_commands.ts").string();
   rl::save_policy(pt, agent, true, cfg.dump());
   deploy::export_policy(pt, out);
   return out;
@@ -75,10 +76,20 @@ struct Flood {
     for (uint64_t k = 0; on; ++k) {
       std::vector<uint8_t> p;
       switch (k % (replay ? 4 : 3)) {
-        case 0: p.resize(rng() % (2 * valid.size())); for (auto& b : p) b = static_cast<uint8_t>(rng()); break;  // noise
-        case 1: p.assign(valid.begin(), valid.begin() + static_cast<long>(rng() % valid.size())); break;  // truncated
-        case 2: p = valid; p[rng() % span] ^= static_cast<uint8_t>(1 + rng() % 255); break;  // corrupted
-        case 3: p = replay(rng() % 2 ? 1u : 1u << 30); break;  // replayed / future
+        case 0:
+          p.resize(rng() % (2 * valid.size()));
+          for (auto& b : p) b = static_cast<uint8_t>(rng());
+          break;  // noise
+        case 1:
+          p.assign(valid.begin(), valid.begin() + static_cast<long>(rng() % valid.size()));
+          break;  // truncated
+        case 2:
+          p = valid;
+          p[rng() % span] ^= static_cast<uint8_t>(1 + rng() % 255);
+          break;  // corrupted
+        case 3:
+          p = replay(rng() % 2 ? 1u : 1u << 30);
+          break;  // replayed / future
       }
       attacker.send_to(target, p);
       ++count;
@@ -134,7 +145,8 @@ class SimRobotProcess {
 // The simulated robot behind UDP, served on a thread for the test.
 class ServedRobot {
  public:
-  explicit ServedRobot(double seconds = 0, deploy::PacketAuth auth = {}, deploy::WireProtocol protocol = deploy::WireProtocol::kFtquad)
+  explicit ServedRobot(double seconds = 0, deploy::PacketAuth auth = {},
+                       deploy::WireProtocol protocol = deploy::WireProtocol::kFtquad)
       : robot_(spec_with({}), {}) {
     deploy::SimServerOptions o;
     o.protocol = protocol;

@@ -7,16 +7,16 @@
 //
 // Prints one JSON object per line: a header with the LibTorch version and build, then one
 // line per network kind with the samples/s of each timed update and their median.
-#include <torch/torch.h>
-#include <ATen/Parallel.h>
 #include <ATen/Context.h>
+#include <ATen/Parallel.h>
+#include <torch/torch.h>
 
 #include <algorithm>
 #include <chrono>
-#include <ctime>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <iostream>
 #include <sstream>
 #include <string>
@@ -75,7 +75,8 @@ struct CnnPhiImpl : torch::nn::Module {
     int64_t in = s.embed;
     steps_left = s.history;
     for (size_t k = 0; k < s.kernels.size(); ++k) {
-      convs.push_back(register_module("conv" + std::to_string(k), SliceConv(in, s.channels, s.kernels[k], s.strides[k])));
+      convs.push_back(
+          register_module("conv" + std::to_string(k), SliceConv(in, s.channels, s.kernels[k], s.strides[k])));
       steps_left = (steps_left - s.kernels[k]) / s.strides[k] + 1;
       in = s.channels;
     }
@@ -126,8 +127,8 @@ TORCH_MODULE(Agent);
 // A synthetic rollout of envs x steps samples, stored as the update reads it.
 struct Rollout {
   torch::Tensor obs, priv, actions, mean, log_prob, values, returns, advantages;  // flat [T * N, ...]
-  torch::Tensor rows;                                                              // [N, H + T - 1, obs]
-  torch::Tensor std;                                                               // [A]
+  torch::Tensor rows;                                                             // [N, H + T - 1, obs]
+  torch::Tensor std;                                                              // [A]
 };
 
 Rollout make_rollout(const Sizes& s) {
@@ -230,7 +231,8 @@ double rows_vs_windows(Agent& agent, const Rollout& r, const Sizes& s) {
   const auto envs = torch::arange(E, torch::kLong);
   const auto rows = r.rows.index_select(0, envs).reshape({-1, s.obs});
   const auto starts =
-      (torch::arange(s.steps, torch::kLong).unsqueeze(1) + row_count * torch::arange(E, torch::kLong).unsqueeze(0)).flatten();
+      (torch::arange(s.steps, torch::kLong).unsqueeze(1) + row_count * torch::arange(E, torch::kLong).unsqueeze(0))
+          .flatten();
   const auto a = agent->phi->forward_rows(rows, starts);
   const auto win = (starts.unsqueeze(1) + torch::arange(s.history, torch::kLong)).flatten();
   const auto b = agent->phi->forward(rows.index_select(0, win).reshape({-1, s.history, s.obs}));
@@ -318,9 +320,10 @@ int main(int argc, char** argv) {
     }
     std::ostringstream o;
     o << "{\"kind\":\"" << kind << "\",\"label\":\"" << label << "\",\"torch_version\":\"" << TORCH_VERSION
-      << "\",\"threads\":" << threads << ",\"samples_per_update\":" << samples << ",\"minibatch\":"
-      << s.steps * (s.envs / s.minibatches) << ",\"median_samples_per_s\":" << median(rates)
-      << ",\"median_samples_per_cpu_s\":" << median(cpu_rates) << ",\"rows_vs_windows_max_abs\":" << check << ",\"checksum\":" << checksum << ",\"samples_per_s\":[";
+      << "\",\"threads\":" << threads << ",\"samples_per_update\":" << samples
+      << ",\"minibatch\":" << s.steps * (s.envs / s.minibatches) << ",\"median_samples_per_s\":" << median(rates)
+      << ",\"median_samples_per_cpu_s\":" << median(cpu_rates) << ",\"rows_vs_windows_max_abs\":" << check
+      << ",\"checksum\":" << checksum << ",\"samples_per_s\":[";
     for (size_t k = 0; k < rates.size(); ++k) o << (k ? "," : "") << rates[k];
     o << "]}";
     std::cout << o.str() << std::endl;

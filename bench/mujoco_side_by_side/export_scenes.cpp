@@ -37,7 +37,9 @@ void put(FILE* f, const void* p, size_t bytes) {
   if (fwrite(p, 1, bytes, f) != bytes) throw std::runtime_error("short write");
 }
 template <class T>
-void put1(FILE* f, T v) { put(f, &v, sizeof(v)); }
+void put1(FILE* f, T v) {
+  put(f, &v, sizeof(v));
+}
 
 // The state step_bench.c sets; everything else starts from mj_resetData.
 struct State {
@@ -87,8 +89,8 @@ bool write_scene_xml(const std::string& robot_model, const Terrain& terrain, con
     const double res = terrain.spec().resolution;
     const double half_x = 0.5 * (terrain.nx() - 1) * res, half_y = 0.5 * (terrain.ny() - 1) * res;
     const auto o = terrain.origin();
-    xml << "<asset><hfield name=\"terrain\" nrow=\"" << terrain.ny() << "\" ncol=\"" << terrain.nx() << "\" size=\"" << half_x
-        << " " << half_y << " " << range << " 1\"/></asset>"
+    xml << "<asset><hfield name=\"terrain\" nrow=\"" << terrain.ny() << "\" ncol=\"" << terrain.nx() << "\" size=\""
+        << half_x << " " << half_y << " " << range << " 1\"/></asset>"
         << "<worldbody><geom name=\"terrain\" type=\"hfield\" hfield=\"terrain\" pos=\"" << o[0] + half_x << " "
         << o[1] + half_y << " " << lo << "\" " << geom_common << "/></worldbody>";
   }
@@ -144,7 +146,8 @@ int main(int argc, char** argv) {
     for (int s = 0; s < steps; ++s) {
       step_env();
       for (int i = 0; i < envs; ++i)
-        torques[first + i].insert(torques[first + i].end(), env.torques() + i * kNumJoints, env.torques() + (i + 1) * kNumJoints);
+        torques[first + i].insert(torques[first + i].end(), env.torques() + i * kNumJoints,
+                                  env.torques() + (i + 1) * kNumJoints);
     }
   }
 
@@ -185,8 +188,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   reloaded->opt.timestep = m->opt.timestep;
-  if (m->nhfield)
-    std::memcpy(reloaded->hfield_data, m->hfield_data, sizeof(float) * m->nhfielddata);
+  if (m->nhfield) std::memcpy(reloaded->hfield_data, m->hfield_data, sizeof(float) * m->nhfielddata);
   DataPtr d(mj_makeData(model.get())), d2(mj_makeData(reloaded.get()));
   std::vector<double> ref(static_cast<size_t>(steps) * m->nq);
   long contacts = 0, mismatches = 0;
@@ -216,8 +218,9 @@ int main(int argc, char** argv) {
     put(f, ref.data(), sizeof(double) * ref.size());
   }
   fclose(f);
-  std::cout << "{\"terrain\": \"" << terrain << "\", \"mujoco\": \"" << mj_versionString() << "\", \"segments\": " << segments
-            << ", \"control_steps\": " << steps << ", \"decimation\": " << decimation << ", \"timestep\": " << m->opt.timestep
+  std::cout << "{\"terrain\": \"" << terrain << "\", \"mujoco\": \"" << mj_versionString()
+            << "\", \"segments\": " << segments << ", \"control_steps\": " << steps
+            << ", \"decimation\": " << decimation << ", \"timestep\": " << m->opt.timestep
             << ", \"nhfielddata\": " << m->nhfielddata << ", \"mean_contacts\": "
             << static_cast<double>(contacts) / (static_cast<double>(segments) * steps * decimation)
             << ", \"written_scene_mismatched_steps\": " << mismatches << "}\n";

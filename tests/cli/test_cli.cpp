@@ -48,8 +48,10 @@ TEST(Cli, InfoShowsWhereTheCommandSitsAndBadCommandRangesAreExitCode2) {
   EXPECT_EQ(off["commands"], false);
 
   test::ScratchDir dir;
-  for (const char* set : {"task.commands.vx=[1.0,-0.5]", "task.commands.zero_share=1.5", "task.commands.resample_s=0"}) {
-    const CliRun bad = ftquad("train --config " + preset + " --set '" + set + "' --run-dir " + (dir.path / "run").string());
+  for (const char* set :
+       {"task.commands.vx=[1.0,-0.5]", "task.commands.zero_share=1.5", "task.commands.resample_s=0"}) {
+    const CliRun bad =
+        ftquad("train --config " + preset + " --set '" + set + "' --run-dir " + (dir.path / "run").string());
     EXPECT_EQ(bad.code, 2) << set << ": " << bad.output;
     EXPECT_EQ(std::count(bad.output.begin(), bad.output.end(), '\n'), 1) << bad.output;
     EXPECT_NE(bad.output.find("task.commands."), std::string::npos) << bad.output;
@@ -65,8 +67,9 @@ TEST(Cli, TrackingProtocolMeasuresTheErrorAgainstTheCommandGrid) {
   const std::string preset = test::source_path("configs/train/failure_jt_cnn_commands.yaml");
   test::ScratchDir dir;
   const std::string out = (dir.path / "tracking.json").string();
-  const CliRun r = ftquad("eval --standing --protocol tracking --env base --after 2 --instances 60 --threads 1 --config " + preset +
-                          " --set randomization.enabled=false --out " + out);
+  const CliRun r =
+      ftquad("eval --standing --protocol tracking --env base --after 2 --instances 60 --threads 1 --config " + preset +
+             " --set randomization.enabled=false --out " + out);
   ASSERT_EQ(r.code, 0) << r.output;
   const auto j = read_json(out);
   EXPECT_EQ(j["protocol"], "tracking");
@@ -79,7 +82,8 @@ TEST(Cli, TrackingProtocolMeasuresTheErrorAgainstTheCommandGrid) {
   EXPECT_TRUE(j["terrains"].contains("flat"));
   EXPECT_EQ(j["per_command"].size(), 60u);
   EXPECT_NE(r.output.find("vx_abs_error_before"), std::string::npos) << "the summary shows the errors: " << r.output;
-  const CliRun off = ftquad("eval --standing --protocol tracking --env base --instances 2 --out " + (dir.path / "off.json").string());
+  const CliRun off =
+      ftquad("eval --standing --protocol tracking --env base --instances 2 --out " + (dir.path / "off.json").string());
   EXPECT_EQ(off.code, 2) << off.output;
   EXPECT_NE(off.output.find("task.commands"), std::string::npos) << off.output;
   EXPECT_FALSE(std::filesystem::exists(dir.path / "off.json"));
@@ -88,10 +92,13 @@ TEST(Cli, TrackingProtocolMeasuresTheErrorAgainstTheCommandGrid) {
 TEST(Cli, RolloutWritesEveryControlStepAndTheFailures) {
   test::ScratchDir dir;
   const std::string out = (dir.path / "r.json").string();
-  const CliRun r = ftquad("rollout --seconds 2 --controller sine --lock FR_calf@0.5 --free-swing RL_hip@1:0.0 --out " + out);
+  const CliRun r =
+      ftquad("rollout --seconds 2 --controller sine --lock FR_calf@0.5 --free-swing RL_hip@1:0.0 --out " + out);
   EXPECT_EQ(r.code, 2) << "a tolerance on --free-swing is an error";
-  const CliRun ok = ftquad("rollout --seconds 2 --controller sine --set randomization.enabled=false --lock FR_calf@0.5 "
-                        "--free-swing RL_hip@1 --terrain flat --seed 3 --out " + out);
+  const CliRun ok = ftquad(
+      "rollout --seconds 2 --controller sine --set randomization.enabled=false --lock FR_calf@0.5 "
+      "--free-swing RL_hip@1 --terrain flat --seed 3 --out " +
+      out);
   ASSERT_EQ(ok.code, 0) << ok.output;
   const auto j = read_json(out);
   ASSERT_EQ(j["steps"].size(), 100u);
@@ -127,13 +134,15 @@ TEST(Cli, BenchEnvReportsTheRatio) {
 }
 
 TEST(Cli, BenchLearnTimesTheStudentAtAlphaOneBesideATeacherOnTheSameTerrains) {
-  const CliRun r = ftquad("bench learn --envs 8 --threads 1 --iterations 1 --adaptor tcn --terrain flat,discrete --json");
+  const CliRun r =
+      ftquad("bench learn --envs 8 --threads 1 --iterations 1 --adaptor tcn --terrain flat,discrete --json");
   ASSERT_EQ(r.code, 0) << r.output;
   const auto j = nlohmann::json::parse(r.output);
   EXPECT_EQ(j["alpha"], 1.0);  // the phase where phi drives the policy
   EXPECT_NE(j["networks"].get<std::string>().find("adaptor=tcn"), std::string::npos);
   EXPECT_EQ(j["terrain"], nlohmann::json({"flat", "discrete"}));
-  for (const char* key : {"train_fps", "teacher_train_fps", "teacher_update_samples_per_s", "student_teacher_fps_ratio"})
+  for (const char* key :
+       {"train_fps", "teacher_train_fps", "teacher_update_samples_per_s", "student_teacher_fps_ratio"})
     EXPECT_GT(j[key].get<double>(), 0.0) << key;
   const CliRun bad = ftquad("bench learn --adaptor lstm --json");
   EXPECT_EQ(bad.code, 2) << bad.output;
@@ -177,7 +186,8 @@ TEST(Cli, TrainWritesARunFolderAndEvalReadsItsPolicy) {
   const std::string run = (dir.path / "run").string();
   const CliRun r = ftquad(std::string(kTinyTrain) + " --frames 384 --run-dir " + run);
   ASSERT_EQ(r.code, 0) << r.output;
-  for (const char* f : {"config.yaml", "metrics.jsonl", "policy.pt"}) EXPECT_TRUE(std::filesystem::exists(run + "/" + f)) << f;
+  for (const char* f : {"config.yaml", "metrics.jsonl", "policy.pt"})
+    EXPECT_TRUE(std::filesystem::exists(run + "/" + f)) << f;
   bool events = false;
   for (const auto& f : std::filesystem::directory_iterator(run))
     events |= f.path().filename().string().rfind("events.out.tfevents.", 0) == 0;
@@ -185,9 +195,9 @@ TEST(Cli, TrainWritesARunFolderAndEvalReadsItsPolicy) {
   const auto metrics = test::json_lines(run + "/metrics.jsonl");
   for (size_t lines = 0; lines < metrics.size(); ++lines) {
     const auto& j = metrics[lines];
-    for (const char* key : {"iteration", "frames", "wall_s", "fps", "collect_s", "update_s", "mean_reward", "mean_episode_length",
-                            "forward_velocity", "reward_terms", "value_loss", "surrogate_loss", "entropy", "kl", "lr", "alpha",
-                            "beta", "adaptation_loss"})
+    for (const char* key : {"iteration", "frames", "wall_s", "fps", "collect_s", "update_s", "mean_reward",
+                            "mean_episode_length", "forward_velocity", "reward_terms", "value_loss", "surrogate_loss",
+                            "entropy", "kl", "lr", "alpha", "beta", "adaptation_loss"})
       EXPECT_TRUE(j.contains(key)) << key;
     EXPECT_EQ(j["frames"], 128 * (lines + 1));
     EXPECT_EQ(j.contains("check"), lines == 1);  // the check every 2 iterations
@@ -195,10 +205,12 @@ TEST(Cli, TrainWritesARunFolderAndEvalReadsItsPolicy) {
   EXPECT_EQ(metrics.size(), 3u);
 
   const std::string out = (dir.path / "eval.json").string();
-  const CliRun e = ftquad("eval --checkpoint " + run + "/policy.pt --episodes 4 --seconds 1 --failures on --json " + out);
+  const CliRun e =
+      ftquad("eval --checkpoint " + run + "/policy.pt --episodes 4 --seconds 1 --failures on --json " + out);
   ASSERT_EQ(e.code, 0) << e.output;
   const auto j = read_json(out);
-  for (const char* key : {"mean_return", "forward_velocity", "survival", "episode_length_s"}) EXPECT_TRUE(j.contains(key)) << key;
+  for (const char* key : {"mean_return", "forward_velocity", "survival", "episode_length_s"})
+    EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_EQ(j["policy"], "student");
   EXPECT_EQ(j["failures"], true);
   EXPECT_LE(j["episode_length_s"].get<double>(), 1.0 + 1e-9);
@@ -209,8 +221,10 @@ TEST(Cli, TrainStopsOnSigintWithACheckpointAndResumes) {
   const std::string run = (dir.path / "run").string();
   const std::string log = (dir.path / "log").string();
   // SIGINT only once training runs: before the handler is installed a background job ignores it.
-  const std::string cmd = std::string(FTQUAD_BINARY) + " " + kTinyTrain + " --frames 100000000 --run-dir " + run + " > " + log +
-                          " 2>&1 & pid=$!; until [ -s " + run + "/metrics.jsonl ] || ! kill -0 $pid 2>/dev/null; do sleep 0.2; done; kill -INT $pid; wait $pid";
+  const std::string cmd =
+      std::string(FTQUAD_BINARY) + " " + kTinyTrain + " --frames 100000000 --run-dir " + run + " > " + log +
+      " 2>&1 & pid=$!; until [ -s " + run +
+      "/metrics.jsonl ] || ! kill -0 $pid 2>/dev/null; do sleep 0.2; done; kill -INT $pid; wait $pid";
   const int status = std::system(("bash -c '" + cmd + "'").c_str());
   EXPECT_EQ(WEXITSTATUS(status), 130);
   const std::string checkpoint = run + "/checkpoints";
@@ -241,7 +255,8 @@ TEST(Cli, StandingEarnsAtMostFivePercentOfTheShippedPolicysReturn) {
   test::ScratchDir dir;
   const std::string shipped = test::source_path("results/failure_jt_cnn/");
   const std::string stand = (dir.path / "stand.json").string(), walk = (dir.path / "walk.json").string();
-  const CliRun r = ftquad("rollout --controller stand --seconds 10 --config " + shipped + "config.yaml --set failure.enabled=false --out " + stand);
+  const CliRun r = ftquad("rollout --controller stand --seconds 10 --config " + shipped +
+                          "config.yaml --set failure.enabled=false --out " + stand);
   ASSERT_EQ(r.code, 0) << r.output;
   const auto j = read_json(stand);
   ASSERT_EQ(j["ended"], "none");
@@ -251,7 +266,8 @@ TEST(Cli, StandingEarnsAtMostFivePercentOfTheShippedPolicysReturn) {
     standing += step["reward"].get<double>();
     EXPECT_EQ(step["reward_terms"].size(), static_cast<size_t>(kNumRewardTerms));
   }
-  const CliRun e = ftquad("eval --checkpoint " + shipped + "policy.pt --failures off --episodes 16 --seconds 10 --json " + walk);
+  const CliRun e =
+      ftquad("eval --checkpoint " + shipped + "policy.pt --failures off --episodes 16 --seconds 10 --json " + walk);
   ASSERT_EQ(e.code, 0) << e.output;
   const double walking = read_json(walk)["mean_return"].get<double>();
   EXPECT_GT(walking, 0.0);
@@ -276,9 +292,11 @@ TEST(Cli, LearningBadInputEndsWithExitCode2) {
       {"train --set terrain.discrete.min_height=0.3 --run-dir " + (dir.path / "r").string(), "terrain.discrete"},
       {"eval --checkpoint " + (dir.path / "none.pt").string() + " --json " + out, "does not exist"},
       {"eval --checkpoint " + dir.write("bad.pt", "junk") + " --json " + out, "bad.pt"},
-      {"eval --checkpoint " + test::source_path("results/failure_jt_cnn/policy.pt") + " --set env.history=30 --json " + out,
+      {"eval --checkpoint " + test::source_path("results/failure_jt_cnn/policy.pt") + " --set env.history=30 --json " +
+           out,
        "history=30"},
-      {"eval --checkpoint " + test::source_path("results/failure_jt_cnn/policy.pt") + " --teacher --json " + out, "no teacher"},
+      {"eval --checkpoint " + test::source_path("results/failure_jt_cnn/policy.pt") + " --teacher --json " + out,
+       "no teacher"},
   };
   for (const auto& [args, expected] : cases) {
     const CliRun r = ftquad(args);
@@ -289,12 +307,12 @@ TEST(Cli, LearningBadInputEndsWithExitCode2) {
   EXPECT_FALSE(std::filesystem::exists(dir.path / "r" / "metrics.jsonl"));
 }
 
-
 TEST(Cli, AProtocolRunTwiceGivesTheSameJson) {
   test::ScratchDir dir;
   const std::string policy = test::source_path("results/failure_jt_cnn/policy.pt");
   const std::string a = (dir.path / "a.json").string(), b = (dir.path / "b.json").string();
-  const std::string args = "eval --checkpoint " + policy + " --protocol survival --instances 2 --after 1 --stall-window 0.5 --seed 4 --out ";
+  const std::string args =
+      "eval --checkpoint " + policy + " --protocol survival --instances 2 --after 1 --stall-window 0.5 --seed 4 --out ";
   ASSERT_EQ(ftquad(args + a).code, 0);
   ASSERT_EQ(ftquad(args + b).code, 0);
   const auto j = read_json(a);
@@ -310,7 +328,10 @@ TEST(Cli, AProtocolRunTwiceGivesTheSameJson) {
     for (const char* key : {"walking_avg", "walking_p25", "walking_p50", "distance_after_m", "still_walking_fraction"})
       EXPECT_TRUE(j["terrains"][t][key].is_number()) << t << " " << key;
   const std::string c = (dir.path / "c.json").string();
-  ASSERT_EQ(ftquad("eval --checkpoint " + policy + " --protocol survival --instances 2 --after 1 --stall-window 0.5 --seed 5 --out " + c).code, 0);
+  ASSERT_EQ(ftquad("eval --checkpoint " + policy +
+                   " --protocol survival --instances 2 --after 1 --stall-window 0.5 --seed 5 --out " + c)
+                .code,
+            0);
   EXPECT_NE(read_json(c)["terrains"], j["terrains"]);  // another seed, other episodes
 }
 
@@ -327,7 +348,7 @@ TEST(Cli, EvaluationBadInputEndsWithExitCode2AndNoOutputFile) {
       "eval --checkpoint " + policy + " --protocol multi --joints 4 --placement same_leg --out " + out,
       "eval --checkpoint " + policy + " --protocol multi --joints 5 --placement across_legs --out " + out,
       "eval --standing --checkpoint " + policy + " --protocol return --out " + out,  // one or the other
-      "eval --standing --out " + out,                                                // the standing controller runs protocols
+      "eval --standing --out " + out,  // the standing controller runs protocols
       "eval --checkpoint " + policy + " --protocol survival --terrain-seed -3 --out " + out,
       "gait --checkpoint " + policy + " --lock FR_knee@1 --out " + out,
       "report " + plain + " --out " + html,
@@ -361,7 +382,8 @@ TEST(Cli, TheStandingControllerRunsAProtocolInTheEnvOfItsConfig) {
 TEST(Cli, BadStallRulesAreOneMessageNamingTheOption) {
   test::ScratchDir dir;
   const std::string out = (dir.path / "out.json").string();
-  const std::string eval = "eval --checkpoint " + test::source_path("results/failure_jt_cnn/policy.pt") + " --out " + out;
+  const std::string eval =
+      "eval --checkpoint " + test::source_path("results/failure_jt_cnn/policy.pt") + " --out " + out;
   const std::vector<std::pair<std::string, std::string>> cases = {
       {" --protocol survival --stall-window -1", "--stall-window"},
       {" --protocol survival --stall-window 0", "--stall-window"},

@@ -75,7 +75,8 @@ int64_t newest_checkpoint_iteration(const fs::path& run) {
   if (!fs::is_directory(run / "checkpoints")) return newest;
   for (const auto& f : fs::directory_iterator(run / "checkpoints")) {
     const std::string name = f.path().filename().string();
-    if (name.rfind("iter_", 0) == 0 && f.path().extension() == ".pt") newest = std::max<int64_t>(newest, std::stol(name.substr(5)));
+    if (name.rfind("iter_", 0) == 0 && f.path().extension() == ".pt")
+      newest = std::max<int64_t>(newest, std::stol(name.substr(5)));
   }
   return newest;
 }
@@ -85,10 +86,25 @@ TEST(CrashConsistency, TrainKilledTwentyTimesResumesEachTimeAndLosesNothing) {
   test::ScratchDir dir;
   const fs::path run = dir.path / "run", metrics = run / "metrics.jsonl";
   const std::string log = (dir.path / "log").string();
-  const std::vector<std::string> train = {
-      "train", "--config", test::source_path("configs/train/failure_jt_cnn.yaml"), "--run-dir", run.string(),
-      "--frames", std::to_string(kFrames), "--envs", "16", "--threads", "1", "--set", "ppo.steps_per_env=8", "--set",
-      "train.checkpoint_every=1", "--set", "train.eval.every=0", "--set", "train.progress=off"};
+  const std::vector<std::string> train = {"train",
+                                          "--config",
+                                          test::source_path("configs/train/failure_jt_cnn.yaml"),
+                                          "--run-dir",
+                                          run.string(),
+                                          "--frames",
+                                          std::to_string(kFrames),
+                                          "--envs",
+                                          "16",
+                                          "--threads",
+                                          "1",
+                                          "--set",
+                                          "ppo.steps_per_env=8",
+                                          "--set",
+                                          "train.checkpoint_every=1",
+                                          "--set",
+                                          "train.eval.every=0",
+                                          "--set",
+                                          "train.progress=off"};
   std::mt19937 rng(20261216);
   int64_t last = -1;
   int mid_write = 0;  // kills that left a checkpoint half-written
@@ -112,13 +128,14 @@ TEST(CrashConsistency, TrainKilledTwentyTimesResumesEachTimeAndLosesNothing) {
     wait_for([&] { return fs::exists(metrics) && lines_in(metrics) > before; });
     if (k % 2 == 0) wait_for([&] { return has_partial_write(run); });
     if (!exited) {
-      if (k % 2 == 1) std::this_thread::sleep_for(std::chrono::microseconds(std::uniform_int_distribution<int>(0, 200000)(rng)));
+      if (k % 2 == 1)
+        std::this_thread::sleep_for(std::chrono::microseconds(std::uniform_int_distribution<int>(0, 200000)(rng)));
       kill(pid, SIGKILL);
       waitpid(pid, &status, 0);
       mid_write += has_partial_write(run);
     }
-    ASSERT_TRUE(WIFSIGNALED(status) || (WIFEXITED(status) && WEXITSTATUS(status) == 0))
-        << "start " << k << " failed:\n" << read(log);
+    ASSERT_TRUE(WIFSIGNALED(status) || (WIFEXITED(status) && WEXITSTATUS(status) == 0)) << "start " << k << " failed:\n"
+                                                                                        << read(log);
     const int64_t newest = newest_checkpoint_iteration(run);
     EXPECT_GE(newest, last) << "start " << k << ": the newest checkpoint went backwards";
     last = newest;
@@ -172,7 +189,8 @@ TEST(CrashConsistency, ReproduceKilledBetweenAndInsideStagesGoesOnEndsWholeAndSk
   test::ScratchDir dir;
   const fs::path out = dir.path / "rep";
   auto reproduce = [](const fs::path& folder) {
-    return std::vector<std::string>{"reproduce", "--scale", "tiny", "--threads", "1", "--seeds", "1,2", "--out", folder.string()};
+    return std::vector<std::string>{"reproduce", "--scale", "tiny",  "--threads",    "1",
+                                    "--seeds",   "1,2",     "--out", folder.string()};
   };
   auto run_to_end = [&](const fs::path& folder) {
     std::string s;
@@ -195,7 +213,8 @@ TEST(CrashConsistency, ReproduceKilledBetweenAndInsideStagesGoesOnEndsWholeAndSk
       break;
     }
     // Every other kill as a stage begins (between stages), else a random moment inside it.
-    if (k % 2 == 1) std::this_thread::sleep_for(std::chrono::milliseconds(std::uniform_int_distribution<int>(0, 3000)(rng)));
+    if (k % 2 == 1)
+      std::this_thread::sleep_for(std::chrono::milliseconds(std::uniform_int_distribution<int>(0, 3000)(rng)));
     kill(pid, SIGKILL);
     waitpid(pid, &status, 0);
     ++kills;
@@ -210,14 +229,15 @@ TEST(CrashConsistency, ReproduceKilledBetweenAndInsideStagesGoesOnEndsWholeAndSk
   const test::CliRun rest = run_to_end(out);
   ASSERT_EQ(rest.code, 0) << rest.output;
   logs += rest.output;
-  for (const char* stage : {"train failure_teacher_half", "train base_ss_tcn ", "evaluate failure_jt_cnn_ramp_budget.survival",
-                            "train failure_jt_cnn_ramp_budget_seed2", "train base_jt_cnn_ramp_iterations_seed2",
-                            "evaluate base_teacher_seed2.return", "evaluate failure_jt_cnn_ramp_budget_seed2.survival",
-                            "evaluate standing_base.return", "gait of base_jt_cnn", "write report"})
+  for (const char* stage :
+       {"train failure_teacher_half", "train base_ss_tcn ", "evaluate failure_jt_cnn_ramp_budget.survival",
+        "train failure_jt_cnn_ramp_budget_seed2", "train base_jt_cnn_ramp_iterations_seed2",
+        "evaluate base_teacher_seed2.return", "evaluate failure_jt_cnn_ramp_budget_seed2.survival",
+        "evaluate standing_base.return", "gait of base_jt_cnn", "write report"})
     EXPECT_NE(logs.find(stage), std::string::npos) << stage;
   const std::string report = read(out / "report.md");
   for (const char* row : {"| BaseEnv |", "| FailureEnv |", "[JT] CNN", "Softlock hip", "| 2 | all |"})
-    EXPECT_NE(report.find(row), std::string::npos) << row;  // Table II: two seeds of each [JT] CNN
+    EXPECT_NE(report.find(row), std::string::npos) << row;               // Table II: two seeds of each [JT] CNN
   for (const char* env : {"| BaseEnv | 1 = ", "| FailureEnv | 1 = "}) {  // Table I's [T] B: two seeds
     const size_t row = report.find(env);
     ASSERT_NE(row, std::string::npos) << env << "\n" << report;
@@ -265,10 +285,12 @@ TEST(CrashConsistency, ReproduceKilledBetweenAndInsideStagesGoesOnEndsWholeAndSk
   // Each teacher grows its penalty curriculum over its own budget: [T] B as [JT] B does.
   auto penalty_weights = [&](const std::string& agent) {
     std::vector<double> w;
-    for (const auto& j : test::json_lines(out / "runs" / agent / "metrics.jsonl")) w.push_back(j["penalty_weight"].get<double>());
+    for (const auto& j : test::json_lines(out / "runs" / agent / "metrics.jsonl"))
+      w.push_back(j["penalty_weight"].get<double>());
     return w;
   };
-  const std::vector<double> jt = penalty_weights("failure_jt_cnn_ramp_budget"), half = penalty_weights("failure_teacher_half");
+  const std::vector<double> jt = penalty_weights("failure_jt_cnn_ramp_budget"),
+                            half = penalty_weights("failure_teacher_half");
   EXPECT_EQ(penalty_weights("failure_teacher"), jt);
   ASSERT_EQ(half.size() * 2, jt.size());
   // Past B/4 [T] B/2's penalties are whole, [JT] B's not yet.
@@ -288,25 +310,31 @@ TEST(CrashConsistency, ReproduceKilledBetweenAndInsideStagesGoesOnEndsWholeAndSk
   // trained or evaluated again, and the report still has its curves and both ramps.
   const fs::path moved = dir.path / "moved";
   fs::create_directories(moved);
-  for (const char* d : {"results", "gait", "curves", "teachers", "students"}) fs::copy(out / d, moved / d, fs::copy_options::recursive);
+  for (const char* d : {"results", "gait", "curves", "teachers", "students"})
+    fs::copy(out / d, moved / d, fs::copy_options::recursive);
   // Stopped inside [T] B: it trains again, its whole budget (checked below).
   for (const char* kept : {"curves/failure_teacher.jsonl", "teachers/failure_teacher.pt"}) fs::remove(moved / kept);
   // Stopped after a student's training, before its evaluations: they load its kept
   // checkpoint, and score what they scored from the run folder.
-  for (const char* pending : {"results/base_jt_cnn_ramp_budget_seed2.return.json", "gait/failure_jt_cnn_ramp_budget_RL_calf.svg"}) fs::remove(moved / pending);
+  for (const char* pending :
+       {"results/base_jt_cnn_ramp_budget_seed2.return.json", "gait/failure_jt_cnn_ramp_budget_RL_calf.svg"})
+    fs::remove(moved / pending);
   const test::CliRun third = run_to_end(moved);
   ASSERT_EQ(third.code, 0) << third.output;
   EXPECT_NE(third.output.find("train failure_teacher "), std::string::npos) << third.output;
   EXPECT_EQ(third.output.find("train failure_teacher_half"), std::string::npos) << third.output;
   EXPECT_EQ(third.output.find("train base_jt_cnn_ramp_budget_seed2"), std::string::npos) << third.output;
-  EXPECT_EQ(announced(third.output, "evaluate "), std::vector<std::string>{"evaluate base_jt_cnn_ramp_budget_seed2.return"}) << third.output;
+  EXPECT_EQ(announced(third.output, "evaluate "),
+            std::vector<std::string>{"evaluate base_jt_cnn_ramp_budget_seed2.return"})
+      << third.output;
   // Curves of the whole budget; their values may differ after the first checkpoint, where
   // the first folder's run may have been resumed (a resume restarts the episodes).
   const auto retrained = test::json_lines(moved / "curves" / "failure_teacher.jsonl"),
              first = test::json_lines(out / "curves" / "failure_teacher.jsonl");
   ASSERT_EQ(retrained.size(), first.size());
   EXPECT_EQ(retrained.front(), first.front());
-  EXPECT_EQ(read(moved / "gait" / "failure_jt_cnn_ramp_budget_RL_calf.svg"), read(out / "gait" / "failure_jt_cnn_ramp_budget_RL_calf.svg"));
+  EXPECT_EQ(read(moved / "gait" / "failure_jt_cnn_ramp_budget_RL_calf.svg"),
+            read(out / "gait" / "failure_jt_cnn_ramp_budget_RL_calf.svg"));
   auto scores = [](const fs::path& file) {  // the JSON but the checkpoint's path
     auto j = nlohmann::json::parse(read(file));
     j["agent"].erase("checkpoint");
@@ -314,13 +342,16 @@ TEST(CrashConsistency, ReproduceKilledBetweenAndInsideStagesGoesOnEndsWholeAndSk
   };
   const fs::path seed2 = fs::path("results") / "base_jt_cnn_ramp_budget_seed2.return.json";
   EXPECT_EQ(scores(moved / seed2), scores(out / seed2));
-  EXPECT_EQ(nlohmann::json::parse(read(moved / seed2))["agent"]["checkpoint"], (moved / "students" / "base_jt_cnn_ramp_budget_seed2.pt").string());
+  EXPECT_EQ(nlohmann::json::parse(read(moved / seed2))["agent"]["checkpoint"],
+            (moved / "students" / "base_jt_cnn_ramp_budget_seed2.pt").string());
   // With neither the run folder nor the kept checkpoint: one message naming what to delete.
   fs::remove(moved / seed2);
   fs::remove(moved / "students" / "base_jt_cnn_ramp_budget_seed2.pt");
   const test::CliRun lost = run_to_end(moved);
   EXPECT_EQ(lost.code, 2) << lost.output;
-  EXPECT_NE(lost.output.find("delete " + (moved / "curves" / "base_jt_cnn_ramp_budget_seed2.jsonl").string()), std::string::npos) << lost.output;
+  EXPECT_NE(lost.output.find("delete " + (moved / "curves" / "base_jt_cnn_ramp_budget_seed2.jsonl").string()),
+            std::string::npos)
+      << lost.output;
   EXPECT_FALSE(fs::exists(moved / seed2));
   EXPECT_NE(read(moved / "report.html").find("id=\"curves\""), std::string::npos);
   // Table I's fixed-ramp [JT] column has a figure in both rows.
@@ -347,14 +378,19 @@ TEST(CrashConsistency, ReproduceKilledBetweenAndInsideStagesGoesOnEndsWholeAndSk
 // Determinism is not timing's hostage: training and evaluation give the same numbers with
 // every core busy (stress-ng --cpu 2) as without.
 TEST(Load, TrainAndEvalGiveTheSameNumbersOnALoadedMachine) {
-  if (std::system("command -v stress-ng > /dev/null") != 0) GTEST_SKIP() << "stress-ng missing (scripts/setup.sh installs it)";
+  if (std::system("command -v stress-ng > /dev/null") != 0)
+    GTEST_SKIP() << "stress-ng missing (scripts/setup.sh installs it)";
   test::ScratchDir dir;
   auto numbers = [&](const std::string& tag) {
-    const std::string run = (dir.path / ("run_" + tag)).string(), eval = (dir.path / ("eval_" + tag + ".json")).string();
-    const auto trained = test::ftquad("train --config " + test::source_path("configs/train/failure_jt_cnn.yaml") + " --run-dir " + run +
-                                      " --frames 2048 --envs 16 --threads 2 --set ppo.steps_per_env=8 --set train.eval.every=0 --set train.progress=off");
+    const std::string run = (dir.path / ("run_" + tag)).string(),
+                      eval = (dir.path / ("eval_" + tag + ".json")).string();
+    const auto trained =
+        test::ftquad("train --config " + test::source_path("configs/train/failure_jt_cnn.yaml") + " --run-dir " + run +
+                     " --frames 2048 --envs 16 --threads 2 --set ppo.steps_per_env=8 --set train.eval.every=0 --set "
+                     "train.progress=off");
     EXPECT_EQ(trained.code, 0) << trained.output;
-    const auto evaluated = test::ftquad("eval --checkpoint " + run + "/policy.pt --failures on --episodes 8 --seconds 4 --threads 2 --json " + eval);
+    const auto evaluated = test::ftquad("eval --checkpoint " + run +
+                                        "/policy.pt --failures on --episodes 8 --seconds 4 --threads 2 --json " + eval);
     EXPECT_EQ(evaluated.code, 0) << evaluated.output;
     std::string lines;  // every figure but the times
     for (auto j : test::json_lines(run + "/metrics.jsonl")) {

@@ -14,6 +14,7 @@
 #include <random>
 #include <thread>
 
+#include "deploy_helpers.h"
 #include "ftquad/common/error.h"
 #include "ftquad/deploy/controller.h"
 #include "ftquad/deploy/history.h"
@@ -21,7 +22,6 @@
 #include "ftquad/deploy/realtime.h"
 #include "ftquad/deploy/sim_server.h"
 #include "ftquad/env/observation.h"
-#include "deploy_helpers.h"
 #include "helpers.h"
 
 namespace ftquad {
@@ -78,8 +78,9 @@ TEST(Go1, RunsThroughRolloutTrainingExportAndALoopbackDeployByConfigAlone) {
   EXPECT_EQ(r["steps"].size(), 100u);
   EXPECT_LT(r["steps"].back()["base_height"].get<double>(), 0.36) << "it settled from its spawn height";
 
-  const auto trained = test::ftquad("train --config " + config + " --run-dir " + run + " --frames 1024 --envs 16 --threads 1 " +
-                                    "--set ppo.steps_per_env=8 --set train.eval.every=0 --set train.progress=off");
+  const auto trained =
+      test::ftquad("train --config " + config + " --run-dir " + run + " --frames 1024 --envs 16 --threads 1 " +
+                   "--set ppo.steps_per_env=8 --set train.eval.every=0 --set train.progress=off");
   ASSERT_EQ(trained.code, 0) << trained.output;
   const std::string ts = (dir.path / "policy.ts").string();
   const auto exported = test::ftquad("export --checkpoint " + run + "/policy.pt --out " + ts);
@@ -91,7 +92,8 @@ TEST(Go1, RunsThroughRolloutTrainingExportAndALoopbackDeployByConfigAlone) {
   const int port = test::free_port();
   test::SimRobotProcess sim(dir, port, {"--config", config});
   ASSERT_TRUE(sim.ready());
-  const auto deployed = test::ftquad("deploy --policy " + ts + " --robot udp://127.0.0.1:" + std::to_string(port) + " --seconds 3");
+  const auto deployed =
+      test::ftquad("deploy --policy " + ts + " --robot udp://127.0.0.1:" + std::to_string(port) + " --seconds 3");
   // A policy of 1024 frames may fall and end in damping (exit 4); the plumbing is what is checked.
   ASSERT_TRUE(deployed.code == 0 || deployed.code == kExitSafetyStop) << deployed.output;
   const auto robot = sim.stop();
@@ -111,17 +113,21 @@ TEST(DeployCli, BadInputIsOneMessageAndExitCode2) {
   const int port = test::free_port();
   const auto silent = test::ftquad("deploy --policy " + ts + " --robot udp://127.0.0.1:" + std::to_string(port));
   EXPECT_EQ(silent.code, 2);
-  EXPECT_NE(silent.output.find("no valid state from the robot at udp://127.0.0.1:" + std::to_string(port)), std::string::npos) << silent.output;
+  EXPECT_NE(silent.output.find("no valid state from the robot at udp://127.0.0.1:" + std::to_string(port)),
+            std::string::npos)
+      << silent.output;
   const auto not_ts = test::ftquad("deploy --policy " + pt + " --robot sim");
   EXPECT_EQ(not_ts.code, 2);
   EXPECT_NE(not_ts.output.find("not an ftquad policy export"), std::string::npos) << not_ts.output;
   const auto joint = test::ftquad("deploy --policy " + ts + " --robot sim --softlock FR_knee@3");
   EXPECT_EQ(joint.code, 2);
   EXPECT_NE(joint.output.find("FR_knee"), std::string::npos) << joint.output;
-  const auto short_key = test::ftquad("simrobot --port " + std::to_string(port) + " --key-file " + dir.write("k", "abc"));
+  const auto short_key =
+      test::ftquad("simrobot --port " + std::to_string(port) + " --key-file " + dir.write("k", "abc"));
   EXPECT_EQ(short_key.code, 2);
   EXPECT_NE(short_key.output.find("--key-file"), std::string::npos) << short_key.output;
-  const auto sim_key = test::ftquad("deploy --policy " + ts + " --robot sim --key-file " + dir.write("k32", std::string(32, 'k')));
+  const auto sim_key =
+      test::ftquad("deploy --policy " + ts + " --robot sim --key-file " + dir.write("k32", std::string(32, 'k')));
   EXPECT_EQ(sim_key.code, 2);
   EXPECT_NE(sim_key.output.find("--key-file"), std::string::npos) << sim_key.output;
 
@@ -130,7 +136,8 @@ TEST(DeployCli, BadInputIsOneMessageAndExitCode2) {
   EXPECT_EQ(busy.code, 2);
   EXPECT_NE(busy.output.find("in use"), std::string::npos) << busy.output;
 
-  const auto bad_history = test::ftquad("infer --policy " + ts + " --history " + dir.write("h.json", "{\"history\": [[1, 2]]}"));
+  const auto bad_history =
+      test::ftquad("infer --policy " + ts + " --history " + dir.write("h.json", "{\"history\": [[1, 2]]}"));
   EXPECT_EQ(bad_history.code, 2);
   EXPECT_NE(bad_history.output.find("must hold"), std::string::npos) << bad_history.output;
 }
@@ -145,7 +152,8 @@ TEST(DeployCli, InferPrintsTheExportsActions) {
     std::vector<float> row(h[k].data_ptr<float>(), h[k].data_ptr<float>() + kObsDim);
     history.push_back(row);
   }
-  const auto r = test::ftquad("infer --json --policy " + ts + " --history " + dir.write("h.json", nlohmann::json({{"history", history}}).dump()));
+  const auto r = test::ftquad("infer --json --policy " + ts + " --history " +
+                              dir.write("h.json", nlohmann::json({{"history", history}}).dump()));
   ASSERT_EQ(r.code, 0) << r.output;
   const auto actions = nlohmann::json::parse(r.output)["actions"];
   ASSERT_EQ(actions.size(), 12u);
@@ -160,13 +168,18 @@ TEST(PlayCli, RecordsAnMp4WithNoDisplayUnderXvfb) {
     GTEST_SKIP() << "xvfb-run or ffprobe missing (scripts/setup.sh installs them)";
   test::ScratchDir dir;
   const std::string video = (dir.path / "walk.mp4").string();
-  const std::string play = "play --checkpoint " + test::source_path(test::kShippedPolicy) + " --seconds 1 --lock FR_thigh@0.5 --size 320 --headless";
+  const std::string play = "play --checkpoint " + test::source_path(test::kShippedPolicy) +
+                           " --seconds 1 --lock FR_thigh@0.5 --size 320 --headless";
   EXPECT_EQ(test::ftquad(play).code, 2) << "--headless without --video";
-  const int status = std::system(("xvfb-run -a " + std::string(FTQUAD_BINARY) + " " + play + " --video " + video + " > /dev/null 2>&1").c_str());
+  const int status = std::system(
+      ("xvfb-run -a " + std::string(FTQUAD_BINARY) + " " + play + " --video " + video + " > /dev/null 2>&1").c_str());
   ASSERT_EQ(WEXITSTATUS(status), 0);
   const std::string frames = (dir.path / "frames").string();
   ASSERT_EQ(std::system(("ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=nb_read_frames,width "
-                         "-of default=nw=1 " + video + " > " + frames).c_str()), 0);
+                         "-of default=nw=1 " +
+                         video + " > " + frames)
+                            .c_str()),
+            0);
   std::ifstream in(frames);
   const std::string probe(std::istreambuf_iterator<char>(in), {});
   EXPECT_NE(probe.find("width=320"), std::string::npos) << probe;
@@ -181,11 +194,13 @@ const std::string kCommandPolicy = "results/failure_jt_cnn_commands/policy.pt";
 // turning the asked way while Q's command holds, and in a video. Bad keys and a gamepad
 // that is not there are one message, exit 2.
 TEST(PlayCli, ScriptedKeysTurnTheCommandPolicyAsTheLogShows) {
-  if (std::system("command -v xvfb-run > /dev/null") != 0) GTEST_SKIP() << "xvfb-run missing (scripts/setup.sh installs it)";
+  if (std::system("command -v xvfb-run > /dev/null") != 0)
+    GTEST_SKIP() << "xvfb-run missing (scripts/setup.sh installs it)";
   if (!std::filesystem::exists(test::source_path(kCommandPolicy))) GTEST_SKIP() << kCommandPolicy << " is not shipped";
   test::ScratchDir dir;
   const std::string log = (dir.path / "play.json").string(), video = (dir.path / "turn.mp4").string();
-  const std::string play = "xvfb-run -a " + std::string(FTQUAD_BINARY) + " play --checkpoint " + test::source_path(kCommandPolicy) +
+  const std::string play = "xvfb-run -a " + std::string(FTQUAD_BINARY) + " play --checkpoint " +
+                           test::source_path(kCommandPolicy) +
                            " --set failure.enabled=false --size 320 --headless --video " + video;
   const auto r = test::ftquad_command(play + " --keys w:2,q:2,space:1 --log " + log);
   ASSERT_EQ(r.code, 0) << r.output;
@@ -210,20 +225,23 @@ TEST(PlayCli, ScriptedKeysTurnTheCommandPolicyAsTheLogShows) {
 
 // A zero command holds the shipped command policy within 0.3 m of where it started over 10 s.
 TEST(PlayCli, AZeroCommandKeepsTheCommandPolicyInPlace) {
-  if (std::system("command -v xvfb-run > /dev/null") != 0) GTEST_SKIP() << "xvfb-run missing (scripts/setup.sh installs it)";
+  if (std::system("command -v xvfb-run > /dev/null") != 0)
+    GTEST_SKIP() << "xvfb-run missing (scripts/setup.sh installs it)";
   if (!std::filesystem::exists(test::source_path(kCommandPolicy))) GTEST_SKIP() << kCommandPolicy << " is not shipped";
   test::ScratchDir dir;
   const std::string log = (dir.path / "stand.json").string();
-  const auto r = test::ftquad_command("xvfb-run -a " + std::string(FTQUAD_BINARY) + " play --checkpoint " + test::source_path(kCommandPolicy) +
-                                      " --set failure.enabled=false --size 320 --headless --video " + (dir.path / "s.mp4").string() +
-                                      " --keys space:10 --log " + log);
+  const auto r = test::ftquad_command("xvfb-run -a " + std::string(FTQUAD_BINARY) + " play --checkpoint " +
+                                      test::source_path(kCommandPolicy) +
+                                      " --set failure.enabled=false --size 320 --headless --video " +
+                                      (dir.path / "s.mp4").string() + " --keys space:10 --log " + log);
   ASSERT_EQ(r.code, 0) << r.output;
   const auto steps = nlohmann::json::parse(std::ifstream(log))["steps"];
   ASSERT_EQ(steps.size(), 500u);
   const auto& first = steps.front();
   double farthest = 0;
   for (const auto& s : steps)
-    farthest = std::max(farthest, std::hypot(s["x"].get<double>() - first["x"].get<double>(), s["y"].get<double>() - first["y"].get<double>()));
+    farthest = std::max(farthest, std::hypot(s["x"].get<double>() - first["x"].get<double>(),
+                                             s["y"].get<double>() - first["y"].get<double>()));
   EXPECT_LE(farthest, 0.3);
   EXPECT_EQ(steps.back()["fell"], 0);
 }

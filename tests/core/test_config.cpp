@@ -131,9 +131,12 @@ TEST(Config, BadFilesAndValuesAreErrors) {
 // YAML allows a list or mapping as a key ("? ..."); as a config key it is an InputError
 // naming the source, never yaml-cpp's conversion error (found by fuzz_config).
 TEST(Config, KeysThatAreNotNamesAreErrors) {
-  EXPECT_NE(input_error([&] { Config::parse("? enabled: true\n", "the text"); }).find("a config key in the text is a mapping"),
+  EXPECT_NE(input_error([&] {
+              Config::parse("? enabled: true\n", "the text");
+            }).find("a config key in the text is a mapping"),
             std::string::npos);
-  EXPECT_NE(input_error([&] { Config::parse("env:\n  ? [a, b]\n  : 1\n", "the text"); }).find("under 'env'"), std::string::npos);
+  EXPECT_NE(input_error([&] { Config::parse("env:\n  ? [a, b]\n  : 1\n", "the text"); }).find("under 'env'"),
+            std::string::npos);
   ScratchDir dir;
   const std::string file = dir.write("keys.yaml", "? [a]\n: 1\n");
   EXPECT_NE(input_error([&] { Config::load(file); }).find("keys.yaml"), std::string::npos);

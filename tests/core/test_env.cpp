@@ -79,9 +79,9 @@ TEST(VecEnv, RandomisedValuesStayInTheirRangesAndDiffer) {
 // Steps a FailureEnv on rough ground with random actions and early failures, returning
 // every buffer of env 0..n-1 concatenated over the steps.
 std::vector<float> trace(int envs, int threads, int steps) {
-  VecEnv env(test::spec_with({"failure.time=[0.1, 0.6]", "terrain.types=[rough_slope, discrete]"},
-                             "configs/env/failure.yaml"),
-             envs, threads, 11);
+  VecEnv env(
+      test::spec_with({"failure.time=[0.1, 0.6]", "terrain.types=[rough_slope, discrete]"}, "configs/env/failure.yaml"),
+      envs, threads, 11);
   const auto actions = random_actions(envs, steps, 5);
   std::vector<float> out;
   for (int s = 0; s < steps; ++s) {
@@ -144,7 +144,7 @@ TEST(VecEnv, TimeOutsAreReportedApartFromFalls) {
   EXPECT_NEAR(env.episode_return()[0], sum, 1e-4);
   EXPECT_GT(sum, 0.0);
   EXPECT_LT(std::abs(env.episode_forward_velocity()[0]), 0.05);  // it stood (landing shifts it ~6 cm back)
-  EXPECT_EQ(env.episode_time(0), 0.0);  // reset already happened
+  EXPECT_EQ(env.episode_time(0), 0.0);                           // reset already happened
 }
 
 TEST(VecEnv, FallsTerminateWithoutTimeOut) {
@@ -159,7 +159,8 @@ TEST(VecEnv, FallsTerminateWithoutTimeOut) {
 }
 
 TEST(VecEnv, RewardTermsAreReportedSeparatelyAndZeroScaleRemovesThem) {
-  VecEnv env(test::spec_with({"reward.clip_negative=false", "reward.scales.power=0", "reward.scales.alive=0.5"}), 2, 1, 8);
+  VecEnv env(test::spec_with({"reward.clip_negative=false", "reward.scales.power=0", "reward.scales.alive=0.5"}), 2, 1,
+             8);
   const auto actions = random_actions(2, 30, 1);
   for (int s = 0; s < 30; ++s) {
     env.step(actions.data() + static_cast<size_t>(s) * 2 * kNumJoints);
@@ -180,7 +181,8 @@ TEST(VecEnv, RewardTermsAreReportedSeparatelyAndZeroScaleRemovesThem) {
 // earns 4 from the forward term alone), while the explicit alive bonus pays exactly its scale
 // per second.
 TEST(VecEnv, StandingStillEarnsNothingButTheExplicitAliveBonus) {
-  VecEnv env(test::spec_with({"reward.clip_negative=false", "reward.scales.alive=1.0", "randomization.enabled=false"}), 1, 1, 3);
+  VecEnv env(test::spec_with({"reward.clip_negative=false", "reward.scales.alive=1.0", "randomization.enabled=false"}),
+             1, 1, 3);
   const float zero[kNumJoints] = {};
   std::array<double, kNumRewardTerms> sums{};
   for (int s = 0; s < 250; ++s) {
@@ -208,7 +210,7 @@ TEST(Reward, TotalWeightsOnlyThePenalties) {
   terms[reward_term("torque")] = -0.01f;
   EXPECT_NEAR(reward_total(spec.reward, terms.data(), 0.25), 0.01, 1e-7);
   EXPECT_EQ(reward_total(spec.reward, terms.data(), 1.0), 0.0f);  // clipped at 0
-  terms[reward_term("forward_velocity")] = 0;  // standing: nothing at any weight
+  terms[reward_term("forward_velocity")] = 0;                     // standing: nothing at any weight
   EXPECT_EQ(reward_total(spec.reward, terms.data(), 0.03), 0.0f);
 }
 
@@ -270,8 +272,8 @@ TEST(Commands, SitWhereTheLayoutSaysInTheObservationAndThePrivilegedInput) {
 
 // A command lasts resample_s and is drawn afresh at each multiple of it (and at each reset).
 TEST(Commands, AreResampledAtTheConfiguredInterval) {
-  VecEnv env(test::spec_with({"task.commands.resample_s=0.2", "task.commands.zero_share=0", "randomization.enabled=false",
-                              "failure.enabled=false"},
+  VecEnv env(test::spec_with({"task.commands.resample_s=0.2", "task.commands.zero_share=0",
+                              "randomization.enabled=false", "failure.enabled=false"},
                              "configs/train/failure_jt_cnn_commands.yaml"),
              1, 1, 2);
   const float stand[kNumJoints] = {};
@@ -294,15 +296,16 @@ TEST(Commands, HeadingModeTurnsTowardTheHeading) {
   c.heading_gain = 0.5;
   EXPECT_NEAR(heading_yaw_rate(c, 0.4, 0.0), 0.2, 1e-12);
   EXPECT_NEAR(heading_yaw_rate(c, -0.4, 0.0), -0.2, 1e-12);
-  EXPECT_EQ(heading_yaw_rate(c, 3.0, 0.0), 1.0);                    // clamped
+  EXPECT_EQ(heading_yaw_rate(c, 3.0, 0.0), 1.0);                                // clamped
   EXPECT_NEAR(heading_yaw_rate(c, 3.0, -3.0), -0.5 * (2 * M_PI - 6.0), 1e-12);  // the short way round
 }
 
 // A pinned heading-hold command: the yaw rate the robot sees is the gain times its heading
 // error to the heading at the reset plus the pinned offset, and the pin outlasts resampling.
 TEST(Commands, APinnedHeadingHoldAsksTheYawRateOfTheHeadingError) {
-  const EnvSpec spec = test::spec_with({"task.commands.resample_s=0.1", "randomization.enabled=false", "failure.enabled=false"},
-                                       "configs/train/failure_jt_cnn_commands.yaml");
+  const EnvSpec spec =
+      test::spec_with({"task.commands.resample_s=0.1", "randomization.enabled=false", "failure.enabled=false"},
+                      "configs/train/failure_jt_cnn_commands.yaml");
   VecEnv env(spec, 1, 1, 4);
   CommandState hold;
   hold.command = {0.5, 0, 0};
@@ -335,7 +338,8 @@ TEST(Reward, CommandTrackingPaysForTheCommandOnly) {
     std::array<float, kNumRewardTerms> terms{};
     return compute_reward(spec.reward, in, 0.02, terms.data());
   };
-  for (const Command& c : std::vector<Command>{{0.3, 0, 0}, {-0.5, 0, 0}, {1.0, 0, 0.5}, {0, 0.3, 0}, {0.25, 0.2, -1}}) {
+  for (const Command& c :
+       std::vector<Command>{{0.3, 0, 0}, {-0.5, 0, 0}, {1.0, 0, 0.5}, {0, 0.3, 0}, {0.25, 0.2, -1}}) {
     const float track = tracking(c, {c[0], c[1], 0}, c[2]);
     EXPECT_GT(track, 0.0f);
     EXPECT_LE(tracking(c, {0, 0, 0}, 0), 0.05f * track) << c[0] << " " << c[1];
@@ -359,7 +363,8 @@ TEST(VecEnv, NonFiniteActionsEndTheEpisodeWithFiniteObservations) {
   EXPECT_FALSE(env.timeout()[0]);
   for (int k = 0; k < kObsDim; ++k) EXPECT_TRUE(std::isfinite(env.obs()[k]));
   const SimFaultCounts faults = env.sim_faults();  // counted by its cause, and only there
-  for (int k = 0; k < kNumSimFaults; ++k) EXPECT_EQ(faults[k], k == static_cast<int>(SimFault::kNonFiniteAction) ? 1 : 0);
+  for (int k = 0; k < kNumSimFaults; ++k)
+    EXPECT_EQ(faults[k], k == static_cast<int>(SimFault::kNonFiniteAction) ? 1 : 0);
 }
 
 }  // namespace
@@ -371,7 +376,8 @@ namespace {
 TEST(VecEnv, RobotsSpawnOnTheirTilesAboveTheTerrain) {
   VecEnv env(test::spec_with({"terrain.types=[smooth_slope, stairs]", "terrain.levels=3"}), 4, 1, 6);
   env.set_tile(1, 2, 1);
-  const std::vector<float> stand(4 * kNumJoints, 0.0f);  // every env's action (AddressSanitizer: one env's was read past)
+  const std::vector<float> stand(4 * kNumJoints,
+                                 0.0f);  // every env's action (AddressSanitizer: one env's was read past)
   for (int s = 0; s < 2; ++s) {
     env.reset();
     for (int i = 0; i < 4; ++i) {

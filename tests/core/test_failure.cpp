@@ -21,7 +21,8 @@ TEST(FailureFlags, ReadJointTimeAndToleranceAndRefuseWhatIsNotAFailure) {
   EXPECT_EQ(e.time, 1.5);
   EXPECT_EQ(e.tolerance, -0.2);
   // "inf" reads as a number (std::stod), and a lock at t = inf never comes.
-  for (const char* bad : {"FR_hip@inf", "FR_hip@-1", "FR_hip@nan", "FR_hip@1:inf", "FR_hip@", "@1", "FR_hip@1x", "FR_knee@1", "3@1"})
+  for (const char* bad :
+       {"FR_hip@inf", "FR_hip@-1", "FR_hip@nan", "FR_hip@1:inf", "FR_hip@", "@1", "FR_hip@1x", "FR_knee@1", "3@1"})
     EXPECT_THROW(parse_failure_event("--lock", bad, FailureKind::kLock, robot), InputError) << bad;
   EXPECT_THROW(parse_failure_event("--free-swing", "FR_hip@1:0.1", FailureKind::kFreeSwing, robot), InputError);
 }
@@ -91,8 +92,8 @@ TEST(FailureSampling, PlacementAndKinds) {
 // A deviation from the paper (which trains on hardlocks only): a share of the sampled locks
 // become softlocks, free swings keep their own share.
 TEST(FailureSampling, SoftlocksComeAtTheirProbability) {
-  const FailureSpec spec = failure_spec({"failure.enabled=true", "failure.softlock_probability=0.4",
-                                         "failure.free_swing_probability=0.2"});
+  const FailureSpec spec =
+      failure_spec({"failure.enabled=true", "failure.softlock_probability=0.4", "failure.free_swing_probability=0.2"});
   Rng rng(11);
   FailureState state;
   const int n = 20000;

@@ -1,9 +1,9 @@
 #include <gtest/gtest.h>
 
-#include "ftquad/common/error.h"
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include "ftquad/common/error.h"
 
 #include "helpers.h"
 
@@ -33,8 +33,9 @@ TEST(Robot, A1ModelMatchesTheReferenceFigures) {
 }
 
 TEST(Robot, UnknownPartsAreNamed) {
-  const EnvSpec spec = test::spec_with({"robot.joints=[FR_hip, FR_thigh, FR_knee, FL_hip, FL_thigh, FL_calf, RR_hip, "
-                                        "RR_thigh, RR_calf, RL_hip, RL_thigh, RL_calf]"});
+  const EnvSpec spec =
+      test::spec_with({"robot.joints=[FR_hip, FR_thigh, FR_knee, FL_hip, FL_thigh, FL_calf, RR_hip, "
+                       "RR_thigh, RR_calf, RL_hip, RL_thigh, RL_calf]"});
   try {
     flat_scene(spec);
     FAIL() << "no error for an unknown joint";
@@ -73,8 +74,8 @@ namespace {
 std::string a1_urdf() {
   std::ostringstream u;
   auto inertial = [&](double mass, const std::string& com, double i) {
-    u << "<inertial><origin xyz=\"" << com << "\"/><mass value=\"" << mass << "\"/><inertia ixx=\"" << i << "\" iyy=\"" << i
-      << "\" izz=\"" << i << "\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial>";
+    u << "<inertial><origin xyz=\"" << com << "\"/><mass value=\"" << mass << "\"/><inertia ixx=\"" << i << "\" iyy=\""
+      << i << "\" izz=\"" << i << "\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial>";
   };
   auto joint = [&](const std::string& name, const std::string& parent, const std::string& xyz, const std::string& axis,
                    double lo, double hi) {
@@ -83,26 +84,30 @@ std::string a1_urdf() {
       << "\" effort=\"33.5\" velocity=\"21\"/><dynamics damping=\"0.01\"/></joint>";
   };
   u << "<robot name=\"a1_urdf\"><mujoco><compiler fusestatic=\"false\" discardvisual=\"true\"/></mujoco>"
-    << "<link name=\"world\"/><joint name=\"floating\" type=\"floating\"><parent link=\"world\"/><child link=\"trunk\"/></joint>"
+    << "<link name=\"world\"/><joint name=\"floating\" type=\"floating\"><parent link=\"world\"/><child "
+       "link=\"trunk\"/></joint>"
     << "<link name=\"trunk\">";
   inertial(4.713, "0 0.0041 -0.0005", 0.03);
   u << "<collision><geometry><box size=\"0.267 0.194 0.114\"/></geometry></collision></link>";
   for (const std::string leg : {"FR", "FL", "RR", "RL"}) {
     const double sx = leg[0] == 'F' ? 1 : -1, sy = leg[1] == 'L' ? 1 : -1;
-    joint(leg + "_hip", "trunk", std::to_string(0.183 * sx) + " " + std::to_string(0.047 * sy) + " 0", "1 0 0", -0.802851, 0.802851);
+    joint(leg + "_hip", "trunk", std::to_string(0.183 * sx) + " " + std::to_string(0.047 * sy) + " 0", "1 0 0",
+          -0.802851, 0.802851);
     u << "<link name=\"" << leg << "_hip\">";
     inertial(0.696, "0 0 0", 0.0006);
     u << "</link>";
     joint(leg + "_thigh", leg + "_hip", "0 " + std::to_string(0.08505 * sy) + " 0", "0 1 0", -1.0472, 4.18879);
     u << "<link name=\"" << leg << "_thigh\">";
     inertial(1.013, "0 0 -0.027", 0.005);
-    u << "<collision><origin xyz=\"0 0 -0.09\"/><geometry><cylinder radius=\"0.015\" length=\"0.18\"/></geometry></collision></link>";
+    u << "<collision><origin xyz=\"0 0 -0.09\"/><geometry><cylinder radius=\"0.015\" "
+         "length=\"0.18\"/></geometry></collision></link>";
     joint(leg + "_calf", leg + "_thigh", "0 0 -0.2", "0 1 0", -2.69653, -0.916298);
     u << "<link name=\"" << leg << "_calf\">";
     inertial(0.216, "0 0 -0.13", 0.003);
-    u << "<collision><origin xyz=\"0 0 -0.09\"/><geometry><cylinder radius=\"0.01\" length=\"0.18\"/></geometry></collision></link>"
-      << "<joint name=\"" << leg << "_foot_fixed\" type=\"fixed\"><parent link=\"" << leg << "_calf\"/><child link=\"" << leg
-      << "_foot\"/><origin xyz=\"0 0 -0.2\"/></joint><link name=\"" << leg << "_foot\">";
+    u << "<collision><origin xyz=\"0 0 -0.09\"/><geometry><cylinder radius=\"0.01\" "
+         "length=\"0.18\"/></geometry></collision></link>"
+      << "<joint name=\"" << leg << "_foot_fixed\" type=\"fixed\"><parent link=\"" << leg << "_calf\"/><child link=\""
+      << leg << "_foot\"/><origin xyz=\"0 0 -0.2\"/></joint><link name=\"" << leg << "_foot\">";
     inertial(0.01, "0 0 0", 1e-6);
     u << "<collision><geometry><sphere radius=\"0.02\"/></geometry></collision></link>";
   }
@@ -164,8 +169,10 @@ std::vector<double> trajectory(const std::string& model, const std::vector<std::
 // load, they move the robot exactly as the A1's own motors do, and zero torque is limp.
 TEST(Robot, ServosAndGearedMotorsAreMadeTorqueMotorsThatDriveAsTheA1sOwn) {
   test::ScratchDir dir;
-  const std::string servo = dir.write("servo.xml", a1_with_actuators("<position name=\"%s\" joint=\"%s\" kp=\"100\" ctrlrange=\"-1 1\"/>"));
-  const std::string geared = dir.write("geared.xml", a1_with_actuators("<motor name=\"%s\" joint=\"%s\" gear=\"4\" ctrlrange=\"-8.375 8.375\"/>"));
+  const std::string servo =
+      dir.write("servo.xml", a1_with_actuators("<position name=\"%s\" joint=\"%s\" kp=\"100\" ctrlrange=\"-1 1\"/>"));
+  const std::string geared = dir.write(
+      "geared.xml", a1_with_actuators("<motor name=\"%s\" joint=\"%s\" gear=\"4\" ctrlrange=\"-8.375 8.375\"/>"));
   const auto own = trajectory(test::source_path("assets/robots/a1/a1.xml"));
   EXPECT_EQ(trajectory(servo), own);
   EXPECT_EQ(trajectory(geared), own);
@@ -191,9 +198,12 @@ TEST(Robot, FeetGivenAsBodyAndGeomClassNeedNoEditOfTheModel) {
   const float stand[kNumJoints] = {};
   for (int s = 0; s < 100; ++s) env.step(stand);
   for (bool c : env.contacts(0)) EXPECT_TRUE(c) << "every foot on the ground";
-  for (const auto& [bad, why] : {std::pair{"FR_calf/toe", "0 geoms of class 'toe'"}, std::pair{"FR_knee/foot", "no body 'FR_knee'"}}) {
+  for (const auto& [bad, why] :
+       {std::pair{"FR_calf/toe", "0 geoms of class 'toe'"}, std::pair{"FR_knee/foot", "no body 'FR_knee'"}}) {
     try {
-      VecEnv wrong(test::spec_with({"robot.model=" + model, std::string("robot.feet=[") + bad + ", FL_calf/foot, RR_calf/foot, RL_calf/foot]"}), 1, 1, 1);
+      VecEnv wrong(test::spec_with({"robot.model=" + model,
+                                    std::string("robot.feet=[") + bad + ", FL_calf/foot, RR_calf/foot, RL_calf/foot]"}),
+                   1, 1, 1);
       ADD_FAILURE() << bad << " was taken";
     } catch (const InputError& e) {
       EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
@@ -212,11 +222,16 @@ TEST(Robot, AMenagerieStyleA1PlugsInByConfigAloneAndMovesAsTheA1) {
     const std::string named = "<geom name=\"" + std::string(leg) + "_foot\" class=\"foot\"/>";
     xml.replace(xml.find(named), named.size(), "<geom class=\"foot\"/>");
   }
-  auto insert_after = [&xml](const std::string& at, const std::string& text) { xml.insert(xml.find(at) + at.size(), text); };
-  insert_after("<default>", "<default class=\"visual\"><geom type=\"mesh\" contype=\"0\" conaffinity=\"0\" group=\"2\"/></default>");
+  auto insert_after = [&xml](const std::string& at, const std::string& text) {
+    xml.insert(xml.find(at) + at.size(), text);
+  };
+  insert_after("<default>",
+               "<default class=\"visual\"><geom type=\"mesh\" contype=\"0\" conaffinity=\"0\" group=\"2\"/></default>");
   xml.replace(xml.find("autolimits=\"true\"/>"), 19, "autolimits=\"true\" meshdir=\"assets\"/>");
-  xml.insert(xml.find("<worldbody>"), "<asset><mesh name=\"trunk\" file=\"trunk.stl\"/><mesh file=\"calf.stl\"/></asset>");
-  insert_after("<geom name=\"trunk\" type=\"box\" size=\"0.1335 0.097 0.057\"/>", "<geom class=\"visual\" mesh=\"trunk\"/>");
+  xml.insert(xml.find("<worldbody>"),
+             "<asset><mesh name=\"trunk\" file=\"trunk.stl\"/><mesh file=\"calf.stl\"/></asset>");
+  insert_after("<geom name=\"trunk\" type=\"box\" size=\"0.1335 0.097 0.057\"/>",
+               "<geom class=\"visual\" mesh=\"trunk\"/>");
   insert_after("<geom name=\"FR_calf\" class=\"calf\"/>", "<geom class=\"visual\" mesh=\"calf\"/>");
   const std::string model = dir.write("menagerie_style.xml", xml);
   const std::string feet = "robot.feet=[FR_calf/foot, FL_calf/foot, RR_calf/foot, RL_calf/foot]";
@@ -241,8 +256,8 @@ TEST(Robot, TorqueLimitsCanComeFromTheModel) {
             RobotSpec::from_config(test::config_with({}, go1)).torque_limits)
       << "the Go1's motors' control ranges are its limits";
   test::ScratchDir dir;
-  const std::string servo =
-      dir.write("servo.xml", a1_with_actuators("<position name=\"%s\" joint=\"%s\" kp=\"100\" forcerange=\"-33.5 33.5\"/>"));
+  const std::string servo = dir.write(
+      "servo.xml", a1_with_actuators("<position name=\"%s\" joint=\"%s\" kp=\"100\" forcerange=\"-33.5 33.5\"/>"));
   EXPECT_EQ(trajectory(servo, {"robot.torque_limits=model"}), trajectory(test::source_path("assets/robots/a1/a1.xml")));
   const std::string bare = dir.write("bare.xml", a1_with_actuators("<position name=\"%s\" joint=\"%s\" kp=\"100\"/>"));
   try {
@@ -255,8 +270,8 @@ TEST(Robot, TorqueLimitsCanComeFromTheModel) {
 
 TEST(Robot, AnActuatorWithActivationDynamicsIsRefusedByName) {
   test::ScratchDir dir;
-  const std::string model =
-      dir.write("filtered.xml", a1_with_actuators("<general name=\"%s\" joint=\"%s\" dyntype=\"filter\" dynprm=\"0.05\"/>"));
+  const std::string model = dir.write(
+      "filtered.xml", a1_with_actuators("<general name=\"%s\" joint=\"%s\" dyntype=\"filter\" dynprm=\"0.05\"/>"));
   try {
     VecEnv env(test::spec_with({"robot.model=" + model}), 1, 1, 1);
     ADD_FAILURE() << "a filtered actuator was taken";

@@ -22,9 +22,10 @@ int64_t total(const VecEnv& env) {
 
 // A box on a plane.
 ModelPtr box_model(const test::ScratchDir& dir) {
-  const std::string path = dir.write("box.xml", "<mujoco><worldbody><geom type=\"plane\" size=\"1 1 .1\"/>"
-                                                "<body pos=\"0 0 .2\"><freejoint/><geom type=\"box\" size=\".1 .1 .1\"/>"
-                                                "</body></worldbody></mujoco>");
+  const std::string path = dir.write("box.xml",
+                                     "<mujoco><worldbody><geom type=\"plane\" size=\"1 1 .1\"/>"
+                                     "<body pos=\"0 0 .2\"><freejoint/><geom type=\"box\" size=\".1 .1 .1\"/>"
+                                     "</body></worldbody></mujoco>");
   char error[512] = "";
   ModelPtr m(mj_loadXML(path.c_str(), nullptr, error, sizeof error));
   EXPECT_TRUE(m) << error;

@@ -8,7 +8,9 @@
 namespace ftquad {
 namespace {
 
-TerrainSpec terrain_spec(const std::vector<std::string>& sets) { return TerrainSpec::from_config(test::config_with(sets)); }
+TerrainSpec terrain_spec(const std::vector<std::string>& sets) {
+  return TerrainSpec::from_config(test::config_with(sets));
+}
 
 TEST(Terrain, TilesAreDeterministicFromTheSeed) {
   const auto spec = terrain_spec({"terrain.types=[rough_slope, discrete, stairs]"});
@@ -79,7 +81,7 @@ TEST(Terrain, TheDefaultsAreLeggedGymsRoughTerrain) {
       EXPECT_EQ(platform < -0.1, t.is_pit(level, col)) << level << " " << col;
       EXPECT_EQ(platform > 0.1, !t.is_pit(level, col)) << level << " " << col;
     }
-  EXPECT_EQ(pits, 9);  // of 18 tiles above level 0 (at level 0 the slopes are flat)
+  EXPECT_EQ(pits, 9);            // of 18 tiles above level 0 (at level 0 the slopes are flat)
   EXPECT_FALSE(t.is_pit(3, 2));  // obstacles are never pits
 }
 
@@ -118,7 +120,8 @@ TEST(Terrain, LanesLayTheSameTilesAlongTheWalk) {
     for (int col = 0; col < 2; ++col) {
       const auto g = grid.tile_center(level, col), l = lanes.tile_center(level, col);
       for (double dx : {-3.0, -1.3, 0.0, 2.2, 3.9})
-        for (double dy : {-3.5, 0.4, 3.1}) EXPECT_NEAR(grid.height(g[0] + dx, g[1] + dy), lanes.height(l[0] + dx, l[1] + dy), 1e-5);
+        for (double dy : {-3.5, 0.4, 3.1})
+          EXPECT_NEAR(grid.height(g[0] + dx, g[1] + dy), lanes.height(l[0] + dx, l[1] + dy), 1e-5);
       // Walking on along the lane, or drifting a tile to either side: the same level and
       // type until its end, then off the tiles.
       for (double ahead : {0.0, size, 2 * size, 2.49 * size})
@@ -128,14 +131,17 @@ TEST(Terrain, LanesLayTheSameTilesAlongTheWalk) {
           EXPECT_EQ(at[1], col);
         }
       EXPECT_EQ(lanes.tile_at(l[0] + 2.51 * size, l[1])[0], -1);
-      if (level + col > 0) EXPECT_NE(lanes.tile_at(l[0], l[1] - 1.51 * size), (std::array<int, 2>{level, col}));
+      if (level + col > 0) {
+        EXPECT_NE(lanes.tile_at(l[0], l[1] - 1.51 * size), (std::array<int, 2>{level, col}));
+      }
       EXPECT_EQ(grid.tile_at(g[0], g[1]), (std::array<int, 2>{level, col}));
     }
   // The lane's next tiles are tiles of their own: another obstacle field, the slope turned.
   const auto d = lanes.tile_center(3, 1);
   double differ = 0;
   for (double dx = -3.5; dx <= 3.5; dx += 0.5)
-    for (double dy = -3.5; dy <= 3.5; dy += 0.5) differ += std::abs(lanes.height(d[0] + dx, d[1] + dy) - lanes.height(d[0] + size + dx, d[1] + dy));
+    for (double dy = -3.5; dy <= 3.5; dy += 0.5)
+      differ += std::abs(lanes.height(d[0] + dx, d[1] + dy) - lanes.height(d[0] + size + dx, d[1] + dy));
   EXPECT_GT(differ, 1.0);
   EXPECT_NE(lanes.is_pit(1, 0, 0), lanes.is_pit(1, 0, 1));
   EXPECT_THROW(terrain_spec({"terrain.lane_tiles=-1"}), InputError);

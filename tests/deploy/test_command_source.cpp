@@ -17,10 +17,10 @@
 #include <sstream>
 #include <thread>
 
+#include "deploy_helpers.h"
 #include "ftquad/common/error.h"
 #include "ftquad/deploy/command_source.h"
 #include "ftquad/deploy/controller.h"
-#include "deploy_helpers.h"
 #include "helpers.h"
 
 namespace ftquad {
@@ -71,7 +71,8 @@ TEST(VelocityPacket, HasItsDocumentedBytesAndRefusesMalformedPackets) {
   std::vector<uint8_t> flipped = b;
   flipped[12] ^= 0x40;
   EXPECT_EQ(error(flipped), deploy::PacketError::kChecksum);
-  EXPECT_EQ(error(deploy::encode(deploy::CommandPacket{})), deploy::PacketError::kSize) << "a robot command is no velocity";
+  EXPECT_EQ(error(deploy::encode(deploy::CommandPacket{})), deploy::PacketError::kSize)
+      << "a robot command is no velocity";
   VelocityPacket bad = p;
   bad.vx = std::numeric_limits<float>::quiet_NaN();
   EXPECT_EQ(error(deploy::encode(bad)), deploy::PacketError::kNotFinite);
@@ -88,12 +89,14 @@ TEST(VelocityPacket, HasItsDocumentedBytesAndRefusesMalformedPackets) {
 // A controller for a command policy whose actions are zero, against a robot that always
 // reports the default pose.
 struct SteeredController {
-  explicit SteeredController(deploy::CommandSource& source) : info(deploy::deploy_info(test::config_with({}, "configs/train/failure_jt_cnn_commands.yaml"))) {
+  explicit SteeredController(deploy::CommandSource& source)
+      : info(deploy::deploy_info(test::config_with({}, "configs/train/failure_jt_cnn_commands.yaml"))) {
     deploy::DeployOptions options;
     options.startup_s = 0;
     options.realtime = false;
     options.command = &source;
-    controller.emplace(info, [](const float*, float* a) { std::fill(a, a + kNumJoints, 0.0f); }, robot, options);
+    controller.emplace(
+        info, [](const float*, float* a) { std::fill(a, a + kNumJoints, 0.0f); }, robot, options);
     state.q = info.default_pose;
     state.contacts.fill(true);
   }
@@ -116,7 +119,9 @@ struct SteeredController {
   std::optional<deploy::Controller> controller;
 };
 
-Command as_floats(double vx, double vy, double wz) { return {static_cast<float>(vx), static_cast<float>(vy), static_cast<float>(wz)}; }
+Command as_floats(double vx, double vy, double wz) {
+  return {static_cast<float>(vx), static_cast<float>(vy), static_cast<float>(wz)};
+}
 
 // Loopback: the packets' commands reach o_t; malformed, stale-sequence, out-of-range and
 // foreign packets are refused and counted by reason and change nothing; a stop packet asks
@@ -143,10 +148,10 @@ TEST(CommandSource, UdpPacketsSteerTheControllerAndMalformedOnesAreRefusedAndCou
   corrupt[12] ^= 1;
   driver.send_to(to, corrupt);
   driver.send_to(to, {corrupt.begin(), corrupt.begin() + 20});
-  driver.send_to(to, packet(1, 0.9f, 0, 0));          // not above the last seq
-  driver.send_to(to, packet(3, 2.0f, 0, 0));          // vx beyond [-0.5, 1]
-  driver.send_to(to, packet(4, 0.9f, 0, 0, 5));       // no such mode
-  other.send_to(to, packet(9, 0.9f, 0, 0));           // not the client
+  driver.send_to(to, packet(1, 0.9f, 0, 0));     // not above the last seq
+  driver.send_to(to, packet(3, 2.0f, 0, 0));     // vx beyond [-0.5, 1]
+  driver.send_to(to, packet(4, 0.9f, 0, 0, 5));  // no such mode
+  other.send_to(to, packet(9, 0.9f, 0, 0));      // not the client
   for (int k = 0; k < 3; ++k) EXPECT_EQ(c.tick(), as_floats(0.5f, 0.1f, -0.3f));
   EXPECT_EQ(source.rejected(), 6);
   const auto reasons = source.log()["rejected_by_reason"];
@@ -172,7 +177,9 @@ TEST(CommandSource, TerminalKeysStepTheCommandAndTheEndOfInputIsStale) {
   int fds[2];
   ASSERT_EQ(pipe(fds), 0);
   deploy::TerminalKeys keys(trained_ranges(), fds[0]);
-  auto type = [&](const std::string& s) { ASSERT_EQ(write(fds[1], s.data(), s.size()), static_cast<ssize_t>(s.size())); };
+  auto type = [&](const std::string& s) {
+    ASSERT_EQ(write(fds[1], s.data(), s.size()), static_cast<ssize_t>(s.size()));
+  };
   EXPECT_EQ(keys.poll(0, nullptr), (Command{0, 0, 0}));
   type("wwq");
   EXPECT_EQ(keys.poll(0.02, nullptr), (Command{0.5, 0, 0.5}));
@@ -312,7 +319,8 @@ TEST(DeployCli, FollowsUdpCommandPacketsAndRefusesAndCountsMalformedOnes) {
   EXPECT_EQ(ticks.back()["command"], zero) << "the driver stopped: stand";
   EXPECT_GE(j["summary"]["stale_commands"].get<int>(), 1) << j["command_events"].dump();
   EXPECT_EQ(j["command_events"].back()["reason"], "stale_command");
-  EXPECT_GT(j["command_events"].back()["t"].get<double>(), ticks[last_sent]["t"].get<double>()) << "reported when the driver stopped";
+  EXPECT_GT(j["command_events"].back()["t"].get<double>(), ticks[last_sent]["t"].get<double>())
+      << "reported when the driver stopped";
   EXPECT_TRUE(j["summary"]["survived"].get<bool>()) << j["events"].dump();
   const auto& source = j["command_source"];
   EXPECT_GT(source["accepted_packets"].get<long>(), 0);
@@ -330,8 +338,8 @@ TEST(DeployCli, TheKeyboardAndTheRemoteSteerARun) {
   const auto [keys, j] = run_deploy(
       [&] {
         // After W W D, an unbound x every 0.2 s keeps the input open until deploy is gone.
-        return test::ftquad_command("(printf wwd; while printf x 2> /dev/null; do sleep 0.2; done) | " + std::string(FTQUAD_BINARY) +
-                                    " deploy --policy " + ts +
+        return test::ftquad_command("(printf wwd; while printf x 2> /dev/null; do sleep 0.2; done) | " +
+                                    std::string(FTQUAD_BINARY) + " deploy --policy " + ts +
                                     " --robot sim --keyboard --seconds 2 --startup 0.2 --log " + log);
       },
       log);
@@ -343,7 +351,8 @@ TEST(DeployCli, TheKeyboardAndTheRemoteSteerARun) {
   const std::string a1_log = (dir.path / "a1.json").string();
   const auto [remote, a] = run_deploy(
       [&] {
-        return test::ftquad("deploy --policy " + ts + " --robot unitree-a1://127.0.0.1 --dry-run --remote --seconds 2 --startup 0.2 --log " +
+        return test::ftquad("deploy --policy " + ts +
+                            " --robot unitree-a1://127.0.0.1 --dry-run --remote --seconds 2 --startup 0.2 --log " +
                             a1_log);
       },
       a1_log);

@@ -14,6 +14,7 @@
 #include <random>
 #include <thread>
 
+#include "deploy_helpers.h"
 #include "ftquad/common/error.h"
 #include "ftquad/deploy/controller.h"
 #include "ftquad/deploy/history.h"
@@ -21,7 +22,6 @@
 #include "ftquad/deploy/realtime.h"
 #include "ftquad/deploy/sim_server.h"
 #include "ftquad/env/observation.h"
-#include "deploy_helpers.h"
 #include "helpers.h"
 
 namespace ftquad {
@@ -74,10 +74,12 @@ TEST(Controller, ObservationsAndHistoryMatchTheEnvForTheSameStates) {
     robot.next = state_of(env);
     controller.tick(robot.next, false);
     ASSERT_EQ(controller.phase(), deploy::Phase::kPolicy);
-    for (int i = 0; i < kObsDim; ++i) ASSERT_EQ(controller.observation()[i], env.obs()[i]) << "step " << step << " value " << i;
+    for (int i = 0; i < kObsDim; ++i)
+      ASSERT_EQ(controller.observation()[i], env.obs()[i]) << "step " << step << " value " << i;
     for (int k = 0; k < h.length; ++k)
       for (int i = 0; i < kObsDim; ++i)
-        ASSERT_EQ(controller.history().data()[k * kObsDim + i], env.history().data[k * h.step_stride + i]) << "step " << step;
+        ASSERT_EQ(controller.history().data()[k * kObsDim + i], env.history().data[k * h.step_stride + i])
+            << "step " << step;
     env.step(action.data());
     ASSERT_FALSE(env.done()[0]);
   }
@@ -96,14 +98,16 @@ TEST(Controller, SoftlockClampsTheCommandedTargetFromItsTimeOn) {
   deploy::DeployOptions options;
   options.startup_s = 0;
   options.realtime = false;
-  options.softlocks = {parse_failure_event("--softlock", "FR_thigh@0.09:0.05", FailureKind::kSoftLock, test::spec_with({}).robot)};
+  options.softlocks = {
+      parse_failure_event("--softlock", "FR_thigh@0.09:0.05", FailureKind::kSoftLock, test::spec_with({}).robot)};
   deploy::Controller controller(info, policy, robot, options);
   RobotState s;
   s.q = info.default_pose;
   s.q[1] = 0.9;
   s.contacts.fill(true);
   push = 2;
-  for (int k = 0; k < 5; ++k) EXPECT_DOUBLE_EQ(controller.tick(s, false).q[1], info.default_pose[1] + info.action_scale * 2) << "before 0.09 s";
+  for (int k = 0; k < 5; ++k)
+    EXPECT_DOUBLE_EQ(controller.tick(s, false).q[1], info.default_pose[1] + info.action_scale * 2) << "before 0.09 s";
   EXPECT_DOUBLE_EQ(controller.tick(s, false).q[1], 0.95) << "t = 0.1 s, past 0.09: clamped to 0.9 + 0.05";
   s.q[1] = 1.3;  // theta_bar stays the angle at the failure time
   push = -2;
@@ -111,7 +115,8 @@ TEST(Controller, SoftlockClampsTheCommandedTargetFromItsTimeOn) {
   EXPECT_DOUBLE_EQ(c.q[1], 0.85);
   EXPECT_DOUBLE_EQ(c.q[0], info.default_pose[0]) << "other joints are untouched";
   EXPECT_TRUE(controller.softlocks().active[0]);
-  EXPECT_THROW(parse_failure_event("--softlock", "FR_knee@1", FailureKind::kSoftLock, test::spec_with({}).robot), InputError);
+  EXPECT_THROW(parse_failure_event("--softlock", "FR_knee@1", FailureKind::kSoftLock, test::spec_with({}).robot),
+               InputError);
 }
 
 // Safety: each trigger switches the controller to damping, says why, and stays there.
@@ -165,7 +170,11 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(SafetyCase{"nan_observation", [](RobotState& s) { s.qdot[5] = NAN; }, false, false, false},
                       SafetyCase{"nan_action", nullptr, true, false, false},
                       SafetyCase{"joint_limit", [](RobotState& s) { s.q[2] = 1.0; }, false, false, false},
-                      SafetyCase{"tilt", [](RobotState& s) { s.quat = {std::cos(0.6), std::sin(0.6), 0, 0}; }, false, false, false},
+                      SafetyCase{"tilt",
+                                 [](RobotState& s) {
+                                   s.quat = {std::cos(0.6), std::sin(0.6), 0, 0};
+                                 },
+                                 false, false, false},
                       SafetyCase{"stale_state", nullptr, false, true, false},
                       SafetyCase{"missed_deadlines", nullptr, false, false, true}),
     [](const auto& info) { return info.param.reason; });
@@ -178,8 +187,10 @@ TEST(Controller, ShippedPolicyWalksTheInProcessRobotThroughASoftlock) {
   deploy::DeployOptions options;
   options.seconds = 8;
   options.realtime = false;
-  options.softlocks = {parse_failure_event("--softlock", "FR_thigh@3", FailureKind::kSoftLock, test::spec_with({}).robot)};
-  deploy::Controller controller(exported.info(), [&](const float* h, float* a) { exported.act(h, a); }, robot, options);
+  options.softlocks = {
+      parse_failure_event("--softlock", "FR_thigh@3", FailureKind::kSoftLock, test::spec_with({}).robot)};
+  deploy::Controller controller(
+      exported.info(), [&](const float* h, float* a) { exported.act(h, a); }, robot, options);
   const nlohmann::json log = controller.run();
   const auto& summary = log["summary"];
   EXPECT_TRUE(summary["survived"].get<bool>()) << log["events"].dump();

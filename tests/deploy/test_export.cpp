@@ -14,6 +14,7 @@
 #include <random>
 #include <thread>
 
+#include "deploy_helpers.h"
 #include "ftquad/common/error.h"
 #include "ftquad/deploy/controller.h"
 #include "ftquad/deploy/history.h"
@@ -21,7 +22,6 @@
 #include "ftquad/deploy/realtime.h"
 #include "ftquad/deploy/sim_server.h"
 #include "ftquad/env/observation.h"
-#include "deploy_helpers.h"
 #include "helpers.h"
 
 namespace ftquad {
@@ -69,7 +69,8 @@ TEST(Export, DamagedPoliciesAndExportsAreInputErrors) {
       if (k % 4 == 0) {
         damaged.resize(rng() % bytes.size());
       } else {
-        for (int flips = 1 + static_cast<int>(rng() % 8); flips > 0; --flips) damaged[rng() % bytes.size()] ^= static_cast<char>(1 + rng() % 255);
+        for (int flips = 1 + static_cast<int>(rng() % 8); flips > 0; --flips)
+          damaged[rng() % bytes.size()] ^= static_cast<char>(1 + rng() % 255);
       }
       const std::string path = dir.write("damaged.pt", damaged);
       try {
@@ -95,8 +96,10 @@ TEST(Export, ACheckpointThatCrashedLibTorchsParserIsAnInputErrorNamingItsEntry) 
     rl::load_policy(test::source_path("fuzz/corpus/checkpoint/regression_libtorch_script_parser_segv"));
     ADD_FAILURE() << "the damaged checkpoint was loaded";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("the zip entry 'iter_000001.pt/code/__torch__/___torch_mangle_17.py.debug_pkl' fails its CRC-32"),
-              std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(
+                  "the zip entry 'iter_000001.pt/code/__torch__/___torch_mangle_17.py.debug_pkl' fails its CRC-32"),
+              std::string::npos)
+        << e.what();
   }
 }
 
@@ -120,12 +123,15 @@ TEST(Export, NonFiniteWeightsAreInputErrorsNamingThePart) {
       rl::load_policy(path);
       ADD_FAILURE() << part << ": a non-finite value was loaded";
     } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find("'" + std::string(part) + "' holds non-finite values"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("'" + std::string(part) + "' holds non-finite values"), std::string::npos)
+          << e.what();
     }
   }
 }
 
-TEST(Export, ShippedCnnStudentMatchesTheTrainingNetworks) { expect_export_parity(test::source_path(test::kShippedPolicy)); }
+TEST(Export, ShippedCnnStudentMatchesTheTrainingNetworks) {
+  expect_export_parity(test::source_path(test::kShippedPolicy));
+}
 
 TEST(Export, TcnStudentWithNormaliserMatchesTheTrainingNetworks) {
   test::ScratchDir dir;
@@ -191,7 +197,8 @@ TEST(Export, RefusesTeachersAndFilesThatAreNotExports) {
   rl::save_policy(teacher, agent, false, cfg.dump());
   EXPECT_THROW(deploy::export_policy(teacher, (dir.path / "t.ts").string()), InputError);
   EXPECT_FALSE(std::filesystem::exists(dir.path / "t.ts"));
-  EXPECT_THROW(deploy::ExportedPolicy(test::source_path(test::kShippedPolicy)), InputError) << "policy.pt is not policy.ts";
+  EXPECT_THROW(deploy::ExportedPolicy(test::source_path(test::kShippedPolicy)), InputError)
+      << "policy.pt is not policy.ts";
   EXPECT_THROW(deploy::ExportedPolicy(dir.write("x.ts", "not a module")), InputError);
   EXPECT_THROW(deploy::ExportedPolicy((dir.path / "missing.ts").string()), InputError);
 }
@@ -205,8 +212,10 @@ TEST(ExportOnnx, AnOnnxRuntimeGivesTheActionsOfInfer) {
     GTEST_SKIP() << "node or onnxruntime-node missing (scripts/setup.sh installs them)";
   test::ScratchDir dir;
   const std::string run = (dir.path / "tcn").string();
-  const auto trained = test::ftquad("train --config " + test::source_path("configs/train/failure_jt_tcn.yaml") + " --run-dir " + run +
-                                    " --frames 512 --envs 16 --threads 1 --set ppo.steps_per_env=8 --set train.eval.every=0 --set train.progress=off");
+  const auto trained =
+      test::ftquad("train --config " + test::source_path("configs/train/failure_jt_tcn.yaml") + " --run-dir " + run +
+                   " --frames 512 --envs 16 --threads 1 --set ppo.steps_per_env=8 --set train.eval.every=0 --set "
+                   "train.progress=off");
   ASSERT_EQ(trained.code, 0) << trained.output;
   std::mt19937 rng(5);
   std::normal_distribution<float> normal(0, 1);
@@ -226,8 +235,8 @@ TEST(ExportOnnx, AnOnnxRuntimeGivesTheActionsOfInfer) {
     ASSERT_EQ(test::ftquad("export --checkpoint " + checkpoint + " --out " + ts).code, 0);
     const auto exported = test::ftquad("export --format onnx --checkpoint " + checkpoint + " --out " + onnx);
     ASSERT_EQ(exported.code, 0) << exported.output;
-    const auto ran = test::ftquad_command("{ NODE_PATH=" + modules + " node " + test::source_path("tests/onnx_run.js") + " " + onnx + " " +
-                                          all + " 2> /dev/null; }");
+    const auto ran = test::ftquad_command("{ NODE_PATH=" + modules + " node " + test::source_path("tests/onnx_run.js") +
+                                          " " + onnx + " " + all + " 2> /dev/null; }");
     ASSERT_EQ(ran.code, 0) << ran.output;
     const auto actions = nlohmann::json::parse(ran.output);
     for (size_t k = 0; k < histories.size(); ++k) {
@@ -237,7 +246,8 @@ TEST(ExportOnnx, AnOnnxRuntimeGivesTheActionsOfInfer) {
       const auto expected = nlohmann::json::parse(inferred.output)["actions"];
       ASSERT_EQ(actions[k].size(), expected.size());
       for (size_t j = 0; j < expected.size(); ++j)
-        EXPECT_NEAR(actions[k][j].get<double>(), expected[j].get<double>(), 1e-5) << checkpoint << " history " << k << " action " << j;
+        EXPECT_NEAR(actions[k][j].get<double>(), expected[j].get<double>(), 1e-5)
+            << checkpoint << " history " << k << " action " << j;
     }
   }
 }

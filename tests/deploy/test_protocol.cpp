@@ -13,6 +13,7 @@
 #include <random>
 #include <thread>
 
+#include "deploy_helpers.h"
 #include "ftquad/common/error.h"
 #include "ftquad/deploy/controller.h"
 #include "ftquad/deploy/history.h"
@@ -20,7 +21,6 @@
 #include "ftquad/deploy/realtime.h"
 #include "ftquad/deploy/sim_server.h"
 #include "ftquad/env/observation.h"
-#include "deploy_helpers.h"
 #include "helpers.h"
 
 namespace ftquad {
@@ -57,7 +57,8 @@ TEST(Protocol, RoundTripsAndRejectsMalformedPackets) {
   EXPECT_EQ(cb.kp[11], 20.0f);
 
   EXPECT_EQ(deploy::decode(cmd.data(), cmd.size() - 1, cb), deploy::PacketError::kSize);
-  EXPECT_EQ(deploy::decode(bytes.data(), bytes.size(), cb), deploy::PacketError::kSize) << "a state packet is no command";
+  EXPECT_EQ(deploy::decode(bytes.data(), bytes.size(), cb), deploy::PacketError::kSize)
+      << "a state packet is no command";
   auto bad = cmd;
   bad[0] ^= 1;
   EXPECT_EQ(deploy::decode(bad.data(), bad.size(), cb), deploy::PacketError::kMagic);
@@ -114,7 +115,8 @@ TEST(Protocol, AStateAndACommandHaveVersionOnesBytesAndConvertBack) {
   EXPECT_EQ(back.mode, s.mode);
 
   MotorCommand c, c_back;
-  for (int j = 0; j < kNumJoints; ++j) c.q[j] = 0.125 * j, c.qdot[j] = -0.25 * j, c.kp[j] = 20 + j, c.kd[j] = 0.5, c.tau[j] = j - 6;
+  for (int j = 0; j < kNumJoints; ++j)
+    c.q[j] = 0.125 * j, c.qdot[j] = -0.25 * j, c.kp[j] = 20 + j, c.kd[j] = 0.5, c.tau[j] = j - 6;
   EXPECT_EQ(wire_hex<deploy::CommandPacket>(c, 9, c_back),
             "4654514301000900000001000000000000003e0000803e0000c03e0000003f0000203f0000403f0000603f0000803f00"
             "00903f0000a03f0000b03f00000080000080be000000bf000040bf000080bf0000a0bf0000c0bf0000e0bf000000c000"
@@ -143,7 +145,8 @@ TEST(Protocol, AKeyTagsEveryPacketAndRefusesPacketsWithoutItsTag) {
   EXPECT_EQ(deploy::decode(changed.data(), changed.size(), out, key), deploy::PacketError::kMac);
   const auto untagged = deploy::encode(c);
   EXPECT_EQ(deploy::decode(untagged.data(), untagged.size(), out, key), deploy::PacketError::kSize);
-  EXPECT_EQ(deploy::decode(tagged.data(), tagged.size(), out), deploy::PacketError::kSize) << "a receiver without the key";
+  EXPECT_EQ(deploy::decode(tagged.data(), tagged.size(), out), deploy::PacketError::kSize)
+      << "a receiver without the key";
 
   deploy::StatePacket st;
   st.tick = 42;
@@ -170,8 +173,9 @@ TEST(History, JsonHistoriesAreReadOldestFirstAndOnlyAsFiniteFloats) {
   using deploy::parse_history;
   EXPECT_EQ(parse_history("{\"history\": [[1, 2], [3, -4.5]]}", "h", 2, 2), (std::vector<float>{1, 2, 3, -4.5f}));
   // 1e300 is valid JSON but no float: it would reach the policy as infinity.
-  for (const char* bad : {"{\"history\": [[1e300, 0], [0, 0]]}", "{\"history\": [[1, 2]]}", "{\"history\": [[1, 2], [3]]}",
-                          "{\"history\": [[1, 2], [3, \"4\"]]}", "[[1, 2], [3, 4]]", "{\"history\": [[1, 2], [3, 4]"})
+  for (const char* bad :
+       {"{\"history\": [[1e300, 0], [0, 0]]}", "{\"history\": [[1, 2]]}", "{\"history\": [[1, 2], [3]]}",
+        "{\"history\": [[1, 2], [3, \"4\"]]}", "[[1, 2], [3, 4]]", "{\"history\": [[1, 2], [3, 4]"})
     EXPECT_THROW(parse_history(bad, "h", 2, 2), InputError) << bad;
 }
 

@@ -14,6 +14,7 @@
 #include <random>
 #include <thread>
 
+#include "deploy_helpers.h"
 #include "ftquad/common/error.h"
 #include "ftquad/deploy/controller.h"
 #include "ftquad/deploy/history.h"
@@ -21,7 +22,6 @@
 #include "ftquad/deploy/realtime.h"
 #include "ftquad/deploy/sim_server.h"
 #include "ftquad/env/observation.h"
-#include "deploy_helpers.h"
 #include "helpers.h"
 
 namespace ftquad {
@@ -35,8 +35,8 @@ using deploy::RobotState;
 // (the newest one then, if any). Waiting for the expected state, not a fixed time, keeps the
 // test right on a busy machine.
 std::optional<deploy::StatePacket> wait_for_state(const deploy::UdpSocket& socket, double wait,
-                                                   const std::function<bool(const deploy::StatePacket&)>& done,
-                                                   const deploy::PacketAuth& auth = {}) {
+                                                  const std::function<bool(const deploy::StatePacket&)>& done,
+                                                  const deploy::PacketAuth& auth = {}) {
   std::optional<deploy::StatePacket> newest;
   uint8_t buffer[512];
   const double until = deploy::monotonic_s() + wait;
@@ -64,22 +64,22 @@ TEST(SimRobotServer, RejectsAndCountsBadCommandsAndGoesLimpWithoutCommands) {
   ASSERT_TRUE(wait_for_state(client, 5, [](const auto&) { return true; }));
 
   std::vector<std::vector<uint8_t>> bad;
-  bad.push_back({1, 2, 3});                                // short
+  bad.push_back({1, 2, 3});  // short
   auto magic = deploy::encode(good);
   magic[1] ^= 0xFF;
-  bad.push_back(magic);                                    // wrong magic
+  bad.push_back(magic);  // wrong magic
   auto crc = deploy::encode(good);
   crc[40] ^= 1;
-  bad.push_back(crc);                                      // bad checksum
+  bad.push_back(crc);  // bad checksum
   deploy::CommandPacket nan = good;
   nan.seq = 2;
   nan.q[4] = NAN;
-  bad.push_back(deploy::encode(nan));                      // NaN
+  bad.push_back(deploy::encode(nan));  // NaN
   deploy::CommandPacket gains = good;
   gains.seq = 3;
   gains.kp[0] = 5000;
-  bad.push_back(deploy::encode(gains));                    // out of range
-  bad.push_back(deploy::encode(good));                     // seq 1 again: stale
+  bad.push_back(deploy::encode(gains));  // out of range
+  bad.push_back(deploy::encode(good));   // seq 1 again: stale
   for (const auto& b : bad) client.send_to(robot, b);
   good.seq = 4;
   client.send_to(robot, deploy::encode(good));
@@ -89,7 +89,8 @@ TEST(SimRobotServer, RejectsAndCountsBadCommandsAndGoesLimpWithoutCommands) {
   EXPECT_EQ(state->command_seq, 4u) << "the valid command after the bad ones was taken";
   EXPECT_EQ(state->mode, static_cast<uint8_t>(RobotMode::kPd));
 
-  const auto later = wait_for_state(client, 5, [](const auto& p) { return p.mode != static_cast<uint8_t>(RobotMode::kPd); });
+  const auto later =
+      wait_for_state(client, 5, [](const auto& p) { return p.mode != static_cast<uint8_t>(RobotMode::kPd); });
   ASSERT_TRUE(later);
   EXPECT_EQ(later->mode, static_cast<uint8_t>(RobotMode::kDamping));
   const deploy::SimServerStats stats = served.finish();
@@ -133,10 +134,13 @@ TEST(SimRobotServer, WithAKeyOnlyTaggedCommandsCountAndStatesCarryTheTag) {
   attacker.send_to(robot, deploy::encode(standing_command(1), forged));
   attacker.send_to(robot, deploy::encode(standing_command(2)));
   client.send_to(robot, deploy::encode(standing_command(1), key));  // the first valid sender: the client
-  const auto state = wait_for_state(client, 5, [](const auto& p) { return p.command_seq == 1; }, key);
+  const auto state = wait_for_state(
+      client, 5, [](const auto& p) { return p.command_seq == 1; }, key);
   ASSERT_TRUE(state) << "a tagged command is taken, and its state is tagged";
   EXPECT_EQ(state->rejected_commands, 2u);
-  EXPECT_FALSE(wait_for_state(attacker, 0.2, [](const auto&) { return true; }, key)) << "the attacker bound nothing";
+  EXPECT_FALSE(wait_for_state(
+      attacker, 0.2, [](const auto&) { return true; }, key))
+      << "the attacker bound nothing";
   const deploy::SimServerStats stats = served.finish();
   EXPECT_EQ(stats.rejected_by_reason.at("bad MAC"), 1u);
   EXPECT_EQ(stats.rejected_by_reason.at("wrong size"), 1u);
@@ -209,7 +213,8 @@ TEST_P(Flood, HostilePacketsAreRefusedCountedAndNeverExecuted) {
   }
   deploy::DeployOptions options;
   options.seconds = std::getenv("FTQUAD_FLOOD_SECONDS") ? std::atof(std::getenv("FTQUAD_FLOOD_SECONDS")) : 4;
-  deploy::Controller controller(exported.info(), [&](const float* h, float* a) { exported.act(h, a); }, *robot, options);
+  deploy::Controller controller(
+      exported.info(), [&](const float* h, float* a) { exported.act(h, a); }, *robot, options);
   // The controller's own port is flooded too: false states from a host that is not the robot.
   test::Flood to_controller{robot->local_port(), state_with_tick(1), 0, state_with_tick};
   std::thread flood_controller([&] { to_controller.run(flooding, sent_to_controller, 7u); });
@@ -219,12 +224,14 @@ TEST_P(Flood, HostilePacketsAreRefusedCountedAndNeverExecuted) {
   flood_controller.join();
   const deploy::SimServerStats stats = served.finish();
   uint64_t counted = 0;
-  std::cout << sent << " flood packets sent, " << stats.accepted << " commands accepted, " << stats.rejected << " refused:";
+  std::cout << sent << " flood packets sent, " << stats.accepted << " commands accepted, " << stats.rejected
+            << " refused:";
   for (const auto& [reason, n] : stats.rejected_by_reason) counted += n, std::cout << " " << reason << " " << n << ",";
   std::cout << " controller " << log["summary"].dump() << "; " << sent_to_controller << " sent to the controller, "
             << robot->rejected_packets() << " refused there\n";
   EXPECT_GT(robot->rejected_packets(), 1000u) << sent_to_controller << " sent";
-  EXPECT_LE(robot->rejected_packets(), sent_to_controller.load() + 40u) << "besides the flood, at most a few of the robot's own states (late ones)";
+  EXPECT_LE(robot->rejected_packets(), sent_to_controller.load() + 40u)
+      << "besides the flood, at most a few of the robot's own states (late ones)";
   EXPECT_EQ(counted, stats.rejected) << "every refused packet has its reason";
   EXPECT_GT(stats.rejected, 1000u) << sent << " sent";
   EXPECT_LE(stats.rejected, sent.load()) << "only the flood was refused";
@@ -235,7 +242,8 @@ TEST_P(Flood, HostilePacketsAreRefusedCountedAndNeverExecuted) {
   EXPECT_TRUE(summary["survived"].get<bool>() || !summary["safety_reason"].is_null()) << log["events"].dump();
   // A loaded machine may drop some of the controller's datagrams among the flood's; most arrive.
   EXPECT_GT(stats.accepted, log["ticks"].size() / 2) << "the controller kept driving the robot";
-  EXPECT_LE(stats.accepted, log["ticks"].size() + 40u) << "only the controller's commands (ticks and its connection's dampings)";
+  EXPECT_LE(stats.accepted, log["ticks"].size() + 40u)
+      << "only the controller's commands (ticks and its connection's dampings)";
 }
 
 INSTANTIATE_TEST_SUITE_P(Reliability, Flood, ::testing::Values(false, true),
@@ -268,7 +276,8 @@ TEST(UdpRobot, RejectsAndCountsBadStatePackets) {
   s.tick = 6;  // the last packet: once it is in, every packet before it was judged
   fake.send_to(controller, deploy::encode(s));
   std::vector<uint64_t> ticks;
-  for (const double until = deploy::monotonic_s() + 5; deploy::monotonic_s() < until && (ticks.empty() || ticks.back() != 6);)
+  for (const double until = deploy::monotonic_s() + 5;
+       deploy::monotonic_s() < until && (ticks.empty() || ticks.back() != 6);)
     if (auto p = robot.poll()) ticks.push_back(p->tick);
   ASSERT_FALSE(ticks.empty());
   EXPECT_EQ(ticks.back(), 6u);
@@ -279,7 +288,8 @@ TEST(UdpRobot, RejectsAndCountsBadStatePackets) {
 TEST(UdpRobot, BadAddressesAndBusyPortsAreInputErrors) {
   deploy::UdpSocket taken("127.0.0.1", 0);
   EXPECT_THROW(deploy::UdpSocket("127.0.0.1", taken.port()), InputError);
-  EXPECT_THROW(deploy::UdpRobot("udp://127.0.0.1:" + std::to_string(taken.port()), 0.3), InputError) << "nobody answers";
+  EXPECT_THROW(deploy::UdpRobot("udp://127.0.0.1:" + std::to_string(taken.port()), 0.3), InputError)
+      << "nobody answers";
   EXPECT_THROW(deploy::UdpRobot("tcp://127.0.0.1:5000"), InputError);
   EXPECT_THROW(deploy::UdpRobot("udp://127.0.0.1:notaport"), InputError);
 }

@@ -31,19 +31,29 @@ struct Random {
   std::mt19937 rng;
   float real(float lo, float hi) { return std::uniform_real_distribution<float>(lo, hi)(rng); }
   template <typename T>
-  T integer() { return static_cast<T>(rng()); }
+  T integer() {
+    return static_cast<T>(rng());
+  }
   template <typename T, size_t N>
   void fill(std::array<T, N>& a) {
     for (T& v : a) v = integer<T>();
   }
-  a1::Header header() { return {integer<uint8_t>(), integer<uint16_t>(), integer<uint16_t>(), integer<uint32_t>(), integer<uint8_t>()}; }
+  a1::Header header() {
+    return {integer<uint8_t>(), integer<uint16_t>(), integer<uint16_t>(), integer<uint32_t>(), integer<uint8_t>()};
+  }
 };
 
 a1::LowCmd random_command(Random& r) {
   a1::LowCmd c;
   c.header = r.header();
   for (auto& m : c.motor) {
-    m = {r.integer<uint8_t>(), r.real(-5, 5), r.real(-30, 30), r.real(-150, 150), r.real(-100, 1100), r.real(-10, 2100), {}};
+    m = {r.integer<uint8_t>(),
+         r.real(-5, 5),
+         r.real(-30, 30),
+         r.real(-150, 150),
+         r.real(-100, 1100),
+         r.real(-10, 2100),
+         {}};
     r.fill(m.reserve);
   }
   r.fill(c.led), r.fill(c.wireless_remote);
@@ -54,11 +64,14 @@ a1::LowCmd random_command(Random& r) {
 a1::LowState random_state(Random& r) {
   a1::LowState s;
   s.header = r.header();
-  s.imu = {{r.real(-1, 1), r.real(-1, 1), r.real(-1, 1), r.real(-1, 1)}, {r.real(-9, 9), r.real(-9, 9), r.real(-9, 9)},
-           {r.real(-30, 30), r.real(-30, 30), r.real(-30, 30)}, {r.real(-3, 3), r.real(-3, 3), r.real(-3, 3)}, r.integer<int8_t>()};
+  s.imu = {{r.real(-1, 1), r.real(-1, 1), r.real(-1, 1), r.real(-1, 1)},
+           {r.real(-9, 9), r.real(-9, 9), r.real(-9, 9)},
+           {r.real(-30, 30), r.real(-30, 30), r.real(-30, 30)},
+           {r.real(-3, 3), r.real(-3, 3), r.real(-3, 3)},
+           r.integer<int8_t>()};
   for (auto& m : s.motor) {
-    m = {r.integer<uint8_t>(), r.real(-3, 3), r.real(-40, 40), r.integer<int16_t>(), r.real(-150, 150), r.real(-3, 3),
-         r.real(-40, 40), r.integer<int16_t>(), r.integer<int8_t>(), {}};
+    m = {r.integer<uint8_t>(), r.real(-3, 3),   r.real(-40, 40),      r.integer<int16_t>(), r.real(-150, 150),
+         r.real(-3, 3),        r.real(-40, 40), r.integer<int16_t>(), r.integer<int8_t>(),  {}};
     r.fill(m.reserve);
   }
   r.fill(s.foot_force), r.fill(s.foot_force_est), r.fill(s.wireless_remote);
@@ -68,13 +81,23 @@ a1::LowState random_state(Random& r) {
 }
 
 nlohmann::json header_json(const a1::Header& h) {
-  return {{"level_flag", h.level_flag}, {"comm_version", h.comm_version}, {"robot_id", h.robot_id}, {"sn", h.sn}, {"bandwidth", h.bandwidth}};
+  return {{"level_flag", h.level_flag},
+          {"comm_version", h.comm_version},
+          {"robot_id", h.robot_id},
+          {"sn", h.sn},
+          {"bandwidth", h.bandwidth}};
 }
 
 nlohmann::json fields_of(const a1::LowCmd& c) {
   nlohmann::json j = header_json(c.header), motors = nlohmann::json::array();
   for (const auto& m : c.motor)
-    motors.push_back({{"mode", m.mode}, {"q", m.q}, {"dq", m.dq}, {"tau", m.tau}, {"kp", m.kp}, {"kd", m.kd}, {"reserve", m.reserve}});
+    motors.push_back({{"mode", m.mode},
+                      {"q", m.q},
+                      {"dq", m.dq},
+                      {"tau", m.tau},
+                      {"kp", m.kp},
+                      {"kd", m.kd},
+                      {"reserve", m.reserve}});
   j["motors"] = motors;
   j["led"] = c.led;
   j["wireless_remote"] = c.wireless_remote;
@@ -84,11 +107,22 @@ nlohmann::json fields_of(const a1::LowCmd& c) {
 
 nlohmann::json fields_of(const a1::LowState& s) {
   nlohmann::json j = header_json(s.header), motors = nlohmann::json::array();
-  j["imu"] = {{"quaternion", s.imu.quaternion}, {"gyroscope", s.imu.gyroscope}, {"accelerometer", s.imu.accelerometer},
-              {"rpy", s.imu.rpy}, {"temperature", s.imu.temperature}};
+  j["imu"] = {{"quaternion", s.imu.quaternion},
+              {"gyroscope", s.imu.gyroscope},
+              {"accelerometer", s.imu.accelerometer},
+              {"rpy", s.imu.rpy},
+              {"temperature", s.imu.temperature}};
   for (const auto& m : s.motor)
-    motors.push_back({{"mode", m.mode}, {"q", m.q}, {"dq", m.dq}, {"ddq", m.ddq}, {"tau_est", m.tau_est}, {"q_raw", m.q_raw},
-                      {"dq_raw", m.dq_raw}, {"ddq_raw", m.ddq_raw}, {"temperature", m.temperature}, {"reserve", m.reserve}});
+    motors.push_back({{"mode", m.mode},
+                      {"q", m.q},
+                      {"dq", m.dq},
+                      {"ddq", m.ddq},
+                      {"tau_est", m.tau_est},
+                      {"q_raw", m.q_raw},
+                      {"dq_raw", m.dq_raw},
+                      {"ddq_raw", m.ddq_raw},
+                      {"temperature", m.temperature},
+                      {"reserve", m.reserve}});
   j["motors"] = motors;
   j["foot_force"] = s.foot_force;
   j["foot_force_est"] = s.foot_force_est;
@@ -138,10 +172,12 @@ TEST(A1Wire, AgreesWithAnIndependentEncoderOfThePublishedLayout) {
     EXPECT_EQ(a1::encode(sback), sb);
   }
   out.close();
-  const auto check = test::ftquad_command("python3 " + test::source_path("tests/deploy/a1_wire_check.py") + " " + file.string());
+  const auto check =
+      test::ftquad_command("python3 " + test::source_path("tests/deploy/a1_wire_check.py") + " " + file.string());
   EXPECT_EQ(check.code, 0) << check.output;
   EXPECT_NE(check.output.find("2000 record"), std::string::npos) << check.output;
-  const auto self = test::ftquad_command("python3 " + test::source_path("tests/deploy/a1_wire_check.py") + " --self-test");
+  const auto self =
+      test::ftquad_command("python3 " + test::source_path("tests/deploy/a1_wire_check.py") + " --self-test");
   EXPECT_EQ(self.code, 0) << "the independent CRC gives CRC-32/MPEG-2's check value 0x0376E6E7: " << self.output;
 }
 
@@ -284,7 +320,8 @@ TEST(A1Link, APowerSpikeDampsWithinSixStates) {
 TEST(A1Url, TheRobotsAddressIsUsedOnlyWhenGiven) {
   EXPECT_EQ(deploy::parse_a1_url("unitree-a1://127.0.0.1"), std::make_pair(std::string("127.0.0.1"), 8007));
   EXPECT_EQ(deploy::parse_a1_url("unitree-a1://localhost:9000"), std::make_pair(std::string("localhost"), 9000));
-  for (const char* bad : {"unitree-a1://", "unitree-a1://:8007", "unitree-a1://h:0", "unitree-a1://h:70000", "unitree-a1://h:x", "udp://h:1"})
+  for (const char* bad : {"unitree-a1://", "unitree-a1://:8007", "unitree-a1://h:0", "unitree-a1://h:70000",
+                          "unitree-a1://h:x", "udp://h:1"})
     EXPECT_THROW(deploy::parse_a1_url(bad), InputError) << bad;
   const std::regex address(R"(192\.168\.123\.)");
   for (const char* folder : {"src", "configs"})
@@ -323,7 +360,8 @@ TEST(Controller, TheRemotesChordsStartThePolicyAndStopTheRun) {
   options.startup_s = 0.4;
   options.realtime = false;
   options.start_on_remote = true;
-  deploy::Controller controller(exported.info(), [&](const float* h, float* a) { exported.act(h, a); }, robot, options);
+  deploy::Controller controller(
+      exported.info(), [&](const float* h, float* a) { exported.act(h, a); }, robot, options);
   for (int k = 0; k < 50; ++k) robot.send(controller.tick(robot.poll(), false));
   EXPECT_EQ(controller.phase(), deploy::Phase::kStartup) << "1 s, the ramp long done: still waiting for the chord";
   robot.remote.buttons = a1::kA;  // A alone is not the chord
@@ -360,7 +398,8 @@ TEST(A1Flood, HostilePacketsAreRefusedCountedAndNeverExecuted) {
   const auto command = a1::encode(a1::LowCmd());
   const auto state = a1::encode(a1::LowState());
   // Corrupted bytes only where the CRC looks: the words before the last.
-  test::Flood to_robot{served.port(), std::vector<uint8_t>(command.begin(), command.end()), command.size() / 4 * 4 - 4, {}};
+  test::Flood to_robot{
+      served.port(), std::vector<uint8_t>(command.begin(), command.end()), command.size() / 4 * 4 - 4, {}};
   std::thread flood([&] { to_robot.run(flooding, sent, 99u); });
   while (sent < 2000) std::this_thread::sleep_for(std::chrono::milliseconds(1));  // the flood is on
   deploy::A1Options o = deploy::A1Options::from_config(Config());
@@ -369,7 +408,8 @@ TEST(A1Flood, HostilePacketsAreRefusedCountedAndNeverExecuted) {
   deploy::A1Robot robot(std::make_unique<deploy::UdpA1Transport>("127.0.0.1", served.port(), 0), o);
   deploy::DeployOptions options;
   options.seconds = 4;
-  deploy::Controller controller(exported.info(), [&](const float* h, float* a) { exported.act(h, a); }, robot, options);
+  deploy::Controller controller(
+      exported.info(), [&](const float* h, float* a) { exported.act(h, a); }, robot, options);
   const nlohmann::json before = robot.log();
   test::Flood to_controller{before["local_port"].get<int>(), std::vector<uint8_t>(state.begin(), state.end()), 0, {}};
   std::thread flood_controller([&] { to_controller.run(flooding, sent_to_controller, 7u); });
@@ -381,13 +421,15 @@ TEST(A1Flood, HostilePacketsAreRefusedCountedAndNeverExecuted) {
   const deploy::SimServerStats stats = served.finish();
   uint64_t counted = 0;
   for (const auto& [reason, n] : stats.rejected_by_reason) counted += n;
-  std::cout << sent << " flood packets sent to the robot, " << stats.accepted << " commands accepted, " << stats.rejected
-            << " refused: " << nlohmann::json(stats.rejected_by_reason).dump() << "; " << sent_to_controller
-            << " sent to the controller; link " << link.dump() << "; controller " << log["summary"].dump() << "\n";
+  std::cout << sent << " flood packets sent to the robot, " << stats.accepted << " commands accepted, "
+            << stats.rejected << " refused: " << nlohmann::json(stats.rejected_by_reason).dump() << "; "
+            << sent_to_controller << " sent to the controller; link " << link.dump() << "; controller "
+            << log["summary"].dump() << "\n";
   EXPECT_EQ(counted, stats.rejected) << "every refused packet has its reason";
   EXPECT_GT(stats.rejected, 1000u) << sent << " sent";
   EXPECT_LE(stats.rejected, sent.load()) << "only the flood was refused";
-  for (const char* reason : {"size", "crc"}) EXPECT_GT(stats.rejected_by_reason.count(reason), 0u) << reason << " reached the decoder";
+  for (const char* reason : {"size", "crc"})
+    EXPECT_GT(stats.rejected_by_reason.count(reason), 0u) << reason << " reached the decoder";
   EXPECT_GT(stats.rejected_by_reason.count("foreign sender"), 0u) << "once bound, the robot takes only its client";
   EXPECT_GT(link["foreign_datagrams"].get<uint64_t>(), 1000u);
   EXPECT_LE(link["foreign_datagrams"].get<uint64_t>(), sent_to_controller.load());
@@ -422,7 +464,8 @@ TEST(A1Deploy, SimToSimOverTheA1WireWalksThroughAHardlock) {
     if (reason.is_null() || (reason != "stale_state" && reason != "missed_deadlines")) break;
     std::cerr << "attempt " << attempt + 1 << " stopped by the machine's timing: " << j["events"].dump() << "\n";
   }
-  std::cout << "deploy: " << j["summary"].dump() << "\nlink: " << j["unitree_a1"].dump() << "\nrobot: " << robot.dump() << "\n";
+  std::cout << "deploy: " << j["summary"].dump() << "\nlink: " << j["unitree_a1"].dump() << "\nrobot: " << robot.dump()
+            << "\n";
   EXPECT_TRUE(j["summary"]["survived"].get<bool>()) << j["events"].dump();
   EXPECT_GT(robot["travelled_m"].get<double>(), 2.0) << robot.dump();
   EXPECT_EQ(robot["rejected_commands"], 0) << robot.dump();
@@ -505,7 +548,8 @@ TEST(A1Deploy, BadInputIsOneMessageAndExitCode2) {
       {deploy_a1(ts, port, "--set unitree_a1.power_factor=11 --log " + log), "unitree_a1.power_factor"},
       {deploy_a1(ts, port, "--key-file " + dir.write("k", std::string(32, 'k')) + " --log " + log), "no key"},
       {"deploy --policy " + ts + " --robot sim --dry-run --log " + log, "--dry-run"},
-      {deploy_a1(ts, port, "--log " + log), "no valid state from the A1 at unitree-a1://127.0.0.1:" + std::to_string(port)},
+      {deploy_a1(ts, port, "--log " + log),
+       "no valid state from the A1 at unitree-a1://127.0.0.1:" + std::to_string(port)},
       {"simrobot --port " + std::to_string(port) + " --protocol a1", "--protocol"},
   };
   for (const auto& [command, message] : cases) {

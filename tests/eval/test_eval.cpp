@@ -4,9 +4,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <tuple>
-#include <nlohmann/json.hpp>
 
 #include "ftquad/common/error.h"
 #include "ftquad/common/io.h"
@@ -28,7 +28,9 @@ using eval::percentile;
 eval::EvaluatedAgent constant_agent(float action) {
   eval::EvaluatedAgent a;
   a.config = test::config_with({}, "configs/train/failure_jt_cnn.yaml");
-  a.act = [action](const VecEnv& env, float* actions) { std::fill_n(actions, env.num_envs() * env.action_dim(), action); };
+  a.act = [action](const VecEnv& env, float* actions) {
+    std::fill_n(actions, env.num_envs() * env.action_dim(), action);
+  };
   a.teacher = a.act;
   a.student = true;
   return a;
@@ -81,7 +83,7 @@ TEST(Stats, ARobotStallsWhereItsTrailingMeanSpeedFallsBelowTheThreshold) {
   EXPECT_DOUBLE_EQ(eval::stall_start(standing, dt, 10, rule), 0);  // stalled from the failure on
   EXPECT_DOUBLE_EQ(eval::stall_start(walking, dt, 10, rule), -1);
   EXPECT_DOUBLE_EQ(eval::stall_start(standing, dt, 1.9, rule), -1);  // no full window judged yet
-  std::vector<float> stops = walking;  // walks 3 s, then stands
+  std::vector<float> stops = walking;                                // walks 3 s, then stands
   std::fill(stops.begin() + 150, stops.end(), 0.0f);
   const double t = eval::stall_start(stops, dt, 10, rule);
   EXPECT_GT(t, 2.5);  // the window's mean drops below 0.1 m/s only once most of it is standing
@@ -166,7 +168,8 @@ TEST(Protocols, AStandingRobotSurvivesButDoesNotWalkAndAWalkingOneDoesBoth) {
 }
 
 TEST(Episodes, ARobotThatStandsIsCountedFromTheFailureToTheEndOfItsWindow) {
-  const auto records = eval::record_episodes(constant_agent(0).act, flat_spec(), {lock_at(1.0, 1.5), lock_at(0.4, 0.6)}, 1, 3);
+  const auto records =
+      eval::record_episodes(constant_agent(0).act, flat_spec(), {lock_at(1.0, 1.5), lock_at(0.4, 0.6)}, 1, 3);
   ASSERT_EQ(records.size(), 2u);
   EXPECT_DOUBLE_EQ(records[0].failure_time, 1.0);
   EXPECT_LT(records[0].fall_time, 0);
@@ -233,8 +236,9 @@ TEST(Protocols, ResultsHoldEveryFigureOfTheirTable) {
   o.protocol = eval::Protocol::kSurvival;
   const auto survival = eval::run_protocol(policy, "x.pt", policy.config, o);
   for (const char* t : {"smooth_slope", "rough_slope", "discrete", "all"})
-    for (const char* key : {"instances", "velocity_before", "velocity_after", "survival_avg", "survival_p25", "survival_p50",
-                            "walking_avg", "walking_p25", "walking_p50", "distance_after_m", "still_walking_fraction"})
+    for (const char* key :
+         {"instances", "velocity_before", "velocity_after", "survival_avg", "survival_p25", "survival_p50",
+          "walking_avg", "walking_p25", "walking_p50", "distance_after_m", "still_walking_fraction"})
       EXPECT_TRUE(survival["terrains"][t].contains(key)) << t << " " << key;
   EXPECT_EQ(survival["terrains"]["all"]["instances"].get<int>(), 6);
   EXPECT_EQ(survival["terrains"]["all"]["survival_quantiles"].size(), 101u);
@@ -273,10 +277,12 @@ TEST(Protocols, FailuresComeFromTheEnvsSamplerFreeSwingsIncluded) {
     const std::string expected = p > 0 ? "/free_swing" : "/lock";
     for (const eval::Protocol protocol : {eval::Protocol::kSurvival, eval::Protocol::kMulti}) {
       o.protocol = protocol;
-      for (const auto& episode : first_steps(policy, o)) EXPECT_NE(episode.find(expected), std::string::npos) << episode;
+      for (const auto& episode : first_steps(policy, o))
+        EXPECT_NE(episode.find(expected), std::string::npos) << episode;
     }
     o.protocol = eval::Protocol::kLockModes;  // its rows set the mode themselves
-    for (const auto& episode : first_steps(policy, o)) EXPECT_EQ(episode.find("/free_swing"), std::string::npos) << episode;
+    for (const auto& episode : first_steps(policy, o))
+      EXPECT_EQ(episode.find("/free_swing"), std::string::npos) << episode;
   }
 }
 
@@ -288,7 +294,8 @@ TEST(Protocols, TheTerrainIsHeldOutFromTrainingAndRecorded) {
   std::vector<unsigned long> seen;
   auto terrain_seed = [&](const eval::EvaluatedAgent& p) {
     seen.clear();
-    const auto j = eval::run_protocol(p, "", p.config, o, nullptr, [&](const VecEnv& env, double) { seen.push_back(env.spec().terrain.seed); });
+    const auto j = eval::run_protocol(p, "", p.config, o, nullptr,
+                                      [&](const VecEnv& env, double) { seen.push_back(env.spec().terrain.seed); });
     EXPECT_EQ(seen.front(), j["terrain_seed"].get<unsigned long>());
     return j;
   };
@@ -346,7 +353,7 @@ TEST(Stats, SeedIntervalsUseStudentsTAndWelchsDegreesOfFreedom) {
   const auto d = eval::welch_difference({2, 4, 6}, {1, 2, 3});
   EXPECT_DOUBLE_EQ(d.mean, 2);
   EXPECT_NEAR(d.hi - d.mean, eval::t_quantile_975(50.0 / 17) * std::sqrt(5.0 / 3), 1e-9);
-  EXPECT_LT(d.lo, 0);  // three seeds a side do not tell these apart
+  EXPECT_LT(d.lo, 0);                                                    // three seeds a side do not tell these apart
   EXPECT_GT(eval::welch_difference({10, 10.5, 11}, {1, 1.5, 2}).lo, 0);  // these they do
   EXPECT_THROW(eval::seed_interval({1}), InputError);
   EXPECT_THROW(eval::welch_difference({1, 2}, {3}), InputError);
@@ -373,7 +380,7 @@ TEST(Stats, ThePairedDifferenceDrawsTheSameInstancesForBothAgents) {
   EXPECT_DOUBLE_EQ(seeds.lo, 0);
   EXPECT_DOUBLE_EQ(seeds.hi, 2);
   EXPECT_THROW(eval::paired_difference({a}, {{1, 2}}, avg, 10, 1), InputError);  // other instances
-  EXPECT_THROW(eval::paired_difference({a}, {}, avg, 10, 1), InputError);         // no seed
+  EXPECT_THROW(eval::paired_difference({a}, {}, avg, 10, 1), InputError);        // no seed
 }
 
 TEST(Failures, ASoftlockClampsTheTargetButLeavesTheJointsRange) {
@@ -424,7 +431,7 @@ TEST(Gait, AStandingRobotKeepsEveryFootDown) {
   const auto trace = eval::record_gait(policy, policy.config, lock, 2.0, 1, "flat");
   EXPECT_EQ(trace.feet, (std::vector<std::string>{"FL", "FR", "RL", "RR"}));
   ASSERT_EQ(trace.contacts.size(), 100u);
-  for (bool c : trace.contacts[0]) EXPECT_FALSE(c);  // spawned above the ground
+  for (bool c : trace.contacts[0]) EXPECT_FALSE(c);    // spawned above the ground
   for (size_t k = 40; k < trace.contacts.size(); ++k)  // landed and settled
     for (bool c : trace.contacts[k]) EXPECT_TRUE(c) << k;
   const std::string svg = eval::gait_svg(trace, "standing");
@@ -441,10 +448,12 @@ TEST(Report, HoldsEveryTableAndOpensInHeadlessChromium) {
   o.survival = short_window(0.2);
   for (const std::string protocol : {"survival", "return", "multi", "lock_modes"}) {
     o.protocol = eval::parse_protocol(protocol);
-    write_file_atomic((dir.path / (protocol + ".json")).string(), eval::run_protocol(policy, "x.pt", policy.config, o).dump());
+    write_file_atomic((dir.path / (protocol + ".json")).string(),
+                      eval::run_protocol(policy, "x.pt", policy.config, o).dump());
   }
   const FailureEvent lock = parse_failure_event("--lock", "FR_calf@0.5", FailureKind::kLock, flat_spec().robot);
-  write_file_atomic((dir.path / "gait.svg").string(), eval::gait_svg(eval::record_gait(policy, policy.config, lock, 1, 1, "flat"), "g"));
+  write_file_atomic((dir.path / "gait.svg").string(),
+                    eval::gait_svg(eval::record_gait(policy, policy.config, lock, 1, 1, "flat"), "g"));
   const auto in = eval::read_report_inputs({dir.path.string(), test::source_path("results/failure_jt_cnn")});
   EXPECT_EQ(in.results.size(), 4u);
   EXPECT_EQ(in.gaits.size(), 1u);
@@ -470,7 +479,8 @@ TEST(Report, HoldsEveryTableAndOpensInHeadlessChromium) {
 }
 
 // A return result by hand: agent `method` (teacher, jt, ss, standing) of `frames`.
-nlohmann::json return_result(const std::string& method, const std::string& adaptor, const std::string& frames, double ret) {
+nlohmann::json return_result(const std::string& method, const std::string& adaptor, const std::string& frames,
+                             double ret) {
   return {{"protocol", "return"},
           {"label", method + " " + adaptor + " " + frames},
           {"env", "failure"},
@@ -500,7 +510,8 @@ TEST(Report, TableIDividesByTheIndependentTeacherAndShowsTheStandingFloor) {
   fixed["agent"]["jt_ramp"] = "iterations";
   in.results.push_back(fixed);
   const std::string ramps = eval::make_report(in, "t", "").markdown;
-  EXPECT_NE(ramps.find("| 0.9 = 9 / 10; 3 seeds, 0.6 to 1.2 (0.97) | – (0.85) | 0.5 = 5 / 10 |"), std::string::npos) << ramps;
+  EXPECT_NE(ramps.find("| 0.9 = 9 / 10; 3 seeds, 0.6 to 1.2 (0.97) | – (0.85) | 0.5 = 5 / 10 |"), std::string::npos)
+      << ramps;
   EXPECT_NE(ramps.find("| jt cnn 4M, fixed ramp (FailureEnv) |"), std::string::npos) << ramps;
 }
 
@@ -536,8 +547,8 @@ TEST(Report, TheBudgetSeriesDividesEachPointByTheTeacherOfTheSameFrames) {
     return r;
   };
   eval::ReportInputs in;
-  in.results = {point("teacher", 2002944, 2), point("teacher", 2002944, 4), point("jt", 2002944, 1.5),
-                point("jt", 2002944, 2),      point("teacher", 16001024, 10), point("jt", 16001024, 9),
+  in.results = {point("teacher", 2002944, 2), point("teacher", 2002944, 4),         point("jt", 2002944, 1.5),
+                point("jt", 2002944, 2),      point("teacher", 16001024, 10),       point("jt", 16001024, 9),
                 point("ss", 16003072, 5),     return_result("teacher", "", "4M", 7)};
   const std::string md = eval::make_report(in, "t", "").markdown;
   for (const char* row : {"| 2 | 3 (2) | 1.75 (2) | 0.583; 0.5 to 0.667 | – |", "| 16 | 10 (1) | 9 (1) | 0.9 | 0.5 |",
@@ -559,7 +570,8 @@ std::vector<std::string> row_cells(const std::string& md, size_t at) {
   const size_t begin = md.rfind('\n', at) + 1;
   std::vector<std::string> out;
   std::istringstream line(md.substr(begin, md.find('\n', at) - begin));
-  for (std::string cell; std::getline(line, cell, '|');) out.push_back(cell.size() > 1 ? cell.substr(1, cell.size() - 2) : cell);
+  for (std::string cell; std::getline(line, cell, '|');)
+    out.push_back(cell.size() > 1 ? cell.substr(1, cell.size() - 2) : cell);
   return out;
 }
 
@@ -663,18 +675,23 @@ TEST(Report, RejectsWhatIsNotAProtocolResult) {
   const std::string plain = dir.write("eval.json", R"({"mean_return": 1, "survival": 1})");
   const std::string other = dir.write("other.json", R"({"protocol": "speed", "label": "x"})");
   const std::string broken = dir.write("broken.json", "{");
-  const std::string partial = dir.write("partial.json", R"({"protocol": "survival", "label": "x", "agent": {}, "terrains": {"all": 3}})");
-  const std::string no_modes = dir.write("modes.json", R"({"protocol": "lock_modes", "label": "x", "agent": {}, "modes": {}})");
-  const std::string robots = dir.write("robots.json", R"({"protocol": "multi", "label": "x", "agent": {}, "terrains": {"all":
+  const std::string partial =
+      dir.write("partial.json", R"({"protocol": "survival", "label": "x", "agent": {}, "terrains": {"all": 3}})");
+  const std::string no_modes =
+      dir.write("modes.json", R"({"protocol": "lock_modes", "label": "x", "agent": {}, "modes": {}})");
+  const std::string robots =
+      dir.write("robots.json", R"({"protocol": "multi", "label": "x", "agent": {}, "terrains": {"all":
       {"per_robot": {"survival": [1], "walking": ["a"], "velocity_after": [null], "distance_after_m": [1],
                      "level_at_failure": [0], "level_at_end": [0]}}}})");
   // Found by fuzz/fuzz_report.cpp: a return result whose agent's method is a number.
   const std::string method = dir.write("method.json", R"({"protocol": "return", "label": "x", "env": "failure",
       "agent": {"method": 3, "trained_env": "failure"}, "terrains": {"all": {"mean_return": 1}}})");
   // Found by fuzz/fuzz_report.cpp: a seed too large for an integer (its conversion was undefined).
-  const std::string seed = dir.write("seed.json", R"({"protocol": "return", "label": "x", "env": "failure", "seed": 1e40,
+  const std::string seed =
+      dir.write("seed.json", R"({"protocol": "return", "label": "x", "env": "failure", "seed": 1e40,
       "agent": {"method": "jt", "trained_env": "failure"}, "terrains": {"all": {"mean_return": 1}}})");
-  for (const auto& path : {plain, other, broken, partial, no_modes, robots, method, seed, (dir.path / "missing.json").string()})
+  for (const auto& path :
+       {plain, other, broken, partial, no_modes, robots, method, seed, (dir.path / "missing.json").string()})
     EXPECT_THROW(eval::read_report_inputs({path}), InputError) << path;
   EXPECT_THROW(eval::read_report_inputs({}), InputError);
 }

@@ -12,10 +12,10 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
-#include "ftquad/common/local_port.h"
 #include "ftquad/common/error.h"
-#include "ftquad/rl/parallel/data_parallel.h"
+#include "ftquad/common/local_port.h"
 #include "ftquad/rl/algorithm/ppo.h"
+#include "ftquad/rl/parallel/data_parallel.h"
 #include "ftquad/rl/runner/trainer.h"
 #include "helpers.h"
 
@@ -69,8 +69,8 @@ std::vector<Agent> equal_agents(int count) {
 // A loss through mu, phi, pi, the critic and log_std, as a mean over the samples.
 torch::Tensor loss_of(Agent& agent, const torch::Tensor& obs, const torch::Tensor& priv, const torch::Tensor& history) {
   const auto z = agent->z(priv), z_hat = agent->z_hat(history);
-  return agent->action_mean(obs, z).square().mean() + agent->value(obs, priv).square().mean() + (z - z_hat).square().mean() +
-         agent->log_std.square().sum();
+  return agent->action_mean(obs, z).square().mean() + agent->value(obs, priv).square().mean() +
+         (z - z_hat).square().mean() + agent->log_std.square().sum();
 }
 
 TEST(DataParallel, GradientsOfTwoRanksOnHalvesEqualOneRankOnTheWhole) {
@@ -96,7 +96,8 @@ TEST(DataParallel, GradientsOfTwoRanksOnHalvesEqualOneRankOnTheWhole) {
     for (size_t k = 0; k < whole.size(); ++k) {
       if (!whole[k].grad().defined()) continue;
       ++compared;
-      EXPECT_TRUE(torch::allclose(part[k].grad(), whole[k].grad(), 1e-4, 1e-6)) << "parameter " << k << " of rank " << r;
+      EXPECT_TRUE(torch::allclose(part[k].grad(), whole[k].grad(), 1e-4, 1e-6))
+          << "parameter " << k << " of rank " << r;
     }
     EXPECT_DOUBLE_EQ(scalars_of_rank[r][0], 1.5);
     EXPECT_DOUBLE_EQ(scalars_of_rank[r][1], 5.0);
@@ -177,7 +178,8 @@ TEST(DataParallel, DivergedCopiesAreCaughtNamingTheRank) {
       caught[dp.rank()] = e.what();
     }
   });
-  for (const auto& message : caught) EXPECT_NE(message.find("rank 1's parameters differ from rank 0's"), std::string::npos) << message;
+  for (const auto& message : caught)
+    EXPECT_NE(message.find("rank 1's parameters differ from rank 0's"), std::string::npos) << message;
 }
 
 // --- `ftquad train` with several ranks as processes ---
@@ -217,8 +219,8 @@ TEST(DataParallel, TrainWithTwoRanksCountsBothAndResumesTheirCounters) {
 pid_t start_job(const std::string& run, const std::string& log, const std::string& extra) {
   const pid_t pid = ::fork();
   if (pid == 0) {
-    const std::string cmd = std::string(FTQUAD_BINARY) + " " + kTinyRanks + " --nproc 2 --frames 100000000 --run-dir " + run +
-                            " " + extra + " > " + log + " 2>&1";
+    const std::string cmd = std::string(FTQUAD_BINARY) + " " + kTinyRanks + " --nproc 2 --frames 100000000 --run-dir " +
+                            run + " " + extra + " > " + log + " 2>&1";
     ::execl("/bin/sh", "sh", "-c", ("exec " + cmd).c_str(), nullptr);
     ::_exit(127);
   }
@@ -238,8 +240,7 @@ pid_t rank_pid(pid_t launcher, int rank) {
   for (pid_t child; children >> child;) {
     std::ifstream env("/proc/" + std::to_string(child) + "/environ");
     const std::string vars = '\0' + std::string(std::istreambuf_iterator<char>(env), {});
-    if (vars.find(std::string("\0RANK=", 6) + std::to_string(rank) + '\0') != std::string::npos)
-      return child;
+    if (vars.find(std::string("\0RANK=", 6) + std::to_string(rank) + '\0') != std::string::npos) return child;
   }
   return -1;
 }
@@ -289,8 +290,9 @@ TEST(DataParallel, AHungRankEndsTheJobAfterTheTimeout) {
 TEST(DataParallel, ARankThatCannotReachTheStoreSaysWhere) {
   test::ScratchDir dir;
   const int port = free_local_port();
-  const CliRun r = ftquad_command("RANK=1 WORLD_SIZE=2 MASTER_ADDR=127.0.0.1 MASTER_PORT=" + std::to_string(port) + " " +
-                                  FTQUAD_BINARY + " " + kTinyRanks + " --timeout 2 --run-dir " + (dir.path / "r").string());
+  const CliRun r =
+      ftquad_command("RANK=1 WORLD_SIZE=2 MASTER_ADDR=127.0.0.1 MASTER_PORT=" + std::to_string(port) + " " +
+                     FTQUAD_BINARY + " " + kTinyRanks + " --timeout 2 --run-dir " + (dir.path / "r").string());
   EXPECT_EQ(r.code, kExitPeerLost);
   EXPECT_NE(r.output.find("rank 1: cannot reach the store at 127.0.0.1:" + std::to_string(port) + " within 2 s"),
             std::string::npos)
@@ -301,14 +303,18 @@ TEST(DataParallel, RanksWithDifferentConfigsAreRefused) {
   test::ScratchDir dir;
   const std::string vars = "WORLD_SIZE=2 MASTER_ADDR=127.0.0.1 MASTER_PORT=" + std::to_string(free_local_port());
   auto rank = [&](int r, const std::string& seed) {
-    return "RANK=" + std::to_string(r) + " " + vars + " " + FTQUAD_BINARY + " " + kTinyRanks + " --timeout 30 --seed " + seed +
-           " --run-dir " + (dir.path / "r").string() + " > " + (dir.path / ("log" + std::to_string(r))).string() + " 2>&1";
+    return "RANK=" + std::to_string(r) + " " + vars + " " + FTQUAD_BINARY + " " + kTinyRanks + " --timeout 30 --seed " +
+           seed + " --run-dir " + (dir.path / "r").string() + " > " +
+           (dir.path / ("log" + std::to_string(r))).string() + " 2>&1";
   };
-  const CliRun r = ftquad_command("{ (" + rank(0, "1") + "; echo rank0=$?) & (" + rank(1, "2") + "; echo rank1=$?); wait; }");
+  const CliRun r =
+      ftquad_command("{ (" + rank(0, "1") + "; echo rank0=$?) & (" + rank(1, "2") + "; echo rank1=$?); wait; }");
   EXPECT_NE(r.output.find("rank0=2"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("rank1=2"), std::string::npos) << r.output;
   const std::string log = read_all((dir.path / "log0").string());
-  EXPECT_NE(log.find("rank 1's config differs from rank 0's: '  seed: 2' against rank 0's '  seed: 1'"), std::string::npos) << log;
+  EXPECT_NE(log.find("rank 1's config differs from rank 0's: '  seed: 2' against rank 0's '  seed: 1'"),
+            std::string::npos)
+      << log;
 }
 
 TEST(DataParallel, ARankThatFailsByItselfIsNamedByTheOthers) {
@@ -318,8 +324,9 @@ TEST(DataParallel, ARankThatFailsByItselfIsNamedByTheOthers) {
   // A resume whose rank 1 cannot place rank 0's checkpoint: its run folder cannot be made.
   const std::string vars = "WORLD_SIZE=2 MASTER_ADDR=127.0.0.1 MASTER_PORT=" + std::to_string(free_local_port());
   auto rank = [&](int r, const std::string& run_dir) {
-    return "RANK=" + std::to_string(r) + " " + vars + " " + FTQUAD_BINARY + " train --resume --frames 64 --timeout 60 --run-dir " +
-           run_dir + " > " + (dir.path / ("log" + std::to_string(r))).string() + " 2>&1";
+    return "RANK=" + std::to_string(r) + " " + vars + " " + FTQUAD_BINARY +
+           " train --resume --frames 64 --timeout 60 --run-dir " + run_dir + " > " +
+           (dir.path / ("log" + std::to_string(r))).string() + " 2>&1";
   };
   ftquad_command("{ " + rank(0, run) + " & " + rank(1, "/proc/ftquad_cannot_be_made") + "; wait; }");
   const std::string log = read_all((dir.path / "log0").string());
@@ -334,9 +341,10 @@ TEST(DataParallel, TorchrunStartsTheRanks) {
   const std::string run = (dir.path / "run").string();
   // Debian's torchrun (1.13 on Python 3.11) fails on its own default stream settings ("0"):
   // --redirects 1 --tee 1 keeps every rank's output on the console.
-  const CliRun r = ftquad_command("torchrun --no_python --nnodes 1 --nproc_per_node 2 --redirects 1 --tee 1 --log_dir " +
-                                  (dir.path / "logs").string() + " --master_port " + std::to_string(free_local_port()) +
-                                  " " + FTQUAD_BINARY + " " + kTinyRanks + " --frames 128 --run-dir " + run);
+  const CliRun r =
+      ftquad_command("torchrun --no_python --nnodes 1 --nproc_per_node 2 --redirects 1 --tee 1 --log_dir " +
+                     (dir.path / "logs").string() + " --master_port " + std::to_string(free_local_port()) + " " +
+                     FTQUAD_BINARY + " " + kTinyRanks + " --frames 128 --run-dir " + run);
   ASSERT_EQ(r.code, 0) << r.output;
   const auto lines = metrics(run);
   ASSERT_EQ(lines.size(), 2u);

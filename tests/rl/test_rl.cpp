@@ -2,21 +2,21 @@
 // task, SS phase 2, checkpoints and resumed runs.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstring>
 #include <filesystem>
-#include <algorithm>
 #include <nlohmann/json.hpp>
 #include <set>
 
 #include "ftquad/common/error.h"
 #include "ftquad/common/io.h"
 #include "ftquad/env/sim_fault.h"
+#include "ftquad/rl/algorithm/env_tensors.h"
+#include "ftquad/rl/algorithm/ppo.h"
 #include "ftquad/rl/checkpoint/checkpoint.h"
 #include "ftquad/rl/runner/curriculum.h"
-#include "ftquad/rl/algorithm/env_tensors.h"
 #include "ftquad/rl/runner/metrics.h"
-#include "ftquad/rl/algorithm/ppo.h"
 #include "ftquad/rl/runner/schedule.h"
 #include "ftquad/rl/runner/trainer.h"
 #include "helpers.h"
@@ -192,8 +192,8 @@ torch::Tensor full_sequence_tcn(Agent& agent, const torch::Tensor& history) {
 }
 
 TEST(Networks, TcnAdaptorEqualsTheFullSequenceDilatedConvolutions) {
-  for (const std::string shape : {"kernel: 3, dilations: [1, 2, 4, 8]", "kernel: 2, dilations: [1, 3, 6]",
-                                   "kernel: 4, dilations: [2, 4]"}) {
+  for (const std::string shape :
+       {"kernel: 3, dilations: [1, 2, 4, 8]", "kernel: 2, dilations: [1, 3, 6]", "kernel: 4, dilations: [2, 4]"}) {
     Agent agent(net_spec({"networks.adaptor.kind=tcn", "networks.adaptor.tcn={" + shape + "}"}));
     torch::NoGradGuard no_grad;
     torch::manual_seed(2);
@@ -274,7 +274,8 @@ TEST(Ppo, AdaptationLossMovesMuOnlyWhenSwitchedOn) {
 struct PointMass {
   int n;
   torch::Tensor x, v, t;
-  explicit PointMass(int envs) : n(envs), x(torch::rand({envs}) * 2 - 1), v(torch::zeros({envs})), t(torch::zeros({envs})) {}
+  explicit PointMass(int envs)
+      : n(envs), x(torch::rand({envs}) * 2 - 1), v(torch::zeros({envs})), t(torch::zeros({envs})) {}
   torch::Tensor obs() const { return torch::stack({x, v}, 1); }
   // Returns the reward; fills timeout.
   torch::Tensor step(const torch::Tensor& action, torch::Tensor& timeout) {
@@ -459,9 +460,10 @@ TEST(Trainer, UnstablePhysicsEndsEpisodesAndTrainingGoesOnCountingItInItsMetrics
   test::ScratchDir dir;
   const std::string run = (dir.path / "run").string();
   // Stiff gains on a 50 ms physics step: the integration blows up within a step or two.
-  const Config cfg = test::config_with({"train.envs=4", "train.threads=1", "train.frames=256", "ppo.steps_per_env=16",
-                                        "train.eval.every=0", "train.progress=off", "robot.kp=1000", "env.physics_dt=0.05"},
-                                       "configs/train/failure_teacher.yaml");
+  const Config cfg =
+      test::config_with({"train.envs=4", "train.threads=1", "train.frames=256", "ppo.steps_per_env=16",
+                         "train.eval.every=0", "train.progress=off", "robot.kp=1000", "env.physics_dt=0.05"},
+                        "configs/train/failure_teacher.yaml");
   const std::atomic<bool> stop{false};
   ASSERT_TRUE(rl::train_run(cfg, run, stop));
   const auto lines = test::json_lines(run + "/metrics.jsonl");
@@ -470,7 +472,8 @@ TEST(Trainer, UnstablePhysicsEndsEpisodesAndTrainingGoesOnCountingItInItsMetrics
     EXPECT_LT(metrics.at("mean_episode_length").get<double>(), 2.0);  // episodes end at once
     const auto counts = metrics.at("sim_faults");
     ASSERT_EQ(counts.size(), static_cast<size_t>(kNumSimFaults));
-    for (int k = 0; k < kNumSimFaults; ++k) faults += counts.at(sim_fault_name(static_cast<SimFault>(k))).get<int64_t>();
+    for (int k = 0; k < kNumSimFaults; ++k)
+      faults += counts.at(sim_fault_name(static_cast<SimFault>(k))).get<int64_t>();
   }
   EXPECT_EQ(lines.size(), 4u);  // every iteration ran
   EXPECT_GT(faults, 0);
@@ -478,7 +481,8 @@ TEST(Trainer, UnstablePhysicsEndsEpisodesAndTrainingGoesOnCountingItInItsMetrics
 
 TEST(Trainer, SeparateSupervisedPhase2TrainsPhiAloneAndItsLossFalls) {
   test::ScratchDir dir;
-  const Config cfg = small_train_config({"train.method=ss", "train.ss.phase1_frames=0", "train.ss.phase2_frames=100000"});
+  const Config cfg =
+      small_train_config({"train.method=ss", "train.ss.phase1_frames=0", "train.ss.phase2_frames=100000"});
   rl::Trainer trainer(cfg, (dir.path / "run").string(), false);
   Agent agent = trainer.agent();
   const auto mu = clone_parameters(*agent->mu), pi = clone_parameters(*agent->pi);
@@ -555,8 +559,8 @@ TEST(Trainer, AResumedRunContinuesItsCountersAndLosesNothing) {
 TEST(Trainer, AResumedRunContinuesFromItsTerrainLevels) {
   test::ScratchDir dir;
   const std::string run = (dir.path / "run").string();
-  const Config cfg = small_train_config({"terrain.types=[smooth_slope]", "terrain.levels=4", "train.curriculum.enabled=true",
-                                         "train.curriculum.max_init_level=0"});
+  const Config cfg = small_train_config({"terrain.types=[smooth_slope]", "terrain.levels=4",
+                                         "train.curriculum.enabled=true", "train.curriculum.max_init_level=0"});
   std::atomic<bool> stop{false};
   {
     rl::Trainer trainer(cfg, run, false);
@@ -629,8 +633,8 @@ rl::CurriculumSpec curriculum_spec(int max_init_level) {
 }
 
 TEST(Curriculum, StartsAtRandomLevelsUpToItsMaximumAndMovesOneLevelByDistance) {
-  const EnvSpec spec = test::spec_with({"terrain.types=[smooth_slope, rough_slope]", "terrain.levels=6", "env.episode_length_s=0.2",
-                                        "terrain.tile_size=4.0"});
+  const EnvSpec spec = test::spec_with({"terrain.types=[smooth_slope, rough_slope]", "terrain.levels=6",
+                                        "env.episode_length_s=0.2", "terrain.tile_size=4.0"});
   VecEnv env(spec, 64, 1, 5);
   rl::TerrainCurriculum curriculum(curriculum_spec(2), env, 9);
   std::set<int> first;
@@ -713,9 +717,10 @@ TEST(TensorBoard, EventFileHoldsCheckedRecordsWithTheScalars) {
   ASSERT_EQ(events.size(), 5u);  // the version record + iteration, frames, mean_reward, reward_terms/torque
   EXPECT_NE(events[0].find("3:\"brain.Event:2\""), std::string::npos) << events[0];
   // At step 100 (the line's frames): 2.5f is 0x40200000 and -0.5f 0xbf000000.
-  for (const char* scalar : {"2:1005{1{1:\"mean_reward\"2:0x40200000}}", "2:1005{1{1:\"reward_terms/torque\"2:0xbf000000}}"}) {
-    const bool found =
-        std::any_of(events.begin(), events.end(), [&](const std::string& e) { return e.find(scalar) != std::string::npos; });
+  for (const char* scalar :
+       {"2:1005{1{1:\"mean_reward\"2:0x40200000}}", "2:1005{1{1:\"reward_terms/torque\"2:0xbf000000}}"}) {
+    const bool found = std::any_of(events.begin(), events.end(),
+                                   [&](const std::string& e) { return e.find(scalar) != std::string::npos; });
     EXPECT_TRUE(found) << scalar << " in none of the events";
   }
 }

@@ -30,8 +30,8 @@ void gait(const GaitOptions& o) {
   const std::string title = (o.label.empty() ? eval::default_label(policy) : o.label) + ", " + o.terrain;
   write_file_atomic(o.out, eval::gait_svg(trace, title));
   std::cout << "gait of " << title << ": " << trace.contacts.size() << " steps"
-            << (trace.fall_time >= 0 ? ", fell at " + std::to_string(trace.fall_time) + " s" : ", still up") << "; " << o.out
-            << "\n";
+            << (trace.fall_time >= 0 ? ", fell at " + std::to_string(trace.fall_time) + " s" : ", still up") << "; "
+            << o.out << "\n";
 }
 
 struct ReportOptions {
@@ -53,7 +53,8 @@ void report(const ReportOptions& o) {
 
 void add_gait(CLI::App& app) {
   auto o = std::make_shared<GaitOptions>();
-  CLI::App* cmd = app.add_subcommand("gait", "draw the feet's contact timeline around a joint lock (the paper's Fig. 3) as SVG");
+  CLI::App* cmd =
+      app.add_subcommand("gait", "draw the feet's contact timeline around a joint lock (the paper's Fig. 3) as SVG");
   cmd->add_option("--checkpoint", o->checkpoint, "training checkpoint or policy.pt")->required();
   cmd->add_option("--lock", o->lock, "JOINT@TIME[:TOL]: the joint that locks, when, its tolerance (rad)")->required();
   cmd->add_option("--seconds", o->seconds, "length of the recording, s (default: lock time + 4)");
@@ -66,8 +67,10 @@ void add_gait(CLI::App& app) {
 
 void add_report(CLI::App& app) {
   auto o = std::make_shared<ReportOptions>();
-  CLI::App* cmd = app.add_subcommand("report", "the paper's tables and figures from results, run folders and gait diagrams");
-  cmd->add_option("inputs", o->inputs, "protocol results (.json), gait diagrams (.svg), run folders, or folders of these")
+  CLI::App* cmd =
+      app.add_subcommand("report", "the paper's tables and figures from results, run folders and gait diagrams");
+  cmd->add_option("inputs", o->inputs,
+                  "protocol results (.json), gait diagrams (.svg), run folders, or folders of these")
       ->required();
   cmd->add_option("--out", o->out, "output HTML file (the Markdown tables go beside it, .md)")->required();
   cmd->add_option("--title", o->title, "the report's title");
@@ -77,8 +80,10 @@ void add_report(CLI::App& app) {
 
 void add_reproduce(CLI::App& app) {
   auto o = std::make_shared<eval::ReproduceOptions>();
-  CLI::App* cmd = app.add_subcommand("reproduce", "train, evaluate and report every variant the paper compares (resumable)");
-  cmd->add_option("--scale", o->scale, "tiny (minutes) | small (B = 4M: about 28 h on 2 cores, resumable) | paper (the paper's budgets)")
+  CLI::App* cmd =
+      app.add_subcommand("reproduce", "train, evaluate and report every variant the paper compares (resumable)");
+  cmd->add_option("--scale", o->scale,
+                  "tiny (minutes) | small (B = 4M: about 28 h on 2 cores, resumable) | paper (the paper's budgets)")
       ->check(CLI::IsMember({"tiny", "small", "paper"}));
   cmd->add_option("--out", o->out, "folder of the reproduction (runs, results, report)")->required();
   cmd->add_option("--threads", o->threads, "threads (0: every core)");

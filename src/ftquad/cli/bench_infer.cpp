@@ -36,10 +36,9 @@ void add_bench_infer(CLI::App* bench) {
     }
     const double p50 = percentile(us, 50), p99 = percentile(us, 99);
     const double max = *std::max_element(us.begin(), us.end());
-    const nlohmann::json j = {{"policy", *policy}, {"iterations", *iterations}, {"threads", 1},
-                              {"inference_us_p50", p50}, {"inference_us_p99", p99}, {"inference_us_max", max}};
-    if (*json)
-      std::cout << j.dump(2) << "\n";
+    const nlohmann::json j = {{"policy", *policy},       {"iterations", *iterations}, {"threads", 1},
+                              {"inference_us_p50", p50}, {"inference_us_p99", p99},   {"inference_us_max", max}};
+    if (*json) std::cout << j.dump(2) << "\n";
     else
       std::cout << "inference p50 " << p50 << " us, p99 " << p99 << " us, max " << max << " us (1 thread, "
                 << *iterations << " forwards)\n";

@@ -47,7 +47,8 @@ double raw_update_rate(rl::Agent agent, int64_t envs, int64_t steps, int repeats
   torch::optim::Adam opt(agent->parameters(), torch::optim::AdamOptions(1e-4));
   const auto obs = torch::randn({minibatch, s.obs_dim}), priv = torch::randn({minibatch, s.privileged_dim});
   const auto rows = torch::randn({envs * rows_per_env, s.obs_dim});
-  const auto starts = (torch::arange(envs, torch::kLong).unsqueeze(1) * rows_per_env + torch::arange(steps, torch::kLong)).flatten();
+  const auto starts =
+      (torch::arange(envs, torch::kLong).unsqueeze(1) * rows_per_env + torch::arange(steps, torch::kLong)).flatten();
   auto step = [&] {
     const auto z = agent->z(priv), z_hat = agent->phi->forward_windows(rows, starts);
     const auto loss = agent->action_mean(obs, z).square().mean() + agent->value(obs, priv).square().mean() +
@@ -106,15 +107,18 @@ void run_rank(const Config& student, int iterations) {
   const rl::DataParallel dp(rl::WorldSpec::from_environment(300));
   // One minibatch's gradient allreduce alone, repeated: the communication term of the cost model.
   double allreduce_s = 0, bucket_bytes = 0;
-  const Measured m = measure(student, 2, iterations, [&](rl::Trainer& trainer) {
-    const auto params = trainer.agent()->parameters();
-    for (const auto& p : params) bucket_bytes += p.grad().defined() ? static_cast<double>(p.grad().nbytes()) : 0;
-    std::vector<double> scalars(4, 0.0);
-    const int repeats = 50;
-    const auto t0 = std::chrono::steady_clock::now();
-    for (int k = 0; k < repeats; ++k) dp.average_gradients(params, scalars);
-    allreduce_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / repeats;
-  }, dp);
+  const Measured m = measure(
+      student, 2, iterations,
+      [&](rl::Trainer& trainer) {
+        const auto params = trainer.agent()->parameters();
+        for (const auto& p : params) bucket_bytes += p.grad().defined() ? static_cast<double>(p.grad().nbytes()) : 0;
+        std::vector<double> scalars(4, 0.0);
+        const int repeats = 50;
+        const auto t0 = std::chrono::steady_clock::now();
+        for (int k = 0; k < repeats; ++k) dp.average_gradients(params, scalars);
+        allreduce_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / repeats;
+      },
+      dp);
   const int n = dp.world_size(), r = dp.rank();
   std::vector<double> figures(4 * n, 0.0);  // each rank fills its slots; the sum gathers them
   const double rank_frames = m.frames / n;
@@ -126,8 +130,11 @@ void run_rank(const Config& student, int iterations) {
   if (!dp.leader()) return;
   nlohmann::json ranks = nlohmann::json::array();
   for (int k = 0; k < n; ++k)
-    ranks.push_back({{"rank", k}, {"env_steps_per_s", figures[4 * k]}, {"update_samples_per_s", figures[4 * k + 1]},
-                     {"train_fps", figures[4 * k + 2]}, {"collective_share", figures[4 * k + 3]}});
+    ranks.push_back({{"rank", k},
+                     {"env_steps_per_s", figures[4 * k]},
+                     {"update_samples_per_s", figures[4 * k + 1]},
+                     {"train_fps", figures[4 * k + 2]},
+                     {"collective_share", figures[4 * k + 3]}});
   const char* out = std::getenv(kRanksOut);
   if (!out) throw InputError(std::string(kRanksOut) + " is not set: run `bench learn --nproc N`, not its ranks");
   write_file_atomic(out, nlohmann::json{{"ranks", ranks},
@@ -145,7 +152,8 @@ nlohmann::json scaling(const Config& student, const BenchLearnOptions& o) {
   const fs::path out = fs::temp_directory_path() / ("ftquad-bench-ranks-" + std::to_string(::getpid()) + ".json");
   ::setenv(kRanksOut, out.c_str(), 1);
   const int code = run_ranks(o.nproc);
-  if (code != 0) throw std::runtime_error("bench learn --nproc: the ranks' job failed with exit code " + std::to_string(code));
+  if (code != 0)
+    throw std::runtime_error("bench learn --nproc: the ranks' job failed with exit code " + std::to_string(code));
   nlohmann::json j = nlohmann::json::parse(read_file(out.string()));
   fs::remove(out);
   j["nproc"] = o.nproc;
@@ -250,8 +258,10 @@ void add_bench_learn(CLI::App* bench) {
       ->check(CLI::IsMember(tile_type_names()));
   cmd->add_flag("--profile", o->profile, "also profile two student iterations by LibTorch operator");
   cmd->add_flag("--json", o->json, "print JSON");
-  cmd->add_option("--nproc", o->nproc, "the student's figures for this many data-parallel ranks (--envs, --threads per rank)"
-                  " against one rank, in the same run")->check(CLI::PositiveNumber);
+  cmd->add_option("--nproc", o->nproc,
+                  "the student's figures for this many data-parallel ranks (--envs, --threads per rank)"
+                  " against one rank, in the same run")
+      ->check(CLI::PositiveNumber);
   cmd->callback([o] { run(*o); });
 }
 

@@ -68,7 +68,8 @@ class GamepadCommands : public deploy::CommandSource {
 };
 
 // The one command source the options name (none: null), checked against the policy.
-std::unique_ptr<deploy::CommandSource> command_source(const DeployCliOptions& o, const deploy::DeployInfo& info, bool a1) {
+std::unique_ptr<deploy::CommandSource> command_source(const DeployCliOptions& o, const deploy::DeployInfo& info,
+                                                      bool a1) {
   const int given = o.keyboard + o.gamepad_given + !o.command_udp.empty() + o.remote;
   if (given > 1) throw InputError("give one command source: --keyboard, --gamepad, --command-udp or --remote");
   deploy::require_command_match(info, given == 1);  // before any robot is reached
@@ -79,7 +80,8 @@ std::unique_ptr<deploy::CommandSource> command_source(const DeployCliOptions& o,
   if (!o.yaw_rate_range.empty()) ranges.yaw_rate = parse_range("--yaw-rate-range", o.yaw_rate_range);
   deploy::check_command_ranges(info.command_ranges, ranges);
   if (!(o.command_timeout > 0)) throw InputError("--command-timeout must be positive");
-  if (!o.command_key_file.empty() && o.command_udp.empty()) throw InputError("--command-key-file authenticates --command-udp's packets");
+  if (!o.command_key_file.empty() && o.command_udp.empty())
+    throw InputError("--command-key-file authenticates --command-udp's packets");
   if (o.keyboard) return std::make_unique<deploy::TerminalKeys>(ranges);
   if (o.gamepad_given) return std::make_unique<GamepadCommands>(ranges, o.gamepad);
   if (o.remote) {
@@ -95,8 +97,9 @@ std::unique_ptr<deploy::CommandSource> command_source(const DeployCliOptions& o,
     throw InputError("--command-udp '" + o.command_udp + "': give PORT or HOST:PORT, the port within 1..65535");
   }
   const auto& [host, port] = at;
-  return std::make_unique<deploy::UdpCommands>(ranges, host, port, o.command_timeout,
-                                               o.command_key_file.empty() ? deploy::PacketAuth() : deploy::PacketAuth::from_file(o.command_key_file));
+  return std::make_unique<deploy::UdpCommands>(
+      ranges, host, port, o.command_timeout,
+      o.command_key_file.empty() ? deploy::PacketAuth() : deploy::PacketAuth::from_file(o.command_key_file));
 }
 
 // The policy's joint names as a robot spec, for reading --softlock JOINT@TIME[:TOL].
@@ -150,7 +153,8 @@ void run(const DeployCliOptions& o) {
   StopOnSignal stop;
   options.stop = &stop.flag();
   const bool realtime = deploy::use_realtime_scheduling(70);  // below simrobot's 80: the robot's own loop comes first
-  deploy::Controller controller(info, [&policy](const float* h, float* a) { policy.act(h, a); }, *robot, options);
+  deploy::Controller controller(
+      info, [&policy](const float* h, float* a) { policy.act(h, a); }, *robot, options);
   nlohmann::json log = controller.run();
   log["policy"] = o.policy;
   log["robot"] = o.robot;
@@ -160,9 +164,11 @@ void run(const DeployCliOptions& o) {
   std::cout << log["summary"].dump(2) << "\n";
   if (log.contains("command_events"))
     for (const auto& e : log["command_events"])
-      std::cout << "safety: " << e["reason"].get<std::string>() << " at " << e["t"] << " s: " << e["detail"].get<std::string>() << "\n";
-  for (const auto& e : log["events"]) std::cout << "safety: " << e["reason"].get<std::string>() << " at " << e["t"] << " s: "
-                                                << e["detail"].get<std::string>() << " -> damping\n";
+      std::cout << "safety: " << e["reason"].get<std::string>() << " at " << e["t"]
+                << " s: " << e["detail"].get<std::string>() << "\n";
+  for (const auto& e : log["events"])
+    std::cout << "safety: " << e["reason"].get<std::string>() << " at " << e["t"]
+              << " s: " << e["detail"].get<std::string>() << " -> damping\n";
   // The robot (its destructor sends damping) goes before the exit code does.
   if (!log["events"].empty()) throw CLI::RuntimeError(kExitSafetyStop);
 }
@@ -173,12 +179,16 @@ void add_deploy(CLI::App& app) {
   auto o = std::make_shared<DeployCliOptions>();
   CLI::App* cmd = app.add_subcommand("deploy", "run an exported policy in the 50 Hz controller against a robot");
   cmd->add_option("--policy", o->policy, "policy.ts from `ftquad export`")->required();
-  cmd->add_option("--robot", o->robot,
-                  "udp://HOST:PORT (ftquad's protocol: a robot or `ftquad simrobot`), unitree-a1://HOST[:PORT] (the A1's "
-                  "low-level UDP, port 8007 by default) or sim (in-process)")->required();
-  cmd->add_flag("--dry-run", o->dry_run,
-                "unitree-a1:// only: everything but the send (loop, ramp, safety, log), against a simulated A1 in-process");
-  cmd->add_option("--softlock", o->softlocks, "clamp JOINT's target into +-TOL rad of its angle at TIME s (repeatable): JOINT@TIME[:TOL]");
+  cmd->add_option(
+         "--robot", o->robot,
+         "udp://HOST:PORT (ftquad's protocol: a robot or `ftquad simrobot`), unitree-a1://HOST[:PORT] (the A1's "
+         "low-level UDP, port 8007 by default) or sim (in-process)")
+      ->required();
+  cmd->add_flag(
+      "--dry-run", o->dry_run,
+      "unitree-a1:// only: everything but the send (loop, ramp, safety, log), against a simulated A1 in-process");
+  cmd->add_option("--softlock", o->softlocks,
+                  "clamp JOINT's target into +-TOL rad of its angle at TIME s (repeatable): JOINT@TIME[:TOL]");
   cmd->add_option("--seconds", o->deploy.seconds, "length of the run, start-up included (default 10)");
   cmd->add_option("--startup", o->deploy.startup_s, "seconds moving from the measured to the default pose (default 2)");
   cmd->add_option("--log", o->log, "JSON log: per-tick timing, safety events, summary");
@@ -186,12 +196,16 @@ void add_deploy(CLI::App& app) {
   o->config.add_to(cmd, "configs/defaults.yaml (the simulated robot; unitree_a1.* for the A1)");
   cmd->add_option("--terrain", o->terrain, "terrain of --robot sim");
   cmd->add_option("--physics-hz", o->physics_hz, "physics rate of --robot sim (default 1000)");
-  cmd->add_flag("--keyboard", o->keyboard, "steer a command policy from this terminal: W/S A/D (or arrows) Q/E, Space stop");
-  cmd->add_option("--gamepad", o->gamepad, "steer a command policy with GLFW gamepad INDEX (left stick vx/vy, right stick yaw)");
-  cmd->add_option("--command-udp", o->command_udp, "steer a command policy by UDP velocity packets on [HOST:]PORT (docs/deploy.md)");
+  cmd->add_flag("--keyboard", o->keyboard,
+                "steer a command policy from this terminal: W/S A/D (or arrows) Q/E, Space stop");
+  cmd->add_option("--gamepad", o->gamepad,
+                  "steer a command policy with GLFW gamepad INDEX (left stick vx/vy, right stick yaw)");
+  cmd->add_option("--command-udp", o->command_udp,
+                  "steer a command policy by UDP velocity packets on [HOST:]PORT (docs/deploy.md)");
   cmd->add_option("--command-key-file", o->command_key_file, "shared key the --command-udp packets are tagged with");
   cmd->add_flag("--remote", o->remote, "steer a command policy with the A1's handheld remote (unitree-a1:// only)");
-  cmd->add_option("--command-timeout", o->command_timeout, "seconds without a UDP packet or remote state before the command is zero (0.5)");
+  cmd->add_option("--command-timeout", o->command_timeout,
+                  "seconds without a UDP packet or remote state before the command is zero (0.5)");
   cmd->add_option("--vx-range", o->vx_range, "MIN:MAX m/s the source may ask, within the trained range (default: it)");
   cmd->add_option("--vy-range", o->vy_range, "MIN:MAX m/s, as --vx-range");
   cmd->add_option("--yaw-rate-range", o->yaw_rate_range, "MIN:MAX rad/s, as --vx-range");

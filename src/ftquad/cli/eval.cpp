@@ -55,8 +55,8 @@ nlohmann::json protocol(const eval::EvaluatedAgent& agent, const Config& cfg, co
   nlohmann::json j = eval::run_protocol(agent, o.checkpoint, cfg, p, &stats);
   // Timing goes to the terminal only: the result file depends on the inputs alone.
   std::cerr << stats.env_steps << " env steps in " << stats.seconds << " s (" << stats.env_steps / stats.seconds
-            << " steps/s, " << threads << " threads; acting " << stats.act_seconds << " s, env steps " << stats.env_seconds
-            << " s)\n";
+            << " steps/s, " << threads << " threads; acting " << stats.act_seconds << " s, env steps "
+            << stats.env_seconds << " s)\n";
   return j;
 }
 
@@ -74,7 +74,8 @@ void print_summary(const nlohmann::json& j) {
       if (row.contains(key)) std::cout << " " << key << " " << row[key].get<double>();
     for (const char* part : {"before", "after"})  // the tracking protocol's errors
       if (row.contains(part) && row[part].is_object())
-        for (const auto& [key, value] : row[part].items()) std::cout << " " << key << "_" << part << " " << value.get<double>();
+        for (const auto& [key, value] : row[part].items())
+          std::cout << " " << key << "_" << part << " " << value.get<double>();
     if (row.contains("fell")) std::cout << " fell " << row["fell"].get<int>() << " of " << row["instances"].get<int>();
     std::cout << "\n";
   };
@@ -89,7 +90,8 @@ void print_summary(const nlohmann::json& j) {
 rl::LoadedPolicy load(const EvalCliOptions& o) {
   rl::LoadedPolicy policy = rl::load_policy(o.checkpoint);
   if (o.teacher) {
-    if (!policy.has_teacher) throw InputError("'" + o.checkpoint + "' holds no teacher (a student's policy.pt); pass a training checkpoint");
+    if (!policy.has_teacher)
+      throw InputError("'" + o.checkpoint + "' holds no teacher (a student's policy.pt); pass a training checkpoint");
     policy.student = false;
   }
   return policy;
@@ -117,7 +119,8 @@ void run(const EvalCliOptions& o) {
 
 void add_eval(CLI::App& app) {
   auto o = std::make_shared<EvalCliOptions>();
-  CLI::App* cmd = app.add_subcommand("eval", "evaluate a trained policy (deterministic actions), or run one of the paper's protocols");
+  CLI::App* cmd = app.add_subcommand(
+      "eval", "evaluate a trained policy (deterministic actions), or run one of the paper's protocols");
   o->config.add_to(cmd, "the config stored in the checkpoint");
   cmd->add_option("--checkpoint", o->checkpoint, "training checkpoint or policy.pt");
   cmd->add_flag("--standing", o->standing,
@@ -125,12 +128,14 @@ void add_eval(CLI::App& app) {
   cmd->add_option("--json,--out", o->out, "output JSON file")->required();
   cmd->add_option("--seed", o->eval.seed, "random seed (the same seed gives every agent the same episodes)");
   cmd->add_option("--threads", o->threads, "threads (0: every core)");
-  cmd->add_flag("--teacher", o->teacher, "run the teacher (mu + pi on privileged information) of a training checkpoint");
+  cmd->add_flag("--teacher", o->teacher,
+                "run the teacher (mu + pi on privileged information) of a training checkpoint");
   // Without --protocol: episodes of fixed length in the training env.
   cmd->add_option("--episodes", o->eval.episodes, "episodes (one per env, run together)");
   cmd->add_option("--seconds", o->eval.seconds, "length of each episode, s");
   cmd->add_option("--terrain", o->terrain, "terrain type")->check(CLI::IsMember(tile_type_names()));
-  cmd->add_option("--failures", o->failures, "joint failures on or off (default: as trained)")->check(CLI::IsMember({"on", "off"}));
+  cmd->add_option("--failures", o->failures, "joint failures on or off (default: as trained)")
+      ->check(CLI::IsMember({"on", "off"}));
   // The protocols.
   auto& p = o->protocol_options;
   cmd->add_option("--protocol", o->protocol, "survival | return | multi | lock_modes | tracking");
@@ -138,7 +143,8 @@ void add_eval(CLI::App& app) {
       ->delimiter(',');
   cmd->add_option("--instances", p.instances, "episodes per terrain (lock_modes: per terrain and row)");
   cmd->add_option("--after", p.survival.after, "seconds each robot runs after its failure (S)");
-  cmd->add_option("--terrain-seed", p.terrain_seed, "the evaluation terrain's seed (default 1001, held out from training)")
+  cmd->add_option("--terrain-seed", p.terrain_seed,
+                  "the evaluation terrain's seed (default 1001, held out from training)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--stall-window", p.survival.stall_window,
                   "s: the trailing window of the stall rule (walking survival; at most --after)");

@@ -20,7 +20,8 @@ void add_infer(CLI::App& app) {
   cmd->add_flag("--json", *json, "print JSON: {\"actions\": [12 numbers]}");
   cmd->callback([policy, history, json] {
     deploy::ExportedPolicy p(*policy);
-    const std::vector<float> h = deploy::parse_history(read_file(*history), "'" + *history + "'", p.info().history, p.info().obs_dim());
+    const std::vector<float> h =
+        deploy::parse_history(read_file(*history), "'" + *history + "'", p.info().history, p.info().obs_dim());
     std::vector<float> action(kNumJoints);
     p.act(h.data(), action.data());
     if (*json) {

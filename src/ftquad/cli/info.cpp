@@ -6,8 +6,8 @@
 #include "ftquad/cli/commands.h"
 #include "ftquad/env/env_config.h"
 #include "ftquad/env/layout.h"
-#include "ftquad/robot/actuators.h"
 #include "ftquad/env/scene.h"
+#include "ftquad/robot/actuators.h"
 
 namespace ftquad::cli {
 
@@ -26,7 +26,9 @@ void add_info(CLI::App& app) {
     char error[1024] = "";
     mjModel* bare = mj_loadXML(spec.robot.model.c_str(), nullptr, error, sizeof error);
     for (const JointDrive& d : make_torque_drives(bare, spec.robot))
-      j["drives"].push_back({{"joint", d.joint}, {"actuator", d.actuator}, {"in_model", d.found},
+      j["drives"].push_back({{"joint", d.joint},
+                             {"actuator", d.actuator},
+                             {"in_model", d.found},
                              {"driven_by", d.actuator.empty() ? "torque (qfrc_applied)" : "torque motor (ctrl = N m)"},
                              {"converted", d.converted}});
     mj_deleteModel(bare);

@@ -47,9 +47,10 @@ pid_t start_rank(int rank, int nproc, int port, const std::vector<std::string>& 
   if (::getppid() != launcher) ::_exit(1);
   ::signal(SIGINT, SIG_DFL);
   ::signal(SIGTERM, SIG_DFL);
-  const std::map<std::string, std::string> vars = {{"RANK", std::to_string(rank)},         {"LOCAL_RANK", std::to_string(rank)},
-                                                   {"WORLD_SIZE", std::to_string(nproc)},  {"LOCAL_WORLD_SIZE", std::to_string(nproc)},
-                                                   {"MASTER_ADDR", "127.0.0.1"},           {"MASTER_PORT", std::to_string(port)}};
+  const std::map<std::string, std::string> vars = {
+      {"RANK", std::to_string(rank)},        {"LOCAL_RANK", std::to_string(rank)},
+      {"WORLD_SIZE", std::to_string(nproc)}, {"LOCAL_WORLD_SIZE", std::to_string(nproc)},
+      {"MASTER_ADDR", "127.0.0.1"},          {"MASTER_PORT", std::to_string(port)}};
   for (const auto& [k, v] : vars) ::setenv(k.c_str(), v.c_str(), 1);
   std::vector<char*> argv;
   for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
@@ -74,7 +75,7 @@ int run_ranks(int nproc) {
   if (nproc < 1) throw InputError("--nproc must be at least 1");
   const int port = free_local_port();
   const std::vector<std::string> args = rank_arguments();
-  struct sigaction sa{};
+  struct sigaction sa {};
   sa.sa_handler = remember_signal;  // no SA_RESTART: waitpid returns to pass the signal on
   ::sigaction(SIGINT, &sa, nullptr);
   ::sigaction(SIGTERM, &sa, nullptr);
@@ -109,7 +110,8 @@ int run_ranks(int nproc) {
     ended[rank] = status;
     if (WIFEXITED(status) && WEXITSTATUS(status) == 130) stopped = true;
     if (WIFEXITED(status) && (WEXITSTATUS(status) == 0 || WEXITSTATUS(status) == 130)) continue;
-    const bool consequence = (WIFEXITED(status) && WEXITSTATUS(status) == kExitPeerLost) || (ending && WIFSIGNALED(status));
+    const bool consequence =
+        (WIFEXITED(status) && WEXITSTATUS(status) == kExitPeerLost) || (ending && WIFSIGNALED(status));
     if (cause_rank < 0 || (exit_code(cause_status) == kExitPeerLost && !consequence)) {
       cause_rank = rank;
       cause_status = status;

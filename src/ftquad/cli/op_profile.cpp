@@ -51,9 +51,14 @@ nlohmann::json profile_ops(const std::function<void()>& work, int top) {
   for (size_t k = 0; k < rows.size() && k < static_cast<size_t>(top); ++k) {
     const auto& [name, s] = rows[k];
     listed_us += s.self_us;
-    out.push_back({{"op", name}, {"self_s", s.self_us / 1e6}, {"calls", s.calls}, {"share", s.self_us / std::max(total_us, 1.0)}});
+    out.push_back({{"op", name},
+                   {"self_s", s.self_us / 1e6},
+                   {"calls", s.calls},
+                   {"share", s.self_us / std::max(total_us, 1.0)}});
   }
-  out.push_back({{"op", "other"}, {"self_s", (total_us - listed_us) / 1e6}, {"share", (total_us - listed_us) / std::max(total_us, 1.0)}});
+  out.push_back({{"op", "other"},
+                 {"self_s", (total_us - listed_us) / 1e6},
+                 {"share", (total_us - listed_us) / std::max(total_us, 1.0)}});
   return {{"ops", out}, {"op_total_s", total_us / 1e6}};
 }
 

@@ -41,10 +41,10 @@ struct PlayOptions {
 
 // Key names for --keys, as GLFW codes.
 const std::map<std::string, int> kKeyNames = {
-    {"w", GLFW_KEY_W},         {"a", GLFW_KEY_A},       {"s", GLFW_KEY_S},       {"d", GLFW_KEY_D},
-    {"q", GLFW_KEY_Q},         {"e", GLFW_KEY_E},       {"space", GLFW_KEY_SPACE}, {"up", GLFW_KEY_UP},
-    {"down", GLFW_KEY_DOWN},   {"left", GLFW_KEY_LEFT}, {"right", GLFW_KEY_RIGHT}, {"j", GLFW_KEY_J},
-    {"k", GLFW_KEY_K},         {"l", GLFW_KEY_L},       {"u", GLFW_KEY_U},       {"r", GLFW_KEY_R}};
+    {"w", GLFW_KEY_W},       {"a", GLFW_KEY_A},       {"s", GLFW_KEY_S},         {"d", GLFW_KEY_D},
+    {"q", GLFW_KEY_Q},       {"e", GLFW_KEY_E},       {"space", GLFW_KEY_SPACE}, {"up", GLFW_KEY_UP},
+    {"down", GLFW_KEY_DOWN}, {"left", GLFW_KEY_LEFT}, {"right", GLFW_KEY_RIGHT}, {"j", GLFW_KEY_J},
+    {"k", GLFW_KEY_K},       {"l", GLFW_KEY_L},       {"u", GLFW_KEY_U},         {"r", GLFW_KEY_R}};
 
 struct ScriptedKey {
   int key;
@@ -60,7 +60,8 @@ std::vector<ScriptedKey> parse_keys(const std::string& text, double* total) {
     const size_t colon = item.find(':');
     const std::string name = item.substr(0, colon);
     const auto it = kKeyNames.find(name);
-    if (it == kKeyNames.end()) throw InputError("--keys: unknown key '" + name + "' (w a s d q e space up down left right j k l u r)");
+    if (it == kKeyNames.end())
+      throw InputError("--keys: unknown key '" + name + "' (w a s d q e space up down left right j k l u r)");
     double seconds = 0;
     try {
       size_t used = 0;
@@ -80,14 +81,26 @@ std::vector<ScriptedKey> parse_keys(const std::string& text, double* total) {
 // A steering key of the window (or the script), if `key` is one.
 std::optional<Steer> steer_of(int key) {
   switch (key) {
-    case GLFW_KEY_W: case GLFW_KEY_UP: return Steer::kFaster;
-    case GLFW_KEY_S: case GLFW_KEY_DOWN: return Steer::kSlower;
-    case GLFW_KEY_A: case GLFW_KEY_LEFT: return Steer::kLeft;
-    case GLFW_KEY_D: case GLFW_KEY_RIGHT: return Steer::kRight;
-    case GLFW_KEY_Q: return Steer::kTurnLeft;
-    case GLFW_KEY_E: return Steer::kTurnRight;
-    case GLFW_KEY_SPACE: return Steer::kStop;
-    default: return std::nullopt;
+    case GLFW_KEY_W:
+    case GLFW_KEY_UP:
+      return Steer::kFaster;
+    case GLFW_KEY_S:
+    case GLFW_KEY_DOWN:
+      return Steer::kSlower;
+    case GLFW_KEY_A:
+    case GLFW_KEY_LEFT:
+      return Steer::kLeft;
+    case GLFW_KEY_D:
+    case GLFW_KEY_RIGHT:
+      return Steer::kRight;
+    case GLFW_KEY_Q:
+      return Steer::kTurnLeft;
+    case GLFW_KEY_E:
+      return Steer::kTurnRight;
+    case GLFW_KEY_SPACE:
+      return Steer::kStop;
+    default:
+      return std::nullopt;
   }
 }
 
@@ -99,7 +112,8 @@ class Player {
     cfg_ = o.config.load_over(policy_.config);
     const std::string first = o.terrain.empty() ? cfg_.strs("terrain.types").at(0) : o.terrain;
     const auto it = std::find(kTerrains.begin(), kTerrains.end(), first);
-    if (it == kTerrains.end()) throw InputError("unknown terrain '" + first + "' (flat, smooth_slope, rough_slope, discrete, stairs)");
+    if (it == kTerrains.end())
+      throw InputError("unknown terrain '" + first + "' (flat, smooth_slope, rough_slope, discrete, stairs)");
     terrain_ = static_cast<int>(it - kTerrains.begin());
     make_env();
     if (!o.keys.empty()) script_ = parse_keys(o.keys, &script_seconds_);
@@ -124,7 +138,8 @@ class Player {
     size_t next_key = 0;
     long k = 0;
     for (long tick = 0; k < steps; ++tick) {
-      for (; next_key < script_.size() && script_[next_key].at <= k * dt + 1e-9; ++next_key) press(script_[next_key].key);
+      for (; next_key < script_.size() && script_[next_key].at <= k * dt + 1e-9; ++next_key)
+        press(script_[next_key].key);
       if (gamepad_) read_gamepad();
       if (!o_.headless) {
         if (renderer_->closed() || !handle_keys()) break;
@@ -151,7 +166,8 @@ class Player {
     EnvSpec spec = EnvSpec::from_config(cfg);
     if (!o_.locks.empty()) {
       spec.failure.schedule.clear();
-      for (const auto& l : o_.locks) spec.failure.schedule.push_back(parse_failure_event("--lock", l, FailureKind::kLock, spec.robot));
+      for (const auto& l : o_.locks)
+        spec.failure.schedule.push_back(parse_failure_event("--lock", l, FailureKind::kLock, spec.robot));
     }
     spec.task.episode_length_s = std::max(spec.task.episode_length_s, o_.seconds);
     env_ = std::make_unique<VecEnv>(spec, 1, 1, o_.seed);
@@ -160,14 +176,17 @@ class Player {
 
   void step() {
     torch::NoGradGuard no_grad;
-    const auto action = policy_.agent->act(rl::obs_tensor(*env_), rl::history_tensor(*env_), rl::privileged_tensor(*env_), policy_.student)
-                            .contiguous();
+    const auto action =
+        policy_.agent
+            ->act(rl::obs_tensor(*env_), rl::history_tensor(*env_), rl::privileged_tensor(*env_), policy_.student)
+            .contiguous();
     env_->step(action.data_ptr<float>());
     fell_ += env_->done()[0] && !env_->timeout()[0];
     std::vector<int> failed;  // the links of the failed joints, drawn red from their failure on
     const FailureState& f = env_->failures(0);
     for (int e = 0; e < f.count; ++e)
-      if (f.active[e]) failed.push_back(env_->scene().model()->jnt_bodyid[env_->scene().robot().joint[f.events[e].joint]]);
+      if (f.active[e])
+        failed.push_back(env_->scene().model()->jnt_bodyid[env_->scene().robot().joint[f.events[e].joint]]);
     renderer_->highlight(failed);
   }
 
@@ -184,8 +203,13 @@ class Player {
 
   nlohmann::json logged_state(double t) const {
     const mjtNum* root = env_->data(0)->qpos + env_->scene().robot().root_qpos;
-    return {{"t", t}, {"x", root[0]}, {"y", root[1]}, {"yaw", yaw_of(root + 3)}, {"command", env_->command(0)},
-            {"velocity", measured()}, {"fell", fell_}};
+    return {{"t", t},
+            {"x", root[0]},
+            {"y", root[1]},
+            {"yaw", yaw_of(root + 3)},
+            {"command", env_->command(0)},
+            {"velocity", measured()},
+            {"fell", fell_}};
   }
 
   void set_command(const Command& c) {
@@ -217,21 +241,38 @@ class Player {
         return true;
       }
     switch (key) {
-      case GLFW_KEY_ESCAPE: return false;
-      case GLFW_KEY_J: joint_ = (joint_ + 1) % kNumJoints; break;
-      case GLFW_KEY_K: joint_ = (joint_ + kNumJoints - 1) % kNumJoints; break;
-      case GLFW_KEY_L: env_->add_failure(0, {joint_, FailureKind::kLock, env_->episode_time(0), 0.0}); break;
-      case GLFW_KEY_U: env_->clear_failures(0); break;
-      case GLFW_KEY_R: env_->reset(); break;
-      case GLFW_KEY_F: follow_ = !follow_; renderer_->follow(follow_ ? env_->scene().robot().trunk_body : -1); break;
-      case GLFW_KEY_P: paused_ = !paused_; break;
+      case GLFW_KEY_ESCAPE:
+        return false;
+      case GLFW_KEY_J:
+        joint_ = (joint_ + 1) % kNumJoints;
+        break;
+      case GLFW_KEY_K:
+        joint_ = (joint_ + kNumJoints - 1) % kNumJoints;
+        break;
+      case GLFW_KEY_L:
+        env_->add_failure(0, {joint_, FailureKind::kLock, env_->episode_time(0), 0.0});
+        break;
+      case GLFW_KEY_U:
+        env_->clear_failures(0);
+        break;
+      case GLFW_KEY_R:
+        env_->reset();
+        break;
+      case GLFW_KEY_F:
+        follow_ = !follow_;
+        renderer_->follow(follow_ ? env_->scene().robot().trunk_body : -1);
+        break;
+      case GLFW_KEY_P:
+        paused_ = !paused_;
+        break;
       case GLFW_KEY_T:
         terrain_ = (terrain_ + 1) % static_cast<int>(kTerrains.size());
         make_env();
         renderer_->set_model(env_->scene().model());
         if (commands_) set_command(command_);
         break;
-      default: break;
+      default:
+        break;
     }
     return true;
   }
@@ -248,9 +289,11 @@ class Player {
       s << "command vx " << command_[0] << " vy " << command_[1] << " m/s  yaw " << command_[2] << " rad/s"
         << "   (W/S A/D Q/E, Space stop" << (gamepad_ ? ", gamepad" : "") << ")\n";
     s << "measured vx " << v[0] << " vy " << v[1] << " m/s  yaw " << v[2] << " rad/s\n"
-      << "joint " << env_->spec().robot.joints[joint_] << " (J/K)   L lock   U free all   R reset   T terrain   F follow   P pause   Esc quit\n";
+      << "joint " << env_->spec().robot.joints[joint_]
+      << " (J/K)   L lock   U free all   R reset   T terrain   F follow   P pause   Esc quit\n";
     for (int e = 0; e < f.count; ++e)
-      s << env_->spec().robot.joints[f.events[e].joint] << (f.active[e] ? " locked" : " locks") << " at " << f.events[e].time << " s\n";
+      s << env_->spec().robot.joints[f.events[e].joint] << (f.active[e] ? " locked" : " locks") << " at "
+        << f.events[e].time << " s\n";
     return s.str();
   }
 
@@ -281,8 +324,10 @@ void add_play(CLI::App& app) {
   cmd->add_flag("--headless", o->headless, "no window (with --video; under `xvfb-run -a` where there is no display)");
   cmd->add_option("--size", o->width, "video width in pixels (height = 9/16 of it; default 1280)");
   cmd->add_option("--seed", o->seed, "env seed (default 1)");
-  cmd->add_option("--keys", o->keys, "press keys in turn, KEY:SECONDS,... (e.g. w:2,q:1,space:1); runs their total unless --seconds");
-  cmd->add_option("--gamepad", o->gamepad, "steer a command policy with GLFW gamepad INDEX (left stick vx/vy, right stick yaw)");
+  cmd->add_option("--keys", o->keys,
+                  "press keys in turn, KEY:SECONDS,... (e.g. w:2,q:1,space:1); runs their total unless --seconds");
+  cmd->add_option("--gamepad", o->gamepad,
+                  "steer a command policy with GLFW gamepad INDEX (left stick vx/vy, right stick yaw)");
   cmd->add_option("--log", o->log, "JSON of every step: t, x, y, yaw, command, measured velocity");
   cmd->callback([o, cmd] {
     if (o->headless && o->video.empty()) throw InputError("--headless shows nothing: give --video FILE.mp4");

@@ -50,8 +50,10 @@ void run(const RolloutOptions& o) {
   EnvSpec spec = EnvSpec::from_config(cfg);
   if (!o.locks.empty() || !o.free_swings.empty()) {
     spec.failure.schedule.clear();
-    for (const auto& l : o.locks) spec.failure.schedule.push_back(parse_failure_event("--lock", l, FailureKind::kLock, spec.robot));
-    for (const auto& f : o.free_swings) spec.failure.schedule.push_back(parse_failure_event("--free-swing", f, FailureKind::kFreeSwing, spec.robot));
+    for (const auto& l : o.locks)
+      spec.failure.schedule.push_back(parse_failure_event("--lock", l, FailureKind::kLock, spec.robot));
+    for (const auto& f : o.free_swings)
+      spec.failure.schedule.push_back(parse_failure_event("--free-swing", f, FailureKind::kFreeSwing, spec.robot));
   }
   if (!(o.seconds > 0)) throw InputError("--seconds must be positive");
   spec.task.episode_length_s = std::max(spec.task.episode_length_s, o.seconds);

@@ -27,21 +27,28 @@ struct SimRobotCliOptions {
 
 void add_simrobot(CLI::App& app) {
   auto o = std::make_shared<SimRobotCliOptions>();
-  CLI::App* cmd = app.add_subcommand("simrobot", "a simulated robot speaking ftquad's or the A1's UDP protocol on 127.0.0.1");
+  CLI::App* cmd =
+      app.add_subcommand("simrobot", "a simulated robot speaking ftquad's or the A1's UDP protocol on 127.0.0.1");
   o->config.add_to(cmd, "configs/defaults.yaml (the A1)");
   cmd->add_option("--port", o->port, "UDP port on 127.0.0.1")->required()->check(CLI::Range(1, 65535));
   cmd->add_option("--terrain", o->terrain, "terrain type (flat, smooth_slope, rough_slope, discrete, stairs)");
-  cmd->add_option("--lock", o->locks, "hardlock JOINT at TIME s (from the first command), range +-TOL rad (repeatable): JOINT@TIME[:TOL]");
+  cmd->add_option("--lock", o->locks,
+                  "hardlock JOINT at TIME s (from the first command), range +-TOL rad (repeatable): JOINT@TIME[:TOL]");
   cmd->add_option("--physics-hz", o->robot.physics_hz, "physics and PD rate (default 1000)");
-  cmd->add_option("--command-timeout", o->server.command_timeout_s, "seconds without an accepted command before going limp (default 0.1)");
-  cmd->add_option("--seconds", o->server.seconds, "simulated seconds to run after the first command (default: until stopped)");
-  cmd->add_option("--key-file", o->key_file, "shared key (at least 16 bytes): every packet carries its HMAC-SHA-256 tag");
-  cmd->add_option("--protocol", o->protocol,
-                  "ftquad (a state per physics step) or unitree-a1 (the A1's low-level bytes, a state answering each command)");
+  cmd->add_option("--command-timeout", o->server.command_timeout_s,
+                  "seconds without an accepted command before going limp (default 0.1)");
+  cmd->add_option("--seconds", o->server.seconds,
+                  "simulated seconds to run after the first command (default: until stopped)");
+  cmd->add_option("--key-file", o->key_file,
+                  "shared key (at least 16 bytes): every packet carries its HMAC-SHA-256 tag");
+  cmd->add_option(
+      "--protocol", o->protocol,
+      "ftquad (a state per physics step) or unitree-a1 (the A1's low-level bytes, a state answering each command)");
   cmd->callback([o] {
     const EnvSpec spec = deploy::sim_robot_spec(o->config.load(), o->terrain);
     deploy::SimRobotOptions robot = o->robot;
-    for (const auto& l : o->locks) robot.locks.push_back(parse_failure_event("--lock", l, FailureKind::kLock, spec.robot));
+    for (const auto& l : o->locks)
+      robot.locks.push_back(parse_failure_event("--lock", l, FailureKind::kLock, spec.robot));
     if (!(o->server.command_timeout_s > 0)) throw InputError("--command-timeout must be positive");
     deploy::SimRobot sim(spec, robot);
     deploy::SimServerOptions server = o->server;
@@ -52,7 +59,8 @@ void add_simrobot(CLI::App& app) {
     if (!o->key_file.empty()) server.auth = deploy::PacketAuth::from_file(o->key_file);
     const deploy::RobotState spawn = sim.state();
     StopOnSignal stop;
-    if (!deploy::use_realtime_scheduling(80)) std::cerr << "simrobot: no real-time scheduling (SCHED_FIFO refused): expect timing jitter\n";
+    if (!deploy::use_realtime_scheduling(80))
+      std::cerr << "simrobot: no real-time scheduling (SCHED_FIFO refused): expect timing jitter\n";
     const deploy::SimServerStats s = deploy::serve(sim, server, stop.flag(), [](int port) {
       std::cout << "simrobot listening on udp://127.0.0.1:" << port << std::endl;
     });

@@ -23,8 +23,8 @@ struct TrainOptions {
   long seed = -1;
   std::string run_dir;
   bool resume = false;
-  int nproc = 0;          // > 0: launch that many local ranks
-  double timeout_s = 300; // data parallel: how long a rank waits for the others
+  int nproc = 0;           // > 0: launch that many local ranks
+  double timeout_s = 300;  // data parallel: how long a rank waits for the others
 };
 
 std::string default_run_dir(const std::string& config_file) {
@@ -69,24 +69,27 @@ void train(const TrainOptions& o, const rl::DataParallel& dp, const std::atomic<
   const std::string run_dir = o.run_dir.empty() ? default_run_dir(o.config.file) : o.run_dir;
   rl::Trainer trainer(resolve_config(o, run_dir, dp), run_dir, o.resume, dp);
   if (dp.leader())
-    std::cout << "training " << rl::method_name(trainer.spec().method) << " into " << run_dir << " (" << trainer.spec().envs << " envs, "
-              << trainer.spec().threads << " threads" << (dp.world_size() > 1 ? " per rank, " + std::to_string(dp.world_size()) + " ranks" : "")
-              << ", " << trainer.spec().total_frames() / 1e6 << "M frames)\n";
+    std::cout << "training " << rl::method_name(trainer.spec().method) << " into " << run_dir << " ("
+              << trainer.spec().envs << " envs, " << trainer.spec().threads << " threads"
+              << (dp.world_size() > 1 ? " per rank, " + std::to_string(dp.world_size()) + " ranks" : "") << ", "
+              << trainer.spec().total_frames() / 1e6 << "M frames)\n";
   trainer.run(stop);
   if (!trainer.finished()) {
     if (dp.leader())
-      std::cout << "stopped at iteration " << trainer.iteration() << " (" << trainer.frames() << " frames); checkpoint written."
+      std::cout << "stopped at iteration " << trainer.iteration() << " (" << trainer.frames()
+                << " frames); checkpoint written."
                 << " Continue with: ftquad train --run-dir " << run_dir << " --resume\n";
     throw CLI::RuntimeError(130);
   }
   if (dp.leader())
-    std::cout << "done: " << trainer.frames() << " frames in " << trainer.iteration() << " iterations; policy in " << run_dir
-              << "/policy.pt\n";
+    std::cout << "done: " << trainer.frames() << " frames in " << trainer.iteration() << " iterations; policy in "
+              << run_dir << "/policy.pt\n";
 }
 
 void run(const TrainOptions& o) {
   if (o.nproc > 0) {
-    if (std::getenv("WORLD_SIZE")) throw InputError("--nproc starts its own ranks: run it outside torchrun or another launcher");
+    if (std::getenv("WORLD_SIZE"))
+      throw InputError("--nproc starts its own ranks: run it outside torchrun or another launcher");
     if (o.resume && o.run_dir.empty()) throw InputError("--resume needs --run-dir, the run folder to continue");
     rl::TrainSpec::from_config(resolve_config(o, o.run_dir, rl::single_process()));  // bad input ends here, once
     if (const int code = run_ranks(o.nproc); code != 0) throw CLI::RuntimeError(code);
@@ -114,18 +117,22 @@ void run(const TrainOptions& o) {
 
 void add_train(CLI::App& app) {
   auto o = std::make_shared<TrainOptions>();
-  CLI::App* cmd = app.add_subcommand("train", "train a teacher, joint-training (JT) or separate-supervised (SS) policy");
+  CLI::App* cmd =
+      app.add_subcommand("train", "train a teacher, joint-training (JT) or separate-supervised (SS) policy");
   o->config.add_to(cmd, "configs/train/failure_jt_cnn.yaml");
   cmd->add_option("--frames", o->frames, "frame budget (env steps of all envs; for SS both phases, split equally)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--envs", o->envs, "parallel envs")->check(CLI::PositiveNumber);
-  cmd->add_option("--threads", o->threads, "threads for physics and LibTorch (0: every core)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--threads", o->threads, "threads for physics and LibTorch (0: every core)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--seed", o->seed, "random seed")->check(CLI::NonNegativeNumber);
   cmd->add_option("--run-dir", o->run_dir, "run folder (default runs/<config>-<time>)");
   cmd->add_flag("--resume", o->resume, "continue the run in --run-dir from its newest checkpoint");
-  cmd->add_option("--nproc", o->nproc, "data parallel: start this many ranks on this machine (--threads and --envs are per rank)")
+  cmd->add_option("--nproc", o->nproc,
+                  "data parallel: start this many ranks on this machine (--threads and --envs are per rank)")
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--timeout", o->timeout_s, "data parallel: seconds a rank waits for the others before the job ends (default 300)")
+  cmd->add_option("--timeout", o->timeout_s,
+                  "data parallel: seconds a rank waits for the others before the job ends (default 300)")
       ->check(CLI::PositiveNumber);
   cmd->callback([o] { run(*o); });
 }

@@ -77,8 +77,7 @@ void merge(YAML::Node base, const YAML::Node& overlay, bool strict, const std::s
                        describe(kv.first) + ", not a name");
     const std::string name = kv.first.Scalar();
     const std::string key = prefix.empty() ? name : prefix + "." + name;
-    if (strict && !base[name])
-      throw InputError("unknown config key '" + key + "' in " + source);
+    if (strict && !base[name]) throw InputError("unknown config key '" + key + "' in " + source);
     if (kv.second.IsMap() && base[name] && base[name].IsMap()) {
       merge(base[name], kv.second, strict, key, source);
     } else {
@@ -144,14 +143,14 @@ Config Config::parse(const std::string& text, const std::string& origin) {
   Config cfg;
   merge(cfg.root_, node, true, "", origin);
   for (const char* key : kPathKeys)
-    if (YAML::Node value = find(cfg.root_, key); value && value.IsScalar()) value = expand_root(value.as<std::string>());
+    if (YAML::Node value = find(cfg.root_, key); value && value.IsScalar())
+      value = expand_root(value.as<std::string>());
   return cfg;
 }
 
 void Config::set(const std::string& assignment) {
   const auto eq = assignment.find('=');
-  if (eq == std::string::npos || eq == 0)
-    throw InputError("--set expects key=value, got '" + assignment + "'");
+  if (eq == std::string::npos || eq == 0) throw InputError("--set expects key=value, got '" + assignment + "'");
   YAML::Node value;
   try {
     value = YAML::Load(assignment.substr(eq + 1));
@@ -194,7 +193,8 @@ T scalar(const YAML::Node& n, const std::string& key, const char* expected) {
 
 double Config::num(const std::string& key) const {
   const double v = scalar<double>(node(key), key, "a number");
-  if (!std::isfinite(v)) throw InputError("config key '" + key + "': expected a finite number, got " + describe(node(key)));
+  if (!std::isfinite(v))
+    throw InputError("config key '" + key + "': expected a finite number, got " + describe(node(key)));
   return v;
 }
 
@@ -217,7 +217,8 @@ std::vector<double> Config::nums(const std::string& key, size_t size) const {
   std::vector<double> out;
   for (const auto& v : n) {
     out.push_back(scalar<double>(v, key, "numbers"));
-    if (!std::isfinite(out.back())) throw InputError("config key '" + key + "': expected finite numbers, got " + describe(v));
+    if (!std::isfinite(out.back()))
+      throw InputError("config key '" + key + "': expected finite numbers, got " + describe(v));
   }
   return out;
 }

@@ -14,7 +14,7 @@ namespace {
 
 constexpr int kLegs = kNumJoints;
 constexpr int kFinalDampingExchanges = 10;  // on the way out: 20 ms of damping at 500 Hz
-constexpr size_t kTimingSamples = 1 << 19;   // about 17 min at 500 Hz; later exchanges are counted only
+constexpr size_t kTimingSamples = 1 << 19;  // about 17 min at 500 Hz; later exchanges are counted only
 
 // The A1 library's markers of "no target": far beyond any real angle or speed.
 bool no_position_target(float q) { return std::abs(q) >= 1e9f; }
@@ -51,15 +51,23 @@ A1Options A1Options::from_config(const Config& config) {
                              {"power_factor", o.power_factor},
                              {"damping_kd", o.damping_kd},
                              {"local_port", o.local_port}});
-  if (!(o.rate_hz >= 50 && o.rate_hz <= 2000)) throw InputError("unitree_a1.rate_hz must be within 50..2000 Hz, got " + std::to_string(o.rate_hz));
-  if (!(o.foot_force_threshold >= 0)) throw InputError("unitree_a1.foot_force_threshold must not be negative, got " + std::to_string(o.foot_force_threshold));
-  if (o.power_factor < 1 || o.power_factor > 10) throw InputError("unitree_a1.power_factor must be within 1..10, got " + std::to_string(o.power_factor));
-  if (!(o.damping_kd >= 0 && o.damping_kd <= SimRobot::kMaxKd)) throw InputError("unitree_a1.damping_kd must be within 0..20, got " + std::to_string(o.damping_kd));
-  if (o.local_port < 0 || o.local_port > 65535) throw InputError("unitree_a1.local_port must be within 0..65535, got " + std::to_string(o.local_port));
+  if (!(o.rate_hz >= 50 && o.rate_hz <= 2000))
+    throw InputError("unitree_a1.rate_hz must be within 50..2000 Hz, got " + std::to_string(o.rate_hz));
+  if (!(o.foot_force_threshold >= 0))
+    throw InputError("unitree_a1.foot_force_threshold must not be negative, got " +
+                     std::to_string(o.foot_force_threshold));
+  if (o.power_factor < 1 || o.power_factor > 10)
+    throw InputError("unitree_a1.power_factor must be within 1..10, got " + std::to_string(o.power_factor));
+  if (!(o.damping_kd >= 0 && o.damping_kd <= SimRobot::kMaxKd))
+    throw InputError("unitree_a1.damping_kd must be within 0..20, got " + std::to_string(o.damping_kd));
+  if (o.local_port < 0 || o.local_port > 65535)
+    throw InputError("unitree_a1.local_port must be within 0..65535, got " + std::to_string(o.local_port));
   return o;
 }
 
-std::pair<std::string, int> parse_a1_url(const std::string& url) { return parse_host_port(url, "unitree-a1://", a1::kDefaultPort); }
+std::pair<std::string, int> parse_a1_url(const std::string& url) {
+  return parse_host_port(url, "unitree-a1://", a1::kDefaultPort);
+}
 
 RobotState to_robot_state(const a1::LowState& s, double foot_force_threshold) {
   RobotState r;
@@ -181,7 +189,9 @@ std::optional<RobotState> A1Link::take_state() {
 }
 
 UdpA1Transport::UdpA1Transport(const std::string& host, int port, int local_port)
-    : socket_("0.0.0.0", local_port), robot_(resolve(host, port)), address_("unitree-a1://" + host + ":" + std::to_string(port)) {}
+    : socket_("0.0.0.0", local_port),
+      robot_(resolve(host, port)),
+      address_("unitree-a1://" + host + ":" + std::to_string(port)) {}
 
 void UdpA1Transport::send(const std::array<uint8_t, a1::kCommandSize>& bytes) {
   socket_.send_to(robot_, std::vector<uint8_t>(bytes.begin(), bytes.end()));
@@ -197,13 +207,16 @@ long UdpA1Transport::receive(uint8_t* buffer, size_t capacity, double timeout_s)
 }
 
 DryRunA1Transport::DryRunA1Transport(SimRobot& sim, double rate_hz, std::string address)
-    : sim_(sim), steps_per_command_(std::max(1, static_cast<int>(std::lround(1.0 / (rate_hz * sim.dt()))))), address_(std::move(address)) {}
+    : sim_(sim),
+      steps_per_command_(std::max(1, static_cast<int>(std::lround(1.0 / (rate_hz * sim.dt()))))),
+      address_(std::move(address)) {}
 
 void DryRunA1Transport::send(const std::array<uint8_t, a1::kCommandSize>& bytes) {
   if (not_sent_++ == 0) first_ = bytes;
   last_ = bytes;
   a1::LowCmd low;
-  const MotorCommand c = a1::decode(bytes.data(), bytes.size(), low) == a1::WireError::kNone ? from_low_cmd(low) : MotorCommand::damping();
+  const MotorCommand c =
+      a1::decode(bytes.data(), bytes.size(), low) == a1::WireError::kNone ? from_low_cmd(low) : MotorCommand::damping();
   for (int k = 0; k < steps_per_command_; ++k) sim_.step(sim_.refuse(c).empty() ? c : MotorCommand::damping());
   reply_ = a1::encode(to_low_state(sim_.state(), sim_.time()));
 }
@@ -216,7 +229,8 @@ long DryRunA1Transport::receive(uint8_t* buffer, size_t capacity, double) {
 }
 
 nlohmann::json DryRunA1Transport::log() const {
-  return {{"dry_run", {{"commands_not_sent", not_sent_}, {"first_command", legs_of(first_)}, {"last_command", legs_of(last_)}}}};
+  return {{"dry_run",
+           {{"commands_not_sent", not_sent_}, {"first_command", legs_of(first_)}, {"last_command", legs_of(last_)}}}};
 }
 
 A1Robot::A1Robot(std::unique_ptr<A1Transport> transport, const A1Options& options)
@@ -225,11 +239,13 @@ A1Robot::A1Robot(std::unique_ptr<A1Transport> transport, const A1Options& option
   latency_us_.reserve(kTimingSamples);
   thread_ = std::thread([this] { loop(); });
   std::unique_lock<std::mutex> lock(mutex_);
-  if (!first_state_.wait_for(lock, std::chrono::duration<double>(options.connect_timeout_s), [this] { return link_.accepted() > 0; })) {
+  if (!first_state_.wait_for(lock, std::chrono::duration<double>(options.connect_timeout_s),
+                             [this] { return link_.accepted() > 0; })) {
     lock.unlock();
     stop();
     throw InputError("no valid state from the A1 at " + transport_->describe() + " within " +
-                     std::to_string(options.connect_timeout_s).substr(0, 3) + " s (is the robot on, in low-level mode, and this computer on its network?)");
+                     std::to_string(options.connect_timeout_s).substr(0, 3) +
+                     " s (is the robot on, in low-level mode, and this computer on its network?)");
   }
 }
 
@@ -320,17 +336,17 @@ std::optional<SafetyEvent> A1Robot::fault() const {
 nlohmann::json A1Robot::log() const {
   std::lock_guard<std::mutex> lock(mutex_);
   nlohmann::json log = {{"address", transport_->describe()},
-          {"rate_hz", options_.rate_hz},
-          {"exchanges", exchanges_},
-          {"states_accepted", link_.accepted()},
-          {"states_rejected", link_.rejected()},
-          {"rejected_by_reason", link_.rejected_by_reason()},
-          {"missed_replies", missed_replies_},
-          {"overruns", overruns_},
-          {"send_jitter_us", spread(late_us_)},
-          {"reply_latency_us", spread(latency_us_)},
-          {"power_limit_w", link_.power_limit_w()},
-          {"peak_power_w", link_.peak_power_w()}};
+                        {"rate_hz", options_.rate_hz},
+                        {"exchanges", exchanges_},
+                        {"states_accepted", link_.accepted()},
+                        {"states_rejected", link_.rejected()},
+                        {"rejected_by_reason", link_.rejected_by_reason()},
+                        {"missed_replies", missed_replies_},
+                        {"overruns", overruns_},
+                        {"send_jitter_us", spread(late_us_)},
+                        {"reply_latency_us", spread(latency_us_)},
+                        {"power_limit_w", link_.power_limit_w()},
+                        {"peak_power_w", link_.peak_power_w()}};
   log.update(transport_->log());
   return log;
 }

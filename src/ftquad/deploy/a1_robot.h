@@ -26,11 +26,11 @@ namespace ftquad::deploy {
 // configs/defaults.yaml's unitree_a1 keys (docs/deploy.md).
 struct A1Options {
   // unitree_a1.* (defaults: configs/defaults.yaml)
-  double rate_hz{};               // the send loop
-  double foot_force_threshold{};  // footForce reading over which a foot counts as in contact
-  int power_factor{};             // power limit 1000 W x factor / 10, as the SDK's factor 1-10
-  double damping_kd{};            // N m s / rad of the damping command
-  int local_port{};               // the SDK's; 0: any free port
+  double rate_hz{};                // the send loop
+  double foot_force_threshold{};   // footForce reading over which a foot counts as in contact
+  int power_factor{};              // power limit 1000 W x factor / 10, as the SDK's factor 1-10
+  double damping_kd{};             // N m s / rad of the damping command
+  int local_port{};                // the SDK's; 0: any free port
   double connect_timeout_s = 1.5;  // not a config key
   static A1Options from_config(const Config& config);
 };

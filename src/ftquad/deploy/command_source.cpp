@@ -28,9 +28,11 @@ void check_command_ranges(const CommandSpec& trained, const CommandSpec& wanted)
   for (const auto& [option, member] : ranges) {
     const auto& w = wanted.*member;
     const auto& t = trained.*member;
-    if (!(w.first <= w.second)) throw InputError(std::string(option) + " " + range_text(w) + ": MIN must not exceed MAX");
+    if (!(w.first <= w.second))
+      throw InputError(std::string(option) + " " + range_text(w) + ": MIN must not exceed MAX");
     if (!(w.first >= t.first && w.second <= t.second))
-      throw InputError(std::string(option) + " " + range_text(w) + " reaches beyond the policy's trained range " + range_text(t));
+      throw InputError(std::string(option) + " " + range_text(w) + " reaches beyond the policy's trained range " +
+                       range_text(t));
   }
 }
 
@@ -81,15 +83,38 @@ void TerminalKeys::take(uint8_t byte) {
     if (byte == 'D') steer_by = Steer::kLeft;
   } else {
     switch (byte) {
-      case 0x1b: escape_ = 1; return;
-      case 'w': case 'W': steer_by = Steer::kFaster; break;
-      case 's': case 'S': steer_by = Steer::kSlower; break;
-      case 'a': case 'A': steer_by = Steer::kLeft; break;
-      case 'd': case 'D': steer_by = Steer::kRight; break;
-      case 'q': case 'Q': steer_by = Steer::kTurnLeft; break;
-      case 'e': case 'E': steer_by = Steer::kTurnRight; break;
-      case ' ': steer_by = Steer::kStop; break;
-      default: break;
+      case 0x1b:
+        escape_ = 1;
+        return;
+      case 'w':
+      case 'W':
+        steer_by = Steer::kFaster;
+        break;
+      case 's':
+      case 'S':
+        steer_by = Steer::kSlower;
+        break;
+      case 'a':
+      case 'A':
+        steer_by = Steer::kLeft;
+        break;
+      case 'd':
+      case 'D':
+        steer_by = Steer::kRight;
+        break;
+      case 'q':
+      case 'Q':
+        steer_by = Steer::kTurnLeft;
+        break;
+      case 'e':
+      case 'E':
+        steer_by = Steer::kTurnRight;
+        break;
+      case ' ':
+        steer_by = Steer::kStop;
+        break;
+      default:
+        break;
     }
   }
   if (!steer_by) return;
@@ -99,7 +124,8 @@ void TerminalKeys::take(uint8_t byte) {
 
 // --- UDP command packets -------------------------------------------------------------------
 
-UdpCommands::UdpCommands(const CommandSpec& ranges, const std::string& host, int port, double timeout_s, PacketAuth auth)
+UdpCommands::UdpCommands(const CommandSpec& ranges, const std::string& host, int port, double timeout_s,
+                         PacketAuth auth)
     : ranges_(ranges), socket_(host, port), timeout_s_(timeout_s), auth_(std::move(auth)) {
   if (!(timeout_s > 0)) throw InputError("--command-timeout must be positive");
 }
@@ -107,7 +133,8 @@ UdpCommands::UdpCommands(const CommandSpec& ranges, const std::string& host, int
 std::string UdpCommands::refuse(const VelocityPacket& p, const Endpoint& from, bool stale) const {
   if (!stale && have_client_ && from != client_) return "foreign sender";
   if (!stale && accepted_ > 0 && p.seq <= last_seq_) return "old seq";
-  if (!within(p.vx, ranges_.vx) || !within(p.vy, ranges_.vy) || !within(p.yaw_rate, ranges_.yaw_rate)) return "out of range";
+  if (!within(p.vx, ranges_.vx) || !within(p.vy, ranges_.vy) || !within(p.yaw_rate, ranges_.yaw_rate))
+    return "out of range";
   return "";
 }
 
@@ -139,7 +166,10 @@ long UdpCommands::rejected() const {
 }
 
 nlohmann::json UdpCommands::log() const {
-  return {{"port", port()}, {"accepted_packets", accepted_}, {"rejected_packets", rejected()}, {"rejected_by_reason", rejected_}};
+  return {{"port", port()},
+          {"accepted_packets", accepted_},
+          {"rejected_packets", rejected()},
+          {"rejected_by_reason", rejected_}};
 }
 
 // --- the A1's remote -----------------------------------------------------------------------

@@ -25,7 +25,7 @@ class CommandSource {
   // The command at controller time t (s), given the state that arrived this tick (null when
   // none did): none while the source is stale.
   virtual std::optional<Command> poll(double t, const RobotState* fresh) = 0;
-  virtual std::string name() const = 0;                         // in the log and the supervisor's reports
+  virtual std::string name() const = 0;                                    // in the log and the supervisor's reports
   virtual nlohmann::json log() const { return nlohmann::json::object(); }  // the source's own counters
 };
 
@@ -53,7 +53,7 @@ class TerminalKeys : public CommandSource {
   int fd_;
   bool restore_ = false, ended_ = false;
   termios saved_{};  // the terminal's settings before
-  int escape_ = 0;             // bytes of an arrow key's escape sequence seen so far
+  int escape_ = 0;   // bytes of an arrow key's escape sequence seen so far
   Command command_{};
   long keys_ = 0;
 };

@@ -12,10 +12,12 @@ namespace ftquad::deploy {
 
 void require_command_match(const DeployInfo& info, bool command_source) {
   if (info.commands && !command_source)
-    throw InputError("this policy takes a velocity command (o_t[" + std::to_string(kObsDim) + ":" + std::to_string(info.obs_dim()) +
-                     "]) and the controller has no command source: give one (--keyboard, --gamepad INDEX, --command-udp PORT or, "
-                     "with unitree-a1://, --remote)");
-  if (!info.commands && command_source) throw InputError("this policy takes no velocity command: drop the command source");
+    throw InputError(
+        "this policy takes a velocity command (o_t[" + std::to_string(kObsDim) + ":" + std::to_string(info.obs_dim()) +
+        "]) and the controller has no command source: give one (--keyboard, --gamepad INDEX, --command-udp PORT or, "
+        "with unitree-a1://, --remote)");
+  if (!info.commands && command_source)
+    throw InputError("this policy takes no velocity command: drop the command source");
 }
 
 const char* phase_name(Phase p) {
@@ -170,8 +172,8 @@ nlohmann::json Controller::run() {
     missed = options_.realtime && done > deadline + dt;
     misses += missed;
     if (inference_us_ > 0) inference.push_back(inference_us_);
-    records.push_back({phase_, options_.realtime ? (woke - deadline) * 1e6 : 0.0, (done - woke) * 1e6, inference_us_, missed,
-                       state_.has_value(), state_ ? state_->position : std::array<double, 3>{}, command_});
+    records.push_back({phase_, options_.realtime ? (woke - deadline) * 1e6 : 0.0, (done - woke) * 1e6, inference_us_,
+                       missed, state_.has_value(), state_ ? state_->position : std::array<double, 3>{}, command_});
   }
   for (int n = 0; n < 3; ++n) robot_.send(MotorCommand::damping());  // never leave the robot on the last target
 
@@ -190,7 +192,8 @@ nlohmann::json Controller::run() {
 
   auto event_list = [](const std::vector<SafetyEvent>& list, const std::vector<double>& times) {
     nlohmann::json out = nlohmann::json::array();
-    for (size_t e = 0; e < list.size(); ++e) out.push_back({{"t", times[e]}, {"reason", list[e].reason}, {"detail", list[e].detail}});
+    for (size_t e = 0; e < list.size(); ++e)
+      out.push_back({{"t", times[e]}, {"reason", list[e].reason}, {"detail", list[e].detail}});
     return out;
   };
   const nlohmann::json events = event_list(events_, event_times_);
@@ -211,19 +214,22 @@ nlohmann::json Controller::run() {
   }
   const char* stopped_by = operator_stop_ ? "remote" : options_.stop && *options_.stop ? "signal" : nullptr;
   nlohmann::json summary = {{"survived", events_.empty()},
-                                  {"stopped_by", stopped_by ? nlohmann::json(stopped_by) : nlohmann::json()},
-                                  {"safety_reason", events_.empty() ? nlohmann::json() : nlohmann::json(events_[0].reason)},
-                                  {"seconds", k * dt},
-                                  {"policy_seconds", std::max(0.0, policy_time)},
-                                  {"distance_m", distance},
-                                  {"mean_forward_velocity", velocity},
-                                  {"deadline_misses", misses},
-                                  {"inference_us_p50", percentile(inference, 50)},
-                                  {"inference_us_p99", percentile(inference, 99)},
-                                  {"rejected_packets", robot_.rejected_packets()},
-                                  {"robot_rejected_commands", state_ ? state_->rejected_commands : 0}};
-  nlohmann::json log = {{"control_dt", dt}, {"startup_s", options_.startup_s}, {"softlocks", locks},
-                        {"events", events}, {"ticks", ticks}};
+                            {"stopped_by", stopped_by ? nlohmann::json(stopped_by) : nlohmann::json()},
+                            {"safety_reason", events_.empty() ? nlohmann::json() : nlohmann::json(events_[0].reason)},
+                            {"seconds", k * dt},
+                            {"policy_seconds", std::max(0.0, policy_time)},
+                            {"distance_m", distance},
+                            {"mean_forward_velocity", velocity},
+                            {"deadline_misses", misses},
+                            {"inference_us_p50", percentile(inference, 50)},
+                            {"inference_us_p99", percentile(inference, 99)},
+                            {"rejected_packets", robot_.rejected_packets()},
+                            {"robot_rejected_commands", state_ ? state_->rejected_commands : 0}};
+  nlohmann::json log = {{"control_dt", dt},
+                        {"startup_s", options_.startup_s},
+                        {"softlocks", locks},
+                        {"events", events},
+                        {"ticks", ticks}};
   if (options_.command) {
     const long stale = std::count_if(command_events_.begin(), command_events_.end(),
                                      [](const SafetyEvent& e) { return e.reason == "stale_command"; });

@@ -25,11 +25,11 @@ namespace ftquad::deploy {
 using PolicyFn = std::function<void(const float* history, float* action)>;
 
 struct DeployOptions {
-  double seconds = 10;     // the whole run, start-up included
-  double startup_s = 2;    // measured pose -> default pose
+  double seconds = 10;                  // the whole run, start-up included
+  double startup_s = 2;                 // measured pose -> default pose
   std::vector<FailureEvent> softlocks;  // kSoftLock events, times from the start of the run
   SafetyLimits limits;
-  bool realtime = true;  // false: no sleeping (an in-process robot that steps with each command)
+  bool realtime = true;                     // false: no sleeping (an in-process robot that steps with each command)
   const std::atomic<bool>* stop = nullptr;  // set (by a signal) to end the run early
   // With a robot that has the A1's remote: after the start-up, hold the default pose until
   // the operator's start chord. The stop chord ends the run in damping whatever this says.

@@ -13,13 +13,13 @@ struct DeployInfo {
   std::vector<std::string> joints;  // kNumJoints names, in the order of q, actions and commands
   std::array<double, kNumJoints> default_pose{}, kp{}, kd{}, torque_limits{};
   std::array<double, kNumJoints> joint_lower{}, joint_upper{};  // the model's joint ranges, rad
-  double action_scale = 0, action_clip = 0;  // q_target = default_pose + action_scale * clip(action)
-  double control_dt = 0;                     // s per policy step
-  int history = 0;                           // H, observations per forward
-  double max_tilt_deg = 0;                   // the training termination tilt
-  ObsSpec obs;                               // scales (deployment adds no noise)
-  bool commands = false;                     // o_t ends with a velocity command (task.commands)
-  CommandSpec command_ranges;                // with commands: the trained vx, vy and yaw_rate ranges
+  double action_scale = 0, action_clip = 0;                     // q_target = default_pose + action_scale * clip(action)
+  double control_dt = 0;                                        // s per policy step
+  int history = 0;                                              // H, observations per forward
+  double max_tilt_deg = 0;                                      // the training termination tilt
+  ObsSpec obs;                                                  // scales (deployment adds no noise)
+  bool commands = false;                                        // o_t ends with a velocity command (task.commands)
+  CommandSpec command_ranges;                                   // with commands: the trained vx, vy and yaw_rate ranges
 
   int obs_dim() const { return kObsDim + (commands ? kCommandDim : 0); }
 };

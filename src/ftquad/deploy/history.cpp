@@ -26,7 +26,8 @@ std::vector<float> parse_history(const std::string& text, const std::string& ori
     throw InputError(origin + " is not valid JSON: " + e.what());
   }
   const std::string shape = "{\"history\": [[" + std::to_string(dim) + " numbers] x " + std::to_string(length) + "]}";
-  if (!j.is_object() || !j.contains("history") || !j["history"].is_array() || j["history"].size() != static_cast<size_t>(length))
+  if (!j.is_object() || !j.contains("history") || !j["history"].is_array() ||
+      j["history"].size() != static_cast<size_t>(length))
     throw InputError(origin + " must hold " + shape);
   std::vector<float> out;
   for (const auto& step : j["history"]) {

@@ -10,8 +10,9 @@ namespace ftquad::deploy {
 PacketAuth PacketAuth::from_file(const std::string& path) {
   const std::string bytes = read_file(path);
   if (bytes.size() < kMinKeySize)
-    throw InputError("--key-file '" + path + "' holds " + std::to_string(bytes.size()) + " bytes; a key needs at least " +
-                     std::to_string(kMinKeySize) + " (e.g. head -c 32 /dev/urandom > robot.key)");
+    throw InputError("--key-file '" + path + "' holds " + std::to_string(bytes.size()) +
+                     " bytes; a key needs at least " + std::to_string(kMinKeySize) +
+                     " (e.g. head -c 32 /dev/urandom > robot.key)");
   return PacketAuth(std::vector<uint8_t>(bytes.begin(), bytes.end()));
 }
 

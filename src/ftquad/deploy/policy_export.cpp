@@ -39,21 +39,40 @@ std::string conv(const Op& op) {
 std::string forward_source(const rl::NetSpec& s) {
   std::ostringstream o;
   o << "def forward(self, history):\n"
-    << "        assert history.dim() == 3 and history.size(1) == " << s.history << " and history.size(2) == " << s.obs_dim
-    << ", 'history must be [batch, " << s.history << ", " << s.obs_dim << "]'\n";
+    << "        assert history.dim() == 3 and history.size(1) == " << s.history
+    << " and history.size(2) == " << s.obs_dim << ", 'history must be [batch, " << s.history << ", " << s.obs_dim
+    << "]'\n";
   for (const Op& op : student_graph(s)) {
     const std::string& x = op.in[0];
     o << "        " << op.out << " = ";
     switch (op.kind) {
-      case OpKind::kNormalize: o << "(" << x << " - self.obs_mean) / self.obs_scale"; break;
-      case OpKind::kLinear: o << "torch.linear(" << x << ", self." << op.param << "_weight, self." << op.param << "_bias)"; break;
-      case OpKind::kElu: o << "torch.elu(" << x << ")"; break;
-      case OpKind::kConv: o << conv(op); break;
-      case OpKind::kCausalPad: o << "torch.constant_pad_nd(" << x << ", [0, 0, " << op.pad << ", 0])"; break;
-      case OpKind::kAdd: o << x << " + " << op.in[1]; break;
-      case OpKind::kFlatten: o << x << ".flatten(1)"; break;
-      case OpKind::kLastStep: o << x << "[:, -1]"; break;
-      case OpKind::kConcat: o << "torch.cat([" << x << ", " << op.in[1] << "], -1)"; break;
+      case OpKind::kNormalize:
+        o << "(" << x << " - self.obs_mean) / self.obs_scale";
+        break;
+      case OpKind::kLinear:
+        o << "torch.linear(" << x << ", self." << op.param << "_weight, self." << op.param << "_bias)";
+        break;
+      case OpKind::kElu:
+        o << "torch.elu(" << x << ")";
+        break;
+      case OpKind::kConv:
+        o << conv(op);
+        break;
+      case OpKind::kCausalPad:
+        o << "torch.constant_pad_nd(" << x << ", [0, 0, " << op.pad << ", 0])";
+        break;
+      case OpKind::kAdd:
+        o << x << " + " << op.in[1];
+        break;
+      case OpKind::kFlatten:
+        o << x << ".flatten(1)";
+        break;
+      case OpKind::kLastStep:
+        o << x << "[:, -1]";
+        break;
+      case OpKind::kConcat:
+        o << "torch.cat([" << x << ", " << op.in[1] << "], -1)";
+        break;
     }
     o << "\n";
   }
@@ -63,7 +82,8 @@ std::string forward_source(const rl::NetSpec& s) {
 
 std::array<double, kNumJoints> joint_doubles(const torch::jit::Module& m, const std::string& name) {
   const auto list = m.attr(name).toDoubleList();
-  if (list.size() != kNumJoints) throw InputError("attribute '" + name + "' does not hold " + std::to_string(kNumJoints) + " values");
+  if (list.size() != kNumJoints)
+    throw InputError("attribute '" + name + "' does not hold " + std::to_string(kNumJoints) + " values");
   std::array<double, kNumJoints> out{};
   for (int j = 0; j < kNumJoints; ++j) out[j] = list.get(j);
   return out;
@@ -97,9 +117,9 @@ nlohmann::json metadata(const DeployInfo& d) {
           {"obs_dim", static_cast<int64_t>(d.obs_dim())},
           {"takes_command", static_cast<int64_t>(d.commands)},
           {"command_offset", static_cast<int64_t>(d.commands ? kObsDim : -1)},
-          {"command_ranges", std::vector<double>{d.command_ranges.vx.first, d.command_ranges.vx.second, d.command_ranges.vy.first,
-                                                 d.command_ranges.vy.second, d.command_ranges.yaw_rate.first,
-                                                 d.command_ranges.yaw_rate.second}},
+          {"command_ranges", std::vector<double>{d.command_ranges.vx.first, d.command_ranges.vx.second,
+                                                 d.command_ranges.vy.first, d.command_ranges.vy.second,
+                                                 d.command_ranges.yaw_rate.first, d.command_ranges.yaw_rate.second}},
           {"action_dim", static_cast<int64_t>(kNumJoints)},
           {"max_tilt_deg", d.max_tilt_deg},
           {"obs_layout", groups},
@@ -114,8 +134,10 @@ void add_info(torch::jit::Module& m, const DeployInfo& d) {
     if (v.is_string()) m.register_attribute(name, c10::StringType::get(), v.get<std::string>());
     else if (v.is_number_integer()) m.register_attribute(name, c10::IntType::get(), v.get<int64_t>());
     else if (v.is_number()) m.register_attribute(name, c10::FloatType::get(), v.get<double>());
-    else if (v[0].is_string()) m.register_attribute(name, ListType::ofStrings(), c10::List<std::string>(v.get<std::vector<std::string>>()));
-    else if (v[0].is_number_integer()) m.register_attribute(name, ListType::ofInts(), c10::List<int64_t>(v.get<std::vector<int64_t>>()));
+    else if (v[0].is_string())
+      m.register_attribute(name, ListType::ofStrings(), c10::List<std::string>(v.get<std::vector<std::string>>()));
+    else if (v[0].is_number_integer())
+      m.register_attribute(name, ListType::ofInts(), c10::List<int64_t>(v.get<std::vector<int64_t>>()));
     else m.register_attribute(name, ListType::ofFloats(), c10::List<double>(v.get<std::vector<double>>()));
   }
 }
@@ -123,7 +145,8 @@ void add_info(torch::jit::Module& m, const DeployInfo& d) {
 DeployInfo read_info(const torch::jit::Module& m) {
   DeployInfo d;
   for (const auto& name : m.attr("joint_names").toListRef()) d.joints.push_back(name.toStringRef());
-  if (d.joints.size() != kNumJoints) throw InputError("attribute 'joint_names' does not hold " + std::to_string(kNumJoints) + " names");
+  if (d.joints.size() != kNumJoints)
+    throw InputError("attribute 'joint_names' does not hold " + std::to_string(kNumJoints) + " names");
   d.default_pose = joint_doubles(m, "default_pose");
   d.kp = joint_doubles(m, "kp");
   d.kd = joint_doubles(m, "kd");
@@ -187,8 +210,9 @@ DeployInfo deploy_info(const Config& config) {
 
 torch::jit::Module build_module(const rl::LoadedPolicy& policy) {
   if (!policy.student)
-    throw InputError("this is a teacher policy: its encoder mu needs privileged information (terrain, friction, "
-                     "velocity) that a robot does not measure; export a student ([JT] or [SS])");
+    throw InputError(
+        "this is a teacher policy: its encoder mu needs privileged information (terrain, friction, "
+        "velocity) that a robot does not measure; export a student ([JT] or [SS])");
   auto& agent = *policy.agent;
   const rl::NetSpec& s = agent.spec();
   torch::jit::Module m("__torch__.ftquad.Policy");
@@ -224,17 +248,26 @@ void export_onnx(const std::string& checkpoint, const std::string& out) {
   graph["metadata"] = metadata(read_info(m));
   graph["metadata"]["arch"] = s.describe();
   for (const Op& op : student_graph(s))
-    graph["ops"].push_back({{"kind", op_name(op.kind)}, {"out", op.out}, {"in", op.in}, {"param", op.param}, {"kernel", op.kernel},
-                            {"stride", op.stride}, {"dilation", op.dilation}, {"length", op.length}, {"pad", op.pad}});
+    graph["ops"].push_back({{"kind", op_name(op.kind)},
+                            {"out", op.out},
+                            {"in", op.in},
+                            {"param", op.param},
+                            {"kernel", op.kernel},
+                            {"stride", op.stride},
+                            {"dilation", op.dilation},
+                            {"length", op.length},
+                            {"pad", op.pad}});
   auto add = [&graph](const std::string& name, const torch::Tensor& t) {
     const auto c = t.detach().to(torch::kFloat32).contiguous();
-    graph["params"][name] = {{"shape", c.sizes().vec()}, {"data", std::vector<float>(c.data_ptr<float>(), c.data_ptr<float>() + c.numel())}};
+    graph["params"][name] = {{"shape", c.sizes().vec()},
+                             {"data", std::vector<float>(c.data_ptr<float>(), c.data_ptr<float>() + c.numel())}};
   };
   for (const auto& p : m.named_parameters(false)) add(p.name, p.value);
   for (const auto& b : m.named_buffers(false)) add(b.name, b.value);
   const std::string json = out + ".graph.json.tmp", onnx = out + ".tmp";
   write_file_atomic(json, graph.dump());
-  const std::string command = std::string("'") + FTQUAD_PYTHON + "' '" + FTQUAD_SCRIPT_DIR + "/export_onnx.py' '" + json + "' '" + onnx + "' 2>&1";
+  const std::string command = std::string("'") + FTQUAD_PYTHON + "' '" + FTQUAD_SCRIPT_DIR + "/export_onnx.py' '" +
+                              json + "' '" + onnx + "' 2>&1";
   std::string output;
   if (FILE* pipe = popen(command.c_str(), "r")) {
     char buf[512];
@@ -275,9 +308,7 @@ ExportedPolicy::ExportedPolicy(const std::string& path) {
   }
 }
 
-torch::Tensor ExportedPolicy::forward(const torch::Tensor& history) {
-  return module_.forward({history}).toTensor();
-}
+torch::Tensor ExportedPolicy::forward(const torch::Tensor& history) { return module_.forward({history}).toTensor(); }
 
 void ExportedPolicy::act(const float* history, float* action) {
   torch::InferenceMode guard;

@@ -4,22 +4,32 @@ namespace ftquad::deploy {
 
 const char* op_name(OpKind kind) {
   switch (kind) {
-    case OpKind::kNormalize: return "normalize";
-    case OpKind::kLinear: return "linear";
-    case OpKind::kElu: return "elu";
-    case OpKind::kConv: return "conv";
-    case OpKind::kCausalPad: return "causal_pad";
-    case OpKind::kAdd: return "add";
-    case OpKind::kFlatten: return "flatten";
-    case OpKind::kLastStep: return "last_step";
-    case OpKind::kConcat: return "concat";
+    case OpKind::kNormalize:
+      return "normalize";
+    case OpKind::kLinear:
+      return "linear";
+    case OpKind::kElu:
+      return "elu";
+    case OpKind::kConv:
+      return "conv";
+    case OpKind::kCausalPad:
+      return "causal_pad";
+    case OpKind::kAdd:
+      return "add";
+    case OpKind::kFlatten:
+      return "flatten";
+    case OpKind::kLastStep:
+      return "last_step";
+    case OpKind::kConcat:
+      return "concat";
   }
   return "?";
 }
 
 std::vector<Op> student_graph(const rl::NetSpec& s) {
   std::vector<Op> g;
-  auto op = [&g](OpKind kind, const std::string& out, std::vector<std::string> in, const std::string& param = "") -> Op& {
+  auto op = [&g](OpKind kind, const std::string& out, std::vector<std::string> in,
+                 const std::string& param = "") -> Op& {
     g.push_back({kind, out, std::move(in), param});
     return g.back();
   };

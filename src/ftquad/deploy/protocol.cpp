@@ -58,8 +58,8 @@ void put_header(Writer& w, uint32_t magic, uint32_t seq) {
 
 // Size, tag, magic, version and checksum (`expected`: the size without a tag); on success
 // the reader stands after the header.
-PacketError check_frame(const uint8_t* data, size_t size, size_t expected, uint32_t magic, const PacketAuth& auth, Reader& r,
-                        uint32_t& seq) {
+PacketError check_frame(const uint8_t* data, size_t size, size_t expected, uint32_t magic, const PacketAuth& auth,
+                        Reader& r, uint32_t& seq) {
   if (size != expected + auth.tag_size()) return PacketError::kSize;
   if (!auth.verify(data, size)) return PacketError::kMac;
   uint32_t m = 0, crc = 0;
@@ -131,14 +131,22 @@ bool finite(const T& v) {
 
 const char* packet_error_name(PacketError e) {
   switch (e) {
-    case PacketError::kNone: return "none";
-    case PacketError::kSize: return "wrong size";
-    case PacketError::kMac: return "bad MAC";
-    case PacketError::kMagic: return "wrong magic";
-    case PacketError::kVersion: return "wrong version";
-    case PacketError::kChecksum: return "bad checksum";
-    case PacketError::kNotFinite: return "non-finite value";
-    case PacketError::kMode: return "unknown mode";
+    case PacketError::kNone:
+      return "none";
+    case PacketError::kSize:
+      return "wrong size";
+    case PacketError::kMac:
+      return "bad MAC";
+    case PacketError::kMagic:
+      return "wrong magic";
+    case PacketError::kVersion:
+      return "wrong version";
+    case PacketError::kChecksum:
+      return "bad checksum";
+    case PacketError::kNotFinite:
+      return "non-finite value";
+    case PacketError::kMode:
+      return "unknown mode";
   }
   return "?";
 }
@@ -159,7 +167,8 @@ template <typename Packet>
 PacketError decode_packet(const uint8_t* data, size_t size, Packet& out, const PacketAuth& auth) {
   Reader r(data);
   Packet p;
-  if (const PacketError e = check_frame(data, size, Wire<Packet>::kSize, Wire<Packet>::kMagic, auth, r, p.seq); e != PacketError::kNone)
+  if (const PacketError e = check_frame(data, size, Wire<Packet>::kSize, Wire<Packet>::kMagic, auth, r, p.seq);
+      e != PacketError::kNone)
     return e;
   bool all_finite = true;
   Wire<Packet>::body(p, [&](auto& field) { r.get(field), all_finite = all_finite && finite(field); });

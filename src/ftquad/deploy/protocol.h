@@ -15,8 +15,8 @@
 
 namespace ftquad::deploy {
 
-constexpr uint32_t kStateMagic = 0x53515446;    // bytes "FTQS"
-constexpr uint32_t kCommandMagic = 0x43515446;  // bytes "FTQC"
+constexpr uint32_t kStateMagic = 0x53515446;     // bytes "FTQS"
+constexpr uint32_t kCommandMagic = 0x43515446;   // bytes "FTQC"
 constexpr uint32_t kVelocityMagic = 0x56515446;  // bytes "FTQV"
 constexpr uint16_t kProtocolVersion = 1;
 // Robots refuse q targets beyond their joint range widened by this much (rad); further out a
@@ -26,16 +26,16 @@ constexpr double kTargetMargin = 2.0;
 // What the robot reports each physics tick.
 struct StatePacket {
   uint32_t seq = 0;
-  uint64_t tick = 0;                 // robot physics steps since it started
-  uint8_t mode = 0;                  // RobotMode the robot is in
+  uint64_t tick = 0;  // robot physics steps since it started
+  uint8_t mode = 0;   // RobotMode the robot is in
   std::array<float, kNumJoints> q{}, qdot{};
-  std::array<float, 4> quat{1, 0, 0, 0};  // IMU orientation, body to world (w, x, y, z)
-  std::array<float, 3> gyro{}, accel{};   // body frame, rad/s and m/s^2 (accelerometer: specific force)
-  std::array<float, kNumFeet> foot_force{};  // N, normal force of each foot on the ground
-  uint8_t contacts = 0;                    // bit f: foot f touches the ground
+  std::array<float, 4> quat{1, 0, 0, 0};        // IMU orientation, body to world (w, x, y, z)
+  std::array<float, 3> gyro{}, accel{};         // body frame, rad/s and m/s^2 (accelerometer: specific force)
+  std::array<float, kNumFeet> foot_force{};     // N, normal force of each foot on the ground
+  uint8_t contacts = 0;                         // bit f: foot f touches the ground
   std::array<float, 3> position{}, velocity{};  // world frame odometry (the simulator's ground truth)
-  uint32_t command_seq = 0;        // seq of the last command accepted
-  uint32_t rejected_commands = 0;  // command packets rejected so far
+  uint32_t command_seq = 0;                     // seq of the last command accepted
+  uint32_t rejected_commands = 0;               // command packets rejected so far
 };
 
 enum class RobotMode : uint8_t {
@@ -62,7 +62,8 @@ struct VelocityPacket {
 
 constexpr size_t kHeaderSize = 4 + 2 + 4, kChecksumSize = 4;
 // Sizes without a tag.
-constexpr size_t kStateSize = kHeaderSize + 8 + 1 + 4 * (2 * kNumJoints + 4 + 3 + 3 + kNumFeet) + 1 + 4 * 6 + 4 + 4 + kChecksumSize;
+constexpr size_t kStateSize =
+    kHeaderSize + 8 + 1 + 4 * (2 * kNumJoints + 4 + 3 + 3 + kNumFeet) + 1 + 4 * 6 + 4 + 4 + kChecksumSize;
 constexpr size_t kCommandSize = kHeaderSize + 1 + 4 * 5 * kNumJoints + kChecksumSize;
 constexpr size_t kVelocitySize = kHeaderSize + 1 + 4 * 3 + kChecksumSize;
 

@@ -84,8 +84,9 @@ UdpRobot::UdpRobot(const std::string& url, double timeout_s, PacketAuth auth)
     pending_ = receive(0.1);
     if (pending_) return;
   }
-  throw InputError("no valid state from the robot at " + url + " within " + std::to_string(timeout_s).substr(0, 3) +
-                   " s (is `ftquad simrobot` or the robot running there, free of another controller, with the same --key-file?)");
+  throw InputError(
+      "no valid state from the robot at " + url + " within " + std::to_string(timeout_s).substr(0, 3) +
+      " s (is `ftquad simrobot` or the robot running there, free of another controller, with the same --key-file?)");
 }
 
 UdpRobot::~UdpRobot() { send(MotorCommand::damping()); }
@@ -99,7 +100,8 @@ std::optional<RobotState> UdpRobot::receive(double timeout_s) {
     if (n < 0) return newest;
     StatePacket p;
     // Only the robot's address, well-formed packets and a tick that moves forward count.
-    if (from != robot_ || decode(buffer, static_cast<size_t>(n), p, auth_) != PacketError::kNone || (have_tick_ && p.tick <= last_tick_)) {
+    if (from != robot_ || decode(buffer, static_cast<size_t>(n), p, auth_) != PacketError::kNone ||
+        (have_tick_ && p.tick <= last_tick_)) {
       ++rejected_;
       continue;
     }

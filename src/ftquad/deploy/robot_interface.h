@@ -19,10 +19,10 @@ struct RobotState {
   uint64_t tick = 0;
   RobotMode mode = RobotMode::kWaiting;
   std::array<double, kNumJoints> q{}, qdot{};
-  std::array<double, kNumJoints> tau_est{};         // N m, the motors' own estimate (not in ftquad's protocol)
-  std::array<double, 4> quat{1, 0, 0, 0};           // body to world (w, x, y, z)
-  std::array<double, 3> gyro{}, accel{};            // body frame
-  std::array<double, kNumFeet> foot_force{};        // N
+  std::array<double, kNumJoints> tau_est{};   // N m, the motors' own estimate (not in ftquad's protocol)
+  std::array<double, 4> quat{1, 0, 0, 0};     // body to world (w, x, y, z)
+  std::array<double, 3> gyro{}, accel{};      // body frame
+  std::array<double, kNumFeet> foot_force{};  // N
   std::array<bool, kNumFeet> contacts{};
   std::array<double, 3> position{}, velocity{};     // world frame odometry
   uint32_t command_seq = 0, rejected_commands = 0;  // the robot's count of commands it refused

@@ -39,17 +39,21 @@ std::optional<SafetyEvent> SafetySupervisor::find(const SafetyInputs& in) const 
   if (missed_ >= limits_.max_missed_deadlines)
     return SafetyEvent{"missed_deadlines", std::to_string(missed_) + " deadlines missed in a row"};
   if (!in.state) return SafetyEvent{"stale_state", "no state from the robot"};
-  if (in.obs && !all_finite(in.obs, kObsDim)) return SafetyEvent{"nan_observation", "non-finite value in the observation"};
-  if (in.action && !all_finite(in.action, kNumJoints)) return SafetyEvent{"nan_action", "non-finite value in the policy's action"};
+  if (in.obs && !all_finite(in.obs, kObsDim))
+    return SafetyEvent{"nan_observation", "non-finite value in the observation"};
+  if (in.action && !all_finite(in.action, kNumJoints))
+    return SafetyEvent{"nan_action", "non-finite value in the policy's action"};
   for (int j = 0; j < kNumJoints; ++j) {
     const double q = in.state->q[j];
     if (!(q >= info_.joint_lower[j] - limits_.joint_margin && q <= info_.joint_upper[j] + limits_.joint_margin))
       return SafetyEvent{"joint_limit", info_.joints[j] + " at " + std::to_string(q) + " rad, range [" +
-                                            std::to_string(info_.joint_lower[j]) + ", " + std::to_string(info_.joint_upper[j]) + "]"};
+                                            std::to_string(info_.joint_lower[j]) + ", " +
+                                            std::to_string(info_.joint_upper[j]) + "]"};
   }
   const double cos_tilt = -body_gravity(in.state->quat.data())[2];
   if (!(cos_tilt >= std::cos(limits_.max_tilt_deg * M_PI / 180)))
-    return SafetyEvent{"tilt", "base tilted " + std::to_string(std::acos(std::clamp(cos_tilt, -1.0, 1.0)) * 180 / M_PI) +
+    return SafetyEvent{"tilt", "base tilted " +
+                                   std::to_string(std::acos(std::clamp(cos_tilt, -1.0, 1.0)) * 180 / M_PI) +
                                    " deg (limit " + std::to_string(limits_.max_tilt_deg) + ")"};
   return std::nullopt;
 }

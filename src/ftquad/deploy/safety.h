@@ -14,19 +14,19 @@
 namespace ftquad::deploy {
 
 struct SafetyLimits {
-  double max_tilt_deg = 60;       // the policy's training termination by default
-  double joint_margin = 0.1;      // rad beyond the joint range (MuJoCo's and real limits give a little)
+  double max_tilt_deg = 60;   // the policy's training termination by default
+  double joint_margin = 0.1;  // rad beyond the joint range (MuJoCo's and real limits give a little)
   int max_stale_ticks = 3;
-  int max_missed_deadlines = 5;   // in a row
+  int max_missed_deadlines = 5;  // in a row
 };
 
 // One tick's inputs; `obs` and `action` may be null (no action in the start-up phase).
 struct SafetyInputs {
-  bool fresh = false;         // a new state packet arrived this tick
-  const RobotState* state = nullptr;  // the newest state (null before any)
-  const float* obs = nullptr;         // kObsDim
-  const float* action = nullptr;      // kNumJoints
-  bool missed_deadline = false;       // the previous tick finished late
+  bool fresh = false;                        // a new state packet arrived this tick
+  const RobotState* state = nullptr;         // the newest state (null before any)
+  const float* obs = nullptr;                // kObsDim
+  const float* action = nullptr;             // kNumJoints
+  bool missed_deadline = false;              // the previous tick finished late
   const SafetyEvent* robot_fault = nullptr;  // what the robot's link tripped on, if anything
 };
 

@@ -10,7 +10,8 @@ namespace ftquad::deploy {
 namespace {
 
 double checked_hz(double hz) {
-  if (!(hz >= 100 && hz <= 10000)) throw InputError("--physics-hz must be within 100..10000, got " + std::to_string(hz));
+  if (!(hz >= 100 && hz <= 10000))
+    throw InputError("--physics-hz must be within 100..10000, got " + std::to_string(hz));
   return hz;
 }
 
@@ -108,8 +109,10 @@ std::string SimRobot::refuse(const MotorCommand& c) const {
   const RobotIndex& r = scene_.robot();
   for (int j = 0; j < kNumJoints; ++j) {
     const std::string joint = spec_.robot.joints[j];
-    if (c.q[j] < r.range_lo[j] - kTargetMargin || c.q[j] > r.range_hi[j] + kTargetMargin) return "target of " + joint + " out of range";
-    if (!(c.kp[j] >= 0 && c.kp[j] <= kMaxKp) || !(c.kd[j] >= 0 && c.kd[j] <= kMaxKd)) return "gains of " + joint + " out of range";
+    if (c.q[j] < r.range_lo[j] - kTargetMargin || c.q[j] > r.range_hi[j] + kTargetMargin)
+      return "target of " + joint + " out of range";
+    if (!(c.kp[j] >= 0 && c.kp[j] <= kMaxKp) || !(c.kd[j] >= 0 && c.kd[j] <= kMaxKd))
+      return "gains of " + joint + " out of range";
     if (std::abs(c.qdot[j]) > kMaxQdot) return "velocity target of " + joint + " out of range";
     if (std::abs(c.tau[j]) > spec_.robot.torque_limits[j]) return "feed-forward torque of " + joint + " out of range";
   }

@@ -16,7 +16,8 @@ namespace {
 
 class Server {
  public:
-  Server(SimRobot& robot, const SimServerOptions& options) : robot_(robot), options_(options), socket_("127.0.0.1", options.port) {}
+  Server(SimRobot& robot, const SimServerOptions& options)
+      : robot_(robot), options_(options), socket_("127.0.0.1", options.port) {}
   int port() const { return socket_.port(); }
 
   // Reads every waiting datagram (waiting up to timeout_s for the first).

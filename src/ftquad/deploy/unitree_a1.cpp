@@ -115,7 +115,10 @@ float stick(float v) { return std::isfinite(v) ? std::clamp(v, -1.0f, 1.0f) : 0.
 
 int16_t to_fixed(float value, float scale) {
   const float scaled = std::trunc(value * scale);
-  if (!std::isfinite(scaled)) return std::isnan(scaled) ? 0 : scaled > 0 ? std::numeric_limits<int16_t>::max() : std::numeric_limits<int16_t>::min();
+  if (!std::isfinite(scaled))
+    return std::isnan(scaled) ? 0
+           : scaled > 0       ? std::numeric_limits<int16_t>::max()
+                              : std::numeric_limits<int16_t>::min();
   if (scaled >= std::numeric_limits<int16_t>::max()) return std::numeric_limits<int16_t>::max();
   if (scaled <= std::numeric_limits<int16_t>::min()) return std::numeric_limits<int16_t>::min();
   return static_cast<int16_t>(scaled);
@@ -131,11 +134,16 @@ std::array<uint8_t, kStateSize> encode(const LowState& s) {
 
 const char* wire_error_name(WireError e) {
   switch (e) {
-    case WireError::kNone: return "none";
-    case WireError::kSize: return "size";
-    case WireError::kCrc: return "crc";
-    case WireError::kLevel: return "level_flag";
-    case WireError::kNotFinite: return "not_finite";
+    case WireError::kNone:
+      return "none";
+    case WireError::kSize:
+      return "size";
+    case WireError::kCrc:
+      return "crc";
+    case WireError::kLevel:
+      return "level_flag";
+    case WireError::kNotFinite:
+      return "not_finite";
   }
   return "?";
 }
@@ -152,7 +160,8 @@ WireError decode(const uint8_t* data, size_t size, LowState& out) {
   LowState s;
   Reader r(data);
   state_fields(s, r);
-  if (!finite(s.imu.quaternion) || !finite(s.imu.gyroscope) || !finite(s.imu.accelerometer)) return WireError::kNotFinite;
+  if (!finite(s.imu.quaternion) || !finite(s.imu.gyroscope) || !finite(s.imu.accelerometer))
+    return WireError::kNotFinite;
   for (int m = 0; m < 12; ++m)
     if (!std::isfinite(s.motor[m].q) || !std::isfinite(s.motor[m].dq)) return WireError::kNotFinite;
   out = s;

@@ -88,8 +88,22 @@ uint32_t crc(const uint8_t* packet, size_t size);
 
 // The handheld remote, as it arrives in every state's wirelessRemote.
 enum Button : uint16_t {  // bit of the 16-bit field at bytes 2-3
-  kR1 = 1 << 0, kL1 = 1 << 1, kStart = 1 << 2, kSelect = 1 << 3, kR2 = 1 << 4, kL2 = 1 << 5, kF1 = 1 << 6, kF2 = 1 << 7,
-  kA = 1 << 8, kB = 1 << 9, kX = 1 << 10, kY = 1 << 11, kUp = 1 << 12, kRight = 1 << 13, kDown = 1 << 14, kLeft = 1 << 15,
+  kR1 = 1 << 0,
+  kL1 = 1 << 1,
+  kStart = 1 << 2,
+  kSelect = 1 << 3,
+  kR2 = 1 << 4,
+  kL2 = 1 << 5,
+  kF1 = 1 << 6,
+  kF2 = 1 << 7,
+  kA = 1 << 8,
+  kB = 1 << 9,
+  kX = 1 << 10,
+  kY = 1 << 11,
+  kUp = 1 << 12,
+  kRight = 1 << 13,
+  kDown = 1 << 14,
+  kLeft = 1 << 15,
 };
 struct Remote {
   uint16_t buttons = 0;

@@ -20,7 +20,8 @@ CommandSpec CommandSpec::from_config(const Config& cfg) {
                              {"zero_share", s.zero_share}});
   if (!(s.resample_s > 0)) throw InputError("config key 'task.commands.resample_s' must be positive");
   if (s.heading_gain < 0) throw InputError("config key 'task.commands.heading_gain' must not be negative");
-  if (!(s.zero_share >= 0 && s.zero_share <= 1)) throw InputError("config key 'task.commands.zero_share' must lie in [0, 1]");
+  if (!(s.zero_share >= 0 && s.zero_share <= 1))
+    throw InputError("config key 'task.commands.zero_share' must lie in [0, 1]");
   return s;
 }
 

@@ -16,11 +16,11 @@ using Command = std::array<double, kCommandDim>;
 struct CommandSpec {
   bool enabled{};
   std::pair<double, double> vx{}, vy{}, yaw_rate{};
-  double resample_s{};                   // s between draws
-  bool heading{};                        // true: the yaw rate follows a heading drawn from `heading_range`
+  double resample_s{};                        // s between draws
+  bool heading{};                             // true: the yaw rate follows a heading drawn from `heading_range`
   std::pair<double, double> heading_range{};  // rad, relative to the heading at the draw
-  double heading_gain{};                 // yaw rate per rad of heading error
-  double zero_share{};                   // share of draws that ask the robot to stand still
+  double heading_gain{};                      // yaw rate per rad of heading error
+  double zero_share{};                        // share of draws that ask the robot to stand still
 
   int dim() const { return enabled ? kCommandDim : 0; }  // floats the command adds to o_t and x_t
   static CommandSpec from_config(const Config& cfg);

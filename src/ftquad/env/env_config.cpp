@@ -15,7 +15,8 @@ ObsSpec ObsSpec::from_config(const Config& cfg) {
                    {"noise.q", s.noise_q},
                    {"noise.qdot", s.noise_qdot},
                    {"noise.gravity", s.noise_gravity}});
-  if (s.noise_q < 0 || s.noise_qdot < 0 || s.noise_gravity < 0) throw InputError("config keys 'obs.noise.*' must not be negative");
+  if (s.noise_q < 0 || s.noise_qdot < 0 || s.noise_gravity < 0)
+    throw InputError("config keys 'obs.noise.*' must not be negative");
   return s;
 }
 
@@ -37,7 +38,8 @@ TaskSpec TaskSpec::from_config(const Config& cfg) {
   if (!(s.physics_dt > 0)) throw InputError("config key 'env.physics_dt' must be positive");
   if (s.decimation < 1) throw InputError("config key 'env.decimation' must be at least 1");
   if (s.history < 1) throw InputError("config key 'env.history' must be at least 1");
-  if (s.max_episode_steps() < 1) throw InputError("config key 'env.episode_length_s' must cover at least one control step");
+  if (s.max_episode_steps() < 1)
+    throw InputError("config key 'env.episode_length_s' must cover at least one control step");
   return s;
 }
 

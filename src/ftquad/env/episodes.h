@@ -14,10 +14,10 @@
 namespace ftquad {
 
 struct EpisodeSetup {
-  int level = -1, column = -1;           // spawn tile (-1: the env's own draw)
+  int level = -1, column = -1;          // spawn tile (-1: the env's own draw)
   std::vector<FailureEvent> failures;   // pinned failures (empty: the env's schedule or draw)
-  double end_time = 20;                  // s, the last moment of the episode
-  std::optional<CommandState> command;   // pinned command (task.commands on; none: the env's draw)
+  double end_time = 20;                 // s, the last moment of the episode
+  std::optional<CommandState> command;  // pinned command (task.commands on; none: the env's draw)
 };
 
 // Writes the actions of every env of `env` (num_envs x action_dim, row-major) for its

@@ -9,9 +9,12 @@ namespace ftquad {
 
 const char* failure_kind_name(FailureKind kind) {
   switch (kind) {
-    case FailureKind::kLock: return "lock";
-    case FailureKind::kFreeSwing: return "free_swing";
-    case FailureKind::kSoftLock: return "softlock";
+    case FailureKind::kLock:
+      return "lock";
+    case FailureKind::kFreeSwing:
+      return "free_swing";
+    case FailureKind::kSoftLock:
+      return "softlock";
   }
   return "";
 }
@@ -86,12 +89,14 @@ FailureSpec FailureSpec::from_config(const Config& cfg, const RobotSpec& robot) 
     throw InputError("config key 'failure.count': " + std::to_string(s.count) + " is outside 1.." +
                      std::to_string(max_count) + " for placement '" + placement + "'");
   for (const double p : {s.free_swing_probability, s.softlock_probability})
-    if (!(p >= 0 && p <= 1)) throw InputError("config keys 'failure.free_swing_probability' and '.softlock_probability' must lie in [0, 1]");
+    if (!(p >= 0 && p <= 1))
+      throw InputError("config keys 'failure.free_swing_probability' and '.softlock_probability' must lie in [0, 1]");
   const auto solref = cfg.nums("failure.lock_solref", 2);
   const auto solimp = cfg.nums("failure.lock_solimp", 5);
   std::copy(solref.begin(), solref.end(), s.lock_solref.begin());
   std::copy(solimp.begin(), solimp.end(), s.lock_solimp.begin());
-  if (s.time_min < 0 || s.theta_max < 0) throw InputError("config keys 'failure.time' and 'failure.theta_max' must not be negative");
+  if (s.time_min < 0 || s.theta_max < 0)
+    throw InputError("config keys 'failure.time' and 'failure.theta_max' must not be negative");
 
   const YAML::Node schedule = cfg.node("failure.schedule");
   if (!schedule.IsSequence()) throw InputError("config key 'failure.schedule' must be a list");
@@ -106,12 +111,15 @@ FailureSpec FailureSpec::from_config(const Config& cfg, const RobotSpec& robot) 
         else if (key == "time") e.time = kv.second.as<double>();
         else if (key == "tolerance") e.tolerance = kv.second.as<double>();
         else if (key == "kind") e.kind = parse_failure_kind(kv.second.as<std::string>());
-        else throw InputError("config key 'failure.schedule': unknown entry key '" + key + "' (joint, time, tolerance, kind)");
+        else
+          throw InputError("config key 'failure.schedule': unknown entry key '" + key +
+                           "' (joint, time, tolerance, kind)");
       } catch (const YAML::Exception&) {
         throw InputError("config key 'failure.schedule': bad value for '" + key + "'");
       }
     }
-    if (!entry["joint"] || !entry["time"]) throw InputError("config key 'failure.schedule': each entry needs 'joint' and 'time'");
+    if (!entry["joint"] || !entry["time"])
+      throw InputError("config key 'failure.schedule': each entry needs 'joint' and 'time'");
     s.schedule.push_back(e);
   }
   if (s.schedule.size() > static_cast<size_t>(FailureState::kMax))

@@ -31,14 +31,14 @@ struct FailureEvent {
 };
 
 struct FailureSpec {
-  bool enabled{};                // FailureEnv (true) or BaseEnv (false): random failures each episode
+  bool enabled{};                 // FailureEnv (true) or BaseEnv (false): random failures each episode
   double time_min{}, time_max{};  // T_f range, s
   double theta_max{};             // std of theta_tol, rad
   int count{};                    // joints failing together
   Placement placement{};
-  double free_swing_probability{};  // chance that a sampled failure swings free instead of locking
-  double softlock_probability{};    // chance that a sampled lock is a softlock (0: the paper's hardlocks)
-  std::array<double, 2> lock_solref{}; // stiffer limit for a locked joint (MuJoCo's default is soft)
+  double free_swing_probability{};      // chance that a sampled failure swings free instead of locking
+  double softlock_probability{};        // chance that a sampled lock is a softlock (0: the paper's hardlocks)
+  std::array<double, 2> lock_solref{};  // stiffer limit for a locked joint (MuJoCo's default is soft)
   std::array<double, 5> lock_solimp{};
   std::vector<FailureEvent> schedule;  // when non-empty, used every episode instead of sampling
 

@@ -12,8 +12,10 @@ void build_observation(const ObsSpec& spec, const std::array<double, kNumJoints>
   float* o = out;
   for (int j = 0; j < kNumJoints; ++j)
     *o++ = static_cast<float>(spec.scale_q * (s.q[j] - default_pose[j] + noise(spec.noise_q)));
-  for (int j = 0; j < kNumJoints; ++j) *o++ = static_cast<float>(spec.scale_qdot * (s.qdot[j] + noise(spec.noise_qdot)));
-  for (int k = 0; k < 2; ++k) *o++ = static_cast<float>(spec.scale_gravity * (s.gravity[k] + noise(spec.noise_gravity)));
+  for (int j = 0; j < kNumJoints; ++j)
+    *o++ = static_cast<float>(spec.scale_qdot * (s.qdot[j] + noise(spec.noise_qdot)));
+  for (int k = 0; k < 2; ++k)
+    *o++ = static_cast<float>(spec.scale_gravity * (s.gravity[k] + noise(spec.noise_gravity)));
   for (int f = 0; f < kNumFeet; ++f) *o++ = s.contacts[f] ? 1.0f : 0.0f;
   for (int j = 0; j < kNumJoints; ++j) *o++ = static_cast<float>(spec.scale_action * s.last_action[j]);
   if (s.command)

@@ -11,12 +11,12 @@ namespace ftquad {
 
 // What a robot measures, in the robot's joint order.
 struct MeasuredState {
-  const double* q;                          // kNumJoints joint angles, rad
-  const double* qdot;                       // kNumJoints joint velocities, rad/s
-  std::array<double, 3> gravity;            // unit gravity direction in the body frame
+  const double* q;                // kNumJoints joint angles, rad
+  const double* qdot;             // kNumJoints joint velocities, rad/s
+  std::array<double, 3> gravity;  // unit gravity direction in the body frame
   const std::array<bool, kNumFeet>& contacts;
-  const float* last_action;                 // kNumJoints raw policy outputs of the previous step
-  const double* command = nullptr;          // kCommandDim (vx, vy, yaw rate), or none
+  const float* last_action;         // kNumJoints raw policy outputs of the previous step
+  const double* command = nullptr;  // kCommandDim (vx, vy, yaw rate), or none
 };
 
 // Writes o_t (kObsDim floats, then the command's kCommandDim where the state has one,

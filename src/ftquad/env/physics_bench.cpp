@@ -50,8 +50,8 @@ const char* ground_pair(const RobotIndex& r, int robot_geom) {
 
 // Replays `steps` control steps of `torques` from the states in `start`, one env after
 // another with MuJoCo's timers on, and sums each terrain type's figures.
-std::vector<PhysicsBreakdown> breakdown(const VecEnv& env, const std::vector<DataPtr>& start, const std::vector<float>& torques,
-                                        long steps) {
+std::vector<PhysicsBreakdown> breakdown(const VecEnv& env, const std::vector<DataPtr>& start,
+                                        const std::vector<float>& torques, long steps) {
   const int n = env.num_envs(), decimation = env.spec().task.decimation;
   const mjModel* m = env.scene().model();
   const RobotIndex& robot = env.scene().robot();

@@ -17,7 +17,7 @@ struct PhysicsBreakdown {
   long steps = 0;
   std::map<std::string, double> us_per_step;  // step, and its stages (collision, constraint_solver, ...)
   double contacts = 0, constraints = 0, solver_iterations = 0;  // per step
-  std::map<std::string, double> contacts_by_pair;  // per step, e.g. "foot-heightfield"
+  std::map<std::string, double> contacts_by_pair;               // per step, e.g. "foot-heightfield"
 };
 
 struct EnvBenchResult {

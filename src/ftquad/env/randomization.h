@@ -31,11 +31,11 @@ struct RandomizationSpec {
 // randomised but kept out of d, as an unobserved disturbance.
 struct DomainParams {
   static constexpr int kDim = 16;
-  double payload_mass = 0;                  // kg added to the trunk
-  std::array<double, 2> payload_com{};      // m, shift of the trunk COM in its frame (x, y)
+  double payload_mass = 0;                          // kg added to the trunk
+  std::array<double, 2> payload_com{};              // m, shift of the trunk COM in its frame (x, y)
   std::array<double, kNumJoints> motor_strength{};  // multiplies every motor's torque
-  double friction = 1;                      // sliding friction of every geom
-  double link_mass_scale = 1;               // scales mass and inertia of every leg link
+  double friction = 1;                              // sliding friction of every geom
+  double link_mass_scale = 1;                       // scales mass and inertia of every leg link
 
   static DomainParams nominal(const RandomizationSpec& spec);
   static DomainParams sample(const RandomizationSpec& spec, Rng& rng);

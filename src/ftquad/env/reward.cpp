@@ -32,11 +32,13 @@ const Term kTerms[] = {
        const double vx = in.lin_vel[0], v = s.target_velocity;
        return std::min(vx, v) - s.overspeed_slope * std::max(vx - v, 0.0);
      }},
-    {"lateral_velocity", [](const RewardSpec&, const RewardInputs& in, double) { return in.lin_vel[1] * in.lin_vel[1]; }},
+    {"lateral_velocity",
+     [](const RewardSpec&, const RewardInputs& in, double) { return in.lin_vel[1] * in.lin_vel[1]; }},
     {"yaw_rate", [](const RewardSpec&, const RewardInputs& in, double) { return in.ang_vel[2] * in.ang_vel[2]; }},
-    {"vertical_velocity", [](const RewardSpec&, const RewardInputs& in, double) { return in.lin_vel[2] * in.lin_vel[2]; }},
-    {"angular_velocity_xy",
-     [](const RewardSpec&, const RewardInputs& in, double) { return in.ang_vel[0] * in.ang_vel[0] + in.ang_vel[1] * in.ang_vel[1]; }},
+    {"vertical_velocity",
+     [](const RewardSpec&, const RewardInputs& in, double) { return in.lin_vel[2] * in.lin_vel[2]; }},
+    {"angular_velocity_xy", [](const RewardSpec&, const RewardInputs& in,
+                               double) { return in.ang_vel[0] * in.ang_vel[0] + in.ang_vel[1] * in.ang_vel[1]; }},
     // sum qddot^2, the control-rate finite difference
     {"joint_acceleration",
      [](const RewardSpec&, const RewardInputs& in, double dt) {
@@ -64,7 +66,8 @@ const Term kTerms[] = {
     {"command_tracking",
      [](const RewardSpec& s, const RewardInputs& in, double) {
        const Command& c = in.command;
-       const double linear = std::hypot(in.lin_vel[0] - c[0], in.lin_vel[1] - c[1]) / std::max(std::hypot(c[0], c[1]), s.floor_linear);
+       const double linear =
+           std::hypot(in.lin_vel[0] - c[0], in.lin_vel[1] - c[1]) / std::max(std::hypot(c[0], c[1]), s.floor_linear);
        const double yaw = std::abs(in.ang_vel[2] - c[2]) / std::max(std::abs(c[2]), s.floor_yaw_rate);
        return 1 - std::hypot(linear, yaw);
      }},

@@ -50,11 +50,14 @@ struct TempDir {
 // childclass above it, else "main") is the foot. Unnamed, it gets BODY/CLASS as its name in
 // the saved model; `feet` gets the name each foot resolves by.
 void resolve_class_feet(const std::string& xml_path, std::vector<std::string>& feet) {
-  if (std::none_of(feet.begin(), feet.end(), [](const std::string& f) { return f.find('/') != std::string::npos; })) return;
+  if (std::none_of(feet.begin(), feet.end(), [](const std::string& f) { return f.find('/') != std::string::npos; }))
+    return;
   tinyxml2::XMLDocument doc;
-  if (doc.LoadFile(xml_path.c_str()) != tinyxml2::XML_SUCCESS) throw InputError("cannot read the robot model back to find its feet");
+  if (doc.LoadFile(xml_path.c_str()) != tinyxml2::XML_SUCCESS)
+    throw InputError("cannot read the robot model back to find its feet");
   std::vector<std::pair<tinyxml2::XMLElement*, std::string>> bodies;  // with the class their geoms default to
-  std::function<void(tinyxml2::XMLElement*, const std::string&)> walk = [&](tinyxml2::XMLElement* e, const std::string& cls) {
+  std::function<void(tinyxml2::XMLElement*, const std::string&)> walk = [&](tinyxml2::XMLElement* e,
+                                                                            const std::string& cls) {
     for (auto* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) {
       const std::string tag = c->Name();
       if (tag == "default" || tag == "asset") continue;
@@ -68,19 +71,21 @@ void resolve_class_feet(const std::string& xml_path, std::vector<std::string>& f
     const auto at = foot.find('/');
     if (at == std::string::npos) continue;
     const std::string body = foot.substr(0, at), cls = foot.substr(at + 1);
-    const auto b = std::find_if(bodies.begin(), bodies.end(),
-                                [&](const auto& x) { return x.first->Attribute("name") && body == x.first->Attribute("name"); });
+    const auto b = std::find_if(bodies.begin(), bodies.end(), [&](const auto& x) {
+      return x.first->Attribute("name") && body == x.first->Attribute("name");
+    });
     if (b == bodies.end()) throw InputError("foot '" + foot + "': the robot model has no body '" + body + "'");
     std::vector<tinyxml2::XMLElement*> geoms;
     for (auto* g = b->first->FirstChildElement("geom"); g; g = g->NextSiblingElement("geom"))
       if (cls == (g->Attribute("class") ? g->Attribute("class") : b->second)) geoms.push_back(g);
     if (geoms.size() != 1)
-      throw InputError("foot '" + foot + "': body '" + body + "' has " + std::to_string(geoms.size()) + " geoms of class '" + cls +
-                       "' (a foot given as BODY/CLASS needs exactly one)");
+      throw InputError("foot '" + foot + "': body '" + body + "' has " + std::to_string(geoms.size()) +
+                       " geoms of class '" + cls + "' (a foot given as BODY/CLASS needs exactly one)");
     if (!geoms[0]->Attribute("name")) geoms[0]->SetAttribute("name", foot.c_str());
     foot = geoms[0]->Attribute("name");
   }
-  if (doc.SaveFile(xml_path.c_str()) != tinyxml2::XML_SUCCESS) throw InputError("cannot write the robot model's foot names");
+  if (doc.SaveFile(xml_path.c_str()) != tinyxml2::XML_SUCCESS)
+    throw InputError("cannot write the robot model's foot names");
 }
 
 // An attribute of a geom as MJCF resolves it: its own, else its class's default (its class
@@ -116,7 +121,8 @@ class GeomDefaults {
   void add(tinyxml2::XMLElement* d, const char* parent) {
     const std::string name = d->Attribute("class") ? d->Attribute("class") : "main";
     classes_[name] = {d, parent ? parent : ""};
-    for (auto* c = d->FirstChildElement("default"); c; c = c->NextSiblingElement("default")) add(c, classes_.find(name)->first.c_str());
+    for (auto* c = d->FirstChildElement("default"); c; c = c->NextSiblingElement("default"))
+      add(c, classes_.find(name)->first.c_str());
   }
   std::map<std::string, Class> classes_;
 };
@@ -151,7 +157,10 @@ std::string without_missing_visual_meshes(const std::string& model, const fs::pa
       if (tag == "default" || tag == "asset") continue;
       const char* mesh = tag == "geom" ? defaults.attribute(c, "mesh") : nullptr;
       if (mesh && missing.count(mesh)) {
-        auto zero = [&](const char* a) { const char* v = defaults.attribute(c, a); return v && std::string(v) == "0"; };
+        auto zero = [&](const char* a) {
+          const char* v = defaults.attribute(c, a);
+          return v && std::string(v) == "0";
+        };
         if (!zero("contype") || !zero("conaffinity"))
           throw InputError("robot model '" + model + "': mesh file '" + (meshdir / missing[mesh]).string() +
                            "' is missing, and a geom that collides uses it (only meshes for looks can be skipped)");
@@ -173,10 +182,13 @@ std::string without_missing_visual_meshes(const std::string& model, const fs::pa
   auto* compiler = root->FirstChildElement("compiler");
   if (!compiler) compiler = root->InsertNewChildElement("compiler");
   compiler->SetAttribute("meshdir", meshdir.string().c_str());
-  compiler->SetAttribute("texturedir", (compiler->Attribute("texturedir") ? base / compiler->Attribute("texturedir") : base).string().c_str());
+  compiler->SetAttribute(
+      "texturedir",
+      (compiler->Attribute("texturedir") ? base / compiler->Attribute("texturedir") : base).string().c_str());
   compiler->DeleteAttribute("assetdir");
   const std::string copy = (dir / "robot_without_missing_meshes.xml").string();
-  if (doc.SaveFile(copy.c_str()) != tinyxml2::XML_SUCCESS) throw InputError("cannot write a copy of robot model '" + model + "'");
+  if (doc.SaveFile(copy.c_str()) != tinyxml2::XML_SUCCESS)
+    throw InputError("cannot write a copy of robot model '" + model + "'");
   static std::set<std::string> noted;
   if (noted.insert(model).second)
     std::cerr << "ftquad: robot model '" << model << "': " << dropped.size() << " geoms for looks skipped, their "
@@ -202,9 +214,12 @@ std::string terrain_xml(const Terrain& terrain, float* lo_out, float* range_out)
   *range_out = range;
   // A checker ground (0.5 m squares, so motion shows) and a sky: textures only, which the
   // physics never reads.
-  xml << "<asset><texture name=\"ftquad_sky\" type=\"skybox\" builtin=\"gradient\" rgb1=\"0.55 0.72 0.9\" rgb2=\"0.93 0.96 1\" "
-         "width=\"64\" height=\"64\"/><texture name=\"ftquad_ground\" type=\"2d\" builtin=\"checker\" rgb1=\"0.66 0.7 0.74\" "
-         "rgb2=\"0.47 0.51 0.55\" width=\"128\" height=\"128\"/><material name=\"ftquad_ground\" texture=\"ftquad_ground\" "
+  xml << "<asset><texture name=\"ftquad_sky\" type=\"skybox\" builtin=\"gradient\" rgb1=\"0.55 0.72 0.9\" rgb2=\"0.93 "
+         "0.96 1\" "
+         "width=\"64\" height=\"64\"/><texture name=\"ftquad_ground\" type=\"2d\" builtin=\"checker\" rgb1=\"0.66 0.7 "
+         "0.74\" "
+         "rgb2=\"0.47 0.51 0.55\" width=\"128\" height=\"128\"/><material name=\"ftquad_ground\" "
+         "texture=\"ftquad_ground\" "
          "texrepeat=\"1 1\" texuniform=\"true\"/></asset>";
   const char* geom_common = "contype=\"1\" conaffinity=\"1\" condim=\"3\" material=\"ftquad_ground\"";
   if (terrain.is_flat()) {
@@ -214,8 +229,8 @@ std::string terrain_xml(const Terrain& terrain, float* lo_out, float* range_out)
   const double res = terrain.spec().resolution;
   const double half_x = 0.5 * (terrain.nx() - 1) * res, half_y = 0.5 * (terrain.ny() - 1) * res;
   const auto o = terrain.origin();
-  xml << "<asset><hfield name=\"terrain\" nrow=\"" << terrain.ny() << "\" ncol=\"" << terrain.nx() << "\" size=\"" << half_x
-      << " " << half_y << " " << range << " 1\"/></asset>"
+  xml << "<asset><hfield name=\"terrain\" nrow=\"" << terrain.ny() << "\" ncol=\"" << terrain.nx() << "\" size=\""
+      << half_x << " " << half_y << " " << range << " 1\"/></asset>"
       << "<worldbody><geom name=\"terrain\" type=\"hfield\" hfield=\"terrain\" pos=\"" << o[0] + half_x << " "
       << o[1] + half_y << " " << lo << "\" " << geom_common << "/></worldbody>";
   return xml.str();
@@ -224,7 +239,8 @@ std::string terrain_xml(const Terrain& terrain, float* lo_out, float* range_out)
 }  // namespace
 
 Scene::Scene(const RobotSpec& robot, const Terrain& terrain, double physics_dt) {
-  if (!fs::exists(robot.model)) throw InputError("robot model '" + robot.model + "' (config key 'robot.model') does not exist");
+  if (!fs::exists(robot.model))
+    throw InputError("robot model '" + robot.model + "' (config key 'robot.model') does not exist");
   RobotSpec resolved = robot;  // feet as the compiled model names them
   install_mujoco_handlers();
   TempDir dir;
@@ -243,15 +259,17 @@ Scene::Scene(const RobotSpec& robot, const Terrain& terrain, double physics_dt) 
     // stack per mjData that mj_resetData clears on every reset. A quadruped on rough ground
     // was seen using at most 18 contacts and 72 rows; overflowing only drops contacts.
     std::ofstream(scene_xml) << "<mujoco model=\"ftquad_scene\"><include file=\"robot.xml\"/>"
-                             << "<size njmax=\"" << kMaxConstraintRows << "\" nconmax=\"" << kMaxContacts << "\" nstack=\"" << kStack << "\"/>"
-                             << terrain_xml(terrain, &lo, &range) << "</mujoco>\n";
+                             << "<size njmax=\"" << kMaxConstraintRows << "\" nconmax=\"" << kMaxContacts
+                             << "\" nstack=\"" << kStack << "\"/>" << terrain_xml(terrain, &lo, &range)
+                             << "</mujoco>\n";
     model_ = load(scene_xml, "scene for robot model");
     // Said once per process and actuator: every env of a run loads the same model.
     static std::set<std::string> noted;
     for (const JointDrive& d : make_torque_drives(model_.get(), robot))
       if (d.converted && noted.insert(robot.model + "/" + d.actuator).second)
-        std::cerr << "ftquad: robot model '" << robot.model << "': actuator '" << d.actuator << "' on joint '" << d.joint
-                  << "' is a " << d.found << "; made a torque motor (gain 1, no bias, gear 1), as ftquad's PD writes torques\n";
+        std::cerr << "ftquad: robot model '" << robot.model << "': actuator '" << d.actuator << "' on joint '"
+                  << d.joint << "' is a " << d.found
+                  << "; made a torque motor (gain 1, no bias, gear 1), as ftquad's PD writes torques\n";
   }
   model_->opt.timestep = physics_dt;
   if (!terrain.is_flat()) {

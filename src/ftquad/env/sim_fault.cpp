@@ -26,14 +26,22 @@ void quiet_warning(const char*) {}
 
 const char* sim_fault_name(SimFault f) {
   switch (f) {
-    case SimFault::kNonFiniteAction: return "non_finite_action";
-    case SimFault::kNonFiniteState: return "non_finite_state";
-    case SimFault::kBadState: return "bad_state_reset_by_mujoco";
-    case SimFault::kSingularInertia: return "singular_inertia";
-    case SimFault::kContactsFull: return "contacts_full";
-    case SimFault::kConstraintsFull: return "constraints_full";
-    case SimFault::kMujocoError: return "mujoco_error";
-    case SimFault::kCount: break;
+    case SimFault::kNonFiniteAction:
+      return "non_finite_action";
+    case SimFault::kNonFiniteState:
+      return "non_finite_state";
+    case SimFault::kBadState:
+      return "bad_state_reset_by_mujoco";
+    case SimFault::kSingularInertia:
+      return "singular_inertia";
+    case SimFault::kContactsFull:
+      return "contacts_full";
+    case SimFault::kConstraintsFull:
+      return "constraints_full";
+    case SimFault::kMujocoError:
+      return "mujoco_error";
+    case SimFault::kCount:
+      break;
   }
   return "?";
 }

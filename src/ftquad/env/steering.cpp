@@ -13,13 +13,27 @@ Command clamp_command(const CommandSpec& spec, const Command& c) {
 Command steer(const CommandSpec& spec, const Command& c, Steer s) {
   Command next = c;
   switch (s) {
-    case Steer::kFaster: next[0] += kVxStep; break;
-    case Steer::kSlower: next[0] -= kVxStep; break;
-    case Steer::kLeft: next[1] += kVyStep; break;
-    case Steer::kRight: next[1] -= kVyStep; break;
-    case Steer::kTurnLeft: next[2] += kYawStep; break;
-    case Steer::kTurnRight: next[2] -= kYawStep; break;
-    case Steer::kStop: next = {0, 0, 0}; break;
+    case Steer::kFaster:
+      next[0] += kVxStep;
+      break;
+    case Steer::kSlower:
+      next[0] -= kVxStep;
+      break;
+    case Steer::kLeft:
+      next[1] += kVyStep;
+      break;
+    case Steer::kRight:
+      next[1] -= kVyStep;
+      break;
+    case Steer::kTurnLeft:
+      next[2] += kYawStep;
+      break;
+    case Steer::kTurnRight:
+      next[2] -= kYawStep;
+      break;
+    case Steer::kStop:
+      next = {0, 0, 0};
+      break;
   }
   return clamp_command(spec, next);
 }

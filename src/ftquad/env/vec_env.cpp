@@ -13,7 +13,7 @@ namespace {
 // Base orientation and velocities from the free joint (MuJoCo: linear velocity in the world
 // frame, angular velocity in the body frame).
 struct BaseState {
-  mjtNum rot[9];  // body to world, row-major
+  mjtNum rot[9];                               // body to world, row-major
   std::array<double, 3> lin_vel{}, ang_vel{};  // body frame
   std::array<double, 3> gravity{};             // unit gravity direction, body frame
   double x = 0, y = 0, z = 0, yaw = 0;
@@ -49,7 +49,8 @@ VecEnv::VecEnv(const EnvSpec& spec, int num_envs, int threads, unsigned long see
       baseline_(scene_.model(), scene_.robot()),
       pool_(threads),
       obs_dim_(::ftquad::obs_dim(spec.task.commands)),
-      resample_steps_(std::max(1, static_cast<int>(std::lround(spec.task.commands.resample_s / spec.task.control_dt())))) {
+      resample_steps_(
+          std::max(1, static_cast<int>(std::lround(spec.task.commands.resample_s / spec.task.control_dt())))) {
   if (num_envs < 1) throw InputError("env count must be at least 1, got " + std::to_string(num_envs));
   for (int w = 0; w < threads; ++w) worker_models_.push_back(scene_.copy_model());
   envs_.resize(num_envs);
@@ -78,7 +79,8 @@ HistoryView VecEnv::history() const {
   const int h = spec_.task.history;
   // Each observation is written to ring slots p and p + H, so slots p+1 .. p+H always
   // hold the window oldest first, contiguous, with no copy of the window per step.
-  return {history_.data() + static_cast<size_t>(history_head_ + 1) * obs_dim_, 2L * h * obs_dim_, obs_dim_, h, obs_dim_};
+  return {history_.data() + static_cast<size_t>(history_head_ + 1) * obs_dim_, 2L * h * obs_dim_, obs_dim_, h,
+          obs_dim_};
 }
 
 void VecEnv::set_tile(int env, int level, int column) {
@@ -110,7 +112,8 @@ void VecEnv::stagger_episodes() {
 void VecEnv::step(const float* actions) {
   history_head_ = (history_head_ + 1) % spec_.task.history;
   pool_.parallel_for(num_envs_, [this, actions](int begin, int end, int worker) {
-    for (int i = begin; i < end; ++i) step_env(i, worker_models_[worker].get(), actions + static_cast<size_t>(i) * kNumJoints);
+    for (int i = begin; i < end; ++i)
+      step_env(i, worker_models_[worker].get(), actions + static_cast<size_t>(i) * kNumJoints);
   });
 }
 
@@ -123,7 +126,8 @@ SimFaultCounts VecEnv::sim_faults() const {
 
 void VecEnv::add_failure(int env, const FailureEvent& e) {
   FailureState& f = envs_[env].failures;
-  if (f.count >= FailureState::kMax) throw InputError("at most " + std::to_string(FailureState::kMax) + " failures at once");
+  if (f.count >= FailureState::kMax)
+    throw InputError("at most " + std::to_string(FailureState::kMax) + " failures at once");
   f.events[f.count] = e;
   f.active[f.count] = false;
   ++f.count;
@@ -235,9 +239,9 @@ void VecEnv::step_env(int i, mjModel* m, const float* action) {
     }
   }
   if (!fault)
-    reward_[i] = compute_reward(spec_.reward, in, task.control_dt(), reward_terms_.data() + static_cast<size_t>(i) * kNumRewardTerms);
-  else
-    clear_reward(i);
+    reward_[i] = compute_reward(spec_.reward, in, task.control_dt(),
+                                reward_terms_.data() + static_cast<size_t>(i) * kNumRewardTerms);
+  else clear_reward(i);
   e.qdot_prev = in.qdot;
   std::copy(action, action + kNumJoints, e.last_action.begin());
   e.episode_return += reward_[i];
@@ -321,7 +325,8 @@ void VecEnv::write_observation(int i, bool fill_history) {
     qdot[j] = d->qvel[r.dof[j]];
   }
   float* o = obs_.data() + static_cast<size_t>(i) * obs_dim_;
-  build_observation(os, spec_.robot.default_pose, {q, qdot, base.gravity, e.contact, e.last_action.data(), command}, &e.rng, o);
+  build_observation(os, spec_.robot.default_pose, {q, qdot, base.gravity, e.contact, e.last_action.data(), command},
+                    &e.rng, o);
 
   const int h = spec_.task.history;
   float* ring = history_.data() + static_cast<size_t>(i) * 2 * h * obs_dim_;

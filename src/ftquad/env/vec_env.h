@@ -39,20 +39,20 @@ class VecEnv {
   const Scene& scene() const { return scene_; }
   const Terrain& terrain() const { return terrain_; }
 
-  void reset();                      // every env
-  void step(const float* actions);   // [N, 12], raw policy outputs
+  void reset();                     // every env
+  void step(const float* actions);  // [N, 12], raw policy outputs
   // Gives each env's current episode a random time limit in [1, max] steps, so time-outs
   // spread over iterations instead of arriving together (later episodes run the full length).
   void stagger_episodes();
 
-  const float* obs() const { return obs_.data(); }                // [N, obs_dim]
-  HistoryView history() const;                                     // [N, H, obs_dim]
-  const float* privileged() const { return privileged_.data(); }  // [N, privileged_dim]
-  const float* reward() const { return reward_.data(); }          // [N]
-  const uint8_t* done() const { return done_.data(); }            // [N] terminated or timed out
-  const uint8_t* timeout() const { return timeout_.data(); }      // [N] ended by the time limit only
+  const float* obs() const { return obs_.data(); }                    // [N, obs_dim]
+  HistoryView history() const;                                        // [N, H, obs_dim]
+  const float* privileged() const { return privileged_.data(); }      // [N, privileged_dim]
+  const float* reward() const { return reward_.data(); }              // [N]
+  const uint8_t* done() const { return done_.data(); }                // [N] terminated or timed out
+  const uint8_t* timeout() const { return timeout_.data(); }          // [N] ended by the time limit only
   const float* reward_terms() const { return reward_terms_.data(); }  // [N, kNumRewardTerms]
-  const float* torques() const { return torques_.data(); }        // [N, 12] of the last substep
+  const float* torques() const { return torques_.data(); }            // [N, 12] of the last substep
   // [N] forward velocity of the step just taken (world frame, along the heading), m/s.
   const float* forward_velocity() const { return step_velocity_.data(); }
   // Where done: the return, length (control steps) and mean forward velocity (world frame,

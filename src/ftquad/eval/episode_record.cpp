@@ -103,9 +103,9 @@ class Recorder : public SumsWatcher {
 
 }  // namespace
 
-std::vector<EpisodeRecord> record_episodes(const Actor& act, const EnvSpec& spec, const std::vector<EpisodeSetup>& setups,
-                                           int threads, unsigned long seed, EpisodeRunStats* stats,
-                                           const StepObserver& observe) {
+std::vector<EpisodeRecord> record_episodes(const Actor& act, const EnvSpec& spec,
+                                           const std::vector<EpisodeSetup>& setups, int threads, unsigned long seed,
+                                           EpisodeRunStats* stats, const StepObserver& observe) {
   Recorder recorder(setups.size());
   run_episodes(act, spec, setups, threads, seed, recorder, stats, observe);
   return std::move(recorder.records());

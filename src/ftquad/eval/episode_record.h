@@ -9,9 +9,9 @@
 namespace ftquad::eval {
 
 struct EpisodeRecord {
-  double failure_time = -1;  // s, when the first failure fired or was due (-1: none)
-  double fall_time = -1;     // s, -1 while still up at end_time
-  double ret = 0;            // return of the episode's steps
+  double failure_time = -1;                        // s, when the first failure fired or was due (-1: none)
+  double fall_time = -1;                           // s, -1 while still up at end_time
+  double ret = 0;                                  // return of the episode's steps
   int steps_before = 0, steps_after = 0;           // alive control steps before / from the failure
   double velocity_before = 0, velocity_after = 0;  // m/s, mean forward velocity over those steps
   // Mean |measured - commanded| of vx, vy (m/s, body frame) and the yaw rate (rad/s) over
@@ -27,8 +27,8 @@ struct EpisodeRecord {
 };
 
 // run_episodes with `act`, recording every episode.
-std::vector<EpisodeRecord> record_episodes(const Actor& act, const EnvSpec& spec, const std::vector<EpisodeSetup>& setups,
-                                           int threads, unsigned long seed, EpisodeRunStats* stats = nullptr,
-                                           const StepObserver& observe = {});
+std::vector<EpisodeRecord> record_episodes(const Actor& act, const EnvSpec& spec,
+                                           const std::vector<EpisodeSetup>& setups, int threads, unsigned long seed,
+                                           EpisodeRunStats* stats = nullptr, const StepObserver& observe = {});
 
 }  // namespace ftquad::eval

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <sstream>
 
-#include "ftquad/eval/svg.h"
 #include "ftquad/eval/episode_record.h"
+#include "ftquad/eval/svg.h"
 
 namespace ftquad::eval {
 
@@ -35,8 +35,9 @@ GaitTrace record_gait(const EvaluatedAgent& agent, Config env_cfg, const Failure
   trace.dt = spec.task.control_dt();
   for (int f : order) trace.feet.push_back(spec.robot.feet[f].substr(0, spec.robot.feet[f].find('_')));
   trace.failure_time = failure.time;
-  trace.failure = spec.robot.joints[failure.joint] + " " + failure_kind_name(failure.kind) +
-                  (failure.kind == FailureKind::kFreeSwing ? "" : " (tol " + fmt(std::abs(failure.tolerance)) + " rad)");
+  trace.failure =
+      spec.robot.joints[failure.joint] + " " + failure_kind_name(failure.kind) +
+      (failure.kind == FailureKind::kFreeSwing ? "" : " (tol " + fmt(std::abs(failure.tolerance)) + " rad)");
   EpisodeSetup setup;
   setup.level = 0;
   setup.column = 0;
@@ -65,8 +66,8 @@ std::string gait_svg(const GaitTrace& t, const std::string& title) {
       << "</text>\n";
   for (size_t f = 0; f < t.feet.size(); ++f) {
     const int y = top + row * static_cast<int>(f);
-    svg << "<text x=\"" << left - 6 << "\" y=\"" << y + row / 2 + 4 << "\" text-anchor=\"end\">" << xml_escape(t.feet[f])
-        << "</text>\n";
+    svg << "<text x=\"" << left - 6 << "\" y=\"" << y + row / 2 + 4 << "\" text-anchor=\"end\">"
+        << xml_escape(t.feet[f]) << "</text>\n";
     // One bar per run of contact steps.
     for (size_t k = 0; k < t.contacts.size();) {
       if (!t.contacts[k][f]) {
@@ -75,15 +76,16 @@ std::string gait_svg(const GaitTrace& t, const std::string& title) {
       }
       size_t end = k;
       while (end < t.contacts.size() && t.contacts[end][f]) ++end;
-      svg << "<rect x=\"" << fmt(x(k * t.dt), 5) << "\" y=\"" << y + 4 << "\" width=\"" << fmt(x(end * t.dt) - x(k * t.dt), 5)
-          << "\" height=\"" << row - 8 << "\" fill=\"#222\"/>\n";
+      svg << "<rect x=\"" << fmt(x(k * t.dt), 5) << "\" y=\"" << y + 4 << "\" width=\""
+          << fmt(x(end * t.dt) - x(k * t.dt), 5) << "\" height=\"" << row - 8 << "\" fill=\"#222\"/>\n";
       k = end;
     }
   }
   const int bottom = top + row * static_cast<int>(t.feet.size());
   for (int s = 0; s <= static_cast<int>(seconds); ++s)
     svg << "<text x=\"" << fmt(x(s), 5) << "\" y=\"" << bottom + 14 << "\" text-anchor=\"middle\">" << s << "</text>\n";
-  svg << "<text x=\"" << width / 2 << "\" y=\"" << bottom + 30 << "\" text-anchor=\"middle\">time (s); black: foot in contact"
+  svg << "<text x=\"" << width / 2 << "\" y=\"" << bottom + 30
+      << "\" text-anchor=\"middle\">time (s); black: foot in contact"
       << (t.fall_time >= 0 ? "; the robot fell at " + fmt(t.fall_time) + " s" : "") << "</text>\n";
   svg << "<line x1=\"" << fmt(x(t.failure_time), 5) << "\" x2=\"" << fmt(x(t.failure_time), 5) << "\" y1=\"" << top - 4
       << "\" y2=\"" << bottom << "\" stroke=\"#d62728\" stroke-width=\"2\" stroke-dasharray=\"5,3\"/>\n"

@@ -8,9 +8,11 @@
 namespace ftquad::eval {
 
 namespace {
-constexpr std::pair<Protocol, const char*> kProtocolNames[] = {
-    {Protocol::kSurvival, "survival"}, {Protocol::kReturn, "return"}, {Protocol::kMulti, "multi"},
-    {Protocol::kLockModes, "lock_modes"}, {Protocol::kTracking, "tracking"}};
+constexpr std::pair<Protocol, const char*> kProtocolNames[] = {{Protocol::kSurvival, "survival"},
+                                                               {Protocol::kReturn, "return"},
+                                                               {Protocol::kMulti, "multi"},
+                                                               {Protocol::kLockModes, "lock_modes"},
+                                                               {Protocol::kTracking, "tracking"}};
 }  // namespace
 
 Protocol parse_protocol(const std::string& text) {

@@ -78,9 +78,11 @@ Records slice(const Records& r, size_t begin, size_t count) {
 
 // {"<terrain>": summary(records of that column), ..., "all": summary(all, with each robot)}.
 template <typename Summary>
-nlohmann::json per_terrain(const Records& records, const std::vector<std::string>& terrains, int instances, Summary summary) {
+nlohmann::json per_terrain(const Records& records, const std::vector<std::string>& terrains, int instances,
+                           Summary summary) {
   nlohmann::json j = nlohmann::json::object();
-  for (size_t c = 0; c < terrains.size(); ++c) j[terrains[c]] = summary(slice(records, c * instances, instances), false);
+  for (size_t c = 0; c < terrains.size(); ++c)
+    j[terrains[c]] = summary(slice(records, c * instances, instances), false);
   j["all"] = summary(records, true);
   return j;
 }
@@ -168,7 +170,9 @@ nlohmann::json run_protocol(const EvaluatedAgent& agent, const std::string& chec
       if (!s.command) s.command = hold;
     return record_episodes(act, spec, setups, o.threads, o.seed, stats, observe);
   };
-  auto summary = [&](const Records& r, bool robots) { return survival_summary(r, spec.task.control_dt(), o.survival, robots); };
+  auto summary = [&](const Records& r, bool robots) {
+    return survival_summary(r, spec.task.control_dt(), o.survival, robots);
+  };
   auto window = [&](const std::vector<FailureEvent>& f) { return f.front().time + o.survival.after; };
 
   ResultHeader header;
@@ -190,95 +194,97 @@ nlohmann::json run_protocol(const EvaluatedAgent& agent, const std::string& chec
     j["terrain_types"] = terrains;  // the order of per_robot: `instances` robots of each in turn
   }
   switch (o.protocol) {
-  case Protocol::kSurvival:
-    j["terrains"] = per_terrain(run(spread(columns, levels, o.instances, one_failure, window), agent.act), terrains,
-                                o.instances, summary);
-    break;
-  case Protocol::kMulti: {
-    const Placement placement = parse_placement(o.placement);
-    if (placement == Placement::kAny) throw InputError("--placement must be same_leg or across_legs");
-    if (o.joints < 1 || o.joints > max_failure_count(placement))
-      throw InputError("--joints " + std::to_string(o.joints) + ": placement " + o.placement + " has only " +
-                       std::to_string(max_failure_count(placement)) + " joints to lock");
-    FailureSpec several = f;
-    several.count = o.joints;
-    several.placement = placement;
-    auto failures = [&] { return sample_events(several, rng); };
-    j["joints"] = o.joints;
-    j["placement"] = o.placement;
-    j["terrains"] = per_terrain(run(spread(columns, levels, o.instances, failures, window), agent.act), terrains,
-                                o.instances, summary);
-    break;
-  }
-  case Protocol::kLockModes:
-    for (const auto& [mode, mode_kind] : {std::pair{"softlock", FailureKind::kSoftLock}, std::pair{"hardlock", FailureKind::kLock}})
-      for (const char* type : kJointTypes) {
-        const FailureKind kind = mode_kind;  // a plain name the lambda can capture (clang 14: no bindings)
-        const auto pool = joints_of_type(spec.robot, type);
-        auto lock = [&] {  // the sampler's time and tolerance on a joint of this type, in this mode
-          std::vector<FailureEvent> e = sample_events(one, rng);
-          e.front().joint = pool[rng.integer(0, static_cast<int>(pool.size()) - 1)];
-          e.front().kind = kind;
-          return e;
-        };
-        j["modes"][mode][type] = summary(run(spread(columns, levels, o.instances, lock, window), agent.act), true);
+    case Protocol::kSurvival:
+      j["terrains"] = per_terrain(run(spread(columns, levels, o.instances, one_failure, window), agent.act), terrains,
+                                  o.instances, summary);
+      break;
+    case Protocol::kMulti: {
+      const Placement placement = parse_placement(o.placement);
+      if (placement == Placement::kAny) throw InputError("--placement must be same_leg or across_legs");
+      if (o.joints < 1 || o.joints > max_failure_count(placement))
+        throw InputError("--joints " + std::to_string(o.joints) + ": placement " + o.placement + " has only " +
+                         std::to_string(max_failure_count(placement)) + " joints to lock");
+      FailureSpec several = f;
+      several.count = o.joints;
+      several.placement = placement;
+      auto failures = [&] { return sample_events(several, rng); };
+      j["joints"] = o.joints;
+      j["placement"] = o.placement;
+      j["terrains"] = per_terrain(run(spread(columns, levels, o.instances, failures, window), agent.act), terrains,
+                                  o.instances, summary);
+      break;
+    }
+    case Protocol::kLockModes:
+      for (const auto& [mode, mode_kind] :
+           {std::pair{"softlock", FailureKind::kSoftLock}, std::pair{"hardlock", FailureKind::kLock}})
+        for (const char* type : kJointTypes) {
+          const FailureKind kind = mode_kind;  // a plain name the lambda can capture (clang 14: no bindings)
+          const auto pool = joints_of_type(spec.robot, type);
+          auto lock = [&] {  // the sampler's time and tolerance on a joint of this type, in this mode
+            std::vector<FailureEvent> e = sample_events(one, rng);
+            e.front().joint = pool[rng.integer(0, static_cast<int>(pool.size()) - 1)];
+            e.front().kind = kind;
+            return e;
+          };
+          j["modes"][mode][type] = summary(run(spread(columns, levels, o.instances, lock, window), agent.act), true);
+        }
+      break;
+    case Protocol::kTracking: {
+      const bool failures = o.env == "failure";
+      const std::vector<Command> grid = command_grid(spec.task.commands);
+      auto events = [&] { return failures ? one_failure() : std::vector<FailureEvent>{}; };
+      auto end = [&](const std::vector<FailureEvent>& f) { return failures ? window(f) : o.survival.after; };
+      std::vector<EpisodeSetup> setups = spread(columns, levels, o.instances, events, end);
+      auto grid_index = [&](size_t k) { return (k % o.instances) % grid.size(); };
+      for (size_t k = 0; k < setups.size(); ++k) {
+        setups[k].command = CommandState{};
+        setups[k].command->command = grid[grid_index(k)];
       }
-    break;
-  case Protocol::kTracking: {
-    const bool failures = o.env == "failure";
-    const std::vector<Command> grid = command_grid(spec.task.commands);
-    auto events = [&] { return failures ? one_failure() : std::vector<FailureEvent>{}; };
-    auto end = [&](const std::vector<FailureEvent>& f) { return failures ? window(f) : o.survival.after; };
-    std::vector<EpisodeSetup> setups = spread(columns, levels, o.instances, events, end);
-    auto grid_index = [&](size_t k) { return (k % o.instances) % grid.size(); };
-    for (size_t k = 0; k < setups.size(); ++k) {
-      setups[k].command = CommandState{};
-      setups[k].command->command = grid[grid_index(k)];
-    }
-    const Records records = run(setups, agent.act);
-    j["env"] = o.env;
-    j["grid"] = grid;
-    j["terrains"] = per_terrain(records, terrains, o.instances, [&](const Records& r, bool) {
-      const auto fell = std::count_if(r.begin(), r.end(), [](const EpisodeRecord& e) { return e.fall_time >= 0; });
-      nlohmann::json row = {{"instances", r.size()}, {"fell", fell}, {"before", tracking_errors(r, false)}};
-      if (failures) row["after"] = tracking_errors(r, true);
-      return row;
-    });
-    // Each command's errors over every terrain, before the failure: where tracking fails.
-    for (size_t g = 0; g < std::min(grid.size(), static_cast<size_t>(o.instances)); ++g) {
-      Records of;
-      for (size_t k = 0; k < records.size(); ++k)
-        if (grid_index(k) == g) of.push_back(records[k]);
-      nlohmann::json row = tracking_errors(of, false);
-      row["command"] = grid[g];
-      j["per_command"].push_back(row);
-    }
-    break;
-  }
-  case Protocol::kReturn: {
-    const bool failures = o.env == "failure";
-    auto events = [&] { return failures ? sample_events(f, rng) : std::vector<FailureEvent>{}; };
-    const double length = spec.task.episode_length_s;
-    // Full episodes, failure or not.
-    const auto setups = spread(columns, levels, o.instances, events, [&](const std::vector<FailureEvent>&) { return length; });
-    const Records student = run(setups, agent.act);
-    const bool normalise = static_cast<bool>(agent.teacher);
-    const Records teacher = normalise ? run(setups, agent.teacher) : Records{};
-    j["env"] = o.env;
-    j["episode_length_s"] = length;
-    for (size_t c = 0; c <= terrains.size(); ++c) {
-      const bool all = c == terrains.size();
-      const size_t begin = all ? 0 : c * o.instances, count = all ? setups.size() : o.instances;
-      nlohmann::json row = {{"instances", count}, {"mean_return", mean_return(slice(student, begin, count))}};
-      if (normalise) {
-        const double t = mean_return(slice(teacher, begin, count));
-        row["teacher_return"] = t;
-        row["normalized_return"] = t != 0 ? row["mean_return"].get<double>() / t : 0.0;
+      const Records records = run(setups, agent.act);
+      j["env"] = o.env;
+      j["grid"] = grid;
+      j["terrains"] = per_terrain(records, terrains, o.instances, [&](const Records& r, bool) {
+        const auto fell = std::count_if(r.begin(), r.end(), [](const EpisodeRecord& e) { return e.fall_time >= 0; });
+        nlohmann::json row = {{"instances", r.size()}, {"fell", fell}, {"before", tracking_errors(r, false)}};
+        if (failures) row["after"] = tracking_errors(r, true);
+        return row;
+      });
+      // Each command's errors over every terrain, before the failure: where tracking fails.
+      for (size_t g = 0; g < std::min(grid.size(), static_cast<size_t>(o.instances)); ++g) {
+        Records of;
+        for (size_t k = 0; k < records.size(); ++k)
+          if (grid_index(k) == g) of.push_back(records[k]);
+        nlohmann::json row = tracking_errors(of, false);
+        row["command"] = grid[g];
+        j["per_command"].push_back(row);
       }
-      j["terrains"][all ? "all" : terrains[c]] = row;
+      break;
     }
-    break;
-  }
+    case Protocol::kReturn: {
+      const bool failures = o.env == "failure";
+      auto events = [&] { return failures ? sample_events(f, rng) : std::vector<FailureEvent>{}; };
+      const double length = spec.task.episode_length_s;
+      // Full episodes, failure or not.
+      const auto setups =
+          spread(columns, levels, o.instances, events, [&](const std::vector<FailureEvent>&) { return length; });
+      const Records student = run(setups, agent.act);
+      const bool normalise = static_cast<bool>(agent.teacher);
+      const Records teacher = normalise ? run(setups, agent.teacher) : Records{};
+      j["env"] = o.env;
+      j["episode_length_s"] = length;
+      for (size_t c = 0; c <= terrains.size(); ++c) {
+        const bool all = c == terrains.size();
+        const size_t begin = all ? 0 : c * o.instances, count = all ? setups.size() : o.instances;
+        nlohmann::json row = {{"instances", count}, {"mean_return", mean_return(slice(student, begin, count))}};
+        if (normalise) {
+          const double t = mean_return(slice(teacher, begin, count));
+          row["teacher_return"] = t;
+          row["normalized_return"] = t != 0 ? row["mean_return"].get<double>() / t : 0.0;
+        }
+        j["terrains"][all ? "all" : terrains[c]] = row;
+      }
+      break;
+    }
   }
   return j;
 }

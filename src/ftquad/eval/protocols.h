@@ -36,12 +36,12 @@ struct ProtocolOptions {
   int instances = 1500;               // per terrain (and, for lock_modes, per row)
   SurvivalRule survival;              // S (the window after the failure) and the stall rule
   unsigned long seed = 1;
-  long terrain_seed = -1;             // the evaluation terrain's seed (-1: kHeldOutTerrainSeed)
+  long terrain_seed = -1;  // the evaluation terrain's seed (-1: kHeldOutTerrainSeed)
   int threads = 1;
-  std::string env = "failure";        // return and tracking: base | failure
-  int joints = 2;                     // multi: K
+  std::string env = "failure";            // return and tracking: base | failure
+  int joints = 2;                         // multi: K
   std::string placement = "across_legs";  // multi: same_leg | across_legs
-  std::string label;                  // the agent's name in reports ("": from its config)
+  std::string label;                      // the agent's name in reports ("": from its config)
   // Evaluation lanes of this many tiles (terrain.lane_tiles); -1: long enough that a robot
   // walking kLaneSpeed from its spawn to the episode's last moment stays on its level, and
   // wide enough (terrain.lane_width) for it to drift kLaneDriftDeg off its heading.
@@ -62,6 +62,7 @@ std::vector<std::string> default_terrains(Protocol protocol);
 // options. `stats` (optional) receives the env steps and time taken; `observe` sees every
 // control step of every batch.
 nlohmann::json run_protocol(const EvaluatedAgent& agent, const std::string& checkpoint, const Config& env_cfg,
-                            const ProtocolOptions& o, EpisodeRunStats* stats = nullptr, const StepObserver& observe = {});
+                            const ProtocolOptions& o, EpisodeRunStats* stats = nullptr,
+                            const StepObserver& observe = {});
 
 }  // namespace ftquad::eval

@@ -20,9 +20,11 @@ namespace {
 bool per_robot_ok(const json& summary) {
   if (!summary.contains("per_robot")) return true;
   const json& robots = summary.at("per_robot");
-  if (!robots.is_object() || !robots.contains("level_at_failure") || !robots["level_at_failure"].is_array()) return false;
+  if (!robots.is_object() || !robots.contains("level_at_failure") || !robots["level_at_failure"].is_array())
+    return false;
   const size_t n = robots.at("level_at_failure").size();
-  for (const char* key : {"survival", "walking", "velocity_after", "distance_after_m", "level_at_failure", "level_at_end"}) {
+  for (const char* key :
+       {"survival", "walking", "velocity_after", "distance_after_m", "level_at_failure", "level_at_end"}) {
     if (!robots.contains(key) || !robots[key].is_array() || robots[key].size() != n) return false;
     for (const auto& v : robots[key])
       if (!v.is_number() && !(v.is_null() && std::string(key) == "velocity_after")) return false;
@@ -37,13 +39,15 @@ json read_result(const fs::path& path) {
   } catch (const json::exception& e) {
     throw InputError("'" + path.string() + "' is not valid JSON: " + e.what());
   }
-  const std::string protocol = j.is_object() && j.contains("protocol") && j["protocol"].is_string() ? j["protocol"].get<std::string>() : "";
+  const std::string protocol =
+      j.is_object() && j.contains("protocol") && j["protocol"].is_string() ? j["protocol"].get<std::string>() : "";
   Protocol kind;
   try {
     kind = parse_protocol(protocol);
   } catch (const InputError&) {
-    throw InputError("'" + path.string() + "' is not a protocol result (protocol '" + protocol +
-                     "'); the report takes results of `ftquad eval --protocol survival|return|multi|lock_modes|tracking`");
+    throw InputError(
+        "'" + path.string() + "' is not a protocol result (protocol '" + protocol +
+        "'); the report takes results of `ftquad eval --protocol survival|return|multi|lock_modes|tracking`");
   }
   try {
     ResultHeader::from_json(j);  // the version and the agent's fields
@@ -121,7 +125,8 @@ void read_path(const fs::path& p, ReportInputs& in, bool top) {
   } else if (p.extension() == ".jsonl") {
     in.runs.push_back(read_run(p.stem().string(), p));
   } else if (top) {
-    throw InputError("report input '" + p.string() + "' is neither a result (.json), a gait diagram (.svg), a run's curves (.jsonl) nor a run folder");
+    throw InputError("report input '" + p.string() +
+                     "' is neither a result (.json), a gait diagram (.svg), a run's curves (.jsonl) nor a run folder");
   }
 }
 }  // namespace

@@ -98,7 +98,8 @@ std::string curves(const ReportInputs& in) {
   for (const auto& run : in.runs) {
     Series sr{run.name, {}};
     for (const auto& l : run.lines)
-      if (l.contains("check")) sr.points.emplace_back(l.at("frames").get<double>() / 1e6, l.at("check").at("forward_velocity").get<double>());
+      if (l.contains("check"))
+        sr.points.emplace_back(l.at("frames").get<double>() / 1e6, l.at("check").at("forward_velocity").get<double>());
     if (!sr.points.empty()) checks.push_back(sr);
   }
   if (!checks.empty()) s += line_chart("deterministic check: forward velocity (m/s)", "frames (M)", "m/s", checks);
@@ -113,7 +114,8 @@ std::string survival_figures(const ReportInputs& in) {
   std::vector<std::vector<double>> velocities;
   for (const json* r : results) {
     const json& all = r->at("terrains").at("all");
-    for (const auto& [key, clock] : {std::pair{"walking_quantiles", "walking"}, std::pair{"survival_quantiles", "survival"}}) {
+    for (const auto& [key, clock] :
+         {std::pair{"walking_quantiles", "walking"}, std::pair{"survival_quantiles", "survival"}}) {
       if (!all.contains(key)) continue;
       Series s{agent_name(*r) + ", " + clock, {}};
       const auto& q = all[key];
@@ -124,15 +126,18 @@ std::string survival_figures(const ReportInputs& in) {
     velocities.push_back({all.at("velocity_before").get<double>(), all.at("velocity_after").get<double>()});
   }
   return "<h2 id=\"survival\">Survival and velocity</h2>\n<div class=\"charts\">\n" +
-         line_chart("walking survival and survival after the failure (CDF)", "time (% of S)", "% of instances at or below", cdf) +
-         bar_chart("forward velocity before and after the failure", "m/s", groups, {"before", "after"}, velocities, 760) +
+         line_chart("walking survival and survival after the failure (CDF)", "time (% of S)",
+                    "% of instances at or below", cdf) +
+         bar_chart("forward velocity before and after the failure", "m/s", groups, {"before", "after"}, velocities,
+                   760) +
          "</div>\n";
 }
 
 std::string gaits(const ReportInputs& in) {
   if (in.gaits.empty()) return "";
   std::string s = "<h2 id=\"gait\">Gait patterns</h2>\n";
-  for (const auto& [name, svg] : in.gaits) s += "<figure>" + svg + "<figcaption>" + xml_escape(name) + "</figcaption></figure>\n";
+  for (const auto& [name, svg] : in.gaits)
+    s += "<figure>" + svg + "<figcaption>" + xml_escape(name) + "</figcaption></figure>\n";
   return s;
 }
 
@@ -176,14 +181,16 @@ Report render_report(const ReportInputs& in, const std::string& title, const std
   }
   r.html += budget_figure(in) + survival_figures(in) + curves(in) + gaits(in) + "</body></html>\n";
   if (!in.gaits.empty() || !in.runs.empty() || !of_protocol(in, Protocol::kSurvival).empty())
-    r.markdown += "Figures (training curves, survival CDFs, velocities, gait diagrams): see the HTML report beside this file.\n";
+    r.markdown +=
+        "Figures (training curves, survival CDFs, velocities, gait diagrams): see the HTML report beside this file.\n";
   return r;
 }
 
 Report make_report(const ReportInputs& in, const std::string& title, const std::string& preface) {
   try {
     return render_report(in, title, preface);
-  } catch (const json::exception& e) {  // each result passed alone (read_result): together they did not, or a run's curves
+  } catch (
+      const json::exception& e) {  // each result passed alone (read_result): together they did not, or a run's curves
     throw InputError(std::string("the report cannot read these inputs together: ") + e.what());
   }
 }

@@ -23,7 +23,8 @@ std::vector<Table> report_tables(const ReportInputs& in);
 
 // The results of a protocol in a study: "" for the paper's tables, "budget" for the series
 // against B (which Table I must not take for its [T] B).
-std::vector<const nlohmann::json*> of_protocol(const ReportInputs& in, Protocol protocol, const std::string& study = "");
+std::vector<const nlohmann::json*> of_protocol(const ReportInputs& in, Protocol protocol,
+                                               const std::string& study = "");
 
 // "label[, fixed ramp][, return criterion] (Env)".
 std::string agent_name(const nlohmann::json& result);

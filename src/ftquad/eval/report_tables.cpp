@@ -29,7 +29,9 @@ std::string env_name(const std::string& env) { return env == "failure" ? "Failur
 AgentInfo agent_of(const json& r) { return AgentInfo::from_json(r.at("agent"), result_version(r)); }
 
 // A [JT] agent whose alpha ramps over a fixed number of iterations (train.jt.ramp), not the budget.
-bool fixed_ramp(const AgentInfo& a) { return !a.jt_ramp.empty() && rl::parse_ramp_kind(a.jt_ramp) == rl::RampKind::kIterations; }
+bool fixed_ramp(const AgentInfo& a) {
+  return !a.jt_ramp.empty() && rl::parse_ramp_kind(a.jt_ramp) == rl::RampKind::kIterations;
+}
 
 }  // namespace
 
@@ -107,11 +109,15 @@ const Column& column_keyed(const std::string& key) {
 
 Table table1(const ReportInputs& in) {
   Table t{"table1", "Table I: normalised return", "", {"Environment"}, {}};
-  t.note = "Mean episode return on paired episodes (every terrain given), over the return of the independent teacher of "
-           "the same env named in the column's title ([T] B; [T] B/2 for the [SS] student distilled from it), as "
-           "ratio: return / teacher's return. [JT] B: alpha ramps from 0 to 1 between the JT criterion and B / 2 (train.jt.ramp: budget); fixed ramp: over 40 iterations after the criterion (train.jt.ramp: iterations); return criterion: the preset's ramp, its criterion also waiting for the walk's return (train.jt.criterion.return_share). Standing: the standing controller (zero actions, the default pose), the "
-           "return a robot earns for not moving. An agent trained with several seeds: the mean of their returns, and "
-           "the lowest and highest seed's ratio. In brackets: the paper's figure (B = 600M frames there, [T] 600M = 1).";
+  t.note =
+      "Mean episode return on paired episodes (every terrain given), over the return of the independent teacher of "
+      "the same env named in the column's title ([T] B; [T] B/2 for the [SS] student distilled from it), as "
+      "ratio: return / teacher's return. [JT] B: alpha ramps from 0 to 1 between the JT criterion and B / 2 "
+      "(train.jt.ramp: budget); fixed ramp: over 40 iterations after the criterion (train.jt.ramp: iterations); return "
+      "criterion: the preset's ramp, its criterion also waiting for the walk's return "
+      "(train.jt.criterion.return_share). Standing: the standing controller (zero actions, the default pose), the "
+      "return a robot earns for not moving. An agent trained with several seeds: the mean of their returns, and "
+      "the lowest and highest seed's ratio. In brackets: the paper's figure (B = 600M frames there, [T] 600M = 1).";
   for (const auto& c : table1_columns())
     t.header.push_back(c.key == c.denominator ? c.title : c.title + " / " + column_keyed(c.denominator).title);
   // B is the largest teacher budget of either env: an env whose [T] B is not there yet
@@ -169,14 +175,17 @@ Table table1(const ReportInputs& in) {
 }
 
 Table returns_table(const ReportInputs& in) {
-  Table t{"returns", "Returns", "All terrains together. Teacher's return: the mu + pi stored in the agent's own checkpoint "
+  Table t{"returns",
+          "Returns",
+          "All terrains together. Teacher's return: the mu + pi stored in the agent's own checkpoint "
           "(not Table I's denominator: for a [JT] student it is pi fed a latent it no longer trains on).",
-          {"Agent", "Train seed", "Evaluated in", "Instances", "Return", "Teacher's return", "Normalised"}, {}};
+          {"Agent", "Train seed", "Evaluated in", "Instances", "Return", "Teacher's return", "Normalised"},
+          {}};
   for (const json* r : of_protocol(in, Protocol::kReturn)) {
     const json& all = r->at("terrains").at("all");
     t.rows.push_back({agent_name(*r), std::to_string(agent_of(*r).train_seed), env_name(r->at("env")),
-                      num(all, "instances", 6), num(all, "mean_return"),
-                      num(all, "teacher_return"), num(all, "normalized_return", 3)});
+                      num(all, "instances", 6), num(all, "mean_return"), num(all, "teacher_return"),
+                      num(all, "normalized_return", 3)});
   }
   return t;
 }
@@ -188,7 +197,8 @@ std::map<double, BudgetPoint> budget_points(const ReportInputs& in) {
   for (const json* r : of_protocol(in, Protocol::kReturn, "budget")) {
     const AgentInfo a = agent_of(*r);
     if (r->at("env") != a.trained_env) continue;
-    const double trained = a.trained_frames > 0 && a.trained_frames < a.frames ? a.trained_frames : a.frames + a.phase2_frames;
+    const double trained =
+        a.trained_frames > 0 && a.trained_frames < a.frames ? a.trained_frames : a.frames + a.phase2_frames;
     points[std::round(trained / 1e5) / 10].returns[rl::method_label(rl::parse_method(a.method))].push_back(
         r->at("terrains").at("all").at("mean_return").get<double>());
   }
@@ -198,7 +208,8 @@ std::map<double, BudgetPoint> budget_points(const ReportInputs& in) {
 namespace {
 
 Table budget_table(const ReportInputs& in) {
-  Table t{"budget", "[JT] against [T] as the budget grows",
+  Table t{"budget",
+          "[JT] against [T] as the budget grows",
           "FailureEnv runs of 4B frames (all terrains together), evaluated at checkpoints on the way (B/2, B, 2B) "
           "and at their end: the return of [JT] CNN over the return of [T] at the same frames, each the mean over "
           "its training seeds, with the lowest and highest [JT] seed's ratio; [SS] CNN 2B+2B over [T] 4B. "
@@ -244,7 +255,8 @@ std::vector<SeedGroup> seed_groups(const ReportInputs& in, Protocol protocol) {
     const std::string setup = (*r).value("placement", "") + "|" + num(*r, "joints") + "|" + num(*r, "seed", 12) + "|" +
                               num(*r, "instances", 12) + "|" + num(*r, "after_s") + "|" + num(*r, "terrain_seed", 12) +
                               "|" + num(*r, "stall_window_s") + "|" + num(*r, "stall_speed");
-    auto it = std::find_if(groups.begin(), groups.end(), [&](const SeedGroup& g) { return g.agent == agent && g.setup == setup; });
+    auto it = std::find_if(groups.begin(), groups.end(),
+                           [&](const SeedGroup& g) { return g.agent == agent && g.setup == setup; });
     if (it == groups.end()) it = groups.insert(groups.end(), SeedGroup{agent, setup, {}});
     it->results.push_back(r);
   }
@@ -271,7 +283,8 @@ std::optional<std::vector<std::vector<double>>> robots_of(const SeedGroup& g, co
   std::vector<std::vector<double>> values;
   for (const json* r : g.results) {
     const json& all = r->at("terrains").at("all");
-    if (!all.contains("per_robot") || !all.at("per_robot").contains(key) || all.at("per_robot").at(key).size() < begin + count)
+    if (!all.contains("per_robot") || !all.at("per_robot").contains(key) ||
+        all.at("per_robot").at(key).size() < begin + count)
       return std::nullopt;
     const json& per_robot = all.at("per_robot");
     std::vector<double> v;
@@ -305,7 +318,8 @@ std::string estimate(const SeedGroup& g, const std::string& terrain, const std::
 }
 
 // The mean over a group's files of a row's figure.
-std::string group_mean(const SeedGroup& g, const std::function<const json&(const json&)>& row, const char* key, int digits = 3) {
+std::string group_mean(const SeedGroup& g, const std::function<const json&(const json&)>& row, const char* key,
+                       int digits = 3) {
   std::vector<double> v;
   for (const json* r : g.results)
     if (row(*r).contains(key) && row(*r)[key].is_number()) v.push_back(row(*r)[key].get<double>());
@@ -351,7 +365,8 @@ std::string over_seeds(const SeedGroup& g, const std::string& key, size_t begin,
 }
 
 Table table2(const ReportInputs& in) {
-  Table t{"table2", "Table II: one joint locked at a random time",
+  Table t{"table2",
+          "Table II: one joint locked at a random time",
           "Walking survival (the headline): the clock runs from the failure until a fall or a stall (forward velocity "
           "over a trailing window below a threshold; both in the result files), as % of the window S; a robot that "
           "fell by its failure counts 0 (Fell before failure: how many, of Instances); up at failure: the mean over "
@@ -373,13 +388,13 @@ Table table2(const ReportInputs& in) {
       const std::string& terrain = rows.terrain;  // a plain name: a lambda below captures it
       const size_t begin = rows.begin, count = rows.count;
       // The paper's figures beside trained agents only, not beside the standing controller.
-      const auto paper = agent_of(first).method == "standing"
-                             ? std::nullopt
-                             : paper_table2(agent_of(first).trained_env, terrain);
+      const auto paper =
+          agent_of(first).method == "standing" ? std::nullopt : paper_table2(agent_of(first).trained_env, terrain);
       auto row = [&](const json& r) -> const json& { return r.at("terrains").at(terrain); };
       std::vector<std::string> cells = {g.agent, std::to_string(g.results.size()), terrain,
                                         group_mean(g, row, "instances", 6)};
-      cells.push_back(paper ? with_paper(group_mean(g, row, "velocity_before"), (*paper)[0]) : group_mean(g, row, "velocity_before"));
+      cells.push_back(paper ? with_paper(group_mean(g, row, "velocity_before"), (*paper)[0])
+                            : group_mean(g, row, "velocity_before"));
       const std::string after = estimate(g, terrain, "velocity_after", "velocity_after", finite_mean, begin, count);
       cells.push_back(paper ? with_paper(after, (*paper)[1]) : after);
       cells.push_back(estimate(g, terrain, "walking", "walking_avg", finite_mean, begin, count));
@@ -403,16 +418,18 @@ Table table2(const ReportInputs& in) {
 // The paper's claim behind Table II, tested directly: the FailureEnv agent against the
 // BaseEnv agent of the same method, met with the same episodes.
 Table table2_difference(const ReportInputs& in) {
-  Table t{"table2_difference", "Table II: FailureEnv's agent against BaseEnv's",
-          "The same method trained in each env, evaluated on the same episodes: FailureEnv's figure minus BaseEnv's, "
-          "each the mean over its training seeds, with a 95 % confidence interval (paired bootstrap: the same "
-          "instances drawn for both agents, each agent's seeds drawn with replacement; 1000 replicates, fixed seed). "
-          "Welch over seeds: the seed as the unit (each seed's mean over the instances), Welch's t interval. "
-          "Above 0: FailureEnv's agent is ahead, as the paper claims; an interval that holds 0 does not tell them apart.",
-          {"Agent", "Seeds (FailureEnv, BaseEnv)", "Terrain", "Velocity after", "Walking avg %",
-           "Walking avg %, up at failure", "Distance after", "Survival avg %", "Walking avg %, Welch over seeds",
-           "Distance after, Welch over seeds"},
-          {}};
+  Table t{
+      "table2_difference",
+      "Table II: FailureEnv's agent against BaseEnv's",
+      "The same method trained in each env, evaluated on the same episodes: FailureEnv's figure minus BaseEnv's, "
+      "each the mean over its training seeds, with a 95 % confidence interval (paired bootstrap: the same "
+      "instances drawn for both agents, each agent's seeds drawn with replacement; 1000 replicates, fixed seed). "
+      "Welch over seeds: the seed as the unit (each seed's mean over the instances), Welch's t interval. "
+      "Above 0: FailureEnv's agent is ahead, as the paper claims; an interval that holds 0 does not tell them apart.",
+      {"Agent", "Seeds (FailureEnv, BaseEnv)", "Terrain", "Velocity after", "Walking avg %",
+       "Walking avg %, up at failure", "Distance after", "Survival avg %", "Walking avg %, Welch over seeds",
+       "Distance after, Welch over seeds"},
+      {}};
   const auto groups = seed_groups(in, Protocol::kSurvival);
   for (const SeedGroup& f : groups) {
     if (agent_of(*f.results.front()).trained_env != "failure") continue;
@@ -422,8 +439,8 @@ Table table2_difference(const ReportInputs& in) {
           b.results.front()->at("label") != label)
         continue;
       for (const auto& [terrain, begin, count] : terrain_rows(*f.results.front())) {
-        std::vector<std::string> cells = {label, std::to_string(f.results.size()) + ", " + std::to_string(b.results.size()),
-                                          terrain};
+        std::vector<std::string> cells = {
+            label, std::to_string(f.results.size()) + ", " + std::to_string(b.results.size()), terrain};
         const std::pair<const char*, Robots> figures[] = {{"velocity_after", Robots::kAll},
                                                           {"walking", Robots::kAll},
                                                           {"walking", Robots::kUpAtFailure},
@@ -448,12 +465,15 @@ Table table2_difference(const ReportInputs& in) {
 
 // Robots by the terrain level they were on at their failure (all terrains together).
 Table level_table(const ReportInputs& in) {
-  Table t{"levels", "Table II by terrain level",
+  Table t{"levels",
+          "Table II by terrain level",
           "Each robot is judged on the tile it stands on at its failure (its level here); a robot that walks off it "
           "standing counts as walking to S. Fell by the failure: no step after it, so no level and walking and "
-          "survival 0; off the tiles: up at the failure, but beyond the terrain's tiles. Ended elsewhere: the share whose last step was on "
+          "survival 0; off the tiles: up at the failure, but beyond the terrain's tiles. Ended elsewhere: the share "
+          "whose last step was on "
           "another level.",
-          {"Agent", "Level at failure", "Instances", "Walking avg %", "Survival avg %", "Distance after", "Ended elsewhere"},
+          {"Agent", "Level at failure", "Instances", "Walking avg %", "Survival avg %", "Distance after",
+           "Ended elsewhere"},
           {}};
   for (const SeedGroup& g : seed_groups(in, Protocol::kSurvival))
     for (const json* r : g.results) {
@@ -463,7 +483,8 @@ Table level_table(const ReportInputs& in) {
       constexpr int kFellByFailure = -2;  // below the env's -1, off the tiles
       std::map<int, std::vector<size_t>> by_level;
       for (size_t i = 0; i < robots.at("level_at_failure").size(); ++i)
-        by_level[up_at_failure(robots, i) ? robots.at("level_at_failure").at(i).get<int>() : kFellByFailure].push_back(i);
+        by_level[up_at_failure(robots, i) ? robots.at("level_at_failure").at(i).get<int>() : kFellByFailure].push_back(
+            i);
       for (const auto& [level, members] : by_level) {
         std::vector<double> walking, survival, distance;
         int elsewhere = 0;
@@ -473,9 +494,13 @@ Table level_table(const ReportInputs& in) {
           distance.push_back(robots.at("distance_after_m").at(i).get<double>());
           elsewhere += robots.at("level_at_end").at(i).get<int>() != level;
         }
-        const std::string name = agent_name(*r) + (g.results.size() > 1 ? ", train seed " + std::to_string(agent_of(*r).train_seed) : "");
-        t.rows.push_back({name, level == kFellByFailure ? "fell by the failure" : level < 0 ? "off the tiles" : std::to_string(level), std::to_string(members.size()),
-                          fmt(mean(walking)), fmt(mean(survival)), fmt(mean(distance)),
+        const std::string name =
+            agent_name(*r) + (g.results.size() > 1 ? ", train seed " + std::to_string(agent_of(*r).train_seed) : "");
+        t.rows.push_back({name,
+                          level == kFellByFailure ? "fell by the failure"
+                          : level < 0             ? "off the tiles"
+                                                  : std::to_string(level),
+                          std::to_string(members.size()), fmt(mean(walking)), fmt(mean(survival)), fmt(mean(distance)),
                           level == kFellByFailure ? "–" : fmt(elsewhere / static_cast<double>(members.size()), 2)});
       }
     }
@@ -483,7 +508,8 @@ Table level_table(const ReportInputs& in) {
 }
 
 Table multi_table(const ReportInputs& in) {
-  Table t{"multi", "Multiple joints locked at once",
+  Table t{"multi",
+          "Multiple joints locked at once",
           "Never seen in training; all terrains together. Walking survival stops at a fall or a stall, survival at a "
           "fall only (% of S); mean over the seeds given.",
           {"Agent", "Seeds", "Joints", "Placement", "Instances", "Walking avg %", "Walking P25 %", "Walking P50 %",
@@ -494,8 +520,8 @@ Table multi_table(const ReportInputs& in) {
     const json& first = *g.results.front();
     std::vector<std::string> cells = {agent_name(first), std::to_string(g.results.size()), num(first, "joints"),
                                       first.value("placement", "")};
-    for (const char* key : {"instances", "walking_avg", "walking_p25", "walking_p50", "distance_after_m", "survival_avg",
-                            "survival_p25", "survival_p50", "velocity_after", "heading_drift_deg"})
+    for (const char* key : {"instances", "walking_avg", "walking_p25", "walking_p50", "distance_after_m",
+                            "survival_avg", "survival_p25", "survival_p50", "velocity_after", "heading_drift_deg"})
       cells.push_back(group_mean(g, all, key, std::string(key) == "instances" ? 6 : 3));
     t.rows.push_back(cells);
   }
@@ -503,13 +529,15 @@ Table multi_table(const ReportInputs& in) {
 }
 
 Table lock_table(const ReportInputs& in) {
-  Table t{"lock_modes", "Lock modes (Table III in simulation)",
-          "Walking survival % / survival % after the failure (walking stops at a fall or a stall, survival at a fall). "
-          "Softlock: the PD target of the failed joint is clamped into its failure range; hardlock: its range is (as in "
-          "training). In brackets: the paper's physical tests, which count a robot that stalls or falls as failed "
-          "(hardlock: calf only).",
-          {"Agent", "Softlock hip", "Softlock thigh", "Softlock calf", "Hardlock hip", "Hardlock thigh", "Hardlock calf"},
-          {}};
+  Table t{
+      "lock_modes",
+      "Lock modes (Table III in simulation)",
+      "Walking survival % / survival % after the failure (walking stops at a fall or a stall, survival at a fall). "
+      "Softlock: the PD target of the failed joint is clamped into its failure range; hardlock: its range is (as in "
+      "training). In brackets: the paper's physical tests, which count a robot that stalls or falls as failed "
+      "(hardlock: calf only).",
+      {"Agent", "Softlock hip", "Softlock thigh", "Softlock calf", "Hardlock hip", "Hardlock thigh", "Hardlock calf"},
+      {}};
   for (const json* r : of_protocol(in, Protocol::kLockModes)) {
     const auto paper = paper_table3(agent_of(*r).trained_env);
     std::vector<std::string> cells = {agent_name(*r)};
@@ -526,7 +554,8 @@ Table lock_table(const ReportInputs& in) {
   return t;
 }
 Table tracking_table(const ReportInputs& in) {
-  Table t{"tracking", "Velocity command tracking",
+  Table t{"tracking",
+          "Velocity command tracking",
           "Mean absolute error of the measured velocity against the command over the protocol's grid of commands "
           "(vx and vy in m/s in the body frame, yaw rate in rad/s), before and from the failure (with the result's "
           "env); robots that fell count until their fall.",
@@ -547,7 +576,8 @@ Table tracking_table(const ReportInputs& in) {
 }  // namespace
 
 std::vector<Table> report_tables(const ReportInputs& in) {
-  std::vector<Table> tables = {table1(in), returns_table(in), table2(in), table2_difference(in), level_table(in), multi_table(in), lock_table(in)};
+  std::vector<Table> tables = {table1(in),      returns_table(in), table2(in),    table2_difference(in),
+                               level_table(in), multi_table(in),   lock_table(in)};
   if (!of_protocol(in, Protocol::kReturn, "budget").empty()) tables.insert(tables.begin() + 1, budget_table(in));
   if (!of_protocol(in, Protocol::kTracking).empty()) tables.push_back(tracking_table(in));
   return tables;

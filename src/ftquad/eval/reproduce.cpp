@@ -29,11 +29,19 @@ const Scale& scale_named(const std::string& name) {
   // 8 hours on a 2-core machine (docs/evaluation.md: [JT] TCN and [SS] TCN set the pace), on the paper's
   // terrains with the level curriculum. paper: the paper's budgets and networks.
   static const std::vector<Scale> scales = {
-      {"tiny", 2048, "train",
+      {"tiny",
+       2048,
+       "train",
        {"train.envs=16", "ppo.steps_per_env=8", "train.eval.every=0", "train.checkpoint_every=8",
         "env.episode_length_s=4", "failure.time=[0.5, 1.0]", "train.progress=off"},
-       2, 2},
-      {"small", 4e6, "train", {"terrain.types=[smooth_slope, rough_slope, discrete]", "train.curriculum.enabled=true"}, 200, 20},
+       2,
+       2},
+      {"small",
+       4e6,
+       "train",
+       {"terrain.types=[smooth_slope, rough_slope, discrete]", "train.curriculum.enabled=true"},
+       200,
+       20},
       {"paper", 6e8, "train/paper", {}, 1500, 20}};
   for (const auto& s : scales)
     if (s.name == name) return s;
@@ -49,7 +57,8 @@ std::vector<unsigned long> parse_seeds(const std::string& text) {
       if (!item.empty() && item[0] != '-') seeds.push_back(std::stoul(item, &used));
     } catch (const std::logic_error&) {
     }
-    if (item.empty() || used != item.size()) throw InputError("--seeds: '" + item + "' in '" + text + "' is not a seed");
+    if (item.empty() || used != item.size())
+      throw InputError("--seeds: '" + item + "' in '" + text + "' is not a seed");
   }
   if (seeds.empty()) throw InputError("--seeds must name at least one training seed, got an empty list");
   return seeds;
@@ -92,7 +101,8 @@ std::string machine() {
   try {
     const std::string info = read_file("/proc/cpuinfo");
     const auto at = info.find("model name");
-    if (at != std::string::npos) cpu = info.substr(info.find(':', at) + 2, info.find('\n', at) - info.find(':', at) - 2);
+    if (at != std::string::npos)
+      cpu = info.substr(info.find(':', at) + 2, info.find('\n', at) - info.find(':', at) - 2);
   } catch (const InputError&) {
   }
   return cpu + ", " + std::to_string(std::thread::hardware_concurrency()) + " cores";
@@ -103,7 +113,8 @@ class Reproduction {
   Reproduction(const ReproduceOptions& o, const std::atomic<bool>& stop)
       : o_(o), scale_(scale_named(o.scale)), out_(o.out), stop_(stop), threads_(resolve_threads(o.threads)) {
     if (o.out.empty()) throw InputError("--out is required: the folder of the reproduction");
-    for (const char* d : {"runs", "results", "gait", "curves", "teachers", "students", "budget"}) fs::create_directories(out_ / d);
+    for (const char* d : {"runs", "results", "gait", "curves", "teachers", "students", "budget"})
+      fs::create_directories(out_ / d);
     // Most telling first, so that a stopped reproduction has the main answers: Table I's
     // denominator ([T] B, every seed), then [JT] CNN under both ramps with every seed, one
     // env after the other; Table II's evaluations; the series against B; the rest of Table I.
@@ -120,11 +131,13 @@ class Reproduction {
     add_budget_series("failure");
     // Table I's third [JT] CNN column: the preset's ramp, its criterion waiting for the walk.
     for (const auto& env : envs)
-      for (unsigned long seed : seeds()) add_run(env, rl::Method::kJointTraining, rl::AdaptorKind::kCnn, seed, jt_ramp(env), false, kReturnShare);
+      for (unsigned long seed : seeds())
+        add_run(env, rl::Method::kJointTraining, rl::AdaptorKind::kCnn, seed, jt_ramp(env), false, kReturnShare);
     for (const auto& env : envs) {
       add_run(env, rl::Method::kTeacher, rl::AdaptorKind::kCnn, o.seed, "", true);
       for (bool half : {true, false}) add_ss(env, rl::AdaptorKind::kCnn, half);
-      add_run(env, rl::Method::kJointTraining, rl::AdaptorKind::kTcn, o.seed, config(env + "_jt_tcn").str("train.jt.ramp"));
+      add_run(env, rl::Method::kJointTraining, rl::AdaptorKind::kTcn, o.seed,
+              config(env + "_jt_tcn").str("train.jt.ramp"));
       for (bool half : {true, false}) add_ss(env, rl::AdaptorKind::kTcn, half);
     }
     stages_.push_back({"write report.html and report.md", {}, 0, [this] { return write_report(); }});
@@ -138,7 +151,8 @@ class Reproduction {
       const Stage& s = stages_[k];
       if (done(s)) continue;
       std::cout << "[reproduce " << k + 1 << "/" << stages_.size() << "] " << s.what;
-      if (seconds_done > 0) std::cout << " (ETA of the whole reproduction: " << hours(cost_left * seconds_done / cost_done) << ")";
+      if (seconds_done > 0)
+        std::cout << " (ETA of the whole reproduction: " << hours(cost_left * seconds_done / cost_done) << ")";
       std::cout << std::endl;
       const auto start = Clock::now();
       if (!s.run()) return false;
@@ -197,7 +211,9 @@ class Reproduction {
     const bool teacher = rl::method_of(cfg) == rl::Method::kTeacher;
     const fs::path kept = out_ / (teacher ? teacher_checkpoint(agent) : "students/" + agent + ".pt");
     kept_[agent] = kept;
-    stages_.push_back({"train " + agent + " (to " + fmt(total / 1e6) + "M frames)", {curves(agent)}, cost,
+    stages_.push_back({"train " + agent + " (to " + fmt(total / 1e6) + "M frames)",
+                       {curves(agent)},
+                       cost,
                        [this, agent, cfg, prepare, kept] {
                          Config c = cfg;
                          if (prepare) prepare(c);
@@ -217,17 +233,20 @@ class Reproduction {
     if (fs::exists(run_dir(agent))) return rl::newest_checkpoint(run_dir(agent).string());
     const fs::path& kept = kept_.at(agent);
     if (!fs::exists(kept))
-      throw InputError(agent + " is trained (" + curves(agent) + ") but neither its run folder " + run_dir(agent).string() +
-                       " nor its kept checkpoint " + kept.string() + " is there: delete " + (out_ / curves(agent)).string() +
-                       " to train it again");
+      throw InputError(agent + " is trained (" + curves(agent) + ") but neither its run folder " +
+                       run_dir(agent).string() + " nor its kept checkpoint " + kept.string() + " is there: delete " +
+                       (out_ / curves(agent)).string() + " to train it again");
     return kept.string();
   }
 
   // The standing controller in the env's teacher preset: Table I's floor.
   void add_standing(const std::string& env) {
     const Config cfg = config(env + "_teacher");
-    add_protocol_run("standing_" + env + ".return", Protocol::kReturn, [env](ProtocolOptions& p) { p.env = env; },
-                     [cfg] { return std::pair{standing_agent(cfg), std::string()}; });
+    add_protocol_run(
+        "standing_" + env + ".return", Protocol::kReturn, [env](ProtocolOptions& p) { p.env = env; },
+        [cfg] {
+          return std::pair{standing_agent(cfg), std::string()};
+        });
   }
 
   // Training seeds: `seed` first, then the others of `seeds`.
@@ -241,7 +260,9 @@ class Reproduction {
 
   // The preset's [JT] CNN (the default ramp) with `seed`: Table II's agent.
   std::string jt_ramp(const std::string& env) const { return config(env + "_jt_cnn").str("train.jt.ramp"); }
-  std::string jt_cnn(const std::string& env, unsigned long seed) const { return env + "_jt_cnn_ramp_" + jt_ramp(env) + seed_suffix(seed); }
+  std::string jt_cnn(const std::string& env, unsigned long seed) const {
+    return env + "_jt_cnn_ramp_" + jt_ramp(env) + seed_suffix(seed);
+  }
 
   // A [T] or [JT] run of B (B/2 with `half`) and its return protocol. Every [T] run is its
   // own, with its penalty curriculum over its own budget, as the [JT] and [SS] runs it is
@@ -278,7 +299,8 @@ class Reproduction {
     Config cfg = config(preset);
     cfg.set("train.ss.phase1_frames", YAML::Node(phase_frames));
     cfg.set("train.ss.phase2_frames", YAML::Node(phase_frames));
-    add_train(agent, cfg, phase_frames, [teacher](Config& c) { c.set("train.ss.teacher", YAML::Node(teacher.string())); });
+    add_train(agent, cfg, phase_frames,
+              [teacher](Config& c) { c.set("train.ss.teacher", YAML::Node(teacher.string())); });
   }
 
   // [JT] against [T] as B grows: [T] and the preset's [JT] CNN at 4B with every seed, their
@@ -303,13 +325,16 @@ class Reproduction {
           const std::string name = agent + "_at_" + fmt(point / 1e6, 6) + "M";
           const std::string kept = "budget/" + name + ".pt";
           // Done once its evaluation is: budget/ need not travel with the other folders.
-          stages_.push_back({"train " + agent + " to " + fmt(point / 1e6) + "M of its " + fmt(series / 1e6) + "M frames",
-                             {"results/" + name + ".return.json"}, (point - done) * cost, [this, agent, cfg, point, kept] {
-                               if (!train(cfg, run_dir(agent), static_cast<int64_t>(point))) return false;
-                               fs::copy_file(rl::newest_checkpoint(run_dir(agent).string()), out_ / kept,
-                                             fs::copy_options::overwrite_existing);
-                               return true;
-                             }});
+          stages_.push_back(
+              {"train " + agent + " to " + fmt(point / 1e6) + "M of its " + fmt(series / 1e6) + "M frames",
+               {"results/" + name + ".return.json"},
+               (point - done) * cost,
+               [this, agent, cfg, point, kept] {
+                 if (!train(cfg, run_dir(agent), static_cast<int64_t>(point))) return false;
+                 fs::copy_file(rl::newest_checkpoint(run_dir(agent).string()), out_ / kept,
+                               fs::copy_options::overwrite_existing);
+                 return true;
+               }});
           add_protocol_run(name + ".return", Protocol::kReturn, budget_study, [this, kept] {
             const std::string checkpoint = (out_ / kept).string();
             return std::pair{load_agent(checkpoint, threads_), checkpoint};
@@ -333,11 +358,15 @@ class Reproduction {
     add_protocol(agent, Protocol::kSurvival, [](ProtocolOptions&) {});
     if (!all) return;
     add_protocol(agent, Protocol::kLockModes, [](ProtocolOptions&) {});
-    for (const auto& [k, placement] : {std::pair{2, "across_legs"}, std::pair{3, "same_leg"}, std::pair{3, "across_legs"}})
-      add_protocol(agent, Protocol::kMulti, [k = k, placement = std::string(placement)](ProtocolOptions& p) {
-        p.joints = k;
-        p.placement = placement;
-      }, "_" + std::to_string(k) + "_" + placement);
+    for (const auto& [k, placement] :
+         {std::pair{2, "across_legs"}, std::pair{3, "same_leg"}, std::pair{3, "across_legs"}})
+      add_protocol(
+          agent, Protocol::kMulti,
+          [k = k, placement = std::string(placement)](ProtocolOptions& p) {
+            p.joints = k;
+            p.placement = placement;
+          },
+          "_" + std::to_string(k) + "_" + placement);
     for (const char* lock : {"FR_thigh", "RL_calf"}) add_gait(agent, lock);
   }
 
@@ -354,7 +383,8 @@ class Reproduction {
                         std::function<std::pair<EvaluatedAgent, std::string>()> load) {
     // Robot-steps of the protocol (three terrains, ~1000 steps a robot; return runs the
     // teacher too, lock_modes six rows on one terrain), an env step costing ~half a frame.
-    const double cost = scale_.instances * 3.0 * (protocol == Protocol::kLockModes || protocol == Protocol::kReturn ? 2 : 1) * 1000 * 0.5;
+    const double cost = scale_.instances * 3.0 *
+                        (protocol == Protocol::kLockModes || protocol == Protocol::kReturn ? 2 : 1) * 1000 * 0.5;
     stages_.push_back({"evaluate " + name, {"results/" + name + ".json"}, cost, [this, protocol, tune, load, name] {
                          ProtocolOptions p;
                          p.protocol = protocol;
@@ -372,11 +402,14 @@ class Reproduction {
 
   void add_gait(const std::string& agent, const std::string& joint) {
     const std::string name = agent + "_" + joint;
-    stages_.push_back({"gait of " + agent + " with " + joint + " locked", {"gait/" + name + ".svg"}, 1000,
+    stages_.push_back({"gait of " + agent + " with " + joint + " locked",
+                       {"gait/" + name + ".svg"},
+                       1000,
                        [this, agent, joint, name] {
                          const EvaluatedAgent trained = load_agent(final_checkpoint(agent));
                          const EnvSpec spec = EnvSpec::from_config(trained.config);
-                         const FailureEvent lock = parse_failure_event("gait", joint + "@3:0.05", FailureKind::kLock, spec.robot);
+                         const FailureEvent lock =
+                             parse_failure_event("gait", joint + "@3:0.05", FailureKind::kLock, spec.robot);
                          const GaitTrace trace = record_gait(trained, trained.config, lock, 7, o_.seed, "flat");
                          write_file_atomic((out_ / "gait" / (name + ".svg")).string(),
                                            gait_svg(trace, default_label(trained) + ", flat ground"));
@@ -385,12 +418,13 @@ class Reproduction {
   }
 
   bool write_report() {
-    const std::string preface =
-        "Made by `ftquad reproduce --scale " + scale_.name + " --out " + o_.out + "` (B = " + fmt(scale_.budget / 1e6) +
-        "M frames, " + std::to_string(scale_.instances) + " instances per terrain, S = " + fmt(scale_.after) +
-        " s, seed " + std::to_string(o_.seed) + ") on " + machine() + ".";
-    const Report r = make_report(read_report_inputs({(out_ / "results").string(), (out_ / "gait").string(), (out_ / "curves").string()}),
-                                 "ftquad reproduction (" + scale_.name + " scale)", preface);
+    const std::string preface = "Made by `ftquad reproduce --scale " + scale_.name + " --out " + o_.out +
+                                "` (B = " + fmt(scale_.budget / 1e6) + "M frames, " + std::to_string(scale_.instances) +
+                                " instances per terrain, S = " + fmt(scale_.after) + " s, seed " +
+                                std::to_string(o_.seed) + ") on " + machine() + ".";
+    const Report r = make_report(
+        read_report_inputs({(out_ / "results").string(), (out_ / "gait").string(), (out_ / "curves").string()}),
+        "ftquad reproduction (" + scale_.name + " scale)", preface);
     write_file_atomic((out_ / "report.html").string(), r.html);
     write_file_atomic((out_ / "report.md").string(), r.markdown);
     return true;

@@ -34,7 +34,8 @@ void read(const json& j, const char* key, T& out) {
   if (!j.contains(key)) return;
   // A float where a count or seed belongs (1e40 would not fit: converting it is undefined).
   if constexpr (std::is_integral_v<T>)
-    if (!j.at(key).is_number_integer()) throw InputError(std::string("result field '") + key + "' is not a whole number");
+    if (!j.at(key).is_number_integer())
+      throw InputError(std::string("result field '") + key + "' is not a whole number");
   try {
     out = j.at(key).get<T>();
   } catch (const json::exception&) {
@@ -47,14 +48,22 @@ void read(const json& j, const char* key, T& out) {
 std::string AgentInfo::budget_text() const {
   if (method == "standing") return "0";
   return method == rl::method_name(rl::Method::kSeparateSupervised) ? millions(frames) + "+" + millions(phase2_frames)
-                                                                     : millions(frames);
+                                                                    : millions(frames);
 }
 
 json AgentInfo::to_json() const {
-  return {{"checkpoint", checkpoint}, {"policy", policy},         {"method", method},
-          {"adaptor", adaptor},       {"trained_env", trained_env}, {"trained_terrains", trained_terrains},
-          {"train_seed", train_seed}, {"jt_ramp", jt_ramp},       {"frames", frames},
-          {"phase2_frames", phase2_frames}, {"trained_frames", trained_frames}, {"jt_return_share", jt_return_share}};
+  return {{"checkpoint", checkpoint},
+          {"policy", policy},
+          {"method", method},
+          {"adaptor", adaptor},
+          {"trained_env", trained_env},
+          {"trained_terrains", trained_terrains},
+          {"train_seed", train_seed},
+          {"jt_ramp", jt_ramp},
+          {"frames", frames},
+          {"phase2_frames", phase2_frames},
+          {"trained_frames", trained_frames},
+          {"jt_return_share", jt_return_share}};
 }
 
 AgentInfo AgentInfo::from_json(const json& j, int version) {
@@ -84,9 +93,14 @@ AgentInfo AgentInfo::from_json(const json& j, int version) {
 }
 
 json ResultHeader::to_json() const {
-  json j = {{"version", version},           {"protocol", protocol_name(protocol)}, {"label", label},
-            {"agent", agent.to_json()},     {"seed", seed},                        {"terrain_seed", terrain_seed},
-            {"trained_terrain_seed", trained_terrain_seed}, {"instances", instances}};
+  json j = {{"version", version},
+            {"protocol", protocol_name(protocol)},
+            {"label", label},
+            {"agent", agent.to_json()},
+            {"seed", seed},
+            {"terrain_seed", terrain_seed},
+            {"trained_terrain_seed", trained_terrain_seed},
+            {"instances", instances}};
   if (!study.empty()) j["study"] = study;
   return j;
 }
@@ -112,7 +126,8 @@ int result_version(const json& j) {
   if (!j.is_object() || !j.contains("version")) return 1;
   const json& v = j.at("version");
   if (!v.is_number_integer() || v.get<long>() < 1 || v.get<long>() > kResultVersion)
-    throw InputError("result version " + v.dump() + " is not one this ftquad reads (1 to " + std::to_string(kResultVersion) +
+    throw InputError("result version " + v.dump() + " is not one this ftquad reads (1 to " +
+                     std::to_string(kResultVersion) +
                      (v.is_number_integer() && v.get<long>() > kResultVersion ? "): a newer ftquad wrote it" : ")"));
   return v.get<int>();
 }

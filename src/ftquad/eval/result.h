@@ -27,10 +27,10 @@ struct AgentInfo {
   std::string trained_env;  // base | failure
   std::vector<std::string> trained_terrains;
   long train_seed = 0;
-  std::string jt_ramp;          // [JT]'s train.jt.ramp ("" else)
-  double jt_return_share = 0;   // [JT]'s train.jt.criterion.return_share (0: none)
-  int64_t frames = 0;           // the budget: train.frames, or [SS]'s phase 1
-  int64_t phase2_frames = 0;    // [SS]'s phase 2 (0 else)
+  std::string jt_ramp;         // [JT]'s train.jt.ramp ("" else)
+  double jt_return_share = 0;  // [JT]'s train.jt.criterion.return_share (0: none)
+  int64_t frames = 0;          // the budget: train.frames, or [SS]'s phase 1
+  int64_t phase2_frames = 0;   // [SS]'s phase 2 (0 else)
   // Frames the evaluated checkpoint had trained (0: unknown, a policy.pt): below the budget
   // for a checkpoint taken on the way (the report's series against B).
   int64_t trained_frames = 0;

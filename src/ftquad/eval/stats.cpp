@@ -34,7 +34,8 @@ namespace {
 // sum over groups g of weight[g] * (mean over g's seeds of statistic), with its interval;
 // every group met the same instances.
 Estimate weighted_bootstrap(const std::vector<const std::vector<std::vector<double>>*>& groups,
-                            const std::vector<double>& weights, const Statistic& statistic, int replicates, uint64_t seed) {
+                            const std::vector<double>& weights, const Statistic& statistic, int replicates,
+                            uint64_t seed) {
   const size_t n = groups.front()->empty() ? 0 : groups.front()->front().size();
   for (const auto* g : groups) {
     if (g->empty() || n == 0) throw InputError("a bootstrap needs at least one seed and one instance");
@@ -126,7 +127,8 @@ Estimate seed_interval(const std::vector<double>& seeds) {
 Estimate welch_difference(const std::vector<double>& a, const std::vector<double>& b) {
   need_two(a, "on each side");
   need_two(b, "on each side");
-  const double va = sample_variance(a) / static_cast<double>(a.size()), vb = sample_variance(b) / static_cast<double>(b.size());
+  const double va = sample_variance(a) / static_cast<double>(a.size()),
+               vb = sample_variance(b) / static_cast<double>(b.size());
   const double d = mean(a) - mean(b), se = std::sqrt(va + vb);
   if (se == 0) return {d, d, d};
   const double df = (va + vb) * (va + vb) /

@@ -12,7 +12,8 @@ namespace ftquad::eval {
 void SurvivalRule::check() const {
   if (!(after > 0)) throw InputError("--after must be positive");
   if (!(stall_window > 0 && stall_window <= after))
-    throw InputError("--stall-window must be positive and at most --after (" + fmt(after) + " s), got " + fmt(stall_window));
+    throw InputError("--stall-window must be positive and at most --after (" + fmt(after) + " s), got " +
+                     fmt(stall_window));
   if (!(stall_speed >= 0)) throw InputError("--stall-speed must not be negative, got " + fmt(stall_speed));
 }
 
@@ -45,8 +46,8 @@ nlohmann::json survival_summary(const std::vector<EpisodeRecord>& records, doubl
                                 bool per_robot) {
   std::vector<double> survival, walking, before, after, drift, distance;
   int fell_before = 0, left_tile = 0, still_walking = 0;
-  nlohmann::json robots = {{"survival", nlohmann::json::array()},      {"walking", nlohmann::json::array()},
-                           {"velocity_after", nlohmann::json::array()}, {"distance_after_m", nlohmann::json::array()},
+  nlohmann::json robots = {{"survival", nlohmann::json::array()},         {"walking", nlohmann::json::array()},
+                           {"velocity_after", nlohmann::json::array()},   {"distance_after_m", nlohmann::json::array()},
                            {"level_at_failure", nlohmann::json::array()}, {"level_at_end", nlohmann::json::array()}};
   for (const auto& e : records) {
     const Clocks c = survival_clocks(e, dt, rule);
@@ -78,22 +79,23 @@ nlohmann::json survival_summary(const std::vector<EpisodeRecord>& records, doubl
     for (int p = 0; p <= 100; ++p) q.push_back(percentile(v, p));
     return q;
   };
-  nlohmann::json j = {{"instances", records.size()},
-                      {"velocity_before", mean(before)},
-                      {"velocity_after", mean(after)},
-                      {"survival_avg", mean(survival)},
-                      {"survival_p25", percentile(survival, 25)},
-                      {"survival_p50", percentile(survival, 50)},
-                      {"walking_avg", mean(walking)},
-                      {"walking_p25", percentile(walking, 25)},
-                      {"walking_p50", percentile(walking, 50)},
-                      {"distance_after_m", mean(distance)},
-                      {"still_walking_fraction", records.empty() ? 0.0 : still_walking / static_cast<double>(records.size())},
-                      {"fell_before_failure", fell_before},
-                      {"left_tile", left_tile},
-                      {"heading_drift_deg", mean(drift)},
-                      {"survival_quantiles", quantiles(survival)},
-                      {"walking_quantiles", quantiles(walking)}};
+  nlohmann::json j = {
+      {"instances", records.size()},
+      {"velocity_before", mean(before)},
+      {"velocity_after", mean(after)},
+      {"survival_avg", mean(survival)},
+      {"survival_p25", percentile(survival, 25)},
+      {"survival_p50", percentile(survival, 50)},
+      {"walking_avg", mean(walking)},
+      {"walking_p25", percentile(walking, 25)},
+      {"walking_p50", percentile(walking, 50)},
+      {"distance_after_m", mean(distance)},
+      {"still_walking_fraction", records.empty() ? 0.0 : still_walking / static_cast<double>(records.size())},
+      {"fell_before_failure", fell_before},
+      {"left_tile", left_tile},
+      {"heading_drift_deg", mean(drift)},
+      {"survival_quantiles", quantiles(survival)},
+      {"walking_quantiles", quantiles(walking)}};
   if (per_robot) j["per_robot"] = robots;
   return j;
 }

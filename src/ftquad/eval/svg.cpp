@@ -9,8 +9,8 @@ namespace ftquad::eval {
 
 namespace {
 
-const char* const kColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f",
-                               "#bcbd22", "#17becf"};
+const char* const kColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd",
+                               "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
 const char* color(size_t i) { return kColors[i % (sizeof kColors / sizeof *kColors)]; }
 
 // About five round tick values covering [lo, hi].
@@ -19,7 +19,8 @@ std::vector<double> ticks(double lo, double hi) {
   const double raw = span / 5, mag = std::pow(10.0, std::floor(std::log10(raw)));
   const double step = raw / mag < 2 ? 2 * mag : raw / mag < 5 ? 5 * mag : 10 * mag;
   std::vector<double> t;
-  for (double v = std::ceil(lo / step) * step; v <= hi + 1e-9 * span; v += step) t.push_back(std::abs(v) < 1e-12 ? 0 : v);
+  for (double v = std::ceil(lo / step) * step; v <= hi + 1e-9 * span; v += step)
+    t.push_back(std::abs(v) < 1e-12 ? 0 : v);
   return t;
 }
 
@@ -36,21 +37,22 @@ std::string axes(const Frame& f, const std::string& title, const std::string& x_
   std::ostringstream s;
   s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << f.width << "\" height=\"" << f.height
     << "\" font-family=\"sans-serif\" font-size=\"11\">\n";
-  s << "<text x=\"" << f.width / 2 << "\" y=\"16\" text-anchor=\"middle\" font-size=\"13\">" << xml_escape(title) << "</text>\n";
+  s << "<text x=\"" << f.width / 2 << "\" y=\"16\" text-anchor=\"middle\" font-size=\"13\">" << xml_escape(title)
+    << "</text>\n";
   s << "<rect x=\"" << f.left << "\" y=\"" << f.top << "\" width=\"" << f.width - f.left - f.right << "\" height=\""
     << f.height - f.top - f.bottom << "\" fill=\"none\" stroke=\"#444\"/>\n";
   for (double v : ticks(f.y0, f.y1))
     s << "<text x=\"" << f.left - 4 << "\" y=\"" << fmt(f.y(v) + 4) << "\" text-anchor=\"end\">" << fmt(v) << "</text>"
-      << "<line x1=\"" << f.left << "\" x2=\"" << f.width - f.right << "\" y1=\"" << fmt(f.y(v)) << "\" y2=\"" << fmt(f.y(v))
-      << "\" stroke=\"#ddd\"/>\n";
+      << "<line x1=\"" << f.left << "\" x2=\"" << f.width - f.right << "\" y1=\"" << fmt(f.y(v)) << "\" y2=\""
+      << fmt(f.y(v)) << "\" stroke=\"#ddd\"/>\n";
   if (x_ticks)
     for (double v : ticks(f.x0, f.x1))
-      s << "<text x=\"" << fmt(f.x(v)) << "\" y=\"" << f.height - f.bottom + 14 << "\" text-anchor=\"middle\">" << fmt(v)
-        << "</text>\n";
+      s << "<text x=\"" << fmt(f.x(v)) << "\" y=\"" << f.height - f.bottom + 14 << "\" text-anchor=\"middle\">"
+        << fmt(v) << "</text>\n";
   s << "<text x=\"" << (f.left + f.width - f.right) / 2 << "\" y=\"" << f.height - 8 << "\" text-anchor=\"middle\">"
     << xml_escape(x_label) << "</text>\n";
-  s << "<text transform=\"translate(14," << (f.top + f.height - f.bottom) / 2 << ") rotate(-90)\" text-anchor=\"middle\">"
-    << xml_escape(y_label) << "</text>\n";
+  s << "<text transform=\"translate(14," << (f.top + f.height - f.bottom) / 2
+    << ") rotate(-90)\" text-anchor=\"middle\">" << xml_escape(y_label) << "</text>\n";
   return s.str();
 }
 
@@ -58,8 +60,9 @@ std::string legend(const Frame& f, const std::vector<std::string>& names) {
   std::ostringstream s;
   for (size_t i = 0; i < names.size(); ++i) {
     const int y = f.top + 10 + 16 * static_cast<int>(i);
-    s << "<rect x=\"" << f.width - f.right + 8 << "\" y=\"" << y - 8 << "\" width=\"10\" height=\"10\" fill=\"" << color(i)
-      << "\"/><text x=\"" << f.width - f.right + 22 << "\" y=\"" << y + 1 << "\">" << xml_escape(names[i]) << "</text>\n";
+    s << "<rect x=\"" << f.width - f.right + 8 << "\" y=\"" << y - 8 << "\" width=\"10\" height=\"10\" fill=\""
+      << color(i) << "\"/><text x=\"" << f.width - f.right + 22 << "\" y=\"" << y + 1 << "\">" << xml_escape(names[i])
+      << "</text>\n";
   }
   return s.str();
 }
@@ -123,8 +126,8 @@ std::string bar_chart(const std::string& title, const std::string& y_label, cons
       // Bars grow from zero, up or down.
       const double x = f.x(g) + 0.1 * group_w + b * bar_w, y = f.y(values[g][b]), base = f.y(0);
       svg += "<rect x=\"" + fmt(x, 5) + "\" y=\"" + fmt(std::min(y, base), 5) + "\" width=\"" + fmt(bar_w, 5) +
-             "\" height=\"" + fmt(std::abs(base - y), 5) + "\" fill=\"" + color(b) + "\"><title>" + xml_escape(bars[b]) + ": " + fmt(values[g][b]) +
-             "</title></rect>\n";
+             "\" height=\"" + fmt(std::abs(base - y), 5) + "\" fill=\"" + color(b) + "\"><title>" +
+             xml_escape(bars[b]) + ": " + fmt(values[g][b]) + "</title></rect>\n";
     }
     svg += "<text x=\"" + fmt(f.x(g + 0.5), 5) + "\" y=\"" + std::to_string(height - f.bottom + 14) +
            "\" text-anchor=\"middle\">" + xml_escape(groups[g]) + "</text>\n";

@@ -32,8 +32,8 @@ struct Core {
 };
 
 // A read-only array over `data` (strides in elements; empty: C order) that keeps `core` alive.
-py::array view(const std::shared_ptr<Core>& core, const py::dtype& dtype, const void* data, std::vector<py::ssize_t> shape,
-               std::vector<py::ssize_t> strides = {}) {
+py::array view(const std::shared_ptr<Core>& core, const py::dtype& dtype, const void* data,
+               std::vector<py::ssize_t> shape, std::vector<py::ssize_t> strides = {}) {
   const auto item = dtype.itemsize();
   if (strides.empty()) {
     strides.resize(shape.size());
@@ -85,8 +85,8 @@ class PyVecEnv {
     if (actions.ndim() != 2 || actions.shape(0) != num_envs_ || actions.shape(1) != a) {
       std::string got;
       for (py::ssize_t k = 0; k < actions.ndim(); ++k) got += (k ? ", " : "") + std::to_string(actions.shape(k));
-      throw InputError("actions must be [" + std::to_string(num_envs_) + ", " + std::to_string(a) + "] (envs x joints), got [" +
-                       got + "]");
+      throw InputError("actions must be [" + std::to_string(num_envs_) + ", " + std::to_string(a) +
+                       "] (envs x joints), got [" + got + "]");
     }
     {
       py::gil_scoped_release release;
@@ -127,8 +127,10 @@ class PyVecEnv {
     check_env(i);
     std::vector<FailureEvent> events;
     for (const auto& t : locks) events.push_back(parse_failure_event("locks", t, FailureKind::kLock, spec_.robot));
-    for (const auto& t : free_swings) events.push_back(parse_failure_event("free_swings", t, FailureKind::kFreeSwing, spec_.robot));
-    for (const auto& t : softlocks) events.push_back(parse_failure_event("softlocks", t, FailureKind::kSoftLock, spec_.robot));
+    for (const auto& t : free_swings)
+      events.push_back(parse_failure_event("free_swings", t, FailureKind::kFreeSwing, spec_.robot));
+    for (const auto& t : softlocks)
+      events.push_back(parse_failure_event("softlocks", t, FailureKind::kSoftLock, spec_.robot));
     std::lock_guard<std::mutex> lock(core_->stepping);
     core_->env.set_failures(i, events);
   }
@@ -207,7 +209,8 @@ PYBIND11_MODULE(_ftquad, m) {
       PyErr_SetString(PyExc_ValueError, e.what());  // the CLI's message, word for word
     }
   });
-  m.def("config_dir", &ftquad::Config::config_dir, "the folder of defaults.yaml and the presets (env/, train/, robots/)");
+  m.def("config_dir", &ftquad::Config::config_dir,
+        "the folder of defaults.yaml and the presets (env/, train/, robots/)");
   py::class_<PyVecEnv>(m, "VecEnv")
       .def(py::init<const std::string&, const py::object&, int, int, unsigned long>(), py::arg("config") = "",
            py::arg("overrides") = py::none(), py::arg("num_envs") = 1, py::arg("threads") = 1, py::arg("seed") = 1,

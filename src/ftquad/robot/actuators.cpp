@@ -22,8 +22,10 @@ std::string kind_of(const mjModel* m, int a) {
   const bool affine = m->actuator_biastype[a] == mjBIAS_AFFINE;
   std::string s;
   if (fixed_gain && m->actuator_biastype[a] == mjBIAS_NONE) s = "motor";
-  else if (fixed_gain && affine && bias[0] == 0 && bias[1] == -gain[0] && bias[2] <= 0) s = "position servo (kp " + number(gain[0]) + ")";
-  else if (fixed_gain && affine && bias[0] == 0 && bias[1] == 0 && bias[2] == -gain[0]) s = "velocity servo (kv " + number(gain[0]) + ")";
+  else if (fixed_gain && affine && bias[0] == 0 && bias[1] == -gain[0] && bias[2] <= 0)
+    s = "position servo (kp " + number(gain[0]) + ")";
+  else if (fixed_gain && affine && bias[0] == 0 && bias[1] == 0 && bias[2] == -gain[0])
+    s = "velocity servo (kv " + number(gain[0]) + ")";
   else s = "general actuator";
   if (s == "motor" && gain[0] != 1) s += " (gain " + number(gain[0]) + ")";
   const double gear = m->actuator_gear[6 * a];
@@ -44,13 +46,15 @@ std::vector<JointDrive> make_torque_drives(mjModel* m, const RobotSpec& spec) {
       d.actuator = actuator_name ? actuator_name : "#" + std::to_string(a);
       d.found = kind_of(m, a);
       if (m->actuator_dyntype[a] != mjDYN_NONE)
-        throw InputError("actuator '" + d.actuator + "' on joint '" + name + "' (" + d.found +
-                         ") has activation dynamics, which would filter ftquad's PD torques: give the joint a <motor> instead");
+        throw InputError(
+            "actuator '" + d.actuator + "' on joint '" + name + "' (" + d.found +
+            ") has activation dynamics, which would filter ftquad's PD torques: give the joint a <motor> instead");
       mjtNum* gain = m->actuator_gainprm + a * mjNGAIN;
       mjtNum* bias = m->actuator_biasprm + a * mjNBIAS;
       mjtNum* gear = m->actuator_gear + 6 * a;
       const double scale = std::abs(gear[0] * gain[0]);  // joint torque per unit of ctrl, before
-      d.converted = m->actuator_gaintype[a] != mjGAIN_FIXED || gain[0] != 1 || m->actuator_biastype[a] != mjBIAS_NONE || gear[0] != 1;
+      d.converted = m->actuator_gaintype[a] != mjGAIN_FIXED || gain[0] != 1 || m->actuator_biastype[a] != mjBIAS_NONE ||
+                    gear[0] != 1;
       if (!d.converted) break;
       const bool servo = m->actuator_biastype[a] != mjBIAS_NONE;
       m->actuator_gaintype[a] = mjGAIN_FIXED;

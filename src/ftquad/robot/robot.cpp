@@ -43,8 +43,9 @@ std::array<double, kNumJoints> model_torque_limits(const RobotSpec& s) {
   }
   mj_deleteModel(m);
   if (!missing.empty())
-    throw InputError("'robot.torque_limits: model': no force range (nor a torque motor's control range) in the model for " +
-                     missing + "; give robot.torque_limits as 12 numbers");
+    throw InputError(
+        "'robot.torque_limits: model': no force range (nor a torque motor's control range) in the model for " +
+        missing + "; give robot.torque_limits as 12 numbers");
   return limits;
 }
 
@@ -64,7 +65,8 @@ RobotSpec RobotSpec::from_config(const Config& cfg) {
                      {"spawn_height", s.spawn_height}});
   s.default_pose = fixed<kNumJoints>(cfg, "robot.default_pose");
   const YAML::Node limits = cfg.node("robot.torque_limits");
-  s.torque_limits = limits.IsScalar() && limits.Scalar() == "model" ? model_torque_limits(s) : fixed<kNumJoints>(cfg, "robot.torque_limits");
+  s.torque_limits = limits.IsScalar() && limits.Scalar() == "model" ? model_torque_limits(s)
+                                                                    : fixed<kNumJoints>(cfg, "robot.torque_limits");
   for (double t : s.torque_limits)
     if (!(t > 0)) throw InputError("config key 'robot.torque_limits': every limit must be positive");
   if (s.kp < 0 || s.kd < 0) throw InputError("config keys 'robot.kp' and 'robot.kd' must not be negative");

@@ -53,10 +53,12 @@ TerrainSpec TerrainSpec::from_config(const Config& cfg) {
   s.seed = static_cast<unsigned long>(seed);
   if (s.levels < 1) throw InputError("config key 'terrain.levels' must be at least 1");
   if (!(s.resolution > 0) || !(s.tile_size >= 4 * s.resolution))
-    throw InputError("config keys 'terrain.resolution' and 'terrain.tile_size' must be positive, a tile at least 4 samples wide");
+    throw InputError(
+        "config keys 'terrain.resolution' and 'terrain.tile_size' must be positive, a tile at least 4 samples wide");
   if (!(s.border >= 0)) throw InputError("config key 'terrain.border' must not be negative");
   if (s.lane_tiles < 0) throw InputError("config key 'terrain.lane_tiles' must not be negative");
-  if (s.lane_width < 1 || s.lane_width % 2 == 0) throw InputError("config key 'terrain.lane_width' must be odd and positive");
+  if (s.lane_width < 1 || s.lane_width % 2 == 0)
+    throw InputError("config key 'terrain.lane_width' must be odd and positive");
   if (!(s.discrete_min_height >= 0 && s.discrete_max_height >= s.discrete_min_height) ||
       !(s.stairs_min_step_height >= 0 && s.stairs_max_step_height >= s.stairs_min_step_height))
     throw InputError("config keys 'terrain.discrete.*_height' and 'terrain.stairs.*_step_height' need 0 <= min <= max");
@@ -89,7 +91,8 @@ Terrain::Terrain(TerrainSpec spec) : spec_(std::move(spec)) {
                                           (across == 0 ? 0 : 7919ul * static_cast<unsigned long>(w + 1));
           const int gx = lanes ? k : level, gy = lanes ? (level * num_types() + col) * width + w : col;
           float* corner = heights_.data() + static_cast<size_t>(border_n + gy * tile_n) * nx_ + border_n + gx * tile_n;
-          fill_tile(spec_.types[col], difficulty(level), is_pit(level, col, k + std::abs(across)), spec_, tile_seed, tile_n, corner, nx_);
+          fill_tile(spec_.types[col], difficulty(level), is_pit(level, col, k + std::abs(across)), spec_, tile_seed,
+                    tile_n, corner, nx_);
         }
 }
 
@@ -104,14 +107,16 @@ bool Terrain::is_flat() const {
 
 std::array<double, 2> Terrain::tile_center(int level, int column) const {
   if (spec_.lane_tiles > 0)
-    return {0.5 * spec_.tile_size, ((level * num_types() + column) * spec_.lane_width + spec_.lane_width / 2 + 0.5) * spec_.tile_size};
+    return {0.5 * spec_.tile_size,
+            ((level * num_types() + column) * spec_.lane_width + spec_.lane_width / 2 + 0.5) * spec_.tile_size};
   return {(level + 0.5) * spec_.tile_size, (column + 0.5) * spec_.tile_size};
 }
 
 std::array<int, 2> Terrain::tile_at(double x, double y) const {
   const double gx = std::floor(x / spec_.tile_size), gy = std::floor(y / spec_.tile_size);
   if (spec_.lane_tiles > 0) {
-    if (gx < 0 || gx >= spec_.lane_tiles || gy < 0 || gy >= spec_.levels * num_types() * spec_.lane_width) return {-1, -1};
+    if (gx < 0 || gx >= spec_.lane_tiles || gy < 0 || gy >= spec_.levels * num_types() * spec_.lane_width)
+      return {-1, -1};
     const int lane = static_cast<int>(gy) / spec_.lane_width;
     return {lane / num_types(), lane % num_types()};
   }
@@ -134,7 +139,8 @@ double Terrain::height(double x, double y) const {
 void Terrain::sample_heights(double x, double y, double yaw, double base_z, float* out) const {
   const double c = std::cos(yaw), s = std::sin(yaw);
   for (double px : spec_.points_x)
-    for (double py : spec_.points_y) *out++ = static_cast<float>(base_z - height(x + c * px - s * py, y + s * px + c * py));
+    for (double py : spec_.points_y)
+      *out++ = static_cast<float>(base_z - height(x + c * px - s * py, y + s * px + c * py));
 }
 
 }  // namespace ftquad

@@ -40,10 +40,10 @@ struct TerrainSpec {
   double discrete_max_height{};  // m, obstacle height at the top level
   int discrete_count{};
   double discrete_min_size{}, discrete_max_size{};  // m
-  double stairs_step_width{};       // m
-  double stairs_min_step_height{};  // m at level 0
-  double stairs_max_step_height{};  // m at the top level
-  std::vector<double> points_x, points_y;  // height-map pattern in the base's yaw frame
+  double stairs_step_width{};                       // m
+  double stairs_min_step_height{};                  // m at level 0
+  double stairs_max_step_height{};                  // m at the top level
+  std::vector<double> points_x, points_y;           // height-map pattern in the base's yaw frame
 
   static TerrainSpec from_config(const Config& cfg);
   int num_points() const { return static_cast<int>(points_x.size() * points_y.size()); }
@@ -58,7 +58,9 @@ class Terrain {
   int levels() const { return spec_.levels; }
   int num_types() const { return static_cast<int>(spec_.types.size()); }
   // Difficulty in [0, 1] of a level: 0 at level 0, 1 at the top (1 when there is one level).
-  double difficulty(int level) const { return spec_.levels == 1 ? 1.0 : static_cast<double>(level) / (spec_.levels - 1); }
+  double difficulty(int level) const {
+    return spec_.levels == 1 ? 1.0 : static_cast<double>(level) / (spec_.levels - 1);
+  }
   // Slope tiles (smooth and rough) of every other level go down to their platform, in turn
   // with the neighbouring column (and, in a lane, with the neighbouring tile k along or
   // across), so half of them are pits.

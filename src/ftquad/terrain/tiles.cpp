@@ -25,7 +25,9 @@ double inset(const TerrainSpec& spec, int n, int i, int j) {
 }
 
 // A size that grows from `at_level_0` to `at_top` with the difficulty.
-double grown(double at_level_0, double at_top, double difficulty) { return at_level_0 + difficulty * (at_top - at_level_0); }
+double grown(double at_level_0, double at_top, double difficulty) {
+  return at_level_0 + difficulty * (at_top - at_level_0);
+}
 
 void pyramid_slope(double difficulty, bool pit, const TerrainSpec& spec, int n, float* grid, int stride) {
   const double grade = (pit ? -1 : 1) * std::tan(difficulty * spec.slope_max_deg * M_PI / 180.0);
@@ -36,7 +38,8 @@ void pyramid_slope(double difficulty, bool pit, const TerrainSpec& spec, int n, 
 void add_noise(const TerrainSpec& spec, Rng& rng, int n, float* grid, int stride) {
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i)
-      if (!on_platform(spec, n, i, j) && inset(spec, n, i, j) > 0) grid[j * stride + i] += static_cast<float>(rng.uniform(-spec.rough_noise, spec.rough_noise));
+      if (!on_platform(spec, n, i, j) && inset(spec, n, i, j) > 0)
+        grid[j * stride + i] += static_cast<float>(rng.uniform(-spec.rough_noise, spec.rough_noise));
 }
 
 void discrete(double difficulty, const TerrainSpec& spec, Rng& rng, int n, float* grid, int stride) {

@@ -21,7 +21,8 @@ std::optional<Sticks> Gamepad::read() const {
   GLFWgamepadstate pad;
   if (!glfwGetGamepadState(index_, &pad)) return std::nullopt;
   // GLFW's axes are positive right and down.
-  return Sticks{-pad.axes[GLFW_GAMEPAD_AXIS_LEFT_Y], -pad.axes[GLFW_GAMEPAD_AXIS_LEFT_X], -pad.axes[GLFW_GAMEPAD_AXIS_RIGHT_X]};
+  return Sticks{-pad.axes[GLFW_GAMEPAD_AXIS_LEFT_Y], -pad.axes[GLFW_GAMEPAD_AXIS_LEFT_X],
+                -pad.axes[GLFW_GAMEPAD_AXIS_RIGHT_X]};
 }
 
 }  // namespace ftquad::viewer

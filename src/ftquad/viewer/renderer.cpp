@@ -8,10 +8,8 @@
 
 namespace ftquad::viewer {
 
-Renderer::Renderer(const mjModel* model, int width, int height, bool visible)
-    : width_(width), height_(height) {
-  if (!glfwInit())
-    throw InputError("cannot open a display for rendering (no X server? run under `xvfb-run -a`)");
+Renderer::Renderer(const mjModel* model, int width, int height, bool visible) : width_(width), height_(height) {
+  if (!glfwInit()) throw InputError("cannot open a display for rendering (no X server? run under `xvfb-run -a`)");
   glfwWindowHint(GLFW_VISIBLE, visible ? GLFW_TRUE : GLFW_FALSE);
   window_ = glfwCreateWindow(width, height, "ftquad play", nullptr, nullptr);
   if (!window_) {

@@ -3,7 +3,9 @@
 namespace ftquad::rl {
 
 AdaptorRegression::AdaptorRegression(Agent agent, const RegressionSpec& spec, const DataParallel& dp)
-    : agent_(agent), spec_(spec), optimizer_(agent->adaptor_parameters(), torch::optim::AdamOptions(spec.learning_rate)),
+    : agent_(agent),
+      spec_(spec),
+      optimizer_(agent->adaptor_parameters(), torch::optim::AdamOptions(spec.learning_rate)),
       dp_(&dp) {}
 
 void AdaptorRegression::init_storage(int64_t envs) {

@@ -6,11 +6,11 @@
 
 #include <memory>
 
-#include "ftquad/rl/parallel/data_parallel.h"
 #include "ftquad/rl/algorithm/learner.h"
 #include "ftquad/rl/algorithm/networks.h"
 #include "ftquad/rl/algorithm/ppo.h"
 #include "ftquad/rl/algorithm/rollout.h"
+#include "ftquad/rl/parallel/data_parallel.h"
 
 namespace ftquad::rl {
 

@@ -18,7 +18,8 @@ inline torch::Tensor privileged_tensor(const VecEnv& env) {
 // [N, H, obs], oldest first: a strided view into the env's history ring.
 inline torch::Tensor history_tensor(const VecEnv& env) {
   const HistoryView h = env.history();
-  return torch::from_blob(const_cast<float*>(h.data), {env.num_envs(), h.length, h.dim}, {h.env_stride, h.step_stride, 1});
+  return torch::from_blob(const_cast<float*>(h.data), {env.num_envs(), h.length, h.dim},
+                          {h.env_stride, h.step_stride, 1});
 }
 
 }  // namespace ftquad::rl

@@ -12,8 +12,8 @@ namespace ftquad::rl {
 
 // One step's inputs as the env gives them (raw: the algorithm normalises).
 struct StepInputs {
-  torch::Tensor obs, priv;  // [N, obs], [N, priv]
-  torch::Tensor history;    // [N, H, obs], oldest first; undefined where needs_history() is false
+  torch::Tensor obs, priv;             // [N, obs], [N, priv]
+  torch::Tensor history;               // [N, H, obs], oldest first; undefined where needs_history() is false
   const uint8_t* restarted = nullptr;  // [N]: env i's history was refilled (a reset) since the last step
 };
 

@@ -11,10 +11,10 @@ namespace ftquad::rl {
 
 enum class Method { kTeacher, kJointTraining, kSeparateSupervised };
 
-Method parse_method(const std::string& text);  // InputError naming train.method
-Method method_of(const Config& cfg);            // cfg's train.method
-const char* method_name(Method m);              // the config's text: teacher, jt, ss
-const char* method_label(Method m);             // the paper's: T, JT, SS
+Method parse_method(const std::string& text);                           // InputError naming train.method
+Method method_of(const Config& cfg);                                    // cfg's train.method
+const char* method_name(Method m);                                      // the config's text: teacher, jt, ss
+const char* method_label(Method m);                                     // the paper's: T, JT, SS
 inline bool trains_student(Method m) { return m != Method::kTeacher; }  // phi, deployed on z_hat
 
 enum class AdaptorKind { kCnn, kTcn };

@@ -43,7 +43,9 @@ class TemporalConvImpl : public torch::nn::Module {
     return taps(torch::constant_pad_nd(x, {0, 0, (kernel_ - 1) * dilation, 0}), 1, dilation, 1);
   }
   // At the newest step alone of [B, (kernel - 1) dilation + 1, in]: [B, out].
-  torch::Tensor forward_newest(const torch::Tensor& window, int64_t dilation) { return taps(window, 1, dilation, 1).select(1, 0); }
+  torch::Tensor forward_newest(const torch::Tensor& window, int64_t dilation) {
+    return taps(window, 1, dilation, 1).select(1, 0);
+  }
 
  private:
   // Output step t's tap k reads input step t * stride + k * dilation along `dim`.
@@ -67,8 +69,10 @@ class CnnAdaptor : public Adaptor {
     int64_t length = s.history, in = s.embed;
     for (size_t k = 0; k < s.kernels.size(); ++k) {
       length = (length - s.kernels[k]) / s.strides[k] + 1;
-      if (length < 1) throw InputError("adaptor convolutions shrink a history of " + std::to_string(s.history) + " steps to nothing");
-      convs_.push_back(register_module("conv" + std::to_string(k), TemporalConv(in, s.channels, s.kernels[k], s.strides[k])));
+      if (length < 1)
+        throw InputError("adaptor convolutions shrink a history of " + std::to_string(s.history) + " steps to nothing");
+      convs_.push_back(
+          register_module("conv" + std::to_string(k), TemporalConv(in, s.channels, s.kernels[k], s.strides[k])));
       in = s.channels;
     }
     out_ = register_module("out", torch::nn::Linear(in * length, s.latent));
@@ -108,7 +112,9 @@ class CnnAdaptor : public Adaptor {
 class TcnAdaptor : public Adaptor {
  public:
   explicit TcnAdaptor(const NetSpec& s)
-      : Adaptor(s.obs_dim, s.channels, s.history), first_dilation_(s.dilations[0]), dilations_(s.dilations),
+      : Adaptor(s.obs_dim, s.channels, s.history),
+        first_dilation_(s.dilations[0]),
+        dilations_(s.dilations),
         receptive_field_(s.tcn_receptive_field()) {
     const auto& d = s.dilations;
     for (size_t b = 0; b < d.size(); ++b) {
@@ -140,7 +146,8 @@ class TcnAdaptor : public Adaptor {
   torch::Tensor forward_step(const torch::Tensor& history, const uint8_t* fresh) override {
     if (receptive_field_ > history_) return forward(history);
     const int64_t n = history.size(0);
-    if (!fresh || inputs_.empty() || inputs_[0].size(0) != n) return dense(history, torch::arange(n, torch::kLong), true);
+    if (!fresh || inputs_.empty() || inputs_[0].size(0) != n)
+      return dense(history, torch::arange(n, torch::kLong), true);
     auto x = embed(history.select(1, -1));  // [N, C], the newest step
     for (size_t b = 0; b < dilations_.size(); ++b) {
       const int64_t d = dilations_[b];
@@ -265,8 +272,7 @@ std::string NetSpec::describe() const {
     << " adaptor=" << adaptor_name(adaptor);
   if (adaptor == AdaptorKind::kCnn)
     o << " embed=" << embed << " channels=" << channels << " kernels=" << join(kernels) << " strides=" << join(strides);
-  else
-    o << " channels=" << channels << " kernel=" << tcn_kernel << " dilations=" << join(dilations);
+  else o << " channels=" << channels << " kernel=" << tcn_kernel << " dilations=" << join(dilations);
   return o.str();
 }
 
@@ -336,7 +342,8 @@ torch::Tensor AgentImpl::blend(const torch::Tensor& z, const torch::Tensor& z_ha
   return alpha * z_hat + (1 - alpha) * z;
 }
 
-torch::Tensor AgentImpl::act(const torch::Tensor& obs, const torch::Tensor& history, const torch::Tensor& priv, bool student) {
+torch::Tensor AgentImpl::act(const torch::Tensor& obs, const torch::Tensor& history, const torch::Tensor& priv,
+                             bool student) {
   const auto latent = student ? z_hat(obs_norm->forward(history)) : z(priv_norm->forward(priv));
   return action_mean(obs_norm->forward(obs), latent);
 }
@@ -397,8 +404,8 @@ void AgentImpl::load_parts(torch::serialize::InputArchive& archive, const std::v
       require_finite(name, module.parameters());
       require_finite(name, module.buffers());
     } catch (const c10::Error& e) {
-      throw InputError("network part '" + name + "' is missing or does not match this architecture: " +
-                       e.what_without_backtrace());
+      throw InputError("network part '" + name +
+                       "' is missing or does not match this architecture: " + e.what_without_backtrace());
     }
   }
 }

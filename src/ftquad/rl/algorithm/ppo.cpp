@@ -59,8 +59,11 @@ torch::Tensor adaptation_loss(const torch::Tensor& z, const torch::Tensor& z_hat
 }
 
 Ppo::Ppo(Agent agent, const PpoSpec& spec, const DataParallel& dp)
-    : agent_(agent), spec_(spec), optimizer_(agent->parameters(), torch::optim::AdamOptions(spec.learning_rate)),
-      lr_(spec.learning_rate), dp_(&dp) {}
+    : agent_(agent),
+      spec_(spec),
+      optimizer_(agent->parameters(), torch::optim::AdamOptions(spec.learning_rate)),
+      lr_(spec.learning_rate),
+      dp_(&dp) {}
 
 void Ppo::set_learning_rate(double lr) {
   lr_ = lr;
@@ -182,7 +185,8 @@ UpdateStats Ppo::update(const Rollout& r, const JointWeights& w) {
       optimizer_.zero_grad();
       loss.backward();
       // Every rank steps with the same averaged gradient and learning rate, so the copies stay equal.
-      std::vector<double> means{kl, surrogate.item<double>(), value_loss.item<double>(), use_phi ? adapt.item<double>() : 0.0};
+      std::vector<double> means{kl, surrogate.item<double>(), value_loss.item<double>(),
+                                use_phi ? adapt.item<double>() : 0.0};
       dp_->average_gradients(agent_->parameters(), means);
       kl = means[0];
       if (spec_.adaptive_lr) {

@@ -9,10 +9,10 @@
 #include <vector>
 
 #include "ftquad/common/config.h"
-#include "ftquad/rl/parallel/data_parallel.h"
 #include "ftquad/rl/algorithm/learner.h"
 #include "ftquad/rl/algorithm/networks.h"
 #include "ftquad/rl/algorithm/rollout.h"
+#include "ftquad/rl/parallel/data_parallel.h"
 
 namespace ftquad::rl {
 

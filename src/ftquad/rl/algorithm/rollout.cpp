@@ -71,8 +71,8 @@ HistoryRows::Windows HistoryRows::windows(const torch::Tensor& samples) const {
   return w;
 }
 
-torch::Tensor bootstrap_timeouts(const torch::Tensor& rewards, const torch::Tensor& values, const torch::Tensor& timeouts,
-                                 double gamma) {
+torch::Tensor bootstrap_timeouts(const torch::Tensor& rewards, const torch::Tensor& values,
+                                 const torch::Tensor& timeouts, double gamma) {
   return rewards + gamma * values * timeouts;
 }
 

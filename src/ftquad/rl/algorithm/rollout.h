@@ -39,12 +39,12 @@ class HistoryRows {
 
 struct Rollout {
   // Inputs as the networks saw them (normalised at acting time).
-  torch::Tensor obs, priv;           // [T, N, obs], [T, N, priv]
-  std::unique_ptr<HistoryRows> history;  // null if unused
-  torch::Tensor actions, mean;       // [T, N, A]
+  torch::Tensor obs, priv;                         // [T, N, obs], [T, N, priv]
+  std::unique_ptr<HistoryRows> history;            // null if unused
+  torch::Tensor actions, mean;                     // [T, N, A]
   torch::Tensor log_prob, values, rewards, dones;  // [T, N]; rewards already hold time-out bootstraps
-  torch::Tensor std;                 // [A], the state-independent std at acting time
-  torch::Tensor advantages, returns;  // [T, N], filled by compute_gae
+  torch::Tensor std;                               // [A], the state-independent std at acting time
+  torch::Tensor advantages, returns;               // [T, N], filled by compute_gae
 
   Rollout(int64_t steps, int64_t envs, const NetSpec& spec, bool with_history);
   int64_t steps() const { return rewards.size(0); }
@@ -53,8 +53,8 @@ struct Rollout {
 
 // A time-out is not a terminal state: its reward gains gamma times the value (rsl_rl's
 // approximation: the value of the state the last action was taken in).
-torch::Tensor bootstrap_timeouts(const torch::Tensor& rewards, const torch::Tensor& values, const torch::Tensor& timeouts,
-                                 double gamma);
+torch::Tensor bootstrap_timeouts(const torch::Tensor& rewards, const torch::Tensor& values,
+                                 const torch::Tensor& timeouts, double gamma);
 
 // Generalised advantage estimation. dones[t] = 1 where the episode ended at step t (fall or
 // time-out; a time-out's value is already folded into rewards[t], as rsl_rl does).

@@ -52,7 +52,8 @@ void check_archive(const std::string& path) {
     const size_t local = b.u32(at + 42);
     if (at + 46 + name_length > data.size()) b.fail("has a damaged zip directory (entry " + std::to_string(k) + ")");
     const std::string name = data.substr(at + 46, name_length);
-    if (b.u32(local) != kLocalSignature) b.fail("is damaged: the zip entry '" + name + "' is not where its directory says");
+    if (b.u32(local) != kLocalSignature)
+      b.fail("is damaged: the zip entry '" + name + "' is not where its directory says");
     const size_t start = local + 30 + b.u16(local + 26) + b.u16(local + 28);
     if (method == 0) {  // stored, as LibTorch writes every entry
       if (start + size > data.size()) b.fail("is truncated inside the zip entry '" + name + "'");

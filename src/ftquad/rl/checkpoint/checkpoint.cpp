@@ -6,8 +6,8 @@
 
 #include "ftquad/common/error.h"
 #include "ftquad/env/env_config.h"
-#include "ftquad/rl/checkpoint/archive_check.h"
 #include "ftquad/rl/algorithm/method.h"
+#include "ftquad/rl/checkpoint/archive_check.h"
 
 namespace ftquad::rl {
 
@@ -24,7 +24,8 @@ std::vector<std::string> deploy_parts(bool student) {
 
 std::string read_string(torch::serialize::InputArchive& a, const std::string& key, const std::string& path) {
   c10::IValue v;
-  if (!a.try_read(key, v) || !v.isString()) throw InputError("'" + path + "' is not an ftquad checkpoint or policy (no " + key + ")");
+  if (!a.try_read(key, v) || !v.isString())
+    throw InputError("'" + path + "' is not an ftquad checkpoint or policy (no " + key + ")");
   return v.toStringRef();
 }
 
@@ -75,14 +76,16 @@ NetSpec spec_of(torch::serialize::InputArchive& a, const std::string& path, Conf
   const NetSpec spec = NetSpec::from_config(cfg, EnvSpec::from_config(cfg));
   const std::string stored = read_string(a, "arch", path);
   if (stored != spec.describe())
-    throw InputError("'" + path + "' holds networks (" + stored + ") that its config does not build (" + spec.describe() + ")");
+    throw InputError("'" + path + "' holds networks (" + stored + ") that its config does not build (" +
+                     spec.describe() + ")");
   return spec;
 }
 
 void save_atomic(torch::serialize::OutputArchive& a, const std::string& path) {
   const std::string tmp = path + ".tmp";
   a.save_to(tmp);
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error("cannot rename '" + tmp + "' to '" + path + "'");
+  if (std::rename(tmp.c_str(), path.c_str()) != 0)
+    throw std::runtime_error("cannot rename '" + tmp + "' to '" + path + "'");
 }
 
 void write_meta(torch::serialize::OutputArchive& a, const char* format, Agent agent, const std::string& config_yaml) {
@@ -140,8 +143,8 @@ void save_checkpoint(const std::string& path, Agent agent, torch::optim::Adam& o
   a.write("state/schedule_ramp", torch::tensor(static_cast<int64_t>(s.schedule_ramp), torch::kInt64));
   a.write("state/schedule_ramp_start", torch::tensor(s.schedule_ramp_start, torch::kInt64));
   a.write("state/rng", s.rng);
-  a.write("state/terrain_levels", torch::tensor(std::vector<int64_t>(s.terrain_levels.begin(), s.terrain_levels.end()),
-                                                torch::kInt64));
+  a.write("state/terrain_levels",
+          torch::tensor(std::vector<int64_t>(s.terrain_levels.begin(), s.terrain_levels.end()), torch::kInt64));
   save_atomic(a, path);
 }
 
@@ -149,7 +152,8 @@ TrainState load_checkpoint(const std::string& path, Agent& agent, torch::optim::
                            torch::optim::Adam& adaptor_optimizer) {
   torch::serialize::InputArchive a;
   open(a, path);
-  if (read_string(a, "format", path) != kCheckpointFormat) throw InputError("'" + path + "' is not a training checkpoint");
+  if (read_string(a, "format", path) != kCheckpointFormat)
+    throw InputError("'" + path + "' is not a training checkpoint");
   if (read_string(a, "arch", path) != agent->spec().describe())
     throw InputError("checkpoint '" + path + "' holds networks (" + read_string(a, "arch", path) +
                      ") unlike the config's (" + agent->spec().describe() + ")");
@@ -176,7 +180,8 @@ TrainState load_checkpoint(const std::string& path, Agent& agent, torch::optim::
 TrainState load_teacher(const std::string& path, Agent& agent) {
   torch::serialize::InputArchive a;
   open(a, path);
-  if (read_string(a, "format", path) != kCheckpointFormat) throw InputError("'" + path + "' is not a training checkpoint");
+  if (read_string(a, "format", path) != kCheckpointFormat)
+    throw InputError("'" + path + "' is not a training checkpoint");
   const Config cfg = read_config(a, path);
   if (method_of(cfg) != Method::kTeacher) throw InputError("'" + path + "' is not a teacher's ([T]) checkpoint");
   TrainState s;
@@ -187,7 +192,8 @@ TrainState load_teacher(const std::string& path, Agent& agent) {
     s.wall_s = read_double(a, "state/wall_s");
     s.learning_rate = read_double(a, "state/learning_rate");
   } catch (const c10::Error& e) {
-    throw InputError("teacher checkpoint '" + path + "' does not fit this run's networks: " + e.what_without_backtrace());
+    throw InputError("teacher checkpoint '" + path +
+                     "' does not fit this run's networks: " + e.what_without_backtrace());
   }
   s.terrain_levels = read_terrain_levels(a);  // phase 2 starts where the teacher's curriculum was
   return s;

@@ -19,8 +19,8 @@ struct TrainState {
   double wall_s = 0, learning_rate = 0;
   int schedule_held = 0, schedule_ramp = -1;
   int64_t schedule_ramp_start = -1;  // frames when alpha's ramp began
-  std::vector<int> terrain_levels;  // the curriculum's, one per env (empty: an older checkpoint)
-  torch::Tensor rng;  // LibTorch's CPU generator
+  std::vector<int> terrain_levels;   // the curriculum's, one per env (empty: an older checkpoint)
+  torch::Tensor rng;                 // LibTorch's CPU generator
 };
 
 void save_checkpoint(const std::string& path, Agent agent, torch::optim::Adam& optimizer,
@@ -38,10 +38,10 @@ void save_policy(const std::string& path, Agent agent, bool student, const std::
 // A policy to run: from a checkpoint or a policy.pt, rebuilt from the config stored in it.
 struct LoadedPolicy {
   Agent agent{nullptr};
-  bool student = true;       // acts on z_hat (else on the teacher's z)
-  bool has_teacher = false;  // mu is loaded (training checkpoints and teachers' policies)
+  bool student = true;         // acts on z_hat (else on the teacher's z)
+  bool has_teacher = false;    // mu is loaded (training checkpoints and teachers' policies)
   int64_t trained_frames = 0;  // a training checkpoint's frames so far (0: a policy.pt)
-  Config config;        // the training config
+  Config config;               // the training config
 };
 LoadedPolicy load_policy(const std::string& path);
 // The file's training config (checkpoint or policy.pt).

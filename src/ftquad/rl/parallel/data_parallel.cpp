@@ -27,7 +27,8 @@ int int_variable(const char* name, int fallback, bool required) {
   char* end = nullptr;
   errno = 0;
   const long x = std::strtol(v, &end, 10);
-  if (*end || errno || x < 0 || x > INT_MAX) throw InputError(std::string(name) + " must be a non-negative integer, got '" + v + "'");
+  if (*end || errno || x < 0 || x > INT_MAX)
+    throw InputError(std::string(name) + " must be a non-negative integer, got '" + v + "'");
   return static_cast<int>(x);
 }
 
@@ -48,8 +49,7 @@ std::string first_difference(const std::string& a, const std::string& b) {
   for (;;) {
     const bool ga = static_cast<bool>(std::getline(sa, la)), gb = static_cast<bool>(std::getline(sb, lb));
     if (!ga && !gb) return "";
-    if (!ga || !gb || la != lb)
-      return "'" + (gb ? lb : "(end)") + "' against rank 0's '" + (ga ? la : "(end)") + "'";
+    if (!ga || !gb || la != lb) return "'" + (gb ? lb : "(end)") + "' against rank 0's '" + (ga ? la : "(end)") + "'";
   }
 }
 
@@ -80,7 +80,8 @@ std::shared_ptr<::gloo::transport::Device> gloo_device(const WorldSpec& w) {
 
 WorldSpec WorldSpec::from_environment(double timeout_s) {
   WorldSpec w;
-  if (!(timeout_s > 0)) throw InputError("the data-parallel timeout must be positive, got " + std::to_string(timeout_s));
+  if (!(timeout_s > 0))
+    throw InputError("the data-parallel timeout must be positive, got " + std::to_string(timeout_s));
   w.timeout = std::chrono::milliseconds(static_cast<int64_t>(timeout_s * 1000));
   w.world_size = int_variable("WORLD_SIZE", 1, false);
   if (w.world_size < 1) throw InputError("WORLD_SIZE must be at least 1");
@@ -122,9 +123,10 @@ DataParallel::DataParallel(const WorldSpec& w) : world_(w) {
   try {
     tcp = c10::make_intrusive<c10d::TCPStore>(w.master_addr, o);
   } catch (const std::exception& e) {
-    throw PeerError(group_->me + (o.isServer ? ": cannot host the store at " + where
-                                             : ": cannot reach the store at " + where + within +
-                                                   " (is rank 0 running? see MASTER_ADDR and MASTER_PORT)") +
+    throw PeerError(group_->me +
+                    (o.isServer ? ": cannot host the store at " + where
+                                : ": cannot reach the store at " + where + within +
+                                      " (is rank 0 running? see MASTER_ADDR and MASTER_PORT)") +
                     ": " + reason(e));
   }
   // torchrun's agent store outlives restarts: its workers' keys carry the attempt.
@@ -133,11 +135,11 @@ DataParallel::DataParallel(const WorldSpec& w) : world_(w) {
   auto options = c10d::ProcessGroupGloo::Options::create(w.timeout);
   options->devices.push_back(gloo_device(w));
   try {
-    group_->pg = c10::make_intrusive<c10d::ProcessGroupGloo>(c10::make_intrusive<c10d::PrefixStore>(prefix + "gloo", tcp),
-                                                             w.rank, w.world_size, options);
+    group_->pg = c10::make_intrusive<c10d::ProcessGroupGloo>(
+        c10::make_intrusive<c10d::PrefixStore>(prefix + "gloo", tcp), w.rank, w.world_size, options);
   } catch (const std::exception& e) {
-    throw PeerError(group_->me + ": not every one of the " + std::to_string(w.world_size) + " ranks joined at " + where +
-                    within + ": " + reason(e));
+    throw PeerError(group_->me + ": not every one of the " + std::to_string(w.world_size) + " ranks joined at " +
+                    where + within + ": " + reason(e));
   }
   require_same("binary", executable_fingerprint());
 }
@@ -202,8 +204,8 @@ void DataParallel::average_gradients(const std::vector<torch::Tensor>& params, s
 Moments DataParallel::moments(const torch::Tensor& x) const {
   if (!group_) return {x.mean(0), x.var(0, false), static_cast<double>(x.size(0))};
   const auto x64 = x.to(torch::kFloat64);
-  std::vector<torch::Tensor> t{torch::cat({x64.sum(0), x64.square().sum(0), torch::full({1}, static_cast<double>(x.size(0)),
-                                                                                          torch::kFloat64)})};
+  std::vector<torch::Tensor> t{
+      torch::cat({x64.sum(0), x64.square().sum(0), torch::full({1}, static_cast<double>(x.size(0)), torch::kFloat64)})};
   collective("the moments' allreduce", t, false);
   const int64_t dim = x.size(1);
   const double count = t[0][2 * dim].item<double>();
@@ -268,11 +270,14 @@ void DataParallel::require_same(const std::string& what, const std::string& valu
     if (leader()) {
       for (int r = 1; r < world_size() && mismatch.empty(); ++r) {
         const std::string other = text(group_->store->get("same/" + what + "/" + std::to_string(r)));
-        if (other != value) mismatch = "rank " + std::to_string(r) + "'s " + what + " differs from rank 0's: " + first_difference(value, other);
+        if (other != value)
+          mismatch =
+              "rank " + std::to_string(r) + "'s " + what + " differs from rank 0's: " + first_difference(value, other);
       }
     } else {
       const std::string first = text(group_->store->get("same/" + what + "/0"));
-      if (first != value) mismatch = group_->me + "'s " + what + " differs from rank 0's: " + first_difference(first, value);
+      if (first != value)
+        mismatch = group_->me + "'s " + what + " differs from rank 0's: " + first_difference(first, value);
     }
   } catch (const std::exception& e) {
     throw PeerError(group_->me + ": could not compare its " + what + " with rank 0's: " + reason(e));

@@ -21,8 +21,8 @@ struct WorldSpec {
   int rank = 0, world_size = 1, local_rank = 0;
   std::string master_addr = "127.0.0.1";
   int master_port = 29500;
-  bool agent_store = false;  // torchrun's agent hosts the store (TORCHELASTIC_USE_AGENT_STORE)
-  int restart = 0;           // torchrun's TORCHELASTIC_RESTART_COUNT: the store's key prefix
+  bool agent_store = false;                   // torchrun's agent hosts the store (TORCHELASTIC_USE_AGENT_STORE)
+  int restart = 0;                            // torchrun's TORCHELASTIC_RESTART_COUNT: the store's key prefix
   std::chrono::milliseconds timeout{300000};  // how long a rank waits for the others
 
   // A world of one when WORLD_SIZE is unset; InputError on malformed or missing variables.

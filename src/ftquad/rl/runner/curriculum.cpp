@@ -18,7 +18,8 @@ CurriculumSpec CurriculumSpec::from_config(const Config& cfg) {
   return s;
 }
 
-TerrainCurriculum::TerrainCurriculum(const CurriculumSpec& spec, VecEnv& env, unsigned long seed, const std::vector<int>& levels)
+TerrainCurriculum::TerrainCurriculum(const CurriculumSpec& spec, VecEnv& env, unsigned long seed,
+                                     const std::vector<int>& levels)
     : spec_(spec),
       env_(env),
       demote_distance_(spec.demote_fraction * env.spec().reward.target_velocity * env.spec().task.episode_length_s),

@@ -29,7 +29,7 @@ class TerrainCurriculum {
   TerrainCurriculum(const CurriculumSpec& spec, VecEnv& env, unsigned long seed, const std::vector<int>& levels = {});
   // After env.step(): moves the envs whose episode ended.
   void update();
-  double mean_level() const;  // mean level over envs (0 = easiest)
+  double mean_level() const;                                  // mean level over envs (0 = easiest)
   const std::vector<int>& levels() const { return levels_; }  // each env's level for its next reset
   // The level after an episode that covered `distance` metres on `level`.
   int next_level(int level, double distance);

@@ -21,7 +21,8 @@ EvalResult evaluate(const LoadedPolicy& policy, const Config& env_cfg, const Eva
   for (const auto& e : sums.sums()) {
     const int steps = e.steps_before + e.steps_after;
     alive_steps += steps;
-    velocity_sum += e.velocity_before() * e.steps_before + e.velocity_after() * e.steps_after;  // as the mean velocities were kept
+    velocity_sum +=
+        e.velocity_before() * e.steps_before + e.velocity_after() * e.steps_after;  // as the mean velocities were kept
     r.mean_return += e.ret / o.episodes;
     r.survival += !e.fell / static_cast<double>(o.episodes);
     r.episode_length_s += steps * spec.task.control_dt() / o.episodes;

@@ -20,8 +20,9 @@ void check_policy_fits(const LoadedPolicy& policy, const VecEnv& env) {
   const auto& net = policy.agent->spec();
   if (env.obs_dim() != net.obs_dim || env.spec().task.history != net.history ||
       (!policy.student && env.privileged_dim() != net.privileged_dim))
-    throw InputError("the policy expects " + net.describe() + ", but the env gives obs=" + std::to_string(env.obs_dim()) +
-                     " privileged=" + std::to_string(env.privileged_dim()) + " history=" + std::to_string(env.spec().task.history));
+    throw InputError(
+        "the policy expects " + net.describe() + ", but the env gives obs=" + std::to_string(env.obs_dim()) +
+        " privileged=" + std::to_string(env.privileged_dim()) + " history=" + std::to_string(env.spec().task.history));
 }
 
 }  // namespace

@@ -22,15 +22,19 @@ ScheduleSpec ScheduleSpec::from_config(const Config& cfg) {
                         {"ramp", ramp},
                         {"ramp_end_fraction", s.ramp_end_fraction},
                         {"ramp_iterations", s.ramp_iterations}});
-  s.walk_return = cfg.num("reward.scales.forward_velocity") * cfg.num("reward.target_velocity") * cfg.num("env.episode_length_s");
-  if (s.return_share < 0 || s.return_share > 1) throw InputError("'train.jt.criterion.return_share' must lie in [0, 1]");
+  s.walk_return =
+      cfg.num("reward.scales.forward_velocity") * cfg.num("reward.target_velocity") * cfg.num("env.episode_length_s");
+  if (s.return_share < 0 || s.return_share > 1)
+    throw InputError("'train.jt.criterion.return_share' must lie in [0, 1]");
   s.ramp = parse_ramp_kind(ramp);
   s.budget_frames = static_cast<int64_t>(cfg.num("train.frames"));
   const auto beta = cfg.nums("train.jt.beta", 2);
   s.beta_start = beta[0];
   s.beta_end = beta[1];
-  if (s.hold < 1 || s.ramp_iterations < 1) throw InputError("'train.jt.criterion.hold' and 'train.jt.ramp_iterations' must be at least 1");
-  if (!(s.ramp_end_fraction > 0 && s.ramp_end_fraction <= 1)) throw InputError("'train.jt.ramp_end_fraction' must lie in (0, 1]");
+  if (s.hold < 1 || s.ramp_iterations < 1)
+    throw InputError("'train.jt.criterion.hold' and 'train.jt.ramp_iterations' must be at least 1");
+  if (!(s.ramp_end_fraction > 0 && s.ramp_end_fraction <= 1))
+    throw InputError("'train.jt.ramp_end_fraction' must lie in (0, 1]");
   if (s.beta_start < 0 || s.beta_end < 0) throw InputError("'train.jt.beta' must not be negative");
   return s;
 }

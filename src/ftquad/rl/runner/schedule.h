@@ -3,10 +3,10 @@
 // teacher's z) until the policy controls well: every criterion holds for `hold` iterations in
 // a row. The return criterion (off by default) waits for the walk itself: the mean return of
 // the episodes that ended is at least `return_share` of what an episode earns walking at
-// the target with no penalty (the forward term's scale x v* x the episode length). Then alpha rises linearly to 1 while beta goes from beta_start to beta_end with it;
-// from then on only z_hat drives the policy. The paper's alpha "gradually increases with the
-// progression of training", so by default (kBudget) the ramp ends at a fraction of the frame
-// budget B; kIterations ramps over a fixed number of iterations instead (docs/learning.md).
+// the target with no penalty (the forward term's scale x v* x the episode length). Then alpha rises linearly to 1 while
+// beta goes from beta_start to beta_end with it; from then on only z_hat drives the policy. The paper's alpha
+// "gradually increases with the progression of training", so by default (kBudget) the ramp ends at a fraction of the
+// frame budget B; kIterations ramps over a fixed number of iterations instead (docs/learning.md).
 #include <cstdint>
 #include <string>
 

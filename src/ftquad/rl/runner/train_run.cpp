@@ -48,7 +48,8 @@ TrainSpec TrainSpec::from_config(const Config& cfg) {
   if (s.checkpoint_every < 1) throw InputError("'train.checkpoint_every' must be at least 1");
   if (s.eval_every < 0 || s.eval_episodes < 1 || !(s.eval_seconds > 0))
     throw InputError("'train.eval' needs every >= 0, episodes >= 1 and seconds > 0");
-  if (s.ss_epochs < 1 || s.ss_minibatches < 1) throw InputError("'train.ss.epochs' and '.minibatches' must be at least 1");
+  if (s.ss_epochs < 1 || s.ss_minibatches < 1)
+    throw InputError("'train.ss.epochs' and '.minibatches' must be at least 1");
   return s;
 }
 
@@ -58,7 +59,8 @@ std::string newest_checkpoint(const std::string& run_dir) {
   if (!fs::is_directory(dir)) return best;
   for (const auto& f : fs::directory_iterator(dir)) {
     const std::string name = f.path().filename().string();
-    if (name.rfind("iter_", 0) == 0 && f.path().extension() == ".pt" && f.path().string() > best) best = f.path().string();
+    if (name.rfind("iter_", 0) == 0 && f.path().extension() == ".pt" && f.path().string() > best)
+      best = f.path().string();
   }
   return best;
 }

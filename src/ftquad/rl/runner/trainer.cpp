@@ -78,7 +78,8 @@ Trainer::Trainer(const Config& cfg, const std::string& run_dir, bool resume, con
       spec_(TrainSpec::from_config(cfg)),
       ppo_spec_(PpoSpec::from_config(cfg)),
       schedule_(ScheduleSpec::from_config(cfg)),
-      penalties_(PenaltyCurriculumSpec::from_config(cfg), spec_.method == Method::kSeparateSupervised ? spec_.ss_phase1 : spec_.frames),
+      penalties_(PenaltyCurriculumSpec::from_config(cfg),
+                 spec_.method == Method::kSeparateSupervised ? spec_.ss_phase1 : spec_.frames),
       learner_reward_(spec_.envs),
       progress_(dp.leader() ? spec_.progress : "off") {
   const EnvSpec env_spec = EnvSpec::from_config(cfg);
@@ -88,17 +89,19 @@ Trainer::Trainer(const Config& cfg, const std::string& run_dir, bool resume, con
   if (resume && dp_.world_size() > 1) checkpoint = receive_checkpoint(checkpoint);
   if (resume && checkpoint.empty()) throw InputError("--resume: no checkpoint in '" + run_dir + "/checkpoints'");
   if (dp_.leader() && !resume && !checkpoint.empty())
-    throw InputError("run folder '" + run_dir + "' already holds a run; pass --resume to continue it or choose another --run-dir");
+    throw InputError("run folder '" + run_dir +
+                     "' already holds a run; pass --resume to continue it or choose another --run-dir");
   if (dp_.leader()) remove_partial_writes(run_dir);
 
   torch::manual_seed(spec_.seed);
   torch::set_num_threads(spec_.threads);
   agent_ = Agent(net);
   ppo_ = std::make_unique<Ppo>(agent_, ppo_spec_, dp_);
-  regression_ = std::make_unique<AdaptorRegression>(
-      agent_, RegressionSpec{ppo_spec_.steps_per_env, spec_.ss_epochs, spec_.ss_minibatches, ppo_spec_.minibatch_by,
-                             spec_.ss_learning_rate},
-      dp_);
+  regression_ =
+      std::make_unique<AdaptorRegression>(agent_,
+                                          RegressionSpec{ppo_spec_.steps_per_env, spec_.ss_epochs, spec_.ss_minibatches,
+                                                         ppo_spec_.minibatch_by, spec_.ss_learning_rate},
+                                          dp_);
   if (resume) {
     state_ = load_checkpoint(checkpoint, agent_, ppo_->optimizer(), regression_->optimizer());
     ppo_->set_learning_rate(state_.learning_rate);
@@ -121,7 +124,8 @@ Trainer::Trainer(const Config& cfg, const std::string& run_dir, bool resume, con
   // episodes, seeded apart.
   const unsigned long env_seed = spec_.seed + rank_offset(dp_) + 7919ul * state_.iteration;
   env_ = std::make_unique<VecEnv>(env_spec, spec_.envs, spec_.threads, env_seed);
-  curriculum_ = std::make_unique<TerrainCurriculum>(CurriculumSpec::from_config(cfg), *env_, env_seed, state_.terrain_levels);
+  curriculum_ =
+      std::make_unique<TerrainCurriculum>(CurriculumSpec::from_config(cfg), *env_, env_seed, state_.terrain_levels);
   if (spec_.stagger) env_->stagger_episodes();
   ppo_->init_storage(spec_.envs, spec_.method == Method::kJointTraining);
   if (spec_.method == Method::kSeparateSupervised) regression_->init_storage(spec_.envs);
@@ -163,8 +167,8 @@ void Trainer::collect(Learner& learner) {
   RolloutTally tally;
   const SimFaultCounts faults_before = env_->sim_faults();
   for (int64_t t = 0; t < T; ++t) {
-    const torch::Tensor action = learner.act(
-        {obs_tensor(*env_), privileged_tensor(*env_), with_history ? history_tensor(*env_) : torch::Tensor(), env_->done()});
+    const torch::Tensor action = learner.act({obs_tensor(*env_), privileged_tensor(*env_),
+                                              with_history ? history_tensor(*env_) : torch::Tensor(), env_->done()});
     const auto env_start = Clock::now();
     env_->step(action.data_ptr<float>());
     env_s += since(env_start);
@@ -198,7 +202,8 @@ const float* Trainer::learner_reward() {
   if (last_.penalty_weight >= 1) return env_->reward();
   const RewardSpec& reward = env_->spec().reward;
   for (int i = 0; i < env_->num_envs(); ++i)
-    learner_reward_[i] = reward_total(reward, env_->reward_terms() + static_cast<size_t>(i) * kNumRewardTerms, last_.penalty_weight);
+    learner_reward_[i] =
+        reward_total(reward, env_->reward_terms() + static_cast<size_t>(i) * kNumRewardTerms, last_.penalty_weight);
   return learner_reward_.data();
 }
 
@@ -209,8 +214,8 @@ void Trainer::iterate(bool with_check) {
   last_.alpha = adapt ? 1.0 : w.alpha;
   last_.beta = adapt ? 1.0 : w.beta;
   // [SS] phase 1 trains a teacher.
-  last_.phase = adapt ? "adaptation"
-                      : method_name(spec_.method == Method::kSeparateSupervised ? Method::kTeacher : spec_.method);
+  last_.phase =
+      adapt ? "adaptation" : method_name(spec_.method == Method::kSeparateSupervised ? Method::kTeacher : spec_.method);
   last_.penalty_weight = penalties_.weight(state_.frames);
   agent_->train();
   ppo_->set_weights(w);
@@ -223,8 +228,8 @@ void Trainer::iterate(bool with_check) {
   state_.iteration += 1;
   state_.frames += rollout_frames();
   if (spec_.method == Method::kJointTraining)
-    schedule_.observe(last_.mean_episode_length * env_->spec().task.control_dt(), last_.forward_velocity, last_.mean_reward,
-                      state_.frames);
+    schedule_.observe(last_.mean_episode_length * env_->spec().task.control_dt(), last_.forward_velocity,
+                      last_.mean_reward, state_.frames);
   const double iteration_s = since(start);
   state_.wall_s += iteration_s;
   last_fps_ = rollout_frames() / iteration_s;
@@ -232,7 +237,9 @@ void Trainer::iterate(bool with_check) {
   nlohmann::json line = metrics_line();
   if (with_check) {
     const CheckStats c = check();
-    line["check"] = {{"forward_velocity", c.forward_velocity}, {"survival", c.survival}, {"mean_return", c.mean_return},
+    line["check"] = {{"forward_velocity", c.forward_velocity},
+                     {"survival", c.survival},
+                     {"mean_return", c.mean_return},
                      {"seconds", c.seconds}};
   }
   log_->write(line);
@@ -295,7 +302,8 @@ CheckStats Trainer::check() {
 void Trainer::show_progress() {
   const double left = static_cast<double>(spec_.total_frames() - state_.frames);
   char buf[256];
-  std::snprintf(buf, sizeof buf, "it %ld  %.2fM/%.2fM frames  %.0f fps  reward %.2f  len %.1fs  v %.2f m/s  alpha %.2f  ETA %s",
+  std::snprintf(buf, sizeof buf,
+                "it %ld  %.2fM/%.2fM frames  %.0f fps  reward %.2f  len %.1fs  v %.2f m/s  alpha %.2f  ETA %s",
                 static_cast<long>(state_.iteration), state_.frames / 1e6, spec_.total_frames() / 1e6, last_fps_,
                 last_.mean_reward, last_.mean_episode_length * env_->spec().task.control_dt(), last_.forward_velocity,
                 last_.alpha, format_duration(std::max(0.0, left) / std::max(last_fps_, 1.0)).c_str());
@@ -318,7 +326,8 @@ void Trainer::save() {
   save_policy((fs::path(run_dir_) / "policy.pt").string(), agent_, spec_.student(), config_yaml_);
   std::vector<std::string> old;
   for (const auto& f : fs::directory_iterator(dir))
-    if (f.path().extension() == ".pt" && f.path().filename().string().rfind("iter_", 0) == 0) old.push_back(f.path().string());
+    if (f.path().extension() == ".pt" && f.path().filename().string().rfind("iter_", 0) == 0)
+      old.push_back(f.path().string());
   std::sort(old.begin(), old.end());
   for (size_t k = 0; k + kCheckpointsKept < old.size(); ++k) fs::remove(old[k]);
 }

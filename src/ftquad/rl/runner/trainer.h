@@ -15,16 +15,16 @@
 #include <string>
 
 #include "ftquad/common/config.h"
-#include "ftquad/rl/algorithm/adaptor_regression.h"
 #include "ftquad/env/vec_env.h"
-#include "ftquad/rl/checkpoint/checkpoint.h"
-#include "ftquad/rl/runner/curriculum.h"
-#include "ftquad/rl/parallel/data_parallel.h"
+#include "ftquad/rl/algorithm/adaptor_regression.h"
 #include "ftquad/rl/algorithm/method.h"
-#include "ftquad/rl/runner/metrics.h"
 #include "ftquad/rl/algorithm/networks.h"
-#include "ftquad/rl/runner/penalty_curriculum.h"
 #include "ftquad/rl/algorithm/ppo.h"
+#include "ftquad/rl/checkpoint/checkpoint.h"
+#include "ftquad/rl/parallel/data_parallel.h"
+#include "ftquad/rl/runner/curriculum.h"
+#include "ftquad/rl/runner/metrics.h"
+#include "ftquad/rl/runner/penalty_curriculum.h"
 #include "ftquad/rl/runner/progress.h"
 #include "ftquad/rl/runner/schedule.h"
 #include "ftquad/rl/runner/train_run.h"
@@ -61,12 +61,14 @@ class Trainer {
   // One iteration: collect, update, metrics line (with `check`: after the update, the
   // deterministic check of the deployable policy, in the same line). No checkpoint.
   void iterate(bool check = false);
-  void save();     // checkpoint + policy.pt
+  void save();  // checkpoint + policy.pt
 
   bool finished() const { return state_.frames >= spec_.total_frames(); }
   int64_t iteration() const { return state_.iteration; }
   int64_t frames() const { return state_.frames; }
-  int64_t rollout_frames() const { return int64_t{ppo_spec_.steps_per_env} * spec_.envs * dp_.world_size(); }  // all ranks'
+  int64_t rollout_frames() const {
+    return int64_t{ppo_spec_.steps_per_env} * spec_.envs * dp_.world_size();
+  }  // all ranks'
   const IterationStats& last() const { return last_; }
   const TrainSpec& spec() const { return spec_; }
   Agent agent() const { return agent_; }
