@@ -216,6 +216,27 @@ TEST(Cli, TrainWritesARunFolderAndEvalReadsItsPolicy) {
   EXPECT_LE(j["episode_length_s"].get<double>(), 1.0 + 1e-9);
 }
 
+// [SS] from a teacher: its frames count as phase 1's. A teacher that trained past both
+// phases' budget would leave no phase 2: one message naming the key to set, exit 2.
+TEST(Cli, AnSsTeacherThatLeavesNoPhase2IsOneMessageNamingTheKey) {
+  test::ScratchDir dir;
+  const std::string teacher = (dir.path / "teacher").string(), ss = (dir.path / "ss").string();
+  const CliRun t = ftquad(std::string(kTinyTrain) + " --frames 384 --set train.method=teacher --run-dir " + teacher);
+  ASSERT_EQ(t.code, 0) << t.output;
+  const std::string checkpoint = teacher + "/checkpoints/iter_000003.pt";  // 384 frames of 8 envs x 16 steps
+  const std::string ss_train = std::string(kTinyTrain) + " --set train.method=ss --set train.ss.teacher=" + checkpoint;
+  const CliRun none =
+      ftquad(ss_train + " --set train.ss.phase1_frames=128 --set train.ss.phase2_frames=128 --run-dir " + ss);
+  EXPECT_EQ(none.code, 2) << none.output;
+  EXPECT_NE(none.output.find("train.ss.phase1_frames"), std::string::npos) << none.output;
+  const CliRun phase2 =
+      ftquad(ss_train + " --set train.ss.phase1_frames=384 --set train.ss.phase2_frames=256 --run-dir " + ss);
+  ASSERT_EQ(phase2.code, 0) << phase2.output;
+  const auto metrics = test::json_lines(ss + "/metrics.jsonl");
+  ASSERT_FALSE(metrics.empty());
+  EXPECT_EQ(metrics.back()["frames"], 384 + 256);
+}
+
 TEST(Cli, TrainStopsOnSigintWithACheckpointAndResumes) {
   test::ScratchDir dir;
   const std::string run = (dir.path / "run").string();

@@ -113,6 +113,12 @@ Trainer::Trainer(const Config& cfg, const std::string& run_dir, bool resume, con
     if (state_.frames < spec_.ss_phase1)
       throw InputError("'train.ss.teacher': '" + spec_.ss_teacher + "' trained " + std::to_string(state_.frames) +
                        " frames, fewer than phase 1's " + std::to_string(spec_.ss_phase1));
+    // Its frames count as phase 1's: a teacher that trained past both phases' budget would
+    // leave no phase 2, and the run would end at once.
+    if (state_.frames >= spec_.total_frames())
+      throw InputError("'train.ss.teacher': '" + spec_.ss_teacher + "' trained " + std::to_string(state_.frames) +
+                       " frames, the whole budget of both phases (" + std::to_string(spec_.total_frames()) +
+                       "): set train.ss.phase1_frames to its frames");
   }
   // Every rank starts from rank 0's parameters and normalisers (equal already, by seed or
   // checkpoint: this makes it so).
