@@ -21,7 +21,7 @@ function(ftquad_sources root)
   set(eval eval/agent_loader.cpp eval/reproduce.cpp)
   # The robot protocol's and the A1's wire formats and the history reader: untrusted input.
   set(deploy_wire deploy/protocol.cpp deploy/packet_auth.cpp deploy/unitree_a1.cpp deploy/history.cpp)
-  set(deploy deploy/policy_export.cpp deploy/policy_graph.cpp deploy/udp.cpp deploy/robot_interface.cpp
+  set(deploy deploy/policy_export.cpp deploy/policy_graph.cpp deploy/policy_runtime.cpp deploy/udp.cpp deploy/robot_interface.cpp
       deploy/sim_robot.cpp deploy/sim_server.cpp deploy/a1_robot.cpp deploy/realtime.cpp deploy/safety.cpp
       deploy/command_source.cpp deploy/controller.cpp)
   set(viewer viewer/renderer.cpp viewer/video.cpp viewer/gamepad.cpp)

@@ -203,6 +203,38 @@ TEST(Export, RefusesTeachersAndFilesThatAreNotExports) {
   EXPECT_THROW(deploy::ExportedPolicy((dir.path / "missing.ts").string()), InputError);
 }
 
+// The controller acts by the export's graph in plain C++ (expect_export_parity checks it
+// against the training networks); an export whose graph was edited so that it no longer
+// computes what its TorchScript forward does, or names an operation there is none of, or
+// is not JSON, is refused at load.
+TEST(Export, RefusesAGraphThatDisagreesWithItsTorchScript) {
+  test::ScratchDir dir;
+  const torch::jit::Module shipped = deploy::build_module(rl::load_policy(test::source_path(test::kShippedPolicy)));
+  auto graph = nlohmann::json::parse(shipped.attr("graph").toStringRef());
+  auto with_graph = [&](const std::string& text) {
+    torch::jit::Module m = shipped.clone();
+    m.setattr("graph", text);
+    const std::string path = (dir.path / "edited.ts").string();
+    m.save(path);
+    return path;
+  };
+  EXPECT_NO_THROW(deploy::ExportedPolicy(with_graph(graph.dump()))) << "the graph as exported";
+  auto no_elu = graph;
+  const auto elu = std::find_if(no_elu.begin(), no_elu.end(), [](const auto& op) { return op["kind"] == "elu"; });
+  ASSERT_NE(elu, no_elu.end());
+  no_elu.erase(elu);
+  auto unknown = graph;
+  unknown[2]["kind"] = "gelu";
+  for (const std::string& text : {no_elu.dump(), unknown.dump(), std::string("[{\"kind\": ")}) {
+    try {
+      deploy::ExportedPolicy p(with_graph(text));
+      ADD_FAILURE() << "loaded an export with the graph " << text;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("edited.ts"), std::string::npos) << e.what();
+    }
+  }
+}
+
 // ONNX beside TorchScript: onnxruntime-node (from the npm registry; scripts/setup.sh
 // installs it into the build folder) gives `ftquad infer`'s actions on random histories,
 // for the shipped CNN student and a TCN student.

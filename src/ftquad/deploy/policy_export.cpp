@@ -1,5 +1,6 @@
 #include "ftquad/deploy/policy_export.h"
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -8,6 +9,7 @@
 #include "ftquad/common/error.h"
 #include "ftquad/common/io.h"
 #include "ftquad/deploy/policy_graph.h"
+#include "ftquad/deploy/policy_runtime.h"
 #include "ftquad/env/layout.h"
 #include "ftquad/env/scene.h"
 #include "ftquad/rl/checkpoint/archive_check.h"
@@ -181,6 +183,19 @@ DeployInfo read_info(const torch::jit::Module& m) {
   return d;
 }
 
+// The module's parameters and buffers by name (obs_mean, phi_embed_weight, ...), as the
+// graph's operations name them.
+GraphParams graph_params(const torch::jit::Module& m) {
+  GraphParams out;
+  auto add = [&out](const std::string& name, const torch::Tensor& t) {
+    const auto c = t.detach().to(torch::kFloat32).contiguous();
+    out[name] = {c.sizes().vec(), std::vector<float>(c.data_ptr<float>(), c.data_ptr<float>() + c.numel())};
+  };
+  for (const auto& p : m.named_parameters(false)) add(p.name, p.value);
+  for (const auto& b : m.named_buffers(false)) add(b.name, b.value);
+  return out;
+}
+
 }  // namespace
 
 DeployInfo deploy_info(const Config& config) {
@@ -225,6 +240,7 @@ torch::jit::Module build_module(const rl::LoadedPolicy& policy) {
   add_tensors(m, "pi", *agent.pi);
   add_info(m, deploy_info(policy.config));
   m.register_attribute("arch", c10::StringType::get(), s.describe());
+  m.register_attribute("graph", c10::StringType::get(), graph_json(student_graph(s)).dump());
   m.define(forward_source(s));
   m.eval();
   return m;
@@ -247,23 +263,8 @@ void export_onnx(const std::string& checkpoint, const std::string& out) {
   graph["obs_dim"] = s.obs_dim;
   graph["metadata"] = metadata(read_info(m));
   graph["metadata"]["arch"] = s.describe();
-  for (const Op& op : student_graph(s))
-    graph["ops"].push_back({{"kind", op_name(op.kind)},
-                            {"out", op.out},
-                            {"in", op.in},
-                            {"param", op.param},
-                            {"kernel", op.kernel},
-                            {"stride", op.stride},
-                            {"dilation", op.dilation},
-                            {"length", op.length},
-                            {"pad", op.pad}});
-  auto add = [&graph](const std::string& name, const torch::Tensor& t) {
-    const auto c = t.detach().to(torch::kFloat32).contiguous();
-    graph["params"][name] = {{"shape", c.sizes().vec()},
-                             {"data", std::vector<float>(c.data_ptr<float>(), c.data_ptr<float>() + c.numel())}};
-  };
-  for (const auto& p : m.named_parameters(false)) add(p.name, p.value);
-  for (const auto& b : m.named_buffers(false)) add(b.name, b.value);
+  graph["ops"] = graph_json(student_graph(s));
+  for (const auto& [name, p] : graph_params(m)) graph["params"][name] = {{"shape", p.shape}, {"data", p.data}};
   const std::string json = out + ".graph.json.tmp", onnx = out + ".tmp";
   write_file_atomic(json, graph.dump());
   const std::string command = std::string("'") + FTQUAD_PYTHON + "' '" + FTQUAD_SCRIPT_DIR + "/export_onnx.py' '" +
@@ -298,23 +299,44 @@ ExportedPolicy::ExportedPolicy(const std::string& path) {
     throw InputError("'" + path + "' lacks deployment data: " + e.what_without_backtrace());
   }
   module_.eval();
-  // The JIT profiles and optimises the graph on its first calls (tens of ms): pay for that
-  // here rather than in the first control ticks.
-  std::vector<float> history(static_cast<size_t>(info_.history) * info_.obs_dim()), action(kNumJoints);
+  const std::string what = "'" + path + "'";
+  if (!module_.hasattr("graph"))
+    throw InputError(what +
+                     " is an export of an earlier ftquad, without its graph: export it again with `ftquad export`");
+  nlohmann::json graph;
   try {
-    for (int k = 0; k < 5; ++k) act(history.data(), action.data());
+    graph = nlohmann::json::parse(module_.attr("graph").toStringRef());
+  } catch (const nlohmann::json::exception&) {
+    throw InputError(what + ": its graph attribute is not JSON");
+  }
+  runtime_ = std::make_unique<PolicyRuntime>(graph_from_json(graph, what), graph_params(module_), info_.history,
+                                             info_.obs_dim(), what);
+  // The graph and the TorchScript forward are written from one description; an export whose
+  // two disagree on a probe was edited or damaged. The probe also pays the JIT's first-call
+  // profiling (tens of ms) here rather than in the first control ticks.
+  torch::manual_seed(0);
+  const auto probe = torch::randn({3, info_.history, info_.obs_dim()});
+  torch::Tensor expected;
+  try {
+    torch::InferenceMode guard;
+    for (int k = 0; k < 3; ++k) expected = forward(probe);
   } catch (const c10::Error& e) {
-    throw InputError("'" + path + "' does not run on a history of its own size: " + e.what_without_backtrace());
+    throw InputError(what + " does not run on a history of its own size: " + e.what_without_backtrace());
+  }
+  std::vector<float> action(kNumJoints);
+  for (int64_t b = 0; b < probe.size(0); ++b) {
+    const auto one = probe[b].contiguous();
+    act(one.data_ptr<float>(), action.data());
+    for (int j = 0; j < kNumJoints; ++j)
+      if (!(std::abs(action[j] - expected[b][j].item<float>()) <= 1e-4f))
+        throw InputError(what + ": its graph and its TorchScript forward give different actions");
   }
 }
 
+ExportedPolicy::~ExportedPolicy() = default;
+
 torch::Tensor ExportedPolicy::forward(const torch::Tensor& history) { return module_.forward({history}).toTensor(); }
 
-void ExportedPolicy::act(const float* history, float* action) {
-  torch::InferenceMode guard;
-  const auto in = torch::from_blob(const_cast<float*>(history), {1, info_.history, info_.obs_dim()}, torch::kFloat32);
-  const auto out = forward(in).contiguous();
-  std::copy(out.data_ptr<float>(), out.data_ptr<float>() + kNumJoints, action);
-}
+void ExportedPolicy::act(const float* history, float* action) { runtime_->act(history, action); }
 
 }  // namespace ftquad::deploy

@@ -7,12 +7,15 @@
 // generated from the network spec. It loads with torch.jit.load in Python as well.
 #include <torch/script.h>
 
+#include <memory>
 #include <string>
 
 #include "ftquad/deploy/deploy_info.h"
 #include "ftquad/rl/checkpoint/checkpoint.h"
 
 namespace ftquad::deploy {
+
+class PolicyRuntime;
 
 // The deployment facts of a policy trained with `config` (robot, observation, timing).
 DeployInfo deploy_info(const Config& config);
@@ -32,16 +35,21 @@ void export_onnx(const std::string& checkpoint, const std::string& out);
 // A loaded policy.ts.
 class ExportedPolicy {
  public:
-  // Throws InputError for a missing file or one that is not an ftquad export.
+  // Throws InputError for a missing file, one that is not an ftquad export, or one whose
+  // graph and TorchScript forward disagree.
   explicit ExportedPolicy(const std::string& path);
+  ~ExportedPolicy();
   const DeployInfo& info() const { return info_; }
-  // history: [H, obs_dim] floats, oldest first -> 12 raw actions.
+  // history: [H, obs_dim] floats, oldest first -> 12 raw actions, by the export's graph in
+  // plain C++ (policy_runtime.h): what the controller runs.
   void act(const float* history, float* action);
-  torch::Tensor forward(const torch::Tensor& history);  // [B, H, obs_dim] -> [B, 12]
+  // The module's TorchScript forward, batched: [B, H, obs_dim] -> [B, 12].
+  torch::Tensor forward(const torch::Tensor& history);
 
  private:
   torch::jit::Module module_;
   DeployInfo info_;
+  std::unique_ptr<PolicyRuntime> runtime_;
 };
 
 }  // namespace ftquad::deploy

@@ -1,5 +1,9 @@
 #include "ftquad/deploy/policy_graph.h"
 
+#include <algorithm>
+
+#include "ftquad/common/error.h"
+
 namespace ftquad::deploy {
 
 const char* op_name(OpKind kind) {
@@ -24,6 +28,49 @@ const char* op_name(OpKind kind) {
       return "concat";
   }
   return "?";
+}
+
+nlohmann::json graph_json(const std::vector<Op>& ops) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const Op& op : ops)
+    j.push_back({{"kind", op_name(op.kind)},
+                 {"out", op.out},
+                 {"in", op.in},
+                 {"param", op.param},
+                 {"kernel", op.kernel},
+                 {"stride", op.stride},
+                 {"dilation", op.dilation},
+                 {"length", op.length},
+                 {"pad", op.pad}});
+  return j;
+}
+
+std::vector<Op> graph_from_json(const nlohmann::json& ops, const std::string& what) {
+  static const OpKind kinds[] = {OpKind::kNormalize, OpKind::kLinear,    OpKind::kElu,
+                                 OpKind::kConv,      OpKind::kCausalPad, OpKind::kAdd,
+                                 OpKind::kFlatten,   OpKind::kLastStep,  OpKind::kConcat};
+  if (!ops.is_array()) throw InputError(what + ": the graph is not a list of operations");
+  std::vector<Op> g;
+  try {
+    for (const auto& j : ops) {
+      Op op{OpKind::kNormalize, j.at("out").get<std::string>(), j.at("in").get<std::vector<std::string>>(),
+            j.at("param").get<std::string>()};
+      const std::string kind = j.at("kind").get<std::string>();
+      const auto* found =
+          std::find_if(std::begin(kinds), std::end(kinds), [&](OpKind k) { return kind == op_name(k); });
+      if (found == std::end(kinds)) throw InputError(what + ": unknown operation '" + kind + "'");
+      op.kind = *found;
+      op.kernel = j.at("kernel").get<int64_t>();
+      op.stride = j.at("stride").get<int64_t>();
+      op.dilation = j.at("dilation").get<int64_t>();
+      op.length = j.at("length").get<int64_t>();
+      op.pad = j.at("pad").get<int64_t>();
+      g.push_back(std::move(op));
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(what + ": a malformed graph (" + std::string(e.what()) + ")");
+  }
+  return g;
 }
 
 std::vector<Op> student_graph(const rl::NetSpec& s) {

@@ -5,6 +5,7 @@
 // named as the exported module's: <param>_weight and <param>_bias of phi's and pi's layers,
 // obs_mean and obs_var of the observation normaliser.
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -36,5 +37,11 @@ struct Op {
 
 // From the input "history" [B, H, 42] to the output "actions" [B, 12].
 std::vector<Op> student_graph(const rl::NetSpec& s);
+
+// The operations as JSON (one object per operation, the field names of Op), as the ONNX
+// writer and the export's `graph` attribute carry them, and back: a malformed list or an
+// unknown operation throws InputError naming `what`.
+nlohmann::json graph_json(const std::vector<Op>& ops);
+std::vector<Op> graph_from_json(const nlohmann::json& ops, const std::string& what);
 
 }  // namespace ftquad::deploy
