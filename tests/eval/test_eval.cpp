@@ -98,7 +98,7 @@ TEST(Stats, ARobotStallsWhereItsTrailingMeanSpeedFallsBelowTheThreshold) {
 TEST(Stats, BothClocksStopAtAFallAndWalkingAlsoAtAStall) {
   const eval::SurvivalRule rule;  // S = 20 s
   eval::EpisodeRecord r;
-  r.failure_time = 5;
+  r.sums.failure_time = 5;
   r.velocity_trace.assign(1000, 0.5f);
   auto clocks = [&] { return eval::survival_clocks(r, 0.02, rule); };
   EXPECT_DOUBLE_EQ(clocks().survival, 100);
@@ -129,12 +129,12 @@ TEST(Stats, BothClocksStopAtAFallAndWalkingAlsoAtAStall) {
 TEST(Stats, AFallInTheFailuresOwnStepCountsAsFallenByTheFailure) {
   const eval::SurvivalRule rule;
   eval::EpisodeRecord within, later;
-  within.failure_time = later.failure_time = 5.01;
+  within.sums.failure_time = later.sums.failure_time = 5.01;
   within.fall_time = 5.02;
-  within.steps_before = 251;
+  within.sums.steps_before = 251;
   later.fall_time = 5.04;
-  later.steps_before = 251;
-  later.steps_after = 1;
+  later.sums.steps_before = 251;
+  later.sums.steps_after = 1;
   later.velocity_trace = {0.4f};
   const auto summary = eval::survival_summary({within, later}, 0.02, rule, true);
   EXPECT_EQ(summary["fell_before_failure"].get<int>(), 1);
@@ -171,12 +171,12 @@ TEST(Episodes, ARobotThatStandsIsCountedFromTheFailureToTheEndOfItsWindow) {
   const auto records =
       eval::record_episodes(constant_agent(0).act, flat_spec(), {lock_at(1.0, 1.5), lock_at(0.4, 0.6)}, 1, 3);
   ASSERT_EQ(records.size(), 2u);
-  EXPECT_DOUBLE_EQ(records[0].failure_time, 1.0);
+  EXPECT_DOUBLE_EQ(records[0].sums.failure_time, 1.0);
   EXPECT_LT(records[0].fall_time, 0);
-  EXPECT_EQ(records[0].steps_before, 50);  // 1.0 s at 50 Hz
-  EXPECT_EQ(records[0].steps_after, 25);   // the window of 0.5 s, then the episode ends
-  EXPECT_EQ(records[1].steps_before, 20);
-  EXPECT_EQ(records[1].steps_after, 10);
+  EXPECT_EQ(records[0].sums.steps_before, 50);  // 1.0 s at 50 Hz
+  EXPECT_EQ(records[0].sums.steps_after, 25);   // the window of 0.5 s, then the episode ends
+  EXPECT_EQ(records[1].sums.steps_before, 20);
+  EXPECT_EQ(records[1].sums.steps_after, 10);
   const auto summary = eval::survival_summary(records, 0.02, short_window(0.5));
   EXPECT_DOUBLE_EQ(summary["survival_avg"].get<double>(), 100);
   EXPECT_EQ(summary["fell_before_failure"].get<int>(), 0);
@@ -188,7 +188,7 @@ TEST(Episodes, AFallStopsTheClock) {
   const auto& r = records[0];
   ASSERT_GT(r.fall_time, 0.1);
   ASSERT_LT(r.fall_time, 5.0);
-  EXPECT_EQ(r.steps_before + r.steps_after, static_cast<int>(std::lround(r.fall_time / 0.02)));
+  EXPECT_EQ(r.sums.steps_before + r.sums.steps_after, static_cast<int>(std::lround(r.fall_time / 0.02)));
   EXPECT_NEAR(eval::survival_summary(records, 0.02, short_window(4.9))["survival_avg"].get<double>(),
               100 * (r.fall_time - 0.1) / 4.9, 1e-9);
 }

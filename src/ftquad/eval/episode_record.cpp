@@ -63,12 +63,7 @@ class Recorder : public SumsWatcher {
       return;
     }
     if (s.failed) r.heading_drift_deg = wrapped_degrees(s.yaw_last - s.yaw_at_failure);
-    r.failure_time = sums.failure_time;
-    r.ret = sums.ret;
-    r.steps_before = sums.steps_before;
-    r.steps_after = sums.steps_after;
-    r.velocity_before = sums.velocity_before();
-    r.velocity_after = sums.velocity_after();
+    r.sums = sums;
     for (int k = 0; k < kCommandDim; ++k) {
       if (s.tracked_before) r.error_before[k] /= s.tracked_before;
       if (s.tracked_after) r.error_after[k] /= s.tracked_after;

@@ -9,11 +9,10 @@
 namespace ftquad::eval {
 
 struct EpisodeRecord {
-  double failure_time = -1;                        // s, when the first failure fired or was due (-1: none)
-  double fall_time = -1;                           // s, -1 while still up at end_time
-  double ret = 0;                                  // return of the episode's steps
-  int steps_before = 0, steps_after = 0;           // alive control steps before / from the failure
-  double velocity_before = 0, velocity_after = 0;  // m/s, mean forward velocity over those steps
+  // The failure time, the return, and the alive steps and forward velocity before and from
+  // the failure, as every measurement of an episode sums them.
+  EpisodeSums sums;
+  double fall_time = -1;  // s, -1 while still up at end_time
   // Mean |measured - commanded| of vx, vy (m/s, body frame) and the yaw rate (rad/s) over
   // the alive steps before / from the failure (task.commands on; zeros otherwise).
   Command error_before{}, error_after{};

@@ -66,7 +66,8 @@ nlohmann::json tracking_errors(const Records& r, bool after) {
   for (int k = 0; k < kCommandDim; ++k) {
     std::vector<double> v;
     for (const auto& e : r)
-      if (after ? e.steps_after > 0 : e.steps_before > 0) v.push_back(after ? e.error_after[k] : e.error_before[k]);
+      if (after ? e.sums.steps_after > 0 : e.sums.steps_before > 0)
+        v.push_back(after ? e.error_after[k] : e.error_before[k]);
     j[kNames[k]] = mean(v);
   }
   return j;
@@ -89,7 +90,7 @@ nlohmann::json per_terrain(const Records& records, const std::vector<std::string
 
 double mean_return(const Records& r) {
   std::vector<double> v;
-  for (const auto& e : r) v.push_back(e.ret);
+  for (const auto& e : r) v.push_back(e.sums.ret);
   return mean(v);
 }
 

@@ -29,7 +29,7 @@ double stall_start(const std::vector<float>& velocity, double dt, double judged_
 }
 
 Clocks survival_clocks(const EpisodeRecord& e, double dt, const SurvivalRule& rule) {
-  const double S = rule.after, t_f = e.failure_time;
+  const double S = rule.after, t_f = e.sums.failure_time;
   // A fall after the robot left its tile happened on another level: not judged.
   const bool cut = e.left_tile_time >= 0;
   const bool fell = e.fall_time >= 0 && (!cut || e.fall_time <= e.left_tile_time);
@@ -59,17 +59,17 @@ nlohmann::json survival_summary(const std::vector<EpisodeRecord>& records, doubl
     distance.push_back(covered);
     // Fell by the failure: no control step began after it (a fall before it, or in its own
     // step), the robots whose velocity_after is null below.
-    if (e.fall_time >= 0 && e.steps_after == 0) ++fell_before;
+    if (e.fall_time >= 0 && e.sums.steps_after == 0) ++fell_before;
     left_tile += e.left_tile_time >= 0;
-    if (e.steps_before) before.push_back(e.velocity_before);
-    if (e.steps_after) {
-      after.push_back(e.velocity_after);
+    if (e.sums.steps_before) before.push_back(e.sums.velocity_before());
+    if (e.sums.steps_after) {
+      after.push_back(e.sums.velocity_after());
       drift.push_back(e.heading_drift_deg);
     }
     if (!per_robot) continue;
     robots["survival"].push_back(c.survival);
     robots["walking"].push_back(c.walking);
-    robots["velocity_after"].push_back(e.steps_after ? nlohmann::json(e.velocity_after) : nlohmann::json());
+    robots["velocity_after"].push_back(e.sums.steps_after ? nlohmann::json(e.sums.velocity_after()) : nlohmann::json());
     robots["distance_after_m"].push_back(covered);
     robots["level_at_failure"].push_back(e.level_at_failure);
     robots["level_at_end"].push_back(e.level_at_end);
