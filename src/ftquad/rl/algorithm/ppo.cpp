@@ -97,7 +97,9 @@ torch::Tensor Ppo::act(const StepInputs& in) {
     // need only add each step (the TCN does).
     if (weights_.alpha > 0) z_hat = agent_->phi->forward_step(hn, t == 0 ? nullptr : in.restarted);
   }
-  const auto mean = agent_->action_mean(on, AgentImpl::blend(agent_->z(pn), z_hat, weights_.alpha));
+  // At alpha = 1 the action reads z_hat alone: mu's forward would be thrown away.
+  const auto z = weights_.alpha < 1 ? agent_->z(pn) : torch::Tensor();
+  const auto mean = agent_->action_mean(on, AgentImpl::blend(z, z_hat, weights_.alpha));
   const auto action = (mean + r.std * torch::randn_like(mean)).contiguous();
   r.obs[t].copy_(on);
   r.priv[t].copy_(pn);
