@@ -140,8 +140,7 @@ void PolicyRuntime::run(Step& s) {
   switch (s.kind) {
     case OpKind::kNormalize:
       for (int64_t t = 0; t < x.steps; ++t)
-        for (int64_t c = 0; c < x.width; ++c)
-          out[t * x.width + c] = (in[t * x.width + c] - s.bias[c]) / s.scale[c];
+        for (int64_t c = 0; c < x.width; ++c) out[t * x.width + c] = (in[t * x.width + c] - s.bias[c]) / s.scale[c];
       break;
     case OpKind::kLinear:
       for (int64_t t = 0; t < x.steps; ++t)
