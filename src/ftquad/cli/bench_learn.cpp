@@ -1,7 +1,8 @@
 // `ftquad bench learn`: where a [JT] student's training iteration goes, each part against
 // what it could be (env steps, batched acting, PPO minibatch updates against plain LibTorch
 // forward + backward + Adam of the same networks, the whole iteration against the sum), and
-// its frames/s against a teacher's on the same envs, threads and terrains in the same run.
+// its frames/s against a teacher's on the same envs, threads and terrains in the same run, the
+// two trainers' iterations alternating.
 // With --nproc N: the student's figures per rank and in total for N data-parallel ranks,
 // against one rank measured in the same run.
 #include <unistd.h>
@@ -70,36 +71,54 @@ struct Measured {
   double train_fps() const { return frames / wall; }
 };
 
+// A trainer of `cfg` in a scratch folder of its own (`name`), and what its timed iterations took.
+class Timed {
+ public:
+  Timed(Config cfg, const std::string& name, const rl::DataParallel& dp)
+      : dir_(fs::temp_directory_path() / ("ftquad-bench-learn-" + name + "-" + std::to_string(::getpid()))) {
+    cfg.set("train.progress", YAML::Node("off"));
+    cfg.set("train.frames", YAML::Node(1e12));
+    cfg.set("train.eval.every", YAML::Node(0));
+    fs::remove_all(dir_);
+    trainer_ = std::make_unique<rl::Trainer>(cfg, dir_.string(), false, dp);
+  }
+  ~Timed() {
+    trainer_.reset();
+    fs::remove_all(dir_);
+  }
+  rl::Trainer& trainer() { return *trainer_; }
+  void untimed(int iterations) {  // first allocations, normaliser start, schedule
+    for (int k = 0; k < iterations; ++k) trainer_->iterate();
+  }
+  void timed() {
+    const auto t0 = std::chrono::steady_clock::now();
+    trainer_->iterate();
+    m.wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const auto& s = trainer_->last();
+    m.env_s += s.env_s;
+    m.act_s += s.act_s;
+    m.update_s += s.update_s;
+    m.samples += static_cast<double>(s.update.samples);
+    m.frames += static_cast<double>(trainer_->rollout_frames());
+  }
+  Measured m;
+
+ private:
+  fs::path dir_;
+  std::unique_ptr<rl::Trainer> trainer_;
+};
+
 // Times `iterations` training iterations of `cfg` after `warmup` untimed ones; `after` sees
 // the trainer once the timed iterations are done.
-Measured measure(Config cfg, int warmup, int iterations, const std::function<void(rl::Trainer&)>& after = {},
+Measured measure(const Config& cfg, int warmup, int iterations, const std::function<void(rl::Trainer&)>& after = {},
                  const rl::DataParallel& dp = rl::single_process()) {
-  cfg.set("train.progress", YAML::Node("off"));
-  cfg.set("train.frames", YAML::Node(1e12));
-  cfg.set("train.eval.every", YAML::Node(0));
-  const fs::path dir = fs::temp_directory_path() / ("ftquad-bench-learn-" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  Measured m;
-  {
-    rl::Trainer trainer(cfg, dir.string(), false, dp);
-    for (int k = 0; k < warmup; ++k) trainer.iterate();  // first allocations, normaliser start, schedule
-    const double collectives_before = dp.collective_seconds();
-    for (int k = 0; k < iterations; ++k) {
-      const auto t0 = std::chrono::steady_clock::now();
-      trainer.iterate();
-      m.wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      const auto& s = trainer.last();
-      m.env_s += s.env_s;
-      m.act_s += s.act_s;
-      m.update_s += s.update_s;
-      m.samples += static_cast<double>(s.update.samples);
-      m.frames += static_cast<double>(trainer.rollout_frames());
-    }
-    m.collective_s = dp.collective_seconds() - collectives_before;
-    if (after) after(trainer);
-  }
-  fs::remove_all(dir);
-  return m;
+  Timed run(cfg, "run", dp);
+  run.untimed(warmup);
+  const double collectives_before = dp.collective_seconds();
+  for (int k = 0; k < iterations; ++k) run.timed();
+  run.m.collective_s = dp.collective_seconds() - collectives_before;
+  if (after) after(run.trainer());
+  return run.m;
 }
 
 // One rank of a `bench learn --nproc` job: its student's figures, gathered on rank 0.
@@ -194,31 +213,36 @@ void run(const BenchLearnOptions& o) {
     std::cout << (o.json ? j.dump(2) : j.dump()) << "\n";
     return;
   }
-  double raw = 0, alpha = 0;
-  int64_t minibatch = 0;
   const auto ppo = rl::PpoSpec::from_config(student);
-  const Measured s = measure(student, 2, o.iterations, [&](rl::Trainer& trainer) {
+  // The student's and the teacher's iterations alternate, so that the ratio compares the two
+  // under the same load, however the machine's speed moves during the run.
+  Measured s, t;
+  {
+    Timed timed_student(student, "student", rl::single_process()),
+        timed_teacher(teacher, "teacher", rl::single_process());
+    timed_student.untimed(2);
+    timed_teacher.untimed(1);
+    for (int k = 0; k < o.iterations; ++k) timed_student.timed(), timed_teacher.timed();
+    s = timed_student.m, t = timed_teacher.m;
+    rl::Trainer& trainer = timed_student.trainer();
     const int64_t envs_per_minibatch = trainer.spec().envs / ppo.minibatches;
-    minibatch = ppo.steps_per_env * envs_per_minibatch;
-    raw = raw_update_rate(trainer.agent(), envs_per_minibatch, ppo.steps_per_env, 2 * ppo.minibatches);
-    alpha = trainer.last().alpha;
+    j["minibatch"] = ppo.steps_per_env * envs_per_minibatch;
+    j["raw_update_samples_per_s"] =
+        raw_update_rate(trainer.agent(), envs_per_minibatch, ppo.steps_per_env, 2 * ppo.minibatches);
+    j["alpha"] = trainer.last().alpha;
     j["envs"] = trainer.spec().envs;
     j["threads"] = trainer.spec().threads;
     j["networks"] = trainer.agent()->spec().describe();
-  });
-  const Measured t = measure(teacher, 1, o.iterations);
+  }
   const double env_rate = s.frames / s.env_s, act_rate = s.frames / s.act_s, update_rate = s.samples / s.update_s;
   j["config"] = o.config.file.empty() ? "configs/train/failure_jt_cnn.yaml" : o.config.file;
   j["terrain"] = student.strs("terrain.types");
   j["iterations"] = o.iterations;
-  j["alpha"] = alpha;
-  j["minibatch"] = minibatch;
   j["epochs"] = ppo.epochs;
   j["env_steps_per_s"] = env_rate;
   j["act_samples_per_s"] = act_rate;
   j["update_samples_per_s"] = update_rate;
-  j["raw_update_samples_per_s"] = raw;
-  j["update_ratio"] = update_rate / raw;
+  j["update_ratio"] = update_rate / j["raw_update_samples_per_s"].get<double>();
   j["train_fps"] = s.train_fps();
   j["expected_fps"] = 1.0 / (1.0 / env_rate + 1.0 / act_rate + ppo.epochs / update_rate);
   j["train_ratio"] = s.train_fps() / j["expected_fps"].get<double>();
