@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <functional>
@@ -19,6 +20,7 @@
 #include "ftquad/deploy/controller.h"
 #include "ftquad/deploy/history.h"
 #include "ftquad/deploy/policy_export.h"
+#include "ftquad/deploy/policy_runtime.h"
 #include "ftquad/deploy/realtime.h"
 #include "ftquad/deploy/sim_server.h"
 #include "ftquad/env/observation.h"
@@ -231,6 +233,46 @@ TEST(Export, RefusesAGraphThatDisagreesWithItsTorchScript) {
       ADD_FAILURE() << "loaded an export with the graph " << text;
     } catch (const InputError& e) {
       EXPECT_NE(std::string(e.what()).find("edited.ts"), std::string::npos) << e.what();
+    }
+  }
+}
+
+// A graph is read from a file: one that asks for steps or values no student has (a kernel,
+// stride or dilation beyond its input, a pad beyond the history, a value concatenated with
+// itself until it outgrows memory, a value used before it is made) is one InputError at
+// planning, never an allocation that fails or a read out of bounds.
+TEST(Export, AGraphThatAsksForTheImpossibleIsAnInputErrorAtPlanning) {
+  const deploy::GraphParams params = {{"w_weight", {{12, 3}, std::vector<float>(36, 0.1f)}},
+                                      {"w_bias", {{12}, std::vector<float>(12, 0.0f)}}};
+  auto op = [](deploy::OpKind kind, const std::string& out, std::vector<std::string> in) {
+    deploy::Op o{kind, out, std::move(in)};
+    o.param = "w";
+    return o;
+  };
+  using deploy::OpKind;
+  const deploy::Op last = op(OpKind::kLastStep, "h", {"history"}), linear = op(OpKind::kLinear, "actions", {"h"});
+  EXPECT_NO_THROW(deploy::PolicyRuntime({last, linear}, params, 5, 3, "g")) << "a graph that fits";
+  std::vector<std::vector<deploy::Op>> bad;
+  for (auto [kernel, stride, dilation] : {std::array<int64_t, 3>{6, 1, 1}, {2, 1, int64_t{1} << 62}, {2, 0, 1}}) {
+    deploy::Op conv = op(OpKind::kConv, "c", {"history"});
+    conv.kernel = kernel, conv.stride = stride, conv.dilation = dilation;
+    bad.push_back({conv, last, linear});
+  }
+  deploy::Op pad = op(OpKind::kCausalPad, "p", {"history"});
+  pad.pad = int64_t{1} << 40;
+  bad.push_back({pad, last, linear});
+  std::vector<deploy::Op> doubling;
+  for (int k = 0; k < 40; ++k) doubling.push_back(op(OpKind::kConcat, "history", {"history", "history"}));
+  bad.push_back(doubling);
+  bad.push_back({op(OpKind::kAdd, "h", {"history", "later"}), linear});
+  bad.push_back({last});  // no actions
+  for (const auto& graph : bad) {
+    try {
+      deploy::PolicyRuntime runtime(graph, params, 5, 3, "g");
+      ADD_FAILURE() << "planned a graph of " << graph.size() << " operations starting with "
+                    << deploy::op_name(graph[0].kind);
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind("g", 0), 0u) << e.what();
     }
   }
 }

@@ -9,6 +9,10 @@
 namespace ftquad::deploy {
 namespace {
 
+// A student's largest value is its embedded history (H x channels); a graph that asks for
+// far more (concatenations of a value with itself, say) is not one ftquad wrote.
+constexpr int64_t kMaxValue = int64_t{1} << 24;
+
 // y[out] = b + W x, with W given transposed: the inner loop runs over contiguous outputs
 // and vectorises without reordering any sum.
 void affine(const float* __restrict x, int64_t in, const float* __restrict w_t, const float* __restrict b, int64_t out,
@@ -77,8 +81,10 @@ PolicyRuntime::PolicyRuntime(const std::vector<Op>& ops, const GraphParams& para
       case OpKind::kConv: {
         const std::string weight = op.param + "_weight";
         s.kernel = op.kernel, s.stride = op.stride, s.dilation = op.dilation;
-        if (s.kernel < 1 || s.stride < 1 || s.dilation < 1)
-          throw InputError(where + ": kernel, stride and dilation must be at least 1");
+        if (s.kernel < 1 || s.stride < 1 || s.dilation < 1 || s.kernel > x.steps || s.stride > x.steps ||
+            s.dilation > x.steps)
+          throw InputError(where + ": kernel, stride and dilation must each be 1 to its input's " +
+                           std::to_string(x.steps) + " steps");
         y.steps = (x.steps - (s.kernel - 1) * s.dilation - 1) / s.stride + 1;
         if (x.steps < (s.kernel - 1) * s.dilation + 1 || (op.length > 0 && op.length != y.steps))
           throw InputError(where + ": its length does not follow from its input of " + std::to_string(x.steps) +
@@ -90,7 +96,7 @@ PolicyRuntime::PolicyRuntime(const std::vector<Op>& ops, const GraphParams& para
         break;
       }
       case OpKind::kCausalPad:
-        if (op.pad < 0) throw InputError(where + ": a negative pad");
+        if (op.pad < 0 || op.pad > history) throw InputError(where + ": a pad outside 0 to the history's length");
         s.pad = op.pad;
         y.steps += op.pad;
         break;
@@ -112,6 +118,7 @@ PolicyRuntime::PolicyRuntime(const std::vector<Op>& ops, const GraphParams& para
       case OpKind::kElu:
         break;
     }
+    if (y.steps * y.width > kMaxValue) throw InputError(where + ": a value of more than 2^24 numbers");
     y.data.assign(static_cast<size_t>(y.steps * y.width), 0.0f);
     s.out = static_cast<int>(values_.size());
     values_.push_back(std::move(y));
