@@ -220,7 +220,12 @@ TEST(Export, RefusesAGraphThatDisagreesWithItsTorchScript) {
     m.save(path);
     return path;
   };
-  EXPECT_NO_THROW(deploy::ExportedPolicy(with_graph(graph.dump()))) << "the graph as exported";
+  const std::string as_exported = with_graph(graph.dump());
+  torch::manual_seed(7);
+  const auto drawn = torch::randn({4});
+  torch::manual_seed(7);
+  EXPECT_NO_THROW(deploy::ExportedPolicy{as_exported}) << "the graph as exported";
+  EXPECT_TRUE(torch::equal(torch::randn({4}), drawn)) << "loading drew from LibTorch's random state";
   auto no_elu = graph;
   const auto elu = std::find_if(no_elu.begin(), no_elu.end(), [](const auto& op) { return op["kind"] == "elu"; });
   ASSERT_NE(elu, no_elu.end());

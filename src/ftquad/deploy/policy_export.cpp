@@ -313,9 +313,10 @@ ExportedPolicy::ExportedPolicy(const std::string& path) {
                                              info_.obs_dim(), what);
   // The graph and the TorchScript forward are written from one description; an export whose
   // two disagree on a probe was edited or damaged. The probe also pays the JIT's first-call
-  // profiling (tens of ms) here rather than in the first control ticks.
-  torch::manual_seed(0);
-  const auto probe = torch::randn({3, info_.history, info_.obs_dim()});
+  // profiling (tens of ms) here rather than in the first control ticks. It is a fixed
+  // pattern of values in [-2, 2], so that loading leaves LibTorch's random state alone.
+  const auto probe = 2 * torch::sin(0.37 * torch::arange(3 * info_.history * info_.obs_dim(), torch::kFloat32) + 0.5)
+                             .view({3, info_.history, info_.obs_dim()});
   torch::Tensor expected;
   try {
     torch::InferenceMode guard;
