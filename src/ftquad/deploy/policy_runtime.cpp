@@ -40,14 +40,18 @@ PolicyRuntime::PolicyRuntime(const std::vector<Op>& ops, const GraphParams& para
       if (found == named.end()) throw InputError(where + ": unknown value '" + op.in[i] + "'");
       return found->second;
     };
-    auto param = [&](const std::string& name, const std::vector<int64_t>& shape) -> const std::vector<float>& {
+    auto named_param = [&](const std::string& name) -> const GraphParam& {
       const auto found = params.find(name);
       if (found == params.end()) throw InputError(where + ": no parameter '" + name + "'");
+      return found->second;
+    };
+    auto param = [&](const std::string& name, const std::vector<int64_t>& shape) -> const std::vector<float>& {
+      const GraphParam& p = named_param(name);
       size_t size = 1;
       for (int64_t d : shape) size *= static_cast<size_t>(d);
-      if (found->second.shape != shape || found->second.data.size() != size)
+      if (p.shape != shape || p.data.size() != size)
         throw InputError(where + ": parameter '" + name + "' does not have the shape its input needs");
-      return found->second.data;
+      return p.data;
     };
     auto transposed = [](const std::vector<float>& w, int64_t rows, int64_t cols) {
       std::vector<float> t(w.size());
@@ -56,10 +60,9 @@ PolicyRuntime::PolicyRuntime(const std::vector<Op>& ops, const GraphParams& para
       return t;
     };
     auto out_width = [&](const std::string& name) {
-      const auto found = params.find(name);
-      if (found == params.end() || found->second.shape.size() != 2)
-        throw InputError(where + ": no two-dimensional parameter '" + name + "'");
-      return found->second.shape[0];
+      const GraphParam& p = named_param(name);
+      if (p.shape.size() != 2) throw InputError(where + ": parameter '" + name + "' is not two-dimensional");
+      return p.shape[0];
     };
 
     Step s{op.kind};
