@@ -250,9 +250,7 @@ TEST(Export, AGraphThatAsksForTheImpossibleIsAnInputErrorAtPlanning) {
   const deploy::GraphParams params = {{"w_weight", {{12, 3}, std::vector<float>(36, 0.1f)}},
                                       {"w_bias", {{12}, std::vector<float>(12, 0.0f)}}};
   auto op = [](deploy::OpKind kind, const std::string& out, std::vector<std::string> in) {
-    deploy::Op o{kind, out, std::move(in)};
-    o.param = "w";
-    return o;
+    return deploy::Op{kind, out, std::move(in), "w"};
   };
   using deploy::OpKind;
   const deploy::Op last = op(OpKind::kLastStep, "h", {"history"}), linear = op(OpKind::kLinear, "actions", {"h"});

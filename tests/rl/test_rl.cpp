@@ -377,6 +377,41 @@ TEST(Networks, PhiOnSharedRowsEqualsPhiWindowByWindowInOutputsAndGradients) {
   }
 }
 
+// The rollout's act (phi step by step, the history normalised only where it is read) gives
+// the deployable policy's action, pi(z_hat) of the whole normalised window, at every step
+// of a real env whose episodes restart every few steps.
+TEST(Ppo, TheStudentsActThroughResetsIsTheDeployablePolicysAction) {
+  const int T = 24, N = 6;
+  for (const std::string kind : {"cnn", "tcn"}) {
+    const Config cfg = test::config_with({"networks.adaptor.kind=" + kind, "env.episode_length_s=0.3",
+                                          "failure.enabled=true", "failure.time=[0.05, 0.2]"},
+                                         "configs/env/failure_flat.yaml");
+    VecEnv env(EnvSpec::from_config(cfg), N, 1, 5);
+    env.stagger_episodes();
+    Agent agent(rl::NetSpec::from_config(cfg, EnvSpec::from_config(cfg)));
+    agent->obs_norm->update(torch::randn({kObsDim}) * 0.3, torch::rand({kObsDim}) + 0.5, 100);
+    agent->log_std.data().fill_(-30);  // the sampled action is the mean
+    rl::Ppo ppo(agent, rl::PpoSpec::from_config(cfg));
+    ppo.init_storage(N, true);
+    ppo.set_weights({1.0, 1.0, false});
+    torch::NoGradGuard no_grad;
+    torch::manual_seed(4);
+    int restarts = 0;
+    for (int t = 0; t < T; ++t) {
+      const auto obs = rl::obs_tensor(env), priv = rl::privileged_tensor(env), hist = rl::history_tensor(env);
+      const auto action = ppo.act({obs, priv, hist, env.done()});
+      const auto expected = agent->act(obs, hist, priv, true);
+      EXPECT_LT((action - expected).abs().max().item<float>(), 1e-5) << kind << " step " << t;
+      if (t > 0)
+        for (int i = 0; i < N; ++i) restarts += env.done()[i] != 0;
+      const auto a = action.contiguous();
+      env.step(a.data_ptr<float>());
+      ppo.process_step(torch::zeros({N}), torch::zeros({N}), torch::zeros({N}));
+    }
+    EXPECT_GE(restarts, N) << kind;  // 0.3 s episodes: every env restarts within the rollout
+  }
+}
+
 TEST(Ppo, MinibatchesByEnvTakeWholeEnvsAndBySampleAPartition) {
   const int T = 5, N = 8;
   const auto env_batches = rl::draw_minibatches(T, N, 4, rl::MinibatchBy::kEnv);

@@ -65,7 +65,8 @@ PolicyRuntime::PolicyRuntime(const std::vector<Op>& ops, const GraphParams& para
       return p.shape[0];
     };
 
-    Step s{op.kind};
+    Step s;
+    s.kind = op.kind;
     s.in0 = input(0);
     const Value x = {values_[s.in0].steps, values_[s.in0].width, {}};
     Value y = x;

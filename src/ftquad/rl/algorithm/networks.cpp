@@ -1,5 +1,7 @@
 #include "ftquad/rl/algorithm/networks.h"
 
+#include <algorithm>
+#include <numeric>
 #include <sstream>
 
 #include "ftquad/common/error.h"
@@ -33,23 +35,25 @@ class TemporalConvImpl : public torch::nn::Module {
   }
   int64_t kernel() const { return kernel_; }
   int64_t stride() const { return stride_; }
-  // [B, T, in] -> [B, (T - kernel) / stride + 1, out]
-  torch::Tensor forward(const torch::Tensor& x) { return taps(x, 1, 1, stride_); }
-  // The same convolution at every step of one sequence [L, in] whose steps lie `dilation`
-  // apart: output p reads inputs p, p + dilation, ..., p + (kernel - 1) dilation.
-  torch::Tensor forward_dilated(const torch::Tensor& x, int64_t dilation) { return taps(x, 0, dilation, 1); }
+  // [..., T, in] -> [..., (T - kernel) / stride + 1, out]
+  torch::Tensor forward(const torch::Tensor& x) { return taps(x, 1, stride_); }
+  // The same convolution at every step of [..., L, in] whose steps lie `dilation` apart:
+  // output p reads inputs p, p + dilation, ..., p + (kernel - 1) dilation.
+  torch::Tensor forward_dilated(const torch::Tensor& x, int64_t dilation) { return taps(x, dilation, 1); }
   // At every step of [B, T, in], taps `dilation` apart, zeros before the oldest step: [B, T, out].
   torch::Tensor forward_causal(const torch::Tensor& x, int64_t dilation) {
-    return taps(torch::constant_pad_nd(x, {0, 0, (kernel_ - 1) * dilation, 0}), 1, dilation, 1);
+    return taps(torch::constant_pad_nd(x, {0, 0, (kernel_ - 1) * dilation, 0}), dilation, 1);
   }
   // At the newest step alone of [B, (kernel - 1) dilation + 1, in]: [B, out].
   torch::Tensor forward_newest(const torch::Tensor& window, int64_t dilation) {
-    return taps(window, 1, dilation, 1).select(1, 0);
+    return taps(window, dilation, 1).select(1, 0);
   }
 
  private:
-  // Output step t's tap k reads input step t * stride + k * dilation along `dim`.
-  torch::Tensor taps(const torch::Tensor& x, int64_t dim, int64_t dilation, int64_t stride) {
+  // Output step t's tap k reads input step t * stride + k * dilation of the time dimension,
+  // the one before the channels.
+  torch::Tensor taps(const torch::Tensor& x, int64_t dilation, int64_t stride) {
+    const int64_t dim = x.dim() - 2;
     const int64_t length = (x.size(dim) - dilation * (kernel_ - 1) - 1) / stride + 1;
     std::vector<torch::Tensor> t;
     for (int64_t k = 0; k < kernel_; ++k)
@@ -143,8 +147,9 @@ class TcnAdaptor : public Adaptor {
   // one step per layer. Exact while the receptive field fits in the window (what the newest
   // output reads was computed, when it was newest, from all it depends on); otherwise, and
   // for fresh envs, the dense window.
+  bool reads_newest_step_only() const override { return receptive_field_ <= history_; }
   torch::Tensor forward_step(const torch::Tensor& history, const uint8_t* fresh) override {
-    if (receptive_field_ > history_) return forward(history);
+    if (!reads_newest_step_only()) return forward(history);
     const int64_t n = history.size(0);
     if (!fresh || inputs_.empty() || inputs_[0].size(0) != n)
       return dense(history, torch::arange(n, torch::kLong), true);
@@ -167,25 +172,56 @@ class TcnAdaptor : public Adaptor {
     return z;
   }
   // With the receptive field inside the window, no newest step reads the causal padding, so
-  // each block's dilated convolutions run once over the rows (valid, no padding; output p
-  // belongs to the row of its last tap) and each window reads z_hat at its newest row.
-  // Otherwise z_hat depends on where its window starts: window by window.
+  // windows that overlap share their rows' work: each run of overlapping windows (an env's
+  // steps between resets) becomes a slot of its rows, and each block's dilated convolutions
+  // run once over the slots (valid, no padding; output p belongs to the row of its last tap),
+  // from the first step that a newest one reads. Otherwise z_hat depends on where its window
+  // starts: window by window.
   torch::Tensor forward_windows(const torch::Tensor& rows, const torch::Tensor& starts) override {
     if (receptive_field_ > history_) return Adaptor::forward_windows(rows, starts);
-    auto x = embed(rows);  // [L, C]; x[p] belongs to row p + lag
-    int64_t lag = 0;
-    for (size_t b = 0; b < dilations_.size(); ++b) {
-      auto& first = convs_[2 * b];
-      auto& second = convs_[2 * b + 1];
-      const auto y = second->forward_dilated(torch::elu(first->forward_dilated(x, dilations_[b])), dilations_[b]);
-      const int64_t shift = (first->kernel() - 1 + second->kernel() - 1) * dilations_[b];
-      x = torch::elu(x.slice(0, shift) + y);
-      lag += shift;
+    const Slots slots = slot_windows(starts, rows.size(0));
+    auto x = embed(rows.index_select(0, slots.rows.flatten()).view({slots.rows.size(0), slots.rows.size(1), -1}));
+    for (size_t b = 0; b < dilations_.size(); ++b) {  // x [S, steps, C]: each block's steps end at the slot's end
+      const auto y = convs_[2 * b + 1]->forward_dilated(torch::elu(convs_[2 * b]->forward_dilated(x, dilations_[b])),
+                                                        dilations_[b]);
+      x = torch::elu(x.slice(1, x.size(1) - y.size(1)) + y);
     }
-    return out_->forward(x.index_select(0, starts + (history_ - 1 - lag)));
+    return out_->forward(x.flatten(0, 1).index_select(0, slots.newest));
   }
 
  private:
+  // Runs of overlapping windows, each padded to the longest run of G windows: rows [S,
+  // G - 1 + receptive field] (row indices, from the first that the run's first newest step
+  // reads; past the rows' end, the last row), newest [B] (window b's newest step in the
+  // slots' last G steps, slot-major).
+  struct Slots {
+    torch::Tensor rows, newest;
+  };
+  Slots slot_windows(const torch::Tensor& starts, int64_t num_rows) const {
+    const auto s = starts.contiguous();
+    const int64_t* start = s.data_ptr<int64_t>();
+    const int64_t B = s.numel();
+    std::vector<int64_t> order(B);
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(), [&](int64_t a, int64_t b) { return start[a] < start[b]; });
+    std::vector<int64_t> first, slot(B);  // each slot's first window start; each window's slot
+    for (int64_t k = 0; k < B; ++k) {
+      const int64_t b = order[k];
+      if (k == 0 || start[b] - start[order[k - 1]] >= history_) first.push_back(start[b]);
+      slot[b] = static_cast<int64_t>(first.size()) - 1;
+    }
+    int64_t G = 1;
+    for (int64_t b = 0; b < B; ++b) G = std::max(G, start[b] - first[slot[b]] + 1);
+    const int64_t S = static_cast<int64_t>(first.size()), width = G - 1 + receptive_field_;
+    const int64_t skip = history_ - receptive_field_;  // the window's oldest steps, which no newest step reads
+    Slots out{torch::empty({S, width}, torch::kLong), torch::empty({B}, torch::kLong)};
+    int64_t* r = out.rows.data_ptr<int64_t>();
+    for (int64_t k = 0; k < S; ++k)
+      for (int64_t p = 0; p < width; ++p) r[k * width + p] = std::min(first[k] + skip + p, num_rows - 1);
+    int64_t* n = out.newest.data_ptr<int64_t>();
+    for (int64_t b = 0; b < B; ++b) n[b] = slot[b] * G + start[b] - first[slot[b]];
+    return out;
+  }
   static torch::Tensor causal_pad(const torch::Tensor& x, int64_t kernel) {  // zeros before the oldest step
     return torch::constant_pad_nd(x, {0, 0, kernel - 1, 0});
   }

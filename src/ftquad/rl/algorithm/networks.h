@@ -60,8 +60,9 @@ class Adaptor : public torch::nn::Module {
   Adaptor(int64_t obs_dim, int64_t width, int64_t history);
   torch::Tensor forward(const torch::Tensor& history) { return from_embedded(embed(history)); }
   // phi of the windows rows[starts[b]], ..., rows[starts[b] + H - 1] (rows [L, obs_dim],
-  // starts [B] int64): equal to forward() on the windows. The CNN runs its layers once per
-  // row instead of once per window slot; the TCN builds the windows and runs forward().
+  // starts [B] int64): equal to forward() on the windows. Both kinds share the work of
+  // windows that overlap: the CNN runs its layers once per row, the TCN once per step of
+  // each run of overlapping windows that a newest step reads.
   virtual torch::Tensor forward_windows(const torch::Tensor& rows, const torch::Tensor& starts);
   // phi at one step of a rollout, equal to forward(history): `fresh` [B] marks the envs whose
   // history is not the last call's moved on by one step (a reset), nullptr all of them (the
@@ -71,6 +72,8 @@ class Adaptor : public torch::nn::Module {
     (void)fresh;
     return forward(history);
   }
+  // Whether forward_step reads only the newest step of an env that is not fresh.
+  virtual bool reads_newest_step_only() const { return false; }
   torch::Tensor embed(const torch::Tensor& x) { return torch::elu(embed_->forward(x)); }  // [..., obs] -> [..., width]
   // The layers after the embedding: [B, H, width] -> z_hat [B, latent].
   virtual torch::Tensor from_embedded(const torch::Tensor& embedded) = 0;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "ftquad/common/error.h"
 
@@ -91,7 +92,7 @@ torch::Tensor Ppo::act(const StepInputs& in) {
   const auto on = agent_->obs_norm(in.obs), pn = agent_->priv_norm(in.priv);
   torch::Tensor z_hat;
   if (r.history) {
-    const auto hn = agent_->obs_norm(in.history);
+    const auto hn = normalised_history(in.history, t == 0 ? nullptr : in.restarted);
     r.history->record(t, hn, in.restarted);
     // Weights and normaliser are those of the whole rollout: from its first step on, phi
     // need only add each step (the TCN does).
@@ -108,6 +109,23 @@ torch::Tensor Ppo::act(const StepInputs& in) {
   r.log_prob[t].copy_(gaussian_log_prob(action, mean, log_std_));
   r.values[t].copy_(agent_->value(on, pn));
   return action;
+}
+
+// What the rows and phi read of the history: every window at a rollout's first step or for a
+// phi that reads them all; otherwise the newest step, and the whole window only where an env
+// restarted (NaN elsewhere, which nothing reads).
+torch::Tensor Ppo::normalised_history(const torch::Tensor& history, const uint8_t* restarted) {
+  if (!restarted || !agent_->phi->reads_newest_step_only()) return agent_->obs_norm(history);
+  auto hn = torch::full(history.sizes(), std::numeric_limits<float>::quiet_NaN());
+  hn.select(1, -1).copy_(agent_->obs_norm(history.select(1, -1)));
+  std::vector<int64_t> fresh;
+  for (int64_t i = 0; i < history.size(0); ++i)
+    if (restarted[i]) fresh.push_back(i);
+  if (!fresh.empty()) {
+    const auto rows = torch::tensor(fresh, torch::kLong);
+    hn.index_copy_(0, rows, agent_->obs_norm(history.index_select(0, rows)));
+  }
+  return hn;
 }
 
 void Ppo::process_step(const torch::Tensor& reward, const torch::Tensor& done, const torch::Tensor& timeout) {

@@ -79,6 +79,10 @@ class Ppo : public Learner {
   const PpoSpec& spec() const { return spec_; }
 
  private:
+  // The student's history [N, H, obs] normalised where the rows and phi read it (restarted:
+  // null at a rollout's first step).
+  torch::Tensor normalised_history(const torch::Tensor& history, const uint8_t* restarted);
+
   Agent agent_;
   PpoSpec spec_;
   torch::optim::Adam optimizer_;
