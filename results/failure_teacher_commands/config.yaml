@@ -128,7 +128,7 @@ train:
   envs: 128
   threads: 1
   seed: 1
-  frames: 10000000
+  frames: 20000000
   stagger_episodes: true
   checkpoint_every: 25
   progress: plain
