@@ -162,13 +162,8 @@ class TcnAdaptor : public Adaptor {
       x = torch::elu(x + convs_[2 * b + 1]->forward_newest(firsts_[b], d));
     }
     auto z = out_->forward(x);
-    std::vector<int64_t> refill;
-    for (int64_t i = 0; i < n; ++i)
-      if (fresh[i]) refill.push_back(i);
-    if (!refill.empty()) {
-      const auto rows = torch::tensor(refill, torch::kLong);
-      z.index_copy_(0, rows, dense(history.index_select(0, rows), rows, false));
-    }
+    const auto rows = flagged_rows(fresh, n);
+    if (rows.numel() > 0) z.index_copy_(0, rows, dense(history.index_select(0, rows), rows, false));
     return z;
   }
   // With the receptive field inside the window, no newest step reads the causal padding, so
@@ -344,6 +339,13 @@ Adaptor::Adaptor(int64_t obs_dim, int64_t width, int64_t history) : history_(his
 torch::Tensor Adaptor::forward_windows(const torch::Tensor& rows, const torch::Tensor& starts) {
   const auto index = (starts.unsqueeze(1) + torch::arange(history_, torch::kLong)).flatten();
   return forward(rows.index_select(0, index).view({starts.size(0), history_, rows.size(1)}));
+}
+
+torch::Tensor flagged_rows(const uint8_t* flags, int64_t n) {
+  std::vector<int64_t> rows;
+  for (int64_t i = 0; i < n; ++i)
+    if (flags[i]) rows.push_back(i);
+  return torch::tensor(rows, torch::kLong);
 }
 
 std::shared_ptr<Adaptor> make_adaptor(const NetSpec& spec) {

@@ -85,6 +85,8 @@ class Adaptor : public torch::nn::Module {
   torch::nn::Linear embed_{nullptr};
 };
 std::shared_ptr<Adaptor> make_adaptor(const NetSpec& spec);
+// The indices i < n with flags[i] != 0 (an env's reset flags), int64 [k].
+torch::Tensor flagged_rows(const uint8_t* flags, int64_t n);
 
 // ELU MLP with linear output.
 torch::nn::Sequential mlp(int64_t in, const std::vector<int64_t>& hidden, int64_t out);

@@ -118,13 +118,8 @@ torch::Tensor Ppo::normalised_history(const torch::Tensor& history, const uint8_
   if (!restarted || !agent_->phi->reads_newest_step_only()) return agent_->obs_norm(history);
   auto hn = torch::full(history.sizes(), std::numeric_limits<float>::quiet_NaN());
   hn.select(1, -1).copy_(agent_->obs_norm(history.select(1, -1)));
-  std::vector<int64_t> fresh;
-  for (int64_t i = 0; i < history.size(0); ++i)
-    if (restarted[i]) fresh.push_back(i);
-  if (!fresh.empty()) {
-    const auto rows = torch::tensor(fresh, torch::kLong);
-    hn.index_copy_(0, rows, agent_->obs_norm(history.index_select(0, rows)));
-  }
+  const auto rows = flagged_rows(restarted, history.size(0));
+  if (rows.numel() > 0) hn.index_copy_(0, rows, agent_->obs_norm(history.index_select(0, rows)));
   return hn;
 }
 
