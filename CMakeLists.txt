@@ -178,3 +178,5 @@ ftquad_check_no_torch(ftquad_common ftquad_robot ftquad_terrain ftquad_env ftqua
 find_package(benchmark REQUIRED)
 add_executable(ftquad_bench bench/bench_env.cpp)
 target_link_libraries(ftquad_bench PRIVATE ftquad_env benchmark::benchmark)
+add_executable(ftquad_bench_adaptor bench/bench_adaptor.cpp)
+target_link_libraries(ftquad_bench_adaptor PRIVATE ftquad_rl benchmark::benchmark)
