@@ -35,8 +35,11 @@ task:
     zero_share: 0.1             # share of draws that ask the robot to stand still
 
 obs:
-  scales: {q: 1.0, qdot: 0.05, gravity: 1.0, action: 1.0}
-  noise: {q: 0.01, qdot: 1.5, gravity: 0.05}   # half-range of uniform noise, before scaling
+  scales: {q: 1.0, qdot: 0.05, gravity: 1.0, action: 1.0, angular_velocity: 0.25}
+  noise: {q: 0.01, qdot: 1.5, gravity: 0.05, angular_velocity: 0.2}   # half-range of uniform noise, before scaling
+  # true: o_t ends with the base's angular velocity in the body frame (the IMU's gyroscope,
+  # rad/s), which the paper's o_t leaves to the adaptor to infer from the legs' motion
+  angular_velocity: false
 
 reward:
   target_velocity: 0.5     # m/s forward

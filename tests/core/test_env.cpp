@@ -4,6 +4,8 @@
 #include <limits>
 #include <set>
 
+#include <mujoco/mujoco.h>
+
 #include "ftquad/env/layout.h"
 #include "ftquad/env/observation.h"
 #include "ftquad/env/reward_total.h"
@@ -268,6 +270,58 @@ TEST(Commands, SitWhereTheLayoutSaysInTheObservationAndThePrivilegedInput) {
     env.step(stand);
   }
   EXPECT_TRUE(any_moving);
+}
+
+// obs.angular_velocity on: o_t ends with the base's body-frame angular velocity times its
+// scale, after the command, where the layout says; it is the privileged input's (noise off),
+// and it is the rate at which the base's orientation turns: over each physics step it is the
+// rotation between the step's two quaternions (MuJoCo's mju_subQuat of qpos) over dt. The
+// paper's o_t (the option off) keeps its 42 values.
+TEST(Observation, TheAngularVelocitySitsWhereTheLayoutSaysAndIsTheBasesTurningRate) {
+  const EnvSpec spec = test::spec_with(
+      {"obs.angular_velocity=true", "obs.noise.angular_velocity=0", "task.commands.zero_share=0",
+       "env.decimation=1"},  // control steps of one physics step, short enough to difference the orientation
+      "configs/train/failure_jt_cnn_commands.yaml");
+  VecEnv env(spec, 4, 1, 3);
+  ASSERT_EQ(env.obs_dim(), 48);
+  const nlohmann::json layout = describe_env(spec);
+  EXPECT_EQ(layout["obs_dim"], 48);
+  EXPECT_EQ(layout["obs_layout"]["command"][0], 42);
+  const int at = layout["obs_layout"]["angular_velocity"][0],
+            p_at = layout["privileged_layout"]["base_angular_velocity"][0];
+  EXPECT_EQ(at, 45);
+  EXPECT_EQ(layout["obs_layout"]["angular_velocity"][1], 3);
+  const double scale = spec.obs.scale_angular_velocity, dt = spec.task.control_dt();
+  ASSERT_GT(scale, 0);
+  const int root = env.scene().robot().root_qpos + 3;
+  auto quat = [&](int i) { return std::vector<double>(env.data(i)->qpos + root, env.data(i)->qpos + root + 4); };
+  const std::vector<float> actions = random_actions(4, 40, 11);
+  double worst = 0, turned = 0;
+  for (int s = 0; s < 40; ++s) {
+    std::vector<std::vector<double>> before;
+    for (int i = 0; i < 4; ++i) {
+      for (int k = 0; k < 3; ++k)
+        ASSERT_FLOAT_EQ(env.obs()[i * 48 + at + k],
+                        static_cast<float>(scale * env.privileged()[i * env.privileged_dim() + p_at + k]));
+      before.push_back(quat(i));
+    }
+    std::vector<float> a(actions.begin() + s * 4 * kNumJoints, actions.begin() + (s + 1) * 4 * kNumJoints);
+    for (auto& x : a) x *= 0.3f;  // a gentle random gait: the base turns, and the rate is smooth enough to sample
+    env.step(a.data());
+    for (int i = 0; i < 4; ++i) {
+      if (env.done()[i]) continue;
+      double rotation[3];
+      mju_subQuat(rotation, quat(i).data(), before[i].data());  // body frame: before * exp(rotation) = after
+      for (int k = 0; k < 3; ++k) {
+        // MuJoCo's Euler step turns the orientation by the step's new angular velocity.
+        worst = std::max(worst, std::abs(rotation[k] / dt - env.obs()[i * 48 + at + k] / scale));
+        turned = std::max(turned, std::abs(rotation[k] / dt));
+      }
+    }
+  }
+  EXPECT_GT(turned, 0.3) << "the base hardly turned: the check below would say little";
+  EXPECT_LT(worst, 1e-3 * turned) << "rad/s";
+  EXPECT_EQ(VecEnv(test::spec_with({"obs.angular_velocity=true"}), 1, 1, 1).obs_dim(), 45);
 }
 
 // A command lasts resample_s and is drawn afresh at each multiple of it (and at each reset).

@@ -42,13 +42,21 @@ RobotState state_of(const VecEnv& env) {
     s.qdot[j] = d->qvel[r.dof[j]];
   }
   for (int k = 0; k < 4; ++k) s.quat[k] = d->qpos[r.root_qpos + 3 + k];
+  for (int k = 0; k < 3; ++k) s.gyro[k] = d->qvel[r.root_dof + 3 + k];  // a free joint's: body frame, as an IMU's
   s.contacts = env.contacts(0);
   return s;
 }
 
-TEST(Controller, ObservationsAndHistoryMatchTheEnvForTheSameStates) {
-  const EnvSpec spec = test::spec_with({"obs.noise.q=0", "obs.noise.qdot=0", "obs.noise.gravity=0"});
+// The paper's o_t, and with obs.angular_velocity the gyroscope's reading at its end.
+class ControllerObservation : public testing::TestWithParam<bool> {};
+
+TEST_P(ControllerObservation, ObservationsAndHistoryMatchTheEnvForTheSameStates) {
+  const EnvSpec spec =
+      test::spec_with({"obs.noise.q=0", "obs.noise.qdot=0", "obs.noise.gravity=0", "obs.noise.angular_velocity=0",
+                       std::string("obs.angular_velocity=") + (GetParam() ? "true" : "false")});
   VecEnv env(spec, 1, 1, 7);
+  const int dim = env.obs_dim();
+  ASSERT_EQ(dim, GetParam() ? kObsDim + 3 : kObsDim);
   env.reset();
   deploy::DeployInfo info;
   info.joints = spec.robot.joints;
@@ -74,16 +82,20 @@ TEST(Controller, ObservationsAndHistoryMatchTheEnvForTheSameStates) {
     robot.next = state_of(env);
     controller.tick(robot.next, false);
     ASSERT_EQ(controller.phase(), deploy::Phase::kPolicy);
-    for (int i = 0; i < kObsDim; ++i)
+    for (int i = 0; i < dim; ++i)
       ASSERT_EQ(controller.observation()[i], env.obs()[i]) << "step " << step << " value " << i;
     for (int k = 0; k < h.length; ++k)
-      for (int i = 0; i < kObsDim; ++i)
-        ASSERT_EQ(controller.history().data()[k * kObsDim + i], env.history().data[k * h.step_stride + i])
+      for (int i = 0; i < dim; ++i)
+        ASSERT_EQ(controller.history().data()[k * dim + i], env.history().data[k * h.step_stride + i])
             << "step " << step;
     env.step(action.data());
     ASSERT_FALSE(env.done()[0]);
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Controller, ControllerObservation, testing::Bool(), [](const testing::TestParamInfo<bool>& p) {
+  return p.param ? "WithTheAngularVelocity" : "ThePapers";
+});
 
 TEST(Controller, SoftlockClampsTheCommandedTargetFromItsTimeOn) {
   test::ScratchDir dir;

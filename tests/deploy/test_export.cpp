@@ -169,14 +169,22 @@ TEST(Export, StoresWhatDeploymentNeeds) {
 // A command policy's export says it takes a command and where (o_t[42:45]), runs on
 // 45-wide histories as its networks do, and a controller refuses it without a command
 // source, as it refuses a source for a policy that takes none.
-TEST(Export, RecordsWhetherThePolicyTakesACommandAndDeployRefusesAMismatch) {
-  test::ScratchDir dir;
-  const Config cfg = test::config_with({}, "configs/train/failure_jt_cnn_commands.yaml");
+// An untrained student of the command preset with `sets`, saved as NAME.pt, checked against
+// its export (expect_export_parity) and exported to NAME.ts, whose path it returns.
+std::string exported_command_student(const test::ScratchDir& dir, const std::vector<std::string>& sets,
+                                     const std::string& name) {
+  const Config cfg = test::config_with(sets, "configs/train/failure_jt_cnn_commands.yaml");
   rl::Agent agent(rl::NetSpec::from_config(cfg, EnvSpec::from_config(cfg)));
-  const std::string path = (dir.path / "commands.pt").string(), out = (dir.path / "commands.ts").string();
+  const std::string path = (dir.path / (name + ".pt")).string(), out = (dir.path / (name + ".ts")).string();
   rl::save_policy(path, agent, true, cfg.dump());
   expect_export_parity(path);
   deploy::export_policy(path, out);
+  return out;
+}
+
+TEST(Export, RecordsWhetherThePolicyTakesACommandAndDeployRefusesAMismatch) {
+  test::ScratchDir dir;
+  const std::string out = exported_command_student(dir, {}, "commands");
   const torch::jit::Module m = torch::jit::load(out);
   EXPECT_EQ(m.attr("takes_command").toInt(), 1);
   EXPECT_EQ(m.attr("command_offset").toInt(), 42);
@@ -189,6 +197,28 @@ TEST(Export, RecordsWhetherThePolicyTakesACommandAndDeployRefusesAMismatch) {
   EXPECT_THROW(deploy::require_command_match(without.info(), true), InputError);
   EXPECT_NO_THROW(deploy::require_command_match(with.info(), true));
   EXPECT_NO_THROW(deploy::require_command_match(without.info(), false));
+}
+
+// With obs.angular_velocity the export records where the gyroscope's reading sits
+// (o_t[45:48], after the command) and its scale, runs on 48-wide histories as its networks
+// do, and reads back into the controller's layout; an export from before the option takes none.
+TEST(Export, RecordsTheAngularVelocityItsPlaceAndItsScale) {
+  test::ScratchDir dir;
+  const std::string out =
+      exported_command_student(dir, {"obs.angular_velocity=true", "obs.scales.angular_velocity=0.3"}, "gyro");
+  const torch::jit::Module m = torch::jit::load(out);
+  EXPECT_EQ(m.attr("command_offset").toInt(), 42);
+  EXPECT_EQ(m.attr("angular_velocity_offset").toInt(), 45);
+  EXPECT_EQ(m.attr("obs_dim").toInt(), 48);
+  EXPECT_EQ(m.attr("obs_layout").toListRef().back().toStringRef(), "angular_velocity");
+  const auto scales = m.attr("obs_scales").toDoubleList();
+  EXPECT_EQ(scales.get(scales.size() - 1), 0.3);
+  const deploy::ExportedPolicy with(out), without(test::exported_shipped_policy(dir));
+  EXPECT_TRUE(with.info().obs.angular_velocity);
+  EXPECT_EQ(with.info().obs.scale_angular_velocity, 0.3);
+  EXPECT_EQ(with.info().obs_dim(), 48);
+  EXPECT_FALSE(without.info().obs.angular_velocity);
+  EXPECT_EQ(without.info().obs_dim(), 42);
 }
 
 TEST(Export, RefusesTeachersAndFilesThatAreNotExports) {

@@ -26,7 +26,11 @@ void add_export(CLI::App& app) {
     deploy::export_policy(*checkpoint, *out);
     const deploy::ExportedPolicy check(*out);  // what a controller will load
     std::cout << "wrote " << *out << ": history [batch, " << check.info().history << ", " << check.info().obs_dim()
-              << "] -> 12 actions" << (check.info().commands ? " (o_t ends with the velocity command)" : "")
+              << "] -> 12 actions" << (check.info().commands ? ", o_t[42:45] the velocity command" : "")
+              << (check.info().obs.angular_velocity
+                      ? ", o_t[" + std::to_string(check.info().obs_dim() - 3) + ":" +
+                            std::to_string(check.info().obs_dim()) + "] the angular velocity"
+                      : "")
               << ", control dt " << check.info().control_dt << " s\n";
   });
 }

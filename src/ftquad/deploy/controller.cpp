@@ -13,7 +13,8 @@ namespace ftquad::deploy {
 void require_command_match(const DeployInfo& info, bool command_source) {
   if (info.commands && !command_source)
     throw InputError(
-        "this policy takes a velocity command (o_t[" + std::to_string(kObsDim) + ":" + std::to_string(info.obs_dim()) +
+        "this policy takes a velocity command (o_t[" + std::to_string(kObsDim) + ":" +
+        std::to_string(kObsDim + kCommandDim) +
         "]) and the controller has no command source: give one (--keyboard, --gamepad INDEX, --command-udp PORT or, "
         "with unitree-a1://, --remote)");
   if (!info.commands && command_source)
@@ -46,7 +47,7 @@ void Controller::observe() {
   const RobotState& s = *state_;
   build_observation(info_.obs, info_.default_pose,
                     {s.q.data(), s.qdot.data(), body_gravity(s.quat.data()), s.contacts, last_action_.data(),
-                     info_.commands ? command_.data() : nullptr},
+                     info_.commands ? command_.data() : nullptr, s.gyro.data()},
                     nullptr, obs_.data());
 }
 

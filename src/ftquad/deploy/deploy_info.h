@@ -17,11 +17,11 @@ struct DeployInfo {
   double control_dt = 0;                                        // s per policy step
   int history = 0;                                              // H, observations per forward
   double max_tilt_deg = 0;                                      // the training termination tilt
-  ObsSpec obs;                                                  // scales (deployment adds no noise)
-  bool commands = false;                                        // o_t ends with a velocity command (task.commands)
+  ObsSpec obs;                                                  // scales, the angular velocity's use (no noise)
+  bool commands = false;                                        // o_t holds a velocity command (task.commands)
   CommandSpec command_ranges;                                   // with commands: the trained vx, vy and yaw_rate ranges
 
-  int obs_dim() const { return kObsDim + (commands ? kCommandDim : 0); }
+  int obs_dim() const { return kObsDim + (commands ? kCommandDim : 0) + obs.angular_velocity_dim(); }
 };
 
 }  // namespace ftquad::deploy

@@ -93,17 +93,23 @@ std::array<double, kNumJoints> joint_doubles(const torch::jit::Module& m, const 
 
 // What a controller needs, by the attribute names of policy.ts (and the metadata keys of
 // policy.onnx).
-// The observation layout goes with it: group names and sizes (layout.h), and whether o_t
-// ends with a command (takes_command 1, at command_offset) or not (0, -1).
+// The observation layout goes with it: group names and sizes (layout.h), whether o_t holds
+// a command (takes_command 1, at command_offset) or not (0, -1), and where the angular
+// velocity sits (angular_velocity_offset; -1: not in o_t).
 nlohmann::json metadata(const DeployInfo& d) {
   auto list = [](const std::array<double, kNumJoints>& v) { return std::vector<double>(v.begin(), v.end()); };
   CommandSpec commands;
   commands.enabled = d.commands;
   std::vector<std::string> groups;
   std::vector<int64_t> sizes;
-  for (const Slice& s : obs_layout(commands)) groups.push_back(s.name), sizes.push_back(s.size);
+  int64_t angular_velocity_offset = -1;
+  for (const Slice& s : obs_layout(commands, d.obs)) {
+    groups.push_back(s.name), sizes.push_back(s.size);
+    if (s.name == "angular_velocity") angular_velocity_offset = s.offset;
+  }
   std::vector<double> scales{d.obs.scale_q, d.obs.scale_qdot, d.obs.scale_gravity, 1.0, d.obs.scale_action};
   if (d.commands) scales.push_back(1.0);
+  if (d.obs.angular_velocity) scales.push_back(d.obs.scale_angular_velocity);
   return {{"format", kFormat},
           {"joint_names", d.joints},
           {"default_pose", list(d.default_pose)},
@@ -119,6 +125,7 @@ nlohmann::json metadata(const DeployInfo& d) {
           {"obs_dim", static_cast<int64_t>(d.obs_dim())},
           {"takes_command", static_cast<int64_t>(d.commands)},
           {"command_offset", static_cast<int64_t>(d.commands ? kObsDim : -1)},
+          {"angular_velocity_offset", angular_velocity_offset},
           {"command_ranges", std::vector<double>{d.command_ranges.vx.first, d.command_ranges.vx.second,
                                                  d.command_ranges.vy.first, d.command_ranges.vy.second,
                                                  d.command_ranges.yaw_rate.first, d.command_ranges.yaw_rate.second}},
@@ -171,8 +178,10 @@ DeployInfo read_info(const torch::jit::Module& m) {
     d.command_ranges.vy = {r.get(2), r.get(3)};
     d.command_ranges.yaw_rate = {r.get(4), r.get(5)};
   }
+  // Exports from before the option have no angular_velocity_offset: o_t holds none.
+  d.obs.angular_velocity = m.hasattr("angular_velocity_offset") && m.attr("angular_velocity_offset").toInt() >= 0;
   const auto scales = m.attr("obs_scales").toDoubleList();
-  const size_t groups = d.commands ? 6 : 5;
+  const size_t groups = 5 + (d.commands ? 1 : 0) + (d.obs.angular_velocity ? 1 : 0);
   if (scales.size() != groups || m.attr("obs_dim").toInt() != d.obs_dim() || m.attr("action_dim").toInt() != kNumJoints)
     throw InputError("observation or action sizes differ from this build's (" + std::to_string(d.obs_dim()) + ", " +
                      std::to_string(kNumJoints) + ")");
@@ -180,6 +189,7 @@ DeployInfo read_info(const torch::jit::Module& m) {
   d.obs.scale_qdot = scales.get(1);
   d.obs.scale_gravity = scales.get(2);
   d.obs.scale_action = scales.get(4);
+  if (d.obs.angular_velocity) d.obs.scale_angular_velocity = scales.get(groups - 1);
   return d;
 }
 

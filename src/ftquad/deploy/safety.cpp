@@ -39,7 +39,7 @@ std::optional<SafetyEvent> SafetySupervisor::find(const SafetyInputs& in) const 
   if (missed_ >= limits_.max_missed_deadlines)
     return SafetyEvent{"missed_deadlines", std::to_string(missed_) + " deadlines missed in a row"};
   if (!in.state) return SafetyEvent{"stale_state", "no state from the robot"};
-  if (in.obs && !all_finite(in.obs, kObsDim))
+  if (in.obs && !all_finite(in.obs, info_.obs_dim()))
     return SafetyEvent{"nan_observation", "non-finite value in the observation"};
   if (in.action && !all_finite(in.action, kNumJoints))
     return SafetyEvent{"nan_action", "non-finite value in the policy's action"};

@@ -24,7 +24,7 @@ struct SafetyLimits {
 struct SafetyInputs {
   bool fresh = false;                        // a new state packet arrived this tick
   const RobotState* state = nullptr;         // the newest state (null before any)
-  const float* obs = nullptr;                // kObsDim
+  const float* obs = nullptr;                // the policy's obs_dim()
   const float* action = nullptr;             // kNumJoints
   bool missed_deadline = false;              // the previous tick finished late
   const SafetyEvent* robot_fault = nullptr;  // what the robot's link tripped on, if anything

@@ -15,7 +15,11 @@ ObsSpec ObsSpec::from_config(const Config& cfg) {
                    {"noise.q", s.noise_q},
                    {"noise.qdot", s.noise_qdot},
                    {"noise.gravity", s.noise_gravity}});
-  if (s.noise_q < 0 || s.noise_qdot < 0 || s.noise_gravity < 0)
+  cfg.read("obs", {{"angular_velocity", s.angular_velocity}});
+  if (s.angular_velocity)  // read only where on: policies from before the option lack the keys
+    cfg.read("obs", {{"scales.angular_velocity", s.scale_angular_velocity},
+                     {"noise.angular_velocity", s.noise_angular_velocity}});
+  if (s.noise_q < 0 || s.noise_qdot < 0 || s.noise_gravity < 0 || s.noise_angular_velocity < 0)
     throw InputError("config keys 'obs.noise.*' must not be negative");
   return s;
 }

@@ -12,11 +12,23 @@
 
 namespace ftquad {
 
+// obs.* (a deployed policy's: its scales, no noise).
+struct ObsSpec {
+  double scale_q{}, scale_qdot{}, scale_gravity{}, scale_action{};
+  double noise_q{}, noise_qdot{}, noise_gravity{};  // half-range of uniform noise, physical units
+  // obs.angular_velocity: o_t also holds the IMU's angular velocity (off in the paper's o_t).
+  bool angular_velocity = false;
+  double scale_angular_velocity{}, noise_angular_velocity{};
+  int angular_velocity_dim() const { return angular_velocity ? 3 : 0; }
+  static ObsSpec from_config(const Config& cfg);
+};
+
 // o_t = [q - q_default (12), qdot (12), gravity in the body frame (x, y) (2),
 //        foot contacts (4), previous action (12)], each group times its scale, then with
-//        task.commands on the command (vx, vy, yaw rate) (3): 42 or 45.
-constexpr int kObsDim = 2 * kNumJoints + 2 + kNumFeet + kNumJoints;  // 42, without a command
-inline int obs_dim(const CommandSpec& c) { return kObsDim + c.dim(); }
+//        task.commands on the command (vx, vy, yaw rate) (3), then with obs.angular_velocity
+//        on the base's angular velocity in the body frame (3), times its scale: 42 to 48.
+constexpr int kObsDim = 2 * kNumJoints + 2 + kNumFeet + kNumJoints;  // 42, the paper's
+inline int obs_dim(const CommandSpec& c, const ObsSpec& o) { return kObsDim + c.dim() + o.angular_velocity_dim(); }
 // Privileged = [d (16), s: base linear and angular velocity, body frame (6), m: height map,
 //               f: failure flag (1), the command where on (3)]; 163 with the default
 //               140-point height map and no command.
@@ -24,13 +36,6 @@ constexpr int kStateDim = 6;
 inline int privileged_dim(int height_points, const CommandSpec& c) {
   return DomainParams::kDim + kStateDim + height_points + 1 + c.dim();
 }
-
-// obs.* (a deployed policy's: its scales, no noise).
-struct ObsSpec {
-  double scale_q{}, scale_qdot{}, scale_gravity{}, scale_action{};
-  double noise_q{}, noise_qdot{}, noise_gravity{};  // half-range of uniform noise, physical units
-  static ObsSpec from_config(const Config& cfg);
-};
 
 struct TaskSpec {
   double physics_dt{};

@@ -19,13 +19,14 @@ std::vector<Slice> privileged_layout(int height_points, const CommandSpec& comma
   return out;
 }
 
-std::vector<Slice> obs_layout(const CommandSpec& commands) {
+std::vector<Slice> obs_layout(const CommandSpec& commands, const ObsSpec& obs) {
   std::vector<Slice> out = {{"q_minus_default", 0, kNumJoints},
                             {"qdot", kNumJoints, kNumJoints},
                             {"gravity_xy", 2 * kNumJoints, 2},
                             {"foot_contacts", 2 * kNumJoints + 2, kNumFeet},
                             {"previous_action", 2 * kNumJoints + 2 + kNumFeet, kNumJoints}};
   if (commands.enabled) out.push_back({"command", kObsDim, kCommandDim});
+  if (obs.angular_velocity) out.push_back({"angular_velocity", kObsDim + commands.dim(), obs.angular_velocity_dim()});
   return out;
 }
 
@@ -33,7 +34,7 @@ nlohmann::json describe_env(const EnvSpec& spec) {
   const int points = spec.terrain.num_points();
   nlohmann::json j;
   const CommandSpec& commands = spec.task.commands;
-  j["obs_dim"] = obs_dim(commands);
+  j["obs_dim"] = obs_dim(commands, spec.obs);
   j["history"] = spec.task.history;
   j["privileged_dim"] = privileged_dim(points, commands);
   j["action_dim"] = kNumJoints;
@@ -43,7 +44,7 @@ nlohmann::json describe_env(const EnvSpec& spec) {
   j["control_dt"] = spec.task.control_dt();
   j["reward_terms"] = reward_term_names();
   j["commands"] = commands.enabled;
-  for (const Slice& s : obs_layout(commands)) j["obs_layout"][s.name] = {s.offset, s.size};
+  for (const Slice& s : obs_layout(commands, spec.obs)) j["obs_layout"][s.name] = {s.offset, s.size};
   for (const Slice& s : privileged_layout(points, commands)) j["privileged_layout"][s.name] = {s.offset, s.size};
   return j;
 }

@@ -15,8 +15,9 @@ struct Slice {
   int offset, size;
 };
 std::vector<Slice> privileged_layout(int height_points, const CommandSpec& commands);
-// Where each group of o_t sits (env_config.h), the command last where it is on.
-std::vector<Slice> obs_layout(const CommandSpec& commands);
+// Where each group of o_t sits (env_config.h): then the command and the angular velocity
+// where they are on.
+std::vector<Slice> obs_layout(const CommandSpec& commands, const ObsSpec& obs);
 
 // Dimensions, names (joints, feet, terrain types, reward terms), control dt and the
 // observation and privileged layouts (name: [offset, size]).

@@ -20,6 +20,10 @@ void build_observation(const ObsSpec& spec, const std::array<double, kNumJoints>
   for (int j = 0; j < kNumJoints; ++j) *o++ = static_cast<float>(spec.scale_action * s.last_action[j]);
   if (s.command)
     for (int k = 0; k < kCommandDim; ++k) *o++ = static_cast<float>(s.command[k]);
+  if (spec.angular_velocity)
+    for (int k = 0; k < 3; ++k)
+      *o++ = static_cast<float>(spec.scale_angular_velocity *
+                                (s.angular_velocity[k] + noise(spec.noise_angular_velocity)));
 }
 
 std::array<double, 3> body_gravity(const double* quat) {

@@ -15,13 +15,15 @@ struct MeasuredState {
   const double* qdot;             // kNumJoints joint velocities, rad/s
   std::array<double, 3> gravity;  // unit gravity direction in the body frame
   const std::array<bool, kNumFeet>& contacts;
-  const float* last_action;         // kNumJoints raw policy outputs of the previous step
-  const double* command = nullptr;  // kCommandDim (vx, vy, yaw rate), or none
+  const float* last_action;                  // kNumJoints raw policy outputs of the previous step
+  const double* command = nullptr;           // kCommandDim (vx, vy, yaw rate), or none
+  const double* angular_velocity = nullptr;  // 3, rad/s, body frame (an IMU's gyroscope)
 };
 
 // Writes o_t (kObsDim floats, then the command's kCommandDim where the state has one,
-// unscaled and never noised: layout in env_config.h) to `out`. With `rng` it adds the
-// uniform noise of `spec` (training); without it none (deployment).
+// unscaled and never noised, then the angular velocity where `spec` asks for it: layout in
+// env_config.h) to `out`. With `rng` it adds the uniform noise of `spec` (training); without
+// it none (deployment).
 void build_observation(const ObsSpec& spec, const std::array<double, kNumJoints>& default_pose, const MeasuredState& s,
                        Rng* rng, float* out);
 

@@ -48,7 +48,7 @@ VecEnv::VecEnv(const EnvSpec& spec, int num_envs, int threads, unsigned long see
       scene_(spec.robot, terrain_, spec.task.physics_dt),
       baseline_(scene_.model(), scene_.robot()),
       pool_(threads),
-      obs_dim_(::ftquad::obs_dim(spec.task.commands)),
+      obs_dim_(::ftquad::obs_dim(spec.task.commands, spec.obs)),
       resample_steps_(
           std::max(1, static_cast<int>(std::lround(spec.task.commands.resample_s / spec.task.control_dt())))) {
   if (num_envs < 1) throw InputError("env count must be at least 1, got " + std::to_string(num_envs));
@@ -325,8 +325,8 @@ void VecEnv::write_observation(int i, bool fill_history) {
     qdot[j] = d->qvel[r.dof[j]];
   }
   float* o = obs_.data() + static_cast<size_t>(i) * obs_dim_;
-  build_observation(os, spec_.robot.default_pose, {q, qdot, base.gravity, e.contact, e.last_action.data(), command},
-                    &e.rng, o);
+  build_observation(os, spec_.robot.default_pose,
+                    {q, qdot, base.gravity, e.contact, e.last_action.data(), command, base.ang_vel.data()}, &e.rng, o);
 
   const int h = spec_.task.history;
   float* ring = history_.data() + static_cast<size_t>(i) * 2 * h * obs_dim_;

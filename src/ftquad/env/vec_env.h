@@ -32,7 +32,7 @@ class VecEnv {
   VecEnv(const EnvSpec& spec, int num_envs, int threads, unsigned long seed);
 
   int num_envs() const { return num_envs_; }
-  int obs_dim() const { return obs_dim_; }  // 42, or 45 with task.commands on
+  int obs_dim() const { return obs_dim_; }  // 42; 45 with task.commands, 3 more with obs.angular_velocity
   int privileged_dim() const { return privileged_dim_; }
   int action_dim() const { return kNumJoints; }
   const EnvSpec& spec() const { return spec_; }

@@ -257,7 +257,7 @@ class TcnAdaptor : public Adaptor {
 
 NetSpec NetSpec::from_config(const Config& cfg, const EnvSpec& env) {
   NetSpec s;
-  s.obs_dim = ::ftquad::obs_dim(env.task.commands);
+  s.obs_dim = ::ftquad::obs_dim(env.task.commands, env.obs);
   s.privileged_dim = ::ftquad::privileged_dim(env.terrain.num_points(), env.task.commands);
   s.history = env.task.history;
   std::string adaptor;

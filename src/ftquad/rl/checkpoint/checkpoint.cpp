@@ -45,7 +45,8 @@ void open(torch::serialize::InputArchive& a, const std::string& path) {
 // Keys added since files first stored their config, each with the value under which a
 // config without it was trained: such a file is read with that value, so an older policy
 // is measured on the reward it learned (reward.overspeed_slope's default, 1, came later).
-const std::pair<const char*, const char*> kAddedKeys[] = {{"reward.overspeed_slope", "0"}};
+const std::pair<const char*, const char*> kAddedKeys[] = {{"reward.overspeed_slope", "0"},
+                                                          {"obs.angular_velocity", "false"}};
 
 bool has_key(const YAML::Node& root, const std::string& dotted) {
   YAML::Node node;
