@@ -6,8 +6,10 @@
 #                                   start (so the rerun's stages all come from one binary
 #                                   and one set of presets), and persist every 5 minutes
 #                                   while it runs;
-#   scripts/rerun.sh persist [OUT]  copy OUT's finished stages (results, curves, teachers,
-#                                   gait diagrams) into docs/results/rerun/data and write
+#   scripts/rerun.sh persist [OUT]  copy OUT's finished stages (results, curves, gait
+#                                   diagrams, and the kept checkpoints of teachers and
+#                                   students that later stages evaluate) into
+#                                   docs/results/rerun/data and write
 #                                   docs/results/rerun/report.{md,html} from them.
 # A copy of docs/results/rerun/data in a fresh OUT is the reproduction less its run folders:
 # `start` there trains only what is not finished.
@@ -20,7 +22,7 @@ args=(reproduce --scale small --threads 2 --seeds 1,2,3 --out "$out")
 
 persist() {
   mkdir -p "$data"
-  for d in results curves teachers gait; do
+  for d in results curves teachers students gait; do
     [ -d "$out/$d" ] || continue
     mkdir -p "$data/$d"
     cp -p "$out/$d"/* "$data/$d"/ 2> /dev/null || true  # an empty folder: nothing yet
