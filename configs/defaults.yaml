@@ -185,7 +185,10 @@ train:
       # target with no penalty (forward scale x target velocity x episode length); 0: off
       return_share: 0.0
       hold: 5
-    ramp: budget                # budget: alpha 0 -> 1 from the criterion to ramp_end_fraction x B | iterations
+    # iterations: alpha 0 -> 1 over ramp_iterations after the criterion | budget: to
+    # ramp_end_fraction x B. The fixed ramp led over six seed pairs of the 2026-12-17 rerun
+    # (+0.033 of the teacher's return, 95 % interval [-0.052, +0.117]: docs/results/rerun)
+    ramp: iterations
     ramp_end_fraction: 0.5      # budget ramp: alpha reaches 1 at this fraction of the frame budget B
     ramp_iterations: 40         # iterations ramp: alpha 0 -> 1 over this many iterations
     beta: [1.0, 0.1]            # adaptation-loss weight before the ramp -> after it

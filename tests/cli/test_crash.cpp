@@ -230,9 +230,9 @@ TEST(CrashConsistency, ReproduceKilledBetweenAndInsideStagesGoesOnEndsWholeAndSk
   ASSERT_EQ(rest.code, 0) << rest.output;
   logs += rest.output;
   for (const char* stage :
-       {"train failure_teacher_half", "train base_ss_tcn ", "evaluate failure_jt_cnn_ramp_budget.survival",
+       {"train failure_teacher_half", "train base_ss_tcn ", "evaluate failure_jt_cnn_ramp_iterations.survival",
         "train failure_jt_cnn_ramp_budget_seed2", "train base_jt_cnn_ramp_iterations_seed2",
-        "evaluate base_teacher_seed2.return", "evaluate failure_jt_cnn_ramp_budget_seed2.survival",
+        "evaluate base_teacher_seed2.return", "evaluate failure_jt_cnn_ramp_iterations_seed2.survival",
         "evaluate standing_base.return", "gait of base_jt_cnn", "write report"})
     EXPECT_NE(logs.find(stage), std::string::npos) << stage;
   const std::string report = read(out / "report.md");
@@ -317,7 +317,7 @@ TEST(CrashConsistency, ReproduceKilledBetweenAndInsideStagesGoesOnEndsWholeAndSk
   // Stopped after a student's training, before its evaluations: they load its kept
   // checkpoint, and score what they scored from the run folder.
   for (const char* pending :
-       {"results/base_jt_cnn_ramp_budget_seed2.return.json", "gait/failure_jt_cnn_ramp_budget_RL_calf.svg"})
+       {"results/base_jt_cnn_ramp_budget_seed2.return.json", "gait/failure_jt_cnn_ramp_iterations_RL_calf.svg"})
     fs::remove(moved / pending);
   const test::CliRun third = run_to_end(moved);
   ASSERT_EQ(third.code, 0) << third.output;
@@ -333,8 +333,8 @@ TEST(CrashConsistency, ReproduceKilledBetweenAndInsideStagesGoesOnEndsWholeAndSk
              first = test::json_lines(out / "curves" / "failure_teacher.jsonl");
   ASSERT_EQ(retrained.size(), first.size());
   EXPECT_EQ(retrained.front(), first.front());
-  EXPECT_EQ(read(moved / "gait" / "failure_jt_cnn_ramp_budget_RL_calf.svg"),
-            read(out / "gait" / "failure_jt_cnn_ramp_budget_RL_calf.svg"));
+  EXPECT_EQ(read(moved / "gait" / "failure_jt_cnn_ramp_iterations_RL_calf.svg"),
+            read(out / "gait" / "failure_jt_cnn_ramp_iterations_RL_calf.svg"));
   auto scores = [](const fs::path& file) {  // the JSON but the checkpoint's path
     auto j = nlohmann::json::parse(read(file));
     j["agent"].erase("checkpoint");
