@@ -77,7 +77,7 @@ target_link_libraries(ftquad_rl_spec PUBLIC ftquad_env nlohmann_json::nlohmann_j
 add_library(ftquad_rl ${FTQUAD_RL_CHECKPOINT_SOURCES} ${FTQUAD_RL_SOURCES})
 # c10d's Gloo process group is declared only with this set (the headers come from libgloo-dev).
 set_source_files_properties(${CMAKE_SOURCE_DIR}/src/ftquad/rl/parallel/data_parallel.cpp PROPERTIES COMPILE_DEFINITIONS USE_C10D_GLOO)
-find_package(ZLIB REQUIRED)  # CRC-32: archives' entries (rl), the robot protocol's packets (deploy)
+find_package(ZLIB REQUIRED)  # CRC-32 and inflate: archives' entries (rl), the robot protocol's packets (deploy)
 target_link_libraries(ftquad_rl PUBLIC ftquad_rl_spec ${TORCH_LIBRARIES} nlohmann_json::nlohmann_json PRIVATE ZLIB::ZLIB)
 
 # The paper's experiments on actors (env/episodes.h), their statistics, the result files and

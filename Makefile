@@ -74,14 +74,16 @@ build-fuzz: setup
 	cmake --build build-fuzz -j $(JOBS)
 
 # What CI runs beside `make test`: the core's tests under ASan + UBSan (clang, from the fuzz
-# build) and each fuzz target for CI_FUZZ_SECONDS, from its seed corpus with a fixed seed:
-# every CI run tries the same inputs, so its outcome is not a draw. The main build's ftquad
-# must exist.
+# build) and each fuzz target for CI_FUZZ_SECONDS, from its seed corpus alone (not the inputs
+# earlier `make fuzz` runs kept, which a fresh clone lacks) with a fixed seed: every CI run,
+# here or on a fresh clone, tries the same inputs, so its outcome is not a draw. The main
+# build's ftquad must exist.
 CI_FUZZ_SECONDS ?= 10
 CI_FUZZ_SEED ?= 1
 check-sanitized: build-fuzz
 	$(ASAN_ENV) ./build-fuzz/core_tests
-	FUZZ_SEED=$(CI_FUZZ_SEED) ./scripts/fuzz.sh build-fuzz $(CI_FUZZ_SECONDS)
+	rm -rf build-fuzz/ci-corpus
+	FUZZ_CORPUS=build-fuzz/ci-corpus FUZZ_SEED=$(CI_FUZZ_SEED) ./scripts/fuzz.sh build-fuzz $(CI_FUZZ_SECONDS)
 
 # The whole suite under AddressSanitizer + UndefinedBehaviorSanitizer (build-asan), and the
 # tests of the simulation core (VecEnv and its thread pool) and of the deploy stack under

@@ -7,16 +7,18 @@
 # script fail; leaks inside Debian's libraries are named in sanitize/lsan.supp.
 # FUZZ_SEED (default 0: libFuzzer picks one) fixes libFuzzer's random seed, so that a run
 # from the same corpus tries the same inputs in the same order, as far as its time allows.
+# FUZZ_CORPUS (default BUILD/corpus) is where found inputs go and are read back from.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 BUILD=$1 SECONDS_EACH=$2 TARGETS=${3:-config packets a1_state history lock report checkpoint}
+CORPUS=${FUZZ_CORPUS:-$BUILD/corpus}
 status=0
 summary=""
 for target in $TARGETS; do
-  mkdir -p "$BUILD/corpus/$target" "$BUILD/findings"
+  mkdir -p "$CORPUS/$target" "$BUILD/findings"
   log="$BUILD/fuzz_$target.log"
   LSAN_OPTIONS=suppressions=sanitize/lsan.supp "$BUILD/fuzz_$target" -max_total_time="$SECONDS_EACH" -print_final_stats=1 -timeout=10 -rss_limit_mb=2048 -seed="${FUZZ_SEED:-0}" \
-    -artifact_prefix="$BUILD/findings/$target-" "$BUILD/corpus/$target" "fuzz/corpus/$target" > "$log" 2>&1
+    -artifact_prefix="$BUILD/findings/$target-" "$CORPUS/$target" "fuzz/corpus/$target" > "$log" 2>&1
   rc=$?
   grep -E "^#[0-9]+[[:space:]]+(INITED|DONE)|^Done |stat::number_of_executed_units|ERROR|SUMMARY|artifact_prefix|Test unit written" "$log" |
     sed "s/^/[$target] /"

@@ -105,6 +105,20 @@ TEST(Export, ACheckpointThatCrashedLibTorchsParserIsAnInputErrorNamingItsEntry) 
   }
 }
 
+// fuzz_checkpoint's second such finding: a policy.pt with one byte changed inside a
+// deflated entry of TorchScript code (LibTorch deflates some), whose CRC-32 was not checked;
+// the code LibTorch inflated from it crashed its parser (SIGSEGV).
+TEST(Export, APolicyDamagedInsideADeflatedEntryIsAnInputErrorNamingTheEntry) {
+  try {
+    rl::load_policy(test::source_path("fuzz/corpus/checkpoint/regression_deflated_entry_crashed_libtorchs_parser"));
+    ADD_FAILURE() << "the damaged policy was loaded";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("the zip entry 'policy.pt/code/__torch__/___torch_mangle_10.py'"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 // A NaN in a weight or a normaliser loads as a valid tensor; it must not reach the robot.
 TEST(Export, NonFiniteWeightsAreInputErrorsNamingThePart) {
   test::ScratchDir dir;

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <fstream>
 #include <iterator>
+#include <string_view>
 
 #include "ftquad/common/error.h"
 
@@ -24,6 +25,25 @@ struct Bytes {
   }
   [[noreturn]] void fail(const std::string& what) const { throw InputError("'" + path + "' " + what); }
 };
+
+// A deflated entry's bytes (raw deflate, as zip holds it), which must come to `unpacked` bytes.
+std::string inflate_entry(std::string_view packed, uint32_t unpacked, const Bytes& b, const std::string& name) {
+  if (unpacked / 1032 > packed.size())  // deflate packs at most about 1032:1
+    b.fail("is damaged: the zip entry '" + name + "' claims more bytes than it can inflate to");
+  std::string out(unpacked, '\0');
+  z_stream z{};
+  if (inflateInit2(&z, -MAX_WBITS) != Z_OK) b.fail("could not be checked (zlib failed to start)");
+  z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(packed.data()));
+  z.avail_in = static_cast<uInt>(packed.size());
+  z.next_out = reinterpret_cast<Bytef*>(out.data());
+  z.avail_out = static_cast<uInt>(out.size());
+  const int rc = inflate(&z, Z_FINISH);
+  const bool whole = rc == Z_STREAM_END && z.total_out == unpacked;
+  inflateEnd(&z);
+  if (!whole)
+    b.fail("is damaged: the zip entry '" + name + "' does not inflate to its " + std::to_string(unpacked) + " bytes");
+  return out;
+}
 
 }  // namespace
 
@@ -47,7 +67,7 @@ void check_archive(const std::string& path) {
   for (uint16_t k = 0; k < entries; ++k) {
     if (b.u32(at) != kEntrySignature) b.fail("has a damaged zip directory (entry " + std::to_string(k) + ")");
     const uint16_t method = b.u16(at + 10);
-    const uint32_t crc = b.u32(at + 16), size = b.u32(at + 20);
+    const uint32_t crc = b.u32(at + 16), size = b.u32(at + 20), unpacked = b.u32(at + 24);
     const uint16_t name_length = b.u16(at + 28);
     const size_t local = b.u32(at + 42);
     if (at + 46 + name_length > data.size()) b.fail("has a damaged zip directory (entry " + std::to_string(k) + ")");
@@ -55,11 +75,15 @@ void check_archive(const std::string& path) {
     if (b.u32(local) != kLocalSignature)
       b.fail("is damaged: the zip entry '" + name + "' is not where its directory says");
     const size_t start = local + 30 + b.u16(local + 26) + b.u16(local + 28);
-    if (method == 0) {  // stored, as LibTorch writes every entry
-      if (start + size > data.size()) b.fail("is truncated inside the zip entry '" + name + "'");
-      const uLong actual = crc32(crc32(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(data.data() + start), size);
-      if (actual != crc) b.fail("is damaged: the zip entry '" + name + "' fails its CRC-32");
-    }
+    if (start + size > data.size()) b.fail("is truncated inside the zip entry '" + name + "'");
+    const std::string_view packed(data.data() + start, size);
+    std::string inflated;
+    if (method == 8) inflated = inflate_entry(packed, unpacked, b, name);  // LibTorch deflates its code
+    else if (method != 0)
+      b.fail("is damaged: the zip entry '" + name + "' has an unknown method " + std::to_string(method));
+    const std::string_view bytes = method == 8 ? std::string_view(inflated) : packed;
+    const uLong actual = crc32(crc32(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(bytes.data()), bytes.size());
+    if (actual != crc) b.fail("is damaged: the zip entry '" + name + "' fails its CRC-32");
     at += 46 + name_length + b.u16(at + 30) + b.u16(at + 32);
   }
 }
