@@ -205,8 +205,8 @@ TEST(Export, RecordsWhetherThePolicyTakesACommandAndDeployRefusesAMismatch) {
   EXPECT_EQ(m.attr("obs_dim").toInt(), 45);
   EXPECT_EQ(m.attr("obs_layout").toListRef().back().toStringRef(), "command");
   const deploy::ExportedPolicy with(out), without(test::exported_shipped_policy(dir));
-  EXPECT_TRUE(with.info().commands);
-  EXPECT_FALSE(without.info().commands);
+  EXPECT_TRUE(with.info().commands.enabled);
+  EXPECT_FALSE(without.info().commands.enabled);
   EXPECT_THROW(deploy::require_command_match(with.info(), false), InputError);
   EXPECT_THROW(deploy::require_command_match(without.info(), true), InputError);
   EXPECT_NO_THROW(deploy::require_command_match(with.info(), true));

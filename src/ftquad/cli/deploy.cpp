@@ -74,11 +74,11 @@ std::unique_ptr<deploy::CommandSource> command_source(const DeployCliOptions& o,
   if (given > 1) throw InputError("give one command source: --keyboard, --gamepad, --command-udp or --remote");
   deploy::require_command_match(info, given == 1);  // before any robot is reached
   if (given == 0) return nullptr;
-  CommandSpec ranges = info.command_ranges;
+  CommandSpec ranges = info.commands;
   if (!o.vx_range.empty()) ranges.vx = parse_range("--vx-range", o.vx_range);
   if (!o.vy_range.empty()) ranges.vy = parse_range("--vy-range", o.vy_range);
   if (!o.yaw_rate_range.empty()) ranges.yaw_rate = parse_range("--yaw-rate-range", o.yaw_rate_range);
-  deploy::check_command_ranges(info.command_ranges, ranges);
+  deploy::check_command_ranges(info.commands, ranges);
   if (!(o.command_timeout > 0)) throw InputError("--command-timeout must be positive");
   if (!o.command_key_file.empty() && o.command_udp.empty())
     throw InputError("--command-key-file authenticates --command-udp's packets");

@@ -4,6 +4,7 @@
 
 #include "ftquad/cli/commands.h"
 #include "ftquad/deploy/policy_export.h"
+#include "ftquad/env/layout.h"
 
 namespace ftquad::cli {
 
@@ -25,13 +26,14 @@ void add_export(CLI::App& app) {
     }
     deploy::export_policy(*checkpoint, *out);
     const deploy::ExportedPolicy check(*out);  // what a controller will load
-    std::cout << "wrote " << *out << ": history [batch, " << check.info().history << ", " << check.info().obs_dim()
-              << "] -> 12 actions" << (check.info().commands ? ", o_t[42:45] the velocity command" : "")
-              << (check.info().obs.angular_velocity
-                      ? ", o_t[" + std::to_string(check.info().obs_dim() - 3) + ":" +
-                            std::to_string(check.info().obs_dim()) + "] the angular velocity"
-                      : "")
-              << ", control dt " << check.info().control_dt << " s\n";
+    const deploy::DeployInfo& info = check.info();
+    std::cout << "wrote " << *out << ": history [batch, " << info.history << ", " << info.obs_dim()
+              << "] -> 12 actions";
+    for (const Slice& s : obs_layout(info.commands, info.obs))  // the groups beyond the paper's o_t
+      if (s.offset >= kObsDim)
+        std::cout << ", o_t[" << s.offset << ":" << s.offset + s.size << "] "
+                  << (s.name == "command" ? "the velocity command" : "the angular velocity");
+    std::cout << ", control dt " << info.control_dt << " s\n";
   });
 }
 

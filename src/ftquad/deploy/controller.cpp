@@ -11,13 +11,13 @@
 namespace ftquad::deploy {
 
 void require_command_match(const DeployInfo& info, bool command_source) {
-  if (info.commands && !command_source)
+  if (info.commands.enabled && !command_source)
     throw InputError(
         "this policy takes a velocity command (o_t[" + std::to_string(kObsDim) + ":" +
         std::to_string(kObsDim + kCommandDim) +
         "]) and the controller has no command source: give one (--keyboard, --gamepad INDEX, --command-udp PORT or, "
         "with unitree-a1://, --remote)");
-  if (!info.commands && command_source)
+  if (!info.commands.enabled && command_source)
     throw InputError("this policy takes no velocity command: drop the command source");
 }
 
@@ -47,7 +47,7 @@ void Controller::observe() {
   const RobotState& s = *state_;
   build_observation(info_.obs, info_.default_pose,
                     {s.q.data(), s.qdot.data(), body_gravity(s.quat.data()), s.contacts, last_action_.data(),
-                     info_.commands ? command_.data() : nullptr, s.gyro.data()},
+                     info_.commands.enabled ? command_.data() : nullptr, s.gyro.data()},
                     nullptr, obs_.data());
 }
 
@@ -56,7 +56,7 @@ void Controller::take_command(double t, const std::optional<RobotState>& fresh) 
   if (!options_.command) return;
   const std::optional<Command> c = options_.command->poll(t, fresh ? &*fresh : nullptr);
   command_live_ = c.has_value();
-  command_ = c ? clamp_command(info_.command_ranges, *c) : Command{0, 0, 0};
+  command_ = c ? clamp_command(info_.commands, *c) : Command{0, 0, 0};
 }
 
 // While the policy drives, the supervisor reports the source going stale and coming back.

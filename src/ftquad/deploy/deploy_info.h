@@ -18,10 +18,10 @@ struct DeployInfo {
   int history = 0;                                              // H, observations per forward
   double max_tilt_deg = 0;                                      // the training termination tilt
   ObsSpec obs;                                                  // scales, the angular velocity's use (no noise)
-  bool commands = false;                                        // o_t holds a velocity command (task.commands)
-  CommandSpec command_ranges;                                   // with commands: the trained vx, vy and yaw_rate ranges
+  CommandSpec
+      commands;  // enabled: o_t holds a velocity command (task.commands), in the trained vx, vy, yaw_rate ranges
 
-  int obs_dim() const { return kObsDim + (commands ? kCommandDim : 0) + obs.angular_velocity_dim(); }
+  int obs_dim() const { return ftquad::obs_dim(commands, obs); }
 };
 
 }  // namespace ftquad::deploy

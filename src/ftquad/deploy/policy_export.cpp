@@ -98,17 +98,15 @@ std::array<double, kNumJoints> joint_doubles(const torch::jit::Module& m, const 
 // velocity sits (angular_velocity_offset; -1: not in o_t).
 nlohmann::json metadata(const DeployInfo& d) {
   auto list = [](const std::array<double, kNumJoints>& v) { return std::vector<double>(v.begin(), v.end()); };
-  CommandSpec commands;
-  commands.enabled = d.commands;
   std::vector<std::string> groups;
   std::vector<int64_t> sizes;
   int64_t angular_velocity_offset = -1;
-  for (const Slice& s : obs_layout(commands, d.obs)) {
+  for (const Slice& s : obs_layout(d.commands, d.obs)) {
     groups.push_back(s.name), sizes.push_back(s.size);
     if (s.name == "angular_velocity") angular_velocity_offset = s.offset;
   }
   std::vector<double> scales{d.obs.scale_q, d.obs.scale_qdot, d.obs.scale_gravity, 1.0, d.obs.scale_action};
-  if (d.commands) scales.push_back(1.0);
+  if (d.commands.enabled) scales.push_back(1.0);
   if (d.obs.angular_velocity) scales.push_back(d.obs.scale_angular_velocity);
   return {{"format", kFormat},
           {"joint_names", d.joints},
@@ -123,12 +121,12 @@ nlohmann::json metadata(const DeployInfo& d) {
           {"control_dt", d.control_dt},
           {"history", static_cast<int64_t>(d.history)},
           {"obs_dim", static_cast<int64_t>(d.obs_dim())},
-          {"takes_command", static_cast<int64_t>(d.commands)},
-          {"command_offset", static_cast<int64_t>(d.commands ? kObsDim : -1)},
+          {"takes_command", static_cast<int64_t>(d.commands.enabled)},
+          {"command_offset", static_cast<int64_t>(d.commands.enabled ? kObsDim : -1)},
           {"angular_velocity_offset", angular_velocity_offset},
-          {"command_ranges", std::vector<double>{d.command_ranges.vx.first, d.command_ranges.vx.second,
-                                                 d.command_ranges.vy.first, d.command_ranges.vy.second,
-                                                 d.command_ranges.yaw_rate.first, d.command_ranges.yaw_rate.second}},
+          {"command_ranges",
+           std::vector<double>{d.commands.vx.first, d.commands.vx.second, d.commands.vy.first, d.commands.vy.second,
+                               d.commands.yaw_rate.first, d.commands.yaw_rate.second}},
           {"action_dim", static_cast<int64_t>(kNumJoints)},
           {"max_tilt_deg", d.max_tilt_deg},
           {"obs_layout", groups},
@@ -168,20 +166,19 @@ DeployInfo read_info(const torch::jit::Module& m) {
   d.history = static_cast<int>(m.attr("history").toInt());
   d.max_tilt_deg = m.attr("max_tilt_deg").toDouble();
   // Exports from before commands have no takes_command: they take none.
-  d.commands = m.hasattr("takes_command") && m.attr("takes_command").toInt() == 1;
-  if (d.commands) {
+  d.commands.enabled = m.hasattr("takes_command") && m.attr("takes_command").toInt() == 1;
+  if (d.commands.enabled) {
     if (!m.hasattr("command_ranges") || m.attr("command_ranges").toDoubleList().size() != 6)
       throw InputError("this export takes a command but does not record its ranges (command_ranges): export it again");
     const auto r = m.attr("command_ranges").toDoubleList();
-    d.command_ranges.enabled = true;
-    d.command_ranges.vx = {r.get(0), r.get(1)};
-    d.command_ranges.vy = {r.get(2), r.get(3)};
-    d.command_ranges.yaw_rate = {r.get(4), r.get(5)};
+    d.commands.vx = {r.get(0), r.get(1)};
+    d.commands.vy = {r.get(2), r.get(3)};
+    d.commands.yaw_rate = {r.get(4), r.get(5)};
   }
   // Exports from before the option have no angular_velocity_offset: o_t holds none.
   d.obs.angular_velocity = m.hasattr("angular_velocity_offset") && m.attr("angular_velocity_offset").toInt() >= 0;
   const auto scales = m.attr("obs_scales").toDoubleList();
-  const size_t groups = 5 + (d.commands ? 1 : 0) + (d.obs.angular_velocity ? 1 : 0);
+  const size_t groups = obs_layout(d.commands, d.obs).size();
   if (scales.size() != groups || m.attr("obs_dim").toInt() != d.obs_dim() || m.attr("action_dim").toInt() != kNumJoints)
     throw InputError("observation or action sizes differ from this build's (" + std::to_string(d.obs_dim()) + ", " +
                      std::to_string(kNumJoints) + ")");
@@ -228,8 +225,7 @@ DeployInfo deploy_info(const Config& config) {
   d.history = spec.task.history;
   d.max_tilt_deg = spec.task.max_tilt_deg;
   d.obs = spec.obs;
-  d.commands = spec.task.commands.enabled;
-  if (d.commands) d.command_ranges = spec.task.commands;
+  if (spec.task.commands.enabled) d.commands = spec.task.commands;
   return d;
 }
 
