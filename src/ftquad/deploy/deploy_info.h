@@ -18,8 +18,7 @@ struct DeployInfo {
   int history = 0;                                              // H, observations per forward
   double max_tilt_deg = 0;                                      // the training termination tilt
   ObsSpec obs;                                                  // scales, the angular velocity's use (no noise)
-  CommandSpec
-      commands;  // enabled: o_t holds a velocity command (task.commands), in the trained vx, vy, yaw_rate ranges
+  CommandSpec commands;  // enabled: o_t holds a command (task.commands), in these trained ranges
 
   int obs_dim() const { return ftquad::obs_dim(commands, obs); }
 };

@@ -2,9 +2,10 @@
 // The deployable policy as one TorchScript module (policy.ts): its `forward` maps the raw
 // observation history [batch, H, obs_dim] (42; 45 with a command, 3 more with the angular
 // velocity; oldest first) to the 12 raw actions, normaliser, student phi and pi inside, and
-// its attributes carry everything a controller needs (DeployInfo). LibTorch's C++ API cannot script C++ modules, so the
-// module is assembled here: the trained tensors become its parameters and `forward` is TorchScript source generated
-// from the network spec. It loads with torch.jit.load in Python as well.
+// its attributes carry everything a controller needs (DeployInfo). LibTorch's C++ API
+// cannot script C++ modules, so the module is assembled here: the trained tensors become
+// its parameters and `forward` is TorchScript source generated from the network spec. It
+// loads with torch.jit.load in Python as well.
 #include <torch/script.h>
 
 #include <memory>

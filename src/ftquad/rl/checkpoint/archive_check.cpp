@@ -77,10 +77,9 @@ void check_archive(const std::string& path) {
     const size_t start = local + 30 + b.u16(local + 26) + b.u16(local + 28);
     if (start + size > data.size()) b.fail("is truncated inside the zip entry '" + name + "'");
     const std::string_view packed(data.data() + start, size);
-    std::string inflated;
-    if (method == 8) inflated = inflate_entry(packed, unpacked, b, name);  // LibTorch deflates its code
-    else if (method != 0)
+    if (method != 0 && method != 8)  // stored, or deflated as LibTorch writes its code
       b.fail("is damaged: the zip entry '" + name + "' has an unknown method " + std::to_string(method));
+    const std::string inflated = method == 8 ? inflate_entry(packed, unpacked, b, name) : std::string();
     const std::string_view bytes = method == 8 ? std::string_view(inflated) : packed;
     const uLong actual = crc32(crc32(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(bytes.data()), bytes.size());
     if (actual != crc) b.fail("is damaged: the zip entry '" + name + "' fails its CRC-32");
