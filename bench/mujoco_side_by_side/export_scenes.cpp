@@ -14,19 +14,18 @@
 // the scene's own (unrandomised) model.
 //
 // Usage: export_scenes TERRAIN OUT_DIR [ENVS ROUNDS STEPS]   (defaults 64 4 50)
-#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "ftquad/common/config.h"
 #include "ftquad/common/rng.h"
+#include "ftquad/env/scene.h"
 #include "ftquad/env/vec_env.h"
 
 using namespace ftquad;
@@ -66,8 +65,7 @@ void apply(const mjModel* m, mjData* d, const State& s) {
   std::memcpy(d->qacc_warmstart, s.qacc_warmstart.data(), sizeof(double) * m->nv);
 }
 
-// Scene's sizes and terrain geom (scene.cpp), reproduced: the check at the end of main
-// fails if they drift apart.
+// OUT/robot.xml and OUT/scene.xml: the scene file as Scene writes it (scene_file).
 bool write_scene_xml(const std::string& robot_model, const Terrain& terrain, const std::filesystem::path& out) {
   char error[1024] = "";
   mjModel* bare = mj_loadXML(robot_model.c_str(), nullptr, error, sizeof(error));
@@ -76,26 +74,7 @@ bool write_scene_xml(const std::string& robot_model, const Terrain& terrain, con
     return false;
   }
   mj_deleteModel(bare);
-  std::ostringstream xml;
-  xml << "<mujoco model=\"ftquad_scene\"><include file=\"robot.xml\"/>"
-      << "<size njmax=\"200\" nconmax=\"50\" nstack=\"50000\"/>";
-  const char* geom_common = "contype=\"1\" conaffinity=\"1\" condim=\"3\" rgba=\"0.55 0.6 0.65 1\"";
-  if (terrain.is_flat()) {
-    xml << "<worldbody><geom name=\"terrain\" type=\"plane\" size=\"0 0 0.05\" " << geom_common << "/></worldbody>";
-  } else {
-    const auto& h = terrain.heights();
-    const float lo = *std::min_element(h.begin(), h.end());
-    const float range = std::max(*std::max_element(h.begin(), h.end()) - lo, 1e-3f);
-    const double res = terrain.spec().resolution;
-    const double half_x = 0.5 * (terrain.nx() - 1) * res, half_y = 0.5 * (terrain.ny() - 1) * res;
-    const auto o = terrain.origin();
-    xml << "<asset><hfield name=\"terrain\" nrow=\"" << terrain.ny() << "\" ncol=\"" << terrain.nx() << "\" size=\""
-        << half_x << " " << half_y << " " << range << " 1\"/></asset>"
-        << "<worldbody><geom name=\"terrain\" type=\"hfield\" hfield=\"terrain\" pos=\"" << o[0] + half_x << " "
-        << o[1] + half_y << " " << lo << "\" " << geom_common << "/></worldbody>";
-  }
-  xml << "</mujoco>\n";
-  std::ofstream((out / "scene.xml").string()) << xml.str();
+  std::ofstream((out / "scene.xml").string()) << scene_file(terrain).xml;
   return true;
 }
 
@@ -120,9 +99,8 @@ int main(int argc, char** argv) {
   const RobotIndex& robot = env.scene().robot();
   const int decimation = env.spec().task.decimation;
 
-  // The scene file as Scene writes it (scene.cpp): the robot as MuJoCo saved it, the size
-  // limits, and the terrain geom; written here the same way, and checked below to give
-  // bit-identical trajectories to Scene's own model.
+  // The scene file as Scene writes it, checked below to give bit-identical trajectories to
+  // Scene's own model (Scene also drops a robot's missing visual meshes, which this does not).
   if (!write_scene_xml(env.spec().robot.model, env.terrain(), out)) return 1;
 
   // Actions as bench_env draws them: 64 frames of uniform [-1, 1], cycled; 50 steps of warm-up.

@@ -203,15 +203,20 @@ ModelPtr load(const std::string& file, const std::string& what) {
   return ModelPtr(m);
 }
 
-// The terrain geom: a plane for all-flat terrain, else a heightfield placed so that its
-// lowest sample sits at the lowest terrain height.
-std::string terrain_xml(const Terrain& terrain, float* lo_out, float* range_out) {
-  std::ostringstream xml;
+}  // namespace
+
+SceneFile scene_file(const Terrain& terrain) {
   const auto& h = terrain.heights();
-  const float lo = *std::min_element(h.begin(), h.end());
-  const float range = std::max(*std::max_element(h.begin(), h.end()) - lo, 1e-3f);
-  *lo_out = lo;
-  *range_out = range;
+  SceneFile f;
+  f.lo = *std::min_element(h.begin(), h.end());
+  f.range = std::max(*std::max_element(h.begin(), h.end()) - f.lo, 1e-3f);
+  std::ostringstream xml;
+  // MuJoCo's default sizes (500 constraint rows, 100 contacts) make it reserve a 10 MB
+  // stack per mjData that mj_resetData clears on every reset. A quadruped on rough ground
+  // was seen using at most 18 contacts and 72 rows; overflowing only drops contacts.
+  xml << "<mujoco model=\"ftquad_scene\"><include file=\"robot.xml\"/>"
+      << "<size njmax=\"" << kMaxConstraintRows << "\" nconmax=\"" << kMaxContacts << "\" nstack=\"" << kStack
+      << "\"/>";
   // A checker ground (0.5 m squares, so motion shows) and a sky: textures only, which the
   // physics never reads.
   xml << "<asset><texture name=\"ftquad_sky\" type=\"skybox\" builtin=\"gradient\" rgb1=\"0.55 0.72 0.9\" rgb2=\"0.93 "
@@ -223,20 +228,22 @@ std::string terrain_xml(const Terrain& terrain, float* lo_out, float* range_out)
          "texrepeat=\"1 1\" texuniform=\"true\"/></asset>";
   const char* geom_common = "contype=\"1\" conaffinity=\"1\" condim=\"3\" material=\"ftquad_ground\"";
   if (terrain.is_flat()) {
-    xml << "<worldbody><geom name=\"terrain\" type=\"plane\" size=\"0 0 0.05\" " << geom_common << "/></worldbody>";
-    return xml.str();
+    xml << "<worldbody><geom name=\"terrain\" type=\"plane\" size=\"0 0 0.05\" " << geom_common
+        << "/></worldbody></mujoco>\n";
+    f.xml = xml.str();
+    return f;
   }
+  // The heightfield placed so that its lowest sample sits at the lowest terrain height.
   const double res = terrain.spec().resolution;
   const double half_x = 0.5 * (terrain.nx() - 1) * res, half_y = 0.5 * (terrain.ny() - 1) * res;
   const auto o = terrain.origin();
   xml << "<asset><hfield name=\"terrain\" nrow=\"" << terrain.ny() << "\" ncol=\"" << terrain.nx() << "\" size=\""
-      << half_x << " " << half_y << " " << range << " 1\"/></asset>"
+      << half_x << " " << half_y << " " << f.range << " 1\"/></asset>"
       << "<worldbody><geom name=\"terrain\" type=\"hfield\" hfield=\"terrain\" pos=\"" << o[0] + half_x << " "
-      << o[1] + half_y << " " << lo << "\" " << geom_common << "/></worldbody>";
-  return xml.str();
+      << o[1] + half_y << " " << f.lo << "\" " << geom_common << "/></worldbody></mujoco>\n";
+  f.xml = xml.str();
+  return f;
 }
-
-}  // namespace
 
 Scene::Scene(const RobotSpec& robot, const Terrain& terrain, double physics_dt) {
   if (!fs::exists(robot.model))
@@ -244,7 +251,7 @@ Scene::Scene(const RobotSpec& robot, const Terrain& terrain, double physics_dt) 
   RobotSpec resolved = robot;  // feet as the compiled model names them
   install_mujoco_handlers();
   TempDir dir;
-  float lo = 0, range = 1;
+  const SceneFile file = scene_file(terrain);
   {
     std::lock_guard<std::mutex> lock(loader_mutex());
     // MJCF or URDF in, MJCF out: the scene includes the robot as MuJoCo saved it.
@@ -255,13 +262,7 @@ Scene::Scene(const RobotSpec& robot, const Terrain& terrain, double physics_dt) 
       throw InputError("cannot convert robot model '" + robot.model + "': " + error);
     resolve_class_feet(robot_xml, resolved.feet);
     const std::string scene_xml = (dir.path / "scene.xml").string();
-    // MuJoCo's default sizes (500 constraint rows, 100 contacts) make it reserve a 10 MB
-    // stack per mjData that mj_resetData clears on every reset. A quadruped on rough ground
-    // was seen using at most 18 contacts and 72 rows; overflowing only drops contacts.
-    std::ofstream(scene_xml) << "<mujoco model=\"ftquad_scene\"><include file=\"robot.xml\"/>"
-                             << "<size njmax=\"" << kMaxConstraintRows << "\" nconmax=\"" << kMaxContacts
-                             << "\" nstack=\"" << kStack << "\"/>" << terrain_xml(terrain, &lo, &range)
-                             << "</mujoco>\n";
+    std::ofstream(scene_xml) << file.xml;
     model_ = load(scene_xml, "scene for robot model");
     // Said once per process and actuator: every env of a run loads the same model.
     static std::set<std::string> noted;
@@ -275,7 +276,7 @@ Scene::Scene(const RobotSpec& robot, const Terrain& terrain, double physics_dt) 
   if (!terrain.is_flat()) {
     const auto& h = terrain.heights();
     float* data = model_->hfield_data + model_->hfield_adr[0];
-    for (size_t i = 0; i < h.size(); ++i) data[i] = (h[i] - lo) / range;
+    for (size_t i = 0; i < h.size(); ++i) data[i] = (h[i] - file.lo) / file.range;
   }
   index_ = RobotIndex::resolve(model_.get(), resolved);
 }

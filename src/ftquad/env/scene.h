@@ -4,6 +4,7 @@
 #include <mujoco/mujoco.h>
 
 #include <memory>
+#include <string>
 
 #include "ftquad/robot/robot.h"
 #include "ftquad/terrain/terrain.h"
@@ -19,6 +20,16 @@ struct DataDeleter {
   void operator()(mjData* d) const { mj_deleteData(d); }
 };
 using DataPtr = std::unique_ptr<mjData, DataDeleter>;
+
+// The scene file that Scene loads, for a robot saved beside it as robot.xml: the robot, the
+// contact and constraint limits, and the terrain geom (a plane when every tile is flat, else a
+// heightfield). A heightfield's elevations are not in the file: sample h goes into the model
+// after loading as (h - lo) / range.
+struct SceneFile {
+  std::string xml;
+  float lo = 0, range = 1;
+};
+SceneFile scene_file(const Terrain& terrain);
 
 class Scene {
  public:
