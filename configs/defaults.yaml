@@ -48,6 +48,9 @@ reward:
   # (docs/learning.md). 0: RMA's min(vx, v*), which pays nothing for speed above the target.
   overspeed_slope: 1.0
   air_time_target: 0.5     # s
+  # joint_limits costs each rad a joint lies outside the middle 0.9 of its range (legged_gym's
+  # soft limit): MuJoCo's joint stops give, the robot's do not (docs/learning.md).
+  soft_joint_limit: 0.9
   # command_tracking is 1 - |relative error|, each error over max(|command|, floor): standing
   # when asked at least the floor pays nothing (docs/learning.md, "Tracking a command").
   command_floor: {linear: 0.3, yaw_rate: 0.5}   # m/s, rad/s
@@ -69,6 +72,7 @@ reward:
     feet_air_time: 0.0          # gait shaping, which the paper does without
     command_tracking: 0.0       # task.commands on: 1 per second when tracking (the command presets)
     alive: 0.0                  # an explicit bonus per second alive; 0: the paper's reward has none
+    joint_limits: -10.0         # rad outside the soft joint ranges (legged_gym's dof_pos_limits)
 
 randomization:
   enabled: true

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <set>
@@ -238,6 +239,41 @@ TEST(Reward, ForwardTermPeaksAtTheTarget) {
   EXPECT_LT(forward(3.5 * v), 0.0f);        // the first, fast gait costs
   spec.reward.overspeed_slope = 0;
   EXPECT_EQ(forward(3.5 * v), forward(v));
+}
+
+// joint_limits: nothing inside the middle share of each range, then each rad outside it.
+TEST(Reward, JointLimitsCountOnlyTheRadiansOutsideTheSoftRanges) {
+  double lo[kNumJoints], hi[kNumJoints], q[kNumJoints];
+  std::fill(lo, lo + kNumJoints, -1.0);
+  std::fill(hi, hi + kNumJoints, 1.0);
+  std::fill(q, q + kNumJoints, 0.0);
+  EXPECT_EQ(joint_limit_excess(q, lo, hi, 0.9), 0.0);
+  q[0] = 0.85;  // inside the soft range [-0.9, 0.9]
+  q[5] = -0.89;
+  EXPECT_EQ(joint_limit_excess(q, lo, hi, 0.9), 0.0);
+  q[0] = 0.95;  // 0.05 past the soft bound, still inside the hard one
+  q[5] = -1.2;  // 0.3 past it
+  EXPECT_NEAR(joint_limit_excess(q, lo, hi, 0.9), 0.35, 1e-12);
+  EXPECT_NEAR(joint_limit_excess(q, lo, hi, 1.0), 0.2, 1e-12);  // soft 1: the hard range
+}
+
+// In the env: a robot holding its default pose pays nothing, one whose calf targets lie far
+// past their stops pays, as MuJoCo's soft limits let the calves through.
+TEST(VecEnv, JointLimitsCostACalfPressedPastItsStop) {
+  VecEnv env(test::spec_with({"reward.clip_negative=false", "randomization.enabled=false"}), 1, 1, 3);
+  const int term = reward_term("joint_limits");
+  float action[kNumJoints] = {};
+  for (int s = 0; s < 50; ++s) {
+    env.step(action);
+    EXPECT_EQ(env.reward_terms()[term], 0.0f) << "standing, step " << s;
+  }
+  for (int leg = 0; leg < 4; ++leg) action[3 * leg + 2] = -20;  // calf targets 5 rad below the default pose
+  double cost = 0;
+  for (int s = 0; s < 25 && !env.done()[0]; ++s) {
+    env.step(action);
+    cost += env.reward_terms()[term];
+  }
+  EXPECT_LT(cost, -0.01);
 }
 
 // Commands on: o_t is 45 with the command last, where `info`'s layout (describe_env) puts it

@@ -625,6 +625,7 @@ TEST(Checkpoint, AnOlderFilesConfigReadsKeysAddedSinceAsItTrained) {
   EXPECT_EQ(read_file(shipped).find("overspeed_slope"), std::string::npos) << "the shipped policy is no longer older";
   EXPECT_EQ(rl::stored_config(shipped).num("reward.overspeed_slope"), 0.0);
   EXPECT_EQ(rl::load_policy(shipped).config.num("reward.overspeed_slope"), 0.0);
+  EXPECT_EQ(rl::load_policy(shipped).config.num("reward.scales.joint_limits"), 0.0);
   test::ScratchDir dir;
   const std::string run = (dir.path / "run").string();
   std::atomic<bool> stop{false};

@@ -58,6 +58,7 @@ reward:
     feet_air_time: 0.0
     command_tracking: 0.0
     alive: 0.0
+    joint_limits: 0.0  # not a key when this policy trained, as its policy.pt reads it
 randomization:
   enabled: true
   payload_mass: [-0.5, 2.0]

@@ -73,6 +73,10 @@ const Term kTerms[] = {
      }},
     // 1 while the episode runs: the one explicit bonus for staying up
     {"alive", [](const RewardSpec&, const RewardInputs&, double) { return 1.0; }},
+    // rad outside the soft joint ranges: MuJoCo's limits are soft, so a gait can lean on a
+    // joint's stop that the robot's hardware and deploy's safety check do not give
+    // (docs/learning.md)
+    {"joint_limits", [](const RewardSpec&, const RewardInputs& in, double) { return in.joint_limit_excess; }},
 };
 static_assert(std::size(kTerms) == kNumRewardTerms, "kNumRewardTerms (reward.h) must count kTerms");
 
@@ -99,12 +103,24 @@ RewardSpec RewardSpec::from_config(const Config& cfg) {
   cfg.read("reward", {{"target_velocity", s.target_velocity},
                       {"overspeed_slope", s.overspeed_slope},
                       {"air_time_target", s.air_time_target},
+                      {"soft_joint_limit", s.soft_joint_limit},
                       {"command_floor.linear", s.floor_linear},
                       {"command_floor.yaw_rate", s.floor_yaw_rate},
                       {"clip_negative", s.clip_negative}});
   if (s.overspeed_slope < 0) throw InputError("'reward.overspeed_slope' must not be negative");
+  if (!(s.soft_joint_limit > 0 && s.soft_joint_limit <= 1))
+    throw InputError("'reward.soft_joint_limit' must be in (0, 1]");
   if (!(s.floor_linear > 0 && s.floor_yaw_rate > 0)) throw InputError("'reward.command_floor.*' must be positive");
   return s;
+}
+
+double joint_limit_excess(const double* q, const double* lo, const double* hi, double soft) {
+  double excess = 0;
+  for (int j = 0; j < kNumJoints; ++j) {
+    const double mid = (lo[j] + hi[j]) / 2, half = soft * (hi[j] - lo[j]) / 2;
+    excess += std::max(mid - half - q[j], 0.0) + std::max(q[j] - (mid + half), 0.0);
+  }
+  return excess;
 }
 
 float reward_total(const RewardSpec& spec, const float* terms, double penalty_weight) {

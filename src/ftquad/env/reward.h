@@ -17,15 +17,16 @@ namespace ftquad {
 // The terms are one table in reward.cpp (name, value); adding one is an entry there and
 // its default scale in configs/defaults.yaml (docs/extending.md). The count sizes every
 // per-term array; a static_assert keeps it equal to the table's length.
-inline constexpr int kNumRewardTerms = 13;
+inline constexpr int kNumRewardTerms = 14;
 const std::array<std::string, kNumRewardTerms>& reward_term_names();  // in the table's order
 int reward_term(const std::string& name);  // a term's index; std::logic_error for no such term
 
 struct RewardSpec {
   std::array<double, kNumRewardTerms> scales{};
-  double target_velocity{};  // m/s forward
-  double overspeed_slope{};  // forward term's fall per m/s above the target (0: RMA's min)
-  double air_time_target{};  // s
+  double target_velocity{};   // m/s forward
+  double overspeed_slope{};   // forward term's fall per m/s above the target (0: RMA's min)
+  double air_time_target{};   // s
+  double soft_joint_limit{};  // the share of each joint's range, about its middle, that joint_limits leaves free
   // command_tracking's error scales: an error of max(|command|, floor) pays nothing
   double floor_linear{}, floor_yaw_rate{};  // m/s, rad/s
   bool clip_negative{};
@@ -42,8 +43,12 @@ struct RewardInputs {
   double power = 0, torque_sq = 0;
   int collisions = 0;
   double air_time_reward = 0;
-  Command command{};  // what the robot is asked (zero with task.commands off)
+  double joint_limit_excess = 0;  // rad outside the soft joint ranges, summed over joints
+  Command command{};              // what the robot is asked (zero with task.commands off)
 };
+
+// sum over joints of how far q lies outside the middle `soft` share of [lo, hi], rad.
+double joint_limit_excess(const double* q, const double* lo, const double* hi, double soft);
 
 // Writes each term's weighted contribution to `terms` and returns the total.
 float compute_reward(const RewardSpec& spec, const RewardInputs& in, double dt, float* terms);

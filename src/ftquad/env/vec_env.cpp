@@ -230,6 +230,10 @@ void VecEnv::step_env(int i, mjModel* m, const float* action) {
   in.power = effort.power;
   in.torque_sq = effort.torque_sq;
   in.collisions = contacts.collisions;
+  double q_after[kNumJoints];
+  for (int j = 0; j < kNumJoints; ++j) q_after[j] = d->qpos[r.qpos[j]];
+  in.joint_limit_excess =
+      joint_limit_excess(q_after, r.range_lo.data(), r.range_hi.data(), spec_.reward.soft_joint_limit);
   in.command = e.command.command;
   for (int f = 0; f < kNumFeet; ++f) {
     e.air_time[f] += task.control_dt();

@@ -46,7 +46,9 @@ void open(torch::serialize::InputArchive& a, const std::string& path) {
 // config without it was trained: such a file is read with that value, so an older policy
 // is measured on the reward it learned (reward.overspeed_slope's default, 1, came later).
 const std::pair<const char*, const char*> kAddedKeys[] = {{"reward.overspeed_slope", "0"},
-                                                          {"obs.angular_velocity", "false"}};
+                                                          {"obs.angular_velocity", "false"},
+                                                          {"reward.scales.joint_limits", "0"},
+                                                          {"reward.soft_joint_limit", "0.9"}};
 
 bool has_key(const YAML::Node& root, const std::string& dotted) {
   YAML::Node node;
