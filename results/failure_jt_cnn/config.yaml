@@ -24,13 +24,27 @@ env:
     joint_noise: 0.15
     xy_jitter: 0.5
     yaw: 0.0
+task:
+  commands:
+    enabled: false
+    vx: [-0.5, 1.0]
+    vy: [-0.3, 0.3]
+    yaw_rate: [-1.0, 1.0]
+    resample_s: 10.0
+    heading: false
+    heading_range: [-3.14, 3.14]
+    heading_gain: 0.5
+    zero_share: 0.1
 obs:
-  scales: {q: 1.0, qdot: 0.05, gravity: 1.0, action: 1.0}
-  noise: {q: 0.01, qdot: 1.5, gravity: 0.05}
+  scales: {q: 1.0, qdot: 0.05, gravity: 1.0, action: 1.0, angular_velocity: 0.25}
+  noise: {q: 0.01, qdot: 1.5, gravity: 0.05, angular_velocity: 0.2}
+  angular_velocity: false
 reward:
-  overspeed_slope: 0  # not a key when this policy trained: RMA's min(vx, v*), as policy.pt reads it
   target_velocity: 0.5
+  overspeed_slope: 1.0
   air_time_target: 0.5
+  soft_joint_limit: 0.9
+  command_floor: {linear: 0.3, yaw_rate: 0.5}
   clip_negative: true
   scales:
     forward_velocity: 2.0
@@ -44,8 +58,9 @@ reward:
     action_rate: -0.01
     collision: -1.0
     feet_air_time: 0.0
+    command_tracking: 0.0
     alive: 0.0
-    joint_limits: 0.0  # not a key when this policy trained, as its policy.pt reads it
+    joint_limits: -10.0
 randomization:
   enabled: true
   payload_mass: [-0.5, 2.0]
@@ -72,6 +87,8 @@ terrain:
   resolution: 0.1
   border: 10.0
   platform: 2.0
+  lane_tiles: 0
+  lane_width: 1
   seed: 1
   slope_max_deg: 20.0
   rough_noise: 0.05
@@ -92,7 +109,7 @@ networks:
     embed: 16
     channels: 16
     cnn: {kernels: [8, 5, 5], strides: [4, 1, 1]}
-    tcn: {kernel: 3, dilations: [1, 2, 4, 8]}
+    tcn: {kernel: 4, dilations: [1, 2, 4]}
 ppo:
   steps_per_env: 24
   epochs: 5
@@ -114,10 +131,10 @@ train:
   envs: 128
   threads: 1
   seed: 1
-  frames: 1500000
+  frames: 8000000
   stagger_episodes: true
   checkpoint_every: 25
-  progress: off
+  progress: plain
   curriculum:
     enabled: false
     promote_distance: 4.0
@@ -135,8 +152,9 @@ train:
     criterion:
       episode_length_s: 8.0
       forward_velocity: 0.3
+      return_share: 0.0
       hold: 5
-    ramp: budget
+    ramp: iterations
     ramp_end_fraction: 0.5
     ramp_iterations: 40
     beta: [1.0, 0.1]
@@ -148,3 +166,10 @@ train:
     learning_rate: 1.0e-3
     epochs: 5
     minibatches: 4
+unitree_a1:
+  rate_hz: 500
+  foot_force_threshold: 20
+  power_factor: 10
+  damping_kd: 3.0
+  local_port: 8080
+  start_on_remote: false

@@ -26,7 +26,9 @@ def test_actions_equal_ftquad_infer(tmp_path):
         out = subprocess.run([BINARY, "infer", "--policy", str(exported), "--history", str(tmp_path / "h.json"), "--json"],
                              check=True, capture_output=True, text=True).stdout
         np.testing.assert_allclose(actions[k], json.loads(out)["actions"], rtol=0, atol=1e-5)
-    np.testing.assert_allclose(policy(histories[0]), actions[0], atol=1e-6)  # one history: one action vector
+    # one history: one action vector; float32 sums in another order than the batch's, so the
+    # tolerance scales with the actions (about 5 here)
+    np.testing.assert_allclose(policy(histories[0]), actions[0], rtol=1e-6, atol=1e-6)
     assert ftquad.load_policy(str(exported)).meta["joint_names"] == policy.meta["joint_names"]
     assert policy.meta["control_dt"] == pytest.approx(0.02)
 
