@@ -36,12 +36,14 @@ task:
     heading_gain: 0.5
     zero_share: 0.1
 obs:
-  scales: {q: 1.0, qdot: 0.05, gravity: 1.0, action: 1.0}
-  noise: {q: 0.01, qdot: 1.5, gravity: 0.05}
+  scales: {q: 1.0, qdot: 0.05, gravity: 1.0, action: 1.0, angular_velocity: 0.25}
+  noise: {q: 0.01, qdot: 1.5, gravity: 0.05, angular_velocity: 0.2}
+  angular_velocity: true
 reward:
   target_velocity: 0.5
   overspeed_slope: 1.0
   air_time_target: 0.5
+  soft_joint_limit: 0.9
   command_floor: {linear: 0.3, yaw_rate: 0.5}
   clip_negative: true
   scales:
@@ -58,7 +60,7 @@ reward:
     feet_air_time: 0.0
     command_tracking: 1.0
     alive: 0.0
-    joint_limits: 0.0  # not a key when this policy trained, as its policy.pt reads it
+    joint_limits: 0
 randomization:
   enabled: true
   payload_mass: [-0.5, 2.0]
@@ -127,7 +129,7 @@ ppo:
 train:
   method: ss
   envs: 128
-  threads: 1
+  threads: 2
   seed: 1
   frames: 2000000
   stagger_episodes: true
@@ -152,16 +154,16 @@ train:
       forward_velocity: 0.15
       return_share: 0.0
       hold: 5
-    ramp: budget
+    ramp: iterations
     ramp_end_fraction: 0.5
     ramp_iterations: 40
     beta: [1.0, 0.1]
     adaptation_moves_mu: false
   ss:
-    phase1_frames: 10002432
-    phase2_frames: 1500000
-    teacher: runs/teacher_commands_10m/checkpoints/iter_003256.pt
-    learning_rate: 1.0e-3
+    phase1_frames: 20001792
+    phase2_frames: 18000000
+    teacher: results/failure_teacher_commands/gyro_20m_iter_006511.pt  # the run read a copy of it, /work/r20/teacher20m_iter_006511.pt
+    learning_rate: 1e-4  # from phase 2's 12M frames on; 2e-4 from 6M, 1e-3 before (README)
     epochs: 5
     minibatches: 4
 unitree_a1:
