@@ -618,14 +618,14 @@ TEST(Trainer, AResumedRunContinuesFromItsTerrainLevels) {
 }
 
 // A file written before a config key existed is read with the value it trained under: the
-// shipped policy learned RMA's min(vx, v*), before reward.overspeed_slope; a file written
-// now keeps the slope it trained with.
+// policy shipped until 2026-12-22 learned RMA's min(vx, v*), before reward.overspeed_slope and
+// the joint_limits term; a file written now keeps the slope it trained with.
 TEST(Checkpoint, AnOlderFilesConfigReadsKeysAddedSinceAsItTrained) {
-  const std::string shipped = test::source_path("results/failure_jt_cnn/policy.pt");
-  EXPECT_EQ(read_file(shipped).find("overspeed_slope"), std::string::npos) << "the shipped policy is no longer older";
-  EXPECT_EQ(rl::stored_config(shipped).num("reward.overspeed_slope"), 0.0);
-  EXPECT_EQ(rl::load_policy(shipped).config.num("reward.overspeed_slope"), 0.0);
-  EXPECT_EQ(rl::load_policy(shipped).config.num("reward.scales.joint_limits"), 0.0);
+  const std::string older = test::source_path("results/failure_jt_cnn/rma_reward_1_5m/policy.pt");
+  EXPECT_EQ(read_file(older).find("overspeed_slope"), std::string::npos) << "the file is no longer older";
+  EXPECT_EQ(rl::stored_config(older).num("reward.overspeed_slope"), 0.0);
+  EXPECT_EQ(rl::load_policy(older).config.num("reward.overspeed_slope"), 0.0);
+  EXPECT_EQ(rl::load_policy(older).config.num("reward.scales.joint_limits"), 0.0);
   test::ScratchDir dir;
   const std::string run = (dir.path / "run").string();
   std::atomic<bool> stop{false};
