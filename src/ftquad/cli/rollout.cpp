@@ -77,7 +77,7 @@ void run(const RolloutOptions& o) {
     failures = env.failures(0);
     const mjData* d = env.data(0);
     std::vector<double> q(kNumJoints), tau(env.torques(), env.torques() + kNumJoints);
-    for (int j = 0; j < kNumJoints; ++j) q[j] = d->qpos[r.qpos[j]];
+    r.joint_positions(d, q.data());
     const mjtNum* base = d->qpos + r.root_qpos;
     nlohmann::json terms;
     for (int k = 0; k < kNumRewardTerms; ++k) terms[reward_term_names()[k]] = env.reward_terms()[k];

@@ -49,7 +49,7 @@ SimRobot::SimRobot(const EnvSpec& spec, const SimRobotOptions& options)
 void SimRobot::step(const MotorCommand& c) {
   const RobotIndex& r = scene_.robot();
   double q[kNumJoints];
-  for (int j = 0; j < kNumJoints; ++j) q[j] = data_->qpos[r.qpos[j]];
+  r.joint_positions(data_.get(), q);
   locks_.update(data_->time, q);
   write_env_model(baseline_, r, spec_.failure, params_, locks_, model_.get());  // a fired lock narrows its range
   for (int j = 0; j < kNumJoints; ++j) {
@@ -73,10 +73,8 @@ RobotState SimRobot::state() const {
   RobotState s;
   s.tick = tick_;
   s.tau_est = torque_;
-  for (int j = 0; j < kNumJoints; ++j) {
-    s.q[j] = d->qpos[r.qpos[j]];
-    s.qdot[j] = d->qvel[r.dof[j]];
-  }
+  r.joint_positions(d, s.q.data());
+  r.joint_velocities(d, s.qdot.data());
   const mjtNum* root = d->qpos + r.root_qpos;
   const mjtNum* vel = d->qvel + r.root_dof;  // linear: world frame; angular: body frame
   mjtNum rot[9];

@@ -207,7 +207,7 @@ void VecEnv::step_env(int i, mjModel* m, const float* action) {
   const TaskSpec& task = spec_.task;
 
   double q[kNumJoints];
-  for (int j = 0; j < kNumJoints; ++j) q[j] = d->qpos[r.qpos[j]];
+  r.joint_positions(d, q);
   e.failures.update(e.steps * task.control_dt(), q);
   write_env_model(baseline_, r, spec_.failure, e.params, e.failures, m);
   clear_warnings(d);
@@ -223,7 +223,7 @@ void VecEnv::step_env(int i, mjModel* m, const float* action) {
   RewardInputs in;
   in.lin_vel = base.lin_vel;
   in.ang_vel = base.ang_vel;
-  for (int j = 0; j < kNumJoints; ++j) in.qdot[j] = d->qvel[r.dof[j]];
+  r.joint_velocities(d, in.qdot.data());
   in.qdot_prev = e.qdot_prev;
   in.action = action;
   in.prev_action = e.last_action.data();
@@ -231,7 +231,7 @@ void VecEnv::step_env(int i, mjModel* m, const float* action) {
   in.torque_sq = effort.torque_sq;
   in.collisions = contacts.collisions;
   double q_after[kNumJoints];
-  for (int j = 0; j < kNumJoints; ++j) q_after[j] = d->qpos[r.qpos[j]];
+  r.joint_positions(d, q_after);
   in.joint_limit_excess =
       joint_limit_excess(q_after, r.range_lo.data(), r.range_hi.data(), spec_.reward.soft_joint_limit);
   in.command = e.command.command;
@@ -324,10 +324,8 @@ void VecEnv::write_observation(int i, bool fill_history) {
   if (e.command.hold_heading) e.command.command[2] = heading_yaw_rate(spec_.task.commands, e.command.heading, base.yaw);
   const double* command = spec_.task.commands.enabled ? e.command.command.data() : nullptr;
   double q[kNumJoints], qdot[kNumJoints];
-  for (int j = 0; j < kNumJoints; ++j) {
-    q[j] = d->qpos[r.qpos[j]];
-    qdot[j] = d->qvel[r.dof[j]];
-  }
+  r.joint_positions(d, q);
+  r.joint_velocities(d, qdot);
   float* o = obs_.data() + static_cast<size_t>(i) * obs_dim_;
   build_observation(os, spec_.robot.default_pose,
                     {q, qdot, base.gravity, e.contact, e.last_action.data(), command, base.ang_vel.data()}, &e.rng, o);

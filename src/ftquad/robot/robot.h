@@ -55,6 +55,13 @@ struct RobotIndex {
     if (actuator[j] >= 0) d->ctrl[actuator[j]] = tau;
     else d->qfrc_applied[dof[j]] = tau;
   }
+  // The joint angles and velocities, in the spec's joint order.
+  void joint_positions(const mjData* d, double* q) const {
+    for (int j = 0; j < kNumJoints; ++j) q[j] = d->qpos[qpos[j]];
+  }
+  void joint_velocities(const mjData* d, double* qdot) const {
+    for (int j = 0; j < kNumJoints; ++j) qdot[j] = d->qvel[dof[j]];
+  }
 };
 
 // The robot's contacts with the ground (world-body geoms) in one pass over d->contact.
