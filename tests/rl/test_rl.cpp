@@ -591,6 +591,36 @@ TEST(Trainer, AResumedRunContinuesItsCountersAndLosesNothing) {
   EXPECT_GT(lr, 0);
 }
 
+// `train --resume --frames` with a larger budget: the penalties go on at the weight they
+// reached, as in the same run never stopped, instead of falling back along a longer schedule.
+TEST(Trainer, AResumeWithALargerBudgetKeepsTheFirstStartsPenaltyCurriculum) {
+  test::ScratchDir dir;
+  const std::string run = (dir.path / "run").string(), twin = (dir.path / "twin").string();
+  const std::vector<std::string> curriculum = {"train.penalty_curriculum.initial=0.03",
+                                               "train.penalty_curriculum.end_fraction=1.0"};
+  auto with_frames = [&](long frames) {
+    std::vector<std::string> sets = curriculum;
+    sets.push_back("train.frames=" + std::to_string(frames));
+    return small_train_config(sets);
+  };
+  std::atomic<bool> stop{false};
+  double before = 0;
+  {
+    rl::Trainer trainer(with_frames(1024), run, false);
+    trainer.run(stop, 3);
+    before = trainer.last().penalty_weight;
+  }
+  rl::Trainer resumed(with_frames(8192), run, true);
+  EXPECT_EQ(resumed.curriculum_frames(), 1024);
+  resumed.iterate();
+  rl::Trainer uninterrupted(with_frames(1024), twin, false);
+  for (int i = 0; i < 4; ++i) uninterrupted.iterate();
+  EXPECT_GT(resumed.last().penalty_weight, before);
+  EXPECT_DOUBLE_EQ(resumed.last().penalty_weight, uninterrupted.last().penalty_weight);
+  resumed.save();
+  EXPECT_EQ(rl::Trainer(with_frames(8192), run, true).curriculum_frames(), 1024) << "kept by a second resume";
+}
+
 TEST(Trainer, AResumedRunContinuesFromItsTerrainLevels) {
   test::ScratchDir dir;
   const std::string run = (dir.path / "run").string();

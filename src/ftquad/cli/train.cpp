@@ -73,6 +73,9 @@ void train(const TrainOptions& o, const rl::DataParallel& dp, const std::atomic<
               << trainer.spec().envs << " envs, " << trainer.spec().threads << " threads"
               << (dp.world_size() > 1 ? " per rank, " + std::to_string(dp.world_size()) + " ranks" : "") << ", "
               << trainer.spec().total_frames() / 1e6 << "M frames)\n";
+  if (dp.leader() && trainer.curriculum_frames() != trainer.spec().penalty_frames())
+    std::cout << "the penalty curriculum (and alpha's budget ramp) follow the first start's budget, "
+              << trainer.curriculum_frames() / 1e6 << "M frames\n";
   trainer.run(stop);
   if (!trainer.finished()) {
     if (dp.leader())

@@ -145,6 +145,7 @@ void save_checkpoint(const std::string& path, Agent agent, torch::optim::Adam& o
   a.write("state/schedule_held", torch::tensor(static_cast<int64_t>(s.schedule_held), torch::kInt64));
   a.write("state/schedule_ramp", torch::tensor(static_cast<int64_t>(s.schedule_ramp), torch::kInt64));
   a.write("state/schedule_ramp_start", torch::tensor(s.schedule_ramp_start, torch::kInt64));
+  a.write("state/curriculum_frames", torch::tensor(s.curriculum_frames, torch::kInt64));
   a.write("state/rng", s.rng);
   a.write("state/terrain_levels",
           torch::tensor(std::vector<int64_t>(s.terrain_levels.begin(), s.terrain_levels.end()), torch::kInt64));
@@ -177,6 +178,8 @@ TrainState load_checkpoint(const std::string& path, Agent& agent, torch::optim::
     throw InputError("checkpoint '" + path + "' is incomplete: " + e.what_without_backtrace());
   }
   s.terrain_levels = read_terrain_levels(a);
+  torch::Tensor curriculum_frames;
+  if (a.try_read("state/curriculum_frames", curriculum_frames)) s.curriculum_frames = curriculum_frames.item<int64_t>();
   return s;
 }
 

@@ -19,6 +19,9 @@ struct TrainState {
   double wall_s = 0, learning_rate = 0;
   int schedule_held = 0, schedule_ramp = -1;
   int64_t schedule_ramp_start = -1;  // frames when alpha's ramp began
+  // The budget the penalty curriculum and alpha's budget ramp are laid over: the run's at its
+  // first start, kept by a resume with a larger one (-1: an older checkpoint, none kept).
+  int64_t curriculum_frames = -1;
   std::vector<int> terrain_levels;   // the curriculum's, one per env (empty: an older checkpoint)
   torch::Tensor rng;                 // LibTorch's CPU generator
 };

@@ -30,6 +30,8 @@ struct TrainSpec {
   int ss_epochs{}, ss_minibatches{};
 
   int64_t total_frames() const { return method == Method::kSeparateSupervised ? ss_phase1 + ss_phase2 : frames; }
+  // The frames the penalty curriculum runs over: [SS]'s phase 1 (a teacher's training), else the budget.
+  int64_t penalty_frames() const { return method == Method::kSeparateSupervised ? ss_phase1 : frames; }
   bool student() const { return trains_student(method); }
   static TrainSpec from_config(const Config& cfg);
 };

@@ -78,8 +78,7 @@ Trainer::Trainer(const Config& cfg, const std::string& run_dir, bool resume, con
       spec_(TrainSpec::from_config(cfg)),
       ppo_spec_(PpoSpec::from_config(cfg)),
       schedule_(ScheduleSpec::from_config(cfg)),
-      penalties_(PenaltyCurriculumSpec::from_config(cfg),
-                 spec_.method == Method::kSeparateSupervised ? spec_.ss_phase1 : spec_.frames),
+      penalties_(PenaltyCurriculumSpec::from_config(cfg), spec_.penalty_frames()),
       learner_reward_(spec_.envs),
       progress_(dp.leader() ? spec_.progress : "off") {
   const EnvSpec env_spec = EnvSpec::from_config(cfg);
@@ -105,7 +104,6 @@ Trainer::Trainer(const Config& cfg, const std::string& run_dir, bool resume, con
   if (resume) {
     state_ = load_checkpoint(checkpoint, agent_, ppo_->optimizer(), regression_->optimizer());
     ppo_->set_learning_rate(state_.learning_rate);
-    schedule_.restore(state_.schedule_held, state_.schedule_ramp, state_.schedule_ramp_start, state_.frames);
     at::Generator generator = at::detail::getDefaultCPUGenerator();
     generator.set_state(state_.rng);  // rank 0's; the others reseed below
   } else if (spec_.method == Method::kSeparateSupervised && !spec_.ss_teacher.empty()) {
@@ -120,6 +118,16 @@ Trainer::Trainer(const Config& cfg, const std::string& run_dir, bool resume, con
                        " frames, the whole budget of both phases (" + std::to_string(spec_.total_frames()) +
                        "): set train.ss.phase1_frames to its frames");
   }
+  // The curricula keep the budget of the run's first start: a resume with a larger --frames
+  // goes on from the penalty weight and alpha it reached instead of lowering them.
+  if (state_.curriculum_frames < 0) state_.curriculum_frames = spec_.penalty_frames();
+  if (state_.curriculum_frames != spec_.penalty_frames()) {
+    penalties_ = PenaltyCurriculum(PenaltyCurriculumSpec::from_config(cfg), state_.curriculum_frames);
+    ScheduleSpec laid = ScheduleSpec::from_config(cfg);
+    laid.budget_frames = state_.curriculum_frames;
+    schedule_ = JointSchedule(laid);
+  }
+  if (resume) schedule_.restore(state_.schedule_held, state_.schedule_ramp, state_.schedule_ramp_start, state_.frames);
   // Every rank starts from rank 0's parameters and normalisers (equal already, by seed or
   // checkpoint: this makes it so).
   dp_.broadcast(agent_->parameters());

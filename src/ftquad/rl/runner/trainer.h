@@ -66,6 +66,7 @@ class Trainer {
   bool finished() const { return state_.frames >= spec_.total_frames(); }
   int64_t iteration() const { return state_.iteration; }
   int64_t frames() const { return state_.frames; }
+  int64_t curriculum_frames() const { return state_.curriculum_frames; }  // the budget the curricula follow
   int64_t rollout_frames() const {
     return int64_t{ppo_spec_.steps_per_env} * spec_.envs * dp_.world_size();
   }  // all ranks'
