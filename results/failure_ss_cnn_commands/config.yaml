@@ -60,7 +60,7 @@ reward:
     feet_air_time: 0.0
     command_tracking: 1.0
     alive: 0.0
-    joint_limits: 0
+    joint_limits: -10.0
 randomization:
   enabled: true
   payload_mass: [-0.5, 2.0]
@@ -162,8 +162,8 @@ train:
   ss:
     phase1_frames: 20001792
     phase2_frames: 18000000
-    teacher: results/failure_teacher_commands/gyro_20m_iter_006511.pt  # the run read a copy of it, /work/r20/teacher20m_iter_006511.pt
-    learning_rate: 1e-4  # from phase 2's 12M frames on; 2e-4 from 6M, 1e-3 before (README)
+    teacher: /work/r21/teacher_jl20m.pt
+    learning_rate: 1e-4
     epochs: 5
     minibatches: 4
 unitree_a1:

@@ -260,7 +260,9 @@ TEST(CrashConsistency, ReproduceKilledBetweenAndInsideStagesGoesOnEndsWholeAndSk
   for (const auto& f : fs::directory_iterator(out / "budget")) kept += f.path().extension() == ".pt";
   EXPECT_EQ(kept, 3 * 2 * 2);  // the checkpoints the evaluations on the way read
   EXPECT_NE(report.find("[JT] against [T] as the budget grows"), std::string::npos);
-  EXPECT_TRUE(fs::exists(out / "report.html"));
+  const std::string html = read(out / "report.html");
+  EXPECT_NE(html.find("<h2 id=\"budget_chart\">"), std::string::npos) << "the chart of the ratio against B";
+  EXPECT_EQ(html.find("id=\"budget\""), html.rfind("id=\"budget\"")) << "one section per id";
   int results = 0;
   for (const auto& f : fs::recursive_directory_iterator(out)) {
     EXPECT_EQ(f.path().string().find(".tmp"), std::string::npos) << f.path();

@@ -59,7 +59,7 @@ std::string budget_figure(const ReportInputs& in) {
   std::vector<Series> series;
   for (const Series* sr : {&jt, &ss})
     if (!sr->points.empty()) series.push_back(*sr);
-  return "<h2 id=\"budget\">[JT] against [T] as the budget grows</h2>\n<div class=\"charts\">\n" +
+  return "<h2 id=\"budget_chart\">[JT] over [T] against the budget</h2>\n<div class=\"charts\">\n" +
          line_chart("return over [T]'s at the same frames (FailureEnv)", "frames (M)", "ratio", series) + "</div>\n";
 }
 }  // namespace
