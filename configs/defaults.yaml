@@ -73,6 +73,7 @@ reward:
     command_tracking: 0.0       # task.commands on: 1 per second when tracking (the command presets)
     alive: 0.0                  # an explicit bonus per second alive; 0: the paper's reward has none
     joint_limits: -10.0         # rad outside the soft joint ranges (legged_gym's dof_pos_limits)
+    stand_still: 0.0            # task.commands on: rad from the default pose under a zero command (legged_gym's)
 
 randomization:
   enabled: true

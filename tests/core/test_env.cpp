@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <set>
 
 #include <mujoco/mujoco.h>
@@ -274,6 +275,34 @@ TEST(VecEnv, JointLimitsCostACalfPressedPastItsStop) {
     cost += env.reward_terms()[term];
   }
   EXPECT_LT(cost, -0.01);
+}
+
+// stand_still: under a zero command a robot that moves its joints off the default pose
+// pays; asked to walk, or with commands off (where the command reads zero), it does not.
+TEST(VecEnv, StandStillCostsLeavingTheDefaultPoseUnderAZeroCommandOnly) {
+  const std::vector<std::string> sets = {"reward.clip_negative=false", "randomization.enabled=false",
+                                         "failure.enabled=false", "reward.scales.stand_still=-1.0"};
+  const int term = reward_term("stand_still");
+  auto cost = [&](const EnvSpec& spec, const std::optional<Command>& command, float target) {
+    VecEnv env(spec, 1, 1, 3);
+    if (command) env.set_command(0, CommandState{*command, 0, false});
+    env.reset();
+    float action[kNumJoints] = {};
+    for (int leg = 0; leg < 4; ++leg) action[3 * leg + 1] = target;  // the thighs' targets, off the pose by `target` x 0.25 rad
+    double sum = 0;
+    for (int s = 0; s < 25 && !env.done()[0]; ++s) {
+      env.step(action);
+      sum += env.reward_terms()[term];
+    }
+    return sum;
+  };
+  const EnvSpec commands = test::spec_with(sets, "configs/train/failure_jt_cnn_commands.yaml");
+  const Command zero{0, 0, 0}, walk{0.5, 0, 0};
+  const double still = cost(commands, zero, 0), bent = cost(commands, zero, 1);
+  EXPECT_LT(bent, still - 0.01) << "thighs bent under a zero command";
+  EXPECT_LE(still, 0.0);
+  EXPECT_EQ(cost(commands, walk, 1), 0.0) << "asked to walk";
+  EXPECT_EQ(cost(test::spec_with(sets), std::nullopt, 1), 0.0) << "commands off";
 }
 
 // Commands on: o_t is 45 with the command last, where `info`'s layout (describe_env) puts it

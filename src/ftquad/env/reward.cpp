@@ -13,6 +13,9 @@ namespace ftquad {
 
 namespace {
 
+// stand_still's zero command: every component below this (m/s, rad/s)
+constexpr double kStandStillBelow = 0.1;
+
 double sum_of_squares(const double* v) {
   double sum = 0;
   for (int j = 0; j < kNumJoints; ++j) sum += v[j] * v[j];
@@ -77,6 +80,14 @@ const Term kTerms[] = {
     // joint's stop that the robot's hardware and deploy's safety check do not give
     // (docs/learning.md)
     {"joint_limits", [](const RewardSpec&, const RewardInputs& in, double) { return in.joint_limit_excess; }},
+    // rad away from the default pose while the command is zero (legged_gym's stand_still):
+    // command_tracking measures a creep against its floor, so it charges little for one
+    {"stand_still",
+     [](const RewardSpec&, const RewardInputs& in, double) {
+       const Command& c = in.command;
+       const bool zero = std::hypot(c[0], c[1]) < kStandStillBelow && std::abs(c[2]) < kStandStillBelow;
+       return zero ? in.pose_deviation : 0.0;
+     }},
 };
 static_assert(std::size(kTerms) == kNumRewardTerms, "kNumRewardTerms (reward.h) must count kTerms");
 

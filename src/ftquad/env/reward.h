@@ -17,7 +17,7 @@ namespace ftquad {
 // The terms are one table in reward.cpp (name, value); adding one is an entry there and
 // its default scale in configs/defaults.yaml (docs/extending.md). The count sizes every
 // per-term array; a static_assert keeps it equal to the table's length.
-inline constexpr int kNumRewardTerms = 14;
+inline constexpr int kNumRewardTerms = 15;
 const std::array<std::string, kNumRewardTerms>& reward_term_names();  // in the table's order
 int reward_term(const std::string& name);  // a term's index; std::logic_error for no such term
 
@@ -44,6 +44,7 @@ struct RewardInputs {
   int collisions = 0;
   double air_time_reward = 0;
   double joint_limit_excess = 0;  // rad outside the soft joint ranges, summed over joints
+  double pose_deviation = 0;      // sum over joints of |q - the default pose|, rad; 0 with task.commands off
   Command command{};              // what the robot is asked (zero with task.commands off)
 };
 

@@ -234,6 +234,8 @@ void VecEnv::step_env(int i, mjModel* m, const float* action) {
   r.joint_positions(d, q_after);
   in.joint_limit_excess =
       joint_limit_excess(q_after, r.range_lo.data(), r.range_hi.data(), spec_.reward.soft_joint_limit);
+  if (task.commands.enabled)  // without commands the command reads zero, and stand_still must not fire
+    for (int j = 0; j < kNumJoints; ++j) in.pose_deviation += std::abs(q_after[j] - spec_.robot.default_pose[j]);
   in.command = e.command.command;
   for (int f = 0; f < kNumFeet; ++f) {
     e.air_time[f] += task.control_dt();
