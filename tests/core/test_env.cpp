@@ -288,7 +288,8 @@ TEST(VecEnv, StandStillCostsLeavingTheDefaultPoseUnderAZeroCommandOnly) {
     if (command) env.set_command(0, CommandState{*command, 0, false});
     env.reset();
     float action[kNumJoints] = {};
-    for (int leg = 0; leg < 4; ++leg) action[3 * leg + 1] = target;  // the thighs' targets, off the pose by `target` x 0.25 rad
+    for (int leg = 0; leg < 4; ++leg)
+      action[3 * leg + 1] = target;  // the thighs' targets, off the pose by `target` x 0.25 rad
     double sum = 0;
     for (int s = 0; s < 25 && !env.done()[0]; ++s) {
       env.step(action);

@@ -22,8 +22,8 @@ struct TrainState {
   // The budget the penalty curriculum and alpha's budget ramp are laid over: the run's at its
   // first start, kept by a resume with a larger one (-1: an older checkpoint, none kept).
   int64_t curriculum_frames = -1;
-  std::vector<int> terrain_levels;   // the curriculum's, one per env (empty: an older checkpoint)
-  torch::Tensor rng;                 // LibTorch's CPU generator
+  std::vector<int> terrain_levels;  // the curriculum's, one per env (empty: an older checkpoint)
+  torch::Tensor rng;                // LibTorch's CPU generator
 };
 
 void save_checkpoint(const std::string& path, Agent agent, torch::optim::Adam& optimizer,
