@@ -61,6 +61,7 @@ reward:
     command_tracking: 1.0
     alive: 0.0
     joint_limits: -10.0
+    stand_still: -0.1
 randomization:
   enabled: true
   payload_mass: [-0.5, 2.0]
@@ -160,10 +161,10 @@ train:
     beta: [1.0, 0.1]
     adaptation_moves_mu: false
   ss:
-    phase1_frames: 20001792
-    phase2_frames: 18000000
-    teacher: /work/r21/teacher_jl20m.pt
-    learning_rate: 1e-4
+    phase1_frames: 24001536
+    phase2_frames: 12000000
+    teacher: results/failure_teacher_commands/gyro_jl_stand_24m_iter_007813.pt
+    learning_rate: 2e-4
     epochs: 5
     minibatches: 4
 unitree_a1:

@@ -187,7 +187,7 @@ TEST(PlayCli, RecordsAnMp4WithNoDisplayUnderXvfb) {
   EXPECT_FALSE(std::filesystem::exists(video + ".tmp.mp4"));
 }
 
-const std::string kCommandPolicy = "results/failure_jt_cnn_commands/policy.pt";
+const std::string kCommandPolicy = "results/failure_ss_cnn_commands/policy.pt";
 
 // `play --keys` steers the shipped command policy: "w:2,q:2,space:1" asks 0.25 m/s, then
 // adds a yaw rate of 0.5 rad/s, then stops; the logged states show the commands, the yaw
