@@ -1,0 +1,99 @@
+#!/usr/bin/env python3
+"""The reading's Table I and budget figures with their intervals, from a reproduction's results.
+
+    scripts/table1_intervals.py [RESULTS]   (default docs/results/rerun/data/results)
+
+Every ratio is a return (return protocol, all terrains) over the mean of its env's [T] B
+seeds (over [T] B/2 for [SS] B/2+B/2; over the [T] 16M seeds' mean at the same frames for
+the budget series and its [SS] CNN 8M+8M), the teachers' mean taken as fixed. A cell with several seeds gets
+Student's t interval over its seeds; the return criterion is paired with the fixed ramp by
+env and seed. Missing results are named and left out. Per-seed ramp pairs over each seed's
+own teacher: scripts/ramp_pairs.py.
+"""
+import sys
+
+from ramp_pairs import interval, mean_return
+
+SEEDS = ("", "_seed2", "_seed3")
+ENVS = (("failure", "FailureEnv"), ("base", "BaseEnv"))
+
+
+def returns(results, agent):
+    found = [mean_return(results, agent + s) for s in SEEDS]
+    return [r for r in found if r is not None]
+
+
+def describe(ratios):
+    text = ", ".join(f"{r:.3f}" for r in ratios)
+    if len(ratios) < 2:
+        return text
+    m, lo, hi = interval(ratios)
+    return f"{m:.3f} [{lo:.3f}, {hi:.3f}] (seeds {text})"
+
+
+def table1(results):
+    for env, name in ENVS:
+        teachers = returns(results, f"{env}_teacher")
+        if not teachers:
+            print(f"{name}: no [T] B result")
+            continue
+        t = sum(teachers) / len(teachers)
+        print(f"{name}: [T] B {t:.3f} over {len(teachers)} seeds, lowest/best {min(teachers) / max(teachers):.3f}")
+        cells = [("[JT] CNN, budget ramp", f"{env}_jt_cnn_ramp_budget"),
+                 ("[JT] CNN, fixed ramp", f"{env}_jt_cnn_ramp_iterations"),
+                 ("[JT] CNN, return criterion", f"{env}_jt_cnn_ramp_iterations_return0.1"),
+                 ("[JT] TCN", f"{env}_jt_tcn_ramp_iterations"),
+                 ("[SS] CNN B+B", f"{env}_ss_cnn"), ("[SS] TCN B+B", f"{env}_ss_tcn")]
+        for label, agent in cells:
+            r = returns(results, agent)
+            print(f"  {label}: " + (describe([x / t for x in r]) if r else "missing"))
+        half = mean_return(results, f"{env}_teacher_half")
+        if half is None:
+            print("  [T] B/2: missing")
+            continue
+        print(f"  [T] B/2 / [T] B: {half / t:.3f}")
+        for label, agent in [("[SS] CNN B/2+B/2", f"{env}_ss_cnn_half"), ("[SS] TCN B/2+B/2", f"{env}_ss_tcn_half")]:
+            r = mean_return(results, agent)
+            print(f"  {label} / [T] B/2: " + (f"{r / half:.3f} (over [T] B: {r / t:.3f})" if r else "missing"))
+
+
+def return_criterion_pairs(results):
+    diffs = []
+    for env, name in ENVS:
+        teachers = returns(results, f"{env}_teacher")
+        fixed = returns(results, f"{env}_jt_cnn_ramp_iterations")
+        crit = returns(results, f"{env}_jt_cnn_ramp_iterations_return0.1")
+        if not teachers or len(fixed) != len(crit):
+            print(f"{name}: return criterion pairs incomplete")
+            continue
+        t = sum(teachers) / len(teachers)
+        d = [(c - f) / t for c, f in zip(crit, fixed)]
+        diffs += d
+        print(f"{name}: return criterion - fixed ramp: " + describe(d))
+    if len(diffs) > 3:
+        print("both envs: return criterion - fixed ramp: " + describe(diffs))
+
+
+def budget_series(results):
+    for point in ("_at_2M", "_at_4M", "_at_8M", ""):
+        teachers = [mean_return(results, f"failure_teacher_16M{s}{point}") for s in SEEDS]
+        jt = [mean_return(results, f"failure_jt_cnn_ramp_iterations_16M{s}{point}") for s in SEEDS]
+        if None in teachers or None in jt:
+            print(f"budget {point or '16M'}: a result is missing")
+            continue
+        t = sum(teachers) / len(teachers)
+        print(f"budget {point.strip('_at') or '16M'}: [T] {t:.3f}, [JT] / [T] " + describe([x / t for x in jt]))
+    ss = mean_return(results, "failure_ss_cnn_16M_half")
+    if ss is not None and None not in teachers:
+        print(f"budget 16M: [SS] CNN 8M+8M / [T] {ss / t:.3f}")
+
+
+def main():
+    results = sys.argv[1] if len(sys.argv) > 1 else "docs/results/rerun/data/results"
+    table1(results)
+    return_criterion_pairs(results)
+    budget_series(results)
+
+
+if __name__ == "__main__":
+    main()
