@@ -29,7 +29,7 @@ persist() {
   done
   [ -n "$(ls "$data/results" 2> /dev/null)" ] || return 0
   "$out/ftquad" report "$data/results" "$data/gait" "$data/curves" --out docs/results/rerun/report.html \
-    --title "ftquad reproduction (small scale), rerun in progress" \
+    --title "ftquad reproduction (small scale), the rerun of 2026-12-17" \
     --note "Made by \`ftquad ${args[*]}\` from the files in data/ (docs/results/README.md)." > /dev/null
 }
 
