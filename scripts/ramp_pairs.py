@@ -20,8 +20,12 @@ def mean_return(results, agent):
     path = os.path.join(results, agent + ".return.json")
     if not os.path.exists(path):
         return None
-    with open(path) as f:
-        return json.load(f)["terrains"]["all"]["mean_return"]
+    try:
+        with open(path) as f:
+            return json.load(f)["terrains"]["all"]["mean_return"]
+    except (ValueError, KeyError, TypeError) as e:
+        print(f"{path}: not a return protocol result ({e!r})", file=sys.stderr)
+        sys.exit(2)
 
 
 def interval(diffs):
@@ -34,6 +38,9 @@ def interval(diffs):
 
 def main():
     results = sys.argv[1] if len(sys.argv) > 1 else "docs/results/rerun/data/results"
+    if not os.path.isdir(results):
+        print(f"ramp_pairs.py: no results folder at {results}", file=sys.stderr)
+        sys.exit(2)
     pairs = {}
     for env in ("failure", "base"):
         for seed in (1, 2, 3):

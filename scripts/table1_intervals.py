@@ -4,12 +4,13 @@
     scripts/table1_intervals.py [RESULTS]   (default docs/results/rerun/data/results)
 
 Every ratio is a return (return protocol, all terrains) over the mean of its env's [T] B
-seeds (over [T] B/2 for [SS] B/2+B/2; over the [T] 16M seeds' mean at the same frames for
-the budget series and its [SS] CNN 8M+8M), the teachers' mean taken as fixed. A cell with several seeds gets
-Student's t interval over its seeds; the return criterion is paired with the fixed ramp by
+seeds (over [T] B/2 for [SS] B/2+B/2; over the [T] 16M seeds' mean at the same frames
+for the budget series and its [SS] CNN 8M+8M), the teachers' mean taken as fixed. A cell
+with several seeds gets Student's t interval over its seeds; the return criterion is paired with the fixed ramp by
 env and seed. Missing results are named and left out. Per-seed ramp pairs over each seed's
 own teacher: scripts/ramp_pairs.py.
 """
+import os
 import sys
 
 from ramp_pairs import interval, mean_return
@@ -23,6 +24,11 @@ def returns(results, agent):
     return [r for r in found if r is not None]
 
 
+def teacher_mean(results, env):
+    teachers = returns(results, f"{env}_teacher")
+    return sum(teachers) / len(teachers) if teachers else None
+
+
 def describe(ratios):
     text = ", ".join(f"{r:.3f}" for r in ratios)
     if len(ratios) < 2:
@@ -34,10 +40,10 @@ def describe(ratios):
 def table1(results):
     for env, name in ENVS:
         teachers = returns(results, f"{env}_teacher")
-        if not teachers:
+        t = teacher_mean(results, env)
+        if t is None:
             print(f"{name}: no [T] B result")
             continue
-        t = sum(teachers) / len(teachers)
         print(f"{name}: [T] B {t:.3f} over {len(teachers)} seeds, lowest/best {min(teachers) / max(teachers):.3f}")
         cells = [("[JT] CNN, budget ramp", f"{env}_jt_cnn_ramp_budget"),
                  ("[JT] CNN, fixed ramp", f"{env}_jt_cnn_ramp_iterations"),
@@ -60,14 +66,13 @@ def table1(results):
 def return_criterion_pairs(results):
     diffs = []
     for env, name in ENVS:
-        teachers = returns(results, f"{env}_teacher")
-        fixed = returns(results, f"{env}_jt_cnn_ramp_iterations")
-        crit = returns(results, f"{env}_jt_cnn_ramp_iterations_return0.1")
-        if not teachers or len(fixed) != len(crit):
+        t = teacher_mean(results, env)
+        pairs = [(mean_return(results, f"{env}_jt_cnn_ramp_iterations_return0.1{s}"),
+                  mean_return(results, f"{env}_jt_cnn_ramp_iterations{s}")) for s in SEEDS]
+        if t is None or any(None in p for p in pairs):
             print(f"{name}: return criterion pairs incomplete")
             continue
-        t = sum(teachers) / len(teachers)
-        d = [(c - f) / t for c, f in zip(crit, fixed)]
+        d = [(c - f) / t for c, f in pairs]
         diffs += d
         print(f"{name}: return criterion - fixed ramp: " + describe(d))
     if len(diffs) > 3:
@@ -90,6 +95,9 @@ def budget_series(results):
 
 def main():
     results = sys.argv[1] if len(sys.argv) > 1 else "docs/results/rerun/data/results"
+    if not os.path.isdir(results):
+        print(f"table1_intervals.py: no results folder at {results}", file=sys.stderr)
+        sys.exit(2)
     table1(results)
     return_criterion_pairs(results)
     budget_series(results)
