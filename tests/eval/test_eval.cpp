@@ -629,6 +629,37 @@ TEST(Report, TableIIComparesFailureEnvsAgentWithBaseEnvsOnTheSameEpisodes) {
   EXPECT_NE(md.find("| fell by the failure | 1 | 0 |"), std::string::npos) << md;
 }
 
+TEST(Report, TableIIPairsEachRecipeWithItsOwnAcrossEnvs) {
+  // Two [JT] recipes in both envs: the difference pairs FailureEnv's fixed ramp with
+  // BaseEnv's fixed ramp and the return criterion with the return criterion, never across.
+  const auto result = standing_survival();
+  eval::ReportInputs in;
+  for (const std::string env : {"failure", "base"})
+    for (double share : {0.0, 0.1}) {
+      nlohmann::json r = result;
+      r["agent"]["trained_env"] = env;
+      r["agent"]["method"] = "jt";
+      r["agent"]["jt_ramp"] = "iterations";
+      r["agent"]["jt_return_share"] = share;
+      // FailureEnv's fixed ramp 20 ahead of BaseEnv's, its return criterion 30 ahead.
+      for (auto& w : r["terrains"]["all"]["per_robot"]["walking"]) w = env == "base" ? 50.0 : (share > 0 ? 80.0 : 70.0);
+      in.results.push_back(r);
+    }
+  const std::string md = eval::make_report(in, "t", "").markdown;
+  const auto table = md.find("## Table II: FailureEnv's agent against BaseEnv's");
+  ASSERT_NE(table, std::string::npos) << md;
+  const std::string section = md.substr(table, md.find("\n## ", table + 1) - table);
+  size_t rows = 0;
+  for (size_t at = section.find("| all |"); at != std::string::npos; at = section.find("| all |", at + 1)) ++rows;
+  EXPECT_EQ(rows, 2u) << section;
+  const auto fixed = row_cells(section, section.find(", fixed ramp | 1, 1 | all |"));
+  const auto criterion = row_cells(section, section.find(", fixed ramp, return criterion | 1, 1 | all |"));
+  ASSERT_GE(fixed.size(), 6u) << section;
+  ASSERT_GE(criterion.size(), 6u) << section;
+  EXPECT_EQ(fixed[5], "20 [20, 20]");
+  EXPECT_EQ(criterion[5], "30 [30, 30]");
+}
+
 TEST(Report, AResultReadsBackAsWrittenAndVersionOneBudgetsReadAsFrames) {
   const auto policy = constant_agent(0);
   eval::ProtocolOptions o;

@@ -33,13 +33,16 @@ bool fixed_ramp(const AgentInfo& a) {
   return !a.jt_ramp.empty() && rl::parse_ramp_kind(a.jt_ramp) == rl::RampKind::kIterations;
 }
 
-}  // namespace
-
-std::string agent_name(const json& r) {
+// The agent's name less its training env: what Table II's difference pairs across envs.
+std::string recipe_name(const json& r) {
   const AgentInfo a = agent_of(r);
   return r.at("label").get<std::string>() + (fixed_ramp(a) ? ", fixed ramp" : "") +
-         (a.jt_return_share > 0 ? ", return criterion" : "") + " (" + env_name(a.trained_env) + ")";
+         (a.jt_return_share > 0 ? ", return criterion" : "");
 }
+
+}  // namespace
+
+std::string agent_name(const json& r) { return recipe_name(r) + " (" + env_name(agent_of(r).trained_env) + ")"; }
 
 std::vector<const json*> of_protocol(const ReportInputs& in, Protocol protocol, const std::string& study) {
   std::vector<const json*> out;
@@ -433,10 +436,10 @@ Table table2_difference(const ReportInputs& in) {
   const auto groups = seed_groups(in, Protocol::kSurvival);
   for (const SeedGroup& f : groups) {
     if (agent_of(*f.results.front()).trained_env != "failure") continue;
-    const std::string label = f.results.front()->at("label");
+    const std::string label = recipe_name(*f.results.front());
     for (const SeedGroup& b : groups) {
       if (b.setup != f.setup || agent_of(*b.results.front()).trained_env != "base" ||
-          b.results.front()->at("label") != label)
+          recipe_name(*b.results.front()) != label)
         continue;
       for (const auto& [terrain, begin, count] : terrain_rows(*f.results.front())) {
         std::vector<std::string> cells = {
