@@ -6,8 +6,8 @@
 Every ratio is a return (return protocol, all terrains) over the mean of its env's [T] B
 seeds (over [T] B/2 for [SS] B/2+B/2; over the [T] 16M seeds' mean at the same frames
 for the budget series and its [SS] CNN 8M+8M), the teachers' mean taken as fixed. A cell
-with several seeds gets Student's t interval over its seeds; the return criterion is paired with the fixed ramp by
-env and seed. Missing results are named and left out. Per-seed ramp pairs over each seed's
+with several seeds gets Student's t interval over its seeds; the return criterion is paired
+with the fixed ramp by env and seed. Missing results are named and left out. Per-seed ramp pairs over each seed's
 own teacher: scripts/ramp_pairs.py.
 """
 import os
@@ -24,9 +24,8 @@ def returns(results, agent):
     return [r for r in found if r is not None]
 
 
-def teacher_mean(results, env):
-    teachers = returns(results, f"{env}_teacher")
-    return sum(teachers) / len(teachers) if teachers else None
+def mean(values):
+    return sum(values) / len(values) if values else None
 
 
 def describe(ratios):
@@ -40,7 +39,7 @@ def describe(ratios):
 def table1(results):
     for env, name in ENVS:
         teachers = returns(results, f"{env}_teacher")
-        t = teacher_mean(results, env)
+        t = mean(teachers)
         if t is None:
             print(f"{name}: no [T] B result")
             continue
@@ -66,7 +65,7 @@ def table1(results):
 def return_criterion_pairs(results):
     diffs = []
     for env, name in ENVS:
-        t = teacher_mean(results, env)
+        t = mean(returns(results, f"{env}_teacher"))
         pairs = [(mean_return(results, f"{env}_jt_cnn_ramp_iterations_return0.1{s}"),
                   mean_return(results, f"{env}_jt_cnn_ramp_iterations{s}")) for s in SEEDS]
         if t is None or any(None in p for p in pairs):
@@ -86,11 +85,12 @@ def budget_series(results):
         if None in teachers or None in jt:
             print(f"budget {point or '16M'}: a result is missing")
             continue
-        t = sum(teachers) / len(teachers)
+        t = mean(teachers)
         print(f"budget {point.strip('_at') or '16M'}: [T] {t:.3f}, [JT] / [T] " + describe([x / t for x in jt]))
+    teachers = [mean_return(results, f"failure_teacher_16M{s}") for s in SEEDS]
     ss = mean_return(results, "failure_ss_cnn_16M_half")
     if ss is not None and None not in teachers:
-        print(f"budget 16M: [SS] CNN 8M+8M / [T] {ss / t:.3f}")
+        print(f"budget 16M: [SS] CNN 8M+8M / [T] {ss / mean(teachers):.3f}")
 
 
 def main():

@@ -436,14 +436,14 @@ Table table2_difference(const ReportInputs& in) {
   const auto groups = seed_groups(in, Protocol::kSurvival);
   for (const SeedGroup& f : groups) {
     if (agent_of(*f.results.front()).trained_env != "failure") continue;
-    const std::string label = recipe_name(*f.results.front());
+    const std::string recipe = recipe_name(*f.results.front());
     for (const SeedGroup& b : groups) {
       if (b.setup != f.setup || agent_of(*b.results.front()).trained_env != "base" ||
-          recipe_name(*b.results.front()) != label)
+          recipe_name(*b.results.front()) != recipe)
         continue;
       for (const auto& [terrain, begin, count] : terrain_rows(*f.results.front())) {
         std::vector<std::string> cells = {
-            label, std::to_string(f.results.size()) + ", " + std::to_string(b.results.size()), terrain};
+            recipe, std::to_string(f.results.size()) + ", " + std::to_string(b.results.size()), terrain};
         const std::pair<const char*, Robots> figures[] = {{"velocity_after", Robots::kAll},
                                                           {"walking", Robots::kAll},
                                                           {"walking", Robots::kUpAtFailure},
