@@ -187,8 +187,12 @@ train:
       episode_length_s: 8.0     # mean length of the episodes that ended
       forward_velocity: 0.3     # m/s, mean over the iteration's steps
       # mean return of the episodes that ended, as a share of an episode walking at the
-      # target with no penalty (forward scale x target velocity x episode length); 0: off
-      return_share: 0.0
+      # target with no penalty (forward scale x target velocity x episode length); 0: off.
+      # 0.1 (2 of 20 over a 20 s episode): where the 2026-12-17 rerun's first FailureEnv
+      # [T] B had found its walk. Over that rerun's three seeds per env it led the fixed ramp
+      # alone (+0.035 of the teacher's return, [-0.028, +0.098]) and its students walk
+      # 0.40-0.45 m/s, against 0.38-0.41 (docs/results/README.md)
+      return_share: 0.1
       hold: 5
     # iterations: alpha 0 -> 1 over ramp_iterations after the criterion | budget: to
     # ramp_end_fraction x B. The fixed ramp led over six seed pairs of the 2026-12-17 rerun

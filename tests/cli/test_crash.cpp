@@ -230,10 +230,11 @@ TEST(CrashConsistency, ReproduceKilledBetweenAndInsideStagesGoesOnEndsWholeAndSk
   ASSERT_EQ(rest.code, 0) << rest.output;
   logs += rest.output;
   for (const char* stage :
-       {"train failure_teacher_half", "train base_ss_tcn ", "evaluate failure_jt_cnn_ramp_iterations.survival",
-        "train failure_jt_cnn_ramp_budget_seed2", "train base_jt_cnn_ramp_iterations_seed2",
-        "evaluate base_teacher_seed2.return", "evaluate failure_jt_cnn_ramp_iterations_seed2.survival",
-        "evaluate standing_base.return", "gait of base_jt_cnn", "write report"})
+       {"train failure_teacher_half", "train base_ss_tcn ",
+        "evaluate failure_jt_cnn_ramp_iterations_return0.1.survival", "train failure_jt_cnn_ramp_budget_seed2",
+        "train base_jt_cnn_ramp_iterations_seed2", "evaluate base_teacher_seed2.return",
+        "evaluate failure_jt_cnn_ramp_iterations_return0.1_seed2.survival", "evaluate standing_base.return",
+        "gait of base_jt_cnn", "write report"})
     EXPECT_NE(logs.find(stage), std::string::npos) << stage;
   const std::string report = read(out / "report.md");
   for (const char* row : {"| BaseEnv |", "| FailureEnv |", "[JT] CNN", "Softlock hip", "| 2 | all |"})
@@ -250,8 +251,16 @@ TEST(CrashConsistency, ReproduceKilledBetweenAndInsideStagesGoesOnEndsWholeAndSk
   int on_the_way = 0;
   for (const auto& f : fs::directory_iterator(out / "results")) {
     const auto j = nlohmann::json::parse(read(f.path()));
-    if (j.value("study", "") != "budget") continue;
     const auto& agent = j["agent"];
+    // Table II's agents have the presets' recipe, the return criterion; the series keeps
+    // the fixed ramp without it.
+    if (j["protocol"] == "survival") {
+      EXPECT_GT(agent["jt_return_share"].get<double>(), 0) << f.path();
+    }
+    if (j.value("study", "") != "budget") continue;
+    if (agent["method"] == "jt") {
+      EXPECT_EQ(agent["jt_return_share"].get<double>(), 0) << f.path();
+    }
     EXPECT_EQ(agent["trained_env"], "failure") << f.path();
     if (agent["trained_frames"].get<int64_t>() < agent["frames"].get<int64_t>()) ++on_the_way;
   }
@@ -318,8 +327,8 @@ TEST(CrashConsistency, ReproduceKilledBetweenAndInsideStagesGoesOnEndsWholeAndSk
   for (const char* kept : {"curves/failure_teacher.jsonl", "teachers/failure_teacher.pt"}) fs::remove(moved / kept);
   // Stopped after a student's training, before its evaluations: they load its kept
   // checkpoint, and score what they scored from the run folder.
-  for (const char* pending :
-       {"results/base_jt_cnn_ramp_budget_seed2.return.json", "gait/failure_jt_cnn_ramp_iterations_RL_calf.svg"})
+  for (const char* pending : {"results/base_jt_cnn_ramp_budget_seed2.return.json",
+                              "gait/failure_jt_cnn_ramp_iterations_return0.1_RL_calf.svg"})
     fs::remove(moved / pending);
   const test::CliRun third = run_to_end(moved);
   ASSERT_EQ(third.code, 0) << third.output;
@@ -335,8 +344,8 @@ TEST(CrashConsistency, ReproduceKilledBetweenAndInsideStagesGoesOnEndsWholeAndSk
              first = test::json_lines(out / "curves" / "failure_teacher.jsonl");
   ASSERT_EQ(retrained.size(), first.size());
   EXPECT_EQ(retrained.front(), first.front());
-  EXPECT_EQ(read(moved / "gait" / "failure_jt_cnn_ramp_iterations_RL_calf.svg"),
-            read(out / "gait" / "failure_jt_cnn_ramp_iterations_RL_calf.svg"));
+  EXPECT_EQ(read(moved / "gait" / "failure_jt_cnn_ramp_iterations_return0.1_RL_calf.svg"),
+            read(out / "gait" / "failure_jt_cnn_ramp_iterations_return0.1_RL_calf.svg"));
   auto scores = [](const fs::path& file) {  // the JSON but the checkpoint's path
     auto j = nlohmann::json::parse(read(file));
     j["agent"].erase("checkpoint");
@@ -356,25 +365,29 @@ TEST(CrashConsistency, ReproduceKilledBetweenAndInsideStagesGoesOnEndsWholeAndSk
       << lost.output;
   EXPECT_FALSE(fs::exists(moved / seed2));
   EXPECT_NE(read(moved / "report.html").find("id=\"curves\""), std::string::npos);
-  // Table I's fixed-ramp [JT] column has a figure in both rows.
-  std::stringstream table(read(moved / "report.md"));
-  std::vector<std::string> cells;
-  int column = -1, rows = 0;
-  for (std::string line; std::getline(table, line);) {
-    cells.clear();
-    std::stringstream in(line);
-    for (std::string cell; std::getline(in, cell, '|');) cells.push_back(cell);
-    if (column < 0) {
-      for (size_t k = 0; k < cells.size(); ++k)
-        if (cells[k].find("[JT] CNN B, fixed ramp") != std::string::npos) column = static_cast<int>(k);
-    } else if (line.find("Env |") != std::string::npos && static_cast<int>(cells.size()) > column) {
-      EXPECT_NE(cells[column].find(" = "), std::string::npos) << line;
-      ++rows;
-    } else if (line.empty()) {
-      break;
+  // Table I's [JT] columns of every recipe trained, TCN's too, have a figure in both rows.
+  const std::string md = read(moved / "report.md");
+  auto rows_with_figure = [&md](const std::string& title) {
+    std::stringstream table(md);
+    int column = -1, rows = 0;
+    for (std::string line; std::getline(table, line);) {
+      std::vector<std::string> cells;
+      std::stringstream in(line);
+      for (std::string cell; std::getline(in, cell, '|');) cells.push_back(cell);
+      if (column < 0) {
+        for (size_t k = 0; k < cells.size() && column < 0; ++k)
+          if (cells[k].rfind(" " + title + " /", 0) == 0) column = static_cast<int>(k);
+      } else if (line.find("Env |") != std::string::npos && static_cast<int>(cells.size()) > column) {
+        rows += cells[column].find(" = ") != std::string::npos;
+      } else if (line.empty()) {
+        break;
+      }
     }
-  }
-  EXPECT_EQ(rows, 2);
+    return rows;
+  };
+  for (const char* title :
+       {"[JT] CNN B, budget ramp", "[JT] CNN B, fixed ramp", "[JT] CNN B, return criterion", "[JT] TCN B"})
+    EXPECT_EQ(rows_with_figure(title), 2) << title << "\n" << md;
 }
 
 // Determinism is not timing's hostage: training and evaluation give the same numbers with

@@ -513,6 +513,18 @@ TEST(Report, TableIDividesByTheIndependentTeacherAndShowsTheStandingFloor) {
   EXPECT_NE(ramps.find("| 0.9 = 9 / 10; 3 seeds, 0.6 to 1.2 (0.97) | – (0.85) | 0.5 = 5 / 10 |"), std::string::npos)
       << ramps;
   EXPECT_NE(ramps.find("| jt cnn 4M, fixed ramp (FailureEnv) |"), std::string::npos) << ramps;
+
+  // [JT] TCN has one column, whatever its recipe; the return criterion's CNN a column of its own.
+  nlohmann::json tcn = return_result("jt", "tcn", "4M", 7), criterion = return_result("jt", "cnn", "4M", 8);
+  tcn["agent"]["jt_ramp"] = criterion["agent"]["jt_ramp"] = "iterations";
+  tcn["agent"]["jt_return_share"] = criterion["agent"]["jt_return_share"] = 0.1;
+  in.results.push_back(tcn);
+  in.results.push_back(criterion);
+  const std::string recipes = eval::make_report(in, "t", "").markdown;
+  EXPECT_NE(
+      recipes.find("| 0.9 = 9 / 10; 3 seeds, 0.6 to 1.2 (0.97) | 0.7 = 7 / 10 (0.85) | 0.5 = 5 / 10 | 0.8 = 8 / 10 |"),
+      std::string::npos)
+      << recipes;
 }
 
 // A tracking result (the shipped command policy's) read as the report reads results: a

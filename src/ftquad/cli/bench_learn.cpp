@@ -198,6 +198,7 @@ void run(const BenchLearnOptions& o) {
   if (!o.adaptor.empty()) student.set("networks.adaptor.kind", YAML::Node(o.adaptor));
   student.set("train.jt.criterion.episode_length_s", YAML::Node(0.0));
   student.set("train.jt.criterion.forward_velocity", YAML::Node(-1e9));
+  student.set("train.jt.criterion.return_share", YAML::Node(0.0));
   student.set("train.jt.criterion.hold", YAML::Node(1));
   student.set("train.jt.ramp", YAML::Node("iterations"));
   student.set("train.jt.ramp_iterations", YAML::Node(1));

@@ -92,7 +92,7 @@ struct Column {
 const std::vector<Column>& table1_columns() {
   static const std::vector<Column> c = {{"T full", "[T] B", "T full"},
                                         {"T half", "[T] B/2", "T full"},
-                                        {"JT cnn", "[JT] CNN B", "T full"},
+                                        {"JT cnn", "[JT] CNN B, budget ramp", "T full"},
                                         {"JT tcn", "[JT] TCN B", "T full"},
                                         {"JT cnn iterations", "[JT] CNN B, fixed ramp", "T full"},
                                         {"JT cnn return", "[JT] CNN B, return criterion", "T full"},
@@ -115,10 +115,11 @@ Table table1(const ReportInputs& in) {
   t.note =
       "Mean episode return on paired episodes (every terrain given), over the return of the independent teacher of "
       "the same env named in the column's title ([T] B; [T] B/2 for the [SS] student distilled from it), as "
-      "ratio: return / teacher's return. [JT] B: alpha ramps from 0 to 1 between the JT criterion and B / 2 "
-      "(train.jt.ramp: budget); fixed ramp: over 40 iterations after the criterion (train.jt.ramp: iterations); return "
-      "criterion: the preset's ramp, its criterion also waiting for the walk's return "
-      "(train.jt.criterion.return_share). Standing: the standing controller (zero actions, the default pose), the "
+      "ratio: return / teacher's return. [JT] CNN's recipes: the budget ramp, alpha from 0 to 1 between the JT "
+      "criterion and B / 2 (train.jt.ramp: budget); the fixed ramp, over 40 iterations after the criterion "
+      "(train.jt.ramp: iterations); the return criterion, under either ramp, its criterion also waiting for the walk's "
+      "return (train.jt.criterion.return_share). [JT] TCN: the recipe its agent's name gives. Standing: the standing "
+      "controller (zero actions, the default pose), the "
       "return a robot earns for not moving. An agent trained with several seeds: the mean of their returns, and "
       "the lowest and highest seed's ratio. In brackets: the paper's figure (B = 600M frames there, [T] 600M = 1).";
   for (const auto& c : table1_columns())
@@ -145,8 +146,12 @@ Table table1(const ReportInputs& in) {
       std::string key = method;
       if (method != "T") key += " " + a.adaptor;
       if (method != "JT") key += half ? " half" : " full";
-      if (fixed_ramp(a)) key += " iterations";
-      if (a.jt_return_share > 0) key = method + " " + a.adaptor + " return";  // whichever ramp
+      // [JT] CNN has a column for each recipe (the return criterion's under whichever ramp),
+      // [JT] TCN one for the recipe it has.
+      if (method == "JT" && a.adaptor == "cnn") {
+        if (a.jt_return_share > 0) key += " return";
+        else if (fixed_ramp(a)) key += " iterations";
+      }
       cells[key].push_back(r);
     }
     if (cells.empty()) continue;

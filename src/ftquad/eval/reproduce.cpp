@@ -1,5 +1,6 @@
 #include "ftquad/eval/reproduce.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -68,10 +69,24 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// The return criterion's share of the walk's return (2 of 20 over a 20 s episode): about
-// where the first FailureEnv [T] B of the 2026-12-17 rerun had found its walk (the
-// 10-iteration mean of its training return first above 2 at 2.0M of 4M frames).
-constexpr double kReturnShare = 0.1;
+// A [JT] recipe: the alpha ramp (train.jt.ramp) and the return criterion's share
+// (train.jt.criterion.return_share, 0: off). An agent's name says its recipe
+// (_ramp_<ramp>[_return<share>]), so that a change of the presets' default renames no
+// finished run.
+struct Recipe {
+  std::string ramp;
+  double return_share = 0;
+  std::string name() const { return "_ramp_" + ramp + (return_share > 0 ? "_return" + fmt(return_share) : ""); }
+  void set(Config& cfg) const {
+    cfg.set("train.jt.ramp", YAML::Node(ramp));
+    cfg.set("train.jt.criterion.return_share", YAML::Node(return_share));
+  }
+  bool operator==(const Recipe& o) const { return ramp == o.ramp && return_share == o.return_share; }
+};
+
+// The series against B keeps the recipe the 2026-12-17 rerun trained it with (the fixed
+// ramp, the preset then): under another recipe it is three runs of 4B more.
+const Recipe kSeriesRecipe{"iterations", 0};
 
 struct Stage {
   std::string what;
@@ -116,28 +131,24 @@ class Reproduction {
     for (const char* d : {"runs", "results", "gait", "curves", "teachers", "students", "budget"})
       fs::create_directories(out_ / d);
     // Most telling first, so that a stopped reproduction has the main answers: Table I's
-    // denominator ([T] B, every seed), then [JT] CNN under both ramps with every seed, one
+    // denominator ([T] B, every seed), then [JT] CNN under each recipe with every seed, one
     // env after the other; Table II's evaluations; the series against B; the rest of Table I.
     const std::vector<std::string> envs = {"failure", "base"};
     for (const auto& env : envs) add_standing(env);
     for (const auto& env : envs) {
       for (unsigned long seed : seeds()) add_run(env, rl::Method::kTeacher, rl::AdaptorKind::kCnn, seed);
-      for (const std::string ramp : {"budget", "iterations"})
-        for (unsigned long seed : seeds()) add_run(env, rl::Method::kJointTraining, rl::AdaptorKind::kCnn, seed, ramp);
+      for (const Recipe& recipe : table1_recipes(env))
+        for (unsigned long seed : seeds())
+          add_run(env, rl::Method::kJointTraining, rl::AdaptorKind::kCnn, seed, recipe);
     }
-    // Table II's agents: [JT] CNN under the preset's ramp, every seed.
+    // Table II's agents: [JT] CNN under the preset's recipe, every seed.
     for (const auto& env : envs)
       for (unsigned long seed : seeds()) add_table2_evals(jt_cnn(env, seed), seed == o.seed);
     add_budget_series("failure");
-    // Table I's third [JT] CNN column: the preset's ramp, its criterion waiting for the walk.
-    for (const auto& env : envs)
-      for (unsigned long seed : seeds())
-        add_run(env, rl::Method::kJointTraining, rl::AdaptorKind::kCnn, seed, jt_ramp(env), false, kReturnShare);
     for (const auto& env : envs) {
-      add_run(env, rl::Method::kTeacher, rl::AdaptorKind::kCnn, o.seed, "", true);
+      add_run(env, rl::Method::kTeacher, rl::AdaptorKind::kCnn, o.seed, {}, true);
       for (bool half : {true, false}) add_ss(env, rl::AdaptorKind::kCnn, half);
-      add_run(env, rl::Method::kJointTraining, rl::AdaptorKind::kTcn, o.seed,
-              config(env + "_jt_tcn").str("train.jt.ramp"));
+      add_run(env, rl::Method::kJointTraining, rl::AdaptorKind::kTcn, o.seed, preset_recipe(env + "_jt_tcn"));
       for (bool half : {true, false}) add_ss(env, rl::AdaptorKind::kTcn, half);
     }
     stages_.push_back({"write report.html and report.md", {}, 0, [this] { return write_report(); }});
@@ -258,30 +269,36 @@ class Reproduction {
   }
   std::string seed_suffix(unsigned long seed) const { return seed == o_.seed ? "" : "_seed" + std::to_string(seed); }
 
-  // The preset's [JT] CNN (the default ramp) with `seed`: Table II's agent.
-  std::string jt_ramp(const std::string& env) const { return config(env + "_jt_cnn").str("train.jt.ramp"); }
+  Recipe preset_recipe(const std::string& preset) const {
+    const Config cfg = config(preset);
+    return {cfg.str("train.jt.ramp"), cfg.num("train.jt.criterion.return_share")};
+  }
+  // Table I's [JT] CNN columns: either ramp without the return criterion, and the preset's
+  // recipe where it is neither.
+  std::vector<Recipe> table1_recipes(const std::string& env) const {
+    std::vector<Recipe> recipes = {{"budget", 0}, {"iterations", 0}};
+    const Recipe preset = preset_recipe(env + "_jt_cnn");
+    if (std::find(recipes.begin(), recipes.end(), preset) == recipes.end()) recipes.push_back(preset);
+    return recipes;
+  }
+  // The preset's [JT] CNN with `seed`: Table II's agent.
   std::string jt_cnn(const std::string& env, unsigned long seed) const {
-    return env + "_jt_cnn_ramp_" + jt_ramp(env) + seed_suffix(seed);
+    return env + "_jt_cnn" + preset_recipe(env + "_jt_cnn").name() + seed_suffix(seed);
   }
 
   // A [T] or [JT] run of B (B/2 with `half`) and its return protocol. Every [T] run is its
   // own, with its penalty curriculum over its own budget, as the [JT] and [SS] runs it is
   // compared with (a [T] B trained on from [T] B/2 would get its penalties whole at B/4).
-  // [JT] names its ramp (train.jt.ramp), so that the preset's default can change without
-  // renaming a finished run. Agent: <env>_teacher[_half] or <env>_jt_<adaptor>_ramp_<ramp>
-  // (then _return<share> with `return_share`, train.jt.criterion.return_share), then
-  // _seed<k> for a seed other than `seed`.
+  // Agent: <env>_teacher[_half] or <env>_jt_<adaptor><recipe.name()>, then _seed<k> for a
+  // seed other than `seed`.
   void add_run(const std::string& env, rl::Method m, rl::AdaptorKind kind, unsigned long seed,
-               const std::string& ramp = "", bool half = false, double return_share = 0) {
+               const Recipe& recipe = {}, bool half = false) {
     const bool teacher = m == rl::Method::kTeacher;
     const std::string preset = env + (teacher ? std::string("_teacher") : std::string("_jt_") + rl::adaptor_name(kind));
-    const std::string criterion = return_share > 0 ? "_return" + fmt(return_share) : "";
-    const std::string agent =
-        (teacher ? preset + (half ? "_half" : "") : preset + "_ramp_" + ramp + criterion) + seed_suffix(seed);
+    const std::string agent = (teacher ? preset + (half ? "_half" : "") : preset + recipe.name()) + seed_suffix(seed);
     const long b = static_cast<long>(half ? scale_.budget / 2 : scale_.budget);
     Config cfg = run_config(preset, seed, b);
-    if (!teacher) cfg.set("train.jt.ramp", YAML::Node(ramp));
-    if (return_share > 0) cfg.set("train.jt.criterion.return_share", YAML::Node(return_share));
+    if (!teacher) recipe.set(cfg);
     add_train(agent, cfg, b);
     if (teacher) stages_.back().outputs.push_back(teacher_checkpoint(agent));  // what [SS] distils
     add_protocol(agent, Protocol::kReturn, [env](ProtocolOptions& p) { p.env = env; });
@@ -303,10 +320,10 @@ class Reproduction {
               [teacher](Config& c) { c.set("train.ss.teacher", YAML::Node(teacher.string())); });
   }
 
-  // [JT] against [T] as B grows: [T] and the preset's [JT] CNN at 4B with every seed, their
-  // returns at B/2, B and 2B on the way (checkpoints of the same runs, kept in budget/), and
-  // at 4B; [SS] CNN 2B+2B (seed `seed`) from a [T] 2B. Results carry study "budget", which
-  // keeps them out of Table I; agents <env>_teacher_<4B>M..., <env>_jt_cnn_ramp_<ramp>_<4B>M...
+  // [JT] against [T] as B grows: [T] and [JT] CNN (kSeriesRecipe) at 4B with every seed,
+  // their returns at B/2, B and 2B on the way (checkpoints of the same runs, kept in budget/),
+  // and at 4B; [SS] CNN 2B+2B (seed `seed`) from a [T] 2B. Results carry study "budget",
+  // which keeps them out of Table I; agents <env>_teacher_<4B>M..., <env>_jt_cnn_ramp_<ramp>_<4B>M...
   void add_budget_series(const std::string& env) {
     const double series = 4 * scale_.budget;
     const std::string tag = "_" + fmt(series / 1e6, 6) + "M";
@@ -317,8 +334,9 @@ class Reproduction {
     for (const bool teacher : {true, false})
       for (unsigned long seed : seeds()) {
         const std::string preset = env + (teacher ? "_teacher" : "_jt_cnn");
-        const std::string agent = (teacher ? preset : jt_cnn(env, o_.seed)) + tag + seed_suffix(seed);
-        const Config cfg = run_config(preset, seed, static_cast<long>(series));
+        const std::string agent = preset + (teacher ? "" : kSeriesRecipe.name()) + tag + seed_suffix(seed);
+        Config cfg = run_config(preset, seed, static_cast<long>(series));
+        if (!teacher) kSeriesRecipe.set(cfg);
         const double cost = frame_cost(rl::method_of(cfg), rl::AdaptorKind::kCnn);
         double done = 0;
         for (const double point : {scale_.budget / 2, scale_.budget, 2 * scale_.budget}) {
