@@ -656,6 +656,8 @@ TEST(Checkpoint, AnOlderFilesConfigReadsKeysAddedSinceAsItTrained) {
   EXPECT_EQ(rl::stored_config(older).num("reward.overspeed_slope"), 0.0);
   EXPECT_EQ(rl::load_policy(older).config.num("reward.overspeed_slope"), 0.0);
   EXPECT_EQ(rl::load_policy(older).config.num("reward.scales.joint_limits"), 0.0);
+  EXPECT_EQ(read_file(older).find("return_share"), std::string::npos) << "the file is no longer older";
+  EXPECT_EQ(rl::load_policy(older).config.num("train.jt.criterion.return_share"), 0.0);  // the default is 0.1 now
   test::ScratchDir dir;
   const std::string run = (dir.path / "run").string();
   std::atomic<bool> stop{false};

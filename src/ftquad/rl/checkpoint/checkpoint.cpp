@@ -48,7 +48,8 @@ void open(torch::serialize::InputArchive& a, const std::string& path) {
 const std::pair<const char*, const char*> kAddedKeys[] = {{"reward.overspeed_slope", "0"},
                                                           {"obs.angular_velocity", "false"},
                                                           {"reward.scales.joint_limits", "0"},
-                                                          {"reward.soft_joint_limit", "0.9"}};
+                                                          {"reward.soft_joint_limit", "0.9"},
+                                                          {"train.jt.criterion.return_share", "0"}};
 
 bool has_key(const YAML::Node& root, const std::string& dotted) {
   YAML::Node node;
