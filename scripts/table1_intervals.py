@@ -47,7 +47,7 @@ def table1(results):
         cells = [("[JT] CNN, budget ramp", f"{env}_jt_cnn_ramp_budget"),
                  ("[JT] CNN, fixed ramp", f"{env}_jt_cnn_ramp_iterations"),
                  ("[JT] CNN, return criterion", f"{env}_jt_cnn_ramp_iterations_return0.1"),
-                 ("[JT] TCN", f"{env}_jt_tcn_ramp_iterations"),
+                 ("[JT] TCN, return criterion", f"{env}_jt_tcn_ramp_iterations_return0.1"),
                  ("[SS] CNN B+B", f"{env}_ss_cnn"), ("[SS] TCN B+B", f"{env}_ss_tcn")]
         for label, agent in cells:
             r = returns(results, agent)
