@@ -74,6 +74,7 @@ rl::ScheduleSpec schedule_spec(rl::RampKind ramp) {
   rl::ScheduleSpec s = rl::ScheduleSpec::from_config(Config());
   s.episode_length_s = 5;
   s.forward_velocity = 0.3;
+  s.return_share = 0;  // off: the tests that want it set it
   s.hold = 3;
   s.ramp = ramp;
   s.ramp_iterations = 4;
