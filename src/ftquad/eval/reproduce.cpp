@@ -148,7 +148,8 @@ class Reproduction {
     for (const auto& env : envs) {
       add_run(env, rl::Method::kTeacher, rl::AdaptorKind::kCnn, o.seed, {}, true);
       for (bool half : {true, false}) add_ss(env, rl::AdaptorKind::kCnn, half);
-      add_run(env, rl::Method::kJointTraining, rl::AdaptorKind::kTcn, o.seed, preset_recipe(env + "_jt_tcn"));
+      for (unsigned long seed : seeds())
+        add_run(env, rl::Method::kJointTraining, rl::AdaptorKind::kTcn, seed, preset_recipe(env + "_jt_tcn"));
       for (bool half : {true, false}) add_ss(env, rl::AdaptorKind::kTcn, half);
     }
     stages_.push_back({"write report.html and report.md", {}, 0, [this] { return write_report(); }});
