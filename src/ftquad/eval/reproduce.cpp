@@ -145,12 +145,14 @@ class Reproduction {
     for (const auto& env : envs)
       for (unsigned long seed : seeds()) add_table2_evals(jt_cnn(env, seed), seed == o.seed);
     add_budget_series("failure");
+    // [T] B/2 and [SS] CNN B/2+B/2, the paper's [JT]-against-[SS] pair, with every seed.
     for (const auto& env : envs) {
-      add_run(env, rl::Method::kTeacher, rl::AdaptorKind::kCnn, o.seed, {}, true);
-      for (bool half : {true, false}) add_ss(env, rl::AdaptorKind::kCnn, half);
+      for (unsigned long seed : seeds()) add_run(env, rl::Method::kTeacher, rl::AdaptorKind::kCnn, seed, {}, true);
+      for (unsigned long seed : seeds()) add_ss(env, rl::AdaptorKind::kCnn, true, seed);
+      add_ss(env, rl::AdaptorKind::kCnn, false, o.seed);
       for (unsigned long seed : seeds())
         add_run(env, rl::Method::kJointTraining, rl::AdaptorKind::kTcn, seed, preset_recipe(env + "_jt_tcn"));
-      for (bool half : {true, false}) add_ss(env, rl::AdaptorKind::kTcn, half);
+      for (bool half : {true, false}) add_ss(env, rl::AdaptorKind::kTcn, half, o.seed);
     }
     stages_.push_back({"write report.html and report.md", {}, 0, [this] { return write_report(); }});
   }
@@ -305,16 +307,19 @@ class Reproduction {
     add_protocol(agent, Protocol::kReturn, [env](ProtocolOptions& p) { p.env = env; });
   }
 
-  // [SS] B/2+B/2 or B+B: phase 1 is the [T] run of the same budget (seed `seed`), phase 2 phi.
-  void add_ss(const std::string& env, rl::AdaptorKind kind, bool half) {
-    const std::string agent = env + "_ss_" + rl::adaptor_name(kind) + (half ? "_half" : "");
+  // [SS] B/2+B/2 or B+B with `seed`: phase 1 is the [T] run of the same budget and seed,
+  // phase 2 phi. Agent: <env>_ss_<adaptor>[_half], then _seed<k> for a seed other than `seed`.
+  void add_ss(const std::string& env, rl::AdaptorKind kind, bool half, unsigned long seed) {
+    const std::string agent = env + "_ss_" + rl::adaptor_name(kind) + (half ? "_half" : "") + seed_suffix(seed);
     const long b = static_cast<long>(half ? scale_.budget / 2 : scale_.budget);
-    const fs::path teacher = out_ / teacher_checkpoint(env + (half ? "_teacher_half" : "_teacher"));
-    add_distilled(agent, env + "_ss_" + rl::adaptor_name(kind), b, teacher);
+    const fs::path teacher = out_ / teacher_checkpoint(env + (half ? "_teacher_half" : "_teacher") + seed_suffix(seed));
+    add_distilled(agent, env + "_ss_" + rl::adaptor_name(kind), seed, b, teacher);
     add_protocol(agent, Protocol::kReturn, [env](ProtocolOptions& p) { p.env = env; });
   }
-  void add_distilled(const std::string& agent, const std::string& preset, long phase_frames, const fs::path& teacher) {
+  void add_distilled(const std::string& agent, const std::string& preset, unsigned long seed, long phase_frames,
+                     const fs::path& teacher) {
     Config cfg = config(preset);
+    cfg.set("train.seed", YAML::Node(static_cast<long>(seed)));
     cfg.set("train.ss.phase1_frames", YAML::Node(phase_frames));
     cfg.set("train.ss.phase2_frames", YAML::Node(phase_frames));
     add_train(agent, cfg, phase_frames,
@@ -367,7 +372,8 @@ class Reproduction {
     add_train(teacher, run_config(env + "_teacher", o_.seed, static_cast<long>(2 * scale_.budget)), 2 * scale_.budget);
     stages_.back().outputs.push_back(teacher_checkpoint(teacher));
     const std::string ss = env + "_ss_cnn" + tag + "_half";
-    add_distilled(ss, env + "_ss_cnn", static_cast<long>(2 * scale_.budget), out_ / teacher_checkpoint(teacher));
+    add_distilled(ss, env + "_ss_cnn", o_.seed, static_cast<long>(2 * scale_.budget),
+                  out_ / teacher_checkpoint(teacher));
     add_protocol(ss, Protocol::kReturn, budget_study);
   }
 
