@@ -7,13 +7,15 @@ Every ratio is a return (return protocol, all terrains) over the mean of its env
 seeds (over [T] B/2 for [SS] B/2+B/2; over the [T] 16M seeds' mean at the same frames
 for the budget series and its [SS] CNN 8M+8M), the teachers' mean taken as fixed. A cell
 with several seeds gets Student's t interval over its seeds; the return criterion is paired
-with the fixed ramp by env and seed. Missing results are named and left out. Per-seed ramp pairs over each seed's
+with the fixed ramp by env and seed, and the presets' [JT] CNN set against [SS] CNN B/2+B/2
+by Welch's interval over their seeds. Missing results are named and left out. Per-seed ramp pairs over each seed's
 own teacher: scripts/ramp_pairs.py.
 """
+import math
 import os
 import sys
 
-from ramp_pairs import interval, mean_return
+from ramp_pairs import T95, interval, mean_return
 
 SEEDS = ("", "_seed2", "_seed3")
 ENVS = (("failure", "FailureEnv"), ("base", "BaseEnv"))
@@ -26,6 +28,16 @@ def returns(results, agent):
 
 def mean(values):
     return sum(values) / len(values) if values else None
+
+
+def welch(a, b):
+    """mean(a) - mean(b) with Welch's 95 % t interval (Welch-Satterthwaite df, floored: a little wide)."""
+    va = sum((x - mean(a)) ** 2 for x in a) / (len(a) - 1) / len(a)
+    vb = sum((x - mean(b)) ** 2 for x in b) / (len(b) - 1) / len(b)
+    df = (va + vb) ** 2 / (va ** 2 / (len(a) - 1) + vb ** 2 / (len(b) - 1))
+    h = T95[max(1, min(10, math.floor(df)))] * math.sqrt(va + vb)
+    d = mean(a) - mean(b)
+    return d, d - h, d + h
 
 
 def describe(ratios):
@@ -52,14 +64,22 @@ def table1(results):
         for label, agent in cells:
             r = returns(results, agent)
             print(f"  {label}: " + (describe([x / t for x in r]) if r else "missing"))
-        half = mean_return(results, f"{env}_teacher_half")
-        if half is None:
+        halves = returns(results, f"{env}_teacher_half")
+        if not halves:
             print("  [T] B/2: missing")
             continue
-        print(f"  [T] B/2 / [T] B: {half / t:.3f}")
+        half = mean(halves)
+        print("  [T] B/2 / [T] B: " + describe([x / t for x in halves]))
         for label, agent in [("[SS] CNN B/2+B/2", f"{env}_ss_cnn_half"), ("[SS] TCN B/2+B/2", f"{env}_ss_tcn_half")]:
-            r = mean_return(results, agent)
-            print(f"  {label} / [T] B/2: " + (f"{r / half:.3f} (over [T] B: {r / t:.3f})" if r else "missing"))
+            r = returns(results, agent)
+            print(f"  {label} / [T] B/2: " + (describe([x / half for x in r]) + " (over [T] B: " +
+                                              describe([x / t for x in r]) + ")" if r else "missing"))
+        jt = returns(results, f"{env}_jt_cnn_ramp_iterations_return0.1")
+        ss = returns(results, f"{env}_ss_cnn_half")
+        if len(jt) > 1 and len(ss) > 1:
+            d, lo, hi = welch([x / t for x in jt], [x / t for x in ss])
+            print(f"  [JT] CNN (the presets' recipe) - [SS] CNN B/2+B/2, over [T] B: {d:+.3f} [{lo:+.3f}, {hi:+.3f}]"
+                  " (Welch over seeds)")
 
 
 def return_criterion_pairs(results):
