@@ -150,8 +150,8 @@ class Reproduction {
       for (unsigned long seed : seeds()) add_run(env, rl::Method::kTeacher, rl::AdaptorKind::kCnn, seed, {}, true);
       for (unsigned long seed : seeds()) add_ss(env, rl::AdaptorKind::kCnn, true, seed);
       add_ss(env, rl::AdaptorKind::kCnn, false, o.seed);
-      for (unsigned long seed : seeds())
-        add_run(env, rl::Method::kJointTraining, rl::AdaptorKind::kTcn, seed, preset_recipe(env + "_jt_tcn"));
+      const Recipe tcn = preset_recipe(env + "_jt_tcn");
+      for (unsigned long seed : seeds()) add_run(env, rl::Method::kJointTraining, rl::AdaptorKind::kTcn, seed, tcn);
       for (bool half : {true, false}) add_ss(env, rl::AdaptorKind::kTcn, half, o.seed);
     }
     stages_.push_back({"write report.html and report.md", {}, 0, [this] { return write_report(); }});
