@@ -91,30 +91,78 @@ TEST(Export, DamagedPoliciesAndExportsAreInputErrors) {
   EXPECT_GT(refused, 20);  // most damage is seen (flips inside tensor data may load)
 }
 
+// Loading fuzz/corpus/checkpoint/NAME (one of fuzz_checkpoint's findings, kept as a seed)
+// is an InputError whose message holds `words`.
+void expect_refused(const std::string& name, const std::string& words) {
+  try {
+    rl::load_policy(test::source_path("fuzz/corpus/checkpoint/" + name));
+    ADD_FAILURE() << name << " was loaded";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << name << ": " << e.what();
+  }
+}
+
 // fuzz_checkpoint's finding: LibTorch's TorchScript parser crashed (SIGSEGV) on this damaged
 // checkpoint. Its damaged entry fails the zip's CRC-32, checked before LibTorch parses it.
 TEST(Export, ACheckpointThatCrashedLibTorchsParserIsAnInputErrorNamingItsEntry) {
-  try {
-    rl::load_policy(test::source_path("fuzz/corpus/checkpoint/regression_libtorch_script_parser_segv"));
-    ADD_FAILURE() << "the damaged checkpoint was loaded";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find(
-                  "the zip entry 'iter_000001.pt/code/__torch__/___torch_mangle_17.py.debug_pkl' fails its CRC-32"),
-              std::string::npos)
-        << e.what();
-  }
+  expect_refused("regression_libtorch_script_parser_segv",
+                 "the zip entry 'iter_000001.pt/code/__torch__/___torch_mangle_17.py.debug_pkl' fails its CRC-32");
 }
 
 // fuzz_checkpoint's second such finding: a policy.pt with one byte changed inside a
 // deflated entry of TorchScript code (LibTorch deflates some), whose CRC-32 was not checked;
 // the code LibTorch inflated from it crashed its parser (SIGSEGV).
 TEST(Export, APolicyDamagedInsideADeflatedEntryIsAnInputErrorNamingTheEntry) {
+  expect_refused("regression_deflated_entry_crashed_libtorchs_parser",
+                 "the zip entry 'policy.pt/code/__torch__/___torch_mangle_10.py'");
+}
+
+// The finding of stop 48's CI (met again here with seed 1 in 240 s): a damaged policy.pt
+// whose classic zip end record was zeroed (0 entries), so the CRC check read no entry, while
+// LibTorch's reader took the 50 entries from the zip64 end record LibTorch writes beside it
+// and crashed in its TorchScript parser (SIGSEGV). The check reads the zip64 record as
+// LibTorch's reader does and holds the classic one to it.
+TEST(Export, APolicyWhoseClassicEndRecordDisagreesWithItsZip64OneIsAnInputError) {
+  expect_refused("regression_zeroed_end_record_hid_a_damaged_policy",
+                 "has a damaged zip end record (its zip64 record disagrees)");
+}
+
+// A policy.pt whose record of a tensor is empty, its CRC-32 and sizes made to fit (zero),
+// loads in LibTorch as a tensor with no storage, and the first read of it (the finite
+// check) crashed (SIGSEGV). The files are written by Python's zipfile from
+// student_policy.pt, one with policy.pt/data/3 emptied and one with it cut to 8 of its 672
+// bytes (a read past that storage, unseen by ASan: Debian's LibTorch is not instrumented).
+TEST(Export, APolicyWhoseTensorRecordIsEmptyOrShortIsAnInputError) {
+  for (const char* name : {"regression_empty_tensor_record_crashed_isfinite", "regression_short_tensor_record"})
+    expect_refused(name, "tensor storages do not have the sizes of its 17 tensor records");
+}
+
+// An emptied tensor record in an export, made here as a fuzzer makes it: the zip's directory and
+// local header of the first tensor record say 0 bytes with CRC-32 0, which fits an empty
+// record, so only the tensor's check sees it.
+TEST(Export, AnExportWhoseTensorRecordIsEmptiedIsAnInputError) {
+  test::ScratchDir dir;
+  std::ifstream in(test::exported_shipped_policy(dir), std::ios::binary);
+  std::string bytes(std::istreambuf_iterator<char>(in), {});
+  const auto u32_at = [&](size_t at) {
+    uint32_t v = 0;
+    for (int k = 3; k >= 0; --k) v = v << 8 | static_cast<uint8_t>(bytes[at + k]);
+    return v;
+  };
+  const auto zero = [&](size_t at, size_t n) { bytes.replace(at, n, n, '\0'); };
+  const size_t name = bytes.find("/data/0", bytes.find("PK\x01\x02"));  // in the zip's directory
+  ASSERT_NE(name, std::string::npos);
+  const size_t central = bytes.rfind("PK\x01\x02", name);
+  const size_t local = u32_at(central + 42);
+  ASSERT_EQ(bytes.compare(local, 4, "PK\x03\x04"), 0);
+  zero(central + 16, 12);  // CRC-32, packed and unpacked sizes
+  zero(local + 14, 12);
+  const std::string path = dir.write("emptied.ts", bytes);
   try {
-    rl::load_policy(test::source_path("fuzz/corpus/checkpoint/regression_deflated_entry_crashed_libtorchs_parser"));
-    ADD_FAILURE() << "the damaged policy was loaded";
+    deploy::ExportedPolicy p(path);
+    ADD_FAILURE() << "the emptied export was loaded";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("the zip entry 'policy.pt/code/__torch__/___torch_mangle_10.py'"),
-              std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("tensor storages do not have the sizes of its"), std::string::npos)
         << e.what();
   }
 }

@@ -291,12 +291,13 @@ void export_onnx(const std::string& checkpoint, const std::string& out) {
 
 ExportedPolicy::ExportedPolicy(const std::string& path) {
   if (!std::filesystem::is_regular_file(path)) throw InputError("policy '" + path + "' does not exist");
-  rl::check_archive(path);
+  const std::vector<uint64_t> tensor_records = rl::check_archive(path);
   try {
     module_ = torch::jit::load(path);
   } catch (const std::exception&) {  // c10::Error, or TorchScript's parser on damaged code (jit::ErrorReport)
     throw InputError("cannot read '" + path + "' as a TorchScript module (export one with `ftquad export`)");
   }
+  rl::check_tensors(module_._ivalue(), tensor_records, path);
   try {
     if (!module_.hasattr("format") || module_.attr("format").toStringRef() != kFormat)
       throw InputError("'" + path + "' is a TorchScript module but not an ftquad policy export (" + kFormat + ")");

@@ -31,7 +31,7 @@ std::string read_string(torch::serialize::InputArchive& a, const std::string& ke
 
 void open(torch::serialize::InputArchive& a, const std::string& path) {
   if (!std::filesystem::is_regular_file(path)) throw InputError("checkpoint '" + path + "' does not exist");
-  check_archive(path);
+  const std::vector<uint64_t> tensor_records = check_archive(path);
   try {
     a.load_from(path);
   } catch (const c10::Error& e) {
@@ -40,6 +40,7 @@ void open(torch::serialize::InputArchive& a, const std::string& path) {
     const std::string what = e.what();
     throw InputError("cannot read '" + path + "' (a damaged LibTorch archive): " + what.substr(0, what.find('\n')));
   }
+  check_tensors(a, tensor_records, path);
 }
 
 // Keys added since files first stored their config, each with the value under which a
