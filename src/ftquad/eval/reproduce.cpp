@@ -145,11 +145,12 @@ class Reproduction {
     for (const auto& env : envs)
       for (unsigned long seed : seeds()) add_table2_evals(jt_cnn(env, seed), seed == o.seed);
     add_budget_series("failure");
-    // [T] B/2 and [SS] CNN B/2+B/2, the paper's [JT]-against-[SS] pair, with every seed.
+    // [T] B/2 and [SS] CNN B/2+B/2, the paper's [JT]-against-[SS] pair, and [SS] CNN B+B, with
+    // every seed.
     for (const auto& env : envs) {
       for (unsigned long seed : seeds()) add_run(env, rl::Method::kTeacher, rl::AdaptorKind::kCnn, seed, {}, true);
-      for (unsigned long seed : seeds()) add_ss(env, rl::AdaptorKind::kCnn, true, seed);
-      add_ss(env, rl::AdaptorKind::kCnn, false, o.seed);
+      for (bool half : {true, false})
+        for (unsigned long seed : seeds()) add_ss(env, rl::AdaptorKind::kCnn, half, seed);
       const Recipe tcn = preset_recipe(env + "_jt_tcn");
       for (unsigned long seed : seeds()) add_run(env, rl::Method::kJointTraining, rl::AdaptorKind::kTcn, seed, tcn);
       for (bool half : {true, false}) add_ss(env, rl::AdaptorKind::kTcn, half, o.seed);
