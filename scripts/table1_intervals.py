@@ -7,9 +7,10 @@ Every ratio is a return (return protocol, all terrains) over the mean of its env
 seeds (over [T] B/2 for [SS] B/2+B/2; over the [T] 16M seeds' mean at the same frames
 for the budget series and its [SS] CNN 8M+8M), the teachers' mean taken as fixed. A cell
 with several seeds gets Student's t interval over its seeds; the return criterion is paired
-with the fixed ramp by env and seed, and the presets' [JT] CNN set against [SS] CNN B/2+B/2
-and B+B by Welch's interval over their seeds. Missing results are named and left out. Per-seed ramp pairs over each seed's
-own teacher: scripts/ramp_pairs.py.
+with the fixed ramp by env and seed, and the presets' [JT] set against [SS] B/2+B/2 and B+B
+of its adaptor, and [SS] TCN B+B against CNN's, by Welch's interval over their seeds.
+Missing results are named and left out. Per-seed ramp pairs over each seed's own teacher:
+scripts/ramp_pairs.py.
 """
 import math
 import os
@@ -74,13 +75,18 @@ def table1(results):
             r = returns(results, agent)
             print(f"  {label} / [T] B/2: " + (describe([x / half for x in r]) + " (over [T] B: " +
                                               describe([x / t for x in r]) + ")" if r else "missing"))
-        jt = returns(results, f"{env}_jt_cnn_ramp_iterations_return0.1")
-        for label, agent in [("B/2+B/2", f"{env}_ss_cnn_half"), ("B+B", f"{env}_ss_cnn")]:
-            ss = returns(results, agent)
-            if len(jt) > 1 and len(ss) > 1:
-                d, lo, hi = welch([x / t for x in jt], [x / t for x in ss])
-                print(f"  [JT] CNN (the presets' recipe) - [SS] CNN {label}, over [T] B: {d:+.3f} [{lo:+.3f}, {hi:+.3f}]"
-                      " (Welch over seeds)")
+        tcn, cnn = returns(results, f"{env}_ss_tcn"), returns(results, f"{env}_ss_cnn")
+        if len(tcn) > 1 and len(cnn) > 1:
+            d, lo, hi = welch([x / t for x in tcn], [x / t for x in cnn])
+            print(f"  [SS] TCN B+B - [SS] CNN B+B, over [T] B: {d:+.3f} [{lo:+.3f}, {hi:+.3f}] (Welch over seeds)")
+        for adaptor in ("cnn", "tcn"):
+            jt = returns(results, f"{env}_jt_{adaptor}_ramp_iterations_return0.1")
+            for label, agent in [("B/2+B/2", f"{env}_ss_{adaptor}_half"), ("B+B", f"{env}_ss_{adaptor}")]:
+                ss = returns(results, agent)
+                if len(jt) > 1 and len(ss) > 1:
+                    d, lo, hi = welch([x / t for x in jt], [x / t for x in ss])
+                    print(f"  [JT] {adaptor.upper()} (the presets' recipe) - [SS] {adaptor.upper()} {label}, over [T] B:"
+                          f" {d:+.3f} [{lo:+.3f}, {hi:+.3f}] (Welch over seeds)")
 
 
 def return_criterion_pairs(results):

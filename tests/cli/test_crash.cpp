@@ -235,12 +235,15 @@ TEST(CrashConsistency, ReproduceKilledBetweenAndInsideStagesGoesOnEndsWholeAndSk
         "train base_jt_cnn_ramp_iterations_seed2", "evaluate base_teacher_seed2.return",
         "evaluate failure_jt_cnn_ramp_iterations_return0.1_seed2.survival", "evaluate standing_base.return",
         "gait of base_jt_cnn", "train failure_jt_tcn_ramp_iterations_return0.1_seed2", "train base_teacher_half_seed2",
-        "train base_ss_cnn_half_seed2", "train base_ss_cnn_seed2", "write report"})
+        "train base_ss_cnn_half_seed2", "train base_ss_cnn_seed2", "train base_ss_tcn_half_seed2", "write report"})
     EXPECT_NE(logs.find(stage), std::string::npos) << stage;
-  // Each seed's [SS] B/2+B/2 distils the [T] B/2 of its own seed, and its [SS] B+B its [T] B.
+  // Each seed's [SS] B/2+B/2 distils the [T] B/2 of its own seed, and its [SS] B+B its [T] B,
+  // with either adaptor.
   EXPECT_NE(read(out / "runs" / "base_ss_cnn_half_seed2" / "config.yaml").find("teachers/base_teacher_half_seed2.pt"),
             std::string::npos);
   EXPECT_NE(read(out / "runs" / "base_ss_cnn_seed2" / "config.yaml").find("teachers/base_teacher_seed2.pt"),
+            std::string::npos);
+  EXPECT_NE(read(out / "runs" / "base_ss_tcn_seed2" / "config.yaml").find("teachers/base_teacher_seed2.pt"),
             std::string::npos);
   const std::string report = read(out / "report.md");
   for (const char* row : {"| BaseEnv |", "| FailureEnv |", "[JT] CNN", "Softlock hip", "| 2 | all |"})

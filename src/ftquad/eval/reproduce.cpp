@@ -145,15 +145,18 @@ class Reproduction {
     for (const auto& env : envs)
       for (unsigned long seed : seeds()) add_table2_evals(jt_cnn(env, seed), seed == o.seed);
     add_budget_series("failure");
-    // [T] B/2 and [SS] CNN B/2+B/2, the paper's [JT]-against-[SS] pair, and [SS] CNN B+B, with
-    // every seed.
+    // The rest of Table I, every cell with every seed: [T] B/2, [SS] B/2+B/2 (the paper's
+    // [JT]-against-[SS] pair) and [SS] B+B with each adaptor, and [JT] TCN.
     for (const auto& env : envs) {
       for (unsigned long seed : seeds()) add_run(env, rl::Method::kTeacher, rl::AdaptorKind::kCnn, seed, {}, true);
-      for (bool half : {true, false})
-        for (unsigned long seed : seeds()) add_ss(env, rl::AdaptorKind::kCnn, half, seed);
+      const auto add_ss_cells = [&](rl::AdaptorKind kind) {
+        for (bool half : {true, false})
+          for (unsigned long seed : seeds()) add_ss(env, kind, half, seed);
+      };
+      add_ss_cells(rl::AdaptorKind::kCnn);
       const Recipe tcn = preset_recipe(env + "_jt_tcn");
       for (unsigned long seed : seeds()) add_run(env, rl::Method::kJointTraining, rl::AdaptorKind::kTcn, seed, tcn);
-      for (bool half : {true, false}) add_ss(env, rl::AdaptorKind::kTcn, half, o.seed);
+      add_ss_cells(rl::AdaptorKind::kTcn);
     }
     stages_.push_back({"write report.html and report.md", {}, 0, [this] { return write_report(); }});
   }
