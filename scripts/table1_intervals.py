@@ -41,6 +41,13 @@ def welch(a, b):
     return d, d - h, d + h
 
 
+def print_welch(label, a, b):
+    """One line: `label`, then mean(a) - mean(b) with Welch's interval, when both have seeds to spare."""
+    if len(a) > 1 and len(b) > 1:
+        d, lo, hi = welch(a, b)
+        print(f"  {label}, over [T] B: {d:+.3f} [{lo:+.3f}, {hi:+.3f}] (Welch over seeds)")
+
+
 def describe(ratios):
     text = ", ".join(f"{r:.3f}" for r in ratios)
     if len(ratios) < 2:
@@ -75,18 +82,15 @@ def table1(results):
             r = returns(results, agent)
             print(f"  {label} / [T] B/2: " + (describe([x / half for x in r]) + " (over [T] B: " +
                                               describe([x / t for x in r]) + ")" if r else "missing"))
-        tcn, cnn = returns(results, f"{env}_ss_tcn"), returns(results, f"{env}_ss_cnn")
-        if len(tcn) > 1 and len(cnn) > 1:
-            d, lo, hi = welch([x / t for x in tcn], [x / t for x in cnn])
-            print(f"  [SS] TCN B+B - [SS] CNN B+B, over [T] B: {d:+.3f} [{lo:+.3f}, {hi:+.3f}] (Welch over seeds)")
+        def ratios(agent):
+            return [x / t for x in returns(results, agent)]
+
+        print_welch("[SS] TCN B+B - [SS] CNN B+B", ratios(f"{env}_ss_tcn"), ratios(f"{env}_ss_cnn"))
         for adaptor in ("cnn", "tcn"):
-            jt = returns(results, f"{env}_jt_{adaptor}_ramp_iterations_return0.1")
+            jt = ratios(f"{env}_jt_{adaptor}_ramp_iterations_return0.1")
             for label, agent in [("B/2+B/2", f"{env}_ss_{adaptor}_half"), ("B+B", f"{env}_ss_{adaptor}")]:
-                ss = returns(results, agent)
-                if len(jt) > 1 and len(ss) > 1:
-                    d, lo, hi = welch([x / t for x in jt], [x / t for x in ss])
-                    print(f"  [JT] {adaptor.upper()} (the presets' recipe) - [SS] {adaptor.upper()} {label}, over [T] B:"
-                          f" {d:+.3f} [{lo:+.3f}, {hi:+.3f}] (Welch over seeds)")
+                print_welch(f"[JT] {adaptor.upper()} (the presets' recipe) - [SS] {adaptor.upper()} {label}", jt,
+                            ratios(agent))
 
 
 def return_criterion_pairs(results):
