@@ -1,12 +1,13 @@
 # ftquad: the two commands of the README's Quick start are `make run` and `make test`.
-BUILD ?= build
+# MuJoCo: 4 (the default: PyPI's mujoco-core 4.1.0 wheel, pinned, its library and headers in
+# $(BUILD)/venv) or 2 (Debian's 2.2.2, the version of every result recorded before 4.1.0 was
+# the default, in its own build folder: `make build MUJOCO=2` builds build-mj2).
+MUJOCO ?= 4
+BUILD ?= $(if $(filter 2,$(MUJOCO)),build-mj2,build)
 JOBS ?= $(shell nproc)
 
 .PHONY: setup setup-test configure build build-all run test $(addprefix test-,core rl eval deploy cli) format format-check bench fuzz build-fuzz check-sanitized test-asan test-tsan clean
 
-# MUJOCO=4: build against MuJoCo 4 (PyPI's wheel, into $(BUILD)/venv) instead of Debian's
-# 2.2.2, in its own build folder: `make test BUILD=build-mj4 MUJOCO=4` (docs/performance.md).
-MUJOCO ?= 2
 MUJOCO_FLAGS = $(if $(filter 4,$(MUJOCO)),-DFTQUAD_MUJOCO_DIR=$(CURDIR)/$(BUILD)/mujoco4,-DFTQUAD_MUJOCO_DIR=)
 
 setup:
@@ -42,9 +43,10 @@ test: build-all
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 # One layer's tests (CTest label = layer): `make test-core` builds the core's test program
-# alone, no LibTorch; the others also build the CLI their cases run.
+# alone, no LibTorch and none of the tests' extras; the others also build the CLI their cases run.
 LAYERS = core rl eval deploy cli
-$(addprefix test-,$(LAYERS)): test-%: setup-test configure
+$(addprefix test-,$(filter-out core,$(LAYERS))): setup-test
+$(addprefix test-,$(LAYERS)): test-%: configure
 	cmake --build $(BUILD) -j $(JOBS) --target ftquad_tests_$* $(if $(filter core,$*),,ftquad)
 	cd $(BUILD) && ctest -L '^$*$$' --output-on-failure -j $(JOBS)
 

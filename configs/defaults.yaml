@@ -8,6 +8,9 @@ env:
   episode_length_s: 20.0
   history: 50              # H, observations the student sees
   action_clip: 100.0
+  # MuJoCo 3 and later's own convex collider (on by default there); false: libccd's, which
+  # MuJoCo 2.2.2 always uses (it ignores this key). docs/performance.md has the measurement.
+  nativeccd: true
   termination:
     max_tilt_deg: 60.0
     min_height: 0.15       # m, trunk above the terrain under it
@@ -113,6 +116,11 @@ terrain:
   # Obstacles rise from min_height at level 0 to max_height at the top (legged_gym's 5 -> 23 cm).
   discrete: {min_height: 0.05, max_height: 0.23, count: 20, min_size: 0.5, max_size: 2.0}
   stairs: {step_width: 0.31, min_step_height: 0.05, max_step_height: 0.21}   # m, level 0 -> top (legged_gym's)
+  # What the privileged input's height map reads: sampled (the terrain at height_points),
+  # flat (every point as if the ground were flat at its height under the base: a teacher
+  # without the terrain it sees, at evaluation) or none (no height map: the blind teacher,
+  # privileged input 23 wide; docs/results/gap.md)
+  height_map: sampled
   height_points:                # 14 x 10 = 140 points in the base's yaw frame, m
     x: [-0.65, -0.55, -0.45, -0.35, -0.25, -0.15, -0.05, 0.05, 0.15, 0.25, 0.35, 0.45, 0.55, 0.65]
     y: [-0.45, -0.35, -0.25, -0.15, -0.05, 0.05, 0.15, 0.25, 0.35, 0.45]
@@ -210,6 +218,9 @@ train:
     learning_rate: 1.0e-3
     epochs: 5
     minibatches: 4
+    # Who drives phase 2's rollouts: student (phi's z_hat, RMA's: phi learns on the states it
+    # leads to, as DAgger) or teacher (mu's z: behaviour cloning on the teacher's states)
+    rollouts: student
 
 # The Unitree A1's low-level interface: `ftquad deploy --robot unitree-a1://HOST[:PORT]` and
 # `ftquad simrobot --protocol unitree-a1` (docs/deploy.md, "On a real A1").

@@ -3,8 +3,19 @@
 # ([JT], [T], [SS]), an eval and the four protocols with both ftquad binaries and compares
 # their metrics, policy.pt files (tensors byte for byte; the stored config's keys, those only
 # NEW has named apart) and result JSON (timings aside). Prints ALL EQUAL or DIFFERENT.
+# Both binaries must step the same MuJoCo: on terrain 4.1.0 and 2.2.2 give other numbers
+# from the first step, which says nothing about a refactor (docs/performance.md).
 set -e
 cd "$(dirname "$0")/.."
+# The library each binary loads (libmujoco.so.2.2.2, libmujoco.so.4.1.0): binaries from
+# before the version was recorded say it this way too.
+mujoco_of() { ldd "$1" | sed -n 's/.*libmujoco\.so\.\([0-9.]*\) =>.*/\1/p'; }
+V_OLD=$(mujoco_of "$1"); V_NEW=$(mujoco_of "$2")
+if [ "$V_OLD" != "$V_NEW" ]; then
+  echo "DIFFERENT MuJoCo: $1 runs $V_OLD, $2 runs $V_NEW; same_numbers compares two builds of one MuJoCo"
+  exit 1
+fi
+echo "both binaries run MuJoCo $V_OLD"
 # Its own folder, so that two comparisons (two worktrees) can run at once.
 export SAME_DIR=$(mktemp -d /tmp/same_numbers.XXXXXX)
 P=results/failure_jt_cnn/policy.pt
@@ -38,6 +49,8 @@ def result(p):
     j=json.load(open(p))
     for k in ["seconds","env_steps_per_s","wall_s","steps_per_s"]: j.pop(k,None)
     j.get("agent",{}).pop("checkpoint",None); j.pop("checkpoint",None)
+    # The MuJoCo versions, checked equal above (a key older binaries lack).
+    j.pop("mujoco",None); j.pop("trained_mujoco",None); j.get("agent",{}).pop("trained_mujoco",None)
     # Result version 2 writes the budget as frames; version 1 as text: compare as text.
     j.pop("version",None); a=j.get("agent",{})
     if isinstance(a.get("frames"),int):
@@ -51,11 +64,16 @@ def result(p):
 # config key added with its neutral default is text in the file, not a number.
 def archive(p):
     z=zipfile.ZipFile(p); return {n.split("/",1)[1]: z.read(n) for n in z.namelist()}
+# The "mujoco" entry (the version, checked equal above; older binaries write none) is set
+# aside with its value, and the memo's indices with it (they count entries).
+MEMO = {"BINPUT", "LONG_BINPUT", "BINGET", "LONG_BINGET", "PUT", "GET", "MEMOIZE"}
 def pickle_parts(b):
-    ops, configs = [], []
+    ops, configs, skip = [], [], 0
     for op, arg, _ in pickletools.genops(b):
+        if skip: skip -= 1; continue
+        if op.name == "BINUNICODE" and arg == "mujoco": skip = 3; continue  # its memo, its value, its memo
         if isinstance(arg, str) and "\n" in arg and ":" in arg: configs.append(yaml.safe_load(arg)); arg = "<config>"
-        ops.append((op.name, arg))
+        ops.append((op.name, None if op.name in MEMO else arg))
     return ops, configs
 def without_added(old, new, path, added):
     if not (isinstance(old, dict) and isinstance(new, dict)): return new

@@ -76,14 +76,17 @@ if [ $test = 1 ] && ! cmp -s "$requirements" "$venv/requirements-python.txt"; th
   fi
   cp "$requirements" "$venv/requirements-python.txt"
 fi
-# MuJoCo 4 (`make build MUJOCO=4`): the library and headers of PyPI's mujoco-core wheel, in a
-# virtual environment of Debian's python3 in the build folder, linked at BUILD/mujoco4.
+# MuJoCo 4 (the default; `make build MUJOCO=2` takes Debian's 2.2.2 instead): the library and
+# headers of PyPI's mujoco-core wheel, pinned, in a virtual environment of Debian's python3 in
+# the build folder, linked at BUILD/mujoco4 (found at run time by the binaries' rpath, with
+# no Python). Reinstalled when the pin changes.
 MUJOCO4_VERSION=4.1.0
-if [ "${FTQUAD_MUJOCO:-2}" = 4 ] && [ ! -e "$build/mujoco4/include/mujoco/mujoco.h" ]; then
+if [ "${FTQUAD_MUJOCO:-4}" = 4 ] && ! cmp -s <(echo "$MUJOCO4_VERSION") "$build/mujoco4.version"; then
   echo "setup: pip install mujoco-core==$MUJOCO4_VERSION into $build/venv"
   mkdir -p "$build"
   [ -x "$venv/bin/pip" ] || /usr/bin/python3 -m venv --system-site-packages "$venv"
-  "$venv/bin/pip" install --quiet --no-deps "mujoco-core==$MUJOCO4_VERSION" ||
-    { echo "setup: could not install mujoco-core==$MUJOCO4_VERSION from PyPI" >&2; exit 2; }
+  "$venv/bin/pip" install --quiet --disable-pip-version-check --no-deps "mujoco-core==$MUJOCO4_VERSION" ||
+    { echo "setup: could not install mujoco-core==$MUJOCO4_VERSION from PyPI (make build MUJOCO=2 builds on Debian's 2.2.2 instead)" >&2; exit 2; }
   ln -sfn "$("$venv/bin/python" -c 'import os, sysconfig; print(os.path.join(sysconfig.get_paths()["platlib"], "mujoco"))')" "$build/mujoco4"
+  echo "$MUJOCO4_VERSION" > "$build/mujoco4.version"
 fi

@@ -82,10 +82,9 @@ TEST(VecEnv, RandomisedValuesStayInTheirRangesAndDiffer) {
 
 // Steps a FailureEnv on rough ground with random actions and early failures, returning
 // every buffer of env 0..n-1 concatenated over the steps.
-std::vector<float> trace(int envs, int threads, int steps) {
-  VecEnv env(
-      test::spec_with({"failure.time=[0.1, 0.6]", "terrain.types=[rough_slope, discrete]"}, "configs/env/failure.yaml"),
-      envs, threads, 11);
+std::vector<float> trace(int envs, int threads, int steps, std::vector<std::string> sets = {}) {
+  sets.insert(sets.end(), {"failure.time=[0.1, 0.6]", "terrain.types=[rough_slope, discrete]"});
+  VecEnv env(test::spec_with(sets, "configs/env/failure.yaml"), envs, threads, 11);
   const auto actions = random_actions(envs, steps, 5);
   std::vector<float> out;
   for (int s = 0; s < steps; ++s) {
@@ -99,6 +98,26 @@ std::vector<float> trace(int envs, int threads, int steps) {
 }
 
 TEST(VecEnv, ResultsDoNotDependOnTheThreadCount) { EXPECT_EQ(trace(6, 1, 120), trace(6, 2, 120)); }
+
+// MuJoCo 3 and later collide with their own convex collider unless env.nativeccd is false
+// (libccd's, as 2.2.2 always collides): on the terrains the two part within a second; 2.2.2,
+// which has libccd's alone, ignores the key.
+TEST(VecEnv, NativeccdChoosesTheCollidersOfTheTerrains) {
+  const auto native = trace(4, 1, 50), libccd = trace(4, 1, 50, {"env.nativeccd=false"});
+#if mjVERSION_HEADER >= 300
+  EXPECT_NE(native, libccd);
+#else
+  EXPECT_EQ(native, libccd);
+#endif
+  EXPECT_EQ(libccd, trace(4, 1, 50, {"env.nativeccd=false"}));
+}
+
+// The blind teacher's privileged input: the parameters, velocities and failure flag alone.
+TEST(VecEnv, WithoutAHeightMapThePrivilegedInputIsTwentyThreeWide) {
+  VecEnv env(test::spec_with({"terrain.height_map=none", "terrain.types=[rough_slope]"}), 2, 1, 1);
+  EXPECT_EQ(env.privileged_dim(), DomainParams::kDim + kStateDim + 1);
+  EXPECT_EQ(env.privileged_dim(), 23);
+}
 
 TEST(VecEnv, NothingLeaksBetweenEnvs) {
   // Env 0 of a batch steps right after env N-1 on the same model copy; its trajectory must

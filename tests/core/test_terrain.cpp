@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "ftquad/common/error.h"
@@ -103,6 +104,32 @@ TEST(Terrain, HeightMapIsRelativeToTheBaseAndFollowsYaw) {
   EXPECT_NEAR(facing_x[7 * 10 + 5], 1.0 - t.height(c[0] + 2.0 + 0.05, c[1] + 0.05), 1e-5);
   // Facing +y the slope runs across: along the pattern's y the points now go up the slope.
   EXPECT_NE(facing_x, facing_y);
+}
+
+// terrain.height_map flat: every point reads the ground under the base, as a flat floor at
+// that height would; none: no points at all; anything else is named.
+TEST(Terrain, TheFlatHeightMapReadsTheGroundUnderTheBaseAtEveryPoint) {
+  const std::vector<std::string> slope = {"terrain.types=[smooth_slope]", "terrain.levels=1"};
+  auto with = [&](const std::string& set) {
+    std::vector<std::string> sets = slope;
+    sets.push_back(set);
+    return terrain_spec(sets);
+  };
+  const Terrain sampled(with("terrain.height_map=sampled")), flat(with("terrain.height_map=flat"));
+  const auto c = sampled.tile_center(0, 0);
+  const double x = c[0] + 2.0, y = c[1] + 0.3;
+  std::vector<float> seen(140), flattened(140);
+  sampled.sample_heights(x, y, 0.4, 1.0, seen.data());
+  flat.sample_heights(x, y, 0.4, 1.0, flattened.data());
+  EXPECT_NE(*std::min_element(seen.begin(), seen.end()), *std::max_element(seen.begin(), seen.end()));
+  for (float v : flattened) EXPECT_NEAR(v, 1.0 - sampled.height(x, y), 1e-5);
+  EXPECT_EQ(with("terrain.height_map=none").num_points(), 0);
+  try {
+    with("terrain.height_map=blurred");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("'blurred'"), std::string::npos) << e.what();
+  }
 }
 
 // Evaluation lanes: each (level, type) a block of tiles along +x and across, its middle

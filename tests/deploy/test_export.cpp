@@ -226,6 +226,7 @@ TEST(Export, StoresWhatDeploymentNeeds) {
   EXPECT_EQ(d.history, 50);
   EXPECT_DOUBLE_EQ(d.obs.scale_qdot, 0.05);
   for (int j = 0; j < kNumJoints; ++j) EXPECT_LT(d.joint_lower[j], d.joint_upper[j]);
+  EXPECT_EQ(d.trained_mujoco, rl::load_policy(test::source_path(test::kShippedPolicy)).mujoco);
 }
 
 // A command policy's export says it takes a command and where (o_t[42:45]), runs on

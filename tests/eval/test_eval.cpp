@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <tuple>
@@ -165,6 +166,79 @@ TEST(Protocols, AStandingRobotSurvivesButDoesNotWalkAndAWalkingOneDoesBoth) {
   EXPECT_GT(walking["distance_after_m"].get<double>(), 1.2);  // about 0.5 m/s for 4 s
   ASSERT_EQ(walking["per_robot"]["level_at_failure"].size(), 6u);
   for (const auto& level : walking["per_robot"]["level_at_failure"]) EXPECT_GE(level.get<int>(), 0);
+}
+
+// The latent study on standing robots whose estimate is made by hand: it sits 0.5 from z in
+// every dimension and, with `sees`, holds each failure from 0.3 s after the failure shows in
+// the privileged input (its 16th step), else never.
+eval::EvaluatedAgent hand_made_latents(bool sees, int* wrong_flags) {
+  eval::EvaluatedAgent a = constant_agent(0);
+  auto shown = std::make_shared<std::vector<int>>();
+  a.latents = [sees, wrong_flags, shown](const VecEnv& env, const std::vector<int>& flags, rl::Latents& out) {
+    const int n = env.num_envs();
+    out.dim = 8;
+    out.z.assign(n * 8, 1.0f);
+    out.z_hat.assign(n * 8, 0.5f);
+    out.failure.assign(n, 0.0f);
+    shown->resize(n);
+    for (int i = 0; i < n; ++i) {
+      const FailureState& f = env.failures(i);
+      *wrong_flags += flags[i] != f.events[0].joint + 1;
+      (*shown)[i] = f.flag > 0 ? (*shown)[i] + 1 : 0;
+      if (sees && (*shown)[i] >= 16) out.failure[i] = 1.0f;
+    }
+  };
+  return a;
+}
+
+TEST(Protocols, TheLatentStudyTimesTheDetectionAndSplitsTheErrorAtTheFailure) {
+  eval::ProtocolOptions o;
+  o.protocol = eval::Protocol::kLatent;
+  o.terrains = {"flat"};
+  o.instances = 6;
+  o.survival = short_window(2.0);
+  int wrong_flags = 0;
+  const eval::EvaluatedAgent seeing = hand_made_latents(true, &wrong_flags),
+                             blind = hand_made_latents(false, &wrong_flags);
+  Config cfg = seeing.config;
+  cfg.set("failure.time=[0.5, 1.0]");
+  const nlohmann::json j = eval::run_protocol(seeing, "", cfg, o);
+  EXPECT_EQ(wrong_flags, 0) << "each env's coordinate is asked along its own failed joint";
+  const nlohmann::json& all = j["terrains"]["all"];
+  EXPECT_EQ(all["robots"], 6);
+  EXPECT_DOUBLE_EQ(all["detected"].get<double>(), 1.0);
+  // 15 steps after the flag first shows, which is at the first control step that begins after
+  // the failure fired (within a step of the failure time, 0.02 s).
+  for (const char* q : {"q25", "median", "q75"}) {
+    EXPECT_GE(all["latency_s"][q].get<double>(), 0.30 - 1e-9) << q;
+    EXPECT_LE(all["latency_s"][q].get<double>(), 0.34 + 1e-9) << q;
+  }
+  for (const char* part : {"z_error_before", "z_error_after"}) {
+    ASSERT_EQ(all[part].size(), 8u);
+    for (const auto& e : all[part]) EXPECT_DOUBLE_EQ(e.get<double>(), 0.25) << part;
+  }
+  // The coordinate's median over the robots: 0 half a second before the failure, 1 a second after.
+  const auto& t = j["trace_t"];
+  auto median_at = [&](double at) {
+    for (size_t b = 0; b < t.size(); ++b)
+      if (std::abs(t[b].get<double>() - at) < 1e-9) return all["failure_coordinate"]["median"][b].get<double>();
+    ADD_FAILURE() << "no bin at " << at;
+    return -1.0;
+  };
+  EXPECT_EQ(median_at(-0.5), 0.0);
+  EXPECT_EQ(median_at(1.0), 1.0);
+  int robots = 0;
+  for (const auto& [joint, row] : j["joints"].items()) robots += row["robots"].get<int>();
+  EXPECT_EQ(robots, 6);
+  EXPECT_EQ(j["example"]["t"].size(), j["example"]["z_hat"].size());
+  ASSERT_EQ(j["per_robot"]["latency_s"].size(), 6u);
+  for (const auto& latency : j["per_robot"]["latency_s"]) EXPECT_NEAR(latency.get<double>(), 0.32, 0.02 + 1e-9);
+  EXPECT_EQ(j["per_robot"]["joint"].size(), 6u);
+
+  const nlohmann::json missed = eval::run_protocol(blind, "", cfg, o)["terrains"]["all"];
+  EXPECT_DOUBLE_EQ(missed["detected"].get<double>(), 0.0);
+  EXPECT_TRUE(missed["latency_s"]["median"].is_null()) << "no robot detected: no finite latency";
+  EXPECT_THROW(eval::run_protocol(constant_agent(0), "", cfg, o), InputError) << "an agent without latents";
 }
 
 TEST(Episodes, ARobotThatStandsIsCountedFromTheFailureToTheEndOfItsWindow) {
@@ -711,6 +785,29 @@ TEST(Report, AResultReadsBackAsWrittenAndVersionOneBudgetsReadAsFrames) {
       EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
     }
   }
+}
+
+// Each result names the MuJoCo that evaluated it and the one its agent trained under (a file
+// from before says neither: 2.2.2), and the report says whether its results share one.
+TEST(Report, ResultsNameTheirMuJoCoAndTheReportSaysWhenTheyMixVersions) {
+  const auto policy = constant_agent(0);
+  eval::ProtocolOptions o;
+  o.instances = 2;
+  o.survival = short_window(0.2);
+  EXPECT_EQ(eval::run_protocol(policy, "x.pt", policy.config, o).at("mujoco"), mujoco_version());
+  const nlohmann::json older = return_result("teacher", "", "4M", 10);
+  EXPECT_EQ(eval::ResultHeader::from_json(older).mujoco, "2.2.2");
+  EXPECT_EQ(eval::ResultHeader::from_json(older).agent.trained_mujoco, "2.2.2");
+  eval::ReportInputs in;
+  in.results = {older, return_result("jt", "cnn", "4M", 9)};
+  EXPECT_NE(eval::make_report(in, "t", "").markdown.find("every result here was evaluated under MuJoCo 2.2.2"),
+            std::string::npos);
+  in.results[1]["mujoco"] = "4.1.0";
+  const std::string mixed = eval::make_report(in, "t", "").markdown;
+  EXPECT_NE(
+      mixed.find("these results mix MuJoCo versions (evaluated under 2.2.2 (1), 4.1.0 (1); trained under 2.2.2 (2))"),
+      std::string::npos)
+      << mixed;
 }
 
 TEST(Report, RejectsWhatIsNotAProtocolResult) {

@@ -17,6 +17,7 @@
 #include "ftquad/rl/checkpoint/checkpoint.h"
 #include "ftquad/rl/runner/curriculum.h"
 #include "ftquad/rl/runner/metrics.h"
+#include "ftquad/rl/runner/policy_actor.h"
 #include "ftquad/rl/runner/schedule.h"
 #include "ftquad/rl/runner/trainer.h"
 #include "helpers.h"
@@ -515,10 +516,14 @@ TEST(Trainer, UnstablePhysicsEndsEpisodesAndTrainingGoesOnCountingItInItsMetrics
   EXPECT_GT(faults, 0);
 }
 
-TEST(Trainer, SeparateSupervisedPhase2TrainsPhiAloneAndItsLossFalls) {
+// Phase 2 learns on the student's rollouts (RMA's) or, with train.ss.rollouts teacher, on the
+// teacher's (behaviour cloning): either way phi alone moves and its loss falls.
+class SeparateSupervisedPhase2 : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(SeparateSupervisedPhase2, TrainsPhiAloneAndItsLossFalls) {
   test::ScratchDir dir;
-  const Config cfg =
-      small_train_config({"train.method=ss", "train.ss.phase1_frames=0", "train.ss.phase2_frames=100000"});
+  const Config cfg = small_train_config({"train.method=ss", "train.ss.phase1_frames=0", "train.ss.phase2_frames=100000",
+                                         "train.ss.rollouts=" + GetParam()});
   rl::Trainer trainer(cfg, (dir.path / "run").string(), false);
   Agent agent = trainer.agent();
   const auto mu = clone_parameters(*agent->mu), pi = clone_parameters(*agent->pi);
@@ -539,7 +544,16 @@ TEST(Trainer, SeparateSupervisedPhase2TrainsPhiAloneAndItsLossFalls) {
   EXPECT_TRUE(same_parameters(*agent->mu, mu));
   EXPECT_TRUE(same_parameters(*agent->pi, pi));
   EXPECT_TRUE(torch::equal(agent->obs_norm->mean, norm));
+  // Who drove the rollouts: the deployable student's action, or its teacher's.
+  rl::AdaptorRegression regression(agent, {16, 1, 1, rl::MinibatchBy::kEnv, 1e-3, GetParam() == "teacher"});
+  regression.init_storage(env.num_envs());
+  const auto obs = rl::obs_tensor(env).clone();
+  torch::NoGradGuard no_grad;
+  const auto acted = regression.act({obs, priv, hist, nullptr});
+  EXPECT_TRUE(torch::allclose(acted, agent->act(obs, hist, priv, GetParam() == "student")));
 }
+
+INSTANTIATE_TEST_SUITE_P(Rollouts, SeparateSupervisedPhase2, ::testing::Values("student", "teacher"));
 
 TEST(Trainer, CheckpointsAndPolicyReproduceTheNetworksExactly) {
   test::ScratchDir dir;
@@ -665,6 +679,82 @@ TEST(Checkpoint, AnOlderFilesConfigReadsKeysAddedSinceAsItTrained) {
   rl::Trainer trainer(small_train_config({"reward.overspeed_slope=0.7"}), run, false);
   trainer.run(stop, 1);
   EXPECT_EQ(rl::stored_config(rl::newest_checkpoint(run)).num("reward.overspeed_slope"), 0.7);
+}
+
+// A [JT] checkpoint's latents: the probe's z is the latent its teacher acts on; the
+// student with the true failure acts as the student until the failure, and otherwise after.
+TEST(Latents, TheTrueFailureStudentActsAsTheStudentUntilTheFailure) {
+  test::ScratchDir dir;
+  const std::string run = (dir.path / "run").string();
+  std::atomic<bool> stop{false};
+  {
+    rl::Trainer trainer(small_train_config({}), run, false);
+    trainer.run(stop, 1);
+  }
+  rl::LoadedPolicy student = rl::load_policy(rl::newest_checkpoint(run)), teacher = student;
+  teacher.student = false;
+  EnvSpec spec = EnvSpec::from_config(student.config);
+  spec.failure.enabled = true;
+  spec.failure.schedule = {{2, FailureKind::kLock, 0.1, 0.0}};  // FR_calf at 0.1 s
+  VecEnv env(spec, 3, 1, 5);
+  const Actor as_student = rl::policy_actor(student), as_teacher = rl::policy_actor(teacher),
+              with_truth = rl::true_failure_actor(student);
+  const rl::LatentProbe probe = rl::latent_probe(student);
+  std::vector<float> a(3 * kNumJoints), b(3 * kNumJoints), c(3 * kNumJoints);
+  rl::Latents latents;
+  torch::NoGradGuard no_grad;
+  for (int step = 0; step < 15; ++step) {
+    as_student(env, a.data());
+    with_truth(env, b.data());
+    const bool failed = env.failures(0).flag > 0;
+    if (failed) EXPECT_NE(a, b) << "step " << step;
+    else EXPECT_EQ(a, b) << "step " << step;
+    probe(env, {3, 3, 3}, latents);
+    as_teacher(env, c.data());
+    const auto z = torch::from_blob(latents.z.data(), {3, latents.dim}).clone();
+    const auto pi_z = student.agent->action_mean(student.agent->obs_norm->forward(rl::obs_tensor(env)), z);
+    EXPECT_TRUE(torch::allclose(pi_z, torch::from_blob(c.data(), {3, kNumJoints}), 1e-5, 1e-6)) << "step " << step;
+    env.step(a.data());
+  }
+  EXPECT_GT(env.failures(0).flag, 0) << "the failure fired";
+  EXPECT_THROW(rl::latent_probe(rl::load_policy(run + "/policy.pt")), InputError) << "a policy.pt holds no mu";
+}
+
+// On terrain MuJoCo's versions step the same model differently: every file says which one
+// trained it, a file from before the version was recorded came from 2.2.2 (and its libccd
+// collider), and a run is not resumed under another version.
+TEST(Checkpoint, EveryFileNamesTheMuJoCoItTrainedUnderAndARunKeepsIt) {
+  const std::string older = test::source_path("results/failure_jt_cnn/rma_reward_1_5m/policy.pt");
+  EXPECT_EQ(read_file(older).find("mujoco"), std::string::npos) << "the file is no longer older";
+  EXPECT_EQ(rl::load_policy(older).mujoco, "2.2.2");
+  EXPECT_FALSE(rl::load_policy(older).config.boolean("env.nativeccd"));
+  test::ScratchDir dir;
+  const std::string run = (dir.path / "run").string();
+  const Config cfg = small_train_config({});
+  std::atomic<bool> stop{false};
+  {
+    rl::Trainer trainer(cfg, run, false);
+    trainer.run(stop, 1);
+  }
+  const std::string checkpoint = rl::newest_checkpoint(run);
+  EXPECT_EQ(rl::load_policy(run + "/policy.pt").mujoco, mujoco_version());
+  EXPECT_EQ(rl::load_policy(checkpoint).mujoco, mujoco_version());
+  EXPECT_EQ(nlohmann::json::parse(read_file(run + "/build.json"))["mujoco"], mujoco_version());
+  EXPECT_TRUE(rl::load_policy(checkpoint).config.boolean("env.nativeccd")) << "a new file keeps its collider";
+
+  Agent agent(rl::NetSpec::from_config(cfg, EnvSpec::from_config(cfg)));
+  torch::optim::Adam optimizer(agent->parameters()), adaptor_optimizer(agent->adaptor_parameters());
+  rl::TrainState state = rl::load_checkpoint(checkpoint, agent, optimizer, adaptor_optimizer);
+  EXPECT_EQ(state.mujoco, mujoco_version());
+  state.mujoco = "1.0.0";
+  rl::save_checkpoint(checkpoint, agent, optimizer, adaptor_optimizer, state, rl::stored_config(checkpoint).dump());
+  EXPECT_EQ(rl::load_policy(checkpoint).mujoco, "1.0.0");
+  try {
+    rl::Trainer(cfg, run, true);
+    ADD_FAILURE() << "resumed under another MuJoCo";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("trained under MuJoCo 1.0.0"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Trainer, BadCheckpointsAndResumesFailWithAClearMessage) {

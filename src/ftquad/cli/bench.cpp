@@ -39,7 +39,8 @@ void run(const BenchEnvOptions& o) {
                             {"ratio", r.ratio()},
                             {"threads", r.threads},
                             {"envs", r.envs},
-                            {"terrain", o.terrains}};
+                            {"terrain", o.terrains},
+                            {"mujoco", mujoco_version()}};
   if (o.json) {
     std::cout << j.dump(2) << "\n";
   } else {

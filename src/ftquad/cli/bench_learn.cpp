@@ -238,6 +238,7 @@ void run(const BenchLearnOptions& o) {
   const double env_rate = s.frames / s.env_s, act_rate = s.frames / s.act_s, update_rate = s.samples / s.update_s;
   j["config"] = o.config.file.empty() ? "configs/train/failure_jt_cnn.yaml" : o.config.file;
   j["terrain"] = student.strs("terrain.types");
+  j["mujoco"] = mujoco_version();
   j["iterations"] = o.iterations;
   j["epochs"] = ppo.epochs;
   j["env_steps_per_s"] = env_rate;

@@ -11,6 +11,7 @@
 #include "ftquad/eval/agent_loader.h"
 #include "ftquad/eval/protocols.h"
 #include "ftquad/rl/runner/evaluate.h"
+#include "ftquad/rl/runner/policy_actor.h"
 #include "ftquad/terrain/terrain.h"
 
 namespace ftquad::cli {
@@ -23,7 +24,7 @@ struct EvalCliOptions {
   rl::EvalOptions eval;
   eval::ProtocolOptions protocol_options;
   int threads = 0;
-  bool teacher = false, standing = false;
+  bool teacher = false, standing = false, true_failure = false;
 };
 
 nlohmann::json basic(const rl::LoadedPolicy& policy, Config cfg, const EvalCliOptions& o, int threads) {
@@ -42,7 +43,9 @@ nlohmann::json basic(const rl::LoadedPolicy& policy, Config cfg, const EvalCliOp
           {"mean_return", r.mean_return},
           {"forward_velocity", r.forward_velocity},
           {"survival", r.survival},
-          {"episode_length_s", r.episode_length_s}};
+          {"episode_length_s", r.episode_length_s},
+          {"mujoco", mujoco_version()},
+          {"trained_mujoco", policy.mujoco}};
 }
 
 nlohmann::json protocol(const eval::EvaluatedAgent& agent, const Config& cfg, const EvalCliOptions& o, int threads) {
@@ -70,8 +73,10 @@ void print_summary(const nlohmann::json& j) {
     std::cout << "  " << name << ":";
     for (const char* key : {"mean_return", "normalized_return", "velocity_before", "velocity_after", "walking_avg",
                             "walking_p25", "walking_p50", "survival_avg", "survival_p25", "survival_p50",
-                            "distance_after_m", "still_walking_fraction", "heading_drift_deg"})
+                            "distance_after_m", "still_walking_fraction", "heading_drift_deg", "detected"})
       if (row.contains(key)) std::cout << " " << key << " " << row[key].get<double>();
+    if (row.contains("latency_s") && row["latency_s"].is_object())  // the latent protocol's
+      std::cout << " latency_median_s " << row["latency_s"]["median"].dump();
     for (const char* part : {"before", "after"})  // the tracking protocol's errors
       if (row.contains(part) && row[part].is_object())
         for (const auto& [key, value] : row[part].items())
@@ -109,7 +114,15 @@ void run(const EvalCliOptions& o) {
   } else {
     const rl::LoadedPolicy policy = load(o);
     const Config cfg = o.config.load_over(policy.config);
-    j = o.protocol.empty() ? basic(policy, cfg, o, threads) : protocol(eval::agent_of(policy), cfg, o, threads);
+    eval::EvaluatedAgent agent = eval::agent_of(policy);
+    EvalCliOptions options = o;
+    if (o.true_failure) {
+      agent.act = rl::true_failure_actor(policy);
+      if (options.protocol_options.label.empty())
+        options.protocol_options.label = eval::default_label(agent) + " with the true failure";
+    }
+    j = o.protocol.empty() ? basic(policy, cfg, o, threads) : protocol(agent, cfg, options, threads);
+    if (o.true_failure) j["latent"] = "true_failure";
   }
   write_file_atomic(o.out, j.dump(2) + "\n");
   print_summary(j);
@@ -138,7 +151,10 @@ void add_eval(CLI::App& app) {
       ->check(CLI::IsMember({"on", "off"}));
   // The protocols.
   auto& p = o->protocol_options;
-  cmd->add_option("--protocol", o->protocol, "survival | return | multi | lock_modes | tracking");
+  cmd->add_option("--protocol", o->protocol, "survival | return | multi | lock_modes | tracking | latent");
+  cmd->add_flag("--true-failure", o->true_failure,
+                "protocols: the student acting on z_hat with its failure component from the truth (a [JT] or [SS] "
+                "training checkpoint; docs/results/gap.md)");
   cmd->add_option("--terrains", o->terrains, "terrain types the robots spawn on, evenly over types and levels")
       ->delimiter(',');
   cmd->add_option("--instances", p.instances, "episodes per terrain (lock_modes: per terrain and row)");
@@ -157,6 +173,9 @@ void add_eval(CLI::App& app) {
   cmd->callback([o] {
     if (o->checkpoint.empty() == !o->standing) throw InputError("give either --checkpoint or --standing");
     if (o->standing && o->protocol.empty()) throw InputError("--standing runs a protocol: give --protocol");
+    if (!o->protocol.empty()) o->protocol_options.survival.check();  // one message, before any file is read
+    if (o->true_failure && (o->protocol.empty() || o->teacher))
+      throw InputError("--true-failure is the student's, in a protocol: give --protocol, not --teacher");
     if (!o->protocol.empty() && (!o->terrain.empty() || !o->failures.empty()))
       throw InputError("--terrain and --failures are for the plain evaluation; protocols take --terrains");
     run(*o);

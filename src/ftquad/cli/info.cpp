@@ -22,6 +22,7 @@ void add_info(CLI::App& app) {
     const Terrain terrain(spec.terrain);
     const Scene scene(spec.robot, terrain, spec.task.physics_dt);  // validates the model against the config
     nlohmann::json j = describe_env(spec);
+    j["mujoco"] = mujoco_version();
     // How each joint is driven, as the model has it and as ftquad drives it (Scene made it so).
     char error[1024] = "";
     mjModel* bare = mj_loadXML(spec.robot.model.c_str(), nullptr, error, sizeof error);

@@ -19,6 +19,7 @@ struct DeployInfo {
   double max_tilt_deg = 0;                                      // the training termination tilt
   ObsSpec obs;                                                  // scales, the angular velocity's use (no noise)
   CommandSpec commands;  // enabled: o_t holds a command (task.commands), in these trained ranges
+  std::string trained_mujoco = kMujocoUnrecorded;  // the physics it trained under (an export from before: 2.2.2)
 
   int obs_dim() const { return ftquad::obs_dim(commands, obs); }
 };

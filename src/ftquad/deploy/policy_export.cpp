@@ -131,7 +131,8 @@ nlohmann::json metadata(const DeployInfo& d) {
           {"max_tilt_deg", d.max_tilt_deg},
           {"obs_layout", groups},
           {"obs_sizes", sizes},
-          {"obs_scales", scales}};
+          {"obs_scales", scales},
+          {"trained_mujoco", d.trained_mujoco}};
 }
 
 void add_info(torch::jit::Module& m, const DeployInfo& d) {
@@ -165,6 +166,7 @@ DeployInfo read_info(const torch::jit::Module& m) {
   d.control_dt = m.attr("control_dt").toDouble();
   d.history = static_cast<int>(m.attr("history").toInt());
   d.max_tilt_deg = m.attr("max_tilt_deg").toDouble();
+  if (m.hasattr("trained_mujoco")) d.trained_mujoco = m.attr("trained_mujoco").toStringRef();
   // Exports from before commands have no takes_command: they take none.
   d.commands.enabled = m.hasattr("takes_command") && m.attr("takes_command").toInt() == 1;
   if (d.commands.enabled) {
@@ -244,7 +246,9 @@ torch::jit::Module build_module(const rl::LoadedPolicy& policy) {
   }
   add_tensors(m, "phi", *agent.phi);
   add_tensors(m, "pi", *agent.pi);
-  add_info(m, deploy_info(policy.config));
+  DeployInfo info = deploy_info(policy.config);
+  info.trained_mujoco = policy.mujoco;
+  add_info(m, info);
   m.register_attribute("arch", c10::StringType::get(), s.describe());
   m.register_attribute("graph", c10::StringType::get(), graph_json(student_graph(s)).dump());
   m.define(forward_source(s));

@@ -29,6 +29,7 @@ int TaskSpec::max_episode_steps() const { return static_cast<int>(std::lround(ep
 TaskSpec TaskSpec::from_config(const Config& cfg) {
   TaskSpec s;
   cfg.read("env", {{"physics_dt", s.physics_dt},
+                   {"nativeccd", s.nativeccd},
                    {"decimation", s.decimation},
                    {"episode_length_s", s.episode_length_s},
                    {"history", s.history},

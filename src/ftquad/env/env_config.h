@@ -39,6 +39,7 @@ inline int privileged_dim(int height_points, const CommandSpec& c) {
 
 struct TaskSpec {
   double physics_dt{};
+  bool nativeccd = true;  // MuJoCo 3+'s convex collider (env.nativeccd); 2.2.2 has libccd's alone
   int decimation{};
   double episode_length_s{};
   int history{};  // H

@@ -245,7 +245,7 @@ SceneFile scene_file(const Terrain& terrain) {
   return f;
 }
 
-Scene::Scene(const RobotSpec& robot, const Terrain& terrain, double physics_dt) {
+Scene::Scene(const RobotSpec& robot, const Terrain& terrain, double physics_dt, bool nativeccd) {
   if (!fs::exists(robot.model))
     throw InputError("robot model '" + robot.model + "' (config key 'robot.model') does not exist");
   RobotSpec resolved = robot;  // feet as the compiled model names them
@@ -273,6 +273,11 @@ Scene::Scene(const RobotSpec& robot, const Terrain& terrain, double physics_dt) 
                   << "; made a torque motor (gain 1, no bias, gear 1), as ftquad's PD writes torques\n";
   }
   model_->opt.timestep = physics_dt;
+#if mjVERSION_HEADER >= 300
+  if (!nativeccd) model_->opt.disableflags |= mjDSBL_NATIVECCD;
+#else
+  (void)nativeccd;
+#endif
   if (!terrain.is_flat()) {
     const auto& h = terrain.heights();
     float* data = model_->hfield_data + model_->hfield_adr[0];

@@ -35,7 +35,8 @@ class Scene {
  public:
   // Throws InputError for a missing or malformed model and for parts the robot config names
   // but the model lacks.
-  Scene(const RobotSpec& robot, const Terrain& terrain, double physics_dt);
+  // nativeccd false: MuJoCo 3+ collides with libccd, as 2.2.2 does (which has nothing else).
+  Scene(const RobotSpec& robot, const Terrain& terrain, double physics_dt, bool nativeccd = true);
 
   const mjModel* model() const { return model_.get(); }
   const RobotIndex& robot() const { return index_; }

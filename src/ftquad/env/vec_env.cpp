@@ -45,7 +45,7 @@ VecEnv::VecEnv(const EnvSpec& spec, int num_envs, int threads, unsigned long see
       num_envs_(num_envs),
       privileged_dim_(::ftquad::privileged_dim(spec.terrain.num_points(), spec.task.commands)),
       terrain_(spec.terrain),
-      scene_(spec.robot, terrain_, spec.task.physics_dt),
+      scene_(spec.robot, terrain_, spec.task.physics_dt, spec.task.nativeccd),
       baseline_(scene_.model(), scene_.robot()),
       pool_(threads),
       obs_dim_(::ftquad::obs_dim(spec.task.commands, spec.obs)),

@@ -49,6 +49,7 @@ AgentInfo describe_agent(const EvaluatedAgent& agent, const std::string& checkpo
   a.frames = s.method == rl::Method::kSeparateSupervised ? s.ss_phase1 : s.frames;
   if (s.method == rl::Method::kSeparateSupervised) a.phase2_frames = s.ss_phase2;
   a.trained_frames = agent.trained_frames;
+  a.trained_mujoco = agent.trained_mujoco;
   return a;
 }
 

@@ -8,15 +8,18 @@
 #include "ftquad/common/config.h"
 #include "ftquad/env/episodes.h"
 #include "ftquad/eval/result.h"
+#include "ftquad/rl/runner/latents.h"
 
 namespace ftquad::eval {
 
 struct EvaluatedAgent {
   Actor act;
   Actor teacher;               // a student's own teacher (mu + pi), for Table I's ratio; empty: none
+  rl::LatentProbe latents;     // a student's z, z_hat and failure coordinate (rl/runner/latents.h); empty: none
   bool student = false;        // acts on z_hat (else on the teacher's z)
   bool standing = false;       // the standing controller, nothing trained
   int64_t trained_frames = 0;  // a training checkpoint's frames so far (0: a policy.pt)
+  std::string trained_mujoco;  // the MuJoCo it trained under ("": the standing controller)
   Config config;               // its training config (the standing controller's: its env)
 };
 

@@ -14,8 +14,10 @@ EvaluatedAgent agent_of(const rl::LoadedPolicy& policy) {
     teacher.student = false;
     a.teacher = rl::policy_actor(teacher);
   }
+  if (policy.student && policy.has_teacher) a.latents = rl::latent_probe(policy);
   a.student = policy.student;
   a.trained_frames = policy.trained_frames;
+  a.trained_mujoco = policy.mujoco;
   a.config = policy.config;
   return a;
 }

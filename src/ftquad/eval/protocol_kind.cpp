@@ -8,17 +8,15 @@
 namespace ftquad::eval {
 
 namespace {
-constexpr std::pair<Protocol, const char*> kProtocolNames[] = {{Protocol::kSurvival, "survival"},
-                                                               {Protocol::kReturn, "return"},
-                                                               {Protocol::kMulti, "multi"},
-                                                               {Protocol::kLockModes, "lock_modes"},
-                                                               {Protocol::kTracking, "tracking"}};
+constexpr std::pair<Protocol, const char*> kProtocolNames[] = {
+    {Protocol::kSurvival, "survival"},    {Protocol::kReturn, "return"},     {Protocol::kMulti, "multi"},
+    {Protocol::kLockModes, "lock_modes"}, {Protocol::kTracking, "tracking"}, {Protocol::kLatent, "latent"}};
 }  // namespace
 
 Protocol parse_protocol(const std::string& text) {
   for (const auto& [p, name] : kProtocolNames)
     if (text == name) return p;
-  throw InputError("unknown protocol '" + text + "' (survival, return, multi, lock_modes, tracking)");
+  throw InputError("unknown protocol '" + text + "' (survival, return, multi, lock_modes, tracking, latent)");
 }
 
 const char* protocol_name(Protocol p) {

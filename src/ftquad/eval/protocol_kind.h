@@ -7,8 +7,8 @@ namespace ftquad::eval {
 
 // The protocols, one name each. Their text (--protocol, a result's "protocol") is read and
 // written by parse_protocol and protocol_name alone.
-enum class Protocol { kSurvival, kReturn, kMulti, kLockModes, kTracking };
-Protocol parse_protocol(const std::string& text);  // InputError naming the five
-const char* protocol_name(Protocol p);             // survival, return, multi, lock_modes, tracking
+enum class Protocol { kSurvival, kReturn, kMulti, kLockModes, kTracking, kLatent };
+Protocol parse_protocol(const std::string& text);  // InputError naming the six
+const char* protocol_name(Protocol p);             // survival, return, multi, lock_modes, tracking, latent
 
 }  // namespace ftquad::eval

@@ -8,6 +8,7 @@
 #include "ftquad/common/error.h"
 #include "ftquad/common/rng.h"
 #include "ftquad/env/command.h"
+#include "ftquad/eval/latent_study.h"
 #include "ftquad/eval/stats.h"
 #include "ftquad/terrain/terrain.h"
 
@@ -166,10 +167,13 @@ nlohmann::json run_protocol(const EvaluatedAgent& agent, const std::string& chec
     hold->command = {spec.reward.target_velocity, 0, 0};
     hold->hold_heading = true;
   }
-  auto run = [&](std::vector<EpisodeSetup> setups, const Actor& act) {
+  auto held = [&](std::vector<EpisodeSetup> setups) {
     for (EpisodeSetup& s : setups)
       if (!s.command) s.command = hold;
-    return record_episodes(act, spec, setups, o.threads, o.seed, stats, observe);
+    return setups;
+  };
+  auto run = [&](std::vector<EpisodeSetup> setups, const Actor& act) {
+    return record_episodes(act, spec, held(std::move(setups)), o.threads, o.seed, stats, observe);
   };
   auto summary = [&](const Records& r, bool robots) {
     return survival_summary(r, spec.task.control_dt(), o.survival, robots);
@@ -185,6 +189,7 @@ nlohmann::json run_protocol(const EvaluatedAgent& agent, const std::string& chec
   header.trained_terrain_seed = trained_terrain_seed;
   header.instances = o.instances;
   header.study = o.study;
+  header.mujoco = mujoco_version();
   nlohmann::json j = header.to_json();
   j["lane_tiles"] = lane_tiles;
   j["lane_width"] = lane_width;
@@ -198,6 +203,10 @@ nlohmann::json run_protocol(const EvaluatedAgent& agent, const std::string& chec
     case Protocol::kSurvival:
       j["terrains"] = per_terrain(run(spread(columns, levels, o.instances, one_failure, window), agent.act), terrains,
                                   o.instances, summary);
+      break;
+    case Protocol::kLatent:  // the survival protocol's episodes
+      j.update(latent_study(agent, spec, held(spread(columns, levels, o.instances, one_failure, window)), terrains,
+                            o.instances, o.threads, o.seed, stats, observe));
       break;
     case Protocol::kMulti: {
       const Placement placement = parse_placement(o.placement);

@@ -11,6 +11,9 @@
 //   tracking:  a policy trained with task.commands: a grid of commands, one per robot, held
 //              for the episode; mean |error| of vx, vy and the yaw rate before and after
 //              one failure (--env failure) or over --after seconds without (--env base).
+//   latent:    the survival protocol's episodes with a student's z_hat read against its
+//              teacher's z: the error per latent dimension and the failure-detection latency
+//              (eval/latent_study.h).
 // With task.commands on, survival, multi and lock_modes ask every robot to walk forward at
 // reward.target_velocity holding its initial heading (the yaw rate from the heading error).
 // Everything random (spawn tiles, failures through the env's sampler, randomised dynamics)

@@ -1,11 +1,13 @@
 // The report's page: the tables as HTML and Markdown, the figures as inline SVG, the style
 // sheet (report.css) inlined, nothing to run and nothing fetched.
 #include <algorithm>
+#include <map>
 #include <sstream>
 
 #include "embedded/report_css.h"
 #include "ftquad/common/error.h"
 #include "ftquad/eval/report_parts.h"
+#include "ftquad/eval/result.h"
 #include "ftquad/eval/stats.h"
 #include "ftquad/eval/svg.h"
 
@@ -167,14 +169,39 @@ std::string style_sheet() {
   return css;
 }
 
+// Which MuJoCo ran the results and trained their agents: on terrain the versions step the
+// same model differently, so a figure is only compared with figures of its own version.
+std::string physics_line(const ReportInputs& in) {
+  std::map<std::string, int> evaluated, trained;
+  for (const json& r : in.results) {
+    const ResultHeader h = ResultHeader::from_json(r);
+    ++evaluated[h.mujoco];
+    if (!h.agent.trained_mujoco.empty()) ++trained[h.agent.trained_mujoco];
+  }
+  if (evaluated.empty()) return "";
+  auto counts = [](const std::map<std::string, int>& m) {
+    std::string s;
+    for (const auto& [version, n] : m) s += (s.empty() ? "" : ", ") + version + " (" + std::to_string(n) + ")";
+    return s;
+  };
+  if (evaluated.size() == 1 && trained.size() <= 1 &&
+      (trained.empty() || trained.begin()->first == evaluated.begin()->first))
+    return "Physics: every result here was evaluated under MuJoCo " + evaluated.begin()->first +
+           ", and every trained agent trained under it.";
+  return "Physics: these results mix MuJoCo versions (evaluated under " + counts(evaluated) + "; trained under " +
+         counts(trained) + "); compare a figure only with figures of its own version.";
+}
+
 }  // namespace
 
 Report render_report(const ReportInputs& in, const std::string& title, const std::string& preface) {
   Report r;
-  r.markdown = "# " + title + "\n\n" + (preface.empty() ? "" : preface + "\n\n");
+  const std::string physics = physics_line(in);
+  const std::string opening = preface + (preface.empty() || physics.empty() ? "" : "\n\n") + physics;
+  r.markdown = "# " + title + "\n\n" + (opening.empty() ? "" : opening + "\n\n");
   r.html = "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" + xml_escape(title) +
            "</title>\n<style>" + style_sheet() + "</style></head><body>\n<h1>" + xml_escape(title) + "</h1>\n" +
-           paragraphs(preface);
+           paragraphs(opening);
   for (const auto& t : report_tables(in)) {
     r.markdown += markdown_table(t);
     r.html += html_table(t);

@@ -63,7 +63,8 @@ json AgentInfo::to_json() const {
           {"frames", frames},
           {"phase2_frames", phase2_frames},
           {"trained_frames", trained_frames},
-          {"jt_return_share", jt_return_share}};
+          {"jt_return_share", jt_return_share},
+          {"trained_mujoco", trained_mujoco}};
 }
 
 AgentInfo AgentInfo::from_json(const json& j, int version) {
@@ -78,6 +79,8 @@ AgentInfo AgentInfo::from_json(const json& j, int version) {
   read(j, "train_seed", a.train_seed);
   read(j, "jt_ramp", a.jt_ramp);
   read(j, "jt_return_share", a.jt_return_share);
+  a.trained_mujoco = a.method == "standing" ? "" : kMujocoUnrecorded;
+  read(j, "trained_mujoco", a.trained_mujoco);
   if (version >= 2) {
     read(j, "frames", a.frames);
     read(j, "phase2_frames", a.phase2_frames);
@@ -100,7 +103,8 @@ json ResultHeader::to_json() const {
             {"seed", seed},
             {"terrain_seed", terrain_seed},
             {"trained_terrain_seed", trained_terrain_seed},
-            {"instances", instances}};
+            {"instances", instances},
+            {"mujoco", mujoco}};
   if (!study.empty()) j["study"] = study;
   return j;
 }
@@ -119,6 +123,7 @@ ResultHeader ResultHeader::from_json(const json& j) {
   read(j, "trained_terrain_seed", h.trained_terrain_seed);
   read(j, "instances", h.instances);
   read(j, "study", h.study);
+  read(j, "mujoco", h.mujoco);
   return h;
 }
 

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "ftquad/eval/protocol_kind.h"
+#include "ftquad/robot/robot.h"
 
 namespace ftquad::eval {
 
@@ -34,6 +35,7 @@ struct AgentInfo {
   // Frames the evaluated checkpoint had trained (0: unknown, a policy.pt): below the budget
   // for a checkpoint taken on the way (the report's series against B).
   int64_t trained_frames = 0;
+  std::string trained_mujoco = "";  // the MuJoCo it trained under ("": the standing controller)
 
   std::string budget_text() const;  // "4M", "2M+2M" ([SS]), "0" (standing)
   nlohmann::json to_json() const;
@@ -51,6 +53,8 @@ struct ResultHeader {
   long terrain_seed = 0, trained_terrain_seed = 0;
   int instances = 0;
   std::string study;  // "" (not written): the paper's tables; "budget": the series against B
+  // The MuJoCo that ran the evaluation; a file without it came from 2.2.2 (robot.h).
+  std::string mujoco = kMujocoUnrecorded;
 
   nlohmann::json to_json() const;
   static ResultHeader from_json(const nlohmann::json& j);

@@ -15,6 +15,13 @@ namespace ftquad {
 constexpr int kNumJoints = 12;  // FR, FL, RR, RL x (hip, thigh, calf)
 constexpr int kNumFeet = 4;     // FR, FL, RR, RL
 
+// The MuJoCo this build steps ("4.1.0", "2.2.2"), recorded in every run folder, checkpoint,
+// exported policy and result: on terrain the versions step the same model differently
+// (docs/performance.md), so no ratio may mix them.
+inline std::string mujoco_version() { return mj_versionString(); }
+// What a file written before the version was recorded came from: Debian's 2.2.2.
+constexpr const char* kMujocoUnrecorded = "2.2.2";
+
 struct RobotSpec {
   std::string model;                            // robot.model: MJCF or URDF path
   std::vector<std::string> joints;              // kNumJoints hinge joints, in the order above

@@ -51,6 +51,11 @@ TerrainSpec TerrainSpec::from_config(const Config& cfg) {
                        {"height_points.x", s.points_x},
                        {"height_points.y", s.points_y}});
   s.seed = static_cast<unsigned long>(seed);
+  const std::string height_map = cfg.str("terrain.height_map");
+  if (height_map == "flat") s.height_map = TerrainSpec::HeightMap::kFlat;
+  else if (height_map == "none") s.height_map = TerrainSpec::HeightMap::kNone, s.points_x.clear(), s.points_y.clear();
+  else if (height_map != "sampled")
+    throw InputError("config key 'terrain.height_map' is '" + height_map + "'; it takes sampled, flat or none");
   if (s.levels < 1) throw InputError("config key 'terrain.levels' must be at least 1");
   if (!(s.resolution > 0) || !(s.tile_size >= 4 * s.resolution))
     throw InputError(
@@ -138,9 +143,11 @@ double Terrain::height(double x, double y) const {
 
 void Terrain::sample_heights(double x, double y, double yaw, double base_z, float* out) const {
   const double c = std::cos(yaw), s = std::sin(yaw);
+  const bool flat = spec_.height_map == TerrainSpec::HeightMap::kFlat;
+  const double under = flat ? height(x, y) : 0;
   for (double px : spec_.points_x)
     for (double py : spec_.points_y)
-      *out++ = static_cast<float>(base_z - height(x + c * px - s * py, y + s * px + c * py));
+      *out++ = static_cast<float>(base_z - (flat ? under : height(x + c * px - s * py, y + s * px + c * py)));
 }
 
 }  // namespace ftquad

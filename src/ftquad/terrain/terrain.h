@@ -44,6 +44,10 @@ struct TerrainSpec {
   double stairs_min_step_height{};                  // m at level 0
   double stairs_max_step_height{};                  // m at the top level
   std::vector<double> points_x, points_y;           // height-map pattern in the base's yaw frame
+  // What the privileged input's height map reads (terrain.height_map): the terrain at the
+  // points; as if the ground were flat at its height under the base (what no student can
+  // see, taken away at evaluation); or nothing (no points: the blind teacher).
+  enum class HeightMap { kSampled, kFlat, kNone } height_map = HeightMap::kSampled;
 
   static TerrainSpec from_config(const Config& cfg);
   int num_points() const { return static_cast<int>(points_x.size() * points_y.size()); }

@@ -20,7 +20,7 @@ torch::Tensor AdaptorRegression::act(const StepInputs& in) {
   const auto hn = agent_->obs_norm(in.history);
   history_->record(step_, hn, in.restarted);
   z_target_[step_].copy_(agent_->z(agent_->priv_norm(in.priv)));
-  return agent_->action_mean(agent_->obs_norm(in.obs), agent_->z_hat(hn));
+  return agent_->action_mean(agent_->obs_norm(in.obs), spec_.teacher_drives ? z_target_[step_] : agent_->z_hat(hn));
 }
 
 UpdateStats AdaptorRegression::update() {

@@ -18,6 +18,9 @@ struct RegressionSpec {
   int steps_per_env = 24, epochs = 5, minibatches = 4;
   MinibatchBy minibatch_by = MinibatchBy::kEnv;
   double learning_rate = 1e-3;
+  // Who drives the rollouts phi learns on: the student (phi's own z_hat: RMA's, as DAgger
+  // does) or the teacher (mu's z: behaviour cloning on the states the teacher visits).
+  bool teacher_drives = false;
 };
 
 class AdaptorRegression : public Learner {

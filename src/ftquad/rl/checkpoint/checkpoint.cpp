@@ -2,6 +2,9 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <iostream>
+#include <mutex>
+#include <set>
 #include <sstream>
 
 #include "ftquad/common/error.h"
@@ -45,12 +48,13 @@ void open(torch::serialize::InputArchive& a, const std::string& path) {
 
 // Keys added since files first stored their config, each with the value under which a
 // config without it was trained: such a file is read with that value, so an older policy
-// is measured on the reward it learned (reward.overspeed_slope's default, 1, came later).
-const std::pair<const char*, const char*> kAddedKeys[] = {{"reward.overspeed_slope", "0"},
-                                                          {"obs.angular_velocity", "false"},
-                                                          {"reward.scales.joint_limits", "0"},
-                                                          {"reward.soft_joint_limit", "0.9"},
-                                                          {"train.jt.criterion.return_share", "0"}};
+// is measured on the reward it learned (reward.overspeed_slope's default, 1, came later), and
+// on the collider it learned on (2.2.2's libccd: env.nativeccd false).
+const std::pair<const char*, const char*> kAddedKeys[] = {
+    {"reward.overspeed_slope", "0"},          {"obs.angular_velocity", "false"},
+    {"reward.scales.joint_limits", "0"},      {"reward.soft_joint_limit", "0.9"},
+    {"train.jt.criterion.return_share", "0"}, {"terrain.height_map", "sampled"},
+    {"train.ss.rollouts", "student"},         {"env.nativeccd", "false"}};
 
 bool has_key(const YAML::Node& root, const std::string& dotted) {
   YAML::Node node;
@@ -93,8 +97,10 @@ void save_atomic(torch::serialize::OutputArchive& a, const std::string& path) {
     throw std::runtime_error("cannot rename '" + tmp + "' to '" + path + "'");
 }
 
-void write_meta(torch::serialize::OutputArchive& a, const char* format, Agent agent, const std::string& config_yaml) {
+void write_meta(torch::serialize::OutputArchive& a, const char* format, Agent agent, const std::string& config_yaml,
+                const std::string& mujoco) {
   a.write("format", c10::IValue(std::string(format)));
+  a.write("mujoco", c10::IValue(mujoco));
   a.write("arch", c10::IValue(agent->spec().describe()));
   a.write("config", c10::IValue(config_yaml));
 }
@@ -123,6 +129,20 @@ double read_double(torch::serialize::InputArchive& a, const std::string& key) {
   return t.item<double>();
 }
 
+// The MuJoCo the file was trained under; a file from another version than this build's is
+// said once a process, in one line: it loads, but its figures here are not its figures there.
+std::string trained_mujoco(torch::serialize::InputArchive& a, const std::string& path) {
+  c10::IValue v;
+  const std::string version = a.try_read("mujoco", v) && v.isString() ? v.toStringRef() : kMujocoUnrecorded;
+  static std::mutex mutex;
+  static std::set<std::string> said;
+  const std::lock_guard<std::mutex> lock(mutex);
+  if (version != mujoco_version() && said.insert(path).second)
+    std::cerr << "note: '" << path << "' was trained under MuJoCo " << version << "; this ftquad runs MuJoCo "
+              << mujoco_version() << "\n";
+  return version;
+}
+
 // Checkpoints written before the curriculum was saved hold none: those runs start at level 0.
 std::vector<int> read_terrain_levels(torch::serialize::InputArchive& a) {
   torch::Tensor t;
@@ -136,7 +156,7 @@ std::vector<int> read_terrain_levels(torch::serialize::InputArchive& a) {
 void save_checkpoint(const std::string& path, Agent agent, torch::optim::Adam& optimizer,
                      torch::optim::Adam& adaptor_optimizer, const TrainState& s, const std::string& config_yaml) {
   torch::serialize::OutputArchive a;
-  write_meta(a, kCheckpointFormat, agent, config_yaml);
+  write_meta(a, kCheckpointFormat, agent, config_yaml, s.mujoco.empty() ? mujoco_version() : s.mujoco);
   agent->save_parts(a, AgentImpl::all_parts());
   save_optimizer(a, "optimizer", optimizer);
   save_optimizer(a, "adaptor_optimizer", adaptor_optimizer);
@@ -164,6 +184,7 @@ TrainState load_checkpoint(const std::string& path, Agent& agent, torch::optim::
     throw InputError("checkpoint '" + path + "' holds networks (" + read_string(a, "arch", path) +
                      ") unlike the config's (" + agent->spec().describe() + ")");
   TrainState s;
+  s.mujoco = trained_mujoco(a, path);
   try {
     agent->load_parts(a, AgentImpl::all_parts());
     load_optimizer(a, "optimizer", optimizer);
@@ -193,6 +214,7 @@ TrainState load_teacher(const std::string& path, Agent& agent) {
   const Config cfg = read_config(a, path);
   if (method_of(cfg) != Method::kTeacher) throw InputError("'" + path + "' is not a teacher's ([T]) checkpoint");
   TrainState s;
+  s.mujoco = trained_mujoco(a, path);
   try {
     agent->load_parts(a, {"obs_norm", "priv_norm", "mu", "pi", "critic", "log_std"});
     s.iteration = read_int(a, "state/iteration");
@@ -209,7 +231,7 @@ TrainState load_teacher(const std::string& path, Agent& agent) {
 
 void save_policy(const std::string& path, Agent agent, bool student, const std::string& config_yaml) {
   torch::serialize::OutputArchive a;
-  write_meta(a, kPolicyFormat, agent, config_yaml);
+  write_meta(a, kPolicyFormat, agent, config_yaml, mujoco_version());
   a.write("deploy", c10::IValue(std::string(student ? "student" : "teacher")));
   agent->save_parts(a, deploy_parts(student));
   save_atomic(a, path);
@@ -227,6 +249,7 @@ LoadedPolicy load_policy(const std::string& path) {
   const std::string format = read_string(a, "format", path);
   LoadedPolicy p;
   p.agent = Agent(spec_of(a, path, p.config));
+  p.mujoco = trained_mujoco(a, path);
   if (format == kCheckpointFormat) {
     p.student = trains_student(method_of(p.config));
     p.has_teacher = true;

@@ -2,7 +2,8 @@
 // Checkpoints (everything a run needs to continue) and the deployable policy (policy.pt:
 // normalisers + student phi + pi, or mu + pi for a teacher). Both are LibTorch archives
 // written to a temporary file and renamed, so a crash never leaves half a file, and both
-// carry the architecture line and the resolved config they were trained with.
+// carry the architecture line, the resolved config they were trained with and the MuJoCo
+// version they were trained under.
 #include <torch/torch.h>
 
 #include <optional>
@@ -24,6 +25,7 @@ struct TrainState {
   int64_t curriculum_frames = -1;
   std::vector<int> terrain_levels;  // the curriculum's, one per env (empty: an older checkpoint)
   torch::Tensor rng;                // LibTorch's CPU generator
+  std::string mujoco;               // the MuJoCo it trained under ("": this build's)
 };
 
 void save_checkpoint(const std::string& path, Agent agent, torch::optim::Adam& optimizer,
@@ -45,6 +47,7 @@ struct LoadedPolicy {
   bool has_teacher = false;    // mu is loaded (training checkpoints and teachers' policies)
   int64_t trained_frames = 0;  // a training checkpoint's frames so far (0: a policy.pt)
   Config config;               // the training config
+  std::string mujoco;          // the MuJoCo it was trained under
 };
 LoadedPolicy load_policy(const std::string& path);
 // The file's training config (checkpoint or policy.pt).

@@ -45,6 +45,10 @@ TrainSpec TrainSpec::from_config(const Config& cfg) {
   s.frames = frames_key(cfg, "train.frames");
   s.ss_phase1 = frames_key(cfg, "train.ss.phase1_frames");
   s.ss_phase2 = frames_key(cfg, "train.ss.phase2_frames");
+  const std::string rollouts = cfg.str("train.ss.rollouts");
+  if (rollouts != "student" && rollouts != "teacher")
+    throw InputError("'train.ss.rollouts' is '" + rollouts + "'; it takes student or teacher");
+  s.ss_teacher_rollouts = rollouts == "teacher";
   if (s.checkpoint_every < 1) throw InputError("'train.checkpoint_every' must be at least 1");
   if (s.eval_every < 0 || s.eval_episodes < 1 || !(s.eval_seconds > 0))
     throw InputError("'train.eval' needs every >= 0, episodes >= 1 and seconds > 0");

@@ -28,6 +28,7 @@ struct TrainSpec {
   bool eval_failures{};
   double ss_learning_rate{};
   int ss_epochs{}, ss_minibatches{};
+  bool ss_teacher_rollouts{};  // train.ss.rollouts teacher: phase 2 on the teacher's states
 
   int64_t total_frames() const { return method == Method::kSeparateSupervised ? ss_phase1 + ss_phase2 : frames; }
   // The frames the penalty curriculum runs over: [SS]'s phase 1 (a teacher's training), else the budget.

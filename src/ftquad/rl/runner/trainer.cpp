@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 
 #include <ATen/CPUGeneratorImpl.h>
 
@@ -96,13 +97,18 @@ Trainer::Trainer(const Config& cfg, const std::string& run_dir, bool resume, con
   torch::set_num_threads(spec_.threads);
   agent_ = Agent(net);
   ppo_ = std::make_unique<Ppo>(agent_, ppo_spec_, dp_);
-  regression_ =
-      std::make_unique<AdaptorRegression>(agent_,
-                                          RegressionSpec{ppo_spec_.steps_per_env, spec_.ss_epochs, spec_.ss_minibatches,
-                                                         ppo_spec_.minibatch_by, spec_.ss_learning_rate},
-                                          dp_);
+  regression_ = std::make_unique<AdaptorRegression>(
+      agent_,
+      RegressionSpec{ppo_spec_.steps_per_env, spec_.ss_epochs, spec_.ss_minibatches, ppo_spec_.minibatch_by,
+                     spec_.ss_learning_rate, spec_.ss_teacher_rollouts},
+      dp_);
   if (resume) {
     state_ = load_checkpoint(checkpoint, agent_, ppo_->optimizer(), regression_->optimizer());
+    // One run, one physics: its curves and its policy would otherwise belong to neither.
+    if (state_.mujoco != mujoco_version())
+      throw InputError("run folder '" + run_dir + "' was trained under MuJoCo " + state_.mujoco +
+                       "; this ftquad runs MuJoCo " + mujoco_version() +
+                       ": resume it with a build of its version or start a new run");
     ppo_->set_learning_rate(state_.learning_rate);
     at::Generator generator = at::detail::getDefaultCPUGenerator();
     generator.set_state(state_.rng);  // rank 0's; the others reseed below
@@ -145,6 +151,8 @@ Trainer::Trainer(const Config& cfg, const std::string& run_dir, bool resume, con
   if (spec_.method == Method::kSeparateSupervised) regression_->init_storage(spec_.envs);
   if (dp_.leader()) {
     write_file_atomic((fs::path(run_dir) / "config.yaml").string(), config_yaml_);
+    write_file_atomic((fs::path(run_dir) / "build.json").string(),
+                      nlohmann::json{{"mujoco", mujoco_version()}}.dump(2) + "\n");
     log_ = std::make_unique<MetricsLog>(run_dir, resume ? state_.iteration : -1);
   }
 }

@@ -1,0 +1,269 @@
+#!/usr/bin/env python3
+"""The figures of docs/results/gap.md, the student's gap study, from its result files.
+
+    scripts/gap_reading.py [--svg DIR]   (run from the repository's root)
+
+Reads the 2026-12-17 rerun's results (docs/results/rerun/data/results) and the study's own
+(docs/results/gap/data/results: scripts/gap_study.sh and scripts/gap_train.sh write them),
+and prints the page's tables in Markdown. Every ratio is a return (return protocol, all
+terrains) over the mean of its env's three [T] B seeds, the teachers' mean taken as fixed,
+as the rerun's page divides; a cell gets Student's t 95 % interval over its three seeds,
+and a difference between two recipes Welch's (its degrees of freedom as they come, not
+floored). The detection latencies pool the robots of an env's three seeds. With --svg, also
+draws the failure coordinate around the failure and one robot's z and z_hat there into DIR.
+A missing result is named and its cell left "pending".
+"""
+import json
+import math
+import os
+import sys
+
+from intervals import mean, seed_interval, welch
+
+RERUN = "docs/results/rerun/data/results"
+GAP = "docs/results/gap/data/results"
+SEEDS = ("", "_seed2", "_seed3")
+ENVS = (("failure", "FailureEnv"), ("base", "BaseEnv"))
+missing = []
+
+
+def load(path):
+    if not os.path.exists(path):
+        missing.append(path)
+        return None
+    try:
+        with open(path) as f:
+            return json.load(f)
+    except ValueError as e:
+        print(f"{path}: not JSON ({e})", file=sys.stderr)
+        sys.exit(2)
+
+
+def seeds_of(folder, stem, key=("terrains", "all", "mean_return")):
+    out = []
+    for s in SEEDS:
+        j = load(f"{folder}/{stem.format(s=s)}.json")
+        if j is not None:
+            for k in key:
+                j = j[k]
+            out.append(j)
+    return out
+
+
+def cell(values, over):
+    if not values:
+        return "pending"
+    m, lo, hi = seed_interval([v / over for v in values])
+    seeds = f"{len(values)} seed" + ("s" if len(values) > 1 else "")
+    return f"{m:.3f} [{lo:.3f}, {hi:.3f}]" if lo is not None else f"{m:.3f} ({seeds})"
+
+
+def difference(a, b, over):
+    if len(a) < 2 or len(b) < 2:
+        return "pending"
+    d, lo, hi = welch([x / over for x in a], [x / over for x in b])
+    return f"{d:+.3f} [{lo:+.3f}, {hi:+.3f}]"
+
+
+def decomposition():
+    print("| env | [T] B | [T] B, flat height map | blind [T] B | [JT] CNN | [JT] CNN, true failure | "
+          "the [JT] checkpoint's own mu + pi |")
+    print("|---|---|---|---|---|---|---|")
+    rows = {}
+    for env, name in ENVS:
+        teacher = seeds_of(RERUN, env + "_teacher{s}.return")
+        if not teacher:
+            print(f"| {name} | pending |")
+            continue
+        over = mean(teacher)
+        jt_stem = env + "_jt_cnn_ramp_iterations_return0.1{s}.return"
+        r = {"teacher": teacher,
+             "flat": seeds_of(GAP, env + "_teacher{s}.flat_heights.return"),
+             "blind": seeds_of(GAP, env + "_teacher_blind{s}.return"),
+             "jt": seeds_of(RERUN, jt_stem),
+             "true": seeds_of(GAP, env + "_jt{s}.true_failure.return") if env == "failure" else [],
+             "own": seeds_of(RERUN, jt_stem, ("terrains", "all", "teacher_return"))}
+        rows[env] = (r, over)
+        true_cell = cell(r["true"], over) if env == "failure" else "= [JT] CNN (no failures)"
+        print(f"| {name} | {cell(r['teacher'], over)} | {cell(r['flat'], over)} | {cell(r['blind'], over)} | "
+              f"{cell(r['jt'], over)} | {true_cell} | {cell(r['own'], over)} |")
+    print()
+    print("| env | what the flat height map costs [T] B | failure detection: true failure - [JT] | "
+          "blind [T] B - [JT] (what the student's information allows and it does not reach) |")
+    print("|---|---|---|---|")
+    for env, name in ENVS:
+        if env not in rows:
+            continue
+        r, over = rows[env]
+        detection = difference(r["true"], r["jt"], over) if env == "failure" else "0 (no failures)"
+        print(f"| {name} | {difference(r['teacher'], r['flat'], over)} | {detection} | "
+              f"{difference(r['blind'], r['jt'], over)} |")
+
+
+def quartiles(values):
+    """Percentiles 25, 50, 75 with linear interpolation; undetected (inf) beyond every latency."""
+    v = sorted(values)
+    out = []
+    for p in (25, 50, 75):
+        k = (len(v) - 1) * p / 100
+        lo, hi = math.floor(k), math.ceil(k)
+        x = v[lo] + (v[hi] - v[lo]) * (k - lo) if math.isfinite(v[hi]) else (v[lo] if lo == k else math.inf)
+        out.append(x)
+    return out
+
+
+def fmt_latency(q):
+    return ", ".join("not reached" if not math.isfinite(x) else f"{x:.2f}" for x in q)
+
+
+def latencies():
+    print("| env | robots | detected (s >= 0.5) | latency quartiles, s (25 %, median, 75 %) | "
+          "by joint type: median latency, s (hip, thigh, calf) |")
+    print("|---|---|---|---|---|")
+    pooled = {}
+    for env, name in ENVS:
+        robots = []
+        for s in SEEDS:
+            j = load(f"{GAP}/{env}_jt{s}.latent.json")
+            if j is not None:
+                robots += [(math.inf if l is None else l, joint)
+                           for l, joint in zip(j["per_robot"]["latency_s"], j["per_robot"]["joint"])]
+        if not robots:
+            print(f"| {name} | pending |")
+            continue
+        pooled[env] = robots
+        detected = sum(math.isfinite(l) for l, _ in robots) / len(robots)
+        by_type = [fmt_latency(quartiles([l for l, joint in robots if joint.endswith(t)])[1:2])
+                   for t in ("hip", "thigh", "calf")]
+        print(f"| {name} | {len(robots)} | {100 * detected:.1f} % | {fmt_latency(quartiles([l for l, _ in robots]))} | "
+              f"{', '.join(by_type)} |")
+    return pooled
+
+
+def latent_errors():
+    print("| env | terrain | (z - z_hat)^2 summed over the 8 dimensions, before the failure | after | "
+          "the largest dimension's share after |")
+    print("|---|---|---|---|---|")
+    for env, name in ENVS:
+        for terrain in ("smooth_slope", "rough_slope", "discrete", "all"):
+            before, after = [], []
+            for s in SEEDS:
+                j = load(f"{GAP}/{env}_jt{s}.latent.json")
+                if j is not None:
+                    row = j["terrains"][terrain]
+                    before.append(row["z_error_before"]), after.append(row["z_error_after"])
+            if not before:
+                continue
+            b = [mean([x[k] for x in before]) for k in range(len(before[0]))]
+            a = [mean([x[k] for x in after]) for k in range(len(after[0]))]
+            print(f"| {name} | {terrain} | {sum(b):.3f} | {sum(a):.3f} | {max(a) / sum(a):.2f} |")
+
+
+def ss_rollouts():
+    print("| [SS] CNN B/2+B/2, FailureEnv | over [T] B/2 (its own teacher's budget) | over [T] B (Table I) |")
+    print("|---|---|---|")
+    half = seeds_of(RERUN, "failure_teacher_half{s}.return")
+    full = seeds_of(RERUN, "failure_teacher{s}.return")
+    ours = seeds_of(RERUN, "failure_ss_cnn_half{s}.return")
+    bc = seeds_of(GAP, "failure_ss_cnn_half_teacher_rollouts{s}.return")
+    if not half or not full:
+        return
+    for label, v in (("phase 2 on the student's rollouts (ours, RMA's)", ours),
+                     ("phase 2 on the teacher's rollouts (behaviour cloning)", bc)):
+        print(f"| {label} | {cell(v, mean(half))} | {cell(v, mean(full))} |")
+    print(f"| teacher's rollouts - student's | {difference(bc, ours, mean(half))} | |")
+
+
+def svg_coordinate(path):
+    """The failure coordinate s around the failure: each env's median over its robots (seed 1) with its quartiles."""
+    w, h, left, top, right, bottom = 560, 300, 50, 20, 20, 40
+    colours = {"failure": "#d62728", "base": "#1f77b4"}
+    body = []
+    t0, t1, s0, s1 = -1.0, 3.0, -0.25, 1.25
+    X = lambda t: left + (t - t0) / (t1 - t0) * (w - left - right)
+    Y = lambda s: top + (s1 - s) / (s1 - s0) * (h - top - bottom)
+    for env, name in ENVS:
+        j = load(f"{GAP}/{env}_jt.latent.json")
+        if j is None:
+            continue
+        fc = j["terrains"]["all"]["failure_coordinate"]
+        pts = [(t, q1, m, q3) for t, q1, m, q3 in zip(j["trace_t"], fc["q25"], fc["median"], fc["q75"]) if m is not None]
+        band = [f"{X(t):.1f},{Y(q3):.1f}" for t, _, _, q3 in pts] + [f"{X(t):.1f},{Y(q1):.1f}" for t, q1, _, _ in reversed(pts)]
+        body.append(f'<polygon fill="{colours[env]}" fill-opacity="0.15" stroke="none" points="{" ".join(band)}"/>')
+        line = " ".join(f"{X(t):.1f},{Y(m):.1f}" for t, _, m, _ in pts)
+        body.append(f'<polyline fill="none" stroke="{colours[env]}" stroke-width="1.5" points="{line}"/>')
+        body.append(f'<text x="{X(1.6):.0f}" y="{Y(1.15 if env == "failure" else 1.05):.0f}" fill="{colours[env]}" '
+                    f'font-size="12">{name} [JT] CNN, seed 1: median and quartiles</text>')
+    axes = [f'<line x1="{X(t0)}" y1="{Y(0)}" x2="{X(t1)}" y2="{Y(0)}" stroke="#999"/>',
+            f'<line x1="{X(t0)}" y1="{Y(1)}" x2="{X(t1)}" y2="{Y(1)}" stroke="#999" stroke-dasharray="3,3"/>',
+            f'<line x1="{X(0)}" y1="{Y(s0)}" x2="{X(0)}" y2="{Y(s1)}" stroke="#333"/>',
+            f'<line x1="{X(t0)}" y1="{Y(0.5)}" x2="{X(t1)}" y2="{Y(0.5)}" stroke="#bbb" stroke-dasharray="1,3"/>']
+    for t in range(-1, 4):
+        axes.append(f'<text x="{X(t):.0f}" y="{h - bottom + 15}" font-size="11" text-anchor="middle">{t}</text>')
+    for s in (0, 0.5, 1):
+        axes.append(f'<text x="{left - 5}" y="{Y(s) + 4:.0f}" font-size="11" text-anchor="end">{s}</text>')
+    axes.append(f'<text x="{w / 2:.0f}" y="{h - 5}" font-size="12" text-anchor="middle">s after the lock</text>')
+    axes.append(f'<text x="12" y="{h / 2:.0f}" font-size="12" transform="rotate(-90 12 {h / 2:.0f})" '
+                f'text-anchor="middle">failure coordinate of z_hat</text>')
+    write_svg(path, w, h, axes + body)
+
+
+def svg_example(path):
+    """One FailureEnv robot's z (solid) and z_hat (dashed) around its lock, each latent dimension."""
+    j = load(f"{GAP}/failure_jt.latent.json")
+    if j is None:
+        return
+    ex = j["example"]
+    w, h, left, top, right, bottom = 560, 300, 50, 30, 20, 40
+    ts = ex["t"]
+    lo = min(min(min(r) for r in ex["z"]), min(min(r) for r in ex["z_hat"]))
+    hi = max(max(max(r) for r in ex["z"]), max(max(r) for r in ex["z_hat"]))
+    X = lambda t: left + (t - ts[0]) / (ts[-1] - ts[0]) * (w - left - right)
+    Y = lambda v: top + (hi - v) / (hi - lo) * (h - top - bottom)
+    palette = ["#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f"]
+    body = [f'<line x1="{X(0):.1f}" y1="{top}" x2="{X(0):.1f}" y2="{h - bottom}" stroke="#333"/>',
+            f'<text x="{w / 2:.0f}" y="16" font-size="12" text-anchor="middle">FailureEnv [JT] CNN seed 1, '
+            f'robot 1 ({ex["joint"]} locks at 0): z solid, z_hat dashed</text>',
+            f'<text x="{w / 2:.0f}" y="{h - 5}" font-size="12" text-anchor="middle">s after the lock</text>']
+    for k in range(len(ex["z"][0])):
+        for key, dash in (("z", ""), ("z_hat", ' stroke-dasharray="4,2"')):
+            pts = " ".join(f"{X(t):.1f},{Y(r[k]):.1f}" for t, r in zip(ts, ex[key]))
+            body.append(f'<polyline fill="none" stroke="{palette[k % 8]}" stroke-width="1.2"{dash} points="{pts}"/>')
+    for t in range(math.ceil(ts[0]), math.floor(ts[-1]) + 1):
+        body.append(f'<text x="{X(t):.0f}" y="{h - bottom + 15}" font-size="11" text-anchor="middle">{t}</text>')
+    write_svg(path, w, h, body)
+
+
+def write_svg(path, w, h, parts):
+    with open(path, "w") as f:
+        f.write(f'<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" '
+                f'font-family="sans-serif">\n<rect width="{w}" height="{h}" fill="white"/>\n')
+        f.write("\n".join(parts) + "\n</svg>\n")
+
+
+def main():
+    args = sys.argv[1:]
+    svg = None
+    if args[:1] == ["--svg"]:
+        if len(args) < 2:
+            print("gap_reading.py: --svg needs a folder", file=sys.stderr)
+            sys.exit(2)
+        svg = args[1]
+    print("### The split\n")
+    decomposition()
+    print("\n### Failure detection\n")
+    latencies()
+    print()
+    latent_errors()
+    print("\n### [SS] on the teacher's rollouts\n")
+    ss_rollouts()
+    if svg:
+        os.makedirs(svg, exist_ok=True)
+        svg_coordinate(os.path.join(svg, "failure_coordinate.svg"))
+        svg_example(os.path.join(svg, "latent_example.svg"))
+    if missing:
+        print(f"\n(pending: {len(set(missing))} result files, e.g. {sorted(set(missing))[0]})")
+
+
+if __name__ == "__main__":
+    main()
