@@ -63,7 +63,10 @@ def result(p):
 # keys at the old one's values. Keys only the new binary has are set aside and named: a
 # config key added with its neutral default is text in the file, not a number.
 def archive(p):
-    z=zipfile.ZipFile(p); return {n.split("/",1)[1]: z.read(n) for n in z.namelist()}
+    z=zipfile.ZipFile(p)
+    # The module's declaration of the "mujoco" entry goes with it (see pickle_parts).
+    return {n.split("/",1)[1]: z.read(n).replace(b"  mujoco : str\n", b"") if n.endswith("code/__torch__.py") else z.read(n)
+            for n in z.namelist()}
 # The "mujoco" entry (the version, checked equal above; older binaries write none) is set
 # aside with its value, and the memo's indices with it (they count entries).
 MEMO = {"BINPUT", "LONG_BINPUT", "BINGET", "LONG_BINGET", "PUT", "GET", "MEMOIZE"}
