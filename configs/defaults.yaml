@@ -160,6 +160,11 @@ ppo:
   gamma: 0.99
   lambda: 0.95
   max_grad_norm: 1.0
+  # > 0: phi's gradient clipped to this norm apart from the rest, so that its adaptation
+  # loss no longer scales pi's step (0: all together, rsl_rl's)
+  phi_max_grad_norm: 0.0
+  # > 0: a minibatch whose KL exceeds this ends the update before its step (0: off)
+  kl_stop: 0.0
 
 train:
   method: jt                    # teacher | jt (joint training) | ss (separate supervised)
@@ -210,6 +215,16 @@ train:
     ramp_iterations: 40         # iterations ramp: alpha 0 -> 1 over this many iterations
     beta: [1.0, 0.1]            # adaptation-loss weight before the ramp -> after it
     adaptation_moves_mu: false  # false: ||z - z_hat||^2 trains phi only (z is a fixed target)
+    # Regularized online adaptation (Fu et al., extreme-parkour): the loss gains
+    # weight x ||z - sg(z_hat)||^2, mu pulled toward what phi can estimate, the weight rising
+    # from 0 at the start to `weight` at ramp_end_fraction of B (0: off)
+    regularization: {weight: 0.0, ramp_end_fraction: 0.5}
+    # > 0: every this many iterations a rollout driven by the student (z_hat) on which phi
+    # alone is regressed on z, as [SS]'s phase 2 (DAgger inside [JT]); its frames count
+    dagger_every: 0
+    # a [T] run's checkpoint to start from ("": none): [JT] goes on from its frames, mu, pi,
+    # critic, normalisers, optimiser state, learning rate and terrain levels
+    teacher: ""
   # Separate supervised: phase 1 trains mu + pi with PPO on z, phase 2 trains phi alone.
   ss:
     phase1_frames: 1500000

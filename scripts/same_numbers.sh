@@ -39,7 +39,9 @@ def metrics(p):
     out=[]
     for l in open(p):
         j=json.loads(l)
-        for k in ["wall_s","fps","collect_s","env_s","act_s","update_s","sim_faults"]: j.pop(k,None)  # sim_faults: a key older binaries lack
+        for k in ["wall_s","fps","collect_s","env_s","act_s","update_s"]: j.pop(k,None)
+        # Keys older binaries lack: a figure the old binary does not log is no number of it.
+        for k in ["sim_faults","kl_first","kl_stopped","regularization"]: j.pop(k,None)
         if "check" in j: j["check"].pop("seconds",None)
         # A term an older binary lacks is no number while it is off (0) in both runs.
         if "reward_terms" in j: j["reward_terms"]={k:v for k,v in j["reward_terms"].items() if v!=0}

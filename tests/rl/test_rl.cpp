@@ -271,6 +271,136 @@ TEST(Ppo, AdaptationLossMovesMuOnlyWhenSwitchedOn) {
   }
 }
 
+// The gap closers of the student's gap study, each doing what its key says.
+rl::Rollout adaptation_only_rollout(const rl::NetSpec& spec) {
+  rl::Rollout r = random_rollout(spec);
+  r.advantages.zero_();  // no policy or value signal
+  r.returns = r.values.clone();
+  return r;
+}
+
+rl::PpoSpec one_minibatch_spec() {
+  rl::PpoSpec ps = rl::PpoSpec::from_config(Config());
+  ps.epochs = 1;
+  ps.minibatches = 1;
+  ps.entropy_coef = 0;
+  return ps;
+}
+
+// Regularized online adaptation: mu pulled toward sg(z_hat), phi untouched by it.
+TEST(GapClosers, RegularizationPullsMuTowardTheEstimateAndLeavesPhiAlone) {
+  const auto spec = net_spec({});
+  torch::manual_seed(5);
+  Agent agent(spec);
+  rl::Ppo ppo(agent, one_minibatch_spec());
+  const rl::Rollout r = adaptation_only_rollout(spec);
+  const auto priv = r.priv.flatten(0, 1);
+  auto gap = [&] {
+    torch::NoGradGuard no_grad;
+    const auto w = r.history->windows(torch::arange(r.steps() * r.envs()));
+    return rl::adaptation_loss(agent->z(priv), agent->phi->forward_windows(w.rows, w.starts)).item<double>();
+  };
+  const auto phi = clone_parameters(*agent->phi), mu = clone_parameters(*agent->mu);
+  const double before = gap();
+  for (int k = 0; k < 20; ++k) ppo.update(r, {0.0, 0.0, false, 1.0});
+  EXPECT_LT(gap(), 0.5 * before);
+  EXPECT_FALSE(same_parameters(*agent->mu, mu));
+  EXPECT_TRUE(same_parameters(*agent->phi, phi)) << "z_hat is a fixed target of the regularization";
+}
+
+// phi's own clip: pi's clipped gradient no longer depends on how large phi's loss is.
+TEST(GapClosers, PhisOwnClipLeavesPisGradientAsWithoutTheAdaptationLoss) {
+  const auto spec = net_spec({});
+  auto pi_gradient = [&](double beta, double phi_clip) {
+    torch::manual_seed(6);
+    Agent agent(spec);
+    rl::PpoSpec ps = one_minibatch_spec();
+    ps.max_grad_norm = 1e-3;  // binding
+    ps.phi_max_grad_norm = phi_clip;
+    rl::Ppo ppo(agent, ps);
+    torch::manual_seed(7);
+    ppo.update(random_rollout(spec), {0.0, beta, false});
+    std::vector<torch::Tensor> g;
+    for (const auto& p : agent->pi->parameters()) g.push_back(p.grad().clone());
+    return g;
+  };
+  auto same = [](const std::vector<torch::Tensor>& a, const std::vector<torch::Tensor>& b) {
+    for (size_t k = 0; k < a.size(); ++k)
+      if (!torch::allclose(a[k], b[k], 1e-5, 1e-9)) return false;
+    return true;
+  };
+  EXPECT_TRUE(same(pi_gradient(100.0, 1.0), pi_gradient(0.0, 1.0)));
+  EXPECT_FALSE(same(pi_gradient(100.0, 0.0), pi_gradient(0.0, 0.0)))
+      << "clipped together, phi's loss shrinks pi's step";
+}
+
+// ppo.kl_stop: a minibatch past the limit ends the update before its step; kl_first is logged.
+TEST(GapClosers, AKlPastTheStopEndsTheUpdateBeforeItsStep) {
+  const auto spec = net_spec({});
+  torch::manual_seed(8);
+  Agent agent(spec);
+  rl::PpoSpec ps = rl::PpoSpec::from_config(Config());
+  ps.kl_stop = 1e-12;
+  rl::Ppo ppo(agent, ps);
+  rl::Rollout r = random_rollout(spec);
+  r.mean.add_(1.0);  // the rollout's policy lies away from the current one: KL > 0 at once
+  const auto before = clone_parameters(*agent);
+  const rl::UpdateStats st = ppo.update(r, {0.0, 1.0, false});
+  EXPECT_TRUE(st.kl_stopped);
+  EXPECT_GT(st.kl_first, 1e-12);
+  EXPECT_TRUE(same_parameters(*agent, before));
+  EXPECT_EQ(st.samples, 0);
+}
+
+// DAgger inside [JT]: every K iterations a student-driven rollout regresses phi on z, logged
+// and counted in the frames.
+TEST(GapClosers, DaggerInsideJointTrainingRegressesPhiEveryKIterations) {
+  test::ScratchDir dir;
+  rl::Trainer trainer(small_train_config({"train.jt.dagger_every=2"}), (dir.path / "run").string(), false);
+  std::atomic<bool> stop{false};
+  trainer.run(stop, 3);  // iterations 1, 2 (a DAgger rollout before it: iteration 2 % 2), 3
+  EXPECT_EQ(trainer.frames(), 4 * 8 * 16);
+  int logged = 0;
+  for (const auto& j : test::json_lines((dir.path / "run" / "metrics.jsonl").string()))
+    if (j.contains("dagger_loss")) {
+      EXPECT_GT(j["dagger_loss"].get<double>(), 0);
+      ++logged;
+    }
+  EXPECT_EQ(logged, 1);
+}
+
+// [JT] from a trained teacher: its networks, frames, optimiser state and learning rate.
+TEST(GapClosers, JointTrainingFromATeacherGoesOnFromItsNetworksOptimiserAndFrames) {
+  test::ScratchDir dir;
+  const std::string teacher_run = (dir.path / "teacher").string();
+  std::atomic<bool> stop{false};
+  std::vector<torch::Tensor> pi;
+  {
+    rl::Trainer teacher(small_train_config({"train.method=teacher"}), teacher_run, false);
+    teacher.run(stop, 2);
+    pi = clone_parameters(*teacher.agent()->pi);
+  }
+  const std::string checkpoint = rl::newest_checkpoint(teacher_run);
+  rl::Trainer jt(small_train_config({"train.jt.teacher=" + checkpoint}), (dir.path / "jt").string(), false);
+  EXPECT_EQ(jt.frames(), 2 * 8 * 16);
+  EXPECT_TRUE(same_parameters(*jt.agent()->pi, pi));
+  Agent agent(jt.agent()->spec());
+  torch::optim::Adam optimizer(agent->parameters()), adaptor_optimizer(agent->adaptor_parameters());
+  const rl::TrainState saved = rl::load_checkpoint(checkpoint, agent, optimizer, adaptor_optimizer);
+  EXPECT_DOUBLE_EQ(jt.ppo().learning_rate(), saved.learning_rate);
+  auto step_count = [](torch::optim::Adam& o) {
+    const auto& state = o.state();
+    const auto it = state.find(c10::guts::to_string(o.param_groups()[0].params()[0].unsafeGetTensorImpl()));
+    return it == state.end() ? -1 : static_cast<torch::optim::AdamParamState&>(*it->second).step();
+  };
+  EXPECT_EQ(step_count(jt.ppo().optimizer()), step_count(optimizer));
+  EXPECT_GT(step_count(optimizer), 0);
+  EXPECT_THROW(rl::Trainer(small_train_config({"train.jt.teacher=" + checkpoint, "train.frames=256"}),
+                           (dir.path / "short").string(), false),
+               InputError)
+      << "a teacher that trained the whole budget";
+}
+
 // A point mass on a line, pushed by the action, must reach x = 0 and stay: reward -x^2 per
 // step, 40-step episodes ended by time-outs (so the bootstrap matters).
 struct PointMass {

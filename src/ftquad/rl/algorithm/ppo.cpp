@@ -26,13 +26,17 @@ PpoSpec PpoSpec::from_config(const Config& cfg) {
                    {"entropy_coef", s.entropy_coef},
                    {"gamma", s.gamma},
                    {"lambda", s.lambda},
-                   {"max_grad_norm", s.max_grad_norm}});
+                   {"max_grad_norm", s.max_grad_norm},
+                   {"phi_max_grad_norm", s.phi_max_grad_norm},
+                   {"kl_stop", s.kl_stop}});
   std::tie(s.lr_min, s.lr_max) = lr_range;
   if (by != "env" && by != "sample") throw InputError("'ppo.minibatch_by' must be env or sample, got '" + by + "'");
   s.minibatch_by = by == "env" ? MinibatchBy::kEnv : MinibatchBy::kSample;
   if (s.steps_per_env < 1 || s.epochs < 1 || s.minibatches < 1)
     throw InputError("'ppo.steps_per_env', 'ppo.epochs' and 'ppo.minibatches' must be at least 1");
   if (s.learning_rate <= 0 || s.clip <= 0) throw InputError("'ppo.learning_rate' and 'ppo.clip' must be positive");
+  if (s.phi_max_grad_norm < 0 || s.kl_stop < 0)
+    throw InputError("'ppo.phi_max_grad_norm' and 'ppo.kl_stop' must not be negative (0: off)");
   return s;
 }
 
@@ -64,7 +68,12 @@ Ppo::Ppo(Agent agent, const PpoSpec& spec, const DataParallel& dp)
       spec_(spec),
       optimizer_(agent->parameters(), torch::optim::AdamOptions(spec.learning_rate)),
       lr_(spec.learning_rate),
-      dp_(&dp) {}
+      dp_(&dp) {
+  const auto phi = agent->phi->parameters();
+  for (const auto& p : agent->parameters())
+    if (std::none_of(phi.begin(), phi.end(), [&](const torch::Tensor& q) { return q.is_same(p); }))
+      not_phi_.push_back(p);
+}
 
 void Ppo::set_learning_rate(double lr) {
   lr_ = lr;
@@ -143,7 +152,7 @@ void Ppo::compute_returns(const StepInputs& last) {
 }
 
 UpdateStats Ppo::update(const Rollout& r, const JointWeights& w) {
-  const bool use_phi = w.alpha > 0 || w.beta > 0;
+  const bool use_phi = w.alpha > 0 || w.beta > 0 || w.regularization > 0;
   if (use_phi && !r.history) throw std::logic_error("Ppo::update: alpha or beta > 0 needs a rollout with history");
   const auto obs = r.obs.flatten(0, 1), priv = r.priv.flatten(0, 1), actions = r.actions.flatten(0, 1);
   const auto old_mean = r.mean.flatten(0, 1), old_log_prob = r.log_prob.flatten(0, 1);
@@ -155,7 +164,7 @@ UpdateStats Ppo::update(const Rollout& r, const JointWeights& w) {
 
   UpdateStats st;
   int updates = 0;
-  for (int epoch = 0; epoch < spec_.epochs; ++epoch) {
+  for (int epoch = 0; epoch < spec_.epochs && !st.kl_stopped; ++epoch) {
     for (const auto& idx : draw_minibatches(r.steps(), r.envs(), spec_.minibatches, spec_.minibatch_by)) {
       const auto o = obs.index_select(0, idx), p = priv.index_select(0, idx);
       const auto z = agent_->z(p);
@@ -196,6 +205,7 @@ UpdateStats Ppo::update(const Rollout& r, const JointWeights& w) {
       }
       auto loss = surrogate + spec_.value_coef * value_loss - spec_.entropy_coef * entropy;
       if (use_phi && w.beta > 0) loss = loss + w.beta * adapt;
+      if (w.regularization > 0) loss = loss + w.regularization * adaptation_loss(z, z_hat.detach());
 
       optimizer_.zero_grad();
       loss.backward();
@@ -204,11 +214,21 @@ UpdateStats Ppo::update(const Rollout& r, const JointWeights& w) {
                                 use_phi ? adapt.item<double>() : 0.0};
       dp_->average_gradients(agent_->parameters(), means);
       kl = means[0];
+      if (updates == 0) st.kl_first = kl;
+      if (spec_.kl_stop > 0 && kl > spec_.kl_stop) {  // the old policy's trust region left: no step
+        st.kl_stopped = true;
+        break;
+      }
       if (spec_.adaptive_lr) {
         if (kl > 2 * spec_.desired_kl) set_learning_rate(std::max(spec_.lr_min, lr_ / 1.5));
         else if (kl < 0.5 * spec_.desired_kl && kl > 0) set_learning_rate(std::min(spec_.lr_max, lr_ * 1.5));
       }
-      torch::nn::utils::clip_grad_norm_(agent_->parameters(), spec_.max_grad_norm);
+      if (spec_.phi_max_grad_norm > 0) {
+        torch::nn::utils::clip_grad_norm_(agent_->phi->parameters(), spec_.phi_max_grad_norm);
+        torch::nn::utils::clip_grad_norm_(not_phi_, spec_.max_grad_norm);
+      } else {
+        torch::nn::utils::clip_grad_norm_(agent_->parameters(), spec_.max_grad_norm);
+      }
       optimizer_.step();
 
       st.kl += kl;
@@ -220,7 +240,9 @@ UpdateStats Ppo::update(const Rollout& r, const JointWeights& w) {
       st.samples += idx.size(0);
     }
   }
-  for (double* v : {&st.surrogate_loss, &st.value_loss, &st.entropy, &st.kl, &st.adaptation_loss}) *v /= updates;
+  // The means over the steps taken (none: the first minibatch stopped the update).
+  for (double* v : {&st.surrogate_loss, &st.value_loss, &st.entropy, &st.kl, &st.adaptation_loss})
+    *v /= std::max(updates, 1);
   st.learning_rate = lr_;
   return st;
 }

@@ -28,6 +28,12 @@ struct PpoSpec {
   double learning_rate{}, desired_kl{}, lr_min{}, lr_max{};
   bool adaptive_lr{}, clip_value{};
   double clip{}, value_coef{}, entropy_coef{}, gamma{}, lambda{}, max_grad_norm{};
+  // > 0: phi's gradient is clipped to this norm apart from the rest, so that its adaptation
+  // loss no longer scales pi's step; 0: every parameter clipped together (rsl_rl's).
+  double phi_max_grad_norm{};
+  // > 0: a minibatch whose KL exceeds this ends the update before its step (a guard for the
+  // hand-over); 0: off.
+  double kl_stop{};
 
   static PpoSpec from_config(const Config& cfg);
 };
@@ -36,6 +42,9 @@ struct PpoSpec {
 struct JointWeights {
   double alpha = 0, beta = 0;
   bool adaptation_moves_mu = false;  // false: z is a fixed target of the adaptation loss
+  // Regularized online adaptation (Fu et al.'s): the loss gains this x ||z - sg(z_hat)||^2,
+  // pulling mu toward what the student can estimate (phi is not moved by it).
+  double regularization = 0;
 };
 
 // One epoch's minibatches of flat sample indices t * envs + i, in random order; a remainder
@@ -89,6 +98,7 @@ class Ppo : public Learner {
   double lr_;
   const DataParallel* dp_;
   JointWeights weights_;
+  std::vector<torch::Tensor> not_phi_;  // every parameter but phi's, for phi's own clip
   std::unique_ptr<Rollout> storage_;
   torch::Tensor raw_obs_, raw_priv_;  // [T, N, ...] the rollout's inputs before normalisation
   torch::Tensor log_std_;             // at the rollout's start

@@ -54,7 +54,10 @@ const std::pair<const char*, const char*> kAddedKeys[] = {
     {"reward.overspeed_slope", "0"},          {"obs.angular_velocity", "false"},
     {"reward.scales.joint_limits", "0"},      {"reward.soft_joint_limit", "0.9"},
     {"train.jt.criterion.return_share", "0"}, {"terrain.height_map", "sampled"},
-    {"train.ss.rollouts", "student"},         {"env.nativeccd", "false"}};
+    {"train.ss.rollouts", "student"},         {"env.nativeccd", "false"},
+    {"ppo.phi_max_grad_norm", "0"},           {"ppo.kl_stop", "0"},
+    {"train.jt.regularization.weight", "0"},  {"train.jt.regularization.ramp_end_fraction", "0.5"},
+    {"train.jt.dagger_every", "0"},           {"train.jt.teacher", "''"}};
 
 bool has_key(const YAML::Node& root, const std::string& dotted) {
   YAML::Node node;
@@ -206,7 +209,7 @@ TrainState load_checkpoint(const std::string& path, Agent& agent, torch::optim::
   return s;
 }
 
-TrainState load_teacher(const std::string& path, Agent& agent) {
+TrainState load_teacher(const std::string& path, Agent& agent, torch::optim::Adam* optimizer) {
   torch::serialize::InputArchive a;
   open(a, path);
   if (read_string(a, "format", path) != kCheckpointFormat)
@@ -217,6 +220,7 @@ TrainState load_teacher(const std::string& path, Agent& agent) {
   s.mujoco = trained_mujoco(a, path);
   try {
     agent->load_parts(a, {"obs_norm", "priv_norm", "mu", "pi", "critic", "log_std"});
+    if (optimizer) load_optimizer(a, "optimizer", *optimizer);
     s.iteration = read_int(a, "state/iteration");
     s.frames = read_int(a, "state/frames");
     s.wall_s = read_double(a, "state/wall_s");

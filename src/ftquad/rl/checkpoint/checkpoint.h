@@ -34,9 +34,10 @@ void save_checkpoint(const std::string& path, Agent agent, torch::optim::Adam& o
 TrainState load_checkpoint(const std::string& path, Agent& agent, torch::optim::Adam& optimizer,
                            torch::optim::Adam& adaptor_optimizer);
 
-// Phase 1 of an [SS] run taken from a [T] run's checkpoint: normalisers, mu, pi, critic
-// and log_std (phi stays as built). Returns the teacher's counters (no optimiser state).
-TrainState load_teacher(const std::string& path, Agent& agent);
+// A [T] run's checkpoint as [SS]'s phase 1 or [JT]'s start: normalisers, mu, pi, critic and
+// log_std (phi stays as built), and with `optimizer` its optimiser's state (over the same
+// parameters). Returns the teacher's counters.
+TrainState load_teacher(const std::string& path, Agent& agent, torch::optim::Adam* optimizer = nullptr);
 
 void save_policy(const std::string& path, Agent agent, bool student, const std::string& config_yaml);
 

@@ -31,6 +31,10 @@ TrainSpec TrainSpec::from_config(const Config& cfg) {
                      {"checkpoint_every", s.checkpoint_every},
                      {"progress", s.progress},
                      {"jt.adaptation_moves_mu", s.adaptation_moves_mu},
+                     {"jt.regularization.weight", s.jt_regularization},
+                     {"jt.regularization.ramp_end_fraction", s.jt_regularization_end},
+                     {"jt.dagger_every", s.jt_dagger_every},
+                     {"jt.teacher", s.jt_teacher},
                      {"eval.every", s.eval_every},
                      {"eval.episodes", s.eval_episodes},
                      {"eval.seconds", s.eval_seconds},
@@ -45,6 +49,10 @@ TrainSpec TrainSpec::from_config(const Config& cfg) {
   s.frames = frames_key(cfg, "train.frames");
   s.ss_phase1 = frames_key(cfg, "train.ss.phase1_frames");
   s.ss_phase2 = frames_key(cfg, "train.ss.phase2_frames");
+  if (s.jt_regularization < 0 || !(s.jt_regularization_end > 0 && s.jt_regularization_end <= 1) ||
+      s.jt_dagger_every < 0)
+    throw InputError(
+        "'train.jt.regularization' needs weight >= 0 and 0 < ramp_end_fraction <= 1, 'train.jt.dagger_every' >= 0");
   const std::string rollouts = cfg.str("train.ss.rollouts");
   if (rollouts != "student" && rollouts != "teacher")
     throw InputError("'train.ss.rollouts' is '" + rollouts + "'; it takes student or teacher");

@@ -23,6 +23,9 @@ struct TrainSpec {
   int checkpoint_every{};
   std::string progress;
   bool adaptation_moves_mu{};
+  double jt_regularization{}, jt_regularization_end{};  // train.jt.regularization: weight, ramp_end_fraction
+  int jt_dagger_every{};
+  std::string jt_teacher;  // a [T] checkpoint [JT] starts from ("": none)
   int eval_every{}, eval_episodes{};
   double eval_seconds{};
   bool eval_failures{};

@@ -123,6 +123,14 @@ Trainer::Trainer(const Config& cfg, const std::string& run_dir, bool resume, con
       throw InputError("'train.ss.teacher': '" + spec_.ss_teacher + "' trained " + std::to_string(state_.frames) +
                        " frames, the whole budget of both phases (" + std::to_string(spec_.total_frames()) +
                        "): set train.ss.phase1_frames to its frames");
+  } else if (spec_.method == Method::kJointTraining && !spec_.jt_teacher.empty()) {
+    // The public reproduction's recipe: [JT] from a trained teacher, its optimiser state and
+    // learning rate carried over (a fresh optimiser spiked the first updates' KL there).
+    state_ = load_teacher(spec_.jt_teacher, agent_, &ppo_->optimizer());
+    ppo_->set_learning_rate(state_.learning_rate);
+    if (state_.frames >= spec_.frames)
+      throw InputError("'train.jt.teacher': '" + spec_.jt_teacher + "' trained " + std::to_string(state_.frames) +
+                       " frames, the whole budget (" + std::to_string(spec_.frames) + ")");
   }
   // The curricula keep the budget of the run's first start: a resume with a larger --frames
   // goes on from the penalty weight and alpha it reached instead of lowering them.
@@ -148,7 +156,7 @@ Trainer::Trainer(const Config& cfg, const std::string& run_dir, bool resume, con
       std::make_unique<TerrainCurriculum>(CurriculumSpec::from_config(cfg), *env_, env_seed, state_.terrain_levels);
   if (spec_.stagger) env_->stagger_episodes();
   ppo_->init_storage(spec_.envs, spec_.method == Method::kJointTraining);
-  if (spec_.method == Method::kSeparateSupervised) regression_->init_storage(spec_.envs);
+  if (spec_.method == Method::kSeparateSupervised || spec_.jt_dagger_every > 0) regression_->init_storage(spec_.envs);
   if (dp_.leader()) {
     write_file_atomic((fs::path(run_dir) / "config.yaml").string(), config_yaml_);
     write_file_atomic((fs::path(run_dir) / "build.json").string(),
@@ -177,6 +185,8 @@ JointWeights Trainer::weights() const {
   if (spec_.method == Method::kJointTraining) {
     w.alpha = schedule_.alpha();
     w.beta = schedule_.beta();
+    const double end = spec_.jt_regularization_end * static_cast<double>(state_.curriculum_frames);
+    w.regularization = spec_.jt_regularization * std::min(1.0, static_cast<double>(state_.frames) / end);
   }
   return w;
 }
@@ -239,7 +249,17 @@ void Trainer::iterate(bool with_check) {
   last_.phase =
       adapt ? "adaptation" : method_name(spec_.method == Method::kSeparateSupervised ? Method::kTeacher : spec_.method);
   last_.penalty_weight = penalties_.weight(state_.frames);
+  last_.regularization = w.regularization;
   agent_->train();
+  // DAgger inside [JT]: phi alone regressed on z over a rollout the student drives, before
+  // the PPO rollout (whose figures the iteration reports and the schedule reads).
+  last_.dagger_loss = -1;
+  if (spec_.method == Method::kJointTraining && spec_.jt_dagger_every > 0 && state_.iteration > 0 &&
+      state_.iteration % spec_.jt_dagger_every == 0) {
+    collect(*regression_);
+    last_.dagger_loss = regression_->update().adaptation_loss;
+    state_.frames += rollout_frames();
+  }
   ppo_->set_weights(w);
   Learner& learner = adapt ? static_cast<Learner&>(*regression_) : *ppo_;
   collect(learner);
@@ -257,6 +277,7 @@ void Trainer::iterate(bool with_check) {
   last_fps_ = rollout_frames() / iteration_s;
   if (!dp_.leader()) return;
   nlohmann::json line = metrics_line();
+  if (last_.dagger_loss >= 0) line["dagger_loss"] = last_.dagger_loss;
   if (with_check) {
     const CheckStats c = check();
     line["check"] = {{"forward_velocity", c.forward_velocity},
@@ -298,6 +319,9 @@ nlohmann::json Trainer::metrics_line() const {
           {"beta", last_.beta},
           {"penalty_weight", last_.penalty_weight},
           {"adaptation_loss", last_.update.adaptation_loss},
+          {"kl_first", last_.update.kl_first},
+          {"kl_stopped", last_.update.kl_stopped},
+          {"regularization", last_.regularization},
           {"action_std", agent_->std().mean().item<double>()},
           {"terrain_level", curriculum_->mean_level()},
           {"phase", last_.phase}};

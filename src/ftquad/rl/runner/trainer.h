@@ -40,6 +40,8 @@ struct IterationStats {
   UpdateStats update;
   double alpha = 0, beta = 0;
   double penalty_weight = 1;  // k of the penalty curriculum
+  double regularization = 0;  // train.jt.regularization's weight this iteration
+  double dagger_loss = -1;    // phi's regression loss of the iteration's DAgger rollout (-1: none)
   std::string phase;
 };
 
@@ -66,6 +68,7 @@ class Trainer {
   bool finished() const { return state_.frames >= spec_.total_frames(); }
   int64_t iteration() const { return state_.iteration; }
   int64_t frames() const { return state_.frames; }
+  Ppo& ppo() { return *ppo_; }
   int64_t curriculum_frames() const { return state_.curriculum_frames; }  // the budget the curricula follow
   int64_t rollout_frames() const {
     return int64_t{ppo_spec_.steps_per_env} * spec_.envs * dp_.world_size();
