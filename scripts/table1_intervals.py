@@ -8,7 +8,8 @@ seeds (over [T] B/2 for [SS] B/2+B/2; over the [T] 16M seeds' mean at the same f
 for the budget series and its [SS] CNN 8M+8M), the teachers' mean taken as fixed. A cell
 with several seeds gets Student's t interval over its seeds; the return criterion is paired
 with the fixed ramp by env and seed, and the presets' [JT] set against [SS] B/2+B/2 and B+B
-of its adaptor, and [SS] TCN B+B against CNN's, by Welch's interval over their seeds.
+of its adaptor, and [SS] TCN B+B against CNN's, by Welch's interval over their seeds (its
+Welch-Satterthwaite degrees of freedom as they come, not floored: the report's convention).
 Missing results are named and left out. Per-seed ramp pairs over each seed's own teacher:
 scripts/ramp_pairs.py.
 """
@@ -16,7 +17,8 @@ import math
 import os
 import sys
 
-from ramp_pairs import T95, interval, mean_return
+from intervals import welch
+from ramp_pairs import interval, mean_return
 
 SEEDS = ("", "_seed2", "_seed3")
 ENVS = (("failure", "FailureEnv"), ("base", "BaseEnv"))
@@ -29,16 +31,6 @@ def returns(results, agent):
 
 def mean(values):
     return sum(values) / len(values) if values else None
-
-
-def welch(a, b):
-    """mean(a) - mean(b) with Welch's 95 % t interval (Welch-Satterthwaite df, floored: a little wide)."""
-    va = sum((x - mean(a)) ** 2 for x in a) / (len(a) - 1) / len(a)
-    vb = sum((x - mean(b)) ** 2 for x in b) / (len(b) - 1) / len(b)
-    df = (va + vb) ** 2 / (va ** 2 / (len(a) - 1) + vb ** 2 / (len(b) - 1))
-    h = T95[max(1, min(10, math.floor(df)))] * math.sqrt(va + vb)
-    d = mean(a) - mean(b)
-    return d, d - h, d + h
 
 
 def print_welch(label, a, b):

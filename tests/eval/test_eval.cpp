@@ -174,8 +174,10 @@ TEST(Protocols, AStandingRobotSurvivesButDoesNotWalkAndAWalkingOneDoesBoth) {
 eval::EvaluatedAgent hand_made_latents(bool sees, int* wrong_flags) {
   eval::EvaluatedAgent a = constant_agent(0);
   auto shown = std::make_shared<std::vector<int>>();
-  a.latents = [sees, wrong_flags, shown](const VecEnv& env, const std::vector<int>& flags, rl::Latents& out) {
+  a.latents = [sees, wrong_flags, shown](const VecEnv& env, const std::vector<int>& flags, rl::Latents& out,
+                                         float* actions) {
     const int n = env.num_envs();
+    std::fill_n(actions, n * env.action_dim(), 0.0f);  // standing
     out.dim = 8;
     out.z.assign(n * 8, 1.0f);
     out.z_hat.assign(n * 8, 0.5f);

@@ -839,7 +839,8 @@ TEST(Latents, TheTrueFailureStudentActsAsTheStudentUntilTheFailure) {
     const bool failed = env.failures(0).flag > 0;
     if (failed) EXPECT_NE(a, b) << "step " << step;
     else EXPECT_EQ(a, b) << "step " << step;
-    probe(env, {3, 3, 3}, latents);
+    probe(env, {3, 3, 3}, latents, b.data());
+    EXPECT_EQ(a, b) << "the probe's actions are the student's";
     as_teacher(env, c.data());
     const auto z = torch::from_blob(latents.z.data(), {3, latents.dim}).clone();
     const auto pi_z = student.agent->action_mean(student.agent->obs_norm->forward(rl::obs_tensor(env)), z);

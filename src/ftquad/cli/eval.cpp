@@ -174,8 +174,10 @@ void add_eval(CLI::App& app) {
     if (o->checkpoint.empty() == !o->standing) throw InputError("give either --checkpoint or --standing");
     if (o->standing && o->protocol.empty()) throw InputError("--standing runs a protocol: give --protocol");
     if (!o->protocol.empty()) o->protocol_options.survival.check();  // one message, before any file is read
-    if (o->true_failure && (o->protocol.empty() || o->teacher))
-      throw InputError("--true-failure is the student's, in a protocol: give --protocol, not --teacher");
+    if (o->true_failure && (o->protocol.empty() || o->protocol == "latent" || o->teacher))
+      throw InputError(
+          "--true-failure is the student's, in a protocol: give --protocol (not latent, which reads the student's own "
+          "z_hat), not --teacher");
     if (!o->protocol.empty() && (!o->terrain.empty() || !o->failures.empty()))
       throw InputError("--terrain and --failures are for the plain evaluation; protocols take --terrains");
     run(*o);

@@ -147,10 +147,7 @@ json latent_study(const EvaluatedAgent& agent, const EnvSpec& spec, const std::v
   const double dt = spec.task.control_dt();
   const int dim = static_cast<int>(agent.config.integer("networks.latent"));
   LatentWatcher watcher(setups, latents, dim, dt);
-  const Actor act = [&](const VecEnv& env, float* actions) {
-    agent.latents(env, watcher.flags(), latents);
-    agent.act(env, actions);
-  };
+  const Actor act = [&](const VecEnv& env, float* actions) { agent.latents(env, watcher.flags(), latents, actions); };
   run_episodes(act, spec, setups, threads, seed, watcher, stats, observe);
 
   const auto& episodes = watcher.episodes();

@@ -1,7 +1,7 @@
 #pragma once
 // The latent protocol: how a student's estimate follows its teacher's latent (docs/results/gap.md).
 // On the survival protocol's episodes (one joint fails at a random time) the student acts
-// while its latents are read each control step (rl/runner/latents.h), and per terrain it
+// (on its own z_hat, whatever the agent's actor) while its latents are read each control step (rl/runner/latents.h), and per terrain it
 // gives the squared error (z - z_hat)^2 of each latent dimension before and after the
 // failure, and the failure-detection latency: the time from the failure until z_hat's
 // coordinate along the failed joint's direction first reaches one half (it has closed half

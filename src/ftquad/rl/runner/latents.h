@@ -20,7 +20,8 @@ struct Latents {
 };
 
 // Fills `out` for every env of `env` at its current observations, s along the failure of
-// joint flags[i] (1-based) for env i.
-using LatentProbe = std::function<void(const VecEnv& env, const std::vector<int>& flags, Latents& out)>;
+// joint flags[i] (1-based) for env i, and `actions` (num_envs x action_dim) with the
+// student's own, pi(o, z_hat), from the same z_hat (phi runs once a step).
+using LatentProbe = std::function<void(const VecEnv& env, const std::vector<int>& flags, Latents& out, float* actions)>;
 
 }  // namespace ftquad::rl

@@ -79,14 +79,14 @@ Actor policy_actor(const LoadedPolicy& policy) {
 
 LatentProbe latent_probe(const LoadedPolicy& policy) {
   require_teacher_and_student(policy);
-  return [policy](const VecEnv& env, const std::vector<int>& flags, Latents& out) {
+  return [policy](const VecEnv& env, const std::vector<int>& flags, Latents& out, float* actions) {
     check_policy_fits(policy, env, true);
     torch::NoGradGuard no_grad;
     Agent agent = policy.agent;
     const int64_t n = env.num_envs(), d = agent->spec().latent, flag_at = failure_flag_offset(env);
     out.dim = static_cast<int>(d);
     out.z.resize(n * d), out.z_hat.resize(n * d), out.failure.resize(n);
-    const auto history = history_tensor(env), priv = privileged_tensor(env);
+    const auto obs = obs_tensor(env), history = history_tensor(env), priv = privileged_tensor(env);
     const auto flag = torch::tensor(std::vector<float>(flags.begin(), flags.end()));
     for (int64_t b = 0; b < n; b += kActChunk) {
       const int64_t e = std::min<int64_t>(n, b + kActChunk);
@@ -96,6 +96,8 @@ LatentProbe latent_probe(const LoadedPolicy& policy) {
       std::memcpy(out.z.data() + b * d, z.data_ptr<float>(), sizeof(float) * z.numel());
       std::memcpy(out.z_hat.data() + b * d, f.z_hat.contiguous().data_ptr<float>(), sizeof(float) * z.numel());
       std::memcpy(out.failure.data() + b, f.s.contiguous().data_ptr<float>(), sizeof(float) * (e - b));
+      const auto a = agent->action_mean(agent->obs_norm->forward(obs.slice(0, b, e)), f.z_hat).contiguous();
+      std::memcpy(actions + b * env.action_dim(), a.data_ptr<float>(), sizeof(float) * a.numel());
     }
   };
 }
