@@ -10,7 +10,6 @@
 
 #include "ftquad/env/layout.h"
 #include "ftquad/env/observation.h"
-#include "ftquad/env/reward_total.h"
 #include "helpers.h"
 
 namespace ftquad {

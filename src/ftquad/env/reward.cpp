@@ -1,7 +1,5 @@
 #include "ftquad/env/reward.h"
 
-#include "ftquad/env/reward_total.h"
-
 #include "ftquad/common/error.h"
 
 #include <algorithm>

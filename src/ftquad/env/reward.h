@@ -54,4 +54,10 @@ double joint_limit_excess(const double* q, const double* lo, const double* hi, d
 // Writes each term's weighted contribution to `terms` and returns the total.
 float compute_reward(const RewardSpec& spec, const RewardInputs& in, double dt, float* terms);
 
+// The total of one step's reward from its terms (each scale x value x dt, as compute_reward
+// writes them), with the penalties (the terms of negative scale) weighted by
+// `penalty_weight` and clipped at zero when the spec says so. compute_reward is this with
+// weight 1; the trainer's penalty curriculum (rl/runner/penalty_curriculum.h) uses less early on.
+float reward_total(const RewardSpec& spec, const float* terms, double penalty_weight);
+
 }  // namespace ftquad

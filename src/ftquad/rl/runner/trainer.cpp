@@ -9,7 +9,6 @@
 
 #include "ftquad/common/error.h"
 #include "ftquad/common/io.h"
-#include "ftquad/env/reward_total.h"
 #include "ftquad/rl/algorithm/env_tensors.h"
 #include "ftquad/rl/runner/evaluate.h"
 
