@@ -5,7 +5,7 @@
 #include <torch/torch.h>
 
 #include "ftquad/env/env_config.h"
-#include "ftquad/rl/algorithm/networks.h"
+#include "ftquad/rl/modules/networks.h"
 
 namespace ftquad {
 namespace {

@@ -9,11 +9,13 @@ function(ftquad_sources root)
       env/observation.cpp env/reward.cpp env/vec_env.cpp env/layout.cpp env/physics_bench.cpp env/sim_fault.cpp
       env/episodes.cpp)
   # rl's files without LibTorch (docs/extending.md: rl's parts).
-  set(rl_spec rl/algorithm/method.cpp rl/runner/schedule.cpp rl/runner/curriculum.cpp rl/runner/penalty_curriculum.cpp
-      rl/runner/metrics.cpp rl/runner/progress.cpp rl/runner/train_run.cpp)
+  set(rl_spec rl/modules/net_spec.cpp rl/algorithm/method.cpp rl/runner/schedule.cpp rl/runner/curriculum.cpp
+      rl/runner/penalty_curriculum.cpp rl/runner/metrics.cpp rl/runner/progress.cpp rl/runner/train_run.cpp)
   # The networks and their files: what reading a checkpoint or policy.pt takes.
-  set(rl_checkpoint rl/algorithm/networks.cpp rl/checkpoint/checkpoint.cpp rl/checkpoint/archive_check.cpp)
-  set(rl rl/algorithm/rollout.cpp rl/algorithm/ppo.cpp rl/algorithm/adaptor_regression.cpp
+  set(rl_checkpoint rl/modules/normalizer.cpp rl/modules/mlp.cpp rl/modules/temporal_conv.cpp rl/modules/adaptor.cpp
+      rl/modules/cnn_adaptor.cpp rl/modules/tcn_adaptor.cpp rl/modules/networks.cpp rl/checkpoint/checkpoint.cpp
+      rl/checkpoint/archive_check.cpp)
+  set(rl rl/storage/rollout.cpp rl/algorithm/ppo.cpp rl/algorithm/adaptor_regression.cpp
       rl/runner/policy_actor.cpp rl/runner/evaluate.cpp rl/parallel/data_parallel.cpp rl/runner/trainer.cpp)
   set(eval_stats eval/episode_record.cpp eval/agent.cpp eval/stats.cpp eval/survival.cpp eval/protocol_kind.cpp
       eval/protocols.cpp eval/result.cpp eval/svg.cpp eval/gait.cpp eval/report_inputs.cpp eval/report_tables.cpp

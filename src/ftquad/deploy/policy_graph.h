@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "ftquad/rl/algorithm/networks.h"
+#include "ftquad/rl/modules/net_spec.h"
 
 namespace ftquad::deploy {
 

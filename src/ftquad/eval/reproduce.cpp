@@ -19,6 +19,7 @@
 #include "ftquad/eval/protocols.h"
 #include "ftquad/eval/report.h"
 #include "ftquad/eval/svg.h"
+#include "ftquad/rl/modules/net_spec.h"
 #include "ftquad/rl/runner/train_run.h"
 
 namespace ftquad::eval {

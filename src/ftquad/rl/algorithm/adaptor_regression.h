@@ -7,10 +7,10 @@
 #include <memory>
 
 #include "ftquad/rl/algorithm/learner.h"
-#include "ftquad/rl/algorithm/networks.h"
 #include "ftquad/rl/algorithm/ppo.h"
-#include "ftquad/rl/algorithm/rollout.h"
+#include "ftquad/rl/modules/networks.h"
 #include "ftquad/rl/parallel/data_parallel.h"
+#include "ftquad/rl/storage/rollout.h"
 
 namespace ftquad::rl {
 

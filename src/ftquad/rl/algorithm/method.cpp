@@ -32,12 +32,4 @@ Method method_of(const Config& cfg) { return parse_method(cfg.str("train.method"
 const char* method_name(Method m) { return names_of(m).name; }
 const char* method_label(Method m) { return names_of(m).label; }
 
-AdaptorKind parse_adaptor(const std::string& text) {
-  if (text == "cnn") return AdaptorKind::kCnn;
-  if (text == "tcn") return AdaptorKind::kTcn;
-  throw InputError("'networks.adaptor.kind' must be cnn or tcn, got '" + text + "'");
-}
-
-const char* adaptor_name(AdaptorKind kind) { return kind == AdaptorKind::kCnn ? "cnn" : "tcn"; }
-
 }  // namespace ftquad::rl

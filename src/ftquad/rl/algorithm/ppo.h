@@ -10,9 +10,9 @@
 
 #include "ftquad/common/config.h"
 #include "ftquad/rl/algorithm/learner.h"
-#include "ftquad/rl/algorithm/networks.h"
-#include "ftquad/rl/algorithm/rollout.h"
+#include "ftquad/rl/modules/networks.h"
 #include "ftquad/rl/parallel/data_parallel.h"
+#include "ftquad/rl/storage/rollout.h"
 
 namespace ftquad::rl {
 

@@ -9,7 +9,7 @@
 #include <string>
 
 #include "ftquad/common/config.h"
-#include "ftquad/rl/algorithm/networks.h"
+#include "ftquad/rl/modules/networks.h"
 
 namespace ftquad::rl {
 

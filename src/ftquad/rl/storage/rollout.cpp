@@ -1,4 +1,4 @@
-#include "ftquad/rl/algorithm/rollout.h"
+#include "ftquad/rl/storage/rollout.h"
 
 namespace ftquad::rl {
 

@@ -5,7 +5,7 @@
 #include <memory>
 #include <vector>
 
-#include "ftquad/rl/algorithm/networks.h"
+#include "ftquad/rl/modules/net_spec.h"
 
 namespace ftquad::rl {
 
