@@ -1,6 +1,7 @@
 #pragma once
-// What the report's three parts share: report_inputs.cpp reads the files, report_tables.cpp
-// makes the tables from them, report_page.cpp draws the figures and writes the page.
+// What the report's three parts share: report_inputs.cpp reads the files, report_tables.*
+// makes the tables from them (one source per table group: report_table1-3.cpp),
+// report_page.cpp draws the figures and writes the page.
 #include <nlohmann/json.hpp>
 
 #include <map>
