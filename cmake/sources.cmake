@@ -20,7 +20,7 @@ function(ftquad_sources root)
   set(eval_stats eval/episode_record.cpp eval/agent.cpp eval/stats.cpp eval/survival.cpp eval/protocol_kind.cpp
       eval/protocols.cpp eval/result.cpp eval/svg.cpp eval/gait.cpp eval/report_inputs.cpp eval/report_tables.cpp
       eval/report_table1.cpp eval/report_table2.cpp eval/report_table3.cpp eval/report_page.cpp)
-  set(eval eval/agent_loader.cpp eval/reproduce.cpp)
+  set(eval eval/agent_loader.cpp eval/reproduce.cpp eval/reproduce_runner.cpp)
   # The robot protocol's and the A1's wire formats and the history reader: untrusted input.
   set(deploy_wire deploy/protocol.cpp deploy/packet_auth.cpp deploy/unitree_a1.cpp deploy/history.cpp)
   set(deploy deploy/policy_export.cpp deploy/policy_graph.cpp deploy/policy_runtime.cpp deploy/udp.cpp deploy/robot_interface.cpp

@@ -1,12 +1,9 @@
 #include "ftquad/eval/reproduce.h"
 
 #include <algorithm>
-#include <chrono>
-#include <cmath>
 #include <ctime>
 #include <filesystem>
 #include <functional>
-#include <iostream>
 #include <map>
 #include <sstream>
 #include <thread>
@@ -18,6 +15,7 @@
 #include "ftquad/eval/gait.h"
 #include "ftquad/eval/protocols.h"
 #include "ftquad/eval/report.h"
+#include "ftquad/eval/reproduce_runner.h"
 #include "ftquad/eval/svg.h"
 #include "ftquad/rl/modules/net_spec.h"
 #include "ftquad/rl/runner/train_run.h"
@@ -68,8 +66,6 @@ std::vector<unsigned long> parse_seeds(const std::string& text) {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
 // A [JT] recipe: the alpha ramp (train.jt.ramp) and the return criterion's share
 // (train.jt.criterion.return_share, 0: off). An agent's name says its recipe
 // (_ramp_<ramp>[_return<share>]), so that a change of the presets' default renames no
@@ -89,13 +85,6 @@ struct Recipe {
 // ramp, the preset then): under another recipe it is three runs of 4B more.
 const Recipe kSeriesRecipe{"iterations", 0};
 
-struct Stage {
-  std::string what;
-  std::vector<std::string> outputs;  // under --out; all there: the stage is done
-  double cost;                       // relative work, for the ETA
-  std::function<bool()> run;         // false: stopped before the end
-};
-
 // Frames of one method relative to a teacher's frame, for the ETA: the small reproduction's
 // own fps for the CNN students (its [SS] phase 2 is about as fast as a teacher), and bench
 // learn's TCN / CNN ratio (1.65) for the TCN ones.
@@ -103,13 +92,6 @@ double frame_cost(rl::Method method, rl::AdaptorKind adaptor) {
   if (method == rl::Method::kTeacher) return 1;
   const double cnn = method == rl::Method::kJointTraining ? 1.45 : 1.05;
   return adaptor == rl::AdaptorKind::kTcn ? 1.65 * cnn : cnn;
-}
-
-std::string hours(double s) {
-  char buf[32];
-  if (s < 60) return fmt(s, 2) + " s";
-  std::snprintf(buf, sizeof buf, "%dh%02dm", static_cast<int>(s / 3600), static_cast<int>(std::fmod(s, 3600) / 60));
-  return buf;
 }
 
 std::string machine() {
@@ -162,34 +144,9 @@ class Reproduction {
     stages_.push_back({"write report.html and report.md", {}, 0, [this] { return write_report(); }});
   }
 
-  bool run() {
-    double cost_done = 0, seconds_done = 0, cost_left = 0;
-    for (const auto& s : stages_)
-      if (!done(s)) cost_left += s.cost;
-    for (size_t k = 0; k < stages_.size(); ++k) {
-      const Stage& s = stages_[k];
-      if (done(s)) continue;
-      std::cout << "[reproduce " << k + 1 << "/" << stages_.size() << "] " << s.what;
-      if (seconds_done > 0)
-        std::cout << " (ETA of the whole reproduction: " << hours(cost_left * seconds_done / cost_done) << ")";
-      std::cout << std::endl;
-      const auto start = Clock::now();
-      if (!s.run()) return false;
-      const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
-      cost_done += s.cost, seconds_done += seconds, cost_left -= s.cost;
-      std::cout << "  done in " << hours(seconds) << std::endl;
-    }
-    std::cout << "report: " << (out_ / "report.html").string() << " and " << (out_ / "report.md").string() << "\n";
-    return true;
-  }
+  bool run() const { return run_stages(stages_, out_); }
 
  private:
-  bool done(const Stage& s) const {
-    if (s.outputs.empty()) return false;
-    for (const auto& o : s.outputs)
-      if (!fs::exists(out_ / o)) return false;
-    return true;
-  }
   fs::path run_dir(const std::string& agent) const { return out_ / "runs" / agent; }
 
   Config config(const std::string& preset) const {
