@@ -98,17 +98,25 @@ target_link_libraries(ftquad_cli_lib PUBLIC ftquad_eval CLI11::CLI11 nlohmann_js
 add_executable(ftquad src/ftquad/cli/main.cpp)
 target_link_libraries(ftquad PRIVATE ftquad_cli_lib)
 
-# Deployment: export and the real-time controller, robot protocol and simulated robot. Only
-# policy_export.cpp includes LibTorch.
-add_library(ftquad_deploy ${FTQUAD_DEPLOY_WIRE_SOURCES} ${FTQUAD_DEPLOY_SOURCES})
-target_link_libraries(ftquad_deploy PUBLIC ftquad_rl nlohmann_json::nlohmann_json PRIVATE PkgConfig::SODIUM ZLIB::ZLIB)
+# Deployment in its four parts (docs/extending.md), each on the ones before it: the wire
+# formats, the robots, the 50 Hz control loop (env and rl's spec, no LibTorch: checked below)
+# and the export, the one part that links LibTorch.
+add_library(ftquad_deploy_wire ${FTQUAD_DEPLOY_WIRE_SOURCES})
+target_link_libraries(ftquad_deploy_wire PUBLIC ftquad_robot nlohmann_json::nlohmann_json PRIVATE PkgConfig::SODIUM
+                      ZLIB::ZLIB)
+add_library(ftquad_deploy_robots ${FTQUAD_DEPLOY_ROBOTS_SOURCES})
+target_link_libraries(ftquad_deploy_robots PUBLIC ftquad_deploy_wire ftquad_env)
+add_library(ftquad_deploy_control ${FTQUAD_DEPLOY_CONTROL_SOURCES})
+target_link_libraries(ftquad_deploy_control PUBLIC ftquad_deploy_robots ftquad_rl_spec)
+add_library(ftquad_deploy_export ${FTQUAD_DEPLOY_EXPORT_SOURCES})
+target_link_libraries(ftquad_deploy_export PUBLIC ftquad_deploy_control ftquad_rl)
 
 # The viewer: MuJoCo's renderer in a GLFW window, and mp4 through ffmpeg.
 find_package(glfw3 REQUIRED)
 add_library(ftquad_viewer ${FTQUAD_VIEWER_SOURCES})
 target_link_libraries(ftquad_viewer PUBLIC ftquad_env glfw)
 
-target_link_libraries(ftquad_cli_lib PUBLIC ftquad_deploy ftquad_viewer)
+target_link_libraries(ftquad_cli_lib PUBLIC ftquad_deploy_export ftquad_viewer)
 
 # The Python module `ftquad` (the env alone, no LibTorch) in build/python, for Debian's
 # python3 (which has numpy): PYTHONPATH=build/python python3 -c 'import ftquad'.
@@ -116,7 +124,7 @@ if(EXISTS /usr/bin/python3 AND NOT DEFINED Python_EXECUTABLE)
   set(Python_EXECUTABLE /usr/bin/python3)
 endif()
 # ONNX export runs scripts/export_onnx.py with that python3 (and its python3-onnx).
-target_compile_definitions(ftquad_deploy PRIVATE FTQUAD_PYTHON="${Python_EXECUTABLE}" FTQUAD_SCRIPT_DIR="${CMAKE_SOURCE_DIR}/scripts")
+target_compile_definitions(ftquad_deploy_export PRIVATE FTQUAD_PYTHON="${Python_EXECUTABLE}" FTQUAD_SCRIPT_DIR="${CMAKE_SOURCE_DIR}/scripts")
 set(PYBIND11_FINDPYTHON ON)
 find_package(pybind11 CONFIG REQUIRED)
 pybind11_add_module(ftquad_python src/ftquad/python/module.cpp)
@@ -135,8 +143,13 @@ function(ftquad_layer_tests layer library)
   add_executable(ftquad_tests_${layer} ${ARGN})
   target_include_directories(ftquad_tests_${layer} PRIVATE tests)
   target_link_libraries(ftquad_tests_${layer} PRIVATE ${library} GTest::gtest_main)
-  target_compile_definitions(ftquad_tests_${layer} PRIVATE
-    FTQUAD_BINARY="$<TARGET_FILE:ftquad>" FTQUAD_SOURCE_DIR="${CMAKE_SOURCE_DIR}" FTQUAD_BUILD_DIR="${CMAKE_BINARY_DIR}")
+  target_compile_definitions(ftquad_tests_${layer} PRIVATE FTQUAD_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                             FTQUAD_BUILD_DIR="${CMAKE_BINARY_DIR}")
+  # The core's and deploy's cases run no command (those that run one are the CLI's): without
+  # the CLI's path they cannot, and `make test-core` and `make test-deploy` build no CLI code.
+  if(NOT layer MATCHES "^(core|deploy)$")
+    target_compile_definitions(ftquad_tests_${layer} PRIVATE FTQUAD_BINARY="$<TARGET_FILE:ftquad>")
+  endif()
   gtest_discover_tests(ftquad_tests_${layer} DISCOVERY_TIMEOUT 60 TEST_FILTER "-Load.*:PlayCli.*" PROPERTIES LABELS ${layer})
   # Under ASan, Mesa's GL driver leaks 112 bytes from a module it has unloaded by exit, which
   # LeakSanitizer cannot name to suppress.
@@ -149,7 +162,7 @@ endfunction()
 ftquad_layer_tests(core ftquad_env ${FTQUAD_CORE_TESTS})
 ftquad_layer_tests(rl ftquad_rl ${FTQUAD_RL_TESTS})
 ftquad_layer_tests(eval ftquad_eval ${FTQUAD_EVAL_TESTS})
-ftquad_layer_tests(deploy ftquad_cli_lib ${FTQUAD_DEPLOY_TESTS})
+ftquad_layer_tests(deploy ftquad_deploy_export ${FTQUAD_DEPLOY_TESTS})
 ftquad_layer_tests(cli ftquad_cli_lib ${FTQUAD_CLI_TESTS})
 # The Python tests run in the build folder's venv (scripts/setup.sh: requirements-python.txt)
 # where there is one; without it (build-asan) the tests that need its packages skip.
@@ -170,10 +183,10 @@ set_tests_properties(Python.Suite PROPERTIES ENVIRONMENT "${python_env}" LABELS 
 
 # One precompiled <torch/torch.h> for the files that use LibTorch (cmake/torch_pch.cmake).
 include(cmake/torch_pch.cmake)
-ftquad_precompile_torch(ftquad_rl ftquad_eval ftquad_deploy ftquad_cli_lib ftquad_tests_rl ftquad_tests_eval
+ftquad_precompile_torch(ftquad_rl ftquad_eval ftquad_deploy_export ftquad_cli_lib ftquad_tests_rl ftquad_tests_eval
                         ftquad_tests_deploy ftquad_tests_cli)
 ftquad_check_no_torch(ftquad_common ftquad_robot ftquad_terrain ftquad_env ftquad_rl_spec ftquad_eval_stats
-                      ftquad_tests_core)
+                      ftquad_deploy_wire ftquad_deploy_robots ftquad_deploy_control ftquad_viewer ftquad_tests_core)
 
 find_package(benchmark REQUIRED)
 add_executable(ftquad_bench bench/bench_env.cpp)

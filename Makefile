@@ -42,10 +42,11 @@ test: build-all
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 # One layer's tests (CTest label = layer): `make test-core` builds the core's test program
-# alone, no LibTorch; the others also build the CLI their cases run.
+# alone, no LibTorch, and `make test-deploy` deploy's, no CLI code; the others also build the
+# CLI their cases run.
 LAYERS = core rl eval deploy cli
 $(addprefix test-,$(LAYERS)): test-%: setup-test configure
-	cmake --build $(BUILD) -j $(JOBS) --target ftquad_tests_$* $(if $(filter core,$*),,ftquad)
+	cmake --build $(BUILD) -j $(JOBS) --target ftquad_tests_$* $(if $(filter core deploy,$*),,ftquad)
 	cd $(BUILD) && ctest -L '^$*$$' --output-on-failure -j $(JOBS)
 
 # The C++ sources in .clang-format's style (Google, 120 columns): `make format` rewrites

@@ -21,16 +21,21 @@ function(ftquad_sources root)
       eval/protocols.cpp eval/result.cpp eval/svg.cpp eval/gait.cpp eval/report_inputs.cpp eval/report_tables.cpp
       eval/report_table1.cpp eval/report_table2.cpp eval/report_table3.cpp eval/report_page.cpp)
   set(eval eval/agent_loader.cpp eval/reproduce.cpp eval/reproduce_runner.cpp)
-  # The robot protocol's and the A1's wire formats and the history reader: untrusted input.
-  set(deploy_wire deploy/protocol.cpp deploy/packet_auth.cpp deploy/unitree_a1.cpp deploy/history.cpp)
-  set(deploy deploy/policy_export.cpp deploy/policy_graph.cpp deploy/policy_runtime.cpp deploy/udp.cpp deploy/robot_interface.cpp
-      deploy/sim_robot.cpp deploy/sim_server.cpp deploy/a1_robot.cpp deploy/realtime.cpp deploy/safety.cpp
-      deploy/command_source.cpp deploy/controller.cpp)
+  # deploy's parts (docs/extending.md), each a library. wire: the robot protocols' and the A1's
+  # wire formats and the history reader, untrusted input (the fuzz targets compile it).
+  set(deploy_wire deploy/wire/ftquad_protocol.cpp deploy/wire/packet_auth.cpp deploy/wire/udp.cpp
+      deploy/wire/unitree_a1.cpp deploy/wire/history.cpp)
+  set(deploy_robots deploy/robots/robot_interface.cpp deploy/robots/realtime.cpp deploy/robots/sim_robot.cpp
+      deploy/robots/sim_server.cpp deploy/robots/a1_robot.cpp)
+  set(deploy_control deploy/control/deploy_info.cpp deploy/control/safety.cpp deploy/control/command_source.cpp
+      deploy/control/controller.cpp deploy/control/policy_graph.cpp deploy/control/policy_runtime.cpp)
+  set(deploy_export deploy/export/policy_export.cpp)
   set(viewer viewer/renderer.cpp viewer/video.cpp viewer/gamepad.cpp)
   set(cli cli/config_options.cpp cli/info.cpp cli/rollout.cpp cli/bench.cpp cli/bench_learn.cpp cli/op_profile.cpp
       cli/train.cpp cli/launcher.cpp cli/eval.cpp cli/analysis.cpp cli/signals.cpp cli/export.cpp cli/infer.cpp
       cli/bench_infer.cpp cli/simrobot.cpp cli/deploy.cpp cli/play.cpp)
-  foreach(part common robot terrain env rl_spec rl_checkpoint rl eval_stats eval deploy_wire deploy viewer cli)
+  foreach(part common robot terrain env rl_spec rl_checkpoint rl eval_stats eval deploy_wire deploy_robots deploy_control
+          deploy_export viewer cli)
     list(TRANSFORM ${part} PREPEND ${root}/src/ftquad/)
     string(TOUPPER ${part} name)
     set(FTQUAD_${name}_SOURCES ${${part}} PARENT_SCOPE)
@@ -42,7 +47,7 @@ function(ftquad_sources root)
   set(eval eval/test_eval.cpp)
   set(deploy deploy/test_export.cpp deploy/test_controller.cpp deploy/test_protocol.cpp deploy/test_robots.cpp
       deploy/test_unitree_a1.cpp deploy/test_command_source.cpp)
-  set(cli cli/test_cli.cpp cli/test_crash.cpp cli/test_deploy_cli.cpp)
+  set(cli cli/test_cli.cpp cli/test_crash.cpp cli/test_deploy_cli.cpp cli/test_steering_cli.cpp cli/test_a1_cli.cpp)
   foreach(layer core rl eval deploy cli)
     list(TRANSFORM ${layer} PREPEND ${root}/tests/)
     string(TOUPPER ${layer} name)

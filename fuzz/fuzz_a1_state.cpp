@@ -9,7 +9,7 @@
 #include <cstring>
 #include <vector>
 
-#include "ftquad/deploy/unitree_a1.h"
+#include "ftquad/deploy/wire/unitree_a1.h"
 
 using namespace ftquad::deploy;
 

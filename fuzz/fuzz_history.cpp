@@ -7,7 +7,7 @@
 #include <string>
 
 #include "ftquad/common/error.h"
-#include "ftquad/deploy/history.h"
+#include "ftquad/deploy/wire/history.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

@@ -8,7 +8,7 @@
 #include <cstring>
 #include <vector>
 
-#include "ftquad/deploy/protocol.h"
+#include "ftquad/deploy/wire/ftquad_protocol.h"
 
 namespace {
 

@@ -36,9 +36,10 @@ target_link_libraries(core PUBLIC ${MUJOCO_LIBRARY} yaml-cpp nlohmann_json::nloh
 include(${ROOT}/cmake/core_tests.cmake)
 ftquad_add_core_tests(${ROOT} core)
 
-# The deploy stack: the networks and their loader, then export, protocol, robots, controller.
+# The deploy stack: the networks and their loader, then deploy's parts: wire, robots, control
+# and export.
 add_library(deploy STATIC ${FTQUAD_RL_SPEC_SOURCES} ${FTQUAD_RL_CHECKPOINT_SOURCES} ${FTQUAD_DEPLOY_WIRE_SOURCES}
-            ${FTQUAD_DEPLOY_SOURCES})
+            ${FTQUAD_DEPLOY_ROBOTS_SOURCES} ${FTQUAD_DEPLOY_CONTROL_SOURCES} ${FTQUAD_DEPLOY_EXPORT_SOURCES})
 target_link_libraries(deploy PUBLIC core ${TORCH_LIBRARIES} PRIVATE PkgConfig::SODIUM ZLIB::ZLIB)
 target_compile_definitions(deploy PRIVATE FTQUAD_PYTHON="/usr/bin/python3" FTQUAD_SCRIPT_DIR="${ROOT}/scripts")
 add_executable(deploy_tests ${FTQUAD_DEPLOY_TESTS})

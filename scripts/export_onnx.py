@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Writes the ONNX file of a student policy from the graph `ftquad export --format onnx`
-describes (src/ftquad/deploy/policy_graph.h: its operations, the exported module's
+describes (src/ftquad/deploy/control/policy_graph.h: its operations, the exported module's
 parameters and deployment data), with Debian's python3-onnx, and checks it.
 
   export_onnx.py GRAPH.json OUT.onnx

@@ -1,13 +1,9 @@
 #pragma once
-// What the deploy stack's tests share: the shipped policy and its export, a free loopback
-// port, the simulated robot served on a thread, and `ftquad simrobot` as a child process.
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
+// What the deploy stack's tests share (and the CLI's deploy tests): the shipped policy and
+// its export, a free loopback port, an A1 state of a given power, and the simulated robot
+// served on a thread.
 #include <atomic>
 #include <chrono>
-#include <fstream>
 #include <functional>
 #include <future>
 #include <nlohmann/json.hpp>
@@ -16,9 +12,10 @@
 #include <thread>
 #include <vector>
 
-#include "ftquad/deploy/policy_export.h"
-#include "ftquad/deploy/sim_server.h"
-#include "ftquad/deploy/udp.h"
+#include "ftquad/deploy/export/policy_export.h"
+#include "ftquad/deploy/robots/sim_server.h"
+#include "ftquad/deploy/wire/udp.h"
+#include "ftquad/deploy/wire/unitree_a1.h"
 #include "helpers.h"
 
 namespace ftquad::test {
@@ -45,6 +42,16 @@ inline std::string exported_standing_command_policy(const ScratchDir& dir) {
   rl::save_policy(pt, agent, true, cfg.dump());
   deploy::export_policy(pt, out);
   return out;
+}
+
+// An A1 state whose every leg motor draws `watts_per_motor` (tau_est x dq).
+inline deploy::a1::LowState with_power(double watts_per_motor) {
+  deploy::a1::LowState s;
+  for (int j = 0; j < kNumJoints; ++j) {
+    s.motor[j].tau_est = 20;
+    s.motor[j].dq = static_cast<float>(watts_per_motor / 20);
+  }
+  return s;
 }
 
 inline int free_port() { return deploy::UdpSocket("127.0.0.1", 0).port(); }
@@ -96,50 +103,6 @@ struct Flood {
       if (k % 20 == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
   }
-};
-
-// `ftquad simrobot --port PORT [ARGS...]` as a child process (of the A1, or of the robot a
-// `--config` in ARGS names), stopped (SIGTERM) at the end of the test.
-class SimRobotProcess {
- public:
-  SimRobotProcess(const ScratchDir& dir, int port, std::vector<std::string> args = {})
-      : log_((dir.path / "simrobot.log").string()) {
-    args.insert(args.begin(), {FTQUAD_BINARY, "simrobot", "--port", std::to_string(port)});
-    pid_ = fork();
-    if (pid_ == 0) {
-      if (!std::freopen(log_.c_str(), "w", stdout)) _exit(127);
-      std::vector<char*> argv;
-      for (auto& a : args) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      execv(FTQUAD_BINARY, argv.data());
-      _exit(127);
-    }
-  }
-  ~SimRobotProcess() { stop(); }
-  // Waits (up to 20 s) for the "listening" line.
-  bool ready() const {
-    for (int k = 0; k < 400; ++k) {
-      std::ifstream in(log_);
-      if (std::string(std::istreambuf_iterator<char>(in), {}).find("listening") != std::string::npos) return true;
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    }
-    return false;
-  }
-  // Stops it and returns its summary line (JSON).
-  nlohmann::json stop() {
-    if (pid_ <= 0) return {};
-    kill(pid_, SIGTERM);
-    waitpid(pid_, nullptr, 0);
-    pid_ = -1;
-    std::ifstream in(log_);
-    std::string line, last;
-    while (std::getline(in, line)) last = line;
-    return nlohmann::json::parse(last, nullptr, false);
-  }
-
- private:
-  std::string log_;
-  pid_t pid_ = -1;
 };
 
 // The simulated robot behind UDP, served on a thread for the test.

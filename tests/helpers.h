@@ -55,8 +55,10 @@ inline CliRun ftquad_command(const std::string& command) {
   return {WEXITSTATUS(status), std::string(std::istreambuf_iterator<char>(in), {})};
 }
 
+#ifdef FTQUAD_BINARY  // the test programs whose cases run the CLI (not the core's and deploy's)
 // Runs the real `ftquad` binary with `args`.
 inline CliRun ftquad(const std::string& args) { return ftquad_command(std::string(FTQUAD_BINARY) + " " + args); }
+#endif
 
 // The lines of a JSON-lines file (a run's metrics.jsonl, a reproduction's curves), parsed.
 inline std::vector<nlohmann::json> json_lines(const std::filesystem::path& file) {

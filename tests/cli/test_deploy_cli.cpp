@@ -1,5 +1,5 @@
-// The deploy, infer and play commands end to end, and the Go1 from rollout to a loopback
-// deploy by config alone.
+// The deploy, export, infer and play commands end to end, and the Go1 from rollout to a
+// loopback deploy by config alone.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -14,13 +14,14 @@
 #include <random>
 #include <thread>
 
+#include "cli/simrobot_process.h"
 #include "deploy_helpers.h"
 #include "ftquad/common/error.h"
-#include "ftquad/deploy/controller.h"
-#include "ftquad/deploy/history.h"
-#include "ftquad/deploy/policy_export.h"
-#include "ftquad/deploy/realtime.h"
-#include "ftquad/deploy/sim_server.h"
+#include "ftquad/deploy/control/controller.h"
+#include "ftquad/deploy/export/policy_export.h"
+#include "ftquad/deploy/robots/realtime.h"
+#include "ftquad/deploy/robots/sim_server.h"
+#include "ftquad/deploy/wire/history.h"
 #include "ftquad/env/observation.h"
 #include "helpers.h"
 
@@ -244,6 +245,55 @@ TEST(PlayCli, AZeroCommandKeepsTheCommandPolicyInPlace) {
                                              s["y"].get<double>() - first["y"].get<double>()));
   EXPECT_LE(farthest, 0.3);
   EXPECT_EQ(steps.back()["fell"], 0);
+}
+
+// ONNX beside TorchScript: onnxruntime-node (from the npm registry; scripts/setup.sh
+// installs it into the build folder) gives `ftquad infer`'s actions on random histories,
+// for the shipped CNN student and a TCN student.
+TEST(ExportOnnx, AnOnnxRuntimeGivesTheActionsOfInfer) {
+  const std::string modules = std::string(FTQUAD_BUILD_DIR) + "/npm/node_modules";
+  if (!std::filesystem::exists(modules + "/onnxruntime-node") || std::system("node --version > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "node or onnxruntime-node missing (scripts/setup.sh installs them)";
+  test::ScratchDir dir;
+  const std::string run = (dir.path / "tcn").string();
+  const auto trained =
+      test::ftquad("train --config " + test::source_path("configs/train/failure_jt_tcn.yaml") + " --run-dir " + run +
+                   " --frames 512 --envs 16 --threads 1 --set ppo.steps_per_env=8 --set train.eval.every=0 --set "
+                   "train.progress=off");
+  ASSERT_EQ(trained.code, 0) << trained.output;
+  std::mt19937 rng(5);
+  std::normal_distribution<float> normal(0, 1);
+  nlohmann::json histories = nlohmann::json::array();
+  for (int k = 0; k < 3; ++k) {
+    nlohmann::json h = nlohmann::json::array();
+    for (int t = 0; t < 50; ++t) {
+      std::vector<float> o(kObsDim);
+      for (auto& v : o) v = normal(rng);
+      h.push_back(o);
+    }
+    histories.push_back(h);
+  }
+  const std::string all = dir.write("histories.json", histories.dump());
+  for (const std::string& checkpoint : {test::source_path(test::kShippedPolicy), run + "/policy.pt"}) {
+    const std::string ts = (dir.path / "p.ts").string(), onnx = (dir.path / "p.onnx").string();
+    ASSERT_EQ(test::ftquad("export --checkpoint " + checkpoint + " --out " + ts).code, 0);
+    const auto exported = test::ftquad("export --format onnx --checkpoint " + checkpoint + " --out " + onnx);
+    ASSERT_EQ(exported.code, 0) << exported.output;
+    const auto ran = test::ftquad_command("{ NODE_PATH=" + modules + " node " + test::source_path("tests/onnx_run.js") +
+                                          " " + onnx + " " + all + " 2> /dev/null; }");
+    ASSERT_EQ(ran.code, 0) << ran.output;
+    const auto actions = nlohmann::json::parse(ran.output);
+    for (size_t k = 0; k < histories.size(); ++k) {
+      const std::string one = dir.write("h.json", nlohmann::json({{"history", histories[k]}}).dump());
+      const auto inferred = test::ftquad("infer --policy " + ts + " --history " + one + " --json");
+      ASSERT_EQ(inferred.code, 0) << inferred.output;
+      const auto expected = nlohmann::json::parse(inferred.output)["actions"];
+      ASSERT_EQ(actions[k].size(), expected.size());
+      for (size_t j = 0; j < expected.size(); ++j)
+        EXPECT_NEAR(actions[k][j].get<double>(), expected[j].get<double>(), 1e-5)
+            << checkpoint << " history " << k << " action " << j;
+    }
+  }
 }
 
 }  // namespace

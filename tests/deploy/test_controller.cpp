@@ -16,11 +16,11 @@
 
 #include "deploy_helpers.h"
 #include "ftquad/common/error.h"
-#include "ftquad/deploy/controller.h"
-#include "ftquad/deploy/history.h"
-#include "ftquad/deploy/policy_export.h"
-#include "ftquad/deploy/realtime.h"
-#include "ftquad/deploy/sim_server.h"
+#include "ftquad/deploy/control/controller.h"
+#include "ftquad/deploy/export/policy_export.h"
+#include "ftquad/deploy/robots/realtime.h"
+#include "ftquad/deploy/robots/sim_server.h"
+#include "ftquad/deploy/wire/history.h"
 #include "ftquad/env/observation.h"
 #include "helpers.h"
 

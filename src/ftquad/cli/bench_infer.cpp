@@ -8,8 +8,8 @@
 #include "ftquad/cli/commands.h"
 #include "ftquad/common/error.h"
 #include "ftquad/common/percentile.h"
-#include "ftquad/deploy/policy_export.h"
-#include "ftquad/deploy/realtime.h"
+#include "ftquad/deploy/export/policy_export.h"
+#include "ftquad/deploy/robots/realtime.h"
 
 namespace ftquad::cli {
 

@@ -3,7 +3,7 @@
 #include <memory>
 
 #include "ftquad/cli/commands.h"
-#include "ftquad/deploy/policy_export.h"
+#include "ftquad/deploy/export/policy_export.h"
 #include "ftquad/env/layout.h"
 
 namespace ftquad::cli {

@@ -6,8 +6,8 @@
 
 #include "ftquad/cli/commands.h"
 #include "ftquad/common/io.h"
-#include "ftquad/deploy/history.h"
-#include "ftquad/deploy/policy_export.h"
+#include "ftquad/deploy/export/policy_export.h"
+#include "ftquad/deploy/wire/history.h"
 
 namespace ftquad::cli {
 

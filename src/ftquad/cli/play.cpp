@@ -15,7 +15,7 @@
 #include "ftquad/cli/commands.h"
 #include "ftquad/common/error.h"
 #include "ftquad/common/io.h"
-#include "ftquad/deploy/realtime.h"
+#include "ftquad/deploy/robots/realtime.h"
 #include "ftquad/env/layout.h"
 #include "ftquad/env/observation.h"
 #include "ftquad/env/steering.h"

@@ -7,8 +7,8 @@
 
 #include "ftquad/cli/commands.h"
 #include "ftquad/common/error.h"
-#include "ftquad/deploy/realtime.h"
-#include "ftquad/deploy/sim_server.h"
+#include "ftquad/deploy/robots/realtime.h"
+#include "ftquad/deploy/robots/sim_server.h"
 
 namespace ftquad::cli {
 namespace {

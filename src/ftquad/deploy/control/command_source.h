@@ -1,6 +1,6 @@
 #pragma once
 // Where a deployed command policy's velocity command (vx, vy, yaw rate) comes from: the
-// terminal's keys, UDP command packets (protocol.h's VelocityPacket), the A1's handheld
+// terminal's keys, UDP command packets (wire/ftquad_protocol.h's VelocityPacket), the A1's handheld
 // remote or (cli/deploy.cpp, through GLFW) a gamepad. Every tick the controller polls its one
 // source; a source with nothing to give is stale, the controller then asks for a zero
 // command (stand still) and its safety supervisor reports it (controller.h).
@@ -11,10 +11,10 @@
 #include <optional>
 #include <string>
 
-#include "ftquad/deploy/packet_auth.h"
-#include "ftquad/deploy/protocol.h"
-#include "ftquad/deploy/robot_interface.h"
-#include "ftquad/deploy/udp.h"
+#include "ftquad/deploy/robots/robot_interface.h"
+#include "ftquad/deploy/wire/ftquad_protocol.h"
+#include "ftquad/deploy/wire/packet_auth.h"
+#include "ftquad/deploy/wire/udp.h"
 #include "ftquad/env/steering.h"
 
 namespace ftquad::deploy {

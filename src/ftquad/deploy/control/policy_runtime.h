@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "ftquad/deploy/policy_graph.h"
+#include "ftquad/deploy/control/policy_graph.h"
 
 namespace ftquad::deploy {
 

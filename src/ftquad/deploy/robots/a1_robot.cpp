@@ -1,4 +1,4 @@
-#include "ftquad/deploy/a1_robot.h"
+#include "ftquad/deploy/robots/a1_robot.h"
 
 #include <algorithm>
 #include <chrono>
@@ -7,7 +7,7 @@
 
 #include "ftquad/common/error.h"
 #include "ftquad/common/percentile.h"
-#include "ftquad/deploy/realtime.h"
+#include "ftquad/deploy/robots/realtime.h"
 
 namespace ftquad::deploy {
 namespace {

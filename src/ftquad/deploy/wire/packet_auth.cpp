@@ -1,4 +1,4 @@
-#include "ftquad/deploy/packet_auth.h"
+#include "ftquad/deploy/wire/packet_auth.h"
 
 #include <sodium.h>
 

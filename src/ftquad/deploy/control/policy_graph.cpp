@@ -1,4 +1,4 @@
-#include "ftquad/deploy/policy_graph.h"
+#include "ftquad/deploy/control/policy_graph.h"
 
 #include <algorithm>
 

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "ftquad/deploy/packet_auth.h"
+#include "ftquad/deploy/wire/packet_auth.h"
 #include "ftquad/robot/robot.h"
 
 namespace ftquad::deploy {

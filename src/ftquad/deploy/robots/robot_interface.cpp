@@ -1,4 +1,4 @@
-#include "ftquad/deploy/robot_interface.h"
+#include "ftquad/deploy/robots/robot_interface.h"
 
 #include <chrono>
 

@@ -1,4 +1,4 @@
-#include "ftquad/deploy/history.h"
+#include "ftquad/deploy/wire/history.h"
 
 #include <algorithm>
 #include <cmath>

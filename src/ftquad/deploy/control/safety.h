@@ -8,8 +8,8 @@
 #include <optional>
 #include <string>
 
-#include "ftquad/deploy/deploy_info.h"
-#include "ftquad/deploy/robot_interface.h"
+#include "ftquad/deploy/control/deploy_info.h"
+#include "ftquad/deploy/robots/robot_interface.h"
 
 namespace ftquad::deploy {
 

@@ -1,4 +1,4 @@
-#include "ftquad/deploy/policy_runtime.h"
+#include "ftquad/deploy/control/policy_runtime.h"
 
 #include <algorithm>
 #include <cmath>

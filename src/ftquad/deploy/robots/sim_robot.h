@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "ftquad/deploy/robot_interface.h"
+#include "ftquad/deploy/robots/robot_interface.h"
 #include "ftquad/env/env_config.h"
 #include "ftquad/env/randomization.h"
 #include "ftquad/env/scene.h"

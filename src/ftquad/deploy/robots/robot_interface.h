@@ -1,17 +1,17 @@
 #pragma once
 // The controller's view of a robot: read the newest state, send a command. Backends: the
 // simulated robot in-process (SimRobot, stepped by each command) and UDP (UdpRobot: any
-// robot, or `ftquad simrobot`, that speaks protocol.h).
+// robot, or `ftquad simrobot`, that speaks wire/ftquad_protocol.h).
 #include <array>
 #include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
 
-#include "ftquad/deploy/protocol.h"
-#include "ftquad/deploy/safety_event.h"
-#include "ftquad/deploy/udp.h"
-#include "ftquad/deploy/unitree_a1.h"
+#include "ftquad/deploy/robots/safety_event.h"
+#include "ftquad/deploy/wire/ftquad_protocol.h"
+#include "ftquad/deploy/wire/udp.h"
+#include "ftquad/deploy/wire/unitree_a1.h"
 
 namespace ftquad::deploy {
 

@@ -1,10 +1,11 @@
 #pragma once
 // What a controller needs to run an exported policy on a robot, stored in the exported
-// module itself (see policy_export.h) so that policy.ts is the only file to carry.
+// module itself (see export/policy_export.h) so that policy.ts is the only file to carry.
 #include <array>
 #include <string>
 #include <vector>
 
+#include "ftquad/common/config.h"
 #include "ftquad/env/env_config.h"
 
 namespace ftquad::deploy {
@@ -22,5 +23,8 @@ struct DeployInfo {
 
   int obs_dim() const { return ftquad::obs_dim(commands, obs); }
 };
+
+// The deployment facts of a policy trained with `config` (robot, observation, timing).
+DeployInfo deploy_info(const Config& config);
 
 }  // namespace ftquad::deploy

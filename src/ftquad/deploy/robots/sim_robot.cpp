@@ -1,4 +1,4 @@
-#include "ftquad/deploy/sim_robot.h"
+#include "ftquad/deploy/robots/sim_robot.h"
 
 #include <algorithm>
 #include <cmath>

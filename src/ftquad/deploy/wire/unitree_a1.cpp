@@ -1,4 +1,4 @@
-#include "ftquad/deploy/unitree_a1.h"
+#include "ftquad/deploy/wire/unitree_a1.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,8 +1,8 @@
-#include "ftquad/deploy/sim_server.h"
+#include "ftquad/deploy/robots/sim_server.h"
 
 #include "ftquad/common/error.h"
-#include "ftquad/deploy/a1_robot.h"
-#include "ftquad/deploy/realtime.h"
+#include "ftquad/deploy/robots/a1_robot.h"
+#include "ftquad/deploy/robots/realtime.h"
 
 namespace ftquad::deploy {
 

@@ -1,4 +1,4 @@
-#include "ftquad/deploy/udp.h"
+#include "ftquad/deploy/wire/udp.h"
 
 #include <arpa/inet.h>
 #include <netdb.h>

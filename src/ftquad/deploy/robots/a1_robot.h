@@ -17,9 +17,9 @@
 #include <vector>
 
 #include "ftquad/common/config.h"
-#include "ftquad/deploy/robot_interface.h"
-#include "ftquad/deploy/sim_robot.h"
-#include "ftquad/deploy/unitree_a1.h"
+#include "ftquad/deploy/robots/robot_interface.h"
+#include "ftquad/deploy/robots/sim_robot.h"
+#include "ftquad/deploy/wire/unitree_a1.h"
 
 namespace ftquad::deploy {
 

@@ -1,4 +1,4 @@
-#include "ftquad/deploy/safety.h"
+#include "ftquad/deploy/control/safety.h"
 
 #include <algorithm>
 #include <cmath>

@@ -11,15 +11,12 @@
 #include <memory>
 #include <string>
 
-#include "ftquad/deploy/deploy_info.h"
+#include "ftquad/deploy/control/deploy_info.h"
 #include "ftquad/rl/checkpoint/checkpoint.h"
 
 namespace ftquad::deploy {
 
 class PolicyRuntime;
-
-// The deployment facts of a policy trained with `config` (robot, observation, timing).
-DeployInfo deploy_info(const Config& config);
 
 // Builds the module of a student policy; a teacher throws InputError (its mu needs
 // privileged information a robot does not measure).
@@ -28,7 +25,7 @@ torch::jit::Module build_module(const rl::LoadedPolicy& policy);
 // checkpoint or policy.pt -> policy.ts, written through a temporary file.
 void export_policy(const std::string& checkpoint, const std::string& out);
 
-// checkpoint or policy.pt -> policy.onnx: the same graph (policy_graph.h), parameters and
+// checkpoint or policy.pt -> policy.onnx: the same graph (control/policy_graph.h), parameters and
 // deployment data (as metadata_props) as ONNX, written by scripts/export_onnx.py with
 // Debian's python3-onnx and checked by its checker.
 void export_onnx(const std::string& checkpoint, const std::string& out);
@@ -42,7 +39,7 @@ class ExportedPolicy {
   ~ExportedPolicy();
   const DeployInfo& info() const { return info_; }
   // history: [H, obs_dim] floats, oldest first -> 12 raw actions, by the export's graph in
-  // plain C++ (policy_runtime.h): what the controller runs.
+  // plain C++ (control/policy_runtime.h): what the controller runs.
   void act(const float* history, float* action);
   // The module's TorchScript forward, batched: [B, H, obs_dim] -> [B, 12].
   torch::Tensor forward(const torch::Tensor& history);

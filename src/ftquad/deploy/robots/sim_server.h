@@ -12,12 +12,12 @@
 #include <map>
 #include <string>
 
-#include "ftquad/deploy/sim_robot.h"
+#include "ftquad/deploy/robots/sim_robot.h"
 
 namespace ftquad::deploy {
 
-// ftquad's protocol (protocol.h: a state per physics step, sequence numbers, an optional
-// key) or the Unitree A1's (unitree_a1.h: one state answering each command, as the robot).
+// ftquad's protocol (wire/ftquad_protocol.h: a state per physics step, sequence numbers, an optional
+// key) or the Unitree A1's (wire/unitree_a1.h: one state answering each command, as the robot).
 enum class WireProtocol { kFtquad, kUnitreeA1 };
 WireProtocol parse_wire_protocol(const std::string& name);  // "ftquad" | "unitree-a1"
 

@@ -1,4 +1,4 @@
-#include "ftquad/deploy/protocol.h"
+#include "ftquad/deploy/wire/ftquad_protocol.h"
 
 #include <zlib.h>
 

@@ -1,4 +1,4 @@
-#include "ftquad/deploy/command_source.h"
+#include "ftquad/deploy/control/command_source.h"
 
 #include <poll.h>
 #include <unistd.h>

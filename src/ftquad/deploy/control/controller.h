@@ -12,11 +12,11 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
-#include "ftquad/deploy/command_source.h"
-#include "ftquad/deploy/deploy_info.h"
-#include "ftquad/deploy/history.h"
-#include "ftquad/deploy/robot_interface.h"
-#include "ftquad/deploy/safety.h"
+#include "ftquad/deploy/control/command_source.h"
+#include "ftquad/deploy/control/deploy_info.h"
+#include "ftquad/deploy/control/safety.h"
+#include "ftquad/deploy/robots/robot_interface.h"
+#include "ftquad/deploy/wire/history.h"
 #include "ftquad/env/failure.h"
 
 namespace ftquad::deploy {

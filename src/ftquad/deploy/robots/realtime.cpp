@@ -1,4 +1,4 @@
-#include "ftquad/deploy/realtime.h"
+#include "ftquad/deploy/robots/realtime.h"
 
 #include <sched.h>
 #include <time.h>

@@ -1,11 +1,11 @@
-#include "ftquad/deploy/controller.h"
+#include "ftquad/deploy/control/controller.h"
 
 #include <algorithm>
 #include <cmath>
 
 #include "ftquad/common/error.h"
 #include "ftquad/common/percentile.h"
-#include "ftquad/deploy/realtime.h"
+#include "ftquad/deploy/robots/realtime.h"
 #include "ftquad/env/observation.h"
 
 namespace ftquad::deploy {
