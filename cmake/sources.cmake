@@ -18,7 +18,7 @@ function(ftquad_sources root)
   set(rl rl/storage/rollout.cpp rl/algorithm/ppo.cpp rl/algorithm/adaptor_regression.cpp
       rl/runner/policy_actor.cpp rl/runner/evaluate.cpp rl/parallel/data_parallel.cpp rl/runner/trainer.cpp)
   set(eval_stats eval/episode_record.cpp eval/agent.cpp eval/stats.cpp eval/survival.cpp eval/protocol_kind.cpp
-      eval/protocols.cpp eval/result.cpp eval/svg.cpp eval/gait.cpp eval/report_inputs.cpp eval/report_tables.cpp
+      eval/fixed_length.cpp eval/protocols.cpp eval/result.cpp eval/svg.cpp eval/gait.cpp eval/report_inputs.cpp eval/report_tables.cpp
       eval/report_table1.cpp eval/report_table2.cpp eval/report_table3.cpp eval/report_page.cpp)
   set(eval eval/agent_loader.cpp eval/reproduce.cpp eval/reproduce_runner.cpp)
   # deploy's parts (docs/extending.md), each a library. wire: the robot protocols' and the A1's

@@ -1,5 +1,6 @@
-// `ftquad eval`: a trained policy's return, forward velocity and survival; with
-// --protocol, one of the paper's experiments (eval/protocols.h) on paired seeds.
+// `ftquad eval`: a trained policy's return, forward velocity and survival over fixed-length
+// episodes (eval/fixed_length.h); with --protocol, one of the paper's experiments
+// (eval/protocols.h) on paired seeds.
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -9,8 +10,8 @@
 #include "ftquad/common/io.h"
 #include "ftquad/common/thread_pool.h"
 #include "ftquad/eval/agent_loader.h"
+#include "ftquad/eval/fixed_length.h"
 #include "ftquad/eval/protocols.h"
-#include "ftquad/rl/runner/evaluate.h"
 #include "ftquad/terrain/terrain.h"
 
 namespace ftquad::cli {
@@ -18,38 +19,19 @@ namespace {
 
 struct EvalCliOptions {
   ConfigOptions config;
-  std::string checkpoint, terrain, failures, out, protocol;
+  std::string checkpoint, out, protocol;
   std::vector<std::string> terrains;
-  rl::EvalOptions eval;
+  eval::FixedLengthOptions fixed;  // without --protocol
   eval::ProtocolOptions protocol_options;
   int threads = 0;
   bool teacher = false, standing = false;
 };
 
-nlohmann::json basic(const rl::LoadedPolicy& policy, Config cfg, const EvalCliOptions& o, int threads) {
-  if (!o.terrain.empty()) cfg.set("terrain.types", YAML::Node(std::vector<std::string>{o.terrain}));
-  if (!o.failures.empty()) cfg.set("failure.enabled", YAML::Node(o.failures == "on"));
-  rl::EvalOptions e = o.eval;
-  e.threads = threads;
-  const rl::EvalResult r = rl::evaluate(policy, cfg, e);
-  return {{"checkpoint", o.checkpoint},
-          {"policy", policy.student ? "student" : "teacher"},
-          {"terrain", cfg.strs("terrain.types")},
-          {"failures", cfg.boolean("failure.enabled")},
-          {"episodes", r.episodes},
-          {"seconds", r.seconds},
-          {"seed", e.seed},
-          {"mean_return", r.mean_return},
-          {"forward_velocity", r.forward_velocity},
-          {"survival", r.survival},
-          {"episode_length_s", r.episode_length_s}};
-}
-
 nlohmann::json protocol(const eval::EvaluatedAgent& agent, const Config& cfg, const EvalCliOptions& o, int threads) {
   eval::ProtocolOptions p = o.protocol_options;
   p.protocol = eval::parse_protocol(o.protocol);
   p.terrains = o.terrains;
-  p.seed = o.eval.seed;
+  p.seed = o.fixed.run.seed;
   p.threads = threads;
   EpisodeRunStats stats;
   nlohmann::json j = eval::run_protocol(agent, o.checkpoint, cfg, p, &stats);
@@ -109,7 +91,14 @@ void run(const EvalCliOptions& o) {
   } else {
     const rl::LoadedPolicy policy = load(o);
     const Config cfg = o.config.load_over(policy.config);
-    j = o.protocol.empty() ? basic(policy, cfg, o, threads) : protocol(eval::agent_of(policy), cfg, o, threads);
+    const eval::EvaluatedAgent agent = eval::agent_of(policy);
+    if (o.protocol.empty()) {
+      eval::FixedLengthOptions f = o.fixed;
+      f.run.threads = threads;
+      j = eval::run_fixed_length(agent, o.checkpoint, cfg, f);
+    } else {
+      j = protocol(agent, cfg, o, threads);
+    }
   }
   write_file_atomic(o.out, j.dump(2) + "\n");
   print_summary(j);
@@ -126,15 +115,15 @@ void add_eval(CLI::App& app) {
   cmd->add_flag("--standing", o->standing,
                 "protocols: run the standing controller (zero actions: the default pose) in the env of --config");
   cmd->add_option("--json,--out", o->out, "output JSON file")->required();
-  cmd->add_option("--seed", o->eval.seed, "random seed (the same seed gives every agent the same episodes)");
+  cmd->add_option("--seed", o->fixed.run.seed, "random seed (the same seed gives every agent the same episodes)");
   cmd->add_option("--threads", o->threads, "threads (0: every core)");
   cmd->add_flag("--teacher", o->teacher,
                 "run the teacher (mu + pi on privileged information) of a training checkpoint");
   // Without --protocol: episodes of fixed length in the training env.
-  cmd->add_option("--episodes", o->eval.episodes, "episodes (one per env, run together)");
-  cmd->add_option("--seconds", o->eval.seconds, "length of each episode, s");
-  cmd->add_option("--terrain", o->terrain, "terrain type")->check(CLI::IsMember(tile_type_names()));
-  cmd->add_option("--failures", o->failures, "joint failures on or off (default: as trained)")
+  cmd->add_option("--episodes", o->fixed.run.episodes, "episodes (one per env, run together)");
+  cmd->add_option("--seconds", o->fixed.run.seconds, "length of each episode, s");
+  cmd->add_option("--terrain", o->fixed.terrain, "terrain type")->check(CLI::IsMember(tile_type_names()));
+  cmd->add_option("--failures", o->fixed.failures, "joint failures on or off (default: as trained)")
       ->check(CLI::IsMember({"on", "off"}));
   // The protocols.
   auto& p = o->protocol_options;
@@ -157,7 +146,7 @@ void add_eval(CLI::App& app) {
   cmd->callback([o] {
     if (o->checkpoint.empty() == !o->standing) throw InputError("give either --checkpoint or --standing");
     if (o->standing && o->protocol.empty()) throw InputError("--standing runs a protocol: give --protocol");
-    if (!o->protocol.empty() && (!o->terrain.empty() || !o->failures.empty()))
+    if (!o->protocol.empty() && (!o->fixed.terrain.empty() || !o->fixed.failures.empty()))
       throw InputError("--terrain and --failures are for the plain evaluation; protocols take --terrains");
     run(*o);
   });

@@ -85,4 +85,24 @@ void run_episodes(const Actor& act, EnvSpec spec, const std::vector<EpisodeSetup
   }
 }
 
+EpisodeTotals run_fixed_episodes(const Actor& act, const EnvSpec& spec, const FixedEpisodes& o) {
+  EpisodeSetup setup;
+  setup.end_time = o.seconds;
+  SumsWatcher sums(o.episodes);
+  run_episodes(act, spec, std::vector<EpisodeSetup>(o.episodes, setup), o.threads, o.seed, sums);
+  EpisodeTotals r;
+  double alive_steps = 0, velocity_sum = 0;
+  for (const auto& e : sums.sums()) {
+    const int steps = e.steps_before + e.steps_after;
+    alive_steps += steps;
+    velocity_sum +=
+        e.velocity_before() * e.steps_before + e.velocity_after() * e.steps_after;  // as the mean velocities were kept
+    r.mean_return += e.ret / o.episodes;
+    r.survival += !e.fell / static_cast<double>(o.episodes);
+    r.episode_length_s += steps * spec.task.control_dt() / o.episodes;
+  }
+  r.forward_velocity = alive_steps > 0 ? velocity_sum / alive_steps : 0;
+  return r;
+}
+
 }  // namespace ftquad

@@ -85,4 +85,24 @@ void run_episodes(const Actor& act, EnvSpec spec, const std::vector<EpisodeSetup
                   unsigned long seed, EpisodeWatcher& watcher, EpisodeRunStats* stats = nullptr,
                   const StepObserver& observe = {});
 
+// Episodes of one fixed length in the env's own draws (spawn, failures, command): `ftquad
+// eval` without --protocol (eval/fixed_length.h) and the trainer's periodic check
+// (rl/runner/evaluate.h) both, so that their figures have one definition.
+struct FixedEpisodes {
+  int episodes = 64;  // one per env, all in one run
+  double seconds = 20;
+  int threads = 1;
+  unsigned long seed = 1;
+};
+
+struct EpisodeTotals {
+  double mean_return = 0;
+  double forward_velocity = 0;  // m/s, mean over every step any robot was alive
+  double survival = 0;          // fraction alive at the end
+  double episode_length_s = 0;  // mean time alive
+};
+
+// Throws InputError when the actor cannot act in `spec`'s env.
+EpisodeTotals run_fixed_episodes(const Actor& act, const EnvSpec& spec, const FixedEpisodes& o);
+
 }  // namespace ftquad

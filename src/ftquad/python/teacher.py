@@ -33,8 +33,8 @@ def learner_reward(info, spec, k):
 
 
 def check(act, config, seed, threads=1, overrides=None, episodes=CHECK_EPISODES, seconds=CHECK_SECONDS):
-    """`ftquad train`'s deterministic check (Trainer::check, rl/runner/evaluate.cpp; `ftquad eval`
-    with the same seed): `act` maps (obs, info) of `episodes` fresh envs, failures off, to
+    """`ftquad train`'s deterministic check (Trainer::check, env/episodes.cpp's run_fixed_episodes;
+    `ftquad eval` with the same seed): `act` maps (obs, info) of `episodes` fresh envs, failures off, to
     actions; each env runs one episode of `seconds`. -> {forward_velocity (mean over the
     steps alive), survival (fraction that did not fall), mean_return (the env's reward), passed}."""
     env = VecEnv(config=config, overrides={**(overrides or {}), "failure.enabled": False}, num_envs=episodes,

@@ -301,13 +301,13 @@ CheckStats Trainer::check() {
   policy.student = spec_.student();
   Config env_cfg = cfg_;
   env_cfg.set("failure.enabled", YAML::Node(spec_.eval_failures));
-  EvalOptions o;
+  FixedEpisodes o;
   o.episodes = spec_.eval_episodes;
   o.seconds = spec_.eval_seconds;
   o.threads = spec_.threads;
   o.seed = spec_.seed + 104729ul * static_cast<unsigned long>(state_.iteration + 1);
   agent_->eval();
-  const EvalResult r = evaluate(policy, env_cfg, o);
+  const EpisodeTotals r = evaluate(policy, env_cfg, o);
   agent_->train();
   return CheckStats{since(start), r.forward_velocity, r.survival, r.mean_return};
 }
