@@ -209,6 +209,7 @@ TEST(Protocols, TheLatentStudyTimesTheDetectionAndSplitsTheErrorAtTheFailure) {
   const nlohmann::json& all = j["terrains"]["all"];
   EXPECT_EQ(all["robots"], 6);
   EXPECT_DOUBLE_EQ(all["detected"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(all["false_alarms"].get<double>(), 0.0);
   // 15 steps after the flag first shows, which is at the first control step that begins after
   // the failure fired (within a step of the failure time, 0.02 s).
   for (const char* q : {"q25", "median", "q75"}) {

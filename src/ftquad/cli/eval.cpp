@@ -1,5 +1,6 @@
-// `ftquad eval`: a trained policy's return, forward velocity and survival; with
-// --protocol, one of the paper's experiments (eval/protocols.h) on paired seeds.
+// `ftquad eval`: a trained policy's return, forward velocity and survival over fixed-length
+// episodes (eval/fixed_length.h); with --protocol, one of the paper's experiments
+// (eval/protocols.h) on paired seeds.
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -9,8 +10,8 @@
 #include "ftquad/common/io.h"
 #include "ftquad/common/thread_pool.h"
 #include "ftquad/eval/agent_loader.h"
+#include "ftquad/eval/fixed_length.h"
 #include "ftquad/eval/protocols.h"
-#include "ftquad/rl/runner/evaluate.h"
 #include "ftquad/rl/runner/policy_actor.h"
 #include "ftquad/terrain/terrain.h"
 
@@ -19,40 +20,19 @@ namespace {
 
 struct EvalCliOptions {
   ConfigOptions config;
-  std::string checkpoint, terrain, failures, out, protocol;
+  std::string checkpoint, out, protocol;
   std::vector<std::string> terrains;
-  rl::EvalOptions eval;
+  eval::FixedLengthOptions fixed;  // without --protocol
   eval::ProtocolOptions protocol_options;
   int threads = 0;
   bool teacher = false, standing = false, true_failure = false;
 };
 
-nlohmann::json basic(const rl::LoadedPolicy& policy, Config cfg, const EvalCliOptions& o, int threads) {
-  if (!o.terrain.empty()) cfg.set("terrain.types", YAML::Node(std::vector<std::string>{o.terrain}));
-  if (!o.failures.empty()) cfg.set("failure.enabled", YAML::Node(o.failures == "on"));
-  rl::EvalOptions e = o.eval;
-  e.threads = threads;
-  const rl::EvalResult r = rl::evaluate(policy, cfg, e);
-  return {{"checkpoint", o.checkpoint},
-          {"policy", policy.student ? "student" : "teacher"},
-          {"terrain", cfg.strs("terrain.types")},
-          {"failures", cfg.boolean("failure.enabled")},
-          {"episodes", r.episodes},
-          {"seconds", r.seconds},
-          {"seed", e.seed},
-          {"mean_return", r.mean_return},
-          {"forward_velocity", r.forward_velocity},
-          {"survival", r.survival},
-          {"episode_length_s", r.episode_length_s},
-          {"mujoco", mujoco_version()},
-          {"trained_mujoco", policy.mujoco}};
-}
-
 nlohmann::json protocol(const eval::EvaluatedAgent& agent, const Config& cfg, const EvalCliOptions& o, int threads) {
   eval::ProtocolOptions p = o.protocol_options;
   p.protocol = eval::parse_protocol(o.protocol);
   p.terrains = o.terrains;
-  p.seed = o.eval.seed;
+  p.seed = o.fixed.run.seed;
   p.threads = threads;
   EpisodeRunStats stats;
   nlohmann::json j = eval::run_protocol(agent, o.checkpoint, cfg, p, &stats);
@@ -115,14 +95,20 @@ void run(const EvalCliOptions& o) {
     const rl::LoadedPolicy policy = load(o);
     const Config cfg = o.config.load_over(policy.config);
     eval::EvaluatedAgent agent = eval::agent_of(policy);
-    EvalCliOptions options = o;
-    if (o.true_failure) {
-      agent.act = rl::true_failure_actor(policy);
-      if (options.protocol_options.label.empty())
-        options.protocol_options.label = eval::default_label(agent) + " with the true failure";
+    if (o.protocol.empty()) {
+      eval::FixedLengthOptions f = o.fixed;
+      f.run.threads = threads;
+      j = eval::run_fixed_length(agent, o.checkpoint, cfg, f);
+    } else {
+      EvalCliOptions options = o;
+      if (o.true_failure) {
+        agent.act = rl::true_failure_actor(policy);
+        if (options.protocol_options.label.empty())
+          options.protocol_options.label = eval::default_label(agent) + " with the true failure";
+      }
+      j = protocol(agent, cfg, options, threads);
+      if (o.true_failure) j["latent"] = "true_failure";
     }
-    j = o.protocol.empty() ? basic(policy, cfg, o, threads) : protocol(agent, cfg, options, threads);
-    if (o.true_failure) j["latent"] = "true_failure";
   }
   write_file_atomic(o.out, j.dump(2) + "\n");
   print_summary(j);
@@ -139,15 +125,15 @@ void add_eval(CLI::App& app) {
   cmd->add_flag("--standing", o->standing,
                 "protocols: run the standing controller (zero actions: the default pose) in the env of --config");
   cmd->add_option("--json,--out", o->out, "output JSON file")->required();
-  cmd->add_option("--seed", o->eval.seed, "random seed (the same seed gives every agent the same episodes)");
+  cmd->add_option("--seed", o->fixed.run.seed, "random seed (the same seed gives every agent the same episodes)");
   cmd->add_option("--threads", o->threads, "threads (0: every core)");
   cmd->add_flag("--teacher", o->teacher,
                 "run the teacher (mu + pi on privileged information) of a training checkpoint");
   // Without --protocol: episodes of fixed length in the training env.
-  cmd->add_option("--episodes", o->eval.episodes, "episodes (one per env, run together)");
-  cmd->add_option("--seconds", o->eval.seconds, "length of each episode, s");
-  cmd->add_option("--terrain", o->terrain, "terrain type")->check(CLI::IsMember(tile_type_names()));
-  cmd->add_option("--failures", o->failures, "joint failures on or off (default: as trained)")
+  cmd->add_option("--episodes", o->fixed.run.episodes, "episodes (one per env, run together)");
+  cmd->add_option("--seconds", o->fixed.run.seconds, "length of each episode, s");
+  cmd->add_option("--terrain", o->fixed.terrain, "terrain type")->check(CLI::IsMember(tile_type_names()));
+  cmd->add_option("--failures", o->fixed.failures, "joint failures on or off (default: as trained)")
       ->check(CLI::IsMember({"on", "off"}));
   // The protocols.
   auto& p = o->protocol_options;
@@ -178,7 +164,7 @@ void add_eval(CLI::App& app) {
       throw InputError(
           "--true-failure is the student's, in a protocol: give --protocol (not latent, which reads the student's own "
           "z_hat), not --teacher");
-    if (!o->protocol.empty() && (!o->terrain.empty() || !o->failures.empty()))
+    if (!o->protocol.empty() && (!o->fixed.terrain.empty() || !o->fixed.failures.empty()))
       throw InputError("--terrain and --failures are for the plain evaluation; protocols take --terrains");
     run(*o);
   });

@@ -19,7 +19,8 @@ constexpr double kNotDetected = std::numeric_limits<double>::infinity();
 struct LatentEpisode {
   std::vector<double> error_before, error_after;  // (z - z_hat)^2 summed per dimension
   int steps_before = 0, steps_after = 0;
-  double latency = kNotDetected;  // s from the failure to the first step at kDetectedAt
+  double latency = kNotDetected;  // s from the failure to the detection (below)
+  bool false_alarm = false;       // the same detection in the second before the failure
   std::vector<float> trace;       // the coordinate s around the failure (NaN: not up)
 };
 
@@ -55,14 +56,33 @@ class LatentWatcher : public SumsWatcher {
     }
     ++(after ? ep.steps_after : ep.steps_before);
     const double since = t - dt_ - sums_[e].failure_time, s = latents_.failure[i];
-    if (after && ep.latency == kNotDetected && s >= kDetectedAt) ep.latency = std::max(0.0, since);
     const long bin = std::lround(since / dt_) + first_bin();
     if (bin >= 0 && bin < bins()) ep.trace[bin] = static_cast<float>(s);
     if (e == 0 && bin >= 0 && bin < bins()) example_.push_back({since, row(latents_.z, i), row(latents_.z_hat, i)});
   }
 
   const std::vector<int>& flags() const { return flags_; }
-  const std::vector<LatentEpisode>& episodes() const { return episodes_; }
+
+  // Each episode's detection from its trace: the first step from which s stays at
+  // kDetectedAt or above for kDetectionHeld, from the failure on (its latency) and in the
+  // second before it (a false alarm). One step's crossing is not one: s is noisy.
+  const std::vector<LatentEpisode>& detected() {
+    const int held = static_cast<int>(std::lround(kDetectionHeld / dt_));
+    for (LatentEpisode& ep : episodes_) {
+      auto first_run = [&](int from, int to) {  // the first bin in [from, to) that starts a held run
+        for (int b = from, run = 0; b < bins(); ++b) {
+          run = ep.trace[b] >= kDetectedAt ? run + 1 : 0;  // NaN (not up) breaks a run
+          if (run == held && b - held + 1 < to) return b - held + 1;
+          if (b - held + 1 >= to) break;
+        }
+        return -1;
+      };
+      const int at = first_run(first_bin(), bins());
+      ep.latency = at < 0 ? kNotDetected : (at - first_bin()) * dt_;
+      ep.false_alarm = first_run(0, first_bin()) >= 0;
+    }
+    return episodes_;
+  }
 
   json example(const std::vector<std::string>& joints) const {
     json j = {{"joint", joints[setups_[0].failures.front().joint]}};
@@ -100,13 +120,16 @@ json latency_quartiles(std::vector<double> latencies) {
 
 json detection(const std::vector<const LatentEpisode*>& episodes) {
   std::vector<double> latencies;
-  int detected = 0;
+  int detected = 0, false_alarms = 0;
   for (const LatentEpisode* ep : episodes) {
     latencies.push_back(ep->latency);
     detected += std::isfinite(ep->latency);
+    false_alarms += ep->false_alarm;
   }
+  const double n = std::max<size_t>(episodes.size(), 1);
   return {{"robots", episodes.size()},
-          {"detected", episodes.empty() ? 0.0 : static_cast<double>(detected) / episodes.size()},
+          {"detected", detected / n},
+          {"false_alarms", false_alarms / n},
           {"latency_s", latency_quartiles(latencies)}};
 }
 
@@ -150,7 +173,7 @@ json latent_study(const EvaluatedAgent& agent, const EnvSpec& spec, const std::v
   const Actor act = [&](const VecEnv& env, float* actions) { agent.latents(env, watcher.flags(), latents, actions); };
   run_episodes(act, spec, setups, threads, seed, watcher, stats, observe);
 
-  const auto& episodes = watcher.episodes();
+  const auto& episodes = watcher.detected();
   json j;
   for (int b = 0; b < watcher.bins(); ++b) j["trace_t"].push_back((b - watcher.first_bin()) * dt);
   for (size_t c = 0; c <= terrains.size(); ++c) {
@@ -173,6 +196,7 @@ json latent_study(const EvaluatedAgent& agent, const EnvSpec& spec, const std::v
     j["per_robot"]["joint"].push_back(spec.robot.joints[setups[e].failures.front().joint]);
   }
   j["detected_at"] = kDetectedAt;
+  j["detection_held_s"] = kDetectionHeld;
   j["example"] = watcher.example(spec.robot.joints);
   return j;
 }
