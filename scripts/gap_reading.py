@@ -117,26 +117,29 @@ def fmt_latency(q):
 
 
 def latencies():
-    print("| env | robots | detected (s >= 0.5) | latency quartiles, s (25 %, median, 75 %) | "
-          "by joint type: median latency, s (hip, thigh, calf) |")
-    print("|---|---|---|---|---|")
+    print("| env | robots | detected within 3 s | within 1 s | false alarms in the second before | "
+          "latency quartiles, s (25 %, median, 75 %) | by joint type: median latency, s (hip, thigh, calf) |")
+    print("|---|---|---|---|---|---|---|")
     pooled = {}
     for env, name in ENVS:
-        robots = []
+        robots, alarms = [], []
         for s in SEEDS:
             j = load(f"{GAP}/{env}_jt{s}.latent.json")
             if j is not None:
                 robots += [(math.inf if l is None else l, joint)
                            for l, joint in zip(j["per_robot"]["latency_s"], j["per_robot"]["joint"])]
+                alarms.append((j["terrains"]["all"]["false_alarms"], j["terrains"]["all"]["robots"]))
         if not robots:
             print(f"| {name} | pending |")
             continue
         pooled[env] = robots
         detected = sum(math.isfinite(l) for l, _ in robots) / len(robots)
+        within_1 = sum(l <= 1.0 for l, _ in robots) / len(robots)
+        false_alarms = sum(a * n for a, n in alarms) / sum(n for _, n in alarms)
         by_type = [fmt_latency(quartiles([l for l, joint in robots if joint.endswith(t)])[1:2])
                    for t in ("hip", "thigh", "calf")]
-        print(f"| {name} | {len(robots)} | {100 * detected:.1f} % | {fmt_latency(quartiles([l for l, _ in robots]))} | "
-              f"{', '.join(by_type)} |")
+        print(f"| {name} | {len(robots)} | {100 * detected:.1f} % | {100 * within_1:.1f} % | {100 * false_alarms:.1f} % | "
+              f"{fmt_latency(quartiles([l for l, _ in robots]))} | {', '.join(by_type)} |")
     return pooled
 
 

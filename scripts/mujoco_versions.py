@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """MuJoCo 4.1.0 against 2.2.2: the figures of docs/performance.md's "MuJoCo 4, the default".
 
-    scripts/mujoco_versions.py [OUT]   (default results/performance/mujoco4; scripts/mujoco_versions.sh writes it)
+    scripts/mujoco_versions.py [OUT]   (default results/performance/mujoco4; scripts/mujoco_versions.sh writes it,
+    the benchmarks of each sitting moved into a folder of their own)
 
 The benchmarks: each run's rates and the 4.1.0 / 2.2.2 ratio of the runs made side by side,
 their mean and range. The rerun's Table II agents (trained under 2.2.2): each seed's figures
@@ -32,7 +33,7 @@ def load(path):
 def benchmarks(out):
     keys = [("bench_learn", "train_fps", "[JT] CNN train fps"), ("bench_learn", "teacher_train_fps", "[T] train fps"),
             ("bench_learn", "env_steps_per_s", "[JT] env steps/s")]
-    print("| figure (3 terrains, 2 threads) | 2.2.2 | 4.1.0 | 4.1.0 nativeccd off | 4.1.0 / 2.2.2 (range) | off / 2.2.2 |")
+    print("| figure (3 terrains, 2 threads) | 2.2.2 | 4.1.0 | 4.1.0 nativeccd off | 4.1.0 / 2.2.2, mean (median; range) | off / 2.2.2 |")
     print("|---|---|---|---|---|---|")
     for kind, key, label in keys:
         runs = {b: [load(f"{out}/{kind}_{b}_{r}.json") for r in (1, 2, 3)] for b in ("mj2", "mj4", "mj4_nativeccd_off")}
@@ -44,7 +45,7 @@ def benchmarks(out):
         off = [a / b for a, b in zip(rate["mj4_nativeccd_off"], rate["mj2"])]
         mean = lambda v: sum(v) / len(v)
         print(f"| {label} | {mean(rate['mj2']):.0f} | {mean(rate['mj4']):.0f} | {mean(rate['mj4_nativeccd_off']):.0f} | "
-              f"{mean(ratio):.2f} ({min(ratio):.2f}-{max(ratio):.2f}) | {mean(off):.2f} |")
+              f"{mean(ratio):.2f} ({sorted(ratio)[1]:.2f}; {min(ratio):.2f}-{max(ratio):.2f}) | {mean(off):.2f} |")
     for terrain in ("flat", "rough_slope"):
         runs = {b: [load(f"{out}/bench_env_{b}_{terrain}_{r}.json") for r in (1, 2, 3)] for b in ("mj2", "mj4")}
         if any(j is None for v in runs.values() for j in v):
@@ -94,7 +95,10 @@ def main():
     if not os.path.isdir(out):
         print(f"mujoco_versions.py: no folder {out}", file=sys.stderr)
         sys.exit(2)
-    benchmarks(out)
+    # The benchmarks of each sitting (a folder of bench_*.json), then the agents.
+    for sitting in sorted(d for d in os.listdir(out) if os.path.isdir(os.path.join(out, d))):
+        print(f"\n{sitting}:\n")
+        benchmarks(os.path.join(out, sitting))
     agents(out)
 
 

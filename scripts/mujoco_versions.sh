@@ -24,7 +24,7 @@ TERRAINS=smooth_slope,rough_slope,discrete
     [ -f "$f" ] && continue
     B=$MJ4; [ $build = mj2 ] && B=$MJ2
     sets=(); [ $build = mj4_nativeccd_off ] && sets=(--set env.nativeccd=false)
-    "$B" bench learn --terrain $TERRAINS --threads 2 --iterations 12 --json "${sets[@]}" > "$f.tmp" && mv "$f.tmp" "$f"
+    "$B" bench learn --terrain $TERRAINS --threads 2 --iterations 24 --json "${sets[@]}" > "$f.tmp" && mv "$f.tmp" "$f"
   done
   for build in mj2 mj4; do
     for terrain in flat rough_slope; do
