@@ -39,15 +39,29 @@ def load(path):
         sys.exit(2)
 
 
-def seeds_of(folder, stem, key=("terrains", "all", "mean_return")):
+def by_seed(folder, stem, key=("terrains", "all", "mean_return")):
+    """One value per seed of SEEDS, None where its result is missing."""
     out = []
     for s in SEEDS:
         j = load(f"{folder}/{stem.format(s=s)}.json")
         if j is not None:
             for k in key:
                 j = j[k]
-            out.append(j)
+        out.append(j)
     return out
+
+
+def seeds_of(folder, stem, key=("terrains", "all", "mean_return")):
+    return [v for v in by_seed(folder, stem, key) if v is not None]
+
+
+def paired(a, b, over):
+    """a - b paired by seed (the same checkpoint or teacher, the same episodes), with Student's t over the seeds."""
+    d = [(x - y) / over for x, y in zip(a, b) if x is not None and y is not None]
+    if not d:
+        return "pending"
+    m, lo, hi = seed_interval(d)
+    return f"{m:+.3f} [{lo:+.3f}, {hi:+.3f}]" if lo is not None else f"{m:+.3f} (1 seed)"
 
 
 def cell(values, over):
@@ -77,27 +91,29 @@ def decomposition():
             continue
         over = mean(teacher)
         jt_stem = env + "_jt_cnn_ramp_iterations_return0.1{s}.return"
+        pairs = {"flat": paired(by_seed(RERUN, env + "_teacher{s}.return"),
+                                by_seed(GAP, env + "_teacher{s}.flat_heights.return"), over),
+                 "true": paired(by_seed(GAP, env + "_jt{s}.true_failure.return"), by_seed(RERUN, jt_stem), over)}
         r = {"teacher": teacher,
              "flat": seeds_of(GAP, env + "_teacher{s}.flat_heights.return"),
              "blind": seeds_of(GAP, env + "_teacher_blind{s}.return"),
              "jt": seeds_of(RERUN, jt_stem),
              "true": seeds_of(GAP, env + "_jt{s}.true_failure.return") if env == "failure" else [],
              "own": seeds_of(RERUN, jt_stem, ("terrains", "all", "teacher_return"))}
-        rows[env] = (r, over)
+        rows[env] = (r, over, pairs)
         true_cell = cell(r["true"], over) if env == "failure" else "= [JT] CNN (no failures)"
         print(f"| {name} | {cell(r['teacher'], over)} | {cell(r['flat'], over)} | {cell(r['blind'], over)} | "
               f"{cell(r['jt'], over)} | {true_cell} | {cell(r['own'], over)} |")
     print()
-    print("| env | what the flat height map costs [T] B | failure detection: true failure - [JT] | "
-          "blind [T] B - [JT] (what the student's information allows and it does not reach) |")
+    print("| env | what the flat height map costs [T] B (paired by seed) | failure detection: true failure - [JT] "
+          "(paired by seed) | blind [T] B - [JT] (Welch: what the student's information allows and it does not reach) |")
     print("|---|---|---|---|")
     for env, name in ENVS:
         if env not in rows:
             continue
-        r, over = rows[env]
-        detection = difference(r["true"], r["jt"], over) if env == "failure" else "0 (no failures)"
-        print(f"| {name} | {difference(r['teacher'], r['flat'], over)} | {detection} | "
-              f"{difference(r['blind'], r['jt'], over)} |")
+        r, over, pairs = rows[env]
+        detection = pairs["true"] if env == "failure" else "0 (no failures)"
+        print(f"| {name} | {pairs['flat']} | {detection} | {difference(r['blind'], r['jt'], over)} |")
 
 
 def quartiles(values):
