@@ -198,28 +198,36 @@ def svg_coordinate(path):
     w, h, left, top, right, bottom = 560, 300, 50, 20, 20, 40
     colours = {"failure": "#d62728", "base": "#1f77b4"}
     body = []
-    t0, t1, s0, s1 = -1.0, 3.0, -0.25, 1.25
-    X = lambda t: left + (t - t0) / (t1 - t0) * (w - left - right)
-    Y = lambda s: top + (s1 - s) / (s1 - s0) * (h - top - bottom)
-    for env, name in ENVS:
+    curves = {}
+    for env, _ in ENVS:
         j = load(f"{GAP}/{env}_jt.latent.json")
-        if j is None:
+        if j is not None:
+            fc = j["terrains"]["all"]["failure_coordinate"]
+            curves[env] = [(t, q1, m, q3) for t, q1, m, q3 in zip(j["trace_t"], fc["q25"], fc["median"], fc["q75"])
+                           if m is not None]
+    # The axis spans the quartiles (within [-3, 3]) and 0 to 1, the coordinate's two marks.
+    lows = [q1 for c in curves.values() for _, q1, _, _ in c] + [0.0]
+    highs = [q3 for c in curves.values() for _, _, _, q3 in c] + [1.0]
+    t0, t1, s0, s1 = -1.0, 3.0, max(-3.0, min(lows)), min(3.0, max(highs)) + 0.1
+    X = lambda t: left + (t - t0) / (t1 - t0) * (w - left - right)
+    Y = lambda s: top + (s1 - min(max(s, s0), s1)) / (s1 - s0) * (h - top - bottom)
+    for k, (env, name) in enumerate(ENVS):
+        if env not in curves:
             continue
-        fc = j["terrains"]["all"]["failure_coordinate"]
-        pts = [(t, q1, m, q3) for t, q1, m, q3 in zip(j["trace_t"], fc["q25"], fc["median"], fc["q75"]) if m is not None]
+        pts = curves[env]
         band = [f"{X(t):.1f},{Y(q3):.1f}" for t, _, _, q3 in pts] + [f"{X(t):.1f},{Y(q1):.1f}" for t, q1, _, _ in reversed(pts)]
         body.append(f'<polygon fill="{colours[env]}" fill-opacity="0.15" stroke="none" points="{" ".join(band)}"/>')
         line = " ".join(f"{X(t):.1f},{Y(m):.1f}" for t, _, m, _ in pts)
         body.append(f'<polyline fill="none" stroke="{colours[env]}" stroke-width="1.5" points="{line}"/>')
-        body.append(f'<text x="{X(1.6):.0f}" y="{Y(1.15 if env == "failure" else 1.05):.0f}" fill="{colours[env]}" '
-                    f'font-size="12">{name} [JT] CNN, seed 1: median and quartiles</text>')
+        body.append(f'<text x="{left + 8}" y="{top + 14 + 16 * k}" fill="{colours[env]}" '
+                    f'font-size="12">{name} [JT] CNN, seed 1: median and quartiles over the robots</text>')
     axes = [f'<line x1="{X(t0)}" y1="{Y(0)}" x2="{X(t1)}" y2="{Y(0)}" stroke="#999"/>',
             f'<line x1="{X(t0)}" y1="{Y(1)}" x2="{X(t1)}" y2="{Y(1)}" stroke="#999" stroke-dasharray="3,3"/>',
             f'<line x1="{X(0)}" y1="{Y(s0)}" x2="{X(0)}" y2="{Y(s1)}" stroke="#333"/>',
             f'<line x1="{X(t0)}" y1="{Y(0.5)}" x2="{X(t1)}" y2="{Y(0.5)}" stroke="#bbb" stroke-dasharray="1,3"/>']
     for t in range(-1, 4):
         axes.append(f'<text x="{X(t):.0f}" y="{h - bottom + 15}" font-size="11" text-anchor="middle">{t}</text>')
-    for s in (0, 0.5, 1):
+    for s in sorted({0, 0.5, 1, round(s0), round(s0 / 2)}):
         axes.append(f'<text x="{left - 5}" y="{Y(s) + 4:.0f}" font-size="11" text-anchor="end">{s}</text>')
     axes.append(f'<text x="{w / 2:.0f}" y="{h - 5}" font-size="12" text-anchor="middle">s after the lock</text>')
     axes.append(f'<text x="12" y="{h / 2:.0f}" font-size="12" transform="rotate(-90 12 {h / 2:.0f})" '
