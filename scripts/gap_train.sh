@@ -17,7 +17,7 @@ mkdir -p "$RUNS" "$DATA/teachers" "$DATA/students" "$DATA/results" "$DATA/curves
 THREADS=${THREADS:-2}
 train() {  # NAME CONFIG SEED [--set ...]: one run, its last checkpoint kept as DATA/KIND/NAME.pt
   local name=$1 config=$2 seed=$3; shift 3
-  local dir=$RUNS/$name kind=$([[ $name == *teacher* ]] && echo teachers || echo students)
+  local dir=$RUNS/$name kind=$([[ $name == *_ss_* ]] && echo students || echo teachers)
   if [ ! -f "$DATA/$kind/$name.pt" ]; then
     echo "gap_train: $name"
     "$B" train --config "$config" --run-dir "$dir" --set train.seed=$seed --set train.threads=$THREADS \
@@ -35,7 +35,7 @@ for line in open(sys.argv[1]):
 }
 evaluate() {  # NAME PROTOCOL [ARGS]: as the rerun's stages evaluate, 200 robots per terrain, seed 1
   local name=$1 protocol=$2; shift 2
-  local kind=$([[ $name == *teacher* ]] && echo teachers || echo students)
+  local kind=$([[ $name == *_ss_* ]] && echo students || echo teachers)
   [ -f "$DATA/results/$name.$protocol.json" ] && return
   "$B" eval --checkpoint "$DATA/$kind/$name.pt" --protocol "$protocol" --instances 200 --seed 1 \
     --threads "$THREADS" --json "$DATA/results/$name.$protocol.json" "$@" > /dev/null
