@@ -14,10 +14,19 @@ env:
   termination:
     max_tilt_deg: 60.0
     min_height: 0.15       # m, trunk above the terrain under it
+    # The robot's power guard (the Unitree SDK's PowerProtect, which deploy applies to each
+    # state): motor power, sum over the legs of |tau x qdot|, over power_limit_w at more physics
+    # steps than power_guard_s holds (net of those under it) ends the episode as a fall, as the
+    # guard ends a run on the robot. 0 W: off, the paper's task (docs/learning.md).
+    power_limit_w: 0.0
+    power_guard_s: 0.01    # the SDK's 5 states at 500 Hz
   init:
     joint_noise: 0.15      # rad, uniform offset from the default pose at reset
     xy_jitter: 0.5         # m, uniform offset from the tile centre
     yaw: 0.0               # rad, uniform half-range of the initial heading
+    # s: the robot stands, zero actions held by its PD, for U(0, settle_s) before the first step,
+    # as deploy's start-up ramp leaves it; 0: the policy acts from the drop (the paper)
+    settle_s: 0.0
 
 # Velocity commands (docs/env.md, "Commands"). Off: the paper's task, forward at
 # reward.target_velocity with o_t of 42. On: each env is asked (vx, vy) m/s in the body frame

@@ -180,6 +180,42 @@ TEST(VecEnv, FallsTerminateWithoutTimeOut) {
   EXPECT_LT(steps, 500);
 }
 
+// The power guard (env.termination.power_limit_w) ends an episode as a fall once the
+// motor power has been over the limit at more physics steps than power_guard_s holds.
+TEST(VecEnv, ThePowerGuardEndsAnEpisodeAsAFallWhenItsTimeOverTheLimitRunsOut) {
+  // 1 W: the settling after the drop at reset is over it from the first physics step; 0.1 s
+  // holds 20 steps of 5 ms, so the 21st trips it, in the sixth control step of four.
+  VecEnv env(test::spec_with({"randomization.enabled=false", "env.termination.power_limit_w=1",
+                              "env.termination.power_guard_s=0.1"}),
+             1, 1, 1);
+  const float stand[kNumJoints] = {};
+  int steps = 0;
+  while (!env.done()[0] && steps < 50) env.step(stand), ++steps;
+  EXPECT_EQ(steps, 6);
+  EXPECT_FALSE(env.timeout()[0]);
+  // A limit no step reaches changes nothing, bit for bit; one that random actions on rough
+  // ground do reach ends episodes that ran on without it.
+  EXPECT_EQ(trace(4, 1, 80), trace(4, 1, 80, {"env.termination.power_limit_w=100000"}));
+  EXPECT_NE(trace(4, 1, 80), trace(4, 1, 80, {"env.termination.power_limit_w=50"}));
+}
+
+// env.init.settle_s: an episode's first step finds the robot already standing, as deploy's
+// start-up ramp leaves it, where without it the robot is still at its spawn height.
+TEST(VecEnv, SettlingLeavesTheRobotStandingBeforeTheFirstStep) {
+  const int n = 16;
+  VecEnv dropped(test::spec_with({"randomization.enabled=false"}), n, 1, 1);
+  VecEnv settled(test::spec_with({"randomization.enabled=false", "env.init.settle_s=2"}), n, 1, 1);
+  const double spawn = dropped.spec().robot.spawn_height;
+  int standing = 0;
+  for (int i = 0; i < n; ++i) {
+    EXPECT_NEAR(dropped.data(i)->qpos[2], spawn, 1e-9) << i;
+    const mjData* d = settled.data(i);
+    if (d->qpos[2] < spawn - 0.05 && std::abs(d->qvel[2]) < 0.05) ++standing;
+  }
+  EXPECT_GE(standing, n / 2) << "U(0, 2 s) of standing leaves most robots down on their feet and still";
+  EXPECT_LT(standing, n) << "and a few caught early, still settling";
+}
+
 TEST(VecEnv, RewardTermsAreReportedSeparatelyAndZeroScaleRemovesThem) {
   VecEnv env(test::spec_with({"reward.clip_negative=false", "reward.scales.power=0", "reward.scales.alive=0.5"}), 2, 1,
              8);

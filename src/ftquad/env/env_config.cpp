@@ -36,17 +36,25 @@ TaskSpec TaskSpec::from_config(const Config& cfg) {
                    {"action_clip", s.action_clip},
                    {"termination.max_tilt_deg", s.max_tilt_deg},
                    {"termination.min_height", s.min_height},
+                   {"termination.power_limit_w", s.power_limit_w},
+                   {"termination.power_guard_s", s.power_guard_s},
                    {"init.joint_noise", s.init_joint_noise},
                    {"init.xy_jitter", s.init_xy_jitter},
-                   {"init.yaw", s.init_yaw}});
+                   {"init.yaw", s.init_yaw},
+                   {"init.settle_s", s.init_settle_s}});
   s.commands = CommandSpec::from_config(cfg);
   if (!(s.physics_dt > 0)) throw InputError("config key 'env.physics_dt' must be positive");
   if (s.decimation < 1) throw InputError("config key 'env.decimation' must be at least 1");
   if (s.history < 1) throw InputError("config key 'env.history' must be at least 1");
+  if (s.init_settle_s < 0) throw InputError("config key 'env.init.settle_s' must not be negative");
+  if (s.power_limit_w < 0) throw InputError("config key 'env.termination.power_limit_w' must not be negative");
+  if (s.power_guard_s < 0) throw InputError("config key 'env.termination.power_guard_s' must not be negative");
   if (s.max_episode_steps() < 1)
     throw InputError("config key 'env.episode_length_s' must cover at least one control step");
   return s;
 }
+
+int TaskSpec::power_guard_steps() const { return static_cast<int>(std::floor(power_guard_s / physics_dt + 1e-9)); }
 
 EnvSpec EnvSpec::from_config(const Config& cfg) {
   EnvSpec s;

@@ -45,10 +45,15 @@ struct TaskSpec {
   int history{};  // H
   double action_clip{};
   double max_tilt_deg{}, min_height{};  // terminations; height above the terrain
+  // The robot's power guard as a termination (robot/power_guard.h); 0 W: off.
+  double power_limit_w{}, power_guard_s{};
   double init_joint_noise{}, init_xy_jitter{}, init_yaw{};
-  CommandSpec commands;  // task.commands
+  double init_settle_s{};  // the longest stand at the default pose before an episode's first step
+  CommandSpec commands;    // task.commands
 
   double control_dt() const { return physics_dt * decimation; }
+  // Physics steps over the power limit (net) that power_guard_s allows before the guard trips.
+  int power_guard_steps() const;
   int max_episode_steps() const;
   static TaskSpec from_config(const Config& cfg);
 };

@@ -165,6 +165,20 @@ void VecEnv::reset_env(int i, mjModel* m) {
     d->qpos[r.qpos[j]] = std::clamp(q, r.range_lo[j], r.range_hi[j]);
   }
   mj_forward(m, d);
+  // env.init.settle_s: the robot first stands, zero actions held by its PD, for U(0, settle_s),
+  // as deploy's start-up ramp leaves it before the policy's first step.
+  // torques() keeps the step that ended the episode, as without settling.
+  if (task.init_settle_s > 0) {
+    const float zero[kNumJoints] = {};
+    float* tau = torques_.data() + static_cast<size_t>(i) * kNumJoints;
+    std::array<float, kNumJoints> last;
+    std::copy(tau, tau + kNumJoints, last.begin());
+    const int steps = static_cast<int>(e.rng.uniform(0, task.init_settle_s) / task.control_dt());
+    for (int k = 0; k < steps; ++k) simulate(i, m, zero);
+    std::copy(last.begin(), last.end(), tau);
+  }
+  // A fresh guard after the settling, which it does not count.
+  e.power_guard = PowerGuard(task.power_limit_w, task.power_guard_steps());
 
   e.steps = 0;
   e.time_limit = task.max_episode_steps();
@@ -254,7 +268,8 @@ void VecEnv::step_env(int i, mjModel* m, const float* action) {
   e.episode_velocity += base.heading_velocity;
   step_velocity_[i] = static_cast<float>(base.heading_velocity);
 
-  const bool fell = fault || contacts.terminate || base.gravity[2] > -std::cos(task.max_tilt_deg * M_PI / 180.0) ||
+  const bool fell = fault || effort.power_stop || contacts.terminate ||
+                    base.gravity[2] > -std::cos(task.max_tilt_deg * M_PI / 180.0) ||
                     base.z - terrain_.height(base.x, base.y) < task.min_height;
   finish_step(i, m, fell, !fell && e.steps >= e.time_limit);
 }
@@ -286,10 +301,14 @@ VecEnv::Effort VecEnv::simulate(int i, mjModel* m, const float* action) {
       effort.completed = false;
       break;
     }
+    double power = 0;  // this physics step's, for the guard
     for (int j = 0; j < kNumJoints; ++j) {
-      effort.power += std::abs(tau_out[j] * d->qvel[r.dof[j]]) / task.decimation;
+      const double p = std::abs(tau_out[j] * d->qvel[r.dof[j]]);
+      power += p;
+      effort.power += p / task.decimation;
       effort.torque_sq += tau_out[j] * tau_out[j] / task.decimation;
     }
+    if (task.power_limit_w > 0 && e.power_guard.over(power)) effort.power_stop = true;
   }
   return effort;
 }

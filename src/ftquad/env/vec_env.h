@@ -16,6 +16,7 @@
 #include "ftquad/env/env_config.h"
 #include "ftquad/env/scene.h"
 #include "ftquad/env/sim_fault.h"
+#include "ftquad/robot/power_guard.h"
 
 namespace ftquad {
 
@@ -104,9 +105,11 @@ class VecEnv {
     std::array<bool, kNumFeet> contact{};
     double episode_return = 0, episode_velocity = 0;
     SimFaultCounts faults{};
+    PowerGuard power_guard{0, 0};  // a fresh one each episode, set at reset
   };
   struct Effort {
     double power = 0, torque_sq = 0;  // means over the physics substeps
+    bool power_stop = false;          // the power guard tripped (env.termination.power_limit_w)
     bool completed = true;            // false: mju_error cut the step short
   };
 
