@@ -33,10 +33,8 @@ TEST(A1Deploy, SimToSimOverTheA1WireWalksThroughAHardlock) {
   const std::string ts = test::exported_shipped_policy(dir), log = (dir.path / "deploy.json").string();
   nlohmann::json j, robot;
   // As the udp:// loopback test: a run stopped by the shared machine's timing is run again.
-  // So is one stopped by the power guard: the stumble after the lock peaks about the A1's
-  // 1 kW limit (0.89-1.14 kW in eight runs alone, none tripping it), and which states the
-  // policy meets, so how hard it stumbles, is the machine's timing too; one run of the suite
-  // on a fresh clone drew 1.96 kW for long enough to trip it. Three such runs fail the test.
+  // A power stop is not: the shipped policy trained under the A1's power guard, and its
+  // stumble after the lock stays far under the 1 kW limit (results/failure_jt_cnn/).
   for (int attempt = 0; attempt < 3; ++attempt) {
     const int port = test::free_port();
     test::SimRobotProcess sim(dir, port, {"--protocol", "unitree-a1", "--lock", "FR_thigh@3"});
@@ -46,15 +44,19 @@ TEST(A1Deploy, SimToSimOverTheA1WireWalksThroughAHardlock) {
     robot = sim.stop();
     j = nlohmann::json::parse(std::ifstream(log));
     const auto reason = j["summary"]["safety_reason"];
-    if (reason.is_null() || (reason != "stale_state" && reason != "missed_deadlines" && reason != "power_protection"))
-      break;
+    if (reason.is_null() || (reason != "stale_state" && reason != "missed_deadlines")) break;
     std::cerr << "attempt " << attempt + 1 << " stopped by the machine's timing: " << j["events"].dump() << "\n";
   }
   std::cout << "deploy: " << j["summary"].dump() << "\nlink: " << j["unitree_a1"].dump() << "\nrobot: " << robot.dump()
             << "\n";
   EXPECT_TRUE(j["summary"]["survived"].get<bool>()) << j["events"].dump();
-  EXPECT_GT(robot["travelled_m"].get<double>(), 2.0) << robot.dump();
+  EXPECT_GT(robot["travelled_m"].get<double>(), 1.5) << robot.dump();  // 1.9-2.8 m in 20 runs
+  EXPECT_LT(j["unitree_a1"]["peak_power_w"].get<double>(), 800) << "within the power guard, with room";
   EXPECT_EQ(robot["rejected_commands"], 0) << robot.dump();
+  // The A1's state carries no position: the distance is the robot's to say, not deploy's.
+  EXPECT_TRUE(j["summary"]["distance_m"].is_null()) << j["summary"].dump();
+  EXPECT_TRUE(j["summary"]["mean_forward_velocity"].is_null()) << j["summary"].dump();
+  EXPECT_TRUE(j["ticks"].back()["position"].is_null());
   const auto& link = j["unitree_a1"];
   EXPECT_EQ(link["states_rejected"], 0);
   EXPECT_GT(link["states_accepted"].get<int>(), 1000) << "about 500 states a second";

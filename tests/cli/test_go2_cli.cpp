@@ -211,6 +211,8 @@ TEST(Go2Deploy, SimToSimOverDdsAndADryRunThatSendsNothing) {
   EXPECT_GT(robot["accepted_commands"].get<int>(), 2000);
   EXPECT_EQ(robot["most_lowcmd_publishers"], 1);
   EXPECT_GT(robot["travelled_m"].get<double>(), 0.5) << "the policy walks";
+  EXPECT_TRUE(j["summary"]["distance_m"].is_null()) << "the Go2's LowState_ carries no position";
+  EXPECT_TRUE(j["summary"]["mean_forward_velocity"].is_null());
 
   go2::DdsChannel listener(go2::DdsChannel::Side::kRobot, net.domain, go2::loopback_config());
   std::filesystem::remove(log);

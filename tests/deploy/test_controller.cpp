@@ -210,9 +210,10 @@ TEST(Controller, ShippedPolicyWalksTheInProcessRobotThroughASoftlock) {
   EXPECT_EQ(log["ticks"].size(), 400u);
   ASSERT_TRUE(log["softlocks"][0]["fired"].get<bool>());
   const double center = log["softlocks"][0]["center"].get<double>();
-  // A softlock clamps the target only: the PD (kp 20) gives way under the gait's load, 0.2 rad
-  // for 4 N m, where a free thigh swings through most of its range.
-  EXPECT_LT(std::abs(sim.state().q[1] - center), 0.2) << "the softlocked joint stays near its angle at 3 s";
+  // A softlock clamps the target only: the PD (kp 20) gives way under the gait's load (0.33
+  // rad here, 6.6 N m; 0.2 under the policy shipped before the power guard), where a free
+  // thigh swings through most of its 4.4 rad range.
+  EXPECT_LT(std::abs(sim.state().q[1] - center), 0.5) << "the softlocked joint stays near its angle at 3 s";
 }
 
 }  // namespace

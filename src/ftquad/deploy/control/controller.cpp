@@ -174,7 +174,8 @@ nlohmann::json Controller::run() {
     misses += missed;
     if (inference_us_ > 0) inference.push_back(inference_us_);
     records.push_back({phase_, options_.realtime ? (woke - deadline) * 1e6 : 0.0, (done - woke) * 1e6, inference_us_,
-                       missed, state_.has_value(), state_ ? state_->position : std::array<double, 3>{}, command_});
+                       missed, state_.has_value() && robot_.odometry(),
+                       state_ ? state_->position : std::array<double, 3>{}, command_});
   }
   for (int n = 0; n < 3; ++n) robot_.send(MotorCommand::damping());  // never leave the robot on the last target
 
@@ -206,12 +207,14 @@ nlohmann::json Controller::run() {
                      {"tolerance", std::abs(ls.events[e].tolerance)},
                      {"fired", static_cast<bool>(ls.active[e])},
                      {"center", ls.active[e] ? nlohmann::json(ls.center[e]) : nlohmann::json()}});
-  double distance = 0, velocity = 0;
+  // Unknown (null) where the robot's state carries no position.
+  nlohmann::json distance = robot_.odometry() ? nlohmann::json(0.0) : nlohmann::json(), velocity = distance;
   const double policy_time = start_time_ >= 0 ? k * dt - start_time_ : 0;
-  if (state_ && start_time_ >= 0 && policy_time > 0) {
-    distance = (state_->position[0] - start_position_[0]) * std::cos(start_yaw_) +
-               (state_->position[1] - start_position_[1]) * std::sin(start_yaw_);
-    velocity = distance / policy_time;
+  if (state_ && robot_.odometry() && start_time_ >= 0 && policy_time > 0) {
+    const double d = (state_->position[0] - start_position_[0]) * std::cos(start_yaw_) +
+                     (state_->position[1] - start_position_[1]) * std::sin(start_yaw_);
+    distance = d;
+    velocity = d / policy_time;
   }
   const char* stopped_by = operator_stop_ ? "remote" : options_.stop && *options_.stop ? "signal" : nullptr;
   nlohmann::json summary = {{"survived", events_.empty()},

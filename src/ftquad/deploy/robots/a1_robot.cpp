@@ -85,11 +85,11 @@ std::optional<SafetyEvent> PowerProtection::check(const RobotState& s) {
   double power = 0;
   for (int j = 0; j < kLegs; ++j) power += std::abs(s.tau_est[j] * s.qdot[j]);
   peak_w_ = std::max(peak_w_, power);
-  counter_ = power > limit_w_ ? counter_ + 1 : std::max(0, counter_ - 1);
-  if (tripped_ || counter_ <= 5) return std::nullopt;
+  if (!guard_.over(power) || tripped_) return std::nullopt;
   tripped_ = true;
   std::ostringstream detail;
-  detail << "motor power " << power << " W over the limit of " << limit_w_ << " W for " << counter_ << " states";
+  detail << "motor power " << power << " W over the limit of " << guard_.limit_w() << " W for " << guard_.counter()
+         << " states";
   return SafetyEvent{"power_protection", detail.str()};
 }
 

@@ -20,6 +20,7 @@
 #include "ftquad/deploy/robots/robot_interface.h"
 #include "ftquad/deploy/robots/sim_robot.h"
 #include "ftquad/deploy/wire/unitree_a1.h"
+#include "ftquad/robot/power_guard.h"
 
 namespace ftquad::deploy {
 
@@ -48,18 +49,18 @@ a1::LowCmd to_low_cmd(const MotorCommand& c, double damping_kd);
 MotorCommand from_low_cmd(const a1::LowCmd& c);
 a1::LowState to_low_state(const RobotState& s, double time_s);
 
-// The SDK's power protection: power = sum over the legs of |tauEst x dq|; a counter rises
-// each state over the limit and falls each state under; past 5 it trips, and stays tripped.
+// The SDK's power protection on each state (robot/power_guard.h), power from tauEst x dq:
+// past 5 states it trips, and stays tripped.
 class PowerProtection {
  public:
-  explicit PowerProtection(double limit_w) : limit_w_(limit_w) {}
+  explicit PowerProtection(double limit_w) : guard_(limit_w, 5) {}
   std::optional<SafetyEvent> check(const RobotState& s);  // the event when this state trips it
-  double limit_w() const { return limit_w_; }
+  double limit_w() const { return guard_.limit_w(); }
   double peak_w() const { return peak_w_; }
 
  private:
-  double limit_w_, peak_w_ = 0;
-  int counter_ = 0;
+  PowerGuard guard_;
+  double peak_w_ = 0;
   bool tripped_ = false;
 };
 
@@ -203,6 +204,7 @@ class LowLevelRobot : public RobotInterface {
   void send(const MotorCommand& command) override;
   uint64_t rejected_packets() const override;
   std::optional<SafetyEvent> fault() const override;
+  bool odometry() const override { return false; }
   // The send loop's figures: jitter, reply latency, misses, refused states by reason, power.
   nlohmann::json log() const;
 

@@ -53,6 +53,9 @@ class RobotInterface {
   // A fault the robot's link found on its own (the A1's power protection); from then on the
   // link sends only damping, and the controller's supervisor trips with it.
   virtual std::optional<SafetyEvent> fault() const { return std::nullopt; }
+  // Whether a state's position and velocity are the robot's: the A1's and the Go2's low-level
+  // states carry none (they read 0), so the distance walked is unknown there.
+  virtual bool odometry() const { return true; }
 };
 
 // A robot at udp://HOST:PORT. Connecting sends damping commands (which also tell the robot
