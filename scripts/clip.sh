@@ -28,7 +28,7 @@ fail() {
 # The seed is one where the robot walks the whole clip (the script checks it).
 clip_of() {
   case "$1" in
-    a1) echo "results/failure_jt_cnn/policy.pt rough_slope FR_calf@2 6 1 3.5" ;;
+    a1) echo "results/failure_jt_cnn/no_power_guard_8m/policy.pt rough_slope FR_calf@2 6 1 3.5" ;;
     # The Go2's clip goes here once its policy is shipped, e.g.
     #   go2) echo "results/go2_failure_jt_cnn/policy.pt rough_slope FR_calf@2 6 1 3.5" ;;
     *) fail "no clip for robot '$1' (known: a1)" ;;
@@ -87,7 +87,7 @@ clip() {
 frames() {
   local terrain
   for terrain in flat smooth_slope rough_slope discrete stairs; do
-    play results/failure_jt_cnn/policy.pt "$terrain" 1 1 "$tmp/$terrain.mp4" > /dev/null
+    play results/failure_jt_cnn/no_power_guard_8m/policy.pt "$terrain" 1 1 "$tmp/$terrain.mp4" > /dev/null
     frame "$tmp/$terrain.mp4" 0.9 "$tmp/terrain_$terrain.png"
   done
   mkdir -p "$out"

@@ -17,9 +17,12 @@ env:
   episode_length_s: 20.0
   history: 50
   action_clip: 100.0
+  nativeccd: true
   termination:
     max_tilt_deg: 60.0
     min_height: 0.15
+    power_limit_w: 1000.0
+    power_guard_s: 0.01
   init:
     joint_noise: 0.15
     xy_jitter: 0.5
@@ -61,6 +64,7 @@ reward:
     command_tracking: 0.0
     alive: 0.0
     joint_limits: -10.0
+    stand_still: 0.0
 randomization:
   enabled: true
   payload_mass: [-0.5, 2.0]
@@ -94,6 +98,7 @@ terrain:
   rough_noise: 0.05
   discrete: {min_height: 0.05, max_height: 0.23, count: 20, min_size: 0.5, max_size: 2.0}
   stairs: {step_width: 0.31, min_step_height: 0.05, max_step_height: 0.21}
+  height_map: sampled
   height_points:
     x: [-0.65, -0.55, -0.45, -0.35, -0.25, -0.15, -0.05, 0.05, 0.15, 0.25, 0.35, 0.45, 0.55, 0.65]
     y: [-0.45, -0.35, -0.25, -0.15, -0.05, 0.05, 0.15, 0.25, 0.35, 0.45]
@@ -126,10 +131,12 @@ ppo:
   gamma: 0.99
   lambda: 0.95
   max_grad_norm: 1.0
+  phi_max_grad_norm: 0.0
+  kl_stop: 0.0
 train:
   method: jt
   envs: 128
-  threads: 1
+  threads: 2
   seed: 1
   frames: 8000000
   stagger_episodes: true
@@ -152,13 +159,16 @@ train:
     criterion:
       episode_length_s: 8.0
       forward_velocity: 0.3
-      return_share: 0.0
+      return_share: 0
       hold: 5
     ramp: iterations
     ramp_end_fraction: 0.5
     ramp_iterations: 40
     beta: [1.0, 0.1]
     adaptation_moves_mu: false
+    regularization: {weight: 0.0, ramp_end_fraction: 0.5}
+    dagger_every: 0
+    teacher: ""
   ss:
     phase1_frames: 1500000
     phase2_frames: 1500000
@@ -166,10 +176,20 @@ train:
     learning_rate: 1.0e-3
     epochs: 5
     minibatches: 4
+    rollouts: student
 unitree_a1:
   rate_hz: 500
   foot_force_threshold: 20
   power_factor: 10
   damping_kd: 3.0
   local_port: 8080
+  start_on_remote: false
+unitree_go2:
+  domain: 0
+  rate_hz: 500
+  foot_force_threshold: 20
+  power_limit_w: 1000
+  damping_kd: 3.0
+  check_level_flag: true
+  watch_s: 0.5
   start_on_remote: false
