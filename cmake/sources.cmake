@@ -48,7 +48,8 @@ function(ftquad_sources root)
   set(rl rl/test_rl.cpp rl/test_data_parallel.cpp)
   set(eval eval/test_eval.cpp)
   set(deploy deploy/test_export.cpp deploy/test_controller.cpp deploy/test_protocol.cpp deploy/test_robots.cpp
-      deploy/test_unitree_a1.cpp deploy/test_unitree_go2.cpp deploy/test_command_source.cpp)
+      deploy/test_unitree_a1.cpp deploy/test_unitree_go2.cpp deploy/test_command_source.cpp
+      deploy/test_legged_sdk.cpp)
   set(cli cli/test_cli.cpp cli/test_crash.cpp cli/test_deploy_cli.cpp cli/test_steering_cli.cpp cli/test_a1_cli.cpp cli/test_go2_cli.cpp)
   foreach(layer core rl eval deploy cli)
     list(TRANSFORM ${layer} PREPEND ${root}/tests/)

@@ -97,6 +97,19 @@ if [ $test = 1 ] && ! cmp -s "$dds_requirements" "$venv/requirements-dds.txt"; t
   fi
   cp "$dds_requirements" "$venv/requirements-dds.txt"
 fi
+# The A1 and Go1 tests' second reference: Unitree's binding of its UDP SDK
+# (requirements-legged-sdk.txt, --no-deps), a wheel for CPython 3.11 on x86-64 alone; where pip
+# finds none for this Python and machine, the tests that use it skip. Reinstalled when the file
+# changes.
+sdk_requirements="$(dirname "$0")/../requirements-legged-sdk.txt"
+if [ $test = 1 ] && ! cmp -s "$sdk_requirements" "$venv/requirements-legged-sdk.txt"; then
+  echo "setup: pip install -r requirements-legged-sdk.txt into $venv"
+  if "$venv/bin/pip" install --quiet --disable-pip-version-check --no-deps -r "$sdk_requirements"; then
+    cp "$sdk_requirements" "$venv/requirements-legged-sdk.txt"
+  else
+    echo "setup: no unitree-legged-sdk wheel for this Python and machine; the tests that use it will be skipped" >&2
+  fi
+fi
 # MuJoCo 4 (the default; `make build MUJOCO=2` takes Debian's 2.2.2 instead): the library and
 # headers of PyPI's mujoco-core wheel, pinned, in a virtual environment of Debian's python3 in
 # the build folder, linked at BUILD/mujoco4 (found at run time by the binaries' rpath, with

@@ -19,13 +19,8 @@ inline std::string loopback_config_uri(const ScratchDir& dir) {
   return "file://" + dir.write("cyclonedds.xml", deploy::go2::loopback_config());
 }
 
-// The venv's python with Unitree's SDK, or empty where it is not installed (a build without
-// scripts/setup.sh's test packages).
-inline std::string sdk_python() {
-  const std::string python = std::string(FTQUAD_BUILD_DIR) + "/venv/bin/python";
-  if (ftquad_command(python + " -c 'import unitree_sdk2py.utils.crc'").code != 0) return "";
-  return python;
-}
+// The venv's python with Unitree's SDK 2, or empty where it is not installed.
+inline std::string sdk_python() { return venv_python_with("unitree_sdk2py.utils.crc"); }
 
 inline std::string sdk_peer() { return source_path("tests/deploy/go2_sdk_peer.py"); }
 

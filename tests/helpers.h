@@ -55,6 +55,14 @@ inline CliRun ftquad_command(const std::string& command) {
   return {WEXITSTATUS(status), std::string(std::istreambuf_iterator<char>(in), {})};
 }
 
+// The build folder's venv python where it can import `module` (a test package of
+// scripts/setup.sh's), else empty: the tests that need it skip.
+inline std::string venv_python_with(const std::string& module) {
+  const std::string python = std::string(FTQUAD_BUILD_DIR) + "/venv/bin/python";
+  if (ftquad_command(python + " -c 'import " + module + "'").code != 0) return "";
+  return python;
+}
+
 #ifdef FTQUAD_BINARY  // the test programs whose cases run the CLI (not the core's and deploy's)
 // Runs the real `ftquad` binary with `args`.
 inline CliRun ftquad(const std::string& args) { return ftquad_command(std::string(FTQUAD_BINARY) + " " + args); }
