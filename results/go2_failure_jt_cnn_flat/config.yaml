@@ -137,12 +137,12 @@ ppo:
 train:
   method: jt
   envs: 128
-  threads: 2
-  seed: 1
+  threads: 1
+  seed: 2
   frames: 6000000
   stagger_episodes: true
   checkpoint_every: 25
-  progress: plain
+  progress: off
   curriculum:
     enabled: false
     promote_distance: 4.0
