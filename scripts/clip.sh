@@ -3,7 +3,7 @@
 # xvfb-run, so no display is needed) and never edited by hand:
 #   scripts/clip.sh [ROBOT...]   a shipped policy on rough terrain through a hardlock, as an
 #                                animated GIF and a poster frame: docs/media/clip_ROBOT.{gif,png}
-#                                (ROBOT: a1, the default)
+#                                (ROBOT: a1, the default, or go2)
 #   scripts/clip.sh --frames     one frame of the A1 on each terrain type: docs/media/terrain_*.png
 # Environment: FTQUAD (the binary, build/ftquad), CLIP_OUT (docs/media), CLIP_SIZE (the video's
 # width, 640), CLIP_WIDTH (the GIF's width, 400), CLIP_FPS (its frame rate, 10), CLIP_STILL
@@ -29,9 +29,9 @@ fail() {
 clip_of() {
   case "$1" in
     a1) echo "results/failure_jt_cnn/no_power_guard_8m/policy.pt rough_slope FR_calf@2 6 1 3.5" ;;
-    # The Go2's clip goes here once its policy is shipped, e.g.
-    #   go2) echo "results/go2_failure_jt_cnn/policy.pt rough_slope FR_calf@2 6 1 3.5" ;;
-    *) fail "no clip for robot '$1' (known: a1)" ;;
+    # The Go2's policy for the lab's floor, through the hardlock of its sim-to-sim runs.
+    go2) echo "results/go2_failure_jt_cnn_flat/policy.pt flat FR_thigh@2 6 1 3.5" ;;
+    *) fail "no clip for robot '$1' (known: a1, go2)" ;;
   esac
 }
 
