@@ -4,9 +4,6 @@
 // rt/lowcmd, the dry run, and bad input. DDS runs on loopback alone (CYCLONEDDS_URI: the
 // loopback-only configuration), each test in a domain of its own.
 #include <gtest/gtest.h>
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <atomic>
 #include <chrono>
@@ -22,6 +19,7 @@
 #include "ftquad/deploy/robots/go2_robot.h"
 #include "go2_helpers.h"
 #include "helpers.h"
+#include "simrobot_process.h"
 
 namespace ftquad {
 namespace {
@@ -30,60 +28,6 @@ namespace go2 = deploy::go2;
 
 // The simulated Go2's robot.
 const std::string kGo2Config = "configs/robots/go2.yaml";
-
-// A child process (argv), its stdout in `log`; stopped (SIGTERM) at the end of the test.
-class Child {
- public:
-  Child(const test::ScratchDir& dir, const std::string& name, std::vector<std::string> args)
-      : log_((dir.path / (name + ".log")).string()) {
-    pid_ = fork();
-    if (pid_ == 0) {
-      if (!std::freopen(log_.c_str(), "w", stdout)) _exit(127);
-      std::vector<char*> argv;
-      for (auto& a : args) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      execv(argv[0], argv.data());
-      _exit(127);
-    }
-  }
-  ~Child() { stop(); }
-  // Waits (up to 30 s) for a line containing `word`.
-  bool ready(const std::string& word = "ready") const {
-    for (int k = 0; k < 600; ++k) {
-      if (text().find(word) != std::string::npos) return true;
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    }
-    return false;
-  }
-  // Waits for its own end (at most `seconds`, then stops it); its last line as JSON.
-  nlohmann::json wait(double seconds) {
-    for (int k = 0; pid_ > 0 && k < seconds * 20; ++k) {
-      if (waitpid(pid_, nullptr, WNOHANG) == pid_) pid_ = -1;
-      else std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    }
-    return stop();
-  }
-  nlohmann::json stop() {
-    if (pid_ > 0) {
-      kill(pid_, SIGTERM);
-      waitpid(pid_, nullptr, 0);
-      pid_ = -1;
-    }
-    std::istringstream in(text());
-    std::string line, last;
-    while (std::getline(in, line))
-      if (!line.empty()) last = line;
-    return nlohmann::json::parse(last, nullptr, false);
-  }
-  std::string text() const {
-    std::ifstream in(log_);
-    return std::string(std::istreambuf_iterator<char>(in), {});
-  }
-
- private:
-  std::string log_;
-  pid_t pid_ = -1;
-};
 
 // The test's DDS: the loopback-only configuration for every process it starts, its domain.
 struct Go2Net {
@@ -116,9 +60,9 @@ TEST(Go2Sdk, TheVendorsSdkAsTheRobotChecksEveryCommandOfADeployRun) {
   const deploy::DeployInfo info = deploy::ExportedPolicy(ts).info();
   nlohmann::json sdk, j;
   for (int attempt = 0; attempt < 3; ++attempt) {  // a run stopped by the shared machine's timing is run again
-    Child robot(net.dir, "sdk_robot",
-                {python, test::sdk_peer(), "robot", net.config_file, std::to_string(net.domain),
-                 json_list(info.default_pose), json_list(info.joint_lower), json_list(info.joint_upper)});
+    test::ChildProcess robot(net.dir, "sdk_robot",
+                             {python, test::sdk_peer(), "robot", net.config_file, std::to_string(net.domain),
+                              json_list(info.default_pose), json_list(info.joint_lower), json_list(info.joint_upper)});
     ASSERT_TRUE(robot.ready()) << robot.text();
     const auto r = test::ftquad(deploy_go2(ts, net, "--seconds 4 --log " + log));
     sdk = robot.stop();
@@ -152,11 +96,12 @@ TEST(Go2Sdk, TheVendorsSdkAsTheControllerStandsTheStandInGo2Up) {
   Go2Net net(12);
   const EnvSpec spec = test::spec_with({}, kGo2Config);
   const auto& standing = spec.robot.default_pose;
-  Child sim(net.dir, "simrobot",
-            {FTQUAD_BINARY, "simrobot", "--protocol", "unitree-go2", "--config", test::source_path(kGo2Config), "--set",
-             "unitree_go2.domain=" + std::to_string(net.domain), "--seconds", "4"});
+  test::ChildProcess sim(
+      net.dir, "simrobot",
+      {FTQUAD_BINARY, "simrobot", "--protocol", "unitree-go2", "--config", test::source_path(kGo2Config), "--set",
+       "unitree_go2.domain=" + std::to_string(net.domain), "--seconds", "4"});
   ASSERT_TRUE(sim.ready("listening")) << sim.text();
-  Child sdk(
+  test::ChildProcess sdk(
       net.dir, "sdk_stand",
       {python, test::sdk_peer(), "stand", net.config_file, std::to_string(net.domain), json_list(standing), "4.5"});
   const nlohmann::json robot = sim.wait(60);  // it ends after 4 simulated seconds
@@ -190,9 +135,9 @@ TEST(Go2Deploy, SimToSimOverDdsAndADryRunThatSendsNothing) {
   const std::string ts = test::exported_shipped_policy(net.dir), log = (net.dir.path / "deploy.json").string();
   nlohmann::json j, robot;
   for (int attempt = 0; attempt < 3; ++attempt) {  // a run stopped by the shared machine's timing is run again
-    Child sim(net.dir, "simrobot",
-              {FTQUAD_BINARY, "simrobot", "--protocol", "unitree-go2", "--set",
-               "unitree_go2.domain=" + std::to_string(net.domain)});
+    test::ChildProcess sim(net.dir, "simrobot",
+                           {FTQUAD_BINARY, "simrobot", "--protocol", "unitree-go2", "--set",
+                            "unitree_go2.domain=" + std::to_string(net.domain)});
     ASSERT_TRUE(sim.ready("listening")) << sim.text();
     const auto r = test::ftquad(deploy_go2(ts, net, "--seconds 6 --log " + log));
     robot = sim.stop();
@@ -232,9 +177,9 @@ TEST(Go2Deploy, SimToSimOverDdsAndADryRunThatSendsNothing) {
 TEST(Go2Deploy, RefusesToStartWhileAnotherPublisherWritesLowcmd) {
   Go2Net net(14);
   const std::string ts = test::exported_shipped_policy(net.dir), log = (net.dir.path / "deploy.json").string();
-  Child sim(net.dir, "simrobot",
-            {FTQUAD_BINARY, "simrobot", "--protocol", "unitree-go2", "--set",
-             "unitree_go2.domain=" + std::to_string(net.domain)});
+  test::ChildProcess sim(net.dir, "simrobot",
+                         {FTQUAD_BINARY, "simrobot", "--protocol", "unitree-go2", "--set",
+                          "unitree_go2.domain=" + std::to_string(net.domain)});
   ASSERT_TRUE(sim.ready("listening")) << sim.text();
   go2::DdsChannel walking_service(go2::DdsChannel::Side::kController, net.domain, go2::loopback_config());
   const auto damping = go2::encode(deploy::go2_low_cmd(deploy::MotorCommand::damping(), {}, 1.0));
