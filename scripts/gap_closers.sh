@@ -6,7 +6,9 @@
 # FTQUAD must run MuJoCo 4.x (the default build; keep a copy of the binary the runs started
 # with, e.g. runs/bin/ftquad-mj4). Seed by seed, so that a stopped sitting leaves whole
 # seeds. Resumable as scripts/gap_train.sh; checkpoints, curves and the return protocol's
-# results into docs/results/gap/closers/.
+# results into docs/results/gap/closers/. SEEDS (default "1 2 3") and NAMES (run names without
+# the seed's suffix; default all) pick a part, so that two sittings at THREADS=1 share two
+# cores; a part that starts from failure_teacher_half's checkpoint needs it there.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 B=${1:?usage: scripts/gap_closers.sh FTQUAD [RUNS]}
@@ -19,10 +21,13 @@ version=$(mujoco_of "$B")
 small=(--set "terrain.types=[smooth_slope, rough_slope, discrete]" --set train.curriculum.enabled=true)
 B4=(--set train.frames=4000000)
 jt=configs/train/failure_jt_cnn.yaml
-for seed in 1 2 3; do
+for seed in ${SEEDS:-1 2 3}; do
   sfx=$([ $seed = 1 ] && echo "" || echo "_seed$seed")
-  run() {  # NAME CONFIG [--set ...]: a run of this seed and its return
+  run() {  # NAME CONFIG [--set ...]: a run of this seed and its return, unless NAMES leaves it out
+    [[ -z ${NAMES:-} || " $NAMES " == *" $1 "* ]] || return 0
     local name=$1$sfx config=$2; shift 2
+    [[ $* != *teacher_half* || -f $DATA/teachers/failure_teacher_half$sfx.pt ]] ||
+      { echo "gap_closers: $name starts from failure_teacher_half$sfx, not trained yet" >&2; exit 2; }
     train "$name" "$config" $seed "${small[@]}" "$@"
     evaluate "$name" return --env failure
   }

@@ -4,13 +4,15 @@
     scripts/gap_reading.py [--svg DIR]   (run from the repository's root)
 
 Reads the 2026-12-17 rerun's results (docs/results/rerun/data/results) and the study's own
-(docs/results/gap/data/results: scripts/gap_study.sh and scripts/gap_train.sh write them),
-and prints the page's tables in Markdown. Every ratio is a return (return protocol, all
+(docs/results/gap/data/results: scripts/gap_study.sh and scripts/gap_train.sh write them)
+and the closers' (docs/results/gap/closers: scripts/gap_closers.sh, MuJoCo 4.x, their own
+[T] B), and prints the page's tables in Markdown. Every ratio is a return (return protocol, all
 terrains) over the mean of its env's three [T] B seeds, the teachers' mean taken as fixed,
 as the rerun's page divides; a cell gets Student's t 95 % interval over its three seeds,
 and a difference between two recipes Welch's (its degrees of freedom as they come, not
 floored). The detection latencies pool the robots of an env's three seeds. With --svg, also
-draws the failure coordinate around the failure and one robot's z and z_hat there into DIR.
+draws the failure coordinate around the failure, one robot's z and z_hat there, and the
+ratio against the budget into DIR.
 A missing result is named and its cell left "pending".
 """
 import json
@@ -22,6 +24,7 @@ from intervals import mean, seed_interval, welch
 
 RERUN = "docs/results/rerun/data/results"
 GAP = "docs/results/gap/data/results"
+CLOSERS = "docs/results/gap/closers"
 SEEDS = ("", "_seed2", "_seed3")
 ENVS = (("failure", "FailureEnv"), ("base", "BaseEnv"))
 missing = []
@@ -221,6 +224,123 @@ def budget_series():
                   f"{held[4] - held[2]:+.2f}, {train[4] - train[2]:+.2f} |")
 
 
+# The closers' recipes (scripts/gap_closers.sh's run names), each against the presets' recipe.
+RECIPES = (("failure_jt_cnn", "[JT] CNN, the presets' recipe"),
+           ("failure_jt_cnn_regularized", "regularized online adaptation (weight 0 -> 0.1)"),
+           ("failure_jt_cnn_phi_clip", "phi's gradient clipped apart"),
+           ("failure_jt_cnn_dagger", "DAgger inside [JT], every 20 iterations"),
+           ("failure_jt_cnn_kl_guard", "the hand-over's KL guard (kl_stop 0.05)"),
+           ("failure_jt_cnn_from_teacher", "[JT] B/2 from a trained [T] B/2 (the public reproduction's)"),
+           ("failure_ss_cnn_half", "[SS] CNN B/2+B/2 from the same [T] B/2"))
+
+
+def hand_over(stem):
+    """The largest kl_first (the KL after an update's first step) in the 20 iterations from the
+    first with alpha > 0, and in the 20 before it, over the seeds' curves; None without a hand-over."""
+    before, after = [], []
+    for s in SEEDS:
+        path = f"{CLOSERS}/curves/{stem}{s}.jsonl"
+        if not os.path.exists(path):
+            continue
+        rows = [json.loads(line) for line in open(path)]
+        start = next((i for i, r in enumerate(rows) if r.get("alpha", 0) > 0 and r.get("phase") != "adaptation"), None)
+        if start is None or start == 0:
+            continue
+        before.append(max(r["kl_first"] for r in rows[max(0, start - 20):start]))
+        after.append(max(r["kl_first"] for r in rows[start:start + 20]))
+    return (max(before), max(after)) if after else None
+
+
+def closers():
+    """Table I's ratio of each closer (its return over the closers' own [T] B mean, the same
+    build and seeds) and Welch against the presets' recipe; the hand-over's KL from the curves."""
+    teacher = seeds_of(f"{CLOSERS}/results", "failure_teacher{s}.return")
+    if not teacher:
+        print("(pending: the closers' [T] B)")
+        return
+    over = mean(teacher)
+    print(f"[T] B (MuJoCo 4.1.0, the closers' own): {' / '.join(f'{v:.2f}' for v in teacher)}\n")
+    print("| recipe | returns by seed | ratio to [T] B | minus the presets' recipe (Welch) | "
+          "hand-over: largest KL after the first step, 20 iterations before / after alpha starts |")
+    print("|---|---|---|---|---|")
+    base = seeds_of(f"{CLOSERS}/results", "failure_jt_cnn{s}.return")
+    for stem, label in RECIPES:
+        v = seeds_of(f"{CLOSERS}/results", stem + "{s}.return")
+        kl = hand_over(stem)
+        print(f"| {label} | {' / '.join(f'{x:.2f}' for x in v) or 'pending'} | {cell(v, over)} | "
+              f"{'' if stem == 'failure_jt_cnn' else difference(v, base, over)} | "
+              f"{'-' if kl is None else f'{kl[0]:.4f} / {kl[1]:.4f}'} |")
+    half = seeds_of(f"{CLOSERS}/results", "failure_teacher_half{s}.return")
+    jt, ss = (seeds_of(f"{CLOSERS}/results", n + "{s}.return") for n in ("failure_jt_cnn_from_teacher", "failure_ss_cnn_half"))
+    print(f"\n[T] B/2: {' / '.join(f'{x:.2f}' for x in half) or 'pending'}; "
+          f"[JT] from it minus [SS] from it (Welch, over [T] B): {difference(jt, ss, over)}")
+
+
+def budget_points():
+    """(frames, ratio, seeds' interval or None, seeds, source): [JT] CNN over [T] at the same budget, FailureEnv."""
+    pts = []
+    for m, at in ((2, "_at_2M"), (4, "_at_4M"), (8, "_at_8M"), (16, "")):
+        jt = seeds_of(RERUN, "failure_jt_cnn_ramp_iterations_16M{s}" + at + ".return")
+        t = seeds_of(RERUN, "failure_teacher_16M{s}" + at + ".return")
+        if jt and t:
+            pts.append((m * 1e6, *seed_interval([v / mean(t) for v in jt]), len(jt), "rerun, 2.2.2, the 16M series"))
+    jt = seeds_of(RERUN, "failure_jt_cnn_ramp_iterations_return0.1{s}.return")
+    t = seeds_of(RERUN, "failure_teacher{s}.return")
+    if jt and t:
+        pts.append((4e6, *seed_interval([v / mean(t) for v in jt]), len(jt), "rerun, 2.2.2, the presets' recipe"))
+    jt = seeds_of(f"{CLOSERS}/results", "failure_jt_cnn{s}.return")
+    t = seeds_of(f"{CLOSERS}/results", "failure_teacher{s}.return")
+    if jt and t:
+        pts.append((4e6, *seed_interval([v / mean(t) for v in jt]), len(jt), "closers, 4.1.0, the presets' recipe"))
+    return pts
+
+
+def svg_budget(path):
+    """[JT] CNN's ratio to [T] against the budget (log frames): ours with their seed intervals,
+    the paper's (600M, return) and the public reproduction's (about 3 billion, survival matched)."""
+    w, h, left, top, right, bottom = 560, 320, 50, 20, 20, 45
+    f0, f1, r0, r1 = 1e6, 1e10, 0.0, 1.2
+    X = lambda f: left + (math.log10(f) - math.log10(f0)) / (math.log10(f1) - math.log10(f0)) * (w - left - right)
+    Y = lambda r: top + (r1 - r) / (r1 - r0) * (h - top - bottom)
+    colours = {"rerun, 2.2.2, the 16M series": "#1f77b4", "rerun, 2.2.2, the presets' recipe": "#2ca02c",
+               "closers, 4.1.0, the presets' recipe": "#ff7f0e"}
+    body = [f'<rect x="{X(f0):.1f}" y="{Y(1.0):.1f}" width="{X(f1) - X(f0):.1f}" height="{Y(0.85) - Y(1.0):.1f}" '
+            f'fill="#eee"/>',
+            f'<line x1="{X(f0)}" y1="{Y(0.85):.1f}" x2="{X(f1)}" y2="{Y(0.85):.1f}" stroke="#999" stroke-dasharray="3,3"/>']
+    series, seeds = {}, {}
+    for f, m, lo, hi, n, src in budget_points():
+        series.setdefault(src, []).append((f, m))
+        seeds[src] = n
+        x = X(f) + (4 if "closers" in src else -4 if "presets" in src else 0)
+        if lo is not None:
+            body.append(f'<line x1="{x:.1f}" y1="{Y(hi):.1f}" x2="{x:.1f}" y2="{Y(lo):.1f}" stroke="{colours[src]}"/>')
+        body.append(f'<circle cx="{x:.1f}" cy="{Y(m):.1f}" r="3.5" fill="{colours[src]}"/>')
+    for src, pts in series.items():
+        if len(pts) > 1:
+            line = " ".join(f"{X(f):.1f},{Y(m):.1f}" for f, m in pts)
+            body.append(f'<polyline fill="none" stroke="{colours[src]}" points="{line}"/>')
+    body += [f'<rect x="{X(6e8) - 4:.1f}" y="{Y(0.97) - 4:.1f}" width="8" height="8" fill="#333"/>',
+             f'<text x="{X(6e8) - 8:.1f}" y="{Y(0.97) - 8:.1f}" font-size="11" text-anchor="end">the paper, 600M: 0.97</text>',
+             f'<polygon points="{X(3e9):.1f},{Y(1.0) - 6:.1f} {X(3e9) - 5:.1f},{Y(1.0) + 4:.1f} {X(3e9) + 5:.1f},'
+             f'{Y(1.0) + 4:.1f}" fill="none" stroke="#333"/>',
+             f'<text x="{X(3e9) + 4:.1f}" y="{Y(1.0) + 18:.1f}" font-size="11" text-anchor="middle">public '
+             f'reproduction, ~3B:</text>',
+             f'<text x="{X(3e9) + 4:.1f}" y="{Y(1.0) + 31:.1f}" font-size="11" text-anchor="middle">survival matched</text>']
+    for k, src in enumerate(seeds):
+        n = f"{seeds[src]} seed" + ("s, t interval" if seeds[src] > 1 else "")
+        body.append(f'<text x="{left + 8}" y="{h - bottom - 10 - 14 * (len(seeds) - 1 - k)}" fill="{colours[src]}" '
+                    f'font-size="11">{src} ({n})</text>')
+    for e in range(6, 11):
+        body.append(f'<text x="{X(10 ** e):.0f}" y="{h - bottom + 15}" font-size="11" text-anchor="middle">1e{e}</text>')
+    for r in (0, 0.25, 0.5, 0.75, 0.85, 1.0):
+        body.append(f'<text x="{left - 5}" y="{Y(r) + 4:.0f}" font-size="11" text-anchor="end">{r}</text>')
+    body += [f'<line x1="{left}" y1="{Y(r0)}" x2="{left}" y2="{Y(r1)}" stroke="#333"/>',
+             f'<text x="{w / 2:.0f}" y="{h - 8}" font-size="12" text-anchor="middle">frames (FailureEnv, log scale)</text>',
+             f'<text x="12" y="{h / 2:.0f}" font-size="12" transform="rotate(-90 12 {h / 2:.0f})" '
+             f'text-anchor="middle">[JT] CNN return / [T] return</text>']
+    write_svg(path, w, h, body)
+
+
 def svg_coordinate(path):
     """The failure coordinate s around the failure: each env's median over its robots (seed 1) with its quartiles."""
     w, h, left, top, right, bottom = 560, 300, 50, 20, 20, 40
@@ -314,10 +434,13 @@ def main():
     ss_rollouts()
     print("\n### The 16M series\n")
     budget_series()
+    print("\n### The closers (FailureEnv, B = 4M)\n")
+    closers()
     if svg:
         os.makedirs(svg, exist_ok=True)
         svg_coordinate(os.path.join(svg, "failure_coordinate.svg"))
         svg_example(os.path.join(svg, "latent_example.svg"))
+        svg_budget(os.path.join(svg, "budget.svg"))
     if missing:
         print(f"\n(pending: {len(set(missing))} result files, e.g. {sorted(set(missing))[0]})")
 

@@ -259,6 +259,36 @@ TEST(Cli, TrainStopsOnSigintWithACheckpointAndResumes) {
   EXPECT_EQ(resumed.size(), lines + 1);
 }
 
+// --until: a point on the way of the same run, its budget and curricula unchanged, from which
+// a resume goes on to the budget (the gap study's series evaluates such points). Up to the
+// point it is the unbroken run, number for number; after it the curricula go on from where
+// they were (a resume restarts the episodes, so the rest is not the same numbers).
+TEST(Cli, TrainUntilStopsOnTheWayOfTheSameRunAndResumesToItsBudget) {
+  test::ScratchDir dir;
+  const std::string whole = (dir.path / "whole").string(), split = (dir.path / "split").string();
+  const std::string train = std::string(kTinyTrain) + " --frames 640";  // 5 iterations of 8 envs x 16 steps
+  ASSERT_EQ(ftquad(train + " --run-dir " + whole).code, 0);
+  const CliRun first = ftquad(train + " --until 256 --run-dir " + split);
+  ASSERT_EQ(first.code, 0) << first.output;
+  EXPECT_NE(first.output.find("at 256 frames (--until 256)"), std::string::npos) << first.output;
+  EXPECT_TRUE(std::filesystem::exists(split + "/checkpoints/iter_000002.pt"));
+  const auto a = test::json_lines(whole + "/metrics.jsonl"), on_the_way = test::json_lines(split + "/metrics.jsonl");
+  ASSERT_EQ(a.size(), 5u);
+  ASSERT_EQ(on_the_way.size(), 2u);
+  for (size_t k = 0; k < on_the_way.size(); ++k)
+    for (const char* key : {"mean_reward", "value_loss", "surrogate_loss", "action_std", "kl", "penalty_weight"})
+      EXPECT_EQ(a[k][key], on_the_way[k][key]) << "iteration " << k + 1 << ", " << key;
+  const CliRun rest = ftquad("train --run-dir " + split + " --resume");
+  ASSERT_EQ(rest.code, 0) << rest.output;
+  const auto b = test::json_lines(split + "/metrics.jsonl");
+  ASSERT_EQ(b.size(), a.size());
+  for (size_t k = 0; k < a.size(); ++k) {
+    EXPECT_EQ(b[k]["iteration"], k + 1);
+    EXPECT_EQ(a[k]["frames"], b[k]["frames"]) << "iteration " << k + 1;
+    EXPECT_EQ(a[k]["penalty_weight"], b[k]["penalty_weight"]) << "iteration " << k + 1;  // the 640 frames' curriculum
+  }
+}
+
 TEST(Cli, TheShippedPolicyWalks) {
   test::ScratchDir dir;
   const std::string out = (dir.path / "e.json").string();

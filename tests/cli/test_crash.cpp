@@ -248,6 +248,8 @@ TEST(CrashConsistency, ReproduceKilledBetweenAndInsideStagesGoesOnEndsWholeAndSk
                             "evaluate failure_jt_cnn_ramp_iterations_return0.1_seed2.true_failure.survival",
                             "train base_teacher_blind_seed2",
                             "train failure_ss_cnn_half_teacher_rollouts_seed2",
+                            "train failure_jt_cnn_ramp_iterations_return0.1_regularized_seed2",
+                            "evaluate failure_jt_cnn_ramp_iterations_return0.1_from_teacher_seed2.return",
                             "write report"})
     EXPECT_NE(logs.find(stage), std::string::npos) << stage;
   // Each seed's [SS] B/2+B/2 distils the [T] B/2 of its own seed, and its [SS] B+B its [T] B,
@@ -276,6 +278,16 @@ TEST(CrashConsistency, ReproduceKilledBetweenAndInsideStagesGoesOnEndsWholeAndSk
   EXPECT_NE(read(out / "runs" / "failure_ss_cnn_half_teacher_rollouts_seed2" / "config.yaml")
                 .find("teachers/failure_teacher_half_seed2.pt"),
             std::string::npos);
+  // Each closer's run has its key, and [JT] from a trained teacher starts from its seed's [T] B/2.
+  for (const auto& [closer, key] :
+       {std::pair{"regularized", "regularization: {weight: 0.1,"}, std::pair{"phi_clip", "phi_max_grad_norm: 1"},
+        std::pair{"dagger", "dagger_every: 20"}, std::pair{"kl_guard", "kl_stop: 0.05"},
+        std::pair{"from_teacher", "teachers/failure_teacher_half_seed2.pt"}})
+    EXPECT_NE(read(out / "runs" / ("failure_jt_cnn_ramp_iterations_return0.1_" + std::string(closer) + "_seed2") /
+                   "config.yaml")
+                  .find(key),
+              std::string::npos)
+        << closer;
   int on_the_way = 0, gap = 0;
   for (const auto& f : fs::directory_iterator(out / "results")) {
     const auto j = nlohmann::json::parse(read(f.path()));
@@ -283,7 +295,10 @@ TEST(CrashConsistency, ReproduceKilledBetweenAndInsideStagesGoesOnEndsWholeAndSk
     const std::string name = f.path().filename().string();
     const bool in_gap = name.find(".latent.") != std::string::npos || name.find("true_failure") != std::string::npos ||
                         name.find("flat_heights") != std::string::npos || name.find("_blind") != std::string::npos ||
-                        name.find("teacher_rollouts") != std::string::npos;
+                        name.find("teacher_rollouts") != std::string::npos ||
+                        name.find("_regularized") != std::string::npos || name.find("_phi_clip") != std::string::npos ||
+                        name.find("_dagger") != std::string::npos || name.find("_kl_guard") != std::string::npos ||
+                        name.find("_from_teacher") != std::string::npos;
     EXPECT_EQ(j.value("study", "") == "gap", in_gap) << name;
     gap += in_gap;
     EXPECT_EQ(j.value("latent", ""), name.find("true_failure") != std::string::npos ? "true_failure" : "") << name;
@@ -306,8 +321,8 @@ TEST(CrashConsistency, ReproduceKilledBetweenAndInsideStagesGoesOnEndsWholeAndSk
   }
   EXPECT_EQ(on_the_way, 3 * 2 * 2);  // 3 points, [T] and [JT], 2 seeds
   // Per env and seed the latent study, the flat map and the blind teacher; in FailureEnv the
-  // true failure and the teacher-rollout [SS], two protocols each.
-  EXPECT_EQ(gap, 2 * 2 * 3 + 2 * 4);
+  // true failure and the teacher-rollout [SS], two protocols each, and the five closers' returns.
+  EXPECT_EQ(gap, 2 * 2 * 3 + 2 * 4 + 2 * 5);
   int kept = 0;
   for (const auto& f : fs::directory_iterator(out / "budget")) kept += f.path().extension() == ".pt";
   EXPECT_EQ(kept, 3 * 2 * 2);  // the checkpoints the evaluations on the way read

@@ -18,7 +18,7 @@ namespace fs = std::filesystem;
 
 struct TrainOptions {
   ConfigOptions config;
-  double frames = -1;
+  double frames = -1, until = -1;
   int envs = -1, threads = -1;
   long seed = -1;
   std::string run_dir;
@@ -76,7 +76,14 @@ void train(const TrainOptions& o, const rl::DataParallel& dp, const std::atomic<
   if (dp.leader() && trainer.curriculum_frames() != trainer.spec().penalty_frames())
     std::cout << "the penalty curriculum (and alpha's budget ramp) follow the first start's budget, "
               << trainer.curriculum_frames() / 1e6 << "M frames\n";
-  trainer.run(stop);
+  const auto until = static_cast<int64_t>(o.until);
+  trainer.run(stop, -1, until);
+  if (until >= 0 && trainer.frames() >= until && !trainer.finished()) {
+    if (dp.leader())
+      std::cout << "at " << trainer.frames() << " frames (--until " << until << "); checkpoint written."
+                << " Continue with: ftquad train --run-dir " << run_dir << " --resume\n";
+    return;
+  }
   if (!trainer.finished()) {
     if (dp.leader())
       std::cout << "stopped at iteration " << trainer.iteration() << " (" << trainer.frames()
@@ -124,6 +131,10 @@ void add_train(CLI::App& app) {
       app.add_subcommand("train", "train a teacher, joint-training (JT) or separate-supervised (SS) policy");
   o->config.add_to(cmd, "configs/train/failure_jt_cnn.yaml");
   cmd->add_option("--frames", o->frames, "frame budget (env steps of all envs; for SS both phases, split equally)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--until", o->until,
+                  "stop once the run has this many frames, with a checkpoint, its budget (and curricula) unchanged: "
+                  "a point on the way that --resume goes on from")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--envs", o->envs, "parallel envs")->check(CLI::PositiveNumber);
   cmd->add_option("--threads", o->threads, "threads for physics and LibTorch (0: every core)")

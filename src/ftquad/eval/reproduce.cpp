@@ -143,6 +143,7 @@ class Reproduction {
       add_ss_cells(rl::AdaptorKind::kTcn);
     }
     for (const auto& env : envs) add_gap_study(env);
+    add_gap_closers("failure");
     stages_.push_back({"write report.html and report.md", {}, 0, [this] { return write_report(); }});
   }
 
@@ -380,6 +381,37 @@ class Reproduction {
                     out_ / teacher_checkpoint(env + "_teacher_half" + seed_suffix(seed)),
                     {"train.ss.rollouts=teacher"});
       for (const Protocol protocol : {Protocol::kReturn, Protocol::kSurvival}) add_protocol(cloned, protocol, gap);
+    }
+  }
+
+  // The field's gap closers (docs/learning.md "Gap closers"), every seed: the presets' [JT]
+  // CNN with one closer each, beside Table I's [T] B and [JT] CNN of the seed, and [JT] from
+  // Table I's [T] B/2 of the seed to B (the public reproduction's recipe; against [SS] CNN
+  // B/2+B/2 from the same teacher). Agents <the presets' [JT] CNN>_<closer>, study "gap".
+  void add_gap_closers(const std::string& env) {
+    const auto gap = [env](ProtocolOptions& p) {
+      p.env = env;
+      p.study = "gap";
+    };
+    const long b = static_cast<long>(scale_.budget);
+    const std::string preset = env + "_jt_cnn", stem = preset + preset_recipe(preset).name();
+    for (unsigned long seed : seeds()) {
+      for (const auto& [closer, set] :
+           {std::pair{"regularized", "train.jt.regularization.weight=0.1"},
+            std::pair{"phi_clip", "ppo.phi_max_grad_norm=1.0"}, std::pair{"dagger", "train.jt.dagger_every=20"},
+            std::pair{"kl_guard", "ppo.kl_stop=0.05"}}) {
+        Config cfg = run_config(preset, seed, b);
+        cfg.set(set);
+        const std::string agent = stem + "_" + closer + seed_suffix(seed);
+        add_train(agent, cfg, b);
+        add_protocol(agent, Protocol::kReturn, gap);
+      }
+      const std::string agent = stem + "_from_teacher" + seed_suffix(seed);
+      const fs::path teacher = out_ / teacher_checkpoint(env + "_teacher_half" + seed_suffix(seed));
+      add_train(
+          agent, run_config(preset, seed, b), b,
+          [teacher](Config& c) { c.set("train.jt.teacher", YAML::Node(teacher.string())); }, b / 2.0);
+      add_protocol(agent, Protocol::kReturn, gap);
     }
   }
 

@@ -10,7 +10,8 @@
 // Table II's intervals over seeds for the [JT] CNN of the preset's ramp. In FailureEnv,
 // [T] and [JT] CNN are also trained to 4B with every seed, with returns at B/2, B, 2B and
 // 4B: the report's ratio against the budget. Last, the student's gap study (docs/results/gap.md):
-// the split's evaluations, the blind teacher and the teacher-rollout [SS], in study "gap".
+// the split's evaluations, the blind teacher, the teacher-rollout [SS] and the field's gap
+// closers (FailureEnv, every seed), in study "gap".
 //
 // Folder: runs/<agent>/ (run folders, large), results/<agent>.<protocol>.json, gait/*.svg,
 // curves/<agent>.jsonl (what the report draws of each run), teachers/<agent>.pt (the [T]

@@ -377,9 +377,11 @@ void Trainer::save() {
   for (size_t k = 0; k + kCheckpointsKept < old.size(); ++k) fs::remove(old[k]);
 }
 
-void Trainer::run(const std::atomic<bool>& stop, int64_t max_iterations) {
+void Trainer::run(const std::atomic<bool>& stop, int64_t max_iterations, int64_t until) {
   // A stop on any rank stops every rank at the same iteration.
-  for (int64_t n = 0; !finished() && !dp_.any(stop) && (max_iterations < 0 || n < max_iterations); ++n) {
+  for (int64_t n = 0; !finished() && (until < 0 || state_.frames < until) && !dp_.any(stop) &&
+                      (max_iterations < 0 || n < max_iterations);
+       ++n) {
     iterate(spec_.eval_every > 0 && (state_.iteration + 1) % spec_.eval_every == 0);
     if (state_.iteration % spec_.checkpoint_every == 0) save();
   }
@@ -389,13 +391,8 @@ void Trainer::run(const std::atomic<bool>& stop, int64_t max_iterations) {
 
 bool train_run(const Config& cfg, const std::string& run_dir, const std::atomic<bool>& stop, int64_t until) {
   Trainer trainer(cfg, run_dir, !newest_checkpoint(run_dir).empty());
-  if (until < 0) {
-    trainer.run(stop);
-    return trainer.finished();
-  }
-  const int64_t step = trainer.rollout_frames();
-  trainer.run(stop, std::max<int64_t>(0, (until - trainer.frames() + step - 1) / step));
-  return trainer.frames() >= until;
+  trainer.run(stop, -1, until);
+  return until < 0 ? trainer.finished() : trainer.frames() >= until;
 }
 
 }  // namespace ftquad::rl

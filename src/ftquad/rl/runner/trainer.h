@@ -57,9 +57,10 @@ class Trainer {
   // resume starts every rank from rank 0's newest checkpoint.
   Trainer(const Config& cfg, const std::string& run_dir, bool resume, const DataParallel& dp = single_process());
 
-  // Trains until the frame budget is spent, `stop` turns true, or `max_iterations` more
-  // iterations ran (-1: no limit); then writes a checkpoint and policy.pt.
-  void run(const std::atomic<bool>& stop, int64_t max_iterations = -1);
+  // Trains until the frame budget is spent, `stop` turns true, `max_iterations` more
+  // iterations ran or the run has `until` frames (-1: no limit); then writes a checkpoint
+  // and policy.pt.
+  void run(const std::atomic<bool>& stop, int64_t max_iterations = -1, int64_t until = -1);
   // One iteration: collect, update, metrics line (with `check`: after the update, the
   // deterministic check of the deployable policy, in the same line). No checkpoint.
   void iterate(bool check = false);
