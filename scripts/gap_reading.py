@@ -25,6 +25,7 @@ from intervals import mean, seed_interval, welch
 RERUN = "docs/results/rerun/data/results"
 GAP = "docs/results/gap/data/results"
 CLOSERS = "docs/results/gap/closers"
+SERIES = "docs/results/gap/budget"  # scripts/gap_budget.sh: [T] and a [JT] recipe to 32M
 SEEDS = ("", "_seed2", "_seed3")
 ENVS = (("failure", "FailureEnv"), ("base", "BaseEnv"))
 missing = []
@@ -292,6 +293,16 @@ def budget_points():
     t = seeds_of(f"{CLOSERS}/results", "failure_teacher{s}.return")
     if jt and t:
         pts.append((4e6, *seed_interval([v / mean(t) for v in jt]), len(jt), "closers, 4.1.0, the presets' recipe"))
+    results = f"{SERIES}/results"
+    stems = sorted({f.split("_32M")[0] for f in (os.listdir(results) if os.path.isdir(results) else [])
+                    if "_jt_" in f and "_32M" in f})
+    for stem in stems:
+        for m in (4, 8, 16, 32):
+            at = "" if m == 32 else f"_at_{m}M"
+            jt = seeds_of(results, stem + "_32M{s}" + at + ".return")
+            t = seeds_of(results, "failure_teacher_32M{s}" + at + ".return")
+            if jt and t:
+                pts.append((m * 1e6, *seed_interval([v / mean(t) for v in jt]), len(jt), f"32M series, 4.1.0, {stem}"))
     return pts
 
 
@@ -304,14 +315,17 @@ def svg_budget(path):
     Y = lambda r: top + (r1 - r) / (r1 - r0) * (h - top - bottom)
     colours = {"rerun, 2.2.2, the 16M series": "#1f77b4", "rerun, 2.2.2, the presets' recipe": "#2ca02c",
                "closers, 4.1.0, the presets' recipe": "#ff7f0e"}
+    points = budget_points()
+    for *_, src in points:
+        colours.setdefault(src, "#9467bd")
     body = [f'<rect x="{X(f0):.1f}" y="{Y(1.0):.1f}" width="{X(f1) - X(f0):.1f}" height="{Y(0.85) - Y(1.0):.1f}" '
             f'fill="#eee"/>',
             f'<line x1="{X(f0)}" y1="{Y(0.85):.1f}" x2="{X(f1)}" y2="{Y(0.85):.1f}" stroke="#999" stroke-dasharray="3,3"/>']
     series, seeds = {}, {}
-    for f, m, lo, hi, n, src in budget_points():
+    for f, m, lo, hi, n, src in points:
         series.setdefault(src, []).append((f, m))
         seeds[src] = n
-        x = X(f) + (4 if "closers" in src else -4 if "presets" in src else 0)
+        x = X(f) + (4 if "closers" in src else -4 if "presets" in src else 8 if "32M" in src else 0)
         if lo is not None:
             body.append(f'<line x1="{x:.1f}" y1="{Y(hi):.1f}" x2="{x:.1f}" y2="{Y(lo):.1f}" stroke="{colours[src]}"/>')
         body.append(f'<circle cx="{x:.1f}" cy="{Y(m):.1f}" r="3.5" fill="{colours[src]}"/>')
@@ -338,6 +352,73 @@ def svg_budget(path):
              f'<text x="{w / 2:.0f}" y="{h - 8}" font-size="12" text-anchor="middle">frames (FailureEnv, log scale)</text>',
              f'<text x="12" y="{h / 2:.0f}" font-size="12" transform="rotate(-90 12 {h / 2:.0f})" '
              f'text-anchor="middle">[JT] CNN return / [T] return</text>']
+    write_svg(path, w, h, body)
+
+
+def series_table():
+    """The 32M series: each point's ratio ([JT] over the series' own [T] of the same frames) with
+    its seeds' interval, and the seeds' returns."""
+    results = f"{SERIES}/results"
+    if not os.path.isdir(results):
+        print("(pending: scripts/gap_budget.sh)")
+        return
+    stems = sorted({f.split("_32M")[0] for f in os.listdir(results) if "_32M" in f})
+    print("| run | 4M | 8M | 16M | 32M |")
+    print("|---|---|---|---|---|")
+    ats = [("_at_4M", 4), ("_at_8M", 8), ("_at_16M", 16), ("", 32)]
+    teacher = {m: seeds_of(results, "failure_teacher_32M{s}" + at + ".return") for at, m in ats}
+    for stem in stems:
+        cells = []
+        for at, m in ats:
+            v = seeds_of(results, stem + "_32M{s}" + at + ".return")
+            returns = " / ".join(f"{x:.2f}" for x in v)
+            cells.append(f"{returns}; {cell(v, mean(teacher[m]))}" if v and teacher[m] else returns or "pending")
+        print(f"| {stem} (returns; over [T] at the same frames) | {' | '.join(cells)} |")
+
+
+CURVE_PANELS = ("mean_reward", "terrain_level", "penalty_weight", "action_std", "lr", "kl", "value_loss",
+                "adaptation_loss")
+
+
+def svg_curves(path, title, runs):
+    """Small multiples of training curves against frames: one panel per CURVE_PANELS key, a line
+    per run (label, curves file), each averaged over 10 iterations. Runs not there are left out."""
+    palette = ["#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f"]
+    data = []
+    for label, curve in runs:
+        if os.path.exists(curve):
+            data.append((label, [json.loads(line) for line in open(curve)]))
+    if not data:
+        return
+    cols, pw, ph, pad = 4, 200, 120, 48
+    w, h = cols * (pw + pad) + pad, 40 + 2 * (ph + pad + 10) + 14 * len(data)
+    f1 = max(r["frames"] for _, rows in data for r in rows)
+    body = [f'<text x="{w / 2:.0f}" y="18" font-size="13" text-anchor="middle">{title}</text>']
+    for k, key in enumerate(CURVE_PANELS):
+        x0, y0 = pad + (k % cols) * (pw + pad), 40 + (k // cols) * (ph + pad + 10)
+        lines = []
+        for label, rows in data:
+            pts = [(r["frames"], r[key]) for r in rows if isinstance(r.get(key), (int, float))]
+            pts = [(pts[i][0], mean([v for _, v in pts[max(0, i - 9):i + 1]])) for i in range(len(pts))]
+            lines.append(pts)
+        values = [v for pts in lines for _, v in pts]
+        if not values:
+            continue
+        v0, v1 = min(values + [0.0]), max(values)
+        v1 = v1 if v1 > v0 else v0 + 1
+        X = lambda f: x0 + f / f1 * pw
+        Y = lambda v: y0 + ph - (v - v0) / (v1 - v0) * ph
+        body += [f'<rect x="{x0}" y="{y0}" width="{pw}" height="{ph}" fill="none" stroke="#ccc"/>',
+                 f'<text x="{x0 + pw / 2:.0f}" y="{y0 - 4}" font-size="11" text-anchor="middle">{key}</text>',
+                 f'<text x="{x0 - 3}" y="{y0 + 9}" font-size="9" text-anchor="end">{v1:.3g}</text>',
+                 f'<text x="{x0 - 3}" y="{y0 + ph}" font-size="9" text-anchor="end">{v0:.3g}</text>',
+                 f'<text x="{x0 + pw}" y="{y0 + ph + 11}" font-size="9" text-anchor="end">{f1 / 1e6:.0f}M</text>']
+        for c, pts in enumerate(lines):
+            line = " ".join(f"{X(f):.1f},{Y(v):.1f}" for f, v in pts[::max(1, len(pts) // 200)])
+            body.append(f'<polyline fill="none" stroke="{palette[c % 8]}" stroke-width="1" points="{line}"/>')
+    for c, (label, _) in enumerate(data):
+        body.append(f'<text x="{pad}" y="{h - 8 - 14 * (len(data) - 1 - c)}" fill="{palette[c % 8]}" '
+                    f'font-size="11">{label}</text>')
     write_svg(path, w, h, body)
 
 
@@ -436,11 +517,17 @@ def main():
     budget_series()
     print("\n### The closers (FailureEnv, B = 4M)\n")
     closers()
+    print("\n### The 32M series (FailureEnv)\n")
+    series_table()
     if svg:
         os.makedirs(svg, exist_ok=True)
         svg_coordinate(os.path.join(svg, "failure_coordinate.svg"))
         svg_example(os.path.join(svg, "latent_example.svg"))
         svg_budget(os.path.join(svg, "budget.svg"))
+        svg_curves(os.path.join(svg, "closers_curves.svg"), "The closers' training curves, FailureEnv, seed 1 "
+                   "(MuJoCo 4.1.0, B = 4M; 10-iteration means)",
+                   [(label, f"{CLOSERS}/curves/{stem}.jsonl") for stem, label in
+                    (("failure_teacher", "[T] B"), ("failure_teacher_half", "[T] B/2")) + RECIPES])
     if missing:
         print(f"\n(pending: {len(set(missing))} result files, e.g. {sorted(set(missing))[0]})")
 
