@@ -236,7 +236,7 @@ RECIPES = (("failure_jt_cnn", "[JT] CNN, the presets' recipe"),
 
 
 def hand_over(stem):
-    """The largest kl_first (the KL after an update's first step) in the 20 iterations from the
+    """The largest update KL (and KL after the first step, kl_first) in the 20 iterations from the
     first with alpha > 0, and in the 20 before it, over the seeds' curves; None without a hand-over."""
     before, after = [], []
     for s in SEEDS:
@@ -247,9 +247,11 @@ def hand_over(stem):
         start = next((i for i, r in enumerate(rows) if r.get("alpha", 0) > 0 and r.get("phase") != "adaptation"), None)
         if start is None or start == 0:
             continue
-        before.append(max(r["kl_first"] for r in rows[max(0, start - 20):start]))
-        after.append(max(r["kl_first"] for r in rows[start:start + 20]))
-    return (max(before), max(after)) if after else None
+        for out, part in ((before, rows[max(0, start - 20):start]), (after, rows[start:start + 20])):
+            out.append((max(r["kl"] for r in part), max(r["kl_first"] for r in part)))
+    if not after:
+        return None
+    return tuple(f"{max(k for k, _ in x):.4f} ({max(f for _, f in x):.4f})" for x in (before, after))
 
 
 def closers():
@@ -262,7 +264,7 @@ def closers():
     over = mean(teacher)
     print(f"[T] B (MuJoCo 4.1.0, the closers' own): {' / '.join(f'{v:.2f}' for v in teacher)}\n")
     print("| recipe | returns by seed | ratio to [T] B | minus the presets' recipe (Welch) | "
-          "hand-over: largest KL after the first step, 20 iterations before / after alpha starts |")
+          "hand-over: largest update KL (after the first step), 20 iterations before / after alpha starts |")
     print("|---|---|---|---|---|")
     base = seeds_of(f"{CLOSERS}/results", "failure_jt_cnn{s}.return")
     for stem, label in RECIPES:
@@ -270,7 +272,7 @@ def closers():
         kl = hand_over(stem)
         print(f"| {label} | {' / '.join(f'{x:.2f}' for x in v) or 'pending'} | {cell(v, over)} | "
               f"{'' if stem == 'failure_jt_cnn' else difference(v, base, over)} | "
-              f"{'-' if kl is None else f'{kl[0]:.4f} / {kl[1]:.4f}'} |")
+              f"{'-' if kl is None else f'{kl[0]} / {kl[1]}'} |")
     half = seeds_of(f"{CLOSERS}/results", "failure_teacher_half{s}.return")
     jt, ss = (seeds_of(f"{CLOSERS}/results", n + "{s}.return") for n in ("failure_jt_cnn_from_teacher", "failure_ss_cnn_half"))
     print(f"\n[T] B/2: {' / '.join(f'{x:.2f}' for x in half) or 'pending'}; "
