@@ -14,7 +14,7 @@ B=${1:?usage: scripts/gap_budget.sh FTQUAD NAME [--set ...]}
 JT=${2:?usage: scripts/gap_budget.sh FTQUAD NAME [--set ...]}
 shift 2
 RUNS=${RUNS:-runs/gap_budget}
-DATA=docs/results/gap/budget
+DATA=${DATA:-docs/results/gap/budget}
 THREADS=${THREADS:-2}
 source scripts/gap_lib.sh
 version=$(mujoco_of "$B")

@@ -263,15 +263,18 @@ def closers():
         return
     over = mean(teacher)
     print(f"[T] B (MuJoCo 4.1.0, the closers' own): {' / '.join(f'{v:.2f}' for v in teacher)}\n")
-    print("| recipe | returns by seed | ratio to [T] B | minus the presets' recipe (Welch) | "
+    print("| recipe | returns by seed | ratio to [T] B | minus the presets' recipe (Welch) | the same, paired by seed | "
           "hand-over: largest update KL (after the first step), 20 iterations before / after alpha starts |")
-    print("|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|")
     base = seeds_of(f"{CLOSERS}/results", "failure_jt_cnn{s}.return")
     for stem, label in RECIPES:
         v = seeds_of(f"{CLOSERS}/results", stem + "{s}.return")
         kl = hand_over(stem)
+        pair = paired(by_seed(f"{CLOSERS}/results", stem + "{s}.return"),
+                      by_seed(f"{CLOSERS}/results", "failure_jt_cnn{s}.return"), over)
         print(f"| {label} | {' / '.join(f'{x:.2f}' for x in v) or 'pending'} | {cell(v, over)} | "
               f"{'' if stem == 'failure_jt_cnn' else difference(v, base, over)} | "
+              f"{'' if stem == 'failure_jt_cnn' else pair} | "
               f"{'-' if kl is None else f'{kl[0]} / {kl[1]}'} |")
     half = seeds_of(f"{CLOSERS}/results", "failure_teacher_half{s}.return")
     jt, ss = (seeds_of(f"{CLOSERS}/results", n + "{s}.return") for n in ("failure_jt_cnn_from_teacher", "failure_ss_cnn_half"))
