@@ -111,7 +111,8 @@ void add_reproduce(CLI::App& app) {
   CLI::App* cmd =
       app.add_subcommand("reproduce", "train, evaluate and report every variant the paper compares (resumable)");
   cmd->add_option("--scale", o->scale,
-                  "tiny (minutes) | small (B = 4M: about a day on 2 cores, resumable; it prints its ETA) | paper (the paper's budgets)")
+                  "tiny (minutes) | small (B = 4M: about a day on 2 cores, resumable; it prints its ETA) | paper (the "
+                  "paper's budgets)")
       ->check(CLI::IsMember({"tiny", "small", "paper"}));
   cmd->add_option("--out", o->out, "folder of the reproduction (runs, results, report)")->required();
   cmd->add_option("--threads", o->threads, "threads (0: every core)");
