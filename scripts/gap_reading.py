@@ -277,9 +277,10 @@ def closers():
               f"{'' if stem == 'failure_jt_cnn' else pair} | "
               f"{'-' if kl is None else f'{kl[0]} / {kl[1]}'} |")
     half = seeds_of(f"{CLOSERS}/results", "failure_teacher_half{s}.return")
-    jt, ss = (seeds_of(f"{CLOSERS}/results", n + "{s}.return") for n in ("failure_jt_cnn_from_teacher", "failure_ss_cnn_half"))
-    print(f"\n[T] B/2: {' / '.join(f'{x:.2f}' for x in half) or 'pending'}; "
-          f"[JT] from it minus [SS] from it (Welch, over [T] B): {difference(jt, ss, over)}")
+    jt, ss = (by_seed(f"{CLOSERS}/results", n + "{s}.return") for n in ("failure_jt_cnn_from_teacher", "failure_ss_cnn_half"))
+    welch_cell = difference([x for x in jt if x is not None], [x for x in ss if x is not None], over)
+    print(f"\n[T] B/2: {' / '.join(f'{x:.2f}' for x in half) or 'pending'}; [JT] from it minus [SS] from it, over "
+          f"[T] B: {welch_cell} (Welch), {paired(jt, ss, over)} (paired by seed)")
 
 
 def budget_points():
