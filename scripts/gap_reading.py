@@ -389,7 +389,8 @@ CURVE_PANELS = ("mean_reward", "terrain_level", "penalty_weight", "action_std", 
 def svg_curves(path, title, runs):
     """Small multiples of training curves against frames: one panel per CURVE_PANELS key, a line
     per run (label, curves file), each averaged over 10 iterations. Runs not there are left out."""
-    palette = ["#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f"]
+    palette = ["#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f", "#17becf",
+               "#bcbd22"]
     data = []
     for label, curve in runs:
         if os.path.exists(curve):
@@ -421,9 +422,9 @@ def svg_curves(path, title, runs):
                  f'<text x="{x0 + pw}" y="{y0 + ph + 11}" font-size="9" text-anchor="end">{f1 / 1e6:.0f}M</text>']
         for c, pts in enumerate(lines):
             line = " ".join(f"{X(f):.1f},{Y(v):.1f}" for f, v in pts[::max(1, len(pts) // 200)])
-            body.append(f'<polyline fill="none" stroke="{palette[c % 8]}" stroke-width="1" points="{line}"/>')
+            body.append(f'<polyline fill="none" stroke="{palette[c % 10]}" stroke-width="1" points="{line}"/>')
     for c, (label, _) in enumerate(data):
-        body.append(f'<text x="{pad}" y="{h - 8 - 14 * (len(data) - 1 - c)}" fill="{palette[c % 8]}" '
+        body.append(f'<text x="{pad}" y="{h - 8 - 14 * (len(data) - 1 - c)}" fill="{palette[c % 10]}" '
                     f'font-size="11">{label}</text>')
     write_svg(path, w, h, body)
 
