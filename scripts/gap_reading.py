@@ -283,32 +283,36 @@ def closers():
           f"[T] B: {welch_cell} (Welch), {paired(jt, ss, over)} (paired by seed)")
 
 
+SERIES_POINTS = (("_at_4M", 4), ("_at_8M", 8), ("_at_16M", 16), ("", 32))
+
+
+def series_stems(jt_only=False):
+    """The 32M series' run names (without _32M), from its result files."""
+    results = f"{SERIES}/results"
+    names = os.listdir(results) if os.path.isdir(results) else []
+    return sorted({f.split("_32M")[0] for f in names if "_32M" in f and ("_jt_" in f or not jt_only)})
+
+
 def budget_points():
     """(frames, ratio, seeds' interval or None, seeds, source): [JT] CNN over [T] at the same budget, FailureEnv."""
     pts = []
-    for m, at in ((2, "_at_2M"), (4, "_at_4M"), (8, "_at_8M"), (16, "")):
-        jt = seeds_of(RERUN, "failure_jt_cnn_ramp_iterations_16M{s}" + at + ".return")
-        t = seeds_of(RERUN, "failure_teacher_16M{s}" + at + ".return")
+
+    def point(frames, folder, jt_stem, t_stem, source):
+        jt, t = seeds_of(folder, jt_stem), seeds_of(folder, t_stem)
         if jt and t:
-            pts.append((m * 1e6, *seed_interval([v / mean(t) for v in jt]), len(jt), "rerun, 2.2.2, the 16M series"))
-    jt = seeds_of(RERUN, "failure_jt_cnn_ramp_iterations_return0.1{s}.return")
-    t = seeds_of(RERUN, "failure_teacher{s}.return")
-    if jt and t:
-        pts.append((4e6, *seed_interval([v / mean(t) for v in jt]), len(jt), "rerun, 2.2.2, the presets' recipe"))
-    jt = seeds_of(f"{CLOSERS}/results", "failure_jt_cnn{s}.return")
-    t = seeds_of(f"{CLOSERS}/results", "failure_teacher{s}.return")
-    if jt and t:
-        pts.append((4e6, *seed_interval([v / mean(t) for v in jt]), len(jt), "closers, 4.1.0, the presets' recipe"))
-    results = f"{SERIES}/results"
-    stems = sorted({f.split("_32M")[0] for f in (os.listdir(results) if os.path.isdir(results) else [])
-                    if "_jt_" in f and "_32M" in f})
-    for stem in stems:
-        for m in (4, 8, 16, 32):
-            at = "" if m == 32 else f"_at_{m}M"
-            jt = seeds_of(results, stem + "_32M{s}" + at + ".return")
-            t = seeds_of(results, "failure_teacher_32M{s}" + at + ".return")
-            if jt and t:
-                pts.append((m * 1e6, *seed_interval([v / mean(t) for v in jt]), len(jt), f"32M series, 4.1.0, {stem}"))
+            pts.append((frames, *seed_interval([v / mean(t) for v in jt]), len(jt), source))
+
+    for m, at in ((2, "_at_2M"), (4, "_at_4M"), (8, "_at_8M"), (16, "")):
+        point(m * 1e6, RERUN, "failure_jt_cnn_ramp_iterations_16M{s}" + at + ".return",
+              "failure_teacher_16M{s}" + at + ".return", "rerun, 2.2.2, the 16M series")
+    point(4e6, RERUN, "failure_jt_cnn_ramp_iterations_return0.1{s}.return", "failure_teacher{s}.return",
+          "rerun, 2.2.2, the presets' recipe")
+    point(4e6, f"{CLOSERS}/results", "failure_jt_cnn{s}.return", "failure_teacher{s}.return",
+          "closers, 4.1.0, the presets' recipe")
+    for stem in series_stems(jt_only=True):
+        for at, m in SERIES_POINTS:
+            point(m * 1e6, f"{SERIES}/results", stem + "_32M{s}" + at + ".return",
+                  "failure_teacher_32M{s}" + at + ".return", f"32M series, 4.1.0, {stem}")
     return pts
 
 
@@ -368,14 +372,12 @@ def series_table():
     if not os.path.isdir(results):
         print("(pending: scripts/gap_budget.sh)")
         return
-    stems = sorted({f.split("_32M")[0] for f in os.listdir(results) if "_32M" in f})
     print("| run | 4M | 8M | 16M | 32M |")
     print("|---|---|---|---|---|")
-    ats = [("_at_4M", 4), ("_at_8M", 8), ("_at_16M", 16), ("", 32)]
-    teacher = {m: seeds_of(results, "failure_teacher_32M{s}" + at + ".return") for at, m in ats}
-    for stem in stems:
+    teacher = {m: seeds_of(results, "failure_teacher_32M{s}" + at + ".return") for at, m in SERIES_POINTS}
+    for stem in series_stems():
         cells = []
-        for at, m in ats:
+        for at, m in SERIES_POINTS:
             v = seeds_of(results, stem + "_32M{s}" + at + ".return")
             returns = " / ".join(f"{x:.2f}" for x in v)
             cells.append(f"{returns}; {cell(v, mean(teacher[m]))}" if v and teacher[m] else returns or "pending")
