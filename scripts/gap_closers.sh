@@ -8,7 +8,9 @@
 # seeds. Resumable as scripts/gap_train.sh; checkpoints, curves and the return protocol's
 # results into docs/results/gap/closers/. SEEDS (default "1 2 3") and NAMES (run names without
 # the seed's suffix; default all) pick a part, so that two sittings at THREADS=1 share two
-# cores; a part that starts from failure_teacher_half's checkpoint needs it there.
+# cores; a part that starts from the [T] B/2's checkpoint (*_teacher_half) needs it there.
+# GAP_ENV=base (default failure) trains and evaluates the same runs in BaseEnv (base_teacher,
+# base_jt_cnn, ...), for the best closer's check there.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 B=${1:?usage: scripts/gap_closers.sh FTQUAD [RUNS]}
@@ -20,32 +22,34 @@ version=$(mujoco_of "$B")
 [[ $version == 4.* ]] || { echo "gap_closers: $B runs MuJoCo $version; the closers train under 4.x" >&2; exit 2; }
 small=(--set "terrain.types=[smooth_slope, rough_slope, discrete]" --set train.curriculum.enabled=true)
 B4=(--set train.frames=4000000)
-jt=configs/train/failure_jt_cnn.yaml
+GAP_ENV=${GAP_ENV:-failure}
+[[ $GAP_ENV == failure || $GAP_ENV == base ]] || { echo "gap_closers: GAP_ENV is failure or base, not '$GAP_ENV'" >&2; exit 2; }
+jt=configs/train/${GAP_ENV}_jt_cnn.yaml
 for seed in ${SEEDS:-1 2 3}; do
   sfx=$([ $seed = 1 ] && echo "" || echo "_seed$seed")
   run() {  # NAME CONFIG [--set ...]: a run of this seed and its return, unless NAMES leaves it out
     [[ -z ${NAMES:-} || " $NAMES " == *" $1 "* ]] || return 0
     local name=$1$sfx config=$2; shift 2
-    [[ $* != *teacher_half* || -f $DATA/teachers/failure_teacher_half$sfx.pt ]] ||
-      { echo "gap_closers: $name starts from failure_teacher_half$sfx, not trained yet" >&2; exit 2; }
+    [[ $* != *teacher_half* || -f $DATA/teachers/${GAP_ENV}_teacher_half$sfx.pt ]] ||
+      { echo "gap_closers: $name starts from ${GAP_ENV}_teacher_half$sfx, not trained yet" >&2; exit 2; }
     train "$name" "$config" $seed "${small[@]}" "$@"
-    evaluate "$name" return --env failure
+    evaluate "$name" return --env $GAP_ENV
   }
-  run failure_teacher configs/train/failure_teacher.yaml "${B4[@]}"
-  run failure_jt_cnn $jt "${B4[@]}"
+  run ${GAP_ENV}_teacher configs/train/${GAP_ENV}_teacher.yaml "${B4[@]}"
+  run ${GAP_ENV}_jt_cnn $jt "${B4[@]}"
   # Regularized online adaptation: mu pulled toward sg(z_hat), the weight 0 -> 0.1 at B/2.
-  run failure_jt_cnn_regularized $jt "${B4[@]}" --set train.jt.regularization.weight=0.1
+  run ${GAP_ENV}_jt_cnn_regularized $jt "${B4[@]}" --set train.jt.regularization.weight=0.1
   # phi's gradient clipped apart from pi's and the critic's, to the same norm.
-  run failure_jt_cnn_phi_clip $jt "${B4[@]}" --set ppo.phi_max_grad_norm=1.0
+  run ${GAP_ENV}_jt_cnn_phi_clip $jt "${B4[@]}" --set ppo.phi_max_grad_norm=1.0
   # DAgger inside [JT]: phi regressed on z over a student-driven rollout every 20 iterations.
-  run failure_jt_cnn_dagger $jt "${B4[@]}" --set train.jt.dagger_every=20
+  run ${GAP_ENV}_jt_cnn_dagger $jt "${B4[@]}" --set train.jt.dagger_every=20
   # The hand-over's guard: an update stops at a minibatch whose KL passes 5x the desired 0.01.
-  run failure_jt_cnn_kl_guard $jt "${B4[@]}" --set ppo.kl_stop=0.05
+  run ${GAP_ENV}_jt_cnn_kl_guard $jt "${B4[@]}" --set ppo.kl_stop=0.05
   # The public reproduction's recipe: [T] for B/2, then [JT] for B/2 from its mu, pi, critic,
   # optimiser state and learning rate; against [SS] B/2+B/2 from the same [T] B/2.
-  run failure_teacher_half configs/train/failure_teacher.yaml --set train.frames=2000000
-  run failure_jt_cnn_from_teacher $jt "${B4[@]}" --set train.jt.teacher="$DATA/teachers/failure_teacher_half$sfx.pt"
-  run failure_ss_cnn_half configs/train/failure_ss_cnn.yaml --set train.ss.phase1_frames=2000000 \
-    --set train.ss.phase2_frames=2000000 --set train.ss.teacher="$DATA/teachers/failure_teacher_half$sfx.pt"
+  run ${GAP_ENV}_teacher_half configs/train/${GAP_ENV}_teacher.yaml --set train.frames=2000000
+  run ${GAP_ENV}_jt_cnn_from_teacher $jt "${B4[@]}" --set train.jt.teacher="$DATA/teachers/${GAP_ENV}_teacher_half$sfx.pt"
+  run ${GAP_ENV}_ss_cnn_half configs/train/${GAP_ENV}_ss_cnn.yaml --set train.ss.phase1_frames=2000000 \
+    --set train.ss.phase2_frames=2000000 --set train.ss.teacher="$DATA/teachers/${GAP_ENV}_teacher_half$sfx.pt"
 done
 echo "gap_closers: done"

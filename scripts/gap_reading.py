@@ -225,14 +225,15 @@ def budget_series():
                   f"{held[4] - held[2]:+.2f}, {train[4] - train[2]:+.2f} |")
 
 
-# The closers' recipes (scripts/gap_closers.sh's run names), each against the presets' recipe.
-RECIPES = (("failure_jt_cnn", "[JT] CNN, the presets' recipe"),
-           ("failure_jt_cnn_regularized", "regularized online adaptation (weight 0 -> 0.1)"),
-           ("failure_jt_cnn_phi_clip", "phi's gradient clipped apart"),
-           ("failure_jt_cnn_dagger", "DAgger inside [JT], every 20 iterations"),
-           ("failure_jt_cnn_kl_guard", "the hand-over's KL guard (kl_stop 0.05)"),
-           ("failure_jt_cnn_from_teacher", "[JT] B/2 from a trained [T] B/2 (the public reproduction's)"),
-           ("failure_ss_cnn_half", "[SS] CNN B/2+B/2 from the same [T] B/2"))
+# The closers' recipes (scripts/gap_closers.sh's run names without the env's prefix), each
+# against the presets' recipe.
+RECIPES = (("_jt_cnn", "[JT] CNN, the presets' recipe"),
+           ("_jt_cnn_regularized", "regularized online adaptation (weight 0 -> 0.1)"),
+           ("_jt_cnn_phi_clip", "phi's gradient clipped apart"),
+           ("_jt_cnn_dagger", "DAgger inside [JT], every 20 iterations"),
+           ("_jt_cnn_kl_guard", "the hand-over's KL guard (kl_stop 0.05)"),
+           ("_jt_cnn_from_teacher", "[JT] B/2 from a trained [T] B/2 (the public reproduction's)"),
+           ("_ss_cnn_half", "[SS] CNN B/2+B/2 from the same [T] B/2"))
 
 
 def hand_over(stem):
@@ -254,10 +255,12 @@ def hand_over(stem):
     return tuple(f"{max(k for k, _ in x):.4f} ({max(f for _, f in x):.4f})" for x in (before, after))
 
 
-def closers():
-    """Table I's ratio of each closer (its return over the closers' own [T] B mean, the same
-    build and seeds) and Welch against the presets' recipe; the hand-over's KL from the curves."""
-    teacher = seeds_of(f"{CLOSERS}/results", "failure_teacher{s}.return")
+def closers(env):
+    """Table I's ratio of each closer in ENV (its return over the closers' own [T] B mean, the
+    same build and seeds) and Welch against the presets' recipe; the hand-over's KL from the
+    curves. In BaseEnv, only the recipes that ran there (the best closer's check)."""
+    results = f"{CLOSERS}/results"
+    teacher = seeds_of(results, env + "_teacher{s}.return")
     if not teacher:
         print("(pending: the closers' [T] B)")
         return
@@ -266,18 +269,23 @@ def closers():
     print("| recipe | returns by seed | ratio to [T] B | minus the presets' recipe (Welch) | the same, paired by seed | "
           "hand-over: largest update KL (after the first step), 20 iterations before / after alpha starts |")
     print("|---|---|---|---|---|---|")
-    base = seeds_of(f"{CLOSERS}/results", "failure_jt_cnn{s}.return")
-    for stem, label in RECIPES:
-        v = seeds_of(f"{CLOSERS}/results", stem + "{s}.return")
+    preset = env + "_jt_cnn"
+    base = seeds_of(results, preset + "{s}.return")
+    for suffix, label in RECIPES:
+        stem = env + suffix
+        if env != "failure" and not any(os.path.exists(f"{results}/{stem}{s}.return.json") for s in SEEDS):
+            continue
+        v = seeds_of(results, stem + "{s}.return")
         kl = hand_over(stem)
-        pair = paired(by_seed(f"{CLOSERS}/results", stem + "{s}.return"),
-                      by_seed(f"{CLOSERS}/results", "failure_jt_cnn{s}.return"), over)
+        pair = paired(by_seed(results, stem + "{s}.return"), by_seed(results, preset + "{s}.return"), over)
         print(f"| {label} | {' / '.join(f'{x:.2f}' for x in v) or 'pending'} | {cell(v, over)} | "
-              f"{'' if stem == 'failure_jt_cnn' else difference(v, base, over)} | "
-              f"{'' if stem == 'failure_jt_cnn' else pair} | "
+              f"{'' if stem == preset else difference(v, base, over)} | "
+              f"{'' if stem == preset else pair} | "
               f"{'-' if kl is None else f'{kl[0]} / {kl[1]}'} |")
-    half = seeds_of(f"{CLOSERS}/results", "failure_teacher_half{s}.return")
-    jt, ss = (by_seed(f"{CLOSERS}/results", n + "{s}.return") for n in ("failure_jt_cnn_from_teacher", "failure_ss_cnn_half"))
+    if env != "failure":
+        return
+    half = seeds_of(results, "failure_teacher_half{s}.return")
+    jt, ss = (by_seed(results, n + "{s}.return") for n in ("failure_jt_cnn_from_teacher", "failure_ss_cnn_half"))
     welch_cell = difference([x for x in jt if x is not None], [x for x in ss if x is not None], over)
     print(f"\n[T] B/2: {' / '.join(f'{x:.2f}' for x in half) or 'pending'}; [JT] from it minus [SS] from it, over "
           f"[T] B: {welch_cell} (Welch), {paired(jt, ss, over)} (paired by seed)")
@@ -525,7 +533,10 @@ def main():
     print("\n### The 16M series\n")
     budget_series()
     print("\n### The closers (FailureEnv, B = 4M)\n")
-    closers()
+    closers("failure")
+    if os.path.exists(f"{CLOSERS}/results/base_teacher.return.json"):
+        print("\n### The best closer in BaseEnv (B = 4M)\n")
+        closers("base")
     print("\n### The 32M series (FailureEnv)\n")
     series_table()
     if svg:
@@ -536,7 +547,8 @@ def main():
         svg_curves(os.path.join(svg, "closers_curves.svg"), "The closers' training curves, FailureEnv, seed 1 "
                    "(MuJoCo 4.1.0, B = 4M; 10-iteration means)",
                    [(label, f"{CLOSERS}/curves/{stem}.jsonl") for stem, label in
-                    (("failure_teacher", "[T] B"), ("failure_teacher_half", "[T] B/2")) + RECIPES])
+                    (("failure_teacher", "[T] B"), ("failure_teacher_half", "[T] B/2")) +
+                    tuple(("failure" + suffix, label) for suffix, label in RECIPES)])
     if missing:
         print(f"\n(pending: {len(set(missing))} result files, e.g. {sorted(set(missing))[0]})")
 
