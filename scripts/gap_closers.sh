@@ -1,16 +1,17 @@
 #!/bin/bash
 # scripts/gap_closers.sh FTQUAD [RUNS]: the field's gap closers (docs/learning.md "Gap
-# closers"), each trained with 3 seeds in FailureEnv at B = 4M beside the presets' recipe on
-# the same seeds, at `ftquad reproduce`'s small scale (the paper's three terrains, the level
-# curriculum), with their own [T] B on the same build, so that no ratio mixes MuJoCo versions:
-# FTQUAD must run MuJoCo 4.x (the default build; keep a copy of the binary the runs started
-# with, e.g. runs/bin/ftquad-mj4). Seed by seed, so that a stopped sitting leaves whole
-# seeds. Resumable as scripts/gap_train.sh; checkpoints, curves and the return protocol's
-# results into docs/results/gap/closers/. SEEDS (default "1 2 3") and NAMES (run names without
-# the seed's suffix; default all) pick a part, so that two sittings at THREADS=1 share two
-# cores; a part that starts from the [T] B/2's checkpoint (*_teacher_half) needs it there.
-# GAP_ENV=base (default failure) trains and evaluates the same runs in BaseEnv (base_teacher,
-# base_jt_cnn, ...), for the best closer's check there.
+# closers", their keys in configs/train/gap/closers.yaml), each trained with 3 seeds in
+# FailureEnv at B = 4M beside the presets' recipe on the same seeds, at `ftquad reproduce`'s
+# small scale (the paper's three terrains, the level curriculum), with their own [T] B on the
+# same build, so that no ratio mixes MuJoCo versions: FTQUAD must run MuJoCo 4.x (the default
+# build; keep a copy of the binary the runs started with, e.g. runs/bin/ftquad-mj4). Seed by
+# seed, so that a stopped sitting leaves whole seeds. Resumable as scripts/gap_train.sh;
+# checkpoints, curves and the return protocol's results into docs/results/gap/closers/. SEEDS
+# (default "1 2 3") and NAMES (run names without the seed's suffix; default all) pick a part,
+# so that two sittings at THREADS=1 share two cores; a part that starts from the [T] B/2's
+# checkpoint (*_teacher_half) needs it there. GAP_ENV=base (default failure) trains and
+# evaluates the same runs in BaseEnv (base_teacher, base_jt_cnn, ...), for the best closer's
+# check there.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 B=${1:?usage: scripts/gap_closers.sh FTQUAD [RUNS]}
@@ -25,6 +26,7 @@ B4=(--set train.frames=4000000)
 GAP_ENV=${GAP_ENV:-failure}
 [[ $GAP_ENV == failure || $GAP_ENV == base ]] || { echo "gap_closers: GAP_ENV is failure or base, not '$GAP_ENV'" >&2; exit 2; }
 jt=configs/train/${GAP_ENV}_jt_cnn.yaml
+mapfile -t closers < <(sed -n 's/^\([a-z_]*\): *\([^ #]*\).*/\1 \2/p' configs/train/gap/closers.yaml)
 for seed in ${SEEDS:-1 2 3}; do
   sfx=$([ $seed = 1 ] && echo "" || echo "_seed$seed")
   run() {  # NAME CONFIG [--set ...]: a run of this seed and its return, unless NAMES leaves it out
@@ -37,14 +39,9 @@ for seed in ${SEEDS:-1 2 3}; do
   }
   run ${GAP_ENV}_teacher configs/train/${GAP_ENV}_teacher.yaml "${B4[@]}"
   run ${GAP_ENV}_jt_cnn $jt "${B4[@]}"
-  # Regularized online adaptation: mu pulled toward sg(z_hat), the weight 0 -> 0.1 at B/2.
-  run ${GAP_ENV}_jt_cnn_regularized $jt "${B4[@]}" --set train.jt.regularization.weight=0.1
-  # phi's gradient clipped apart from pi's and the critic's, to the same norm.
-  run ${GAP_ENV}_jt_cnn_phi_clip $jt "${B4[@]}" --set ppo.phi_max_grad_norm=1.0
-  # DAgger inside [JT]: phi regressed on z over a student-driven rollout every 20 iterations.
-  run ${GAP_ENV}_jt_cnn_dagger $jt "${B4[@]}" --set train.jt.dagger_every=20
-  # The hand-over's guard: an update stops at a minibatch whose KL passes 5x the desired 0.01.
-  run ${GAP_ENV}_jt_cnn_kl_guard $jt "${B4[@]}" --set ppo.kl_stop=0.05
+  for closer in "${closers[@]}"; do  # configs/train/gap/closers.yaml: name, key=value
+    run ${GAP_ENV}_jt_cnn_${closer%% *} $jt "${B4[@]}" --set "${closer#* }"
+  done
   # The public reproduction's recipe: [T] for B/2, then [JT] for B/2 from its mu, pi, critic,
   # optimiser state and learning rate; against [SS] B/2+B/2 from the same [T] B/2.
   run ${GAP_ENV}_teacher_half configs/train/${GAP_ENV}_teacher.yaml --set train.frames=2000000

@@ -384,6 +384,18 @@ class Reproduction {
     }
   }
 
+  // The closers' names and keys (configs/train/gap/closers.yaml, scripts/gap_closers.sh's too).
+  static std::vector<std::pair<std::string, std::string>> gap_closer_sets() {
+    const std::string path = Config::config_dir() + "/train/gap/closers.yaml";
+    try {
+      std::vector<std::pair<std::string, std::string>> sets;
+      for (const auto& closer : YAML::LoadFile(path)) sets.emplace_back(closer.first.Scalar(), closer.second.Scalar());
+      return sets;
+    } catch (const YAML::Exception& e) {
+      throw InputError("malformed '" + path + "': " + e.what());
+    }
+  }
+
   // The field's gap closers (docs/learning.md "Gap closers"), every seed: the presets' [JT]
   // CNN with one closer each, beside Table I's [T] B and [JT] CNN of the seed, and [JT] from
   // Table I's [T] B/2 of the seed to B (the public reproduction's recipe; against [SS] CNN
@@ -395,11 +407,9 @@ class Reproduction {
     };
     const long b = static_cast<long>(scale_.budget);
     const std::string preset = env + "_jt_cnn", stem = preset + preset_recipe(preset).name();
+    const auto closers = gap_closer_sets();
     for (unsigned long seed : seeds()) {
-      for (const auto& [closer, set] :
-           {std::pair{"regularized", "train.jt.regularization.weight=0.1"},
-            std::pair{"phi_clip", "ppo.phi_max_grad_norm=1.0"}, std::pair{"dagger", "train.jt.dagger_every=20"},
-            std::pair{"kl_guard", "ppo.kl_stop=0.05"}}) {
+      for (const auto& [closer, set] : closers) {
         Config cfg = run_config(preset, seed, b);
         cfg.set(set);
         const std::string agent = stem + "_" + closer + seed_suffix(seed);
