@@ -49,18 +49,6 @@ YAML::Node find(const YAML::Node& root, const std::string& key) {
   return node;
 }
 
-YAML::Node parse_file(const std::string& path) {
-  if (!fs::exists(path)) throw InputError("config file '" + path + "' does not exist");
-  try {
-    YAML::Node node = YAML::LoadFile(path);
-    if (node.IsNull()) return YAML::Node(YAML::NodeType::Map);
-    if (!node.IsMap()) throw InputError("config file '" + path + "' must hold a YAML mapping");
-    return node;
-  } catch (const YAML::Exception& e) {
-    throw InputError("malformed YAML in '" + path + "': " + e.what());
-  }
-}
-
 std::string describe(const YAML::Node& node) {
   if (!node || node.IsNull()) return "nothing";
   if (node.IsScalar()) return "'" + node.Scalar() + "'";
@@ -92,7 +80,7 @@ void merge(YAML::Node base, const YAML::Node& overlay, bool strict, const std::s
 // first, in order, then the file's own keys on top.
 YAML::Node load_with_includes(const std::string& path, int depth) {
   if (depth > 8) throw InputError("config includes nest too deeply at '" + path + "'");
-  YAML::Node own = parse_file(path);
+  YAML::Node own = load_mapping(path);
   const fs::path dir = fs::absolute(path).parent_path();
   for (const char* key : kPathKeys) {
     YAML::Node value = find(own, key);
@@ -118,6 +106,18 @@ YAML::Node load_with_includes(const std::string& path, int depth) {
 }
 
 }  // namespace
+
+YAML::Node load_mapping(const std::string& path) {
+  if (!fs::exists(path)) throw InputError("config file '" + path + "' does not exist");
+  try {
+    YAML::Node node = YAML::LoadFile(path);
+    if (node.IsNull()) return YAML::Node(YAML::NodeType::Map);
+    if (!node.IsMap()) throw InputError("config file '" + path + "' must hold a YAML mapping");
+    return node;
+  } catch (const YAML::Exception& e) {
+    throw InputError("malformed YAML in '" + path + "': " + e.what());
+  }
+}
 
 std::string Config::config_dir() {
   if (const char* env = std::getenv("FTQUAD_CONFIG_DIR")) return env;

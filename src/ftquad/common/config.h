@@ -22,6 +22,10 @@ struct ConfigField {
   Target field;
 };
 
+// A YAML file holding a mapping (an empty file is an empty one); a missing or malformed file,
+// or one holding anything else, is an InputError naming it.
+YAML::Node load_mapping(const std::string& path);
+
 class Config {
  public:
   // Defaults only.

@@ -387,13 +387,13 @@ class Reproduction {
   // The closers' names and keys (configs/train/gap/closers.yaml, scripts/gap_closers.sh's too).
   static std::vector<std::pair<std::string, std::string>> gap_closer_sets() {
     const std::string path = Config::config_dir() + "/train/gap/closers.yaml";
-    try {
-      std::vector<std::pair<std::string, std::string>> sets;
-      for (const auto& closer : YAML::LoadFile(path)) sets.emplace_back(closer.first.Scalar(), closer.second.Scalar());
-      return sets;
-    } catch (const YAML::Exception& e) {
-      throw InputError("malformed '" + path + "': " + e.what());
+    std::vector<std::pair<std::string, std::string>> sets;
+    for (const auto& closer : load_mapping(path)) {
+      if (!closer.first.IsScalar() || !closer.second.IsScalar())
+        throw InputError("'" + path + "' must map each closer's name to one key=value");
+      sets.emplace_back(closer.first.Scalar(), closer.second.Scalar());
     }
+    return sets;
   }
 
   // The field's gap closers (docs/learning.md "Gap closers"), every seed: the presets' [JT]
