@@ -20,7 +20,7 @@ import math
 import os
 import sys
 
-from intervals import mean, seed_interval, welch
+from intervals import mean, seed_interval, t_975, welch
 
 RERUN = "docs/results/rerun/data/results"
 GAP = "docs/results/gap/data/results"
@@ -289,6 +289,34 @@ def closers(env):
     welch_cell = difference([x for x in jt if x is not None], [x for x in ss if x is not None], over)
     print(f"\n[T] B/2: {' / '.join(f'{x:.2f}' for x in half) or 'pending'}; [JT] from it minus [SS] from it, over "
           f"[T] B: {welch_cell} (Welch), {paired(jt, ss, over)} (paired by seed)")
+    print(f"\nThe terrain level at 2M (before any hand-over) against the return at 4M, the [JT] runs from "
+          f"scratch: {curriculum_and_return()}")
+
+
+def curriculum_and_return():
+    """Pearson's r between a FailureEnv [JT] run's terrain level before any hand-over (its mean over
+    the curve's last 0.1M frames up to 2M) and its return at 4M, over the closers' runs from
+    scratch (the KL guard's left out: it repeats the presets' run until it first fires), with
+    the two-sided 5 % threshold of r at that many runs."""
+    level, ret = [], []
+    from_scratch = [x for x, _ in RECIPES if x not in ("_jt_cnn_kl_guard", "_jt_cnn_from_teacher", "_ss_cnn_half")]
+    for suffix in from_scratch:
+        for s in SEEDS:
+            curve, result = f"{CLOSERS}/curves/failure{suffix}{s}.jsonl", f"{CLOSERS}/results/failure{suffix}{s}.return"
+            j = load(result + ".json")
+            if j is None or not os.path.exists(curve):
+                continue
+            window = [r["terrain_level"] for r in map(json.loads, open(curve)) if 1.9e6 < r["frames"] <= 2e6]
+            level.append(mean(window))
+            ret.append(j["terrains"]["all"]["mean_return"])
+    n = len(level)
+    if n < 3:
+        return "pending"
+    ml, mr = mean(level), mean(ret)
+    cov = sum((a - ml) * (b - mr) for a, b in zip(level, ret))
+    r = cov / math.sqrt(sum((a - ml) ** 2 for a in level) * sum((b - mr) ** 2 for b in ret))
+    t = t_975(n - 2)
+    return f"r = {r:.2f} over {n} runs (the 5 % threshold at {n} runs: {t / math.sqrt(n - 2 + t * t):.2f})"
 
 
 SERIES_POINTS = (("_at_4M", 4), ("_at_8M", 8), ("_at_16M", 16), ("", 32))
