@@ -76,6 +76,17 @@ def cell(values, over):
     return f"{m:.3f} [{lo:.3f}, {hi:.3f}]" if lo is not None else f"{m:.3f} ({seeds})"
 
 
+def seeds_needed(a, b, over, effect=0.1):
+    """How many seeds a paired comparison needs to tell a difference of EFFECT (of [T] B) from 0
+    at 80 % power and 5 % two-sided, at the spread of the paired differences seen (the normal
+    approximation: n = ((z_0.975 + z_0.8) sd / effect)^2); None below two pairs."""
+    d = [(x - y) / over for x, y in zip(a, b) if x is not None and y is not None]
+    if len(d) < 2:
+        return None
+    sd = math.sqrt(sum((x - mean(d)) ** 2 for x in d) / (len(d) - 1))
+    return math.ceil(((1.959964 + 0.841621) * sd / effect) ** 2)
+
+
 def difference(a, b, over):
     if len(a) < 2 or len(b) < 2:
         return "pending"
@@ -282,6 +293,12 @@ def closers(env):
               f"{'' if stem == preset else difference(v, base, over)} | "
               f"{'' if stem == preset else pair} | "
               f"{'-' if kl is None else f'{kl[0]} / {kl[1]}'} |")
+    needed = [(label, seeds_needed(by_seed(results, env + suffix + "{s}.return"), by_seed(results, preset + "{s}.return"),
+                                   over)) for suffix, label in RECIPES if suffix not in ("_jt_cnn", "_ss_cnn_half")]
+    needed = "; ".join(f"{label} {n}" for label, n in needed if n is not None)
+    if needed:
+        print(f"\nSeeds a paired comparison with the presets' recipe needs to tell +0.1 of [T] B from 0 (80 % power, "
+              f"5 % two-sided, at the spread of the differences seen): {needed}")
     if env != "failure":
         return
     half = seeds_of(results, "failure_teacher_half{s}.return")
