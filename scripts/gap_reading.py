@@ -282,23 +282,25 @@ def closers(env):
     print("|---|---|---|---|---|---|")
     preset = env + "_jt_cnn"
     base = seeds_of(results, preset + "{s}.return")
+    base_by_seed = by_seed(results, preset + "{s}.return")
+    needed = []
     for suffix, label in RECIPES:
         stem = env + suffix
         if env != "failure" and not any(os.path.exists(f"{results}/{stem}{s}.return.json") for s in SEEDS):
             continue
-        v = seeds_of(results, stem + "{s}.return")
+        v, v_by_seed = seeds_of(results, stem + "{s}.return"), by_seed(results, stem + "{s}.return")
         kl = hand_over(stem)
-        pair = paired(by_seed(results, stem + "{s}.return"), by_seed(results, preset + "{s}.return"), over)
+        pair = paired(v_by_seed, base_by_seed, over)
+        n = seeds_needed(v_by_seed, base_by_seed, over)
+        if stem != preset and suffix != "_ss_cnn_half" and n is not None:
+            needed.append(f"{label} {n}")
         print(f"| {label} | {' / '.join(f'{x:.2f}' for x in v) or 'pending'} | {cell(v, over)} | "
               f"{'' if stem == preset else difference(v, base, over)} | "
               f"{'' if stem == preset else pair} | "
               f"{'-' if kl is None else f'{kl[0]} / {kl[1]}'} |")
-    needed = [(label, seeds_needed(by_seed(results, env + suffix + "{s}.return"), by_seed(results, preset + "{s}.return"),
-                                   over)) for suffix, label in RECIPES if suffix not in ("_jt_cnn", "_ss_cnn_half")]
-    needed = "; ".join(f"{label} {n}" for label, n in needed if n is not None)
     if needed:
         print(f"\nSeeds a paired comparison with the presets' recipe needs to tell +0.1 of [T] B from 0 (80 % power, "
-              f"5 % two-sided, at the spread of the differences seen): {needed}")
+              f"5 % two-sided, at the spread of the differences seen): {'; '.join(needed)}")
     if env != "failure":
         return
     half = seeds_of(results, "failure_teacher_half{s}.return")
