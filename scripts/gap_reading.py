@@ -59,9 +59,14 @@ def seeds_of(folder, stem, key=("terrains", "all", "mean_return")):
     return [v for v in by_seed(folder, stem, key) if v is not None]
 
 
+def paired_differences(a, b, over):
+    """(a - b) / over for each seed that both have (the same checkpoint or teacher, the same episodes)."""
+    return [(x - y) / over for x, y in zip(a, b) if x is not None and y is not None]
+
+
 def paired(a, b, over):
-    """a - b paired by seed (the same checkpoint or teacher, the same episodes), with Student's t over the seeds."""
-    d = [(x - y) / over for x, y in zip(a, b) if x is not None and y is not None]
+    """a - b paired by seed, with Student's t over the seeds."""
+    d = paired_differences(a, b, over)
     if not d:
         return "pending"
     m, lo, hi = seed_interval(d)
@@ -80,7 +85,7 @@ def seeds_needed(a, b, over, effect=0.1):
     """How many seeds a paired comparison needs to tell a difference of EFFECT (of [T] B) from 0
     at 80 % power and 5 % two-sided, at the spread of the paired differences seen (the normal
     approximation: n = ((z_0.975 + z_0.8) sd / effect)^2); None below two pairs."""
-    d = [(x - y) / over for x, y in zip(a, b) if x is not None and y is not None]
+    d = paired_differences(a, b, over)
     if len(d) < 2:
         return None
     sd = math.sqrt(sum((x - mean(d)) ** 2 for x in d) / (len(d) - 1))
@@ -281,14 +286,15 @@ def closers(env):
           "hand-over: largest update KL (after the first step), 20 iterations before / after alpha starts |")
     print("|---|---|---|---|---|---|")
     preset = env + "_jt_cnn"
-    base = seeds_of(results, preset + "{s}.return")
     base_by_seed = by_seed(results, preset + "{s}.return")
+    base = [x for x in base_by_seed if x is not None]
     needed = []
     for suffix, label in RECIPES:
         stem = env + suffix
         if env != "failure" and not any(os.path.exists(f"{results}/{stem}{s}.return.json") for s in SEEDS):
             continue
-        v, v_by_seed = seeds_of(results, stem + "{s}.return"), by_seed(results, stem + "{s}.return")
+        v_by_seed = by_seed(results, stem + "{s}.return")
+        v = [x for x in v_by_seed if x is not None]
         kl = hand_over(stem)
         pair = paired(v_by_seed, base_by_seed, over)
         n = seeds_needed(v_by_seed, base_by_seed, over)
