@@ -226,8 +226,11 @@ train:
     adaptation_moves_mu: false  # false: ||z - z_hat||^2 trains phi only (z is a fixed target)
     # Regularized online adaptation (Fu et al., extreme-parkour): the loss gains
     # weight x ||z - sg(z_hat)||^2, mu pulled toward what phi can estimate, the weight rising
-    # from 0 at the start to `weight` at ramp_end_fraction of B (0: off)
-    regularization: {weight: 0.0, ramp_end_fraction: 0.5}
+    # from 0 at the start to `weight` at ramp_end_fraction of B (0: off). On since the gap
+    # study: three seeds per env at B = 4M, paired by seed, it led the recipe without it in
+    # both, +0.026 of the teacher's return in FailureEnv ([-0.505, +0.556]) and +0.105 in
+    # BaseEnv ([+0.008, +0.202]) (docs/results/gap.md)
+    regularization: {weight: 0.1, ramp_end_fraction: 0.5}
     # > 0: every this many iterations a rollout driven by the student (z_hat) on which phi
     # alone is regressed on z, as [SS]'s phase 2 (DAgger inside [JT]); its frames count
     dagger_every: 0

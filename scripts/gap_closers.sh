@@ -1,7 +1,7 @@
 #!/bin/bash
 # scripts/gap_closers.sh FTQUAD [RUNS]: the field's gap closers (docs/learning.md "Gap
 # closers", their keys in configs/train/gap/closers.yaml), each trained with 3 seeds in
-# FailureEnv at B = 4M beside the presets' recipe on the same seeds, at `ftquad reproduce`'s
+# FailureEnv at B = 4M beside the rerun's recipe on the same seeds, at `ftquad reproduce`'s
 # small scale (the paper's three terrains, the level curriculum), with their own [T] B on the
 # same build, so that no ratio mixes MuJoCo versions: FTQUAD must run MuJoCo 4.x (the default
 # build; keep a copy of the binary the runs started with, e.g. runs/bin/ftquad-mj4). Seed by
@@ -26,6 +26,9 @@ B4=(--set train.frames=4000000)
 GAP_ENV=${GAP_ENV:-failure}
 [[ $GAP_ENV == failure || $GAP_ENV == base ]] || { echo "gap_closers: GAP_ENV is failure or base, not '$GAP_ENV'" >&2; exit 2; }
 jt=configs/train/${GAP_ENV}_jt_cnn.yaml
+# The control is the rerun's recipe, the presets' when the closers first trained: regularized
+# online adaptation off (the presets' since, from this study), so each closer adds one key.
+rerun=(--set train.jt.regularization.weight=0)
 mapfile -t closers < <(sed -n 's/^\([a-z_]*\): *\([^ #]*\).*/\1 \2/p' configs/train/gap/closers.yaml)
 for seed in ${SEEDS:-1 2 3}; do
   sfx=$([ $seed = 1 ] && echo "" || echo "_seed$seed")
@@ -38,14 +41,14 @@ for seed in ${SEEDS:-1 2 3}; do
     evaluate "$name" return --env $GAP_ENV
   }
   run ${GAP_ENV}_teacher configs/train/${GAP_ENV}_teacher.yaml "${B4[@]}"
-  run ${GAP_ENV}_jt_cnn $jt "${B4[@]}"
+  run ${GAP_ENV}_jt_cnn $jt "${B4[@]}" "${rerun[@]}"
   for closer in "${closers[@]}"; do  # configs/train/gap/closers.yaml: name, key=value
-    run ${GAP_ENV}_jt_cnn_${closer%% *} $jt "${B4[@]}" --set "${closer#* }"
+    run ${GAP_ENV}_jt_cnn_${closer%% *} $jt "${B4[@]}" "${rerun[@]}" --set "${closer#* }"
   done
   # The public reproduction's recipe: [T] for B/2, then [JT] for B/2 from its mu, pi, critic,
   # optimiser state and learning rate; against [SS] B/2+B/2 from the same [T] B/2.
   run ${GAP_ENV}_teacher_half configs/train/${GAP_ENV}_teacher.yaml --set train.frames=2000000
-  run ${GAP_ENV}_jt_cnn_from_teacher $jt "${B4[@]}" --set train.jt.teacher="$DATA/teachers/${GAP_ENV}_teacher_half$sfx.pt"
+  run ${GAP_ENV}_jt_cnn_from_teacher $jt "${B4[@]}" "${rerun[@]}" --set train.jt.teacher="$DATA/teachers/${GAP_ENV}_teacher_half$sfx.pt"
   run ${GAP_ENV}_ss_cnn_half configs/train/${GAP_ENV}_ss_cnn.yaml --set train.ss.phase1_frames=2000000 \
     --set train.ss.phase2_frames=2000000 --set train.ss.teacher="$DATA/teachers/${GAP_ENV}_teacher_half$sfx.pt"
 done

@@ -242,8 +242,8 @@ def budget_series():
 
 
 # The closers' recipes (scripts/gap_closers.sh's run names without the env's prefix), each
-# against the presets' recipe.
-RECIPES = (("_jt_cnn", "[JT] CNN, the presets' recipe"),
+# against the rerun's recipe.
+RECIPES = (("_jt_cnn", "[JT] CNN, the rerun's recipe"),
            ("_jt_cnn_regularized", "regularized online adaptation (weight 0 -> 0.1)"),
            ("_jt_cnn_phi_clip", "phi's gradient clipped apart"),
            ("_jt_cnn_dagger", "DAgger inside [JT], every 20 iterations"),
@@ -273,7 +273,7 @@ def hand_over(stem):
 
 def closers(env):
     """Table I's ratio of each closer in ENV (its return over the closers' own [T] B mean, the
-    same build and seeds) and Welch against the presets' recipe; the hand-over's KL from the
+    same build and seeds) and Welch against the rerun's recipe; the hand-over's KL from the
     curves. In BaseEnv, only the recipes that ran there (the best closer's check)."""
     results = f"{CLOSERS}/results"
     teacher = seeds_of(results, env + "_teacher{s}.return")
@@ -282,7 +282,7 @@ def closers(env):
         return
     over = mean(teacher)
     print(f"[T] B (MuJoCo 4.1.0, the closers' own): {' / '.join(f'{v:.2f}' for v in teacher)}\n")
-    print("| recipe | returns by seed | ratio to [T] B | minus the presets' recipe (Welch) | the same, paired by seed | "
+    print("| recipe | returns by seed | ratio to [T] B | minus the rerun's recipe (Welch) | the same, paired by seed | "
           "hand-over: largest update KL (after the first step), 20 iterations before / after alpha starts |")
     print("|---|---|---|---|---|---|")
     preset = env + "_jt_cnn"
@@ -305,7 +305,7 @@ def closers(env):
               f"{'' if stem == preset else pair} | "
               f"{'-' if kl is None else f'{kl[0]} / {kl[1]}'} |")
     if needed:
-        print(f"\nSeeds a paired comparison with the presets' recipe needs to tell +0.1 of [T] B from 0 (80 % power, "
+        print(f"\nSeeds a paired comparison with the rerun's recipe needs to tell +0.1 of [T] B from 0 (80 % power, "
               f"5 % two-sided, at the spread of the differences seen): {'; '.join(needed)}")
     if env != "failure":
         return
@@ -321,7 +321,7 @@ def closers(env):
 def curriculum_and_return():
     """Pearson's r between a FailureEnv [JT] run's terrain level before any hand-over (its mean over
     the curve's last 0.1M frames up to 2M) and its return at 4M, over the closers' runs from
-    scratch (the KL guard's left out: it repeats the presets' run until it first fires), with
+    scratch (the KL guard's left out: it repeats the rerun's recipe's run until it first fires), with
     the two-sided 5 % threshold of r at that many runs."""
     level, ret = [], []
     from_scratch = [x for x, _ in RECIPES if x not in ("_jt_cnn_kl_guard", "_jt_cnn_from_teacher", "_ss_cnn_half")]
@@ -367,9 +367,9 @@ def budget_points():
         point(m * 1e6, RERUN, "failure_jt_cnn_ramp_iterations_16M{s}" + at + ".return",
               "failure_teacher_16M{s}" + at + ".return", "rerun, 2.2.2, the 16M series")
     point(4e6, RERUN, "failure_jt_cnn_ramp_iterations_return0.1{s}.return", "failure_teacher{s}.return",
-          "rerun, 2.2.2, the presets' recipe")
+          "rerun, 2.2.2, the return criterion")
     point(4e6, f"{CLOSERS}/results", "failure_jt_cnn{s}.return", "failure_teacher{s}.return",
-          "closers, 4.1.0, the presets' recipe")
+          "closers, 4.1.0, the rerun's recipe")
     for stem in series_stems(jt_only=True):
         for at, m in SERIES_POINTS:
             point(m * 1e6, f"{SERIES}/results", stem + "_32M{s}" + at + ".return",
@@ -384,8 +384,8 @@ def svg_budget(path):
     f0, f1, r0, r1 = 1e6, 1e10, 0.0, 1.2
     X = lambda f: left + (math.log10(f) - math.log10(f0)) / (math.log10(f1) - math.log10(f0)) * (w - left - right)
     Y = lambda r: top + (r1 - r) / (r1 - r0) * (h - top - bottom)
-    colours = {"rerun, 2.2.2, the 16M series": "#1f77b4", "rerun, 2.2.2, the presets' recipe": "#2ca02c",
-               "closers, 4.1.0, the presets' recipe": "#ff7f0e"}
+    colours = {"rerun, 2.2.2, the 16M series": "#1f77b4", "rerun, 2.2.2, the return criterion": "#2ca02c",
+               "closers, 4.1.0, the rerun's recipe": "#ff7f0e"}
     points = budget_points()
     for *_, src in points:
         colours.setdefault(src, "#9467bd")
@@ -396,7 +396,7 @@ def svg_budget(path):
     for f, m, lo, hi, n, src in points:
         series.setdefault(src, []).append((f, m))
         seeds[src] = n
-        x = X(f) + (4 if "closers" in src else -4 if "presets" in src else 8 if "32M" in src else 0)
+        x = X(f) + (4 if "closers" in src else -4 if "criterion" in src else 8 if "32M" in src else 0)
         if lo is not None:
             body.append(f'<line x1="{x:.1f}" y1="{Y(hi):.1f}" x2="{x:.1f}" y2="{Y(lo):.1f}" stroke="{colours[src]}"/>')
         body.append(f'<circle cx="{x:.1f}" cy="{Y(m):.1f}" r="3.5" fill="{colours[src]}"/>')

@@ -288,6 +288,14 @@ TEST(CrashConsistency, ReproduceKilledBetweenAndInsideStagesGoesOnEndsWholeAndSk
                   .find(key),
               std::string::npos)
         << closer;
+  // The rerun's recipes, Table I's and the closers' control, keep regularized online
+  // adaptation off, as the rerun trained them, where the presets have it on since.
+  for (const char* agent :
+       {"failure_jt_cnn_ramp_budget_seed2", "base_jt_cnn_ramp_iterations_return0.1_seed2",
+        "failure_jt_tcn_ramp_iterations_return0.1_seed2", "failure_jt_cnn_ramp_iterations_return0.1_kl_guard_seed2",
+        "failure_jt_cnn_ramp_iterations_return0.1_from_teacher_seed2"})
+    EXPECT_NE(read(out / "runs" / agent / "config.yaml").find("regularization: {weight: 0,"), std::string::npos)
+        << agent;
   int on_the_way = 0, gap = 0;
   for (const auto& f : fs::directory_iterator(out / "results")) {
     const auto j = nlohmann::json::parse(read(f.path()));
@@ -307,7 +315,7 @@ TEST(CrashConsistency, ReproduceKilledBetweenAndInsideStagesGoesOnEndsWholeAndSk
                    : name.find("_blind") != std::string::npos     ? "none"
                                                                   : "sampled")
         << name;
-    // Table II's agents have the presets' recipe, the return criterion; the series keeps
+    // Table II's agents have the rerun's recipe, the return criterion; the series keeps
     // the fixed ramp without it.
     if (j["protocol"] == "survival" && !in_gap) {
       EXPECT_GT(agent["jt_return_share"].get<double>(), 0) << f.path();

@@ -1,6 +1,5 @@
 #include "ftquad/eval/reproduce.h"
 
-#include <algorithm>
 #include <ctime>
 #include <filesystem>
 #include <functional>
@@ -67,10 +66,12 @@ std::vector<unsigned long> parse_seeds(const std::string& text) {
 
 namespace {
 
-// A [JT] recipe: the alpha ramp (train.jt.ramp) and the return criterion's share
-// (train.jt.criterion.return_share, 0: off). An agent's name says its recipe
-// (_ramp_<ramp>[_return<share>]), so that a change of the presets' default renames no
-// finished run.
+// A [JT] recipe of the 2026-12-17 rerun: the alpha ramp (train.jt.ramp) and the return
+// criterion's share (train.jt.criterion.return_share, 0: off), with regularized online
+// adaptation off, as every recipe of the rerun (the presets' since the gap study, which
+// trains it as the closer "regularized"). An agent's name says its recipe
+// (_ramp_<ramp>[_return<share>]): a change of the presets' default renames no finished run
+// and leaves the rerun's page the rerun's.
 struct Recipe {
   std::string ramp;
   double return_share = 0;
@@ -78,13 +79,17 @@ struct Recipe {
   void set(Config& cfg) const {
     cfg.set("train.jt.ramp", YAML::Node(ramp));
     cfg.set("train.jt.criterion.return_share", YAML::Node(return_share));
+    cfg.set("train.jt.regularization.weight", YAML::Node(0.0));
   }
-  bool operator==(const Recipe& o) const { return ramp == o.ramp && return_share == o.return_share; }
 };
 
-// The series against B keeps the recipe the 2026-12-17 rerun trained it with (the fixed
-// ramp, the preset then): under another recipe it is three runs of 4B more.
-const Recipe kSeriesRecipe{"iterations", 0};
+// Table I's [JT] CNN columns: either ramp without the return criterion, and the return
+// criterion's (the presets' when the rerun trained, its Table II's, [JT] TCN's and the gap
+// closers' control).
+const Recipe kFixedBudgetRecipe{"budget", 0}, kFixedRampRecipe{"iterations", 0}, kRerunRecipe{"iterations", 0.1};
+// The series against B keeps the recipe the rerun trained it with (the fixed ramp, the
+// preset then): under another recipe it is three runs of 4B more.
+const Recipe& kSeriesRecipe = kFixedRampRecipe;
 
 // Frames of one method relative to a teacher's frame, for the ETA: the small reproduction's
 // own fps for the CNN students (its [SS] phase 2 is about as fast as a teacher), and bench
@@ -121,11 +126,11 @@ class Reproduction {
     for (const auto& env : envs) add_standing(env);
     for (const auto& env : envs) {
       for (unsigned long seed : seeds()) add_run(env, rl::Method::kTeacher, rl::AdaptorKind::kCnn, seed);
-      for (const Recipe& recipe : table1_recipes(env))
+      for (const Recipe& recipe : {kFixedBudgetRecipe, kFixedRampRecipe, kRerunRecipe})
         for (unsigned long seed : seeds())
           add_run(env, rl::Method::kJointTraining, rl::AdaptorKind::kCnn, seed, recipe);
     }
-    // Table II's agents: [JT] CNN under the preset's recipe, every seed.
+    // Table II's agents: [JT] CNN under the rerun's recipe, every seed.
     for (const auto& env : envs)
       for (unsigned long seed : seeds()) add_table2_evals(jt_cnn(env, seed), seed == o.seed);
     add_budget_series("failure");
@@ -138,8 +143,8 @@ class Reproduction {
           for (unsigned long seed : seeds()) add_ss(env, kind, half, seed);
       };
       add_ss_cells(rl::AdaptorKind::kCnn);
-      const Recipe tcn = preset_recipe(env + "_jt_tcn");
-      for (unsigned long seed : seeds()) add_run(env, rl::Method::kJointTraining, rl::AdaptorKind::kTcn, seed, tcn);
+      for (unsigned long seed : seeds())
+        add_run(env, rl::Method::kJointTraining, rl::AdaptorKind::kTcn, seed, kRerunRecipe);
       add_ss_cells(rl::AdaptorKind::kTcn);
     }
     for (const auto& env : envs) add_gap_study(env);
@@ -237,21 +242,9 @@ class Reproduction {
   }
   std::string seed_suffix(unsigned long seed) const { return seed == o_.seed ? "" : "_seed" + std::to_string(seed); }
 
-  Recipe preset_recipe(const std::string& preset) const {
-    const Config cfg = config(preset);
-    return {cfg.str("train.jt.ramp"), cfg.num("train.jt.criterion.return_share")};
-  }
-  // Table I's [JT] CNN columns: either ramp without the return criterion, and the preset's
-  // recipe where it is neither.
-  std::vector<Recipe> table1_recipes(const std::string& env) const {
-    std::vector<Recipe> recipes = {{"budget", 0}, {"iterations", 0}};
-    const Recipe preset = preset_recipe(env + "_jt_cnn");
-    if (std::find(recipes.begin(), recipes.end(), preset) == recipes.end()) recipes.push_back(preset);
-    return recipes;
-  }
-  // The preset's [JT] CNN with `seed`: Table II's agent.
+  // The rerun's [JT] CNN with `seed`: Table II's agent.
   std::string jt_cnn(const std::string& env, unsigned long seed) const {
-    return env + "_jt_cnn" + preset_recipe(env + "_jt_cnn").name() + seed_suffix(seed);
+    return env + "_jt_cnn" + kRerunRecipe.name() + seed_suffix(seed);
   }
 
   // A [T] or [JT] run of B (B/2 with `half`) and its return protocol. Every [T] run is its
@@ -396,21 +389,26 @@ class Reproduction {
     return sets;
   }
 
-  // The field's gap closers (docs/learning.md "Gap closers"), every seed: the presets' [JT]
+  // The field's gap closers (docs/learning.md "Gap closers"), every seed: the rerun's [JT]
   // CNN with one closer each, beside Table I's [T] B and [JT] CNN of the seed, and [JT] from
   // Table I's [T] B/2 of the seed to B (the public reproduction's recipe; against [SS] CNN
-  // B/2+B/2 from the same teacher). Agents <the presets' [JT] CNN>_<closer>, study "gap".
+  // B/2+B/2 from the same teacher). Agents <the rerun's [JT] CNN>_<closer>, study "gap".
   void add_gap_closers(const std::string& env) {
     const auto gap = [env](ProtocolOptions& p) {
       p.env = env;
       p.study = "gap";
     };
     const long b = static_cast<long>(scale_.budget);
-    const std::string preset = env + "_jt_cnn", stem = preset + preset_recipe(preset).name();
+    const std::string preset = env + "_jt_cnn", stem = preset + kRerunRecipe.name();
     const auto closers = gap_closer_sets();
+    const auto control = [&](unsigned long seed) {
+      Config cfg = run_config(preset, seed, b);
+      kRerunRecipe.set(cfg);
+      return cfg;
+    };
     for (unsigned long seed : seeds()) {
       for (const auto& [closer, set] : closers) {
-        Config cfg = run_config(preset, seed, b);
+        Config cfg = control(seed);
         cfg.set(set);
         const std::string agent = stem + "_" + closer + seed_suffix(seed);
         add_train(agent, cfg, b);
@@ -419,8 +417,8 @@ class Reproduction {
       const std::string agent = stem + "_from_teacher" + seed_suffix(seed);
       const fs::path teacher = out_ / teacher_checkpoint(env + "_teacher_half" + seed_suffix(seed));
       add_train(
-          agent, run_config(preset, seed, b), b,
-          [teacher](Config& c) { c.set("train.jt.teacher", YAML::Node(teacher.string())); }, b / 2.0);
+          agent, control(seed), b, [teacher](Config& c) { c.set("train.jt.teacher", YAML::Node(teacher.string())); },
+          b / 2.0);
       add_protocol(agent, Protocol::kReturn, gap);
     }
   }
