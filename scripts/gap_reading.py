@@ -437,12 +437,14 @@ def series_table():
     print("|---|---|---|---|---|")
     teacher = {m: seeds_of(results, "failure_teacher_32M{s}" + at + ".return") for at, m in SERIES_POINTS}
     for stem in series_stems():
+        student = "_jt_" in stem  # the ratio's numerator; [T]'s row gives its returns alone
         cells = []
         for at, m in SERIES_POINTS:
             v = seeds_of(results, stem + "_32M{s}" + at + ".return")
             returns = " / ".join(f"{x:.2f}" for x in v)
-            cells.append(f"{returns}; {cell(v, mean(teacher[m]))}" if v and teacher[m] else returns or "pending")
-        print(f"| {stem} (returns; over [T] at the same frames) | {' | '.join(cells)} |")
+            cells.append(f"{returns}; {cell(v, mean(teacher[m]))}" if student and v and teacher[m] else returns or "pending")
+        what = "returns; over [T] at the same frames" if student else "returns"
+        print(f"| {stem} ({what}) | {' | '.join(cells)} |")
 
 
 CURVE_PANELS = ("mean_reward", "terrain_level", "penalty_weight", "action_std", "lr", "kl", "value_loss",
