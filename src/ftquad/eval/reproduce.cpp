@@ -86,7 +86,7 @@ struct Recipe {
 // Table I's [JT] CNN columns: either ramp without the return criterion, and the return
 // criterion's (the presets' when the rerun trained, its Table II's, [JT] TCN's and the gap
 // closers' control).
-const Recipe kFixedBudgetRecipe{"budget", 0}, kFixedRampRecipe{"iterations", 0}, kRerunRecipe{"iterations", 0.1};
+const Recipe kBudgetRampRecipe{"budget", 0}, kFixedRampRecipe{"iterations", 0}, kRerunRecipe{"iterations", 0.1};
 // The series against B keeps the recipe the rerun trained it with (the fixed ramp, the
 // preset then): under another recipe it is three runs of 4B more.
 const Recipe& kSeriesRecipe = kFixedRampRecipe;
@@ -126,7 +126,7 @@ class Reproduction {
     for (const auto& env : envs) add_standing(env);
     for (const auto& env : envs) {
       for (unsigned long seed : seeds()) add_run(env, rl::Method::kTeacher, rl::AdaptorKind::kCnn, seed);
-      for (const Recipe& recipe : {kFixedBudgetRecipe, kFixedRampRecipe, kRerunRecipe})
+      for (const Recipe& recipe : {kBudgetRampRecipe, kFixedRampRecipe, kRerunRecipe})
         for (unsigned long seed : seeds())
           add_run(env, rl::Method::kJointTraining, rl::AdaptorKind::kCnn, seed, recipe);
     }
