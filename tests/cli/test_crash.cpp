@@ -288,14 +288,19 @@ TEST(CrashConsistency, ReproduceKilledBetweenAndInsideStagesGoesOnEndsWholeAndSk
                   .find(key),
               std::string::npos)
         << closer;
-  // The rerun's recipes, Table I's and the closers' control, keep regularized online
-  // adaptation off, as the rerun trained them, where the presets have it on since.
-  for (const char* agent :
-       {"failure_jt_cnn_ramp_budget_seed2", "base_jt_cnn_ramp_iterations_return0.1_seed2",
-        "failure_jt_tcn_ramp_iterations_return0.1_seed2", "failure_jt_cnn_ramp_iterations_return0.1_kl_guard_seed2",
-        "failure_jt_cnn_ramp_iterations_return0.1_from_teacher_seed2"})
-    EXPECT_NE(read(out / "runs" / agent / "config.yaml").find("regularization: {weight: 0,"), std::string::npos)
-        << agent;
+  // Every [JT] run but the closer "regularized" keeps regularized online adaptation off, as
+  // the rerun trained them (Table I's and Table II's, [JT] TCN, the series, the closers'
+  // control), where the presets have it on since.
+  int jt_runs = 0;
+  for (const auto& d : fs::directory_iterator(out / "runs")) {
+    const std::string agent = d.path().filename().string();
+    if (agent.find("_jt_") == std::string::npos || agent.find("_regularized") != std::string::npos) continue;
+    ++jt_runs;
+    EXPECT_NE(read(d.path() / "config.yaml").find("regularization: {weight: 0,"), std::string::npos) << agent;
+  }
+  // Per seed: Table I's three CNN recipes and its TCN in either env, the series' run, and
+  // the four other closers' (phi_clip, dagger, kl_guard, from_teacher).
+  EXPECT_EQ(jt_runs, 2 * (2 * 4 + 1 + 4));
   int on_the_way = 0, gap = 0;
   for (const auto& f : fs::directory_iterator(out / "results")) {
     const auto j = nlohmann::json::parse(read(f.path()));

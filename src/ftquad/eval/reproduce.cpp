@@ -172,6 +172,12 @@ class Reproduction {
     cfg.set("train.frames", YAML::Node(frames));
     return cfg;
   }
+  // A [JT] preset's run under `recipe`.
+  Config jt_config(const std::string& preset, unsigned long seed, long frames, const Recipe& recipe) const {
+    Config cfg = run_config(preset, seed, frames);
+    recipe.set(cfg);
+    return cfg;
+  }
 
   // Trains (or resumes) the run in `dir` to its budget, or to `until` frames when given:
   // true when it got there.
@@ -258,8 +264,7 @@ class Reproduction {
     const std::string preset = env + (teacher ? std::string("_teacher") : std::string("_jt_") + rl::adaptor_name(kind));
     const std::string agent = (teacher ? preset + (half ? "_half" : "") : preset + recipe.name()) + seed_suffix(seed);
     const long b = static_cast<long>(half ? scale_.budget / 2 : scale_.budget);
-    Config cfg = run_config(preset, seed, b);
-    if (!teacher) recipe.set(cfg);
+    const Config cfg = teacher ? run_config(preset, seed, b) : jt_config(preset, seed, b, recipe);
     add_train(agent, cfg, b);
     if (teacher) stages_.back().outputs.push_back(teacher_checkpoint(agent));  // what [SS] distils
     add_protocol(agent, Protocol::kReturn, [env](ProtocolOptions& p) { p.env = env; });
@@ -300,8 +305,8 @@ class Reproduction {
       for (unsigned long seed : seeds()) {
         const std::string preset = env + (teacher ? "_teacher" : "_jt_cnn");
         const std::string agent = preset + (teacher ? "" : kSeriesRecipe.name()) + tag + seed_suffix(seed);
-        Config cfg = run_config(preset, seed, static_cast<long>(series));
-        if (!teacher) kSeriesRecipe.set(cfg);
+        const long frames = static_cast<long>(series);
+        const Config cfg = teacher ? run_config(preset, seed, frames) : jt_config(preset, seed, frames, kSeriesRecipe);
         const double cost = frame_cost(rl::method_of(cfg), rl::AdaptorKind::kCnn);
         double done = 0;
         for (const double point : {scale_.budget / 2, scale_.budget, 2 * scale_.budget}) {
@@ -401,14 +406,9 @@ class Reproduction {
     const long b = static_cast<long>(scale_.budget);
     const std::string preset = env + "_jt_cnn", stem = preset + kRerunRecipe.name();
     const auto closers = gap_closer_sets();
-    const auto control = [&](unsigned long seed) {
-      Config cfg = run_config(preset, seed, b);
-      kRerunRecipe.set(cfg);
-      return cfg;
-    };
     for (unsigned long seed : seeds()) {
       for (const auto& [closer, set] : closers) {
-        Config cfg = control(seed);
+        Config cfg = jt_config(preset, seed, b, kRerunRecipe);
         cfg.set(set);
         const std::string agent = stem + "_" + closer + seed_suffix(seed);
         add_train(agent, cfg, b);
@@ -417,8 +417,8 @@ class Reproduction {
       const std::string agent = stem + "_from_teacher" + seed_suffix(seed);
       const fs::path teacher = out_ / teacher_checkpoint(env + "_teacher_half" + seed_suffix(seed));
       add_train(
-          agent, control(seed), b, [teacher](Config& c) { c.set("train.jt.teacher", YAML::Node(teacher.string())); },
-          b / 2.0);
+          agent, jt_config(preset, seed, b, kRerunRecipe), b,
+          [teacher](Config& c) { c.set("train.jt.teacher", YAML::Node(teacher.string())); }, b / 2.0);
       add_protocol(agent, Protocol::kReturn, gap);
     }
   }
