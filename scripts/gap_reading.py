@@ -438,13 +438,21 @@ def series_table():
     teacher = {m: seeds_of(results, "failure_teacher_32M{s}" + at + ".return") for at, m in SERIES_POINTS}
     for stem in series_stems():
         student = "_jt_" in stem  # the ratio's numerator; [T]'s row gives its returns alone
-        cells = []
-        for at, m in SERIES_POINTS:
-            v = seeds_of(results, stem + "_32M{s}" + at + ".return")
-            returns = " / ".join(f"{x:.2f}" for x in v)
-            cells.append(f"{returns}; {cell(v, mean(teacher[m]))}" if student and v and teacher[m] else returns or "pending")
-        what = "returns; over [T] at the same frames" if student else "returns"
-        print(f"| {stem} ({what}) | {' | '.join(cells)} |")
+        # A [JT] run's points also with its own teacher path (mu + pi on z, in the same result)
+        # and with its failure detection from the truth (--true-failure).
+        own, mean_return = ("terrains", "all", "teacher_return"), ("terrains", "all", "mean_return")
+        variants = [("", ".return", mean_return)]
+        if student:
+            variants += [(", its own mu + pi", ".return", own), (", failure from the truth", ".true_failure.return",
+                                                                 mean_return)]
+        for label, suffix, key in variants:
+            cells = []
+            for at, m in SERIES_POINTS:
+                v = seeds_of(results, stem + "_32M{s}" + at + suffix, key)
+                returns = " / ".join(f"{x:.2f}" for x in v)
+                cells.append(f"{returns}; {cell(v, mean(teacher[m]))}" if student and v and teacher[m] else returns or "pending")
+            what = "returns; over [T] at the same frames" if student else "returns"
+            print(f"| {stem}{label} ({what}) | {' | '.join(cells)} |")
 
 
 CURVE_PANELS = ("mean_reward", "terrain_level", "penalty_weight", "action_std", "lr", "kl", "value_loss",
