@@ -43,7 +43,11 @@ def load(path):
         sys.exit(2)
 
 
-def by_seed(folder, stem, key=("terrains", "all", "mean_return")):
+# The return protocol's keys: the agent's return, and a [JT] checkpoint's own mu + pi's.
+RETURN, OWN_RETURN = ("terrains", "all", "mean_return"), ("terrains", "all", "teacher_return")
+
+
+def by_seed(folder, stem, key=RETURN):
     """One value per seed of SEEDS, None where its result is missing."""
     out = []
     for s in SEEDS:
@@ -55,7 +59,7 @@ def by_seed(folder, stem, key=("terrains", "all", "mean_return")):
     return out
 
 
-def seeds_of(folder, stem, key=("terrains", "all", "mean_return")):
+def seeds_of(folder, stem, key=RETURN):
     return [v for v in by_seed(folder, stem, key) if v is not None]
 
 
@@ -120,7 +124,7 @@ def decomposition():
              "blind": seeds_of(GAP, env + "_teacher_blind{s}.return"),
              "jt": seeds_of(RERUN, jt_stem),
              "true": seeds_of(GAP, env + "_jt{s}.true_failure.return") if env == "failure" else [],
-             "own": seeds_of(RERUN, jt_stem, ("terrains", "all", "teacher_return"))}
+             "own": seeds_of(RERUN, jt_stem, OWN_RETURN)}
         rows[env] = (r, over, pairs)
         true_cell = cell(r["true"], over) if env == "failure" else "= [JT] CNN (no failures)"
         print(f"| {name} | {cell(r['teacher'], over)} | {cell(r['flat'], over)} | {cell(r['blind'], over)} | "
@@ -440,11 +444,10 @@ def series_table():
         student = "_jt_" in stem  # the ratio's numerator; [T]'s row gives its returns alone
         # A [JT] run's points also with its own teacher path (mu + pi on z, in the same result)
         # and with its failure detection from the truth (--true-failure).
-        own, mean_return = ("terrains", "all", "teacher_return"), ("terrains", "all", "mean_return")
-        variants = [("", ".return", mean_return)]
+        variants = [("", ".return", RETURN)]
         if student:
-            variants += [(", its own mu + pi", ".return", own), (", failure from the truth", ".true_failure.return",
-                                                                 mean_return)]
+            variants += [(", its own mu + pi", ".return", OWN_RETURN),
+                         (", failure from the truth", ".true_failure.return", RETURN)]
         for label, suffix, key in variants:
             cells = []
             for at, m in SERIES_POINTS:
